@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.22)
+project(shoal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SHOAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+
+set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
+
+# control/: the article's algorithms, pure (Eigen only).
+file(GLOB SHOAL_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp)
+add_library(shoal_control STATIC ${SHOAL_CONTROL_SOURCES})
+target_include_directories(shoal_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shoal_control PUBLIC Eigen3::Eigen)
+target_compile_options(shoal_control PRIVATE ${SHOAL_WARNINGS})
+
+# sim/: plant, channel, disturbances, world, metrics, missions.
+file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
+target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
+target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
+
+# app/: the command line.
+file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+add_executable(shoal ${SHOAL_APP_SOURCES})
+target_link_libraries(shoal PRIVATE shoal_sim CLI11::CLI11)
+target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
+target_compile_definitions(shoal PRIVATE SHOAL_VERSION="${PROJECT_VERSION}")
+
+if(SHOAL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
+  target_link_libraries(shoal_tests PRIVATE shoal_sim GTest::gtest GTest::gtest_main)
+  target_compile_options(shoal_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_definitions(shoal_tests PRIVATE
+    SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    SHOAL_BINARY="$<TARGET_FILE:shoal>")
+  add_dependencies(shoal_tests shoal)
+  include(GoogleTest)
+  gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(SHOAL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB SHOAL_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  add_executable(shoal_bench ${SHOAL_BENCH_SOURCES})
+  target_link_libraries(shoal_bench PRIVATE shoal_sim benchmark::benchmark)
+  target_compile_options(shoal_bench PRIVATE ${SHOAL_WARNINGS})
+  target_compile_definitions(shoal_bench PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()

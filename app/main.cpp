@@ -1,0 +1,121 @@
+// shoal: the command line. `run` simulates a mission headless and prints its report, `bounds`
+// prints the theorem bounds, `validate` checks a mission file.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "sim/metrics.hpp"
+#include "sim/mission_json.hpp"
+#include "sim/run.hpp"
+
+namespace {
+
+// Exit codes: distinct, so scripts can tell a refused mission from a diverged run.
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitInvalidMission = 2;
+constexpr int kExitDiverged = 3;
+
+void print_progress(double fraction) {
+    const int width = 40, filled = static_cast<int>(fraction * width);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d %%", filled, "########################################", width - filled, "",
+                 static_cast<int>(fraction * 100.0));
+    std::fflush(stderr);
+}
+
+int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir, bool bench) {
+    const shoal::Mission mission = shoal::load_mission_file(path);
+    shoal::RunOptions options;
+    options.t_end = t_end;
+    std::ofstream csv;
+    if (!out_dir.empty() && !bench) {
+        std::filesystem::create_directories(out_dir);
+        csv.open(std::filesystem::path(out_dir) / "timeseries.csv");
+        if (!csv) throw std::runtime_error("cannot write " + out_dir + "/timeseries.csv");
+        options.timeseries = &csv;
+    }
+    const bool show_progress = !bench && isatty(STDERR_FILENO);
+    if (show_progress) options.progress = print_progress;
+    const auto start = std::chrono::steady_clock::now();
+    const shoal::RunResult result = shoal::run_mission(mission, options);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (show_progress) std::fprintf(stderr, "\r%60s\r", "");
+    if (bench) {
+        std::printf("%s: %.3f s wall for %.0f s simulated (%s)\n", path.c_str(), wall, result.metrics.t_end,
+                    shoal::status_name(result.metrics.status).c_str());
+    } else {
+        std::cout << shoal::format_report(result.metrics);
+        std::printf("\nwall time %.3f s, state hash %016llx\n", wall, static_cast<unsigned long long>(result.hash));
+    }
+    if (!out_dir.empty() && !bench) {
+        std::ofstream metrics(std::filesystem::path(out_dir) / "metrics.json");
+        metrics << shoal::metrics_to_json(result.metrics).dump(2) << '\n';
+        if (!metrics) throw std::runtime_error("cannot write " + out_dir + "/metrics.json");
+    }
+    return result.metrics.status == shoal::RunStatus::diverged ? kExitDiverged : kExitOk;
+}
+
+int cmd_bounds(const std::string& path) {
+    const shoal::Mission m = shoal::load_mission_file(path);
+    const shoal::Bounds b = shoal::calc_mission_bounds(m);
+    std::printf("%s: n = %d followers\n", m.name.c_str(), b.n);
+    std::printf("  lambda2(sym L)         = %.6f\n", b.lambda2);
+    std::printf("  lambda_min(sym(L+R))   = %.6f\n", b.lambda_min);
+    std::printf("  a_i0,min               = %.6f\n", b.leader_weight_min);
+    for (int k = 0; k < 6; ++k) std::printf("  varpi_%d                = %.6f\n", k + 1, b.varpi[k]);
+    std::printf("  T_d (Theorem 1)        = %.3f s   (article: ~30 s)\n", b.T_d);
+    std::printf("  T_e (Theorem 2)        = %.3f s   (article: ~15 s)\n", b.T_e);
+    std::printf("  T_s (Theorem 3)        = %.3f s   (article: ~102 s; Omega = %.3g)\n", b.T_s, m.bounds.omega);
+    for (const auto& w : shoal::theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
+    return kExitOk;
+}
+
+int cmd_validate(const std::string& path) {
+    const shoal::Mission m = shoal::load_mission_file(path);
+    std::printf("%s: valid mission '%s' (%zu followers)\n", path.c_str(), m.name.c_str(), m.vehicles.followers.size());
+    for (const auto& w : shoal::theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
+    return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"shoal: a mission console for multi-AUV formations"};
+    app.set_version_flag("--version", SHOAL_VERSION);
+    app.require_subcommand(1);
+
+    std::string mission;
+    std::optional<double> t_end;
+    std::string out_dir;
+    bool bench = false;
+    auto* run = app.add_subcommand("run", "simulate a mission headless as fast as possible and print its report");
+    run->add_option("mission", mission, "mission file (JSON)")->required();
+    run->add_option("--t-end", t_end, "stop at this simulated time, s")->check(CLI::PositiveNumber);
+    run->add_option("--out", out_dir, "write metrics.json and timeseries.csv into this folder");
+    run->add_flag("--bench", bench, "time the run only (no files, no report)");
+
+    auto* bounds = app.add_subcommand("bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
+    bounds->add_option("mission", mission, "mission file (JSON)")->required();
+    auto* validate = app.add_subcommand("validate", "check a mission file; exit 2 with the reason if it is refused");
+    validate->add_option("mission", mission, "mission file (JSON)")->required();
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*run) return cmd_run(mission, t_end, out_dir, bench);
+        if (*bounds) return cmd_bounds(mission);
+        if (*validate) return cmd_validate(mission);
+    } catch (const shoal::MissionError& e) {
+        std::fprintf(stderr, "shoal: invalid mission: %s\n", e.what());
+        return kExitInvalidMission;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "shoal: %s\n", e.what());
+        return kExitError;
+    }
+    return kExitError;
+}

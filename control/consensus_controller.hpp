@@ -1,0 +1,50 @@
+// Event-triggered fixed-time sliding-mode consensus controller (article eqs. 27-30):
+// consensus errors, the integral sliding surface with its F integrator, the reaching term g,
+// and the two couplings (`paper`: (L+R)^-1 mixing of every g_j; `local`: g_i / (c_i + a_i0)).
+#pragma once
+
+#include <vector>
+
+#include "control/sig.hpp"
+#include "control/types.hpp"
+
+namespace shoal {
+
+struct ControllerGains {
+    double rho1 = 10, rho2 = 5, rho3 = 9, rho4 = 3;
+    double beta1 = 5, beta2 = 7, beta3 = 3, beta4 = 7;
+    double b1 = 1, b2 = 1, b3 = 0.9, b4 = 0.9;
+    double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
+    double alpha = 0.6, beta = 1.2;
+    PowerShape shape;   // SCENARIO.md section 9 power cap / linear zone, controller only
+};
+
+// Neighbour links (a_ij > 0) fixed between topology edits.
+struct NeighbourLinks {
+    std::vector<int> receiver;
+    Eigen::ArrayXd weight;   // a_ij
+};
+
+// e_i = self_weight_i own_i - gamma sum_l weight_l received_l   (eq. 27 with SCENARIO.md section 9's gamma;
+// gamma = 1 is the article's sum_j a_ij (x_i - x_j) + a_i0 x_i, self_weight_i = c_i + a_i0).
+Mat5X calc_consensus_error(const Eigen::VectorXd& self_weight, double gamma, const NeighbourLinks& links,
+                           const Mat5X& own, const Mat5X& received);
+
+struct SurfaceTerms {
+    Mat5X F_dot;  // b1 sig^(rho2/rho1)(e2) + b2 sig^(beta2/beta1)(e2) + b3 sig^(rho4/rho3)(e1) + b4 sig^(beta4/beta3)(e1)
+    Mat5X s;      // e2 + F
+    Mat5X g;      // F' + kappa1 sig^alpha(s) + kappa2 sig^beta(s) + kappa3 tanh(kappa3 s / chi)
+};
+
+// Eq. (28) and the bracket of eq. (30).
+SurfaceTerms calc_surface_terms(const ControllerGains& gains, const Mat5X& e1, const Mat5X& e2, const Mat5X& F);
+
+// Local coupling: U_i = U0 - d^_i - g_i / (c_i + a_i0).
+Mat5X calc_control_local(const Vec5& U0, const Mat5X& d_hat, const Mat5X& g, const Eigen::VectorXd& self_weight);
+
+// Paper coupling (eq. 30): U_i = U0 - d^_i - sum_j [(L+R)^-1]_ij g_j, where follower i uses its
+// own current g_i and, for j != i, the g_j it last received: g_seen[i].col(j).
+Mat5X calc_control_paper(const Vec5& U0, const Mat5X& d_hat, const Mat5X& g, const std::vector<Mat5X>& g_seen,
+                         const Eigen::MatrixXd& LR_inverse);
+
+}  // namespace shoal

@@ -1,0 +1,31 @@
+// Communication graph tools (article Section 2.3): a_ij = weight with which follower i hears
+// follower j, a_i0 = weight with which i hears the leader; L = C - A, R = diag(a_i0).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace shoal {
+
+struct Graph {
+    Eigen::MatrixXd adjacency;   // n x n, zero diagonal
+    Eigen::VectorXd leader;      // n
+};
+
+Eigen::MatrixXd laplacian(const Graph& g);        // L = C - A
+Eigen::MatrixXd leader_laplacian(const Graph& g); // L + R
+Eigen::VectorXd in_degree(const Graph& g);        // c_i
+
+// Followers (0-based) that no chain of links connects to the leader; empty iff L + R is
+// non-singular for these non-negative weights.
+std::vector<int> unreachable_followers(const Graph& g);
+
+// lambda2 of the symmetric part of the follower Laplacian (Theorem 2's varpi_1..4).
+double lambda2_sym(const Graph& g);
+// Smallest eigenvalue of the symmetric part of L + R (Theorem 3's varpi_5, varpi_6).
+double lambda_min_sym(const Graph& g);
+// Smallest positive a_i0 (Theorem 2); 0 if no follower hears the leader.
+double min_leader_weight(const Graph& g);
+
+}  // namespace shoal

@@ -1,0 +1,30 @@
+#include "sim/expression.hpp"
+
+#include <cmath>
+
+#include <muParser.h>
+
+namespace shoal {
+
+TimeExpression::TimeExpression(const std::string& text)
+    : text_(text), t_(std::make_unique<double>(0.0)), parser_(std::make_unique<mu::Parser>()) {
+    try {
+        parser_->DefineVar("t", t_.get());
+        parser_->DefineConst("pi", M_PI);
+        parser_->SetExpr(text);
+        parser_->Eval();   // parses now, so that errors surface where the text is given
+    } catch (const mu::Parser::exception_type& e) {
+        throw std::invalid_argument("cannot parse '" + text + "': " + e.GetMsg());
+    }
+}
+
+TimeExpression::TimeExpression(TimeExpression&&) noexcept = default;
+TimeExpression& TimeExpression::operator=(TimeExpression&&) noexcept = default;
+TimeExpression::~TimeExpression() = default;
+
+double TimeExpression::operator()(double t) const {
+    *t_ = t;
+    return parser_->Eval();
+}
+
+}  // namespace shoal

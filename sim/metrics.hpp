@@ -1,0 +1,68 @@
+// What a run reports (SCENARIO.md section 7): events and saving rates (Table 3), RMSEs,
+// settling times beside the theorem bounds, steady-state errors. Accumulated sample by sample.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "control/bounds.hpp"
+#include "sim/world.hpp"
+
+namespace shoal {
+
+// The five error quantities that have a tolerance, in this order everywhere.
+enum Quantity { kDisturbance, kLeaderPosition, kLeaderVelocity, kFormationPosition, kFormationAngle, kQuantities };
+extern const std::array<const char*, kQuantities> kQuantityNames;
+
+struct FollowerMetrics {
+    std::string name;
+    long events = 0, samples = 0;
+    double saving_rate = 0;            // 1 - events / samples
+    double min_interval = 0, mean_interval = 0;   // between events, s; NaN with fewer than 2 events
+    double rmse_e1_z = 0;              // z component of e1 over the samples
+    std::array<double, 3> rmse_formation{};   // true p_i - p_0 - o_i, x y z
+    std::array<double, kQuantities> settling{};   // s; +inf = never settled in the window
+    std::array<double, kQuantities> steady{};     // mean over the last steady_window s; NaN if not reached
+};
+
+struct RunMetrics {
+    std::string mission;
+    RunStatus status = RunStatus::running;
+    std::string divergence;            // describe() when diverged
+    double t_end = 0;                  // simulated time reached
+    std::vector<FollowerMetrics> followers;
+    std::array<double, kQuantities> settling{};   // worst follower
+    std::array<double, kQuantities> steady{};     // worst follower
+    Bounds bounds;
+    std::vector<std::string> warnings;
+};
+
+class MetricsAccumulator {
+public:
+    explicit MetricsAccumulator(const Model& m);
+    void add(const SampleRecord& r);
+    RunMetrics finish(const WorldState& s) const;
+
+private:
+    const Model& m_;
+    struct PerFollower {
+        std::array<double, kQuantities> last_violation, steady_sum;
+        std::array<long, kQuantities> steady_count;
+        double e1_z_sq = 0;
+        std::array<double, 3> formation_sq{};
+        long count = 0;
+        double last_in_window = -1;
+    };
+    std::vector<PerFollower> f_;
+};
+
+Bounds calc_mission_bounds(const Mission& m);
+nlohmann::json metrics_to_json(const RunMetrics& r);
+std::string status_name(RunStatus s);
+// The readable report `shoal run` prints.
+std::string format_report(const RunMetrics& r);
+
+}  // namespace shoal

@@ -1,0 +1,52 @@
+// The article's scenario as a Mission (SCENARIO.md sections 1-8).
+#include "sim/mission.hpp"
+
+#include <numbers>
+
+namespace shoal {
+
+namespace {
+
+// Section 1: per-DOF list of two segments, (0, 400] and (400, end].
+std::vector<DisturbanceSegment> two_phase(const char* first, const char* second) {
+    return {{400.0, first}, {std::numeric_limits<double>::infinity(), second}};
+}
+
+}  // namespace
+
+Mission make_paper_literal_mission() {
+    Mission m;
+    m.name = "paper-literal";
+
+    constexpr double a = std::numbers::pi / 6.0;
+    const Vec5Array nu0{0.5, 0, 0, 0, 0};
+    // Table 2 start positions; offsets signed to agree with them (SCENARIO.md section 1).
+    m.vehicles.followers = {
+        {"AUV1", {60, 50, 1, a, a}, nu0, {0, 25, 0, 0, 0}},
+        {"AUV2", {110, 0, 1, a, a}, nu0, {25, 0, 0, 0, 0}},
+        {"AUV3", {10, 0, 1, a, a}, nu0, {-25, 0, 0, 0, 0}},
+        {"AUV4", {110, 50, 1, a, a}, nu0, {25, 25, 0, 0, 0}},
+        {"AUV5", {10, 50, 1, a, a}, nu0, {-25, 25, 0, 0, 0}},
+    };
+
+    // Topology A: ring 1-2-4-5-3-1 both ways, the leader talks to 1 and 2.
+    constexpr int n = 5;
+    m.topology.adjacency.assign(n, std::vector<double>(n, 0.0));
+    constexpr int ring[][2] = {{1, 2}, {2, 4}, {4, 5}, {5, 3}, {3, 1}};
+    for (const auto& edge : ring) {
+        m.topology.adjacency[edge[0] - 1][edge[1] - 1] = 1.0;
+        m.topology.adjacency[edge[1] - 1][edge[0] - 1] = 1.0;
+    }
+    m.topology.leader = {1, 1, 0, 0, 0};
+
+    // Article eq. (7) and Section 4: body-frame accelerations on surge, pitch and yaw.
+    m.disturbance.dofs[0] = two_phase("10 - 2*cos(0.05*t) + sin(0.01*t)",
+                                      "20 - 2*cos(0.1*t) + sin(0.1*t)");
+    m.disturbance.dofs[3] = two_phase("1.5 + 0.5*cos(0.05*t) + sin(0.01*t)",
+                                      "5 + 0.5*cos(0.1*t) + sin(0.1*t)");
+    m.disturbance.dofs[4] = two_phase("0.5 + 0.1*cos(0.05*t) + sin(0.01*t)",
+                                      "2 + 0.1*cos(0.1*t) + sin(0.1*t)");
+    return m;
+}
+
+}  // namespace shoal

@@ -1,0 +1,184 @@
+// The mission: every number and switch of a run, as plain data (SCENARIO.md sections 1-9).
+// A Mission never changes while the world steps; edits replace it between two steps.
+// Defaults are the article as written (SCENARIO.md sections 1-8, `missions/paper-literal.json`).
+#pragma once
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shoal {
+
+using Vec5Array = std::array<double, 5>;
+
+// SCENARIO.md section 8: diagonal 5-DOF model (surge, sway, heave, pitch, yaw).
+struct VehicleParameters {
+    Vec5Array mass{215, 265, 265, 80, 80};     // m11 m22 m33 m55 m66
+    Vec5Array damping{70, 100, 100, 50, 50};   // d11 d22 d33 d55 d66
+    double restoring = 69.42;                  // W_GML = rho g Vol GM_L, N m
+};
+
+struct FollowerSpec {
+    std::string name;            // shown in reports, e.g. "AUV1"
+    Vec5Array eta{};             // x y z theta psi
+    Vec5Array nu{};              // u v w q r (body frame)
+    Vec5Array offset{};          // formation offset o_i
+};
+
+struct VehiclesSpec {
+    std::string preset = "formation-literature";   // or "remus100"
+    std::optional<VehicleParameters> parameters;   // overrides the preset when given
+    double variation = 0.10;                       // delta ~ U[-variation, variation]
+    std::optional<Vec5Array> thrust_limit;         // per-DOF |tau| <= tau_max; none by default
+    std::vector<FollowerSpec> followers;
+};
+
+// SCENARIO.md section 1: spiral dive.
+struct LeaderSpec {
+    double radius = 60.0;                 // R, m
+    double omega = 0.002 * 3.14159265358979323846;  // w, rad/s
+    double climb = 0.03;                  // c, m/s (z grows: diving in NED)
+};
+
+// a_ij: follower i receives from follower j. leader[i] = a_i0.
+struct TopologySpec {
+    std::vector<std::vector<double>> adjacency;
+    std::vector<double> leader;
+};
+
+struct DelaySpec {
+    enum class Model { constant, expression, acoustic };
+    Model model = Model::expression;
+    double value = 0.0;                            // constant, s
+    std::string expression = "2 + sin(0.1*pi*t)";  // muparser, of t (send time), s
+    double sound_speed = 1500.0;                   // acoustic: range / c + processing
+    double processing = 0.0;
+};
+
+struct LinkSpec {
+    int to = 0;      // receiving follower, 1-based
+    int from = 0;    // sending follower, 1-based; 0 is the leader
+    std::optional<DelaySpec> delay;
+    std::optional<double> loss;
+};
+
+enum class Compensation { none, predict };
+
+struct ChannelSpec {
+    DelaySpec delay;                 // every link unless a link overrides it
+    double loss = 0.0;               // probability a message is lost
+    std::vector<LinkSpec> links;     // per-link overrides
+    double measurement_noise_variance = 0.0;   // Gaussian, on every measured eta and eta'
+    Compensation compensation = Compensation::none;
+    bool compensate_event_messages = false;    // also propagate message 3 as delta + a eps
+};
+
+enum class DisturbanceFrame { body_acceleration, body_force, earth_acceleration };
+
+struct DisturbanceSegment {
+    double until = std::numeric_limits<double>::infinity();  // segment covers (previous, until]
+    std::string expression;                                    // muparser, of t
+};
+
+struct DisturbanceSpec {
+    DisturbanceFrame frame = DisturbanceFrame::body_acceleration;
+    std::array<std::vector<DisturbanceSegment>, 5> dofs;   // u v w q r; empty = 0
+    double noise_std = 0.0;                                 // Gaussian added per step, per DOF
+};
+
+struct FxtdoSpec {
+    double k1 = 0.2, k2 = 0.3, k3 = 13.0;
+    double input_filter_tau = 0.0;   // s; 0 = no filter (SCENARIO.md section 9)
+};
+
+struct FxtsoSpec {
+    double k4 = 1.0, k5 = 1.0, k6 = 1.0, k7 = 1.0;
+};
+
+enum class InitialEstimate { zero, leader_plan };
+
+struct ObserversSpec {
+    double alpha = 0.6, beta = 1.2;   // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
+    InitialEstimate initial_estimate = InitialEstimate::zero;
+};
+
+enum class Coupling { paper, local };
+
+struct ControllerSpec {
+    double rho1 = 10, rho2 = 5, rho3 = 9, rho4 = 3;
+    double beta1 = 5, beta2 = 7, beta3 = 3, beta4 = 7;
+    double b1 = 1, b2 = 1, b3 = 0.9, b4 = 0.9;
+    double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
+    Coupling coupling = Coupling::paper;
+    std::optional<double> power_cap;      // X: powers > 1 continue linearly beyond |x| > X
+    double linear_zone = 0.0;             // eps: powers < 1 are linear inside |x| < eps
+    std::optional<double> accel_limit;    // U_max: each component of U clamped to +-U_max
+};
+
+struct ConsensusSpec {
+    double neighbour_weight = 1.0;   // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
+};
+
+enum class Holds { control, broadcast };
+
+struct TriggerSpec {
+    bool enabled = true;             // false: time-triggered, every sample is an event
+    Holds holds = Holds::control;
+    double kappa4 = 0.1, kappa5 = 0.2;
+};
+
+struct SamplingSpec {
+    double period = 0.5;   // T, s
+    bool average = false;  // integrate-and-dump over (t_m - T, t_m]
+};
+
+struct TimeSpec {
+    double step = 0.01;    // h, s
+    double end = 800.0;    // run length, s
+};
+
+struct BoundsSpec {
+    double omega = 0.5;    // Omega in Theorem 3
+};
+
+struct MetricsSpec {
+    double window_end = 400.0;          // settling window [0, window_end)
+    double steady_window = 100.0;       // steady state: mean over the last this many seconds
+    double disturbance_tolerance = 0.02;
+    double leader_position_tolerance = 0.1;
+    double leader_velocity_tolerance = 0.02;
+    double formation_position_tolerance = 0.2;
+    double formation_angle_tolerance = 0.02;
+};
+
+struct Mission {
+    std::string name = "mission";
+    std::string description;
+    unsigned long long seed = 1;
+    TimeSpec time;
+    SamplingSpec sampling;
+    VehiclesSpec vehicles;
+    LeaderSpec leader;
+    TopologySpec topology;
+    ChannelSpec channel;
+    DisturbanceSpec disturbance;
+    FxtdoSpec fxtdo;
+    FxtsoSpec fxtso;
+    ObserversSpec observers;
+    ControllerSpec controller;
+    ConsensusSpec consensus;
+    TriggerSpec trigger;
+    BoundsSpec bounds;
+    MetricsSpec metrics;
+};
+
+// Largest fleet a mission may hold; the dense (L+R)^-1 of `paper` coupling is capped lower.
+inline constexpr int kMaxFollowers = 10000;
+inline constexpr int kMaxDenseFollowers = 2000;
+
+// The article's scenario (SCENARIO.md sections 1-8): five followers, topology A, its disturbances.
+Mission make_paper_literal_mission();
+
+}  // namespace shoal

@@ -1,0 +1,28 @@
+#include "sim/run.hpp"
+
+#include "sim/timeseries.hpp"
+
+namespace shoal {
+
+RunResult run_mission(const Mission& mission, const RunOptions& options) {
+    Mission mi = mission;
+    if (options.t_end) mi.time.end = *options.t_end;
+    const auto model = make_model(mi);
+    WorldState state = make_world(*model);
+    MetricsAccumulator metrics(*model);
+    if (options.timeseries) write_timeseries_header(*options.timeseries, *model);
+    const long report_every = std::max(1L, model->total_steps / 100);
+    while (state.status == RunStatus::running) {
+        step(*model, state);
+        if (state.sampled) {
+            metrics.add(state.sample);
+            if (options.timeseries) write_timeseries_row(*options.timeseries, state.sample);
+        }
+        if (options.progress && state.step % report_every == 0) {
+            options.progress(double(state.step) / double(model->total_steps));
+        }
+    }
+    return RunResult{metrics.finish(state), state_hash(state)};
+}
+
+}  // namespace shoal

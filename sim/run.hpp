@@ -1,0 +1,28 @@
+// Runs a mission to its end as fast as it can (the headless `shoal run`, tests, benchmarks).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <ostream>
+
+#include "sim/metrics.hpp"
+#include "sim/mission.hpp"
+
+namespace shoal {
+
+struct RunOptions {
+    std::optional<double> t_end;                  // overrides mission.time.end
+    std::ostream* timeseries = nullptr;           // CSV, one row per sample
+    std::function<void(double fraction)> progress;   // called about every 1 % of the run
+};
+
+struct RunResult {
+    RunMetrics metrics;
+    std::uint64_t hash = 0;   // state_hash at the end
+};
+
+// The mission must be valid (validate_mission); throws std::invalid_argument otherwise.
+RunResult run_mission(const Mission& mission, const RunOptions& options = {});
+
+}  // namespace shoal
