@@ -40,12 +40,12 @@ Mission make_paper_literal_mission() {
     m.topology.leader = {1, 1, 0, 0, 0};
 
     // Article eq. (7) and Section 4: body-frame accelerations on surge, pitch and yaw.
-    m.disturbance.dofs[0] = two_phase("10 - 2*cos(0.05*t) + sin(0.01*t)",
-                                      "20 - 2*cos(0.1*t) + sin(0.1*t)");
-    m.disturbance.dofs[3] = two_phase("1.5 + 0.5*cos(0.05*t) + sin(0.01*t)",
-                                      "5 + 0.5*cos(0.1*t) + sin(0.1*t)");
-    m.disturbance.dofs[4] = two_phase("0.5 + 0.1*cos(0.05*t) + sin(0.01*t)",
-                                      "2 + 0.1*cos(0.1*t) + sin(0.1*t)");
+    m.disturbance.dofs[0] =
+        two_phase("10 - 2*cos(0.05*t) + sin(0.01*t)", "20 - 2*cos(0.1*t) + sin(0.1*t)");
+    m.disturbance.dofs[3] =
+        two_phase("1.5 + 0.5*cos(0.05*t) + sin(0.01*t)", "5 + 0.5*cos(0.1*t) + sin(0.1*t)");
+    m.disturbance.dofs[4] =
+        two_phase("0.5 + 0.1*cos(0.05*t) + sin(0.01*t)", "2 + 0.1*cos(0.1*t) + sin(0.1*t)");
     return m;
 }
 

@@ -2,6 +2,8 @@
 // whole-mission validation and the article's theorem conditions as warnings.
 #include "sim/mission_json.hpp"
 
+#include <muParser.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -18,8 +20,6 @@
 #include <string_view>
 #include <unordered_map>
 #include <utility>
-
-#include <muParser.h>
 
 namespace shoal {
 
@@ -51,15 +51,22 @@ std::string index_path(const std::string& parent, std::size_t i) {
 
 std::string describe(const json& v) {
     switch (v.type()) {
-        case json::value_t::null: return "null";
-        case json::value_t::boolean: return "a boolean";
-        case json::value_t::string: return "a string";
+        case json::value_t::null:
+            return "null";
+        case json::value_t::boolean:
+            return "a boolean";
+        case json::value_t::string:
+            return "a string";
         case json::value_t::number_integer:
         case json::value_t::number_unsigned:
-        case json::value_t::number_float: return "a number";
-        case json::value_t::object: return "an object";
-        case json::value_t::array: return "an array";
-        default: return "a binary value";
+        case json::value_t::number_float:
+            return "a number";
+        case json::value_t::object:
+            return "an object";
+        case json::value_t::array:
+            return "an array";
+        default:
+            return "a binary value";
     }
 }
 
@@ -143,7 +150,8 @@ int read_int(const json& v, const std::string& path) {
     }
     if (v.is_number_integer()) {
         const auto x = v.get<std::int64_t>();
-        if (x < lowest || x > highest) refuse(path, "integer out of range, got " + std::to_string(x));
+        if (x < lowest || x > highest)
+            refuse(path, "integer out of range, got " + std::to_string(x));
         return static_cast<int>(x);
     }
     const double x = v.get<double>();
@@ -203,8 +211,8 @@ const json& read_array(const json& v, const std::string& path) {
 Vec5Array read_vec5(const json& v, const std::string& path) {
     if (!v.is_array()) refuse(path, "expected an array of 5 numbers, got " + describe(v));
     if (v.size() != 5) {
-        refuse(path, "expected an array of 5 numbers, got " + std::to_string(v.size()) +
-                         " elements");
+        refuse(path,
+               "expected an array of 5 numbers, got " + std::to_string(v.size()) + " elements");
     }
     Vec5Array out{};
     for (std::size_t k = 0; k < 5; ++k) out[k] = read_number(v[k], index_path(path, k));
@@ -215,14 +223,15 @@ std::vector<double> read_numbers(const json& v, const std::string& path) {
     read_array(v, path);
     std::vector<double> out;
     out.reserve(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k) out.push_back(read_number(v[k], index_path(path, k)));
+    for (std::size_t k = 0; k < v.size(); ++k)
+        out.push_back(read_number(v[k], index_path(path, k)));
     return out;
 }
 
 // One JSON object of the mission: refuses keys it does not know and reads those present,
 // leaving the target untouched when a key is absent (the Mission defaults then hold).
 class Fields {
-public:
+  public:
     Fields(const json& j, std::string path, std::initializer_list<std::string_view> keys)
         : j_(j), path_(std::move(path)) {
         if (!j_.is_object()) {
@@ -270,7 +279,7 @@ public:
         if (const json* v = find(key)) out = read_choice(*v, path(key), table);
     }
 
-private:
+  private:
     const json& j_;
     std::string path_;
 };
@@ -303,8 +312,8 @@ void read_vehicles(const json& j, const std::string& path, VehiclesSpec& v) {
     }
     f.number("variation", v.variation);
     if (const json* t = f.find("thrust_limit")) {
-        v.thrust_limit = t->is_null() ? std::nullopt
-                                      : std::optional(read_vec5(*t, f.path("thrust_limit")));
+        v.thrust_limit =
+            t->is_null() ? std::nullopt : std::optional(read_vec5(*t, f.path("thrust_limit")));
     }
     if (const json* list = f.find("followers")) {
         const std::string list_path = f.path("followers");
@@ -553,9 +562,9 @@ void require_non_negative(double x, const std::string& path) {
 }
 
 // A muparser expression of t (s) with the constant pi; parsed at construction.
-class TimeExpression {
-public:
-    TimeExpression(const std::string& text, const std::string& path) : path_(path) {
+class ParsedExpression {
+  public:
+    ParsedExpression(const std::string& text, const std::string& path) : path_(path) {
         try {
             parser_.DefineVar("t", &t_);
             parser_.DefineConst("pi", std::numbers::pi);
@@ -565,8 +574,8 @@ public:
             refuse(path_, "cannot parse \"" + text + "\": " + e.GetMsg());
         }
     }
-    TimeExpression(const TimeExpression&) = delete;  // the parser holds &t_
-    TimeExpression& operator=(const TimeExpression&) = delete;
+    ParsedExpression(const ParsedExpression&) = delete;  // the parser holds &t_
+    ParsedExpression& operator=(const ParsedExpression&) = delete;
 
     double operator()(double t) {
         t_ = t;
@@ -577,7 +586,7 @@ public:
         }
     }
 
-private:
+  private:
     std::string path_;
     double t_ = 0.0;
     mu::Parser parser_;
@@ -605,7 +614,7 @@ void validate_delay(const DelaySpec& d, const std::string& path, const Mission& 
             break;
         case DelaySpec::Model::expression: {
             const std::string expr_path = child_path(path, "expression");
-            TimeExpression delay(d.expression, expr_path);
+            ParsedExpression delay(d.expression, expr_path);
             // The channel evaluates the delay at send times, which are sample times.
             const double period = m.sampling.period;
             const auto samples = static_cast<long long>(std::floor(m.time.end / period + 1e-9));
@@ -613,8 +622,8 @@ void validate_delay(const DelaySpec& d, const std::string& path, const Mission& 
                 const double t = static_cast<double>(k) * period;
                 const double value = delay(t);
                 if (!std::isfinite(value) || value < 0) {
-                    refuse(expr_path, "evaluates to " + format_number(value) + " at t = " +
-                                          format_number(t) +
+                    refuse(expr_path, "evaluates to " + format_number(value) +
+                                          " at t = " + format_number(t) +
                                           " s; a delay must be finite and non-negative");
                 }
             }
@@ -631,8 +640,8 @@ void validate_time(const Mission& m) {
     const double whole = std::round(ratio);
     if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
         refuse("sampling.period", "must be a whole multiple of time.step (" +
-                                      format_number(m.time.step) + " s); period / step = " +
-                                      format_number(ratio));
+                                      format_number(m.time.step) +
+                                      " s); period / step = " + format_number(ratio));
     }
 }
 
@@ -641,13 +650,14 @@ void validate_vehicles(const Mission& m) {
     bool known_preset = false;
     for (const auto preset : kPresets) known_preset = known_preset || preset == v.preset;
     if (!known_preset) {
-        refuse("vehicles.preset", "expected one of " + quoted_list(kPresets) + ", got \"" +
-                                      v.preset + "\"");
+        refuse("vehicles.preset",
+               "expected one of " + quoted_list(kPresets) + ", got \"" + v.preset + "\"");
     }
     if (v.parameters) {
         for (std::size_t k = 0; k < 5; ++k) {
             require_positive(v.parameters->mass[k], index_path("vehicles.parameters.mass", k));
-            require_positive(v.parameters->damping[k], index_path("vehicles.parameters.damping", k));
+            require_positive(v.parameters->damping[k],
+                             index_path("vehicles.parameters.damping", k));
         }
         require_non_negative(v.parameters->restoring, "vehicles.parameters.restoring");
     }
@@ -667,11 +677,11 @@ void validate_vehicles(const Mission& m) {
                                          " followers are supported, got " + std::to_string(n));
     }
     // Checked here, before the n x n topology, because it depends on the fleet size alone.
-    if (m.controller.coupling == Coupling::paper && n > static_cast<std::size_t>(kMaxDenseFollowers)) {
-        refuse("controller.coupling",
-               "the dense (L+R)^-1 of \"paper\" coupling is limited to " +
-                   std::to_string(kMaxDenseFollowers) + " followers, got " + std::to_string(n) +
-                   "; use \"local\"");
+    if (m.controller.coupling == Coupling::paper &&
+        n > static_cast<std::size_t>(kMaxDenseFollowers)) {
+        refuse("controller.coupling", "the dense (L+R)^-1 of \"paper\" coupling is limited to " +
+                                          std::to_string(kMaxDenseFollowers) + " followers, got " +
+                                          std::to_string(n) + "; use \"local\"");
     }
 
     std::unordered_map<std::string, std::size_t> first_with_name;
@@ -689,8 +699,10 @@ void validate_vehicles(const Mission& m) {
             require_finite(f.offset[k], index_path(path + ".offset", k));
         }
         if (std::abs(f.eta[3]) >= 1.4) {
-            refuse(path + ".eta[3]", "initial pitch must satisfy |theta| < 1.4 rad (J is singular "
-                                     "at pi/2), got " + format_number(f.eta[3]));
+            refuse(path + ".eta[3]",
+                   "initial pitch must satisfy |theta| < 1.4 rad (J is singular "
+                   "at pi/2), got " +
+                       format_number(f.eta[3]));
         }
     }
 }
@@ -751,7 +763,8 @@ void validate_topology(const Mission& m) {
     }
 
     // Reachability from the leader (then L + R is non-singular): information flows j -> i
-    // when a_ij > 0. The receiver lists are built row by row to keep the O(n^2) scan cache-friendly.
+    // when a_ij > 0. The receiver lists are built row by row to keep the O(n^2) scan
+    // cache-friendly.
     std::vector<std::vector<std::size_t>> receivers(n);
     for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t j = 0; j < n; ++j) {
@@ -847,18 +860,19 @@ void validate_disturbance(const DisturbanceSpec& d) {
             const DisturbanceSegment& segment = d.dofs[k][s];
             const std::string path = index_path(list_path, s);
             // +infinity is "forever" (null in JSON); NaN and -infinity mean nothing here.
-            if (std::isnan(segment.until) || segment.until == -std::numeric_limits<double>::infinity()) {
-                refuse(path + ".until", "must be a number or null (forever), got " +
-                                            format_number(segment.until));
+            if (std::isnan(segment.until) ||
+                segment.until == -std::numeric_limits<double>::infinity()) {
+                refuse(path + ".until",
+                       "must be a number or null (forever), got " + format_number(segment.until));
             }
             if (s > 0 && !(segment.until > previous)) {
                 refuse(path + ".until", "segments must end in strictly increasing order: " +
-                                            format_number(segment.until) +
-                                            " does not follow " + format_number(previous));
+                                            format_number(segment.until) + " does not follow " +
+                                            format_number(previous));
             }
             previous = segment.until;
-            const TimeExpression parsed(segment.expression, path + ".expression");  // the check
-
+            const ParsedExpression parsed(segment.expression,
+                                          path + ".expression");  // parsing is the check
         }
     }
     require_non_negative(d.noise_std, "disturbance.noise_std");
@@ -934,8 +948,8 @@ bool is_odd_integer(double x) {
 }
 
 // Theorem 4's ratio p4/p3 = p2/(2 p1 - p2), for the rho and the beta families alike.
-void check_ratio(std::vector<std::string>& out, const char* family, double p1, double p2,
-                 double p3, double p4) {
+void check_ratio(std::vector<std::string>& out, const char* family, double p1, double p2, double p3,
+                 double p4) {
     const std::string f = family;
     const double lhs = p4 / p3;
     const double denominator = 2 * p1 - p2;
@@ -946,8 +960,8 @@ void check_ratio(std::vector<std::string>& out, const char* family, double p1, d
     }
     const double rhs = p2 / denominator;
     if (!nearly_equal(lhs, rhs)) {
-        out.push_back("Theorem 4: " + f + "4/" + f + "3 = " + format_number(lhs) +
-                      " != " + f + "2/(2 " + f + "1 - " + f + "2) = " + format_number(rhs));
+        out.push_back("Theorem 4: " + f + "4/" + f + "3 = " + format_number(lhs) + " != " + f +
+                      "2/(2 " + f + "1 - " + f + "2) = " + format_number(rhs));
     }
 }
 
@@ -1004,10 +1018,11 @@ Mission mission_from_json(const nlohmann::json& j) {
     }
     if (const json* v = f.find("controller")) {
         ControllerSpec& c = m.controller;
-        const Fields s(*v, "controller",
-                       {"rho1", "rho2", "rho3", "rho4", "beta1", "beta2", "beta3", "beta4", "b1",
-                        "b2", "b3", "b4", "kappa1", "kappa2", "kappa3", "chi", "coupling",
-                        "power_cap", "linear_zone", "accel_limit"});
+        const Fields s(
+            *v, "controller",
+            {"rho1",   "rho2", "rho3",     "rho4",      "beta1",       "beta2",      "beta3",
+             "beta4",  "b1",   "b2",       "b3",        "b4",          "kappa1",     "kappa2",
+             "kappa3", "chi",  "coupling", "power_cap", "linear_zone", "accel_limit"});
         s.number("rho1", c.rho1);
         s.number("rho2", c.rho2);
         s.number("rho3", c.rho3);
@@ -1078,7 +1093,9 @@ Mission load_mission_file(const std::string& path) {
     return mission_from_json(doc);
 }
 
-nlohmann::json mission_to_json(const Mission& m) { return mission_json<json>(m); }
+nlohmann::json mission_to_json(const Mission& m) {
+    return mission_json<json>(m);
+}
 
 void save_mission_file(const Mission& m, const std::string& path) {
     // Same folder as the target so that the rename cannot cross file systems.
@@ -1130,8 +1147,10 @@ std::vector<std::string> theorem_warnings(const Mission& m) {
     const auto order = [&](bool holds, const std::string& relation) {
         if (!holds) out.push_back("Theorem 4: " + relation + " is required");
     };
-    order(c.rho2 < c.rho1, "rho2 = " + format_number(c.rho2) + " < rho1 = " + format_number(c.rho1));
-    order(c.rho4 < c.rho3, "rho4 = " + format_number(c.rho4) + " < rho3 = " + format_number(c.rho3));
+    order(c.rho2 < c.rho1,
+          "rho2 = " + format_number(c.rho2) + " < rho1 = " + format_number(c.rho1));
+    order(c.rho4 < c.rho3,
+          "rho4 = " + format_number(c.rho4) + " < rho3 = " + format_number(c.rho3));
     order(c.beta2 > c.beta1,
           "beta2 = " + format_number(c.beta2) + " > beta1 = " + format_number(c.beta1));
     order(c.beta4 > c.beta3,

@@ -19,7 +19,9 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-json literal_json() { return mission_to_json(make_paper_literal_mission()); }
+json literal_json() {
+    return mission_to_json(make_paper_literal_mission());
+}
 
 // Runs `load` and checks that it refuses at `path` with `keyword` in the reason.
 void expect_refused(const std::function<void()>& load, const std::string& path,
@@ -44,7 +46,7 @@ void expect_mission_refused(const Mission& m, const std::string& path, const std
 
 // A fresh folder per test, removed afterwards.
 class TempDir {
-public:
+  public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
         path_ = fs::temp_directory_path() /
@@ -59,7 +61,7 @@ public:
     }
     const fs::path& path() const { return path_; }
 
-private:
+  private:
     fs::path path_;
 };
 
@@ -118,10 +120,11 @@ TEST(MissionJson, RoundTripOfPaperLiteral) {
 TEST(MissionJson, RoundTripWithEveryOptionalSet) {
     Mission m = make_paper_literal_mission();
     m.seed = 18446744073709551615ull;
-    m.vehicles.parameters = VehicleParameters{{31.87, 60.47, 60.47, 7.47, 7.45},
-                                              {1.59, 3.02, 3.02, 10.79, 7.45}, 6.09};
+    m.vehicles.parameters =
+        VehicleParameters{{31.87, 60.47, 60.47, 7.47, 7.45}, {1.59, 3.02, 3.02, 10.79, 7.45}, 6.09};
     m.vehicles.thrust_limit = Vec5Array{100, 100, 100, 20, 20};
-    m.channel.links.push_back({3, 1, DelaySpec{DelaySpec::Model::acoustic, 0, "", 1480, 0.1}, 0.25});
+    m.channel.links.push_back(
+        {3, 1, DelaySpec{DelaySpec::Model::acoustic, 0, "", 1480, 0.1}, 0.25});
     m.channel.links.push_back({1, 0, std::nullopt, 0.5});
     m.channel.compensation = Compensation::predict;
     m.disturbance.frame = DisturbanceFrame::earth_acceleration;
@@ -165,6 +168,14 @@ TEST(MissionJson, ShippedMissionsSurviveSaveAndReload) {
         save_mission_file(loaded, copy);
         EXPECT_EQ(mission_to_json(load_mission_file(copy)), mission_to_json(loaded));
     }
+}
+
+TEST(MissionJson, ShippedPaperLiteralIsTheArticle) {
+    const fs::path file = fs::path(SHOAL_SOURCE_DIR) / "missions" / "paper-literal.json";
+    if (!fs::exists(file)) GTEST_SKIP() << "no missions/paper-literal.json yet";
+    Mission shipped = load_mission_file(file.string());
+    shipped.description.clear();  // prose only; every number and switch must match
+    EXPECT_EQ(mission_to_json(shipped), literal_json());
 }
 
 TEST(MissionJson, AbsentKeysKeepTheDefaults) {
@@ -286,7 +297,8 @@ TEST(MissionFile, SyntaxError) {
     TempDir dir;
     const std::string file = (dir.path() / "broken.json").string();
     std::ofstream(file) << R"({"name": "x",})";
-    expect_refused([&] { load_mission_file(file); }, file, "not valid JSON: [json.exception.parse_error");
+    expect_refused([&] { load_mission_file(file); }, file,
+                   "not valid JSON: [json.exception.parse_error");
 }
 
 TEST(MissionFile, ErrorPathsAreRelativeToTheDocument) {
@@ -491,8 +503,8 @@ TEST(MissionJsonRefuses, NegativeNoise) {
 
 TEST(MissionJsonRefuses, SegmentsNotIncreasing) {
     json j = literal_json();
-    j["disturbance"]["dofs"]["q"] = json::array(
-        {{{"until", 400}, {"expression", "1"}}, {{"until", 300}, {"expression", "2"}}});
+    j["disturbance"]["dofs"]["q"] =
+        json::array({{{"until", 400}, {"expression", "1"}}, {{"until", 300}, {"expression", "2"}}});
     expect_json_refused(j, "disturbance.dofs.q[1].until", "strictly increasing");
     // Two "forever" segments are not increasing either.
     j["disturbance"]["dofs"]["q"] = json::array({{{"expression", "1"}}, {{"expression", "2"}}});
@@ -501,13 +513,14 @@ TEST(MissionJsonRefuses, SegmentsNotIncreasing) {
 
 TEST(MissionJsonRefuses, NonPositiveGains) {
     const std::vector<std::pair<std::string, std::string>> gains = {
-        {"fxtdo", "k1"},       {"fxtdo", "k2"},       {"fxtdo", "k3"},       {"fxtso", "k4"},
-        {"fxtso", "k5"},       {"fxtso", "k6"},       {"fxtso", "k7"},       {"controller", "rho1"},
-        {"controller", "rho2"}, {"controller", "rho3"}, {"controller", "rho4"},
-        {"controller", "beta1"}, {"controller", "beta2"}, {"controller", "beta3"},
-        {"controller", "beta4"}, {"controller", "b1"},  {"controller", "b2"},
-        {"controller", "b3"},  {"controller", "b4"},   {"controller", "kappa1"},
-        {"controller", "kappa2"}, {"controller", "kappa3"}, {"controller", "chi"},
+        {"fxtdo", "k1"},          {"fxtdo", "k2"},          {"fxtdo", "k3"},
+        {"fxtso", "k4"},          {"fxtso", "k5"},          {"fxtso", "k6"},
+        {"fxtso", "k7"},          {"controller", "rho1"},   {"controller", "rho2"},
+        {"controller", "rho3"},   {"controller", "rho4"},   {"controller", "beta1"},
+        {"controller", "beta2"},  {"controller", "beta3"},  {"controller", "beta4"},
+        {"controller", "b1"},     {"controller", "b2"},     {"controller", "b3"},
+        {"controller", "b4"},     {"controller", "kappa1"}, {"controller", "kappa2"},
+        {"controller", "kappa3"}, {"controller", "chi"},
     };
     for (const auto& [section, key] : gains) {
         SCOPED_TRACE(section + "." + key);
@@ -585,10 +598,9 @@ TEST(MissionJsonRefuses, InitialPitchNearSingularity) {
 }
 
 TEST(MissionJsonRefuses, MetricsTolerances) {
-    for (const char* key :
-         {"window_end", "steady_window", "disturbance_tolerance", "leader_position_tolerance",
-          "leader_velocity_tolerance", "formation_position_tolerance",
-          "formation_angle_tolerance"}) {
+    for (const char* key : {"window_end", "steady_window", "disturbance_tolerance",
+                            "leader_position_tolerance", "leader_velocity_tolerance",
+                            "formation_position_tolerance", "formation_angle_tolerance"}) {
         SCOPED_TRACE(key);
         json j = literal_json();
         j["metrics"][key] = 0;
