@@ -11,6 +11,10 @@ endif()
 
 option(SHOAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# The run evaluates tens of millions of fractional powers as vectorised exp/log over Eigen
+# arrays; building for the machine's own vector width (AVX2/AVX-512) roughly halves that cost.
+# Turn off for binaries that must run elsewhere, or under valgrind (no AVX-512 there).
+option(SHOAL_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -19,6 +23,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
 set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
+if(SHOAL_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # control/: the article's algorithms, pure (Eigen only).
 file(GLOB SHOAL_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp)

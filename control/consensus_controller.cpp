@@ -28,7 +28,9 @@ SurfaceTerms calc_surface_terms(const ControllerGains& k, const Mat5X& e1, const
     Mat5X s_alpha(5, n), s_beta(5, n);
     sig_pair(flat(t.s), k.alpha, k.beta, flat(s_alpha), flat(s_beta), k.shape);
     t.g = t.F_dot + k.kappa1 * s_alpha + k.kappa2 * s_beta;
-    t.g.array() += k.kappa3 * (k.kappa3 * t.s.array() / k.chi).tanh();
+    // tanh(y) = 1 - 2 / (exp(2y) + 1): vectorised, where Eigen's double tanh is scalar.
+    const Eigen::ArrayXXd e = (2.0 * k.kappa3 / k.chi * t.s.array()).exp();
+    t.g.array() += k.kappa3 * (1.0 - 2.0 / (e + 1.0));
     return t;
 }
 

@@ -22,6 +22,23 @@ void shape_power(const Eigen::Ref<const Eigen::ArrayXd>& x, const Eigen::ArrayXd
     }
 }
 
+// Per-thread buffers, so the hot loop does not allocate. The sign is kept in its own array:
+// Eigen has no packet sign for double, and one scalar op in an expression would make the
+// whole exp/log evaluation scalar.
+struct Scratch {
+    Eigen::ArrayXd abs_x, log_x, sign_x;
+};
+
+Scratch& scratch(Eigen::Index size) {
+    thread_local Scratch w;
+    if (w.abs_x.size() != size) {
+        w.abs_x.resize(size);
+        w.log_x.resize(size);
+        w.sign_x.resize(size);
+    }
+    return w;
+}
+
 }  // namespace
 
 double sig(double x, double a, const PowerShape& shape) {
@@ -35,18 +52,24 @@ double sig(double x, double a, const PowerShape& shape) {
 
 void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out_a,
               Eigen::Ref<Eigen::ArrayXd> out_b, const PowerShape& shape) {
-    const Eigen::ArrayXd abs_x = x.abs();
-    const Eigen::ArrayXd log_x = abs_x.log();
-    const Eigen::ArrayXd sign_x = x.sign();
-    out_a = sign_x * (a * log_x).exp();
-    out_b = sign_x * (b * log_x).exp();
-    shape_power(x, abs_x, a, out_a, shape);
-    shape_power(x, abs_x, b, out_b, shape);
+    Scratch& w = scratch(x.size());
+    w.abs_x = x.abs();
+    w.log_x = w.abs_x.log();
+    w.sign_x = x.sign();
+    out_a = (a * w.log_x).exp();
+    out_a *= w.sign_x;
+    out_b = (b * w.log_x).exp();
+    out_b *= w.sign_x;
+    shape_power(x, w.abs_x, a, out_a, shape);
+    shape_power(x, w.abs_x, b, out_b, shape);
 }
 
 void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out) {
-    const Eigen::ArrayXd log_x = x.abs().log();
-    out = x.sign() * ((a * log_x).exp() + (b * log_x).exp());
+    Scratch& w = scratch(x.size());
+    w.log_x = x.abs().log();
+    w.sign_x = x.sign();
+    out = (a * w.log_x).exp() + (b * w.log_x).exp();
+    out *= w.sign_x;
 }
 
 }  // namespace shoal

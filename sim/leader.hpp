@@ -16,7 +16,7 @@ inline LeaderState leader_state(const LeaderSpec& s, double t) {
     const double R = s.radius, w = s.omega, c = s.climb;
     const double cw = std::cos(w * t), sw = std::sin(w * t);
     LeaderState l;
-    l.p << R * cw, R * sw, c * t, -std::atan2(c, R * w), w * t + M_PI / 2.0;
+    l.p << R * cw, R * sw, c * t, -std::atan(c / (R * w)), w * t + M_PI / 2.0;
     l.v << -R * w * sw, R * w * cw, c, 0.0, w;
     l.U << -R * w * w * cw, -R * w * w * sw, 0.0, 0.0, 0.0;
     return l;

@@ -95,7 +95,11 @@ Vec5 restoring_force(const PlantParameters& p, const Attitude& a) {
 
 Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu, const Vec5& U,
                         const std::optional<Vec5>& thrust_limit) {
-    const Attitude a(eta);
+    return feedback_linearise(nominal, Attitude(eta), nu, U, thrust_limit);
+}
+
+Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const Vec5& nu, const Vec5& U,
+                        const std::optional<Vec5>& thrust_limit) {
     const Vec5 nu_dot_cmd = earth_to_body(a, U - jacobian_rate_times(a, nu, nu));
     Vec5 tau = nominal.mass.cwiseProduct(nu_dot_cmd) + coriolis_times(nominal, nu) +
                nominal.damping.cwiseProduct(nu) + restoring_force(nominal, a);
@@ -109,15 +113,18 @@ Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu
         .cwiseQuotient(p.mass);
 }
 
-void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu) {
-    auto deriv = [&](const Vec5& e, const Vec5& n, const Vec5& dist, Vec5& de, Vec5& dn) {
-        const Attitude a(e);
+void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu,
+              const Attitude* start) {
+    auto deriv_at = [&](const Attitude& a, const Vec5& n, const Vec5& dist, Vec5& de, Vec5& dn) {
         de = body_to_earth(a, n);
         dn = (tau + dist - coriolis_times(p, n) - p.damping.cwiseProduct(n) - restoring_force(p, a))
                  .cwiseQuotient(p.mass);
     };
+    auto deriv = [&](const Vec5& e, const Vec5& n, const Vec5& dist, Vec5& de, Vec5& dn) {
+        deriv_at(Attitude(e), n, dist, de, dn);
+    };
     Vec5 k1e, k1n, k2e, k2n, k3e, k3n, k4e, k4n;
-    deriv(eta, nu, tau_dist[0], k1e, k1n);
+    deriv_at(start ? *start : Attitude(eta), nu, tau_dist[0], k1e, k1n);
     deriv(eta + 0.5 * h * k1e, nu + 0.5 * h * k1n, tau_dist[1], k2e, k2n);
     deriv(eta + 0.5 * h * k2e, nu + 0.5 * h * k2n, tau_dist[1], k3e, k3n);
     deriv(eta + h * k3e, nu + h * k3n, tau_dist[2], k4e, k4n);

@@ -35,12 +35,16 @@ Vec5 restoring_force(const PlantParameters& p, const Attitude& a);  // g(eta)
 // tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^, optionally saturated per DOF.
 Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu, const Vec5& U,
                         const std::optional<Vec5>& thrust_limit);
+Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const Vec5& nu, const Vec5& U,
+                        const std::optional<Vec5>& thrust_limit);
 
 // nu' for the true plant under thrust tau and disturbance force tau_dist.
 Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu, const Vec5& tau_force);
 
 // Classical RK4 over h with tau held; the disturbance force is given at t, t + h/2, t + h.
-void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu);
+// `start`, when given, is Attitude(eta) already computed by the caller (it saves two sincos).
+void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu,
+              const Attitude* start = nullptr);
 
 // Kinetic energy 1/2 nu' M nu, and the restoring potential W_GML (1 - cos theta).
 double kinetic_energy(const PlantParameters& p, const Vec5& nu);

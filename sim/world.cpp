@@ -254,8 +254,13 @@ void step(const Model& m, WorldState& s) {
     for (auto& l : s.event_links) deliver(l, k);
 
     // Measurements: true eta and eta' plus the channel's measurement noise.
+    std::vector<Attitude> attitude;
+    attitude.reserve(n);
     Mat5X v_true(5, n);
-    for (int i = 0; i < n; ++i) v_true.col(i) = body_to_earth(Attitude(s.eta.col(i)), s.nu.col(i));
+    for (int i = 0; i < n; ++i) {
+        attitude.emplace_back(s.eta.col(i));
+        v_true.col(i) = body_to_earth(attitude[i], s.nu.col(i));
+    }
     Mat5X p_meas = s.eta, v_meas = v_true;
     add_noise(p_meas, m.noise_std, s.rng);
     add_noise(v_meas, m.noise_std, s.rng);
@@ -466,11 +471,15 @@ void step(const Model& m, WorldState& s) {
     s.E += h * s.U_applied;
 
     // Plant: on-board feedback linearisation, then RK4 with tau held over the step.
-    const Vec5 dist[3] = {m.disturbance(t), m.disturbance(t + 0.5 * h), m.disturbance(t + h)};
+    // The end of this step is the start of the next: evaluate the expressions once per time.
+    if (s.disturbance_at != t) s.disturbance_start = m.disturbance(t);
+    const Vec5 dist[3] = {s.disturbance_start, m.disturbance(t + 0.5 * h), m.disturbance(t + h)};
+    s.disturbance_start = dist[2];
+    s.disturbance_at = (s.step + 1) * h;
     std::normal_distribution<double> dist_noise(0.0, mi.disturbance.noise_std > 0 ? mi.disturbance.noise_std : 1.0);
     for (int i = 0; i < n; ++i) {
         Vec5 eta = s.eta.col(i), nu = s.nu.col(i);
-        const Vec5 tau = feedback_linearise(m.nominal, eta, nu, s.U_applied.col(i), m.thrust_limit);
+        const Vec5 tau = feedback_linearise(m.nominal, attitude[i], nu, s.U_applied.col(i), m.thrust_limit);
         Vec5 noise = Vec5::Zero();
         if (mi.disturbance.noise_std > 0) {
             for (int c = 0; c < 5; ++c) noise(c) = dist_noise(s.rng);
@@ -487,11 +496,11 @@ void step(const Model& m, WorldState& s) {
                     tau_dist[q] = d;
                     break;
                 case DisturbanceFrame::earth_acceleration:
-                    tau_dist[q] = p.mass.cwiseProduct(earth_to_body(Attitude(eta), d));
+                    tau_dist[q] = p.mass.cwiseProduct(earth_to_body(attitude[i], d));
                     break;
             }
         }
-        rk4_step(p, h, tau, tau_dist, eta, nu);
+        rk4_step(p, h, tau, tau_dist, eta, nu, &attitude[i]);
         s.eta.col(i) = eta;
         s.nu.col(i) = nu;
     }
@@ -529,8 +538,17 @@ struct Hasher {
 std::uint64_t state_hash(const WorldState& s) {
     Hasher H;
     H.bytes(&s.step, sizeof(s.step));
-    for (const Mat5X* x : {&s.eta, &s.nu, &s.E, &s.p_hat, &s.v_hat, &s.F, &s.U_applied, &s.U_held, &s.U_event})
+    H.bytes(&s.status, sizeof(s.status));
+    for (const Mat5X* x : {&s.eta, &s.nu, &s.E, &s.p_hat, &s.v_hat, &s.F, &s.U_applied, &s.U_held, &s.U_event,
+                           &s.v_prev, &s.U_prev, &s.sum_U, &s.sum_delta, &s.sum_eps, &s.sum_g})
         H.mat(*x);
+    H.bytes(s.sum_p0.data(), sizeof(double) * 5);
+    H.bytes(s.sum_v0.data(), sizeof(double) * 5);
+    H.bytes(&s.sum_count, sizeof(s.sum_count));
+    H.bytes(&s.samples, sizeof(s.samples));
+    H.bytes(s.last_event_time.data(), sizeof(double) * s.last_event_time.size());
+    H.bytes(s.min_interval.data(), sizeof(double) * s.min_interval.size());
+    H.bytes(s.sum_interval.data(), sizeof(double) * s.sum_interval.size());
     H.arr(s.f_filtered);
     H.arr(s.fxtdo.f_hat);
     H.arr(s.fxtdo.d_hat);

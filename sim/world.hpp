@@ -112,6 +112,10 @@ struct WorldState {
     std::vector<double> last_event_time, min_interval, sum_interval;
     long samples = 0;
 
+    // Disturbance expressions at the start of the current step (a memo: a pure function of t).
+    double disturbance_at = -1.0;
+    Vec5 disturbance_start = Vec5::Zero();
+
     std::mt19937_64 rng;
     SampleRecord sample;           // valid when the last step was a sample
     bool sampled = false;

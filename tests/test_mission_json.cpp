@@ -159,7 +159,7 @@ TEST(MissionJson, ShippedMissionsSurviveSaveAndReload) {
             if (entry.path().extension() == ".json") files.push_back(entry.path());
         }
     }
-    if (files.empty()) GTEST_SKIP() << "no missions/*.json yet";
+    ASSERT_GE(files.size(), 3u) << "the shipped missions are missing";
     TempDir dir;
     for (const auto& file : files) {
         SCOPED_TRACE(file.string());
@@ -172,7 +172,7 @@ TEST(MissionJson, ShippedMissionsSurviveSaveAndReload) {
 
 TEST(MissionJson, ShippedPaperLiteralIsTheArticle) {
     const fs::path file = fs::path(SHOAL_SOURCE_DIR) / "missions" / "paper-literal.json";
-    if (!fs::exists(file)) GTEST_SKIP() << "no missions/paper-literal.json yet";
+    ASSERT_TRUE(fs::exists(file));
     Mission shipped = load_mission_file(file.string());
     shipped.description.clear();  // prose only; every number and switch must match
     EXPECT_EQ(mission_to_json(shipped), literal_json());

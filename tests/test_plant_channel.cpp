@@ -1,0 +1,495 @@
+// The simulated world's physics and plumbing (sim/): the 5-DOF AUV plant and its feedback
+// linearisation, parameter presets and variation, the acoustic channel, delay models,
+// disturbance profiles and the leader's spiral. Expected values come from SCENARIO.md
+// sections 1, 2, 6 and 8 and from the equations of motion, not from the code's output.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "sim/channel.hpp"
+#include "sim/disturbance.hpp"
+#include "sim/expression.hpp"
+#include "sim/leader.hpp"
+#include "sim/mission.hpp"
+#include "sim/vehicle.hpp"
+
+namespace shoal {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// J(eta) of SCENARIO.md section 1, written out as a matrix.
+Mat5 jacobian(const Vec5& eta) {
+    const double ct = std::cos(eta(3)), st = std::sin(eta(3)), cp = std::cos(eta(4)), sp = std::sin(eta(4));
+    Mat5 J;
+    J << cp * ct, -sp, cp * st, 0, 0,   //
+        sp * ct, cp, sp * st, 0, 0,     //
+        -st, 0, ct, 0, 0,               //
+        0, 0, 0, 1, 0,                  //
+        0, 0, 0, 0, 1 / ct;
+    return J;
+}
+
+struct Rng {
+    std::mt19937_64 gen{20250601};
+    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); }
+    Vec5 eta() {   // |theta| < 1.2, any yaw
+        Vec5 e;
+        e << uniform(-100, 100), uniform(-100, 100), uniform(0, 50), uniform(-1.2, 1.2), uniform(-4, 4);
+        return e;
+    }
+    Vec5 vec(double scale) {
+        Vec5 v;
+        for (int k = 0; k < 5; ++k) v(k) = uniform(-scale, scale);
+        return v;
+    }
+};
+
+PlantParameters literature() { return preset_parameters("formation-literature"); }
+
+// ---------------------------------------------------------------------------------------------
+// Kinematics
+
+TEST(Kinematics, BodyToEarthIsTheJacobian) {
+    Rng rng;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Vec5 eta = rng.eta(), nu = rng.vec(2.0);
+        const Attitude a(eta);
+        EXPECT_LT((body_to_earth(a, nu) - jacobian(eta) * nu).norm(), 1e-13 * (1.0 + nu.norm() / std::cos(eta(3))));
+    }
+}
+
+TEST(Kinematics, EarthToBodyIsTheInverse) {
+    Rng rng;
+    for (int trial = 0; trial < 500; ++trial) {
+        const Vec5 eta = rng.eta(), nu = rng.vec(2.0), x = rng.vec(2.0);
+        const Attitude a(eta);
+        EXPECT_LT((earth_to_body(a, body_to_earth(a, nu)) - nu).norm(), 1e-12 * (1.0 + nu.norm()));
+        EXPECT_LT((body_to_earth(a, earth_to_body(a, x)) - x).norm(), 1e-12 * (1.0 + x.norm()));
+    }
+}
+
+// d/dt J(eta(t)) x along eta' = J(eta) nu, by a central difference of J along that direction.
+TEST(Kinematics, JacobianRateIsTheTimeDerivative) {
+    Rng rng;
+    const double dt = 1e-5;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Vec5 eta = rng.eta(), nu = rng.vec(1.0), x = rng.vec(2.0);
+        const Vec5 eta_dot = jacobian(eta) * nu;
+        const Vec5 fd = ((jacobian(eta + dt * eta_dot) - jacobian(eta - dt * eta_dot)) * x) / (2.0 * dt);
+        const Vec5 rate = jacobian_rate_times(Attitude(eta), nu, x);
+        // Truncation ~ dt^2 |J'''|, round-off ~ eps |J x| / dt: both far below 1e-6.
+        EXPECT_LT((rate - fd).norm(), 1e-6 * (fd.norm() + x.norm() * nu.norm())) << "trial " << trial;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dynamics and feedback linearisation
+
+TEST(Plant, FeedbackLinearisationIsExactWithTrueModel) {
+    Rng rng;
+    for (const char* preset : {"formation-literature", "remus100"}) {
+        const PlantParameters p = preset_parameters(preset);
+        for (int trial = 0; trial < 300; ++trial) {
+            const Vec5 eta = rng.eta(), nu = rng.vec(1.5), U = rng.vec(3.0);
+            const Attitude a(eta);
+            const Vec5 tau = feedback_linearise(p, eta, nu, U, std::nullopt);
+            const Vec5 nu_dot = body_acceleration(p, eta, nu, tau);
+            const Vec5 Jnu_dot = body_to_earth(a, nu_dot), Jdot_nu = jacobian_rate_times(a, nu, nu);
+            const Vec5 p_ddot = Jnu_dot + Jdot_nu;
+            const double scale = U.norm() + Jnu_dot.norm() + Jdot_nu.norm() + tau.cwiseQuotient(p.mass).norm();
+            EXPECT_LT((p_ddot - U).norm(), 1e-9 * scale) << preset << " trial " << trial;
+        }
+    }
+}
+
+TEST(Plant, ThrustLimitSaturatesEachDof) {
+    const PlantParameters p = literature();
+    Vec5 eta, nu, U;
+    eta << 0, 0, 1, 0.3, 0.5;
+    nu << 0.5, 0.1, 0, 0.02, 0.01;
+    U << 5.0, -5.0, 0.0, 0.0, 0.0;
+    const Vec5 free = feedback_linearise(p, eta, nu, U, std::nullopt);
+    const Vec5 limit = Vec5::Constant(100.0);
+    const Vec5 tau = feedback_linearise(p, eta, nu, U, limit);
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_LE(std::abs(tau(k)), 100.0);
+        EXPECT_DOUBLE_EQ(tau(k), std::clamp(free(k), -100.0, 100.0));
+    }
+    EXPECT_GT(std::abs(free(0)), 100.0);   // the test must actually saturate something
+}
+
+// RK4 with tau = feedback_linearise(U) held over each step: the earth-frame acceleration is U up
+// to the hold. Over a step the achieved acceleration A(t) drifts at K = dA/dt ~ (d/m) |nu'| +
+// |nu| |nu'| + |rates| |nu'| (damping, Coriolis, J' terms) <~ 0.1 m/s^3 here, so the step's mean
+// acceleration (v_{k+1} - v_k) / h = U + (h/2) K + O(h^2): < 1e-3 m/s^2 at h = 0.01.
+TEST(Plant, HeldFeedbackLinearisationTracksConstantAcceleration) {
+    const PlantParameters p = literature();
+    const double h = 0.01;
+    Vec5 eta, nu, U;
+    eta << 10, -5, 2, std::numbers::pi / 12, std::numbers::pi / 6;
+    nu << 0.5, 0.05, -0.02, 0.01, 0.02;
+    U << 0.05, -0.04, 0.02, 0.01, -0.01;
+    const Vec5 zero[3] = {Vec5::Zero(), Vec5::Zero(), Vec5::Zero()};
+    Vec5 v = body_to_earth(Attitude(eta), nu);
+    double worst = 0.0;
+    for (int k = 0; k < 100; ++k) {
+        const Vec5 tau = feedback_linearise(p, eta, nu, U, std::nullopt);
+        rk4_step(p, h, tau, zero, eta, nu);
+        const Vec5 v_next = body_to_earth(Attitude(eta), nu);
+        worst = std::max(worst, ((v_next - v) / h - U).cwiseAbs().maxCoeff());
+        v = v_next;
+    }
+    EXPECT_LT(worst, 1e-3);
+    // Open loop (tau = 0) the same start decelerates visibly: the check above is meaningful.
+    Vec5 eta0, nu0;
+    eta0 << 10, -5, 2, std::numbers::pi / 12, std::numbers::pi / 6;
+    nu0 << 0.5, 0.05, -0.02, 0.01, 0.02;
+    const Vec5 v0 = body_to_earth(Attitude(eta0), nu0);
+    rk4_step(p, h, Vec5::Zero(), zero, eta0, nu0);
+    EXPECT_GT(((body_to_earth(Attitude(eta0), nu0) - v0) / h - U).cwiseAbs().maxCoeff(), 0.05);
+}
+
+TEST(Plant, Rk4MatchesExactLinearSolution) {
+    // Surge alone, no rates: m u' = tau - d u, exact u(t) = tau/d + (u0 - tau/d) e^(-d t / m).
+    const PlantParameters p = literature();
+    const double h = 0.01, tau_u = 50.0;
+    Vec5 eta = Vec5::Zero(), nu = Vec5::Zero();
+    nu(0) = 1.0;
+    Vec5 tau = Vec5::Zero();
+    tau(0) = tau_u;
+    const Vec5 zero[3] = {Vec5::Zero(), Vec5::Zero(), Vec5::Zero()};
+    for (int k = 0; k < 200; ++k) rk4_step(p, h, tau, zero, eta, nu);
+    const double m = p.mass(0), d = p.damping(0), t = 2.0, u_inf = tau_u / d;
+    const double u_exact = u_inf + (1.0 - u_inf) * std::exp(-d * t / m);
+    const double x_exact = u_inf * t + (1.0 - u_inf) * m / d * (1.0 - std::exp(-d * t / m));
+    // RK4 global error ~ t (h d/m)^4 / 120 ~ 1e-12 relative.
+    EXPECT_NEAR(nu(0), u_exact, 1e-10);
+    EXPECT_NEAR(eta(0), x_exact, 1e-10);
+    EXPECT_EQ(nu.tail<4>().norm(), 0.0);
+    // A disturbance force acts like thrust.
+    Vec5 eta2 = Vec5::Zero(), nu2 = Vec5::Zero();
+    nu2(0) = 1.0;
+    const Vec5 dist[3] = {tau, tau, tau};
+    for (int k = 0; k < 200; ++k) rk4_step(p, h, Vec5::Zero(), dist, eta2, nu2);
+    EXPECT_NEAR(nu2(0), u_exact, 1e-10);
+}
+
+// E' = -nu^T D nu <= 0: Coriolis is skew (no work) and g(eta) derives from W (1 - cos theta).
+TEST(Plant, UnforcedEnergyDecreasesMonotonically) {
+    const double h = 0.01;
+    const Vec5 zero[3] = {Vec5::Zero(), Vec5::Zero(), Vec5::Zero()};
+    for (const bool restoring : {false, true}) {
+        PlantParameters p = literature();
+        if (!restoring) p.restoring = 0.0;
+        ASSERT_EQ(p.restoring > 0.0, restoring);
+        Vec5 eta, nu;
+        eta << 0, 0, 5, 0.4, 0.3;
+        nu << 1.2, -0.4, 0.3, 0.25, -0.3;
+        auto energy = [&] { return kinetic_energy(p, nu) + restoring_potential(p, eta); };
+        double E = energy();
+        const double E0 = E;
+        for (int k = 0; k < 1500; ++k) {
+            rk4_step(p, h, Vec5::Zero(), zero, eta, nu);
+            const double E_next = energy();
+            ASSERT_LT(E_next, E) << (restoring ? "mechanical" : "kinetic") << " energy rose at step " << k;
+            E = E_next;
+        }
+        EXPECT_LT(E, 0.5 * E0);
+    }
+    // The energy functions themselves.
+    const PlantParameters p = literature();
+    Vec5 nu;
+    nu << 1, 2, 0, 0, 1;
+    EXPECT_DOUBLE_EQ(kinetic_energy(p, nu), 0.5 * (215 * 1 + 265 * 4 + 80 * 1));
+    Vec5 eta = Vec5::Zero();
+    eta(3) = std::numbers::pi / 3;
+    EXPECT_DOUBLE_EQ(restoring_potential(p, eta), 69.42 * 0.5);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parameters (SCENARIO.md section 8)
+
+void expect_parameters(const PlantParameters& p, const Vec5& mass, const Vec5& damping, double restoring) {
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_DOUBLE_EQ(p.mass(k), mass(k)) << "m" << k;
+        EXPECT_DOUBLE_EQ(p.damping(k), damping(k)) << "d" << k;
+    }
+    EXPECT_DOUBLE_EQ(p.restoring, restoring);
+}
+
+TEST(Parameters, PresetsMatchTheTable) {
+    expect_parameters(preset_parameters("formation-literature"), (Vec5() << 215, 265, 265, 80, 80).finished(),
+                      (Vec5() << 70, 100, 100, 50, 50).finished(), 69.42);
+    expect_parameters(preset_parameters("remus100"), (Vec5() << 31.87, 60.47, 60.47, 7.47, 7.45).finished(),
+                      (Vec5() << 1.59, 3.02, 3.02, 10.79, 7.45).finished(), 6.09);
+    EXPECT_THROW(preset_parameters("nautilus"), std::invalid_argument);
+    EXPECT_THROW(preset_parameters(""), std::invalid_argument);
+    // The mission default is the formation-literature set.
+    VehiclesSpec spec;
+    expect_parameters(nominal_parameters(spec), (Vec5() << 215, 265, 265, 80, 80).finished(),
+                      (Vec5() << 70, 100, 100, 50, 50).finished(), 69.42);
+    spec.parameters = VehicleParameters{{1, 2, 3, 4, 5}, {6, 7, 8, 9, 10}, 11};
+    expect_parameters(nominal_parameters(spec), (Vec5() << 1, 2, 3, 4, 5).finished(),
+                      (Vec5() << 6, 7, 8, 9, 10).finished(), 11);
+}
+
+TEST(Parameters, VariationIsSeededAndBounded) {
+    const PlantParameters nominal = literature();
+    const double variation = 0.10;
+    auto draw = [&](unsigned long long seed) {
+        std::mt19937_64 rng(seed);
+        return vary_parameters(nominal, variation, rng);
+    };
+    const PlantParameters a = draw(1), b = draw(1), c = draw(2);
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_EQ(a.mass(k), b.mass(k));
+        EXPECT_EQ(a.damping(k), b.damping(k));
+    }
+    EXPECT_EQ(a.restoring, b.restoring);
+    int differ = 0;
+    for (int k = 0; k < 5; ++k) differ += (a.mass(k) != c.mass(k)) + (a.damping(k) != c.damping(k));
+    differ += a.restoring != c.restoring;
+    EXPECT_EQ(differ, 11);   // continuous draws: every parameter differs between seeds
+
+    // Within +-variation of nominal, and actually varied (over many vehicles, both signs seen).
+    std::mt19937_64 rng(7);
+    double lo = 0.0, hi = 0.0;
+    for (int vehicle = 0; vehicle < 200; ++vehicle) {
+        const PlantParameters p = vary_parameters(nominal, variation, rng);
+        for (int k = 0; k < 5; ++k) {
+            for (const double r : {p.mass(k) / nominal.mass(k) - 1.0, p.damping(k) / nominal.damping(k) - 1.0}) {
+                EXPECT_LE(std::abs(r), variation + 1e-15);
+                lo = std::min(lo, r);
+                hi = std::max(hi, r);
+            }
+        }
+        const double r = p.restoring / nominal.restoring - 1.0;
+        EXPECT_LE(std::abs(r), variation + 1e-15);
+    }
+    EXPECT_LT(lo, -0.09);
+    EXPECT_GT(hi, 0.09);
+    // Zero variation: the nominal set.
+    std::mt19937_64 rng0(3);
+    expect_parameters(vary_parameters(nominal, 0.0, rng0), nominal.mass, nominal.damping, nominal.restoring);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Channel (SCENARIO.md section 2 and section 6's fine print)
+
+Message<2> message(double t_send, long arrival, double value) {
+    Message<2> m;
+    m.t_send = t_send;
+    m.t_stamp = t_send;
+    m.arrival_step = arrival;
+    m.payload = {value, -value};
+    return m;
+}
+
+TEST(Channel, ArrivalStep) {
+    const double h = 0.01;
+    EXPECT_EQ(arrival_step(50, 0.5, 2.0, h), 250);     // due exactly on a step: that step
+    EXPECT_EQ(arrival_step(50, 0.5, 2.001, h), 251);   // just after: the next one
+    EXPECT_EQ(arrival_step(50, 0.5, 1.995, h), 250);   // 249.5 rounds up
+    EXPECT_EQ(arrival_step(100, 1.0, 3.0, h), 400);
+    EXPECT_EQ(arrival_step(200, 2.0, 0.5, h), 250);
+    // Never in the step it was sent, even with no delay at all.
+    EXPECT_EQ(arrival_step(100, 1.0, 0.0, h), 101);
+    EXPECT_EQ(arrival_step(0, 0.0, 0.0, h), 1);
+    EXPECT_EQ(arrival_step(100, 1.0, 1e-6, h), 101);
+    EXPECT_EQ(arrival_step(100, 1.0, 0.01, h), 101);
+    EXPECT_EQ(arrival_step(100, 1.0, 0.0100001, h), 102);
+    // Over a long run with the default delay the rule holds step by step.
+    for (long k = 0; k < 80000; k += 37) {
+        const double t = k * h, delay = 2.0 + std::sin(0.1 * std::numbers::pi * t);
+        const long a = arrival_step(k, t, delay, h);
+        EXPECT_GE(a * h, t + delay - 1e-9) << "k=" << k;
+        EXPECT_LT((a - 1) * h, t + delay + 1e-9) << "k=" << k;
+        EXPECT_GT(a, k);
+    }
+}
+
+TEST(Channel, NewestSentWinsWhenMessagesOvertake) {
+    const double h = 0.01;
+    LinkState<2> link;
+    const long a_old = arrival_step(100, 1.0, 3.0, h), a_new = arrival_step(200, 2.0, 0.5, h);
+    ASSERT_EQ(a_old, 400);
+    ASSERT_EQ(a_new, 250);
+    link.in_flight.push_back(message(1.0, a_old, 1.0));
+    link.in_flight.push_back(message(2.0, a_new, 2.0));
+    for (long step = 0; step <= 400; ++step) {
+        deliver(link, step);
+        if (step < 250) {
+            EXPECT_LT(link.current.t_send, 0.0) << "nothing has arrived at step " << step;
+        } else {
+            EXPECT_EQ(link.current.t_send, 2.0) << "step " << step;
+            EXPECT_EQ(link.current.payload[0], 2.0);
+            EXPECT_EQ(link.current.payload[1], -2.0);
+        }
+        if (step == 260) {
+            EXPECT_EQ(link.in_flight.size(), 1u);
+        }
+    }
+    EXPECT_TRUE(link.in_flight.empty());
+    // A message sent later that arrives after an older one replaces it.
+    link.in_flight.push_back(message(3.0, 500, 3.0));
+    deliver(link, 499);
+    EXPECT_EQ(link.current.t_send, 2.0);
+    deliver(link, 500);
+    EXPECT_EQ(link.current.t_send, 3.0);
+    EXPECT_EQ(link.current.payload[0], 3.0);
+}
+
+TEST(Channel, SeveralDueInOneStepKeepNewest) {
+    LinkState<2> link;
+    link.in_flight.push_back(message(0.3, 10, 3.0));
+    link.in_flight.push_back(message(0.5, 10, 5.0));
+    link.in_flight.push_back(message(0.1, 10, 1.0));
+    link.in_flight.push_back(message(0.9, 11, 9.0));
+    deliver(link, 10);
+    EXPECT_EQ(link.current.t_send, 0.5);
+    EXPECT_EQ(link.current.payload[0], 5.0);
+    ASSERT_EQ(link.in_flight.size(), 1u);
+    EXPECT_EQ(link.in_flight[0].t_send, 0.9);
+    // A late, older message delivered later still loses.
+    link.in_flight.push_back(message(0.2, 12, 2.0));
+    deliver(link, 12);
+    EXPECT_EQ(link.current.t_send, 0.9);
+    EXPECT_TRUE(link.in_flight.empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Delay models and expressions
+
+TEST(Delay, Models) {
+    DelaySpec constant;
+    constant.model = DelaySpec::Model::constant;
+    constant.value = 1.5;
+    const DelayModel c(constant);
+    EXPECT_DOUBLE_EQ(c(0.0, 10.0), 1.5);
+    EXPECT_DOUBLE_EQ(c(123.4, 1000.0), 1.5);
+
+    const DelayModel e{DelaySpec{}};   // default: 2 + sin(0.1 pi t)
+    EXPECT_NEAR(e(5.0, 0.0), 3.0, 1e-14);
+    EXPECT_NEAR(e(0.0, 0.0), 2.0, 1e-14);
+    EXPECT_NEAR(e(15.0, 50.0), 1.0, 1e-14);
+    EXPECT_NEAR(e(1.0, 0.0), 2.0 + std::sin(0.1 * std::numbers::pi), 1e-14);
+
+    DelaySpec acoustic;
+    acoustic.model = DelaySpec::Model::acoustic;
+    acoustic.sound_speed = 1500.0;
+    acoustic.processing = 0.25;
+    const DelayModel a(acoustic);
+    EXPECT_NEAR(a(7.0, 300.0), 300.0 / 1500.0 + 0.25, 1e-15);
+    EXPECT_NEAR(a(0.0, 0.0), 0.25, 1e-15);
+
+    DelaySpec bad;
+    bad.expression = "2 + * t";
+    EXPECT_THROW(DelayModel{bad}, std::invalid_argument);
+}
+
+TEST(Expression, EvaluatesAndRejects) {
+    const TimeExpression x("10 - 2*cos(0.05*t) + sin(0.01*t)");
+    EXPECT_NEAR(x(3.0), 10 - 2 * std::cos(0.15) + std::sin(0.03), 1e-14);
+    EXPECT_EQ(x.text(), "10 - 2*cos(0.05*t) + sin(0.01*t)");
+    TimeExpression moved = TimeExpression("t*t");
+    EXPECT_DOUBLE_EQ(moved(3.0), 9.0);
+    try {
+        TimeExpression bad("2 + * t");
+        ADD_FAILURE() << "accepted a malformed expression";
+    } catch (const std::invalid_argument& err) {
+        EXPECT_NE(std::string(err.what()).find("2 + * t"), std::string::npos) << err.what();
+    }
+    EXPECT_THROW(TimeExpression("sin(t"), std::invalid_argument);
+    EXPECT_THROW(TimeExpression("2 * u"), std::invalid_argument);   // only t is defined
+}
+
+// ---------------------------------------------------------------------------------------------
+// Disturbance profiles (article eq. 7, SCENARIO.md section 1)
+
+TEST(Disturbance, SegmentsSwitchAfterTheirEnd) {
+    DisturbanceSpec spec;
+    spec.dofs[0] = {{400.0, "10 - 2*cos(0.05*t) + sin(0.01*t)"}, {kInf, "20 - 2*cos(0.1*t) + sin(0.1*t)"}};
+    spec.dofs[3] = {{10.0, "1"}};   // ends at 10 s
+    const DisturbanceProfile d(spec);
+    auto first = [](double t) { return 10 - 2 * std::cos(0.05 * t) + std::sin(0.01 * t); };
+    auto second = [](double t) { return 20 - 2 * std::cos(0.1 * t) + std::sin(0.1 * t); };
+    EXPECT_NEAR(d(0.0)(0), first(0.0), 1e-13);
+    EXPECT_NEAR(d(400.0)(0), first(400.0), 1e-13);      // (0, 400]: 400 is still the first
+    EXPECT_NEAR(d(400.01)(0), second(400.01), 1e-13);   // the second from just after
+    EXPECT_NEAR(d(799.0)(0), second(799.0), 1e-13);
+    EXPECT_GT(std::abs(first(400.0) - second(400.0)), 1.0);   // the switch is visible
+    for (double t : {0.0, 5.0, 400.0, 700.0}) {
+        EXPECT_EQ(d(t)(1), 0.0);   // no segments: 0
+        EXPECT_EQ(d(t)(2), 0.0);
+        EXPECT_EQ(d(t)(4), 0.0);
+    }
+    EXPECT_EQ(d(10.0)(3), 1.0);
+    EXPECT_EQ(d(10.5)(3), 0.0);   // past its last segment
+    EXPECT_EQ(DisturbanceProfile()(3.0).norm(), 0.0);
+}
+
+TEST(Disturbance, PaperMissionProfile) {
+    const DisturbanceProfile d(make_paper_literal_mission().disturbance);
+    const double t1 = 123.0, t2 = 456.0;
+    Vec5 e1, e2;
+    e1 << 10 - 2 * std::cos(0.05 * t1) + std::sin(0.01 * t1), 0, 0, 1.5 + 0.5 * std::cos(0.05 * t1) + std::sin(0.01 * t1),
+        0.5 + 0.1 * std::cos(0.05 * t1) + std::sin(0.01 * t1);
+    e2 << 20 - 2 * std::cos(0.1 * t2) + std::sin(0.1 * t2), 0, 0, 5 + 0.5 * std::cos(0.1 * t2) + std::sin(0.1 * t2),
+        2 + 0.1 * std::cos(0.1 * t2) + std::sin(0.1 * t2);
+    EXPECT_LT((d(t1) - e1).norm(), 1e-12);
+    EXPECT_LT((d(t2) - e2).norm(), 1e-12);
+    DisturbanceSpec bad;
+    bad.dofs[2] = {{kInf, "cos("}};
+    EXPECT_THROW(DisturbanceProfile{bad}, std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Leader (SCENARIO.md section 1)
+
+TEST(Leader, DerivativesAreConsistent) {
+    const LeaderSpec spec;
+    const double dt = 1e-3;
+    for (double t : {0.0, 17.0, 250.0, 799.0}) {
+        const LeaderState l = leader_state(spec, t);
+        const LeaderState a = leader_state(spec, t + dt), b = leader_state(spec, t - dt);
+        // Truncation dt^2 / 6 |p'''| (R w^3 ~ 1e-5) and round-off eps |p| / dt (~1e-11).
+        EXPECT_LT(((a.p - b.p) / (2 * dt) - l.v).cwiseAbs().maxCoeff(), 1e-9) << "t=" << t;
+        EXPECT_LT(((a.v - b.v) / (2 * dt) - l.U).cwiseAbs().maxCoeff(), 1e-9) << "t=" << t;
+        EXPECT_NEAR(l.v.head<2>().norm(), spec.radius * spec.omega, 1e-13);
+        EXPECT_NEAR(l.U.head<2>().norm(), spec.radius * spec.omega * spec.omega, 1e-15);
+        EXPECT_DOUBLE_EQ(l.v(2), spec.climb);
+        EXPECT_NEAR(l.p(3), -std::atan(spec.climb / (spec.radius * spec.omega)), 1e-15);
+        EXPECT_NEAR(l.p(4), spec.omega * t + std::numbers::pi / 2, 1e-12);
+    }
+    const LeaderState l0 = leader_state(spec, 0.0);
+    EXPECT_NEAR(l0.p(0), 60.0, 1e-12);
+    EXPECT_NEAR(l0.p(1), 0.0, 1e-12);
+    EXPECT_NEAR(l0.p(2), 0.0, 1e-12);
+    // The heading points along the horizontal velocity (psi = w t + pi/2 on a counter-clockwise circle).
+    const LeaderState l = leader_state(spec, 100.0);
+    EXPECT_NEAR(std::atan2(l.v(1), l.v(0)), std::remainder(l.p(4), 2 * std::numbers::pi), 1e-12);
+}
+
+// SCENARIO.md section 1: theta0 = -atan(c / (R w)); the mission validator accepts any R w != 0
+// with |atan(c / (R w))| < 1.4, so a clockwise spiral (w < 0) is a valid mission. (Regression:
+// -atan2(c, R w) gave about -3.06 rad here.)
+TEST(Leader, ClockwiseSpiralPitch) {
+    LeaderSpec spec;
+    spec.omega = -0.002 * std::numbers::pi;
+    const LeaderState l = leader_state(spec, 10.0);
+    EXPECT_NEAR(l.p(3), -std::atan(spec.climb / (spec.radius * spec.omega)), 1e-15);
+    EXPECT_LT(std::abs(l.p(3)), 1.4);   // the validator's pitch margin
+    // The kinematics are still those of the circle.
+    EXPECT_NEAR(l.v.head<2>().norm(), spec.radius * std::abs(spec.omega), 1e-13);
+}
+
+}  // namespace
+}  // namespace shoal
