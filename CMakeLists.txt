@@ -25,6 +25,11 @@ pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
 if(SHOAL_NATIVE)
   add_compile_options(-march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false positives inside its own avx512fintrin.h (_mm512_undefined_pd,
+    # GCC PR 105593) wherever Eigen's AVX-512 kernels are inlined.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # control/: the article's algorithms, pure (Eigen only).

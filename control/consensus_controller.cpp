@@ -1,5 +1,7 @@
 #include "control/consensus_controller.hpp"
 
+#include "control/scratch.hpp"
+
 namespace shoal {
 
 namespace {
@@ -17,20 +19,25 @@ Mat5X calc_consensus_error(const Eigen::VectorXd& self_weight, double gamma, con
     return e;
 }
 
+namespace {
+struct SurfaceScratch {
+    Mat5X e2_low, e2_high, e1_low, e1_high, s_alpha, s_beta;
+};
+}  // namespace
+
 SurfaceTerms calc_surface_terms(const ControllerGains& k, const Mat5X& e1, const Mat5X& e2, const Mat5X& F) {
     const Eigen::Index n = e1.cols();
-    Mat5X e2_low(5, n), e2_high(5, n), e1_low(5, n), e1_high(5, n);
-    sig_pair(flat(e2), k.rho2 / k.rho1, k.beta2 / k.beta1, flat(e2_low), flat(e2_high), k.shape);
-    sig_pair(flat(e1), k.rho4 / k.rho3, k.beta4 / k.beta3, flat(e1_low), flat(e1_high), k.shape);
+    SurfaceScratch& w = scratch_buffers<SurfaceScratch>();
+    for (Mat5X* m : {&w.e2_low, &w.e2_high, &w.e1_low, &w.e1_high, &w.s_alpha, &w.s_beta}) m->resize(5, n);
+    sig_pair(flat(e2), k.rho2 / k.rho1, k.beta2 / k.beta1, flat(w.e2_low), flat(w.e2_high), k.shape);
+    sig_pair(flat(e1), k.rho4 / k.rho3, k.beta4 / k.beta3, flat(w.e1_low), flat(w.e1_high), k.shape);
     SurfaceTerms t;
-    t.F_dot = k.b1 * e2_low + k.b2 * e2_high + k.b3 * e1_low + k.b4 * e1_high;
+    t.F_dot = k.b1 * w.e2_low + k.b2 * w.e2_high + k.b3 * w.e1_low + k.b4 * w.e1_high;
     t.s = e2 + F;
-    Mat5X s_alpha(5, n), s_beta(5, n);
-    sig_pair(flat(t.s), k.alpha, k.beta, flat(s_alpha), flat(s_beta), k.shape);
-    t.g = t.F_dot + k.kappa1 * s_alpha + k.kappa2 * s_beta;
+    sig_pair(flat(t.s), k.alpha, k.beta, flat(w.s_alpha), flat(w.s_beta), k.shape);
     // tanh(y) = 1 - 2 / (exp(2y) + 1): vectorised, where Eigen's double tanh is scalar.
-    const Eigen::ArrayXXd e = (2.0 * k.kappa3 / k.chi * t.s.array()).exp();
-    t.g.array() += k.kappa3 * (1.0 - 2.0 / (e + 1.0));
+    t.g = t.F_dot + k.kappa1 * w.s_alpha + k.kappa2 * w.s_beta;
+    t.g.array() += k.kappa3 * (1.0 - 2.0 / ((2.0 * k.kappa3 / k.chi * t.s.array()).exp() + 1.0));
     return t;
 }
 

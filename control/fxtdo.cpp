@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "control/scratch.hpp"
 #include "control/sig.hpp"
 
 namespace shoal {
@@ -10,15 +11,22 @@ FxtdoState make_fxtdo_state(const Eigen::Ref<const Eigen::ArrayXd>& f0) {
     return FxtdoState{f0, f0, Eigen::ArrayXd::Zero(f0.size())};
 }
 
+namespace {
+struct Scratch {
+    Eigen::ArrayXd f_err, a, sigma;
+};
+}  // namespace
+
 void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next,
                 FxtdoState& state) {
-    const Eigen::ArrayXd f_err = state.f_hat - state.f_prev;
-    Eigen::ArrayXd pow_alpha(f_err.size()), pow_beta(f_err.size());
-    sig_pair(f_err, gains.alpha, gains.beta, pow_alpha, pow_beta);
-    const Eigen::ArrayXd a = -gains.k1 * pow_alpha - gains.k2 * pow_beta;
-    const Eigen::ArrayXd z = state.f_hat + h * a - f_next;
-    const Eigen::ArrayXd sigma = (z / (h * gains.k3)).cwiseMax(-1.0).cwiseMin(1.0);
-    state.d_hat = a - gains.k3 * sigma;
+    Scratch& w = scratch_buffers<Scratch>();
+    w.f_err = state.f_hat - state.f_prev;
+    w.a.resize(w.f_err.size());
+    w.sigma.resize(w.f_err.size());
+    sig_pair(w.f_err, gains.alpha, gains.beta, w.a, w.sigma);   // sig^alpha, sig^beta for now
+    w.a = -gains.k1 * w.a - gains.k2 * w.sigma;
+    w.sigma = ((state.f_hat + h * w.a - f_next) / (h * gains.k3)).cwiseMax(-1.0).cwiseMin(1.0);
+    state.d_hat = w.a - gains.k3 * w.sigma;
     state.f_hat += h * state.d_hat;
     state.f_prev = f_next;
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "control/scratch.hpp"
+
 namespace shoal {
 
 namespace {
@@ -9,34 +11,49 @@ namespace {
 double sign_of(double x) { return (x > 0.0) - (x < 0.0); }
 
 // Applies the section 9 shaping to already computed powers.
-void shape_power(const Eigen::Ref<const Eigen::ArrayXd>& x, const Eigen::ArrayXd& abs_x, double a,
-                 Eigen::Ref<Eigen::ArrayXd> out, const PowerShape& shape) {
+void shape_power(const Eigen::ArrayXd& x_sign, const Eigen::ArrayXd& abs_x, double a, Eigen::Ref<Eigen::ArrayXd> out,
+                 const PowerShape& shape) {
     if (a > 1.0 && std::isfinite(shape.cap)) {
         const double X = shape.cap;
         const double value = std::pow(X, a), slope = a * std::pow(X, a - 1.0);
-        out = (abs_x > X).select(x.sign() * (value + slope * (abs_x - X)), out);
+        out = (abs_x > X).select(x_sign * (value + slope * (abs_x - X)), out);
     } else if (a < 1.0 && shape.linear_zone > 0.0) {
         const double eps = shape.linear_zone;
         const double slope = std::pow(eps, a - 1.0);
-        out = (abs_x < eps).select(slope * x, out);
+        out = (abs_x < eps).select(slope * x_sign * abs_x, out);
     }
 }
 
-// Per-thread buffers, so the hot loop does not allocate. The sign is kept in its own array:
-// Eigen has no packet sign for double, and one scalar op in an expression would make the
-// whole exp/log evaluation scalar.
+// The sign is kept in its own array: Eigen has no packet sign for double, and one scalar op
+// in an expression would make the whole exp/log evaluation scalar.
 struct Scratch {
-    Eigen::ArrayXd abs_x, log_x, sign_x;
+    Eigen::ArrayXd abs_x, log_x, sign_x, pb;
 };
 
-Scratch& scratch(Eigen::Index size) {
-    thread_local Scratch w;
-    if (w.abs_x.size() != size) {
-        w.abs_x.resize(size);
-        w.log_x.resize(size);
-        w.sign_x.resize(size);
+// b / a when it is a whole number from 2 to 8 (the defaults: 1.2 / 0.6 = 2, (7/3) / (1/3) = 7),
+// else 0: then |x|^b = (|x|^a)^k by multiplication, one exp instead of two.
+int whole_ratio(double a, double b) {
+    const double k = b / a;
+    const double r = std::round(k);
+    return (r >= 2.0 && r <= 8.0 && std::abs(k - r) < 1e-12) ? static_cast<int>(r) : 0;
+}
+
+// pa = |x|^a, pb = |x|^b from w.abs_x (sqrt for a = 1/2, where it is cheaper and exact).
+void abs_powers(Scratch& w, double a, double b, Eigen::Ref<Eigen::ArrayXd> pa, Eigen::Ref<Eigen::ArrayXd> pb) {
+    const bool root = a == 0.5;
+    const int k = whole_ratio(a, b);
+    if (!root || k == 0) w.log_x = w.abs_x.log();
+    if (root) {
+        pa = w.abs_x.sqrt();
+    } else {
+        pa = (a * w.log_x).exp();
     }
-    return w;
+    if (k == 0) {
+        pb = (b * w.log_x).exp();
+        return;
+    }
+    pb = pa;
+    for (int m = 1; m < k; ++m) pb *= pa;
 }
 
 }  // namespace
@@ -52,23 +69,23 @@ double sig(double x, double a, const PowerShape& shape) {
 
 void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out_a,
               Eigen::Ref<Eigen::ArrayXd> out_b, const PowerShape& shape) {
-    Scratch& w = scratch(x.size());
+    Scratch& w = scratch_buffers<Scratch>();
     w.abs_x = x.abs();
-    w.log_x = w.abs_x.log();
     w.sign_x = x.sign();
-    out_a = (a * w.log_x).exp();
+    abs_powers(w, a, b, out_a, out_b);
     out_a *= w.sign_x;
-    out_b = (b * w.log_x).exp();
     out_b *= w.sign_x;
-    shape_power(x, w.abs_x, a, out_a, shape);
-    shape_power(x, w.abs_x, b, out_b, shape);
+    shape_power(w.sign_x, w.abs_x, a, out_a, shape);
+    shape_power(w.sign_x, w.abs_x, b, out_b, shape);
 }
 
 void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out) {
-    Scratch& w = scratch(x.size());
-    w.log_x = x.abs().log();
+    Scratch& w = scratch_buffers<Scratch>();
+    w.abs_x = x.abs();
     w.sign_x = x.sign();
-    out = (a * w.log_x).exp() + (b * w.log_x).exp();
+    w.pb.resize(x.size());
+    abs_powers(w, a, b, out, w.pb);
+    out += w.pb;
     out *= w.sign_x;
 }
 

@@ -39,6 +39,33 @@ PlantParameters vary_parameters(const PlantParameters& nominal, double variation
 Attitude::Attitude(const Vec5& eta)
     : c_theta(std::cos(eta(3))), s_theta(std::sin(eta(3))), c_psi(std::cos(eta(4))), s_psi(std::sin(eta(4))) {}
 
+namespace {
+// cos and sin of a small angle d by their Taylor series, exact to round-off for |d| < 0.01
+// (the first omitted terms are d^8/8! and d^7/7!, below 1e-20); larger turns use libm.
+void small_sincos(double d, double& c, double& s) {
+    if (std::abs(d) >= 0.01) {
+        c = std::cos(d);
+        s = std::sin(d);
+        return;
+    }
+    const double d2 = d * d;
+    c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+}
+}  // namespace
+
+Attitude Attitude::turned(double d_theta, double d_psi) const {
+    double ct, st, cp, sp;
+    small_sincos(d_theta, ct, st);
+    small_sincos(d_psi, cp, sp);
+    Attitude a;
+    a.c_theta = c_theta * ct - s_theta * st;
+    a.s_theta = s_theta * ct + c_theta * st;
+    a.c_psi = c_psi * cp - s_psi * sp;
+    a.s_psi = s_psi * cp + c_psi * sp;
+    return a;
+}
+
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu) {
     const double u = nu(0), v = nu(1), w = nu(2);
     Vec5 x;
@@ -120,14 +147,12 @@ void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 ta
         dn = (tau + dist - coriolis_times(p, n) - p.damping.cwiseProduct(n) - restoring_force(p, a))
                  .cwiseQuotient(p.mass);
     };
-    auto deriv = [&](const Vec5& e, const Vec5& n, const Vec5& dist, Vec5& de, Vec5& dn) {
-        deriv_at(Attitude(e), n, dist, de, dn);
-    };
+    const Attitude a1 = start ? *start : Attitude(eta);
     Vec5 k1e, k1n, k2e, k2n, k3e, k3n, k4e, k4n;
-    deriv_at(start ? *start : Attitude(eta), nu, tau_dist[0], k1e, k1n);
-    deriv(eta + 0.5 * h * k1e, nu + 0.5 * h * k1n, tau_dist[1], k2e, k2n);
-    deriv(eta + 0.5 * h * k2e, nu + 0.5 * h * k2n, tau_dist[1], k3e, k3n);
-    deriv(eta + h * k3e, nu + h * k3n, tau_dist[2], k4e, k4n);
+    deriv_at(a1, nu, tau_dist[0], k1e, k1n);
+    deriv_at(a1.turned(0.5 * h * k1e(3), 0.5 * h * k1e(4)), nu + 0.5 * h * k1n, tau_dist[1], k2e, k2n);
+    deriv_at(a1.turned(0.5 * h * k2e(3), 0.5 * h * k2e(4)), nu + 0.5 * h * k2n, tau_dist[1], k3e, k3n);
+    deriv_at(a1.turned(h * k3e(3), h * k3e(4)), nu + h * k3n, tau_dist[2], k4e, k4n);
     eta += h / 6.0 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e);
     nu += h / 6.0 * (k1n + 2.0 * k2n + 2.0 * k3n + k4n);
 }

@@ -24,6 +24,12 @@ PlantParameters vary_parameters(const PlantParameters& nominal, double variation
 struct Attitude {
     double c_theta, s_theta, c_psi, s_psi;
     explicit Attitude(const Vec5& eta);
+    // The attitude after turning by (d_theta, d_psi), by angle addition: an RK4 stage moves the
+    // angles by h/2 or h times their rates, so this replaces two sincos with a few multiplies.
+    Attitude turned(double d_theta, double d_psi) const;
+
+private:
+    Attitude() = default;
 };
 
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu);              // J(eta) nu

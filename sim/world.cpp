@@ -1,5 +1,7 @@
 #include "sim/world.hpp"
 
+#include "control/scratch.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -57,6 +59,8 @@ std::unique_ptr<Model> make_model(const Mission& mi) {
     m->self_weight = in_degree(m->graph) + m->graph.leader;
     if (mi.controller.coupling == Coupling::paper) m->LR_inverse = leader_laplacian(m->graph).inverse();
 
+    m->offsets.resize(5, n);
+    for (int i = 0; i < n; ++i) m->offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
     m->nominal = nominal_parameters(mi.vehicles);
     std::mt19937_64 parameter_rng(mi.seed);
     for (int i = 0; i < n; ++i) m->truth.push_back(vary_parameters(m->nominal, mi.vehicles.variation, parameter_rng));
@@ -187,6 +191,12 @@ std::string Divergence::describe(const Model& m) const {
 
 namespace {
 
+// Buffers reused from step to step (see control/scratch.hpp); nothing in them outlives a step.
+struct StepScratch {
+    std::vector<Attitude> attitude;
+    Mat5X v_true, p_meas, v_meas, f, recv_p, recv_v, delta, eps, recv_delta, recv_eps;
+};
+
 void add_noise(Mat5X& x, double std_dev, std::mt19937_64& rng) {
     if (std_dev <= 0.0) return;
     std::normal_distribution<double> noise(0.0, std_dev);
@@ -254,14 +264,19 @@ void step(const Model& m, WorldState& s) {
     for (auto& l : s.event_links) deliver(l, k);
 
     // Measurements: true eta and eta' plus the channel's measurement noise.
-    std::vector<Attitude> attitude;
-    attitude.reserve(n);
-    Mat5X v_true(5, n);
+    StepScratch& w = scratch_buffers<StepScratch>();
+    auto& attitude = w.attitude;
+    attitude.clear();
+    Mat5X& v_true = w.v_true;
+    v_true.resize(5, n);
     for (int i = 0; i < n; ++i) {
         attitude.emplace_back(s.eta.col(i));
         v_true.col(i) = body_to_earth(attitude[i], s.nu.col(i));
     }
-    Mat5X p_meas = s.eta, v_meas = v_true;
+    Mat5X& p_meas = w.p_meas;
+    Mat5X& v_meas = w.v_meas;
+    p_meas = s.eta;
+    v_meas = v_true;
     add_noise(p_meas, m.noise_std, s.rng);
     add_noise(v_meas, m.noise_std, s.rng);
     Vec5 p0_meas = L.p, v0_meas = L.v;
@@ -276,8 +291,8 @@ void step(const Model& m, WorldState& s) {
 
     // FxTDO (eq. 16) on f = v - E, optionally low-passed (SCENARIO.md section 9).
     if (k > 0) {
-        Mat5X f = v_meas - s.E;
-        const Eigen::Map<const Eigen::ArrayXd> f_flat(f.data(), 5 * n);
+        w.f = v_meas - s.E;
+        const Eigen::Map<const Eigen::ArrayXd> f_flat(w.f.data(), 5 * n);
         const double tau = mi.fxtdo.input_filter_tau;
         if (tau > 0.0) {
             s.f_filtered += (1.0 - std::exp(-h / tau)) * (f_flat - s.f_filtered);
@@ -305,7 +320,10 @@ void step(const Model& m, WorldState& s) {
 
     // What each receiver holds, propagated over its age under `predict` (messages 1, 2).
     const std::size_t ns = m.state_links.size(), nl = m.leader_links.size();
-    Mat5X recv_p(5, ns + nl), recv_v(5, ns + nl);
+    Mat5X& recv_p = w.recv_p;
+    Mat5X& recv_v = w.recv_v;
+    recv_p.resize(5, ns + nl);
+    recv_v.resize(5, ns + nl);
     auto view = [&](const Message<10>& msg, int receiver, std::size_t col) {
         if (msg.t_send < 0.0) {   // nothing arrived yet: the link pulls nowhere
             recv_p.col(col) = s.p_hat.col(receiver);
@@ -325,10 +343,10 @@ void step(const Model& m, WorldState& s) {
     for (std::size_t l = 0; l < nl; ++l) view(s.leader_links[l].current, m.leader_links[l].to, ns + l);
 
     // Controller (eqs. 27-30): own errors, and the neighbours' as last received (message 3).
-    Mat5X offsets(5, n);
-    for (int i = 0; i < n; ++i) offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
-    const Mat5X delta = p_meas - (s.p_hat + offsets);
-    const Mat5X eps = v_meas - s.v_hat;
+    Mat5X& delta = w.delta;
+    Mat5X& eps = w.eps;
+    delta = p_meas - (s.p_hat + m.offsets);
+    eps = v_meas - s.v_hat;
     if (k == 0) {
         for (std::size_t l = 0; l < m.event_links.size(); ++l) {
             auto& cur = s.event_links[l].current;
@@ -337,7 +355,10 @@ void step(const Model& m, WorldState& s) {
             set_part(cur, 1, eps.col(m.event_links[l].from));
         }
     }
-    Mat5X recv_delta(5, ns), recv_eps(5, ns);
+    Mat5X& recv_delta = w.recv_delta;
+    Mat5X& recv_eps = w.recv_eps;
+    recv_delta.resize(5, ns);
+    recv_eps.resize(5, ns);
     for (std::size_t l = 0; l < ns; ++l) {
         const auto& msg = s.event_links[m.neighbour_event_link[l]].current;
         const int i = m.state_links[l].to;

@@ -40,6 +40,7 @@ struct Model {
     Eigen::VectorXd self_weight;       // c_i + a_i0
     Eigen::MatrixXd LR_inverse;        // (L + R)^-1, paper coupling only
 
+    Mat5X offsets;                     // o_i, one column per follower
     PlantParameters nominal;
     std::vector<PlantParameters> truth;   // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;
