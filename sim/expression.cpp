@@ -14,7 +14,7 @@ TimeExpression::TimeExpression(const std::string& text)
         parser_->SetExpr(text);
         parser_->Eval();   // parses now, so that errors surface where the text is given
     } catch (const mu::Parser::exception_type& e) {
-        throw std::invalid_argument("cannot parse '" + text + "': " + e.GetMsg());
+        throw std::invalid_argument("cannot parse \"" + text + "\": " + e.GetMsg());
     }
 }
 
@@ -24,7 +24,11 @@ TimeExpression::~TimeExpression() = default;
 
 double TimeExpression::operator()(double t) const {
     *t_ = t;
-    return parser_->Eval();
+    try {
+        return parser_->Eval();
+    } catch (const mu::Parser::exception_type& e) {
+        throw std::runtime_error("'" + text_ + "': " + e.GetMsg());
+    }
 }
 
 }  // namespace shoal

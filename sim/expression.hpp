@@ -19,7 +19,7 @@ public:
     TimeExpression& operator=(TimeExpression&&) noexcept;
     ~TimeExpression();
 
-    double operator()(double t) const;
+    double operator()(double t) const;   // throws std::runtime_error if muparser fails
     const std::string& text() const { return text_; }
 
 private:

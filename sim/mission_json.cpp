@@ -2,7 +2,8 @@
 // whole-mission validation and the article's theorem conditions as warnings.
 #include "sim/mission_json.hpp"
 
-#include <muParser.h>
+#include "sim/expression.hpp"
+
 
 #include <algorithm>
 #include <array>
@@ -561,36 +562,23 @@ void require_non_negative(double x, const std::string& path) {
     if (!std::isfinite(x) || x < 0) refuse(path, "must be non-negative, got " + format_number(x));
 }
 
-// A muparser expression of t (s) with the constant pi; parsed at construction.
-class ParsedExpression {
-  public:
-    ParsedExpression(const std::string& text, const std::string& path) : path_(path) {
-        try {
-            parser_.DefineVar("t", &t_);
-            parser_.DefineConst("pi", std::numbers::pi);
-            parser_.SetExpr(text);
-            parser_.Eval();  // muparser parses lazily, on the first evaluation
-        } catch (const mu::Parser::exception_type& e) {
-            refuse(path_, "cannot parse \"" + text + "\": " + e.GetMsg());
-        }
-    }
-    ParsedExpression(const ParsedExpression&) = delete;  // the parser holds &t_
-    ParsedExpression& operator=(const ParsedExpression&) = delete;
 
-    double operator()(double t) {
-        t_ = t;
-        try {
-            return parser_.Eval();
-        } catch (const mu::Parser::exception_type& e) {
-            refuse(path_, "cannot evaluate at t = " + format_number(t) + " s: " + e.GetMsg());
-        }
+// The simulator's own expression type, with failures turned into refusals at `path`.
+TimeExpression compile_expression(const std::string& text, const std::string& path) {
+    try {
+        return TimeExpression(text);
+    } catch (const std::invalid_argument& e) {
+        refuse(path, e.what());
     }
+}
 
-  private:
-    std::string path_;
-    double t_ = 0.0;
-    mu::Parser parser_;
-};
+double evaluate_expression(const TimeExpression& e, double t, const std::string& path) {
+    try {
+        return e(t);
+    } catch (const std::runtime_error& err) {
+        refuse(path, "cannot evaluate at t = " + format_number(t) + " s: " + err.what());
+    }
+}
 
 // Only the chosen model's fields are range-checked: the others are inert, and refusing a
 // stale value there would block switching models.
@@ -614,13 +602,13 @@ void validate_delay(const DelaySpec& d, const std::string& path, const Mission& 
             break;
         case DelaySpec::Model::expression: {
             const std::string expr_path = child_path(path, "expression");
-            ParsedExpression delay(d.expression, expr_path);
+            const TimeExpression delay = compile_expression(d.expression, expr_path);
             // The channel evaluates the delay at send times, which are sample times.
             const double period = m.sampling.period;
             const auto samples = static_cast<long long>(std::floor(m.time.end / period + 1e-9));
             for (long long k = 0; k <= samples; ++k) {
                 const double t = static_cast<double>(k) * period;
-                const double value = delay(t);
+                const double value = evaluate_expression(delay, t, expr_path);
                 if (!std::isfinite(value) || value < 0) {
                     refuse(expr_path, "evaluates to " + format_number(value) +
                                           " at t = " + format_number(t) +
@@ -871,8 +859,7 @@ void validate_disturbance(const DisturbanceSpec& d) {
                                             format_number(previous));
             }
             previous = segment.until;
-            const ParsedExpression parsed(segment.expression,
-                                          path + ".expression");  // parsing is the check
+            compile_expression(segment.expression, path + ".expression");  // parsing is the check
         }
     }
     require_non_negative(d.noise_std, "disturbance.noise_std");
