@@ -20,4 +20,10 @@ inline bool is_event(const TriggerGains& g, const Vec5& candidate, const Vec5& h
     return trigger_function(g, candidate, held) >= 0.0;
 }
 
+// The FxETC baseline's static threshold (standing in for the article's ref. [5]):
+// W_i = |U_c - U_h| - c.
+inline bool is_static_event(double threshold, const Vec5& candidate, const Vec5& held) {
+    return (candidate - held).norm() - threshold >= 0.0;
+}
+
 }  // namespace shoal

@@ -99,18 +99,37 @@ struct FxtsoSpec {
 
 enum class InitialEstimate { zero, leader_plan };
 
+// Which observer estimates the lumped disturbance d_i (docs/baselines.md).
+enum class DisturbanceObserver { fxtdo, linear_do, eso };
+
 struct ObserversSpec {
     double alpha = 0.6, beta = 1.2;   // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
     InitialEstimate initial_estimate = InitialEstimate::zero;
+    DisturbanceObserver disturbance = DisturbanceObserver::fxtdo;
+};
+
+// Linear disturbance observer: d^ = z + l v, z' = -l (d^ + U)  (first order, bandwidth l).
+struct LinearDoSpec {
+    double bandwidth = 1.0;   // l, rad/s
+};
+
+// Linear extended state observer with both poles at -omega_o (Gao's bandwidth tuning).
+struct EsoSpec {
+    double bandwidth = 1.0;   // omega_o, rad/s
 };
 
 enum class Coupling { paper, local };
+
+// `et_fxsmc`: the article's controller; `fsmc`: its finite-time counterpart (no super-linear
+// terms); `fxetc`: the fixed-time law with a static trigger threshold (docs/baselines.md).
+enum class ControlLaw { et_fxsmc, fsmc, fxetc };
 
 struct ControllerSpec {
     double rho1 = 10, rho2 = 5, rho3 = 9, rho4 = 3;
     double beta1 = 5, beta2 = 7, beta3 = 3, beta4 = 7;
     double b1 = 1, b2 = 1, b3 = 0.9, b4 = 0.9;
     double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
+    ControlLaw law = ControlLaw::et_fxsmc;
     Coupling coupling = Coupling::paper;
     std::optional<double> power_cap;      // X: powers > 1 continue linearly beyond |x| > X
     double linear_zone = 0.0;             // eps: powers < 1 are linear inside |x| < eps
@@ -122,11 +141,13 @@ struct ConsensusSpec {
 };
 
 enum class Holds { control, broadcast };
+enum class TriggerMode { event, time };   // time: every sample is an event
 
 struct TriggerSpec {
-    bool enabled = true;             // false: time-triggered, every sample is an event
+    TriggerMode mode = TriggerMode::event;
     Holds holds = Holds::control;
     double kappa4 = 0.1, kappa5 = 0.2;
+    double static_threshold = 0.3;   // fxetc: W = |U_c - U_h| - static_threshold
 };
 
 struct SamplingSpec {
@@ -167,6 +188,8 @@ struct Mission {
     FxtdoSpec fxtdo;
     FxtsoSpec fxtso;
     ObserversSpec observers;
+    LinearDoSpec linear_do;   // JSON "do"
+    EsoSpec eso;
     ControllerSpec controller;
     ConsensusSpec consensus;
     TriggerSpec trigger;

@@ -105,6 +105,20 @@ constexpr std::array<Named<Holds>, 2> kHolds{{
     {Holds::control, "control"},
     {Holds::broadcast, "broadcast"},
 }};
+constexpr std::array<Named<TriggerMode>, 2> kTriggerModes{{
+    {TriggerMode::event, "event"},
+    {TriggerMode::time, "time"},
+}};
+constexpr std::array<Named<DisturbanceObserver>, 3> kDisturbanceObservers{{
+    {DisturbanceObserver::fxtdo, "fxtdo"},
+    {DisturbanceObserver::linear_do, "do"},
+    {DisturbanceObserver::eso, "eso"},
+}};
+constexpr std::array<Named<ControlLaw>, 3> kControlLaws{{
+    {ControlLaw::et_fxsmc, "et-fxsmc"},
+    {ControlLaw::fsmc, "fsmc"},
+    {ControlLaw::fxetc, "fxetc"},
+}};
 constexpr std::array<std::string_view, 2> kPresets{"formation-literature", "remus100"};
 
 template <class E, std::size_t N>
@@ -506,6 +520,9 @@ Json mission_json(const Mission& m) {
     j["observers"]["alpha"] = m.observers.alpha;
     j["observers"]["beta"] = m.observers.beta;
     j["observers"]["initial_estimate"] = name_of(kInitialEstimates, m.observers.initial_estimate);
+    j["observers"]["disturbance"] = name_of(kDisturbanceObservers, m.observers.disturbance);
+    j["do"]["bandwidth"] = m.linear_do.bandwidth;
+    j["eso"]["bandwidth"] = m.eso.bandwidth;
 
     const ControllerSpec& c = m.controller;
     Json& controller = j["controller"];
@@ -525,13 +542,15 @@ Json mission_json(const Mission& m) {
     controller["kappa2"] = c.kappa2;
     controller["kappa3"] = c.kappa3;
     controller["chi"] = c.chi;
+    controller["law"] = name_of(kControlLaws, c.law);
     controller["coupling"] = name_of(kCouplings, c.coupling);
     controller["power_cap"] = optional_number_json<Json>(c.power_cap);
     controller["linear_zone"] = c.linear_zone;
     controller["accel_limit"] = optional_number_json<Json>(c.accel_limit);
 
     j["consensus"]["neighbour_weight"] = m.consensus.neighbour_weight;
-    j["trigger"]["enabled"] = m.trigger.enabled;
+    j["trigger"]["mode"] = name_of(kTriggerModes, m.trigger.mode);
+    j["trigger"]["static_threshold"] = m.trigger.static_threshold;
     j["trigger"]["holds"] = name_of(kHolds, m.trigger.holds);
     j["trigger"]["kappa4"] = m.trigger.kappa4;
     j["trigger"]["kappa5"] = m.trigger.kappa5;
@@ -921,6 +940,16 @@ void validate_gains(const Mission& m) {
     }
     require_non_negative(m.trigger.kappa4, "trigger.kappa4");
     require_non_negative(m.trigger.kappa5, "trigger.kappa5");
+    require_non_negative(m.trigger.static_threshold, "trigger.static_threshold");
+    // Explicit Euler on a first/second-order linear observer is stable while h * bandwidth < 1.
+    for (const auto& [bandwidth, path] : {std::pair{m.linear_do.bandwidth, "do.bandwidth"},
+                                          std::pair{m.eso.bandwidth, "eso.bandwidth"}}) {
+        require_positive(bandwidth, path);
+        if (bandwidth * m.time.step >= 1.0) {
+            refuse(path, "bandwidth x time.step must stay below 1 for a stable explicit step, got " +
+                             format_number(bandwidth * m.time.step));
+        }
+    }
 }
 
 // ---- theorem conditions -------------------------------------------------------------------
@@ -958,7 +987,7 @@ Mission mission_from_json(const nlohmann::json& j) {
     Mission m;
     const Fields f(j, "",
                    {"name", "description", "seed", "time", "sampling", "vehicles", "leader",
-                    "topology", "channel", "disturbance", "fxtdo", "fxtso", "observers",
+                    "topology", "channel", "disturbance", "fxtdo", "fxtso", "observers", "do", "eso",
                     "controller", "consensus", "trigger", "bounds", "metrics"});
     f.string("name", m.name);
     f.string("description", m.description);
@@ -998,7 +1027,8 @@ Mission mission_from_json(const nlohmann::json& j) {
         s.number("k7", m.fxtso.k7);
     }
     if (const json* v = f.find("observers")) {
-        const Fields s(*v, "observers", {"alpha", "beta", "initial_estimate"});
+        const Fields s(*v, "observers", {"alpha", "beta", "initial_estimate", "disturbance"});
+        s.choice("disturbance", m.observers.disturbance, kDisturbanceObservers);
         s.number("alpha", m.observers.alpha);
         s.number("beta", m.observers.beta);
         s.choice("initial_estimate", m.observers.initial_estimate, kInitialEstimates);
@@ -1009,7 +1039,7 @@ Mission mission_from_json(const nlohmann::json& j) {
             *v, "controller",
             {"rho1",   "rho2", "rho3",     "rho4",      "beta1",       "beta2",      "beta3",
              "beta4",  "b1",   "b2",       "b3",        "b4",          "kappa1",     "kappa2",
-             "kappa3", "chi",  "coupling", "power_cap", "linear_zone", "accel_limit"});
+             "kappa3", "chi",  "law", "coupling", "power_cap", "linear_zone", "accel_limit"});
         s.number("rho1", c.rho1);
         s.number("rho2", c.rho2);
         s.number("rho3", c.rho3);
@@ -1027,6 +1057,7 @@ Mission mission_from_json(const nlohmann::json& j) {
         s.number("kappa3", c.kappa3);
         s.number("chi", c.chi);
         s.choice("coupling", c.coupling, kCouplings);
+        s.choice("law", c.law, kControlLaws);
         s.optional_number("power_cap", c.power_cap);
         s.number("linear_zone", c.linear_zone);
         s.optional_number("accel_limit", c.accel_limit);
@@ -1036,11 +1067,20 @@ Mission mission_from_json(const nlohmann::json& j) {
         s.number("neighbour_weight", m.consensus.neighbour_weight);
     }
     if (const json* v = f.find("trigger")) {
-        const Fields s(*v, "trigger", {"enabled", "holds", "kappa4", "kappa5"});
-        s.boolean("enabled", m.trigger.enabled);
+        const Fields s(*v, "trigger", {"mode", "holds", "kappa4", "kappa5", "static_threshold"});
+        s.choice("mode", m.trigger.mode, kTriggerModes);
+        s.number("static_threshold", m.trigger.static_threshold);
         s.choice("holds", m.trigger.holds, kHolds);
         s.number("kappa4", m.trigger.kappa4);
         s.number("kappa5", m.trigger.kappa5);
+    }
+    if (const json* v = f.find("do")) {
+        const Fields s(*v, "do", {"bandwidth"});
+        s.number("bandwidth", m.linear_do.bandwidth);
+    }
+    if (const json* v = f.find("eso")) {
+        const Fields s(*v, "eso", {"bandwidth"});
+        s.number("bandwidth", m.eso.bandwidth);
     }
     if (const json* v = f.find("bounds")) {
         const Fields s(*v, "bounds", {"omega"});

@@ -133,6 +133,11 @@ std::unique_ptr<Model> make_model(const Mission& mi) {
     m->controller = {c.rho1, c.rho2, c.rho3, c.rho4, c.beta1, c.beta2, c.beta3, c.beta4, c.b1, c.b2, c.b3, c.b4,
                      c.kappa1, c.kappa2, c.kappa3, c.chi, ob.alpha, ob.beta,
                      PowerShape{c.power_cap.value_or(std::numeric_limits<double>::infinity()), c.linear_zone}};
+    if (c.law == ControlLaw::fsmc) {
+        // The finite-time counterpart: the same surface and reaching law without the
+        // super-linear (fixed-time) terms (docs/baselines.md).
+        m->controller.b2 = m->controller.b4 = m->controller.kappa2 = 0.0;
+    }
     m->trigger = {mi.trigger.kappa4, mi.trigger.kappa5};
     m->noise_std = std::sqrt(mi.channel.measurement_noise_variance);
     return m;
@@ -156,6 +161,9 @@ WorldState make_world(const Model& m) {
     const Eigen::Map<const Eigen::ArrayXd> f0(v0.data(), 5 * n);
     s.f_filtered = f0;
     s.fxtdo = make_fxtdo_state(f0);
+    s.linear_do = make_linear_do_state(mi.linear_do.bandwidth, f0);
+    s.eso = make_eso_state(f0);
+    s.d_hat = Eigen::ArrayXd::Zero(5 * n);
     if (mi.observers.initial_estimate == InitialEstimate::leader_plan) {
         const LeaderState l = leader_state(mi.leader, 0.0);
         s.p_hat = l.p.replicate(1, n);
@@ -237,7 +245,7 @@ bool check_divergence(const Model& m, WorldState& s) {
             if (!std::isfinite(s.p_hat(k, i)) || std::abs(s.p_hat(k, i)) > kMaxPosition)
                 return fail("p_hat", s.p_hat(k, i));
             if (!std::isfinite(s.v_hat(k, i))) return fail("v_hat", s.v_hat(k, i));
-            if (!std::isfinite(s.fxtdo.d_hat(5 * i + k))) return fail("d_hat", s.fxtdo.d_hat(5 * i + k));
+            if (!std::isfinite(s.d_hat(5 * i + k))) return fail("d_hat", s.d_hat(5 * i + k));
             if (!std::isfinite(s.F(k, i))) return fail("F", s.F(k, i));
         }
         if (std::abs(s.eta(3, i)) > kMaxPitch) return fail("theta", s.eta(3, i));
@@ -289,19 +297,32 @@ void step(const Model& m, WorldState& s) {
     // The true lumped disturbance over the previous step: p'' - U with U held over it.
     if (k > 0) s.d_true = (v_true - s.v_prev) / h - s.U_prev;
 
-    // FxTDO (eq. 16) on f = v - E, optionally low-passed (SCENARIO.md section 9).
-    if (k > 0) {
-        w.f = v_meas - s.E;
-        const Eigen::Map<const Eigen::ArrayXd> f_flat(w.f.data(), 5 * n);
-        const double tau = mi.fxtdo.input_filter_tau;
-        if (tau > 0.0) {
-            s.f_filtered += (1.0 - std::exp(-h / tau)) * (f_flat - s.f_filtered);
-            fxtdo_step(m.fxtdo, h, s.f_filtered, s.fxtdo);
-        } else {
-            fxtdo_step(m.fxtdo, h, f_flat, s.fxtdo);
-        }
+    // The disturbance estimate d^_k from the measurement at t_k.
+    const Eigen::Map<const Eigen::ArrayXd> v_flat(v_meas.data(), 5 * n);
+    switch (mi.observers.disturbance) {
+        case DisturbanceObserver::fxtdo:
+            // FxTDO (eq. 16) on f = v - E, optionally low-passed (SCENARIO.md section 9).
+            if (k > 0) {
+                w.f = v_meas - s.E;
+                const Eigen::Map<const Eigen::ArrayXd> f_flat(w.f.data(), 5 * n);
+                const double tau = mi.fxtdo.input_filter_tau;
+                if (tau > 0.0) {
+                    s.f_filtered += (1.0 - std::exp(-h / tau)) * (f_flat - s.f_filtered);
+                    fxtdo_step(m.fxtdo, h, s.f_filtered, s.fxtdo);
+                } else {
+                    fxtdo_step(m.fxtdo, h, f_flat, s.fxtdo);
+                }
+            }
+            s.d_hat = s.fxtdo.d_hat;
+            break;
+        case DisturbanceObserver::linear_do:
+            s.d_hat = linear_do_estimate(mi.linear_do.bandwidth, s.linear_do, v_flat);
+            break;
+        case DisturbanceObserver::eso:
+            s.d_hat = s.eso.z2;
+            break;
     }
-    const Eigen::Map<const Mat5X> d_hat(s.fxtdo.d_hat.data(), 5, n);
+    const Eigen::Map<const Mat5X> d_hat(s.d_hat.data(), 5, n);
 
     // Every link's t = 0 message is usable at t = 0 (SCENARIO.md section 6).
     if (k == 0) {
@@ -435,7 +456,10 @@ void step(const Model& m, WorldState& s) {
         const double stamp = use_mean ? t - (m.T - h) / 2.0 : t;
 
         for (int i = 0; i < n; ++i) {
-            const bool event = k == 0 || !mi.trigger.enabled || is_event(m.trigger, U_s.col(i), s.U_event.col(i));
+            const bool event = k == 0 || mi.trigger.mode == TriggerMode::time ||
+                               (mi.controller.law == ControlLaw::fxetc
+                                    ? is_static_event(mi.trigger.static_threshold, U_s.col(i), s.U_event.col(i))
+                                    : is_event(m.trigger, U_s.col(i), s.U_event.col(i)));
             if (!event) continue;
             r.event[i] = 1;
             s.U_event.col(i) = U_s.col(i);
@@ -490,6 +514,12 @@ void step(const Model& m, WorldState& s) {
     leader_observer_step(m.fxtso, m.observer_links, h, L.U, recv_p, recv_v, s.p_hat, s.v_hat);
     s.F += h * terms.F_dot;
     s.E += h * s.U_applied;
+    const Eigen::Map<const Eigen::ArrayXd> U_flat(s.U_applied.data(), 5 * n);
+    if (mi.observers.disturbance == DisturbanceObserver::linear_do) {
+        linear_do_step(mi.linear_do.bandwidth, h, s.d_hat, U_flat, s.linear_do);
+    } else if (mi.observers.disturbance == DisturbanceObserver::eso) {
+        eso_step(mi.eso.bandwidth, h, v_flat, U_flat, s.eso);
+    }
 
     // Plant: on-board feedback linearisation, then RK4 with tau held over the step.
     // The end of this step is the start of the next: evaluate the expressions once per time.
@@ -573,6 +603,11 @@ std::uint64_t state_hash(const WorldState& s) {
     H.arr(s.f_filtered);
     H.arr(s.fxtdo.f_hat);
     H.arr(s.fxtdo.d_hat);
+    H.arr(s.fxtdo.f_prev);
+    H.arr(s.linear_do.z);
+    H.arr(s.eso.z1);
+    H.arr(s.eso.z2);
+    H.arr(s.d_hat);
     H.links(s.leader_links);
     H.links(s.state_links);
     H.links(s.event_links);

@@ -13,6 +13,7 @@
 #include "control/consensus_controller.hpp"
 #include "control/event_trigger.hpp"
 #include "control/fxtdo.hpp"
+#include "control/linear_observers.hpp"
 #include "control/graph.hpp"
 #include "control/leader_observer.hpp"
 #include "sim/channel.hpp"
@@ -93,6 +94,9 @@ struct WorldState {
     Mat5X E;                       // E' = U (eq. 15)
     Eigen::ArrayXd f_filtered;     // FxTDO input low-pass state (section 9)
     FxtdoState fxtdo;
+    LinearDoState linear_do;       // observers.disturbance = do
+    EsoState eso;                  // observers.disturbance = eso
+    Eigen::ArrayXd d_hat;          // the active disturbance observer's estimate (5 n)
     Mat5X p_hat, v_hat;            // FxTSO
     Mat5X F;                       // sliding-surface integrator (eq. 28)
     Mat5X U_applied;               // acceleration command used over the current step

@@ -225,8 +225,8 @@ TEST(MissionJsonRefuses, WrongType) {
     j["controller"]["kappa1"] = "0.1";
     expect_json_refused(j, "controller.kappa1", "expected a number, got a string");
     json k = literal_json();
-    k["trigger"]["enabled"] = 1;
-    expect_json_refused(k, "trigger.enabled", "expected a boolean");
+    k["trigger"]["mode"] = 1;
+    expect_json_refused(k, "trigger.mode", "expected one of \"event\", \"time\", got a number");
     json l = literal_json();
     l["time"] = json::array();
     expect_json_refused(l, "time", "expected an object, got an array");

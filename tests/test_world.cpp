@@ -311,7 +311,7 @@ TEST(TopologyBNoise, HoldsWithCentimetreErrorsAndSavesAboutHalf) {
 
 TEST(TimeTriggered, EverySampleIsAnEvent) {
     Mission m = paper();
-    m.trigger.enabled = false;
+    m.trigger.mode = TriggerMode::time;
     RunOptions o;
     o.t_end = 100.0;
     const RunResult r = run_mission(m, o);
