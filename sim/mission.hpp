@@ -109,13 +109,15 @@ struct ObserversSpec {
 };
 
 // Linear disturbance observer: d^ = z + l v, z' = -l (d^ + U)  (first order, bandwidth l).
+// Default bandwidths: the smallest of 1, 2, 3, 5, 10, 20 rad/s at which the practical mission
+// survives its disturbances with that observer (docs/baselines.md).
 struct LinearDoSpec {
-    double bandwidth = 1.0;   // l, rad/s
+    double bandwidth = 2.0;   // l, rad/s
 };
 
 // Linear extended state observer with both poles at -omega_o (Gao's bandwidth tuning).
 struct EsoSpec {
-    double bandwidth = 1.0;   // omega_o, rad/s
+    double bandwidth = 5.0;   // omega_o, rad/s
 };
 
 enum class Coupling { paper, local };
