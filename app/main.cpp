@@ -1,8 +1,10 @@
 // shoal: the command line. `run` simulates a mission headless and prints its report, `bounds`
-// prints the theorem bounds, `validate` checks a mission file.
+// prints the theorem bounds, `validate` checks a mission file, `compare` writes the article's
+// Section 4 report.
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "sim/compare.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/run.hpp"
@@ -76,6 +79,36 @@ int cmd_bounds(const std::string& path) {
     return kExitOk;
 }
 
+int cmd_compare(const std::string& missions, const std::string& out, int jobs, std::optional<double> t_end,
+                bool figures) {
+    shoal::CompareOptions options;
+    options.missions_dir = missions;
+    options.out_dir = out;
+    options.jobs = jobs;
+    options.t_end = t_end;
+    options.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    const auto start = std::chrono::steady_clock::now();
+    shoal::CompareResult result = shoal::run_compare(options);
+    if (figures) {
+        // The figures are drawn by matplotlib (Debian's python3-matplotlib) from the runs' CSV.
+        const std::string command =
+            "/usr/bin/python3 '" SHOAL_SOURCE_DIR "/scripts/figures.py' '" + out + "' '" + missions + "'";
+        if (std::system(command.c_str()) != 0) throw std::runtime_error("drawing the figures failed: " + command);
+        for (const auto& f : shoal::figure_files()) result.files.push_back(f);
+    }
+    int missing = 0;
+    for (const auto& f : result.files) {
+        if (!std::filesystem::exists(std::filesystem::path(out) / f)) {
+            std::fprintf(stderr, "shoal: compare did not write %s\n", f.c_str());
+            ++missing;
+        }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("shoal compare: %zu runs, %zu files in %s (%.1f s); read %s/report.md\n", result.runs.size(),
+                result.files.size(), out.c_str(), wall, out.c_str());
+    return missing == 0 ? kExitOk : kExitError;
+}
+
 int cmd_validate(const std::string& path) {
     const shoal::Mission m = shoal::load_mission_file(path);
     std::printf("%s: valid mission '%s' (%zu followers)\n", path.c_str(), m.name.c_str(), m.vehicles.followers.size());
@@ -105,11 +138,24 @@ int main(int argc, char** argv) {
     auto* validate = app.add_subcommand("validate", "check a mission file; exit 2 with the reason if it is refused");
     validate->add_option("mission", mission, "mission file (JSON)")->required();
 
+    std::string missions_dir = SHOAL_SOURCE_DIR "/missions";
+    std::string compare_out = "out/compare";
+    int jobs = 0;
+    bool no_figures = false;
+    auto* compare = app.add_subcommand("compare", "run every shipped variant in parallel and write the Section 4 report");
+    compare->add_option("--missions", missions_dir, "folder with paper.json, variants/, ablation/, sweep/");
+    compare->add_option("--out", compare_out, "report folder");
+    compare->add_option("--jobs", jobs, "parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+    compare->add_option("--t-end", t_end, "stop every run at this simulated time, s (quick checks)")
+        ->check(CLI::PositiveNumber);
+    compare->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) return cmd_run(mission, t_end, out_dir, bench);
         if (*bounds) return cmd_bounds(mission);
         if (*validate) return cmd_validate(mission);
+        if (*compare) return cmd_compare(missions_dir, compare_out, jobs, t_end, !no_figures);
     } catch (const shoal::MissionError& e) {
         std::fprintf(stderr, "shoal: invalid mission: %s\n", e.what());
         return kExitInvalidMission;

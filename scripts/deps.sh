@@ -7,6 +7,7 @@ SHOAL_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libmuparser-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-numpy python3-matplotlib
 )
 
 missing=()

@@ -63,6 +63,7 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
     r.status = s.status;
     if (s.status == RunStatus::diverged) r.divergence = s.divergence.describe(m_);
     r.t_end = s.t;
+    r.sampling_period = m_.T;
     r.settling.fill(0.0);
     r.steady.fill(0.0);
     const bool reached_steady = s.status == RunStatus::finished;

@@ -33,6 +33,7 @@ struct RunMetrics {
     RunStatus status = RunStatus::running;
     std::string divergence;            // describe() when diverged
     double t_end = 0;                  // simulated time reached
+    double sampling_period = 0;        // T
     std::vector<FollowerMetrics> followers;
     std::array<double, kQuantities> settling{};   // worst follower
     std::array<double, kQuantities> steady{};     // worst follower

@@ -149,7 +149,7 @@ struct TriggerSpec {
     TriggerMode mode = TriggerMode::event;
     Holds holds = Holds::control;
     double kappa4 = 0.1, kappa5 = 0.2;
-    double static_threshold = 0.3;   // fxetc: W = |U_c - U_h| - static_threshold
+    double static_threshold = 0.2;   // fxetc: W = |U_c - U_h| - c; default kappa5, the relative part dropped
 };
 
 struct SamplingSpec {

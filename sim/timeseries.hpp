@@ -1,5 +1,6 @@
 // The per-sample time series `shoal run` writes (timeseries.csv): time, the leader, and per
-// follower its true and estimated states, d and d^, the held U, the event flag, e1, e2, s.
+// follower its true and estimated states, d and d^, the applied U, the U of its last event
+// (the staircase the trigger holds or broadcasts), e1, e2, s, and the event flag.
 #pragma once
 
 #include <ostream>

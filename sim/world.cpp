@@ -395,7 +395,11 @@ void step(const Model& m, WorldState& s) {
     const double gamma = mi.consensus.neighbour_weight;
     const Mat5X e1 = calc_consensus_error(m.self_weight, gamma, m.neighbour_links, delta, recv_delta);
     const Mat5X e2 = calc_consensus_error(m.self_weight, gamma, m.neighbour_links, eps, recv_eps);
-    const SurfaceTerms terms = calc_surface_terms(m.controller, e1, e2, s.F);
+    SurfaceTerms terms = calc_surface_terms(m.controller, e1, e2, s.F);
+    const bool fxetc = mi.controller.law == ControlLaw::fxetc;
+    // FxETC: the fixed-time consensus feedback itself, without the integral sliding surface and
+    // its reaching law (docs/baselines.md).
+    if (fxetc) terms.g = terms.F_dot;
     if (k == 0) {
         for (std::size_t l = 0; l < m.event_links.size(); ++l) {
             set_part(s.event_links[l].current, 2, terms.g.col(m.event_links[l].from));
@@ -439,6 +443,7 @@ void step(const Model& m, WorldState& s) {
         r.d_true = s.d_true;
         r.d_hat = d_hat;
         r.U_held = s.U_prev;
+        r.U_event = s.U_event;
         r.e1 = e1;
         r.e2 = e2;
         r.s = terms.s;
@@ -457,7 +462,7 @@ void step(const Model& m, WorldState& s) {
 
         for (int i = 0; i < n; ++i) {
             const bool event = k == 0 || mi.trigger.mode == TriggerMode::time ||
-                               (mi.controller.law == ControlLaw::fxetc
+                               (fxetc
                                     ? is_static_event(mi.trigger.static_threshold, U_s.col(i), s.U_event.col(i))
                                     : is_event(m.trigger, U_s.col(i), s.U_event.col(i)));
             if (!event) continue;
@@ -512,7 +517,7 @@ void step(const Model& m, WorldState& s) {
     s.U_applied = mi.trigger.holds == Holds::broadcast ? U_candidate : s.U_held;
 
     leader_observer_step(m.fxtso, m.observer_links, h, L.U, recv_p, recv_v, s.p_hat, s.v_hat);
-    s.F += h * terms.F_dot;
+    if (!fxetc) s.F += h * terms.F_dot;
     s.E += h * s.U_applied;
     const Eigen::Map<const Eigen::ArrayXd> U_flat(s.U_applied.data(), 5 * n);
     if (mi.observers.disturbance == DisturbanceObserver::linear_do) {

@@ -80,7 +80,7 @@ struct Divergence {
 struct SampleRecord {
     double t = 0;
     LeaderState leader;
-    Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_held, e1, e2, s;
+    Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_held, U_event, e1, e2, s;   // U_event: at the last event
     std::vector<char> event;
 };
 

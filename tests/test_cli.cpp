@@ -175,7 +175,7 @@ TEST(Cli, RunWritesMetricsAndTimeseries) {
         EXPECT_GE(column(name), 0) << "no column " << name << " in: " << line;
     }
     // t, leader p0 and v0 (5 each), per follower 10 blocks of 5 plus the event flag.
-    EXPECT_EQ(header.size(), 1u + 10u + 5u * (10u * 5u + 1u));
+    EXPECT_EQ(header.size(), 1u + 10u + 5u * (11u * 5u + 1u));   // t, leader p0 v0, 11 blocks + event flag
 
     std::vector<long> event_sum(5, 0);
     long rows = 0;
