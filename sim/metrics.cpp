@@ -17,7 +17,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(const Model& m) : m_(m), f_(m.n) {
+MetricsAccumulator::MetricsAccumulator(const Model& m) : m_(&m), f_(m.n) {
     for (auto& p : f_) {
         p.last_violation.fill(-kInf);
         p.steady_sum.fill(0.0);
@@ -26,15 +26,15 @@ MetricsAccumulator::MetricsAccumulator(const Model& m) : m_(m), f_(m.n) {
 }
 
 void MetricsAccumulator::add(const SampleRecord& r) {
-    const auto& mm = m_.mission.metrics;
+    const auto& mm = m_->mission.metrics;
     const std::array<double, kQuantities> tol = {mm.disturbance_tolerance, mm.leader_position_tolerance,
                                                  mm.leader_velocity_tolerance, mm.formation_position_tolerance,
                                                  mm.formation_angle_tolerance};
     const bool in_window = r.t < mm.window_end;
-    const bool in_steady = r.t >= m_.mission.time.end - mm.steady_window;
-    for (int i = 0; i < m_.n; ++i) {
+    const bool in_steady = r.t >= m_->mission.time.end - mm.steady_window;
+    for (int i = 0; i < m_->n; ++i) {
         auto& p = f_[i];
-        const Vec5 offset = Eigen::Map<const Vec5>(m_.mission.vehicles.followers[i].offset.data());
+        const Vec5 offset = Eigen::Map<const Vec5>(m_->mission.vehicles.followers[i].offset.data());
         const Vec5 formation = r.eta.col(i) - offset - r.leader.p;
         std::array<double, kQuantities> q;
         q[kDisturbance] = (r.d_hat.col(i) - r.d_true.col(i)).cwiseAbs().maxCoeff();
@@ -59,18 +59,18 @@ void MetricsAccumulator::add(const SampleRecord& r) {
 
 RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
     RunMetrics r;
-    r.mission = m_.mission.name;
+    r.mission = m_->mission.name;
     r.status = s.status;
-    if (s.status == RunStatus::diverged) r.divergence = s.divergence.describe(m_);
+    if (s.status == RunStatus::diverged) r.divergence = s.divergence.describe(*m_);
     r.t_end = s.t;
-    r.sampling_period = m_.T;
+    r.sampling_period = m_->T;
     r.settling.fill(0.0);
     r.steady.fill(0.0);
     const bool reached_steady = s.status == RunStatus::finished;
-    for (int i = 0; i < m_.n; ++i) {
+    for (int i = 0; i < m_->n; ++i) {
         const auto& p = f_[i];
         FollowerMetrics fm;
-        fm.name = m_.mission.vehicles.followers[i].name;
+        fm.name = m_->mission.vehicles.followers[i].name;
         fm.events = s.events[i];
         fm.samples = s.samples;
         fm.saving_rate = s.samples > 0 ? 1.0 - double(fm.events) / double(s.samples) : 0.0;
@@ -85,7 +85,7 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
             } else if (p.last_violation[k] == -kInf) {
                 fm.settling[k] = 0.0;
             } else {
-                fm.settling[k] = p.last_violation[k] + m_.T;
+                fm.settling[k] = p.last_violation[k] + m_->T;
             }
             fm.steady[k] = reached_steady && p.steady_count[k] > 0 ? p.steady_sum[k] / p.steady_count[k] : kNaN;
             r.settling[k] = std::max(r.settling[k], fm.settling[k]);
@@ -93,8 +93,8 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
         }
         r.followers.push_back(fm);
     }
-    r.bounds = calc_mission_bounds(m_.mission);
-    r.warnings = theorem_warnings(m_.mission);
+    r.bounds = calc_mission_bounds(m_->mission);
+    r.warnings = theorem_warnings(m_->mission);
     return r;
 }
 

@@ -44,11 +44,13 @@ struct RunMetrics {
 class MetricsAccumulator {
 public:
     explicit MetricsAccumulator(const Model& m);
+    // A live edit swaps the model (same followers); the sums so far are kept.
+    void rebind(const Model& m) { m_ = &m; }
     void add(const SampleRecord& r);
     RunMetrics finish(const WorldState& s) const;
 
 private:
-    const Model& m_;
+    const Model* m_;
     struct PerFollower {
         std::array<double, kQuantities> last_violation, steady_sum;
         std::array<long, kQuantities> steady_count;

@@ -1,0 +1,467 @@
+#include "sim/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "sim/mission_json.hpp"
+
+namespace shoal {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr long kMaxStepsPerCommand = 10'000'000;   // a single "step" request
+constexpr std::size_t kMaxEventsKept = 100'000;
+constexpr double kMinRtf = 0.1, kMaxRtf = 1000.0;
+constexpr auto kMetricsEvery = std::chrono::milliseconds(250);
+constexpr const char* kAxes[5] = {"x", "y", "z", "theta", "psi"};
+
+// Series of the history buffers: name and width per follower (the leader's is not per follower).
+struct SeriesSpec {
+    const char* name;
+    int width;          // components per follower
+    bool per_follower;
+};
+constexpr SeriesSpec kSeries[] = {
+    {"formation_error", 5, true}, {"velocity_error", 5, true}, {"d", 5, true},     {"d_hat", 5, true},
+    {"p_hat_error", 5, true},     {"v_hat_error", 5, true},    {"p_hat", 5, true}, {"U", 5, true},
+    {"U_event", 5, true},         {"e1", 5, true},             {"s", 5, true},     {"events", 1, true},
+    {"leader", 5, false},
+};
+
+int series_width(const SeriesSpec& s, int n) { return s.per_follower ? s.width * n : s.width; }
+
+// Moves each link's queue and current message across a topology edit; links that are new start
+// empty (they pull nowhere until their first message arrives).
+template <int N>
+std::vector<LinkState<N>> remap_links(const std::vector<LinkModel>& old_models, std::vector<LinkState<N>>& old_states,
+                                      const std::vector<LinkModel>& new_models) {
+    std::map<std::pair<int, int>, std::size_t> index;
+    for (std::size_t k = 0; k < old_models.size(); ++k) index[{old_models[k].from, old_models[k].to}] = k;
+    std::vector<LinkState<N>> out(new_models.size());
+    for (std::size_t k = 0; k < new_models.size(); ++k) {
+        const auto it = index.find({new_models[k].from, new_models[k].to});
+        if (it != index.end()) out[k] = std::move(old_states[it->second]);
+    }
+    return out;
+}
+
+CommandResult refused(int status, std::string path, std::string message, std::uint64_t revision) {
+    return CommandResult{false, status, std::move(path), std::move(message), revision};
+}
+
+}  // namespace
+
+void Pacer::reset(double sim_time, Clock::time_point wall) {
+    sim_origin_ = sim_time;
+    wall_origin_ = wall;
+}
+
+void Pacer::set_rtf(double rtf, double sim_time, Clock::time_point wall) {
+    rtf_ = rtf;
+    reset(sim_time, wall);
+}
+
+long Pacer::steps_due(double sim_time, double h, Clock::time_point wall, long max_steps) const {
+    if (rtf_ <= 0.0) return max_steps;
+    const double elapsed = std::chrono::duration<double>(wall - wall_origin_).count();
+    const double target = sim_origin_ + rtf_ * elapsed;
+    const double due = std::floor((target - sim_time) / h + 1e-9);
+    if (due <= 0.0) return 0;
+    return due > double(max_steps) ? max_steps : static_cast<long>(due);
+}
+
+const std::vector<std::string>& Runner::series_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> v;
+        for (const auto& s : kSeries) v.emplace_back(s.name);
+        return v;
+    }();
+    return names;
+}
+
+Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options) {
+    validate_mission(mission);
+    mission_ = mission;
+    paused_ = options.start_paused;
+    pacer_.set_rtf(options.rtf, 0.0, Clock::now());
+    load(mission, false);
+    publish();
+    thread_ = std::thread([this] { loop(); });
+}
+
+Runner::~Runner() {
+    {
+        const std::lock_guard<std::mutex> lock(queue_mutex_);
+        stop_ = true;
+    }
+    queue_cv_.notify_all();
+    thread_.join();
+    // Commands still queued are answered, so no caller waits forever.
+    for (auto& p : queue_) p.done.set_value(refused(503, "", "the runner stopped", revision_));
+}
+
+std::future<CommandResult> Runner::submit(Command c) {
+    Pending p{std::move(c), {}};
+    auto future = p.done.get_future();
+    {
+        const std::lock_guard<std::mutex> lock(queue_mutex_);
+        if (stop_) {
+            p.done.set_value(refused(503, "", "the runner stopped", revision()));
+            return future;
+        }
+        queue_.push_back(std::move(p));
+    }
+    queue_cv_.notify_all();
+    return future;
+}
+
+std::shared_ptr<const Snapshot> Runner::snapshot() const {
+    const std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    return snapshot_;
+}
+
+std::shared_ptr<const Snapshot> Runner::wait_snapshot(std::uint64_t sequence, std::chrono::milliseconds timeout) const {
+    std::unique_lock<std::mutex> lock(snapshot_mutex_);
+    snapshot_cv_.wait_for(lock, timeout, [&] { return snapshot_->sequence > sequence; });
+    return snapshot_;
+}
+
+Mission Runner::mission() const {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    return mission_;
+}
+
+std::uint64_t Runner::revision() const {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    return revision_;
+}
+
+std::vector<std::string> Runner::columns(const std::string& series) const {
+    std::vector<std::string> names;
+    {
+        const std::lock_guard<std::mutex> lock(history_mutex_);
+        names = history_names_;
+    }
+    for (const auto& s : kSeries) {
+        if (series != s.name) continue;
+        std::vector<std::string> cols;
+        if (!s.per_follower) {
+            for (int k = 0; k < s.width; ++k) cols.push_back(std::string(s.name) + "_" + kAxes[k]);
+            return cols;
+        }
+        for (const auto& f : names) {
+            if (s.width == 1) {
+                cols.push_back(f);
+                continue;
+            }
+            for (int k = 0; k < s.width; ++k) cols.push_back(f + "_" + kAxes[k]);
+        }
+        return cols;
+    }
+    throw std::out_of_range("unknown series '" + series + "'");
+}
+
+std::vector<HistoryRow> Runner::history(const std::vector<std::string>& series, double since) const {
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    const int n = static_cast<int>(history_names_.size());
+    // Column ranges of the requested series within a stored row.
+    std::vector<std::pair<int, int>> ranges;
+    const std::vector<std::string>& wanted = series.empty() ? series_names() : series;
+    for (const auto& name : wanted) {
+        int offset = 0;
+        bool found = false;
+        for (const auto& s : kSeries) {
+            const int w = series_width(s, n);
+            if (name == s.name) {
+                ranges.emplace_back(offset, w);
+                found = true;
+                break;
+            }
+            offset += w;
+        }
+        if (!found) throw std::out_of_range("unknown series '" + name + "'");
+    }
+    std::vector<HistoryRow> rows;
+    for (const auto& row : history_) {
+        if (!(row.t > since)) continue;
+        HistoryRow out{row.t, {}};
+        for (const auto& [offset, width] : ranges) {
+            out.values.insert(out.values.end(), row.values.begin() + offset, row.values.begin() + offset + width);
+        }
+        rows.push_back(std::move(out));
+    }
+    return rows;
+}
+
+std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t limit) const {
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    std::vector<TriggerEvent> out;
+    for (const auto& e : events_) {
+        if (e.seq > after && out.size() < limit) out.push_back(e);
+    }
+    return out;
+}
+
+Mission Runner::apply_merge_patch(const Mission& base, const nlohmann::json& patch) {
+    nlohmann::json j = mission_to_json(base);
+    j.merge_patch(patch);
+    return mission_from_json(j);
+}
+
+void Runner::load(const Mission& m, bool keep_world) {
+    auto model = make_model(m);
+    if (!keep_world) {
+        world_ = make_world(*model);
+        metrics_ = std::make_unique<MetricsAccumulator>(*model);
+        const std::lock_guard<std::mutex> lock(history_mutex_);
+        history_.clear();
+        events_.clear();
+        history_names_.clear();
+        for (const auto& f : m.vehicles.followers) history_names_.push_back(f.name);
+    } else {
+        world_.leader_links = remap_links(model_->leader_links, world_.leader_links, model->leader_links);
+        world_.state_links = remap_links(model_->state_links, world_.state_links, model->state_links);
+        world_.event_links = remap_links(model_->event_links, world_.event_links, model->event_links);
+        // A switched or retuned linear observer continues from the current estimate.
+        const Mission& old = model_->mission;
+        const int n = model->n;
+        Mat5X v(5, n);
+        for (int i = 0; i < n; ++i) v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
+        const Eigen::Map<const Eigen::ArrayXd> v_flat(v.data(), 5 * n);
+        if (m.observers.disturbance != old.observers.disturbance || m.linear_do.bandwidth != old.linear_do.bandwidth) {
+            world_.linear_do.z = world_.d_hat - m.linear_do.bandwidth * v_flat;
+        }
+        if (m.observers.disturbance != old.observers.disturbance) {
+            world_.eso.z1 = v_flat;
+            world_.eso.z2 = world_.d_hat;
+            Mat5X f = v - world_.E;
+            const Eigen::Map<const Eigen::ArrayXd> f_flat(f.data(), 5 * n);
+            world_.fxtdo.f_hat = f_flat;
+            world_.fxtdo.f_prev = f_flat;
+            world_.f_filtered = f_flat;
+            world_.fxtdo.d_hat = world_.d_hat;
+        }
+        if (world_.status == RunStatus::finished && world_.step < model->total_steps) world_.status = RunStatus::running;
+        if (world_.status == RunStatus::running && world_.step >= model->total_steps) world_.status = RunStatus::finished;
+        metrics_->rebind(*model);
+    }
+    model_ = std::move(model);
+    metrics_snapshot_.reset();
+}
+
+CommandResult Runner::apply(Command& c) {
+    const std::uint64_t rev = revision();
+    return std::visit(
+        [&](auto& cmd) -> CommandResult {
+            using T = std::decay_t<decltype(cmd)>;
+            if constexpr (std::is_same_v<T, command::Start>) {
+                paused_ = false;
+                pacer_.reset(world_.t, Clock::now());
+                rate_wall_ = Clock::now();
+                rate_sim_ = world_.t;
+            } else if constexpr (std::is_same_v<T, command::Pause>) {
+                paused_ = true;
+            } else if constexpr (std::is_same_v<T, command::Step>) {
+                if (world_.status != RunStatus::running) {
+                    return refused(409, "", "the run has " + status_name(world_.status) + "; reset it first", rev);
+                }
+                if (cmd.count < 1) return refused(422, "count", "must be at least 1", rev);
+                paused_ = true;
+                const long sps = model_->steps_per_sample;
+                long steps = cmd.count;
+                if (cmd.sample) steps = (sps - world_.step % sps) + (cmd.count - 1) * sps;
+                if (steps > kMaxStepsPerCommand) {
+                    return refused(422, "count", "at most " + std::to_string(kMaxStepsPerCommand) + " steps at once", rev);
+                }
+                advance(steps);
+            } else if constexpr (std::is_same_v<T, command::Reset>) {
+                paused_ = true;
+                load(model_->mission, false);
+            } else if constexpr (std::is_same_v<T, command::Speed>) {
+                if (!(cmd.rtf == 0.0 || (cmd.rtf >= kMinRtf && cmd.rtf <= kMaxRtf))) {
+                    return refused(422, "rtf", "real-time factor must be 0 (as fast as possible) or in [0.1, 1000]", rev);
+                }
+                pacer_.set_rtf(cmd.rtf, world_.t, Clock::now());
+            } else if constexpr (std::is_same_v<T, command::ReplaceMission>) {
+                try {
+                    validate_mission(cmd.mission);
+                    load(cmd.mission, false);
+                } catch (const MissionError& e) {
+                    return refused(422, e.path(), e.reason(), rev);
+                }
+                paused_ = true;
+                const std::lock_guard<std::mutex> lock(mission_mutex_);
+                mission_ = cmd.mission;
+                return CommandResult{true, 200, "", "mission replaced; the world is reset", ++revision_};
+            } else if constexpr (std::is_same_v<T, command::EditMission>) {
+                if (cmd.if_revision && *cmd.if_revision != rev) {
+                    return refused(409, "", "the mission is at revision " + std::to_string(rev) + ", not " +
+                                                std::to_string(*cmd.if_revision), rev);
+                }
+                const Mission& old = model_->mission;
+                if (cmd.mission.vehicles.followers.size() != old.vehicles.followers.size()) {
+                    return refused(422, "vehicles.followers",
+                                   "a live edit keeps the followers; changing their number needs PUT /mission", rev);
+                }
+                for (std::size_t i = 0; i < old.vehicles.followers.size(); ++i) {
+                    if (cmd.mission.vehicles.followers[i].name != old.vehicles.followers[i].name) {
+                        return refused(422, "vehicles.followers[" + std::to_string(i) + "].name",
+                                       "a live edit keeps the followers' names", rev);
+                    }
+                }
+                if (cmd.mission.time.step != old.time.step) {
+                    return refused(422, "time.step", "the integration step changes only with PUT /mission", rev);
+                }
+                if (cmd.mission.sampling.period != old.sampling.period) {
+                    return refused(422, "sampling.period", "the sampling period changes only with PUT /mission", rev);
+                }
+                try {
+                    validate_mission(cmd.mission);
+                    load(cmd.mission, true);
+                } catch (const MissionError& e) {
+                    return refused(422, e.path(), e.reason(), rev);
+                }
+                const std::lock_guard<std::mutex> lock(mission_mutex_);
+                mission_ = cmd.mission;
+                return CommandResult{true, 200, "", "applied between two steps", ++revision_};
+            }
+            return CommandResult{true, 200, "", "", rev};
+        },
+        c);
+}
+
+void Runner::advance(long steps) {
+    for (long k = 0; k < steps && world_.status == RunStatus::running; ++k) {
+        step(*model_, world_);
+        if (world_.sampled) record_sample();
+    }
+}
+
+void Runner::record_sample() {
+    const SampleRecord& r = world_.sample;
+    metrics_->add(r);
+    const int n = model_->n;
+    HistoryRow row;
+    row.t = r.t;
+    row.values.reserve(std::size(kSeries) * 5 * n);
+    auto put = [&](const Mat5X& x) { row.values.insert(row.values.end(), x.data(), x.data() + x.size()); };
+    const Mat5X p0 = r.leader.p.replicate(1, n), v0 = r.leader.v.replicate(1, n);
+    put(r.eta - model_->offsets - p0);
+    put(r.v - v0);
+    put(r.d_true);
+    put(r.d_hat);
+    put(r.p_hat - p0);
+    put(r.v_hat - v0);
+    put(r.p_hat);
+    put(r.U_held);
+    put(r.U_event);
+    put(r.e1);
+    put(r.s);
+    for (int i = 0; i < n; ++i) row.values.push_back(r.event[i]);
+    row.values.insert(row.values.end(), r.leader.p.data(), r.leader.p.data() + 5);
+
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    history_.push_back(std::move(row));
+    while (history_.size() > options_.history_length) history_.pop_front();
+    for (int i = 0; i < n; ++i) {
+        if (!r.event[i]) continue;
+        events_.push_back({++event_seq_, r.t, i});
+        if (events_.size() > kMaxEventsKept) events_.pop_front();
+    }
+}
+
+void Runner::publish() {
+    const auto now = Clock::now();
+    if (!metrics_snapshot_ || paused_ || world_.status != RunStatus::running || now - last_metrics_ >= kMetricsEvery) {
+        metrics_snapshot_ = std::make_shared<const RunMetrics>(metrics_->finish(world_));
+        last_metrics_ = now;
+    }
+    const double wall = std::chrono::duration<double>(now - rate_wall_).count();
+    if (paused_ || world_.status != RunStatus::running) {
+        measured_rtf_ = 0.0;
+    } else if (wall >= 1.0) {
+        measured_rtf_ = (world_.t - rate_sim_) / wall;
+        rate_wall_ = now;
+        rate_sim_ = world_.t;
+    }
+    auto s = std::make_shared<Snapshot>();
+    const int n = model_->n;
+    s->revision = revision();
+    s->mission_name = model_->mission.name;
+    s->t = world_.t;
+    s->step = world_.step;
+    s->status = world_.status;
+    if (world_.status == RunStatus::diverged) s->divergence = world_.divergence.describe(*model_);
+    s->paused = paused_;
+    s->rtf = pacer_.rtf();
+    s->measured_rtf = measured_rtf_;
+    for (const auto& f : model_->mission.vehicles.followers) s->names.push_back(f.name);
+    s->leader = leader_state(model_->mission.leader, world_.t);
+    s->eta = world_.eta;
+    s->v.resize(5, n);
+    for (int i = 0; i < n; ++i) s->v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
+    s->p_hat = world_.p_hat;
+    s->v_hat = world_.v_hat;
+    s->d_hat = Eigen::Map<const Mat5X>(world_.d_hat.data(), 5, n);
+    s->d_true = world_.d_true;
+    s->U = world_.U_applied;
+    s->U_event = world_.U_event;
+    s->formation_error = world_.eta - model_->offsets - s->leader.p.replicate(1, n);
+    s->events = world_.events;
+    s->samples = world_.samples;
+    s->metrics = metrics_snapshot_;
+    {
+        const std::lock_guard<std::mutex> lock(snapshot_mutex_);
+        s->sequence = ++sequence_;
+        snapshot_ = std::move(s);
+    }
+    snapshot_cv_.notify_all();
+}
+
+void Runner::loop() {
+    for (;;) {
+        std::deque<Pending> batch;
+        {
+            std::unique_lock<std::mutex> lock(queue_mutex_);
+            const bool running = !paused_ && world_.status == RunStatus::running;
+            if (!running) {
+                queue_cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+            } else if (queue_.empty() && pacer_.rtf() > 0.0 &&
+                       pacer_.steps_due(world_.t, model_->h, Clock::now(), 1) == 0) {
+                // Paced and ahead of the wall clock: sleep until the next step is due, or a command.
+                const auto wait = std::chrono::duration<double>(model_->h / pacer_.rtf());
+                queue_cv_.wait_for(lock, std::chrono::duration_cast<std::chrono::microseconds>(wait));
+            }
+            if (stop_) return;
+            batch.swap(queue_);
+        }
+        // Results go out after the snapshot that shows them, so a caller's next read sees its edit.
+        std::vector<CommandResult> results;
+        for (auto& p : batch) results.push_back(apply(p.command));
+        if (!batch.empty()) publish();
+        for (std::size_t k = 0; k < batch.size(); ++k) batch[k].done.set_value(std::move(results[k]));
+
+        if (paused_ || world_.status != RunStatus::running) continue;
+        const long chunk = std::max(1L, options_.publish_every);
+        const auto now = Clock::now();
+        long due = pacer_.steps_due(world_.t, model_->h, now, 100 * chunk);
+        if (pacer_.rtf() > 0.0 && due == 100 * chunk) {
+            pacer_.reset(world_.t, now);   // fell far behind (a loaded machine): drop the backlog
+        }
+        if (due == 0) continue;
+        while (due > 0 && world_.status == RunStatus::running) {
+            const long n = std::min(due, chunk);
+            advance(n);
+            due -= n;
+            publish();
+            const std::lock_guard<std::mutex> lock(queue_mutex_);
+            if (!queue_.empty() || stop_) break;   // commands go between two steps, promptly
+        }
+    }
+}
+
+}  // namespace shoal

@@ -1,0 +1,199 @@
+// The live simulation: one thread owns the world and steps it, paced (a real-time factor) or
+// as fast as possible; readers get immutable snapshots (a pointer swap, never a lock on the
+// world); edits and controls arrive as commands, applied between two steps, all-or-nothing.
+// Borrowed from MuJoCo's `simulate` (physics thread, published state, pacing apart).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/metrics.hpp"
+#include "sim/mission.hpp"
+#include "sim/world.hpp"
+
+namespace shoal {
+
+// Real-time pacing, apart from the physics: how many steps are due after `wall` seconds of
+// running at real-time factor `rtf` (0 = as fast as possible: no limit).
+class Pacer {
+public:
+    void reset(double sim_time, std::chrono::steady_clock::time_point wall);
+    void set_rtf(double rtf, double sim_time, std::chrono::steady_clock::time_point wall);
+    double rtf() const { return rtf_; }
+    // Steps due so that simulated time keeps up with rtf x wall time (capped at max_steps).
+    long steps_due(double sim_time, double h, std::chrono::steady_clock::time_point wall, long max_steps) const;
+
+private:
+    double rtf_ = 1.0;
+    double sim_origin_ = 0.0;
+    std::chrono::steady_clock::time_point wall_origin_{};
+};
+
+// What every reader sees; never changes once published.
+struct Snapshot {
+    std::uint64_t revision = 0;     // mission revision: bumps at every accepted edit
+    std::uint64_t sequence = 0;     // bumps at every publish
+    std::string mission_name;
+    double t = 0;
+    long step = 0;
+    RunStatus status = RunStatus::running;
+    std::string divergence;
+    bool paused = true;
+    double rtf = 1.0;               // requested real-time factor; 0 = as fast as possible
+    double measured_rtf = 0;        // simulated / wall seconds over the last second
+    std::vector<std::string> names;
+    LeaderState leader;
+    Mat5X eta, v, p_hat, v_hat, d_hat, d_true, U, U_event, formation_error;
+    std::vector<long> events;
+    long samples = 0;
+    std::shared_ptr<const RunMetrics> metrics;   // the run's report so far
+};
+
+// A trigger event, for the event stream.
+struct TriggerEvent {
+    std::uint64_t seq = 0;
+    double t = 0;
+    int follower = 0;
+};
+
+// One sample of the plotted series, kept in bounded ring buffers.
+struct HistoryRow {
+    double t = 0;
+    std::vector<double> values;     // laid out as History::columns()
+};
+
+struct RunnerOptions {
+    std::size_t history_length = 4000;      // samples kept (4000 x T = 2000 s at T = 0.5)
+    long publish_every = 10;                // steps between snapshots when running fast
+    double rtf = 1.0;
+    bool start_paused = true;
+};
+
+// The result of a command: ok, or the reason (with the JSON path for mission edits).
+struct CommandResult {
+    bool ok = true;
+    int status = 200;                // HTTP-like: 200, 404, 409, 422
+    std::string path;                // JSON path of the offending field, when any
+    std::string message;
+    std::uint64_t revision = 0;      // mission revision after the command
+};
+
+namespace command {
+struct Start {};
+struct Pause {};
+struct Step {
+    bool sample = false;   // false: one integration step; true: up to the next sample
+    long count = 1;
+};
+struct Reset {};
+struct Speed {
+    double rtf = 1.0;      // 0: as fast as possible
+};
+struct ReplaceMission {    // new mission, world reset
+    Mission mission;
+};
+struct EditMission {       // live edit: validated, applied between two steps, world kept
+    Mission mission;
+    std::optional<std::uint64_t> if_revision;   // refuse (409) unless the revision is still this
+};
+}  // namespace command
+
+using Command = std::variant<command::Start, command::Pause, command::Step, command::Reset, command::Speed,
+                             command::ReplaceMission, command::EditMission>;
+
+class Runner {
+public:
+    Runner(const Mission& mission, RunnerOptions options = {});   // throws MissionError
+    ~Runner();
+    Runner(const Runner&) = delete;
+    Runner& operator=(const Runner&) = delete;
+
+    // Applied by the simulation thread between two steps; the future resolves then.
+    std::future<CommandResult> submit(Command c);
+    CommandResult run_command(Command c) { return submit(std::move(c)).get(); }
+
+    std::shared_ptr<const Snapshot> snapshot() const;
+    Mission mission() const;
+    std::uint64_t revision() const;
+
+    // Series names and their column layout in HistoryRow::values.
+    static const std::vector<std::string>& series_names();   // e.g. "formation_error", "d_hat"
+    std::vector<std::string> columns(const std::string& series) const;   // "AUV1_x", ...
+    // Rows with t > since for the named series (all when empty); throws std::out_of_range for an
+    // unknown series name.
+    std::vector<HistoryRow> history(const std::vector<std::string>& series, double since) const;
+
+    // Trigger events with seq > after (at most `limit`), oldest first.
+    std::vector<TriggerEvent> events_since(std::uint64_t after, std::size_t limit = 10000) const;
+
+    // Blocks until a snapshot newer than `sequence` is published or the timeout passes.
+    std::shared_ptr<const Snapshot> wait_snapshot(std::uint64_t sequence, std::chrono::milliseconds timeout) const;
+
+    // Converts a live edit: JSON Merge Patch (RFC 7396) on the mission's JSON, validated.
+    // Throws MissionError with the JSON path.
+    static Mission apply_merge_patch(const Mission& base, const nlohmann::json& patch);
+
+private:
+    struct Pending {
+        Command command;
+        std::promise<CommandResult> done;
+    };
+    void loop();
+    CommandResult apply(Command& c);
+    void load(const Mission& m, bool keep_world);
+    void advance(long steps);
+    void record_sample();
+    void publish();
+
+    RunnerOptions options_;
+    // Owned by the simulation thread (the constructor sets them up before it starts).
+    std::unique_ptr<Model> model_;
+    WorldState world_;
+    std::unique_ptr<MetricsAccumulator> metrics_;
+    Pacer pacer_;
+    bool paused_ = true;
+    long step_budget_ = 0;      // single-stepping: steps still to take
+    bool step_to_sample_ = false;
+    double measured_rtf_ = 0;
+    std::chrono::steady_clock::time_point rate_wall_{};
+    double rate_sim_ = 0;
+    std::chrono::steady_clock::time_point last_metrics_{};
+    std::shared_ptr<const RunMetrics> metrics_snapshot_;
+
+    mutable std::mutex mission_mutex_;   // guards mission_ and revision_ for readers
+    Mission mission_;
+    std::uint64_t revision_ = 1;
+
+    mutable std::mutex queue_mutex_;
+    std::condition_variable queue_cv_;
+    std::deque<Pending> queue_;
+    bool stop_ = false;
+
+    mutable std::mutex snapshot_mutex_;  // held only for the pointer swap
+    mutable std::condition_variable snapshot_cv_;
+    std::shared_ptr<const Snapshot> snapshot_;
+    std::uint64_t sequence_ = 0;
+
+    mutable std::mutex history_mutex_;
+    std::deque<HistoryRow> history_;
+    std::vector<std::string> history_names_;   // follower names the columns were laid out for
+    std::deque<TriggerEvent> events_;
+    std::uint64_t event_seq_ = 0;
+
+    std::thread thread_;
+};
+
+}  // namespace shoal

@@ -1,0 +1,215 @@
+// The live runner: pause/step/reset/speed semantics, edits applied between two steps (or not at
+// all), live topology edits, divergence, history and events, and the pacer (issue 4).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "sim/mission_json.hpp"
+#include "sim/runner.hpp"
+
+using namespace shoal;
+using namespace std::chrono_literals;
+
+namespace {
+
+Mission paper() { return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json"); }
+
+RunnerOptions paused_options() {
+    RunnerOptions o;
+    o.start_paused = true;
+    return o;
+}
+
+// Polls snapshots until `done` holds or the timeout passes (the runner works on its own thread).
+template <class Pred>
+std::shared_ptr<const Snapshot> wait_until(const Runner& r, Pred done, std::chrono::milliseconds timeout = 10s) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    auto s = r.snapshot();
+    while (!done(*s) && std::chrono::steady_clock::now() < end) s = r.wait_snapshot(s->sequence, 50ms);
+    return s;
+}
+
+}  // namespace
+
+TEST(Pacer, StepsDueFollowTheRealTimeFactor) {
+    Pacer p;
+    const auto t0 = std::chrono::steady_clock::now();
+    p.set_rtf(2.0, 10.0, t0);
+    EXPECT_EQ(p.steps_due(10.0, 0.01, t0, 1000), 0);
+    EXPECT_EQ(p.steps_due(10.0, 0.01, t0 + 100ms, 1000), 20);   // 0.1 s wall x 2 = 0.2 s = 20 steps
+    EXPECT_EQ(p.steps_due(10.1, 0.01, t0 + 100ms, 1000), 10);   // half of it already simulated
+    EXPECT_EQ(p.steps_due(10.3, 0.01, t0 + 100ms, 1000), 0);    // ahead of the clock: wait
+    EXPECT_EQ(p.steps_due(10.0, 0.01, t0 + 100s, 1000), 1000);  // capped
+    p.set_rtf(0.0, 10.0, t0);
+    EXPECT_EQ(p.steps_due(10.0, 0.01, t0, 77), 77);             // as fast as possible
+}
+
+TEST(Runner, StartsPausedAndSingleSteps) {
+    Runner r(paper(), paused_options());
+    auto s = r.snapshot();
+    EXPECT_TRUE(s->paused);
+    EXPECT_EQ(s->step, 0);
+    std::this_thread::sleep_for(50ms);
+    EXPECT_EQ(r.snapshot()->step, 0) << "a paused runner must not step";
+
+    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok);
+    EXPECT_EQ(r.snapshot()->step, 1);
+    EXPECT_NEAR(r.snapshot()->t, 0.01, 1e-12);
+    ASSERT_TRUE(r.run_command(command::Step{true, 1}).ok);   // to the next sample: t = 0.5
+    EXPECT_EQ(r.snapshot()->step, 50);
+    ASSERT_TRUE(r.run_command(command::Step{true, 2}).ok);   // two more sampling periods
+    EXPECT_EQ(r.snapshot()->step, 150);
+    EXPECT_EQ(r.snapshot()->samples, 3);   // t = 0, 0.5, 1.0 logged (t = 1.5 is the next step's)
+    EXPECT_FALSE(r.run_command(command::Step{false, 0}).ok);
+}
+
+TEST(Runner, StartPauseResetAndSpeed) {
+    Runner r(paper(), paused_options());
+    ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok);   // as fast as possible
+    ASSERT_TRUE(r.run_command(command::Start{}).ok);
+    auto s = wait_until(r, [](const Snapshot& x) { return x.t > 20.0; });
+    EXPECT_GT(s->t, 20.0);
+    EXPECT_FALSE(s->paused);
+    ASSERT_TRUE(r.run_command(command::Pause{}).ok);
+    const double t_paused = r.snapshot()->t;
+    std::this_thread::sleep_for(50ms);
+    EXPECT_EQ(r.snapshot()->t, t_paused);
+    EXPECT_TRUE(r.snapshot()->paused);
+
+    ASSERT_TRUE(r.run_command(command::Reset{}).ok);
+    EXPECT_EQ(r.snapshot()->step, 0);
+    EXPECT_TRUE(r.history({}, -1.0).empty());
+
+    const CommandResult bad = r.run_command(command::Speed{0.05});
+    EXPECT_FALSE(bad.ok);
+    EXPECT_EQ(bad.status, 422);
+    EXPECT_EQ(bad.path, "rtf");
+    EXPECT_TRUE(r.run_command(command::Speed{10.0}).ok);
+    EXPECT_EQ(r.snapshot()->rtf, 10.0);
+}
+
+TEST(Runner, PacedRunKeepsNearItsRealTimeFactor) {
+    Runner r(paper(), paused_options());
+    ASSERT_TRUE(r.run_command(command::Speed{20.0}).ok);
+    ASSERT_TRUE(r.run_command(command::Start{}).ok);
+    std::this_thread::sleep_for(300ms);
+    const double t = r.snapshot()->t;
+    // 0.3 s at 20x is 6 s simulated; a shared machine may lag, but pacing must never run ahead
+    // (0.5 s of wall time covers the sleep's overshoot and the commands' own latency).
+    EXPECT_LE(t, 20.0 * 0.5);
+    EXPECT_GT(t, 0.0);
+}
+
+TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
+    Runner r(paper(), paused_options());
+    ASSERT_TRUE(r.run_command(command::Step{true, 4}).ok);
+    const auto before = r.snapshot();
+    const std::uint64_t rev = before->revision;
+
+    Mission m = r.mission();
+    m.vehicles.followers[2].offset = {-30, 0, 0, 0, 0};
+    const CommandResult ok = r.run_command(command::EditMission{m, rev});
+    ASSERT_TRUE(ok.ok) << ok.message;
+    EXPECT_EQ(ok.revision, rev + 1);
+    const auto after = r.snapshot();
+    EXPECT_EQ(after->revision, rev + 1);
+    EXPECT_EQ(after->step, before->step) << "an edit does not step the world";
+    // The formation error is measured against the new slot: x error shifts by the 5 m change.
+    EXPECT_NEAR(after->formation_error(0, 2) - before->formation_error(0, 2), 5.0, 1e-9);
+    EXPECT_EQ(r.mission().vehicles.followers[2].offset[0], -30.0);
+
+    // A stale revision is refused (409) and changes nothing.
+    const CommandResult stale = r.run_command(command::EditMission{m, rev});
+    EXPECT_FALSE(stale.ok);
+    EXPECT_EQ(stale.status, 409);
+
+    // An unreachable follower is refused with its name, and nothing changes.
+    Mission bad = r.mission();
+    bad.topology.leader = {0, 0, 0, 0, 0};
+    const CommandResult refused = r.run_command(command::EditMission{bad, std::nullopt});
+    EXPECT_FALSE(refused.ok);
+    EXPECT_EQ(refused.status, 422);
+    EXPECT_EQ(refused.path, "topology");
+    EXPECT_NE(refused.message.find("AUV1"), std::string::npos) << refused.message;
+    EXPECT_EQ(r.revision(), rev + 1);
+    EXPECT_EQ(mission_to_json(r.mission()), mission_to_json(m));
+
+    // The number of followers and the step size change only with a reset.
+    Mission fewer = r.mission();
+    fewer.vehicles.followers.pop_back();
+    EXPECT_EQ(r.run_command(command::EditMission{fewer, std::nullopt}).path, "vehicles.followers");
+    Mission finer = r.mission();
+    finer.time.step = 0.005;
+    EXPECT_EQ(r.run_command(command::EditMission{finer, std::nullopt}).path, "time.step");
+}
+
+TEST(Runner, MergePatchIsValidatedWithItsPath) {
+    const Mission base = paper();
+    const Mission m = Runner::apply_merge_patch(base, {{"controller", {{"kappa1", 0.2}}}});
+    EXPECT_EQ(m.controller.kappa1, 0.2);
+    EXPECT_EQ(m.controller.kappa2, base.controller.kappa2);
+    try {
+        Runner::apply_merge_patch(base, {{"controller", {{"kappa1", -1}}}});
+        FAIL() << "a negative gain must be refused";
+    } catch (const MissionError& e) {
+        EXPECT_EQ(e.path(), "controller.kappa1");
+    }
+}
+
+// A live topology edit that keeps every follower reachable keeps the formation converging.
+TEST(Runner, LiveTopologyEditKeepsTheFormationConverging) {
+    Runner r(paper(), paused_options());
+    ASSERT_TRUE(r.run_command(command::Step{true, 120}).ok);   // 60 s: converged
+    Mission m = r.mission();
+    // Drop the ring link 4-5 both ways and let the leader talk to 3 as well.
+    m.topology.adjacency[3][4] = m.topology.adjacency[4][3] = 0;
+    m.topology.leader[2] = 1;
+    ASSERT_TRUE(r.run_command(command::EditMission{m, std::nullopt}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{true, 240}).ok);   // 120 s more
+    const auto s = r.snapshot();
+    EXPECT_EQ(s->status, RunStatus::running);
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_LT(s->formation_error.col(i).head<3>().cwiseAbs().maxCoeff(), 0.2) << s->names[i];
+    }
+}
+
+TEST(Runner, DivergenceStopsTheRunnerAndKeepsItUp) {
+    Runner r(load_mission_file(SHOAL_SOURCE_DIR "/missions/paper-literal.json"), paused_options());
+    ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok);
+    ASSERT_TRUE(r.run_command(command::Start{}).ok);
+    const auto s = wait_until(r, [](const Snapshot& x) { return x.status != RunStatus::running; });
+    EXPECT_EQ(s->status, RunStatus::diverged);
+    EXPECT_NE(s->divergence.find("AUV"), std::string::npos);
+    EXPECT_LT(s->t, 1.0);
+    const CommandResult step = r.run_command(command::Step{false, 1});
+    EXPECT_FALSE(step.ok);
+    EXPECT_EQ(step.status, 409);
+    ASSERT_TRUE(r.run_command(command::Reset{}).ok);   // and it can start over
+    EXPECT_EQ(r.snapshot()->status, RunStatus::running);
+    EXPECT_EQ(r.snapshot()->t, 0.0);
+}
+
+TEST(Runner, HistoryAndEventsAreBoundedAndOrdered) {
+    RunnerOptions o = paused_options();
+    o.history_length = 30;
+    Runner r(paper(), o);
+    ASSERT_TRUE(r.run_command(command::Step{true, 100}).ok);   // 100 samples
+    const auto rows = r.history({"formation_error", "events"}, -1.0);
+    ASSERT_EQ(rows.size(), 30u);
+    EXPECT_EQ(rows.front().values.size(), 5u * 5u + 5u);
+    for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_GT(rows[k].t, rows[k - 1].t);
+    EXPECT_EQ(r.columns("formation_error").front(), "AUV1_x");
+    EXPECT_EQ(r.columns("events").size(), 5u);
+    EXPECT_EQ(r.history({"formation_error"}, rows.back().t).size(), 0u);
+    EXPECT_THROW(r.history({"no_such_series"}, 0.0), std::out_of_range);
+
+    const auto events = r.events_since(0);
+    ASSERT_FALSE(events.empty());
+    long total = 0;
+    for (long e : r.snapshot()->events) total += e;
+    EXPECT_EQ(static_cast<long>(events.size()), total);   // every trigger event, in order
+    for (std::size_t k = 1; k < events.size(); ++k) EXPECT_GT(events[k].seq, events[k - 1].seq);
+    EXPECT_TRUE(r.events_since(events.back().seq).empty());
+}
