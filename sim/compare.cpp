@@ -294,7 +294,13 @@ void leader_observer(const Suite& s, Report& r) {
     r.claims.push_back({"The FxTSO rebuilds the leader's state in about 10 s, inside T_e of about 15 s (Theorem 2)",
                         t <= zero->bounds.T_e ? "reproduces" : "does not reproduce",
                         "from zero estimates (the article's start) both tolerances hold from " + seconds(t) +
-                            " against T_e = " + num(zero->bounds.T_e, 1) + " s, with delay prediction on."});
+                            " against T_e = " + num(zero->bounds.T_e, 1) +
+                            " s, with delay prediction on: Theorem 2 ignores the delays, and the observers' "
+                            "consensus over 2-3 s old neighbour estimates rings down slowly even for the followers "
+                            "that hear the leader directly. Started at the leader's plan (`paper`) the estimates "
+                            "hold the tolerance from t = " + seconds(std::max(plan->settling[kLeaderPosition],
+                                                                               plan->settling[kLeaderVelocity])) +
+                            "."});
 }
 
 void formation(const Suite& s, Report& r) {
