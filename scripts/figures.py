@@ -194,6 +194,38 @@ def tradeoff(out, summary):
     save(fig, out, "fig14_tradeoff.png")
 
 
+def topology(out, run, name, title):
+    """The communication graph: an arrow j -> i where follower i hears j (a_ij > 0), 0 = leader."""
+    adjacency = run.mission["topology"]["adjacency"]
+    leader = run.mission["topology"]["leader"]
+    n = len(run.followers)
+    angles = np.pi / 2 - 2 * np.pi * (np.arange(n) + 0.5) / n
+    pos = {i + 1: (np.cos(a), np.sin(a) - 0.3) for i, a in enumerate(angles)}
+    pos[0] = (0.0, 1.45)
+    fig, ax = plt.subplots(figsize=(5, 5))
+
+    def arrow(j, i, colour):
+        (x0, y0), (x1, y1) = pos[j], pos[i]
+        ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
+                    arrowprops=dict(arrowstyle="-|>", color=colour, lw=1.2, shrinkA=14, shrinkB=14,
+                                    connectionstyle="arc3,rad=0.12"))
+
+    for i in range(n):
+        if leader[i] > 0:
+            arrow(0, i + 1, "black")
+        for j in range(n):
+            if adjacency[i][j] > 0:
+                arrow(j + 1, i + 1, "tab:blue")
+    for k, (x, y) in pos.items():
+        label = "L" if k == 0 else str(k)
+        ax.scatter([x], [y], s=600, color="black" if k == 0 else COLOURS[(k - 1) % len(COLOURS)], zorder=3)
+        ax.text(x, y, label, color="white", ha="center", va="center", fontsize=11, zorder=4)
+    ax.set_title(title)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    save(fig, out, name)
+
+
 def main():
     out = pathlib.Path(sys.argv[1])
     missions = pathlib.Path(sys.argv[2])
@@ -213,10 +245,12 @@ def main():
     error_figure(pair, titles, out, "fig10_velocity_errors.png", "velocity", ["x", "y", "z"], "v - v0", (0, 150))
     error_figure(pair, titles, out, "fig11_angular_velocity_errors.png", "velocity", ["theta", "psi"], "v - v0",
                  (0, 150))
+    topology(out, paper, "fig02_topology_a.png", "Topology A (arrow j -> i: i hears j)")
     control_inputs(out, paper)
     inter_event_intervals(out, paper)
     tradeoff(out, summary)
     b = [run("paper-topology-b-noise"), run("variants/paper-fxetc-topology-b-noise")]
+    topology(out, b[0], "fig15_topology_b.png", "Topology B (arrow j -> i: i hears j)")
     titles = ["proposed, topology B + noise", "FxETC, topology B + noise"]
     error_figure(b, titles, out, "fig16_position_errors_b_noise.png", "position", ["x", "y", "z"], "p - o - p0")
     error_figure(b, titles, out, "fig17_angle_errors_b_noise.png", "position", ["theta", "psi"], "p - p0")

@@ -536,6 +536,7 @@ std::vector<VariantRun> find_variants(const std::string& missions_dir) {
 
 const std::vector<std::string>& figure_files() {
     static const std::vector<std::string> files = {
+        "figures/fig02_topology_a.png",            "figures/fig15_topology_b.png",
         "figures/fig03_disturbance_estimates.png", "figures/fig04_estimation_errors.png",
         "figures/fig05_leader_position_estimate.png", "figures/fig06_leader_velocity_estimate.png",
         "figures/fig07_trajectories.png",          "figures/fig08_position_errors.png",
