@@ -45,10 +45,29 @@ add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
 
+# web/: the HTTP API (cpp-httplib). Debian's libcpp-httplib-dev is a compiled library with a
+# pkg-config file and no CMake package; its Cflags (OpenSSL, zlib, Brotli switches) change the
+# classes' layout, so they must reach every file that includes httplib.h.
+find_package(httplib CONFIG QUIET)
+if(TARGET httplib::httplib)
+  set(SHOAL_HTTPLIB httplib::httplib)
+else()
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  set(SHOAL_HTTPLIB PkgConfig::HTTPLIB)
+endif()
+file(GLOB SHOAL_WEB_SOURCES CONFIGURE_DEPENDS web/*.cpp)
+add_library(shoal_web STATIC ${SHOAL_WEB_SOURCES})
+target_link_libraries(shoal_web PUBLIC shoal_sim ${SHOAL_HTTPLIB})
+target_compile_options(shoal_web PRIVATE ${SHOAL_WARNINGS})
+
+# ui/: the ImGui console and its GLFW window / OSMesa off-screen platforms (ui/CMakeLists.txt).
+add_subdirectory(ui)
+
 # app/: the command line.
 file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(shoal ${SHOAL_APP_SOURCES})
-target_link_libraries(shoal PRIVATE shoal_sim CLI11::CLI11)
+target_link_libraries(shoal PRIVATE shoal_web CLI11::CLI11)
+target_link_libraries(shoal PRIVATE shoal_ui)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
 target_compile_definitions(shoal PRIVATE SHOAL_VERSION="${PROJECT_VERSION}" SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
@@ -59,7 +78,8 @@ if(SHOAL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
-  target_link_libraries(shoal_tests PRIVATE shoal_sim GTest::gtest GTest::gtest_main)
+  target_link_libraries(shoal_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
+  target_link_libraries(shoal_tests PRIVATE shoal_ui)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -67,6 +87,15 @@ if(SHOAL_BUILD_TESTS)
   add_dependencies(shoal_tests shoal)
   include(GoogleTest)
   gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60)
+  # A real GLFW window under a virtual X server: opens, draws 30 frames, closes cleanly.
+  add_test(NAME console_window_xvfb
+           COMMAND xvfb-run -a $<TARGET_FILE:shoal> console ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json --frames 30)
+  set_tests_properties(console_window_xvfb PROPERTIES TIMEOUT 60)
+  # The curl-only operator script of docs/api.md, against a real `shoal serve`.
+  add_test(NAME live_edit_script
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
 endif()
 
 if(SHOAL_BUILD_BENCH)

@@ -1,6 +1,6 @@
 // shoal: the command line. `run` simulates a mission headless and prints its report, `bounds`
 // prints the theorem bounds, `validate` checks a mission file, `compare` writes the article's
-// Section 4 report.
+// Section 4 report, `serve` runs it live behind the HTTP API (app/serve.cpp).
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +12,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/console.hpp"
+#include "app/serve.hpp"
 #include "sim/compare.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
@@ -150,12 +152,35 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     compare->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
 
+    shoal::ServeOptions serve_options;
+    auto* serve = app.add_subcommand("serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
+    serve->add_option("mission", serve_options.mission, "mission file (JSON)")->required();
+    serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")->check(CLI::Range(0, 65535));
+    serve->add_option("--listen", serve_options.listen, "address to listen on; other than loopback needs a token");
+    serve->add_option("--token", serve_options.token, "bearer token every change must carry")->envname("SHOAL_TOKEN");
+    serve->add_option("--rtf", serve_options.rtf, "real-time factor: 0 (as fast as possible) or 0.1..1000")
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+                char* end = nullptr;
+                const double rtf = std::strtod(text.c_str(), &end);
+                const bool ok = end != text.c_str() && *end == '\0' && (rtf == 0.0 || (rtf >= 0.1 && rtf <= 1000.0));
+                return ok ? std::string() : "must be 0 or in [0.1, 1000], got " + text;
+            },
+            "RTF"));
+    serve->add_flag("--paused", serve_options.paused, "start paused (POST /api/v1/control {\"action\":\"start\"})");
+    serve->add_option("--history", serve_options.history, "samples kept for GET /api/v1/history")
+        ->check(CLI::PositiveNumber);
+
+    const shoal::ConsoleCommandLine console_commands(app);   // snapshot, console (app/console.cpp)
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) return cmd_run(mission, t_end, out_dir, bench);
         if (*bounds) return cmd_bounds(mission);
         if (*validate) return cmd_validate(mission);
         if (*compare) return cmd_compare(missions_dir, compare_out, jobs, t_end, !no_figures);
+        if (*serve) return shoal::cmd_serve(serve_options);
+        if (const auto code = console_commands.run()) return *code;
     } catch (const shoal::MissionError& e) {
         std::fprintf(stderr, "shoal: invalid mission: %s\n", e.what());
         return kExitInvalidMission;

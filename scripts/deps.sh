@@ -5,9 +5,10 @@ set -euo pipefail
 
 SHOAL_PACKAGES=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libmuparser-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libmuparser-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib curl
+  libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
 )
 
 missing=()

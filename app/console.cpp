@@ -1,0 +1,197 @@
+#include "app/console.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <imgui.h>
+
+#include "sim/metrics.hpp"
+#include "sim/mission_json.hpp"
+#include "sim/runner.hpp"
+#include "ui/commands.hpp"
+#include "ui/console.hpp"
+#include "ui/platform/offscreen.hpp"
+#include "ui/platform/window.hpp"
+
+namespace shoal {
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr long kMaxStepsPerCommand = 10'000'000;   // Runner's limit for one Step command
+
+struct Size {
+    int width = 1600, height = 900;
+};
+
+CLI::Validator size_validator() {
+    return CLI::Validator(
+        [](const std::string& text) {
+            int w = 0, h = 0;
+            char tail = 0;
+            const bool ok = std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= 200 && h >= 150 &&
+                            w <= 8192 && h <= 8192;
+            return ok ? std::string() : "must be WIDTHxHEIGHT between 200x150 and 8192x8192, got " + text;
+        },
+        "WxH");
+}
+
+Size parse_size(const std::string& text) {
+    Size s;
+    std::sscanf(text.c_str(), "%dx%d", &s.width, &s.height);
+    return s;
+}
+
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+// Steps a paused runner to `seconds` (or until the run diverges or finishes on the way).
+void run_to(Runner& runner, const Mission& mission, double seconds) {
+    long steps = std::lround(seconds / mission.time.step);
+    while (steps > 0 && runner.snapshot()->status == RunStatus::running) {
+        const long chunk = std::min(steps, kMaxStepsPerCommand);
+        const CommandResult r = runner.run_command(command::Step{false, chunk});
+        if (!r.ok) throw std::runtime_error("stepping to t = " + std::to_string(seconds) + " s: " + r.message);
+        steps -= chunk;
+    }
+}
+
+}  // namespace
+
+struct ConsoleCommandLine::Options {
+    CLI::App* snapshot = nullptr;
+    CLI::App* console = nullptr;
+    std::string mission;
+    double at = 0.0;
+    std::string out = "console.png";
+    std::string size = "1600x900";
+    std::string panel;
+    bool bench = false;
+    long frames = 0;
+    bool start = false;
+
+    int snapshot_command() const;
+    int console_command() const;
+};
+
+ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_unique<Options>()) {
+    Options& o = *options_;
+    std::vector<std::string> names;
+    for (const PanelInfo& p : panels()) names.emplace_back(p.name);
+
+    o.snapshot = app.add_subcommand("snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
+    o.snapshot->add_option("mission", o.mission, "mission file (JSON)")->required();
+    o.snapshot->add_option("--at", o.at, "simulated time to run to, s")->check(CLI::NonNegativeNumber);
+    o.snapshot->add_option("--out", o.out, "PNG to write")->capture_default_str();
+    o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator())->capture_default_str();
+    o.snapshot->add_option("--panel", o.panel, "draw this panel alone")->check(CLI::IsMember(names));
+    o.snapshot->add_flag("--bench", o.bench, "time off-screen frames with the mission running (real time) instead");
+    o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")->check(CLI::PositiveNumber);
+
+    o.console = app.add_subcommand("console", "open the mission console in a window (GLFW)");
+    o.console->add_option("mission", o.mission, "mission file (JSON)")->required();
+    o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")->check(size_validator())->capture_default_str();
+    o.console->add_option("--frames", o.frames, "close after this many frames and print the frame times")
+        ->check(CLI::PositiveNumber);
+    o.console->add_flag("--start", o.start, "start the run at once (otherwise it waits, paused, for Start)");
+}
+
+ConsoleCommandLine::~ConsoleCommandLine() = default;
+
+std::optional<int> ConsoleCommandLine::run() const {
+    if (*options_->snapshot) return options_->snapshot_command();
+    if (*options_->console) return options_->console_command();
+    return std::nullopt;
+}
+
+int ConsoleCommandLine::Options::snapshot_command() const {
+    const Mission m = load_mission_file(mission);
+    const Size s = parse_size(size);
+    RunnerOptions runner_options;
+    runner_options.start_paused = true;
+    Runner runner(m, runner_options);
+    run_to(runner, m, at);
+    RunnerCommands commands(runner);
+    ConsoleOptions console_options;
+    console_options.mission_path = mission;
+    console_options.only = find_panel(panel);
+    Console console(runner, commands, console_options);
+
+    if (!bench) {
+        write_png(render_offscreen(console, s.width, s.height), out);
+        const auto snap = runner.snapshot();
+        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", out.c_str(), snap->t, status_name(snap->status).c_str(),
+                    s.width, s.height, panel.empty() ? "" : ", panel ", panel.c_str());
+        return kExitOk;
+    }
+
+    // The console as an operator sees it: the mission running in real time while frames are drawn.
+    OffscreenRenderer renderer(s.width, s.height);
+    for (int k = 0; k < 5; ++k) renderer.frame(console);   // fonts, layout, first history pull
+    runner.run_command(command::Start{});
+    const long count = frames > 0 ? frames : 200;
+    std::vector<double> draw_ms, total_ms;
+    for (long k = 0; k < count; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        renderer.frame(console);
+        const auto t1 = std::chrono::steady_clock::now();
+        renderer.read();   // reading the image back is part of what a frame costs
+        const auto t2 = std::chrono::steady_clock::now();
+        draw_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    }
+    const auto snap = runner.snapshot();
+    double mean = 0;
+    for (const double t : total_ms) mean += t / static_cast<double>(total_ms.size());
+    std::printf("off-screen %dx%d, %ld frames, t = %.1f -> %.1f s simulated\n", s.width, s.height, count, at, snap->t);
+    std::printf("  frame (draw + rasterise + read back): mean %.2f ms, median %.2f ms, p95 %.2f ms\n", mean,
+                percentile(total_ms, 0.5), percentile(total_ms, 0.95));
+    std::printf("  of which up to the read-back:         median %.2f ms, p95 %.2f ms\n", percentile(draw_ms, 0.5),
+                percentile(draw_ms, 0.95));
+    const ImGuiIO& io = ImGui::GetIO();   // the renderer's context, current after its frames
+    std::printf("  last frame: %d vertices, %d indices, %d windows\n", io.MetricsRenderVertices,
+                io.MetricsRenderIndices, io.MetricsRenderWindows);
+    return kExitOk;
+}
+
+int ConsoleCommandLine::Options::console_command() const {
+    const Mission m = load_mission_file(mission);
+    const Size s = parse_size(size);
+    RunnerOptions runner_options;
+    runner_options.start_paused = !start;
+    Runner runner(m, runner_options);
+    RunnerCommands commands(runner);
+    ConsoleOptions console_options;
+    console_options.mission_path = mission;
+    Console console(runner, commands, console_options);
+    WindowOptions window;
+    window.title = "shoal console: " + m.name;
+    window.width = s.width;
+    window.height = s.height;
+    window.max_frames = frames;
+    window.vsync = frames == 0;   // timed runs measure the frame, not the display's refresh
+    try {
+        const WindowStats stats = run_window(console, window);
+        if (frames > 0) {
+            std::printf("window %dx%d, %ld frames: mean %.2f ms, median %.2f ms, p95 %.2f ms per frame\n", s.width,
+                        s.height, stats.frames, stats.mean_ms, stats.p50_ms, stats.p95_ms);
+        }
+    } catch (const NoDisplay& e) {
+        std::fprintf(stderr,
+                     "shoal console: there is no display to open a window on (%s).\n"
+                     "Without one, `shoal snapshot %s --at SECONDS --out console.png` draws the console to a PNG.\n",
+                     e.what(), mission.c_str());
+        return kExitError;
+    }
+    return kExitOk;
+}
+
+}  // namespace shoal

@@ -1,0 +1,22 @@
+// `shoal serve`: the live simulation behind the HTTP API until SIGINT or SIGTERM.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+namespace shoal {
+
+struct ServeOptions {
+    std::string mission;  // mission file
+    std::string listen = "127.0.0.1";
+    int port = 8080;    // 0: any free port (printed)
+    std::string token;  // --token or SHOAL_TOKEN
+    double rtf = 1.0;   // 0: as fast as possible
+    bool paused = false;
+    std::size_t history = 4000;  // samples kept for GET /history
+};
+
+// Returns the exit code; throws MissionError for a refused mission (main turns it into exit 2).
+int cmd_serve(const ServeOptions& options);
+
+}  // namespace shoal

@@ -1,0 +1,465 @@
+// The HTTP API without sockets: Api::handle on plain requests, for every route and every error
+// status (400, 401, 404 route and follower, 405, 409, 413, 415, 422 with its JSON path), the
+// event stream pumped by hand, and the OpenAPI document checked against the route table.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "sim/mission_json.hpp"
+#include "sim/runner.hpp"
+#include "web/api.hpp"
+
+namespace shoal {
+namespace {
+
+using nlohmann::json;
+
+Mission paper() {
+    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json");
+}
+
+ApiRequest request(std::string method, std::string path, std::string body = "",
+                   std::string content_type = "application/json") {
+    ApiRequest r;
+    r.method = std::move(method);
+    r.path = std::move(path);
+    r.body = std::move(body);
+    if (!r.body.empty() && !content_type.empty()) r.headers["Content-Type"] = content_type;
+    return r;
+}
+
+json body_of(const ApiResponse& r) {
+    return json::parse(r.body);
+}
+
+// Checks the error body's shape and its status, type and path (empty: null).
+void expect_error(const ApiResponse& r, int status, const std::string& type,
+                  const std::string& path) {
+    EXPECT_EQ(r.status, status) << r.body;
+    EXPECT_EQ(r.content_type, "application/json");
+    const json e = body_of(r).at("error");
+    EXPECT_EQ(e.at("code"), status);
+    EXPECT_EQ(e.at("type"), type) << r.body;
+    EXPECT_TRUE(e.at("message").is_string());
+    if (path.empty()) {
+        EXPECT_TRUE(e.at("path").is_null()) << r.body;
+    } else {
+        EXPECT_EQ(e.at("path"), path) << r.body;
+    }
+}
+
+class ApiTest : public ::testing::Test {
+  protected:
+    ApiTest() : runner_(paper(), RunnerOptions{}), api_(runner_) {}
+
+    ApiResponse call(const std::string& method, const std::string& path,
+                     const std::string& body = "",
+                     const std::string& content_type = "application/json") {
+        return api_.handle(request(method, path, body, content_type));
+    }
+    ApiResponse control(const json& body) { return call("POST", "/api/v1/control", body.dump()); }
+    json mission() { return body_of(call("GET", "/api/v1/mission")); }
+
+    Runner runner_;
+    Api api_;
+};
+
+TEST_F(ApiTest, GetMissionCarriesItsRevision) {
+    const ApiResponse r = call("GET", "/api/v1/mission");
+    ASSERT_EQ(r.status, 200);
+    EXPECT_EQ(body_of(r).at("name"), "paper");
+    EXPECT_EQ(r.headers.at("ETag"), "\"1\"");
+    EXPECT_EQ(r.headers.at("X-Revision"), "1");
+}
+
+TEST_F(ApiTest, PutMissionReplacesAndResets) {
+    ASSERT_EQ(control({{"action", "step"}, {"count", 5}}).status, 200);
+    json m = mission();
+    m["name"] = "replaced";
+    const ApiResponse r = call("PUT", "/api/v1/mission", m.dump());
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(body_of(r).at("revision"), 2);
+    EXPECT_EQ(r.headers.at("X-Revision"), "2");
+    const json state = body_of(call("GET", "/api/v1/state"));
+    EXPECT_EQ(state.at("mission"), "replaced");
+    EXPECT_EQ(state.at("step"), 0);
+}
+
+TEST_F(ApiTest, PatchMissionIsAMergePatchWithIfMatch) {
+    ApiRequest r = request("PATCH", "/api/v1/mission", R"({"controller": {"kappa1": 0.2}})",
+                           "application/merge-patch+json");
+    r.headers["if-match"] = "\"1\"";  // header names match whatever their case
+    const ApiResponse ok = api_.handle(r);
+    ASSERT_EQ(ok.status, 200) << ok.body;
+    EXPECT_EQ(body_of(ok).at("revision"), 2);
+    EXPECT_DOUBLE_EQ(mission()["controller"]["kappa1"].get<double>(), 0.2);
+    // The same request again is against revision 1, which is gone.
+    expect_error(api_.handle(r), 409, "stale_revision", "If-Match");
+    EXPECT_DOUBLE_EQ(mission()["controller"]["kappa1"].get<double>(), 0.2);
+    // Plain application/json is accepted too, and no If-Match means "whatever the revision".
+    EXPECT_EQ(call("PATCH", "/api/v1/mission", R"({"controller": {"kappa2": 0.3}})").status, 200);
+    EXPECT_EQ(runner_.revision(), 3u);
+}
+
+TEST_F(ApiTest, MalformedJsonIs400) {
+    expect_error(call("PATCH", "/api/v1/mission", "{\"controller\": "), 400, "malformed_json", "");
+    expect_error(call("POST", "/api/v1/control", "", ""), 415, "unsupported_media_type",
+                 "Content-Type");
+    ApiRequest empty = request("POST", "/api/v1/control");
+    empty.headers["Content-Type"] = "application/json";
+    expect_error(api_.handle(empty), 400, "malformed_json", "");
+    ApiRequest bad_match = request("PATCH", "/api/v1/mission", "{}");
+    bad_match.headers["If-Match"] = "yesterday";
+    expect_error(api_.handle(bad_match), 400, "bad_header", "If-Match");
+}
+
+TEST_F(ApiTest, UnknownRouteAndUnknownFollowerAre404) {
+    expect_error(call("GET", "/api/v1/nothing"), 404, "unknown_route", "");
+    expect_error(call("GET", "/api/v2/state"), 404, "unknown_route", "");
+    expect_error(call("PUT", "/api/v1/followers/AUV9/offset", "[0, 0, 0, 0, 0]"), 404,
+                 "unknown_follower", "name");
+    expect_error(call("PUT", "/api/v1/topology/links/6/0"), 404, "unknown_follower", "to");
+    expect_error(call("PUT", "/api/v1/topology/links/1/x"), 404, "unknown_follower", "from");
+    expect_error(call("PUT", "/api/v1/channel/links/0/1", R"({"loss": 0.1})"), 404,
+                 "unknown_follower", "to");
+    EXPECT_EQ(runner_.revision(), 1u);
+}
+
+TEST_F(ApiTest, KnownRouteWrongMethodIs405WithAllow) {
+    const ApiResponse r = call("DELETE", "/api/v1/mission");
+    expect_error(r, 405, "method_not_allowed", "");
+    EXPECT_EQ(r.headers.at("Allow"), "GET, PUT, PATCH, HEAD, OPTIONS");
+    const ApiResponse options = call("OPTIONS", "/api/v1/topology/links/1/0");
+    EXPECT_EQ(options.status, 204);
+    EXPECT_EQ(options.headers.at("Allow"), "PUT, DELETE, OPTIONS");
+    EXPECT_EQ(call("HEAD", "/api/v1/state").status, 200);
+}
+
+TEST_F(ApiTest, BodyOverOneMebibyteIs413) {
+    const std::string big(kMaxBodyBytes + 1, ' ');
+    expect_error(call("PUT", "/api/v1/mission", big), 413, "payload_too_large", "");
+    const std::string padded = std::string(kMaxBodyBytes - 2, ' ') + "{}";
+    EXPECT_NE(call("PATCH", "/api/v1/mission", padded).status, 413);
+}
+
+TEST_F(ApiTest, NonJsonBodyIs415) {
+    expect_error(call("PUT", "/api/v1/mission", "name: x", "text/plain"), 415,
+                 "unsupported_media_type", "Content-Type");
+    expect_error(call("PUT", "/api/v1/channel/delay", "{}", "application/merge-patch+json"), 415,
+                 "unsupported_media_type", "Content-Type");
+    EXPECT_EQ(call("PATCH", "/api/v1/gains", R"({"trigger": {"kappa4": 0.05}})",
+                   "application/json; charset=utf-8")
+                  .status,
+              200);
+}
+
+TEST_F(ApiTest, InvalidMissionIs422WithItsPath) {
+    expect_error(call("PATCH", "/api/v1/mission", R"({"controller": {"kappa1": "high"}})"), 422,
+                 "invalid_mission", "controller.kappa1");
+    json m = mission();
+    m["sampling"]["period"] = -1;
+    expect_error(call("PUT", "/api/v1/mission", m.dump()), 422, "invalid_mission",
+                 "sampling.period");
+    expect_error(call("PUT", "/api/v1/followers/AUV1/offset", "[0, 1, 2]"), 422, "invalid_mission",
+                 "vehicles.followers[0].offset");
+    // Topology A: only followers 1 and 2 hear the leader; without both nobody does.
+    ASSERT_EQ(call("DELETE", "/api/v1/topology/links/1/0").status, 200);
+    const ApiResponse unreachable = call("DELETE", "/api/v1/topology/links/2/0");
+    EXPECT_EQ(unreachable.status, 422) << unreachable.body;
+    EXPECT_EQ(body_of(unreachable)["error"]["path"].get<std::string>().rfind("topology", 0), 0u)
+        << unreachable.body;
+    EXPECT_EQ(runner_.revision(), 2u);
+}
+
+TEST(ApiToken, MutatingRequestsNeedTheBearerToken) {
+    Runner runner(paper(), RunnerOptions{});
+    Api api(runner, ApiOptions{"s3cret"});
+    const std::string patch = R"({"trigger": {"kappa5": 0.25}})";
+    ApiRequest r = request("PATCH", "/api/v1/gains", patch);
+    const ApiResponse missing = api.handle(r);
+    expect_error(missing, 401, "unauthorized", "Authorization");
+    EXPECT_EQ(missing.headers.at("WWW-Authenticate"), "Bearer");
+    r.headers["Authorization"] = "Bearer s3cre";
+    expect_error(api.handle(r), 401, "unauthorized", "Authorization");
+    r.headers["Authorization"] = "Basic s3cret";
+    expect_error(api.handle(r), 401, "unauthorized", "Authorization");
+    r.headers["Authorization"] = "Bearer s3cret";
+    EXPECT_EQ(api.handle(r).status, 200);
+    // Reads need no token.
+    EXPECT_EQ(api.handle(request("GET", "/api/v1/state")).status, 200);
+    ApiRequest control = request("POST", "/api/v1/control", R"({"action": "start"})");
+    expect_error(api.handle(control), 401, "unauthorized", "Authorization");
+}
+
+TEST_F(ApiTest, TopologyLinksAreAddedAndRemoved) {
+    ASSERT_EQ(call("PUT", "/api/v1/topology/links/3/0").status, 200);
+    EXPECT_EQ(mission()["topology"]["leader"][2], 1.0);
+    ASSERT_EQ(call("PUT", "/api/v1/topology/links/1/4", R"({"weight": 0.5})").status, 200);
+    EXPECT_EQ(mission()["topology"]["adjacency"][0][3], 0.5);
+    expect_error(call("PUT", "/api/v1/topology/links/1/4", R"({"weight": 0})"), 422, "invalid_body",
+                 "weight");
+    expect_error(call("PUT", "/api/v1/topology/links/1/4", R"({"weigth": 2})"), 422, "invalid_body",
+                 "weigth");
+    ASSERT_EQ(call("DELETE", "/api/v1/topology/links/1/4").status, 200);
+    EXPECT_EQ(mission()["topology"]["adjacency"][0][3], 0.0);
+    expect_error(call("DELETE", "/api/v1/topology/links/1/4"), 404, "unknown_link", "");
+}
+
+TEST_F(ApiTest, DeletingALinkRemovesItsChannelOverride) {
+    ASSERT_EQ(call("PUT", "/api/v1/channel/links/1/0", R"({"loss": 0.5})").status, 200);
+    ASSERT_EQ(mission()["channel"]["links"].size(), 1u);
+    ASSERT_EQ(call("DELETE", "/api/v1/topology/links/1/0").status, 200);
+    EXPECT_TRUE(mission()["channel"]["links"].empty());
+}
+
+TEST_F(ApiTest, FollowerOffsetTakesAnArrayOrAnObject) {
+    ASSERT_EQ(call("PUT", "/api/v1/followers/AUV2/offset", "[30, 1, 0, 0, 0]").status, 200);
+    EXPECT_EQ(mission()["vehicles"]["followers"][1]["offset"], json({30.0, 1.0, 0.0, 0.0, 0.0}));
+    ASSERT_EQ(
+        call("PUT", "/api/v1/followers/AUV2/offset", R"({"offset": [31, 2, 0, 0, 0]})").status,
+        200);
+    EXPECT_EQ(mission()["vehicles"]["followers"][1]["offset"], json({31.0, 2.0, 0.0, 0.0, 0.0}));
+    expect_error(call("PUT", "/api/v1/followers/AUV2/offset", R"("north")"), 422, "invalid_body",
+                 "offset");
+}
+
+TEST_F(ApiTest, ChannelDelayAndLinkOverrides) {
+    const ApiResponse delay =
+        call("PUT", "/api/v1/channel/delay", R"({"model": "constant", "value": 0.5})");
+    ASSERT_EQ(delay.status, 200) << delay.body;
+    EXPECT_EQ(mission()["channel"]["delay"]["model"], "constant");
+    EXPECT_EQ(mission()["channel"]["delay"]["value"], 0.5);
+    expect_error(call("PUT", "/api/v1/channel/delay", R"({"model": "warp"})"), 422,
+                 "invalid_mission", "channel.delay.model");
+    expect_error(call("PUT", "/api/v1/channel/delay", "[1]"), 422, "invalid_body", "channel.delay");
+
+    const std::string link = R"({"delay": {"model": "constant", "value": 1.5}, "loss": 0.1})";
+    ASSERT_EQ(call("PUT", "/api/v1/channel/links/2/4", link).status, 200);
+    ASSERT_EQ(call("PUT", "/api/v1/channel/links/2/4", R"({"loss": 0.2})").status,
+              200);  // replaces
+    const json links = mission()["channel"]["links"];
+    ASSERT_EQ(links.size(), 1u);
+    EXPECT_EQ(links[0]["to"], 2);
+    EXPECT_EQ(links[0]["from"], 4);
+    EXPECT_EQ(links[0]["loss"], 0.2);
+    EXPECT_TRUE(links[0]["delay"].is_null());
+    // Follower 1 does not hear follower 4 in topology A.
+    expect_error(call("PUT", "/api/v1/channel/links/1/4", R"({"loss": 0.1})"), 422,
+                 "invalid_mission", "channel.links[1]");
+    expect_error(call("PUT", "/api/v1/channel/links/2/4", R"({"loss": 2})"), 422, "invalid_mission",
+                 "channel.links[0].loss");
+    ASSERT_EQ(call("DELETE", "/api/v1/channel/links/2/4").status, 200);
+    EXPECT_TRUE(mission()["channel"]["links"].empty());
+    expect_error(call("DELETE", "/api/v1/channel/links/2/4"), 404, "unknown_override", "");
+}
+
+TEST_F(ApiTest, DisturbanceIsReplaced) {
+    const std::string d =
+        R"({"frame": "body-acceleration", "dofs": {"u": [{"until": null, "expression": "1"}]},
+                              "noise_std": 0.01})";
+    ASSERT_EQ(call("PUT", "/api/v1/disturbance", d).status, 200);
+    const json got = mission()["disturbance"];
+    EXPECT_EQ(got["dofs"]["u"][0]["expression"], "1");
+    EXPECT_TRUE(got["dofs"]["q"].empty());
+    EXPECT_EQ(got["noise_std"], 0.01);
+    expect_error(call("PUT", "/api/v1/disturbance", R"({"dofs": {"u": [{"expression": "1 +"}]}})"),
+                 422, "invalid_mission", "disturbance.dofs.u[0].expression");
+}
+
+TEST_F(ApiTest, GainsPatchIsLimitedToGainSections) {
+    const ApiResponse ok =
+        call("PATCH", "/api/v1/gains", R"({"fxtdo": {"k3": 25}, "trigger": {"kappa4": 0.05}})");
+    ASSERT_EQ(ok.status, 200) << ok.body;
+    EXPECT_EQ(mission()["fxtdo"]["k3"], 25.0);
+    expect_error(call("PATCH", "/api/v1/gains", R"({"time": {"end": 10}})"), 422, "invalid_body",
+                 "time");
+    expect_error(call("PATCH", "/api/v1/gains", "[]"), 422, "invalid_body", "");
+}
+
+TEST_F(ApiTest, StateHasEveryVehicle) {
+    ASSERT_EQ(control({{"action", "step"}, {"unit", "sample"}}).status, 200);
+    const ApiResponse r = call("GET", "/api/v1/state");
+    ASSERT_EQ(r.status, 200);
+    const json s = body_of(r);
+    for (const char* key :
+         {"t", "status", "divergence", "paused", "rtf", "measured_rtf", "revision", "leader"}) {
+        EXPECT_TRUE(s.contains(key)) << key;
+    }
+    EXPECT_DOUBLE_EQ(s["t"].get<double>(), 0.5);
+    EXPECT_EQ(s["leader"]["p"].size(), 5u);
+    ASSERT_EQ(s["vehicles"].size(), 5u);
+    for (const json& v : s["vehicles"]) {
+        for (const char* key :
+             {"eta", "v", "p_hat", "v_hat", "d_hat", "d_true", "U", "U_event", "formation_error"}) {
+            ASSERT_EQ(v.at(key).size(), 5u) << key;
+            EXPECT_TRUE(v[key][0].is_number()) << key;
+        }
+        EXPECT_GE(v.at("events").get<long>(), 0);
+    }
+    EXPECT_EQ(s["vehicles"][0]["name"], "AUV1");
+}
+
+TEST_F(ApiTest, MetricsAndBounds) {
+    ASSERT_EQ(control({{"action", "step"}, {"unit", "sample"}, {"count", 4}}).status, 200);
+    const json metrics = body_of(call("GET", "/api/v1/metrics"));
+    EXPECT_EQ(metrics.at("mission"), "paper");
+    EXPECT_EQ(metrics.at("followers").size(), 5u);
+    EXPECT_EQ(metrics.at("followers")[0].at("samples"), 4);
+    const json bounds = body_of(call("GET", "/api/v1/bounds"));
+    for (const char* key : {"T_d", "T_e", "T_s", "lambda2", "lambda_min"}) {
+        EXPECT_GT(bounds.at(key).get<double>(), 0) << key;
+    }
+    EXPECT_EQ(bounds.at("varpi").size(), 6u);
+    EXPECT_TRUE(bounds.at("warnings").is_array());
+    EXPECT_GT(bounds["T_s"].get<double>(), bounds["T_d"].get<double>());
+}
+
+TEST_F(ApiTest, HistoryAsJsonAndCsv) {
+    ASSERT_EQ(control({{"action", "step"}, {"unit", "sample"}, {"count", 4}}).status, 200);
+    const json all = body_of(call("GET", "/api/v1/history"));
+    EXPECT_EQ(all.at("series").size(), Runner::series_names().size());
+    ASSERT_EQ(all.at("rows").size(), 4u);  // one row per sample
+    const double third = all["rows"][2][0].get<double>();
+
+    ApiRequest r = request("GET", "/api/v1/history");
+    r.query["series"] = "formation_error,events";
+    r.query["since"] = std::to_string(third - 0.01);
+    const json some = body_of(api_.handle(r));
+    ASSERT_EQ(some.at("columns").size(), 1u + 25u + 5u);
+    EXPECT_EQ(some["columns"][0], "t");
+    EXPECT_EQ(some["columns"][1], "AUV1_x");
+    EXPECT_EQ(some["columns"][26], "AUV1");
+    ASSERT_EQ(some.at("rows").size(), 2u);  // the third and the fourth sample
+    EXPECT_DOUBLE_EQ(some["rows"][0][0].get<double>(), third);
+    EXPECT_EQ(some["rows"][0].size(), some["columns"].size());
+
+    r.headers["Accept"] = "text/csv";
+    const ApiResponse csv = api_.handle(r);
+    EXPECT_EQ(csv.content_type, "text/csv");
+    EXPECT_EQ(csv.body.substr(0, 14), "t,AUV1_x,AUV1_");
+    EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 3);
+
+    r.query["series"] = "formation_error,nonsense";
+    expect_error(api_.handle(r), 400, "unknown_series", "series");
+    r.query["series"] = "events";
+    r.query["since"] = "soon";
+    expect_error(api_.handle(r), 400, "bad_query", "since");
+}
+
+TEST_F(ApiTest, ControlActions) {
+    const ApiResponse step = control({{"action", "step"}, {"count", 3}});
+    ASSERT_EQ(step.status, 200) << step.body;
+    EXPECT_EQ(body_of(step).at("step"), 3);
+    EXPECT_EQ(control({{"action", "step"}, {"unit", "sample"}}).status, 200);
+    EXPECT_DOUBLE_EQ(body_of(call("GET", "/api/v1/state"))["t"].get<double>(), 0.5);
+    EXPECT_EQ(control({{"action", "speed"}, {"rtf", 0}}).status, 200);
+    EXPECT_EQ(control({{"action", "speed"}, {"rtf", 50}}).status, 200);
+    EXPECT_EQ(body_of(call("GET", "/api/v1/state"))["rtf"], 50.0);
+    const ApiResponse start = control({{"action", "start"}});
+    ASSERT_EQ(start.status, 200);
+    EXPECT_FALSE(body_of(start).at("paused").get<bool>());
+    EXPECT_TRUE(body_of(control({{"action", "pause"}})).at("paused").get<bool>());
+    EXPECT_EQ(control({{"action", "reset"}}).status, 200);
+    EXPECT_EQ(body_of(call("GET", "/api/v1/state"))["step"], 0);
+
+    expect_error(control({{"action", "speed"}, {"rtf", 5000}}), 422, "invalid_body", "rtf");
+    expect_error(control({{"action", "speed"}, {"rtf", 0.05}}), 422, "invalid_body", "rtf");
+    expect_error(control({{"action", "speed"}}), 422, "invalid_body", "rtf");
+    expect_error(control({{"action", "fly"}}), 422, "invalid_body", "action");
+    expect_error(control({{"count", 2}}), 422, "invalid_body", "action");
+    expect_error(control({{"action", "step"}, {"count", 0}}), 422, "invalid_body", "count");
+    expect_error(control({{"action", "step"}, {"count", 1.5}}), 422, "invalid_body", "count");
+    expect_error(control({{"action", "step"}, {"unit", "hour"}}), 422, "invalid_body", "unit");
+    expect_error(control({{"action", "start"}, {"rtf", 2}}), 422, "invalid_body", "rtf");
+}
+
+// The data lines of the events of `type` in an SSE text, parsed.
+std::vector<json> events_of(const std::string& text, const std::string& type) {
+    std::vector<json> out;
+    const std::string marker = "event: " + type + "\ndata: ";
+    for (std::size_t at = text.find(marker); at != std::string::npos;
+         at = text.find(marker, at + 1)) {
+        const std::size_t start = at + marker.size();
+        out.push_back(json::parse(text.substr(start, text.find('\n', start) - start)));
+    }
+    return out;
+}
+
+TEST_F(ApiTest, EventStreamSendsStateAtTheRateAndEveryTrigger) {
+    ASSERT_EQ(control({{"action", "step"}, {"unit", "sample"}, {"count", 6}}).status, 200);
+    const auto triggers = runner_.events_since(0);
+    ASSERT_FALSE(triggers.empty()) << "the paper mission triggers in its first samples";
+
+    ApiRequest r = request("GET", "/api/v1/events");
+    r.query["rate"] = "50";
+    r.query["after"] = "0";
+    const ApiResponse open = api_.handle(r);
+    ASSERT_EQ(open.status, 200);
+    EXPECT_EQ(open.content_type, "text/event-stream");
+    ASSERT_NE(open.stream, nullptr);
+    std::atomic<bool> stop{false};
+    const auto start = std::chrono::steady_clock::now();
+    const std::string first = open.stream->next(stop), second = open.stream->next(stop);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_GE(elapsed, 0.015);  // the second state waits one period (20 ms)
+    EXPECT_LT(elapsed, 1.0);
+
+    const auto sent = events_of(first, "trigger");
+    ASSERT_EQ(sent.size(), triggers.size());
+    EXPECT_EQ(sent.front().at("seq"), triggers.front().seq);
+    EXPECT_EQ(sent.front().at("follower"), triggers.front().follower + 1);
+    EXPECT_TRUE(sent.front().at("name").get<std::string>().starts_with("AUV"));
+    EXPECT_NE(first.find("id: " + std::to_string(triggers.back().seq) + "\n"), std::string::npos);
+    ASSERT_EQ(events_of(first, "state").size(), 1u);
+    EXPECT_EQ(events_of(first, "state")[0].at("vehicles").size(), 5u);
+    EXPECT_TRUE(events_of(second, "trigger").empty());  // nothing new while paused
+    ASSERT_EQ(events_of(second, "state").size(), 1u);
+
+    stop = true;
+    EXPECT_TRUE(open.stream->next(stop).empty());
+
+    // Without ?after= the stream starts from now: no old triggers.
+    const ApiResponse fresh = call("GET", "/api/v1/events");
+    stop = false;
+    EXPECT_TRUE(events_of(fresh.stream->next(stop), "trigger").empty());
+
+    r.query["rate"] = "1000";
+    expect_error(api_.handle(r), 400, "bad_query", "rate");
+    r.query["rate"] = "fast";
+    expect_error(api_.handle(r), 400, "bad_query", "rate");
+}
+
+TEST(ApiRoutes, EveryRouteIsInTheOpenApiDocument) {
+    const json doc = openapi_document();
+    EXPECT_EQ(doc.at("openapi").get<std::string>().substr(0, 2), "3.");
+    const json& paths = doc.at("paths");
+    std::set<std::string> served;
+    for (const RouteInfo& r : Api::routes()) {
+        served.insert(r.pattern);
+        ASSERT_TRUE(paths.contains(r.pattern)) << r.pattern;
+        std::string method = r.method;
+        for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        EXPECT_TRUE(paths[r.pattern].contains(method)) << r.method << " " << r.pattern;
+        EXPECT_TRUE(r.pattern == "/" || r.pattern.starts_with(kApiPrefix)) << r.pattern;
+    }
+    // ...and the document describes nothing that is not served.
+    for (const auto& item : paths.items()) EXPECT_TRUE(served.contains(item.key())) << item.key();
+    EXPECT_GE(Api::routes().size(), 19u);
+}
+
+TEST_F(ApiTest, OpenApiAndIndexAreServed) {
+    const ApiResponse openapi = call("GET", "/api/v1/openapi.json");
+    ASSERT_EQ(openapi.status, 200);
+    EXPECT_EQ(body_of(openapi), openapi_document());
+    const ApiResponse index = call("GET", "/");
+    EXPECT_EQ(index.status, 200);
+    EXPECT_NE(index.body.find("/api/v1/openapi.json"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace shoal

@@ -1,0 +1,398 @@
+// The API over real HTTP: httplib::Client against HttpServer on a loopback ephemeral port, for
+// every route and every error status, the SSE stream, a live edit seen in /state, concurrent
+// readers and editors while the runner runs fast, the start-up security rule and a clean stop.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "sim/mission_json.hpp"
+#include "sim/runner.hpp"
+#include "web/api.hpp"
+#include "web/server.hpp"
+
+// After Eigen (through the headers above): httplib.h pulls in <resolv.h>, whose `_res` macro
+// would rewrite Eigen's parameters of that name.
+#include <httplib.h>
+
+namespace shoal {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::string mission_file() {
+    return std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json";
+}
+
+ServerOptions loopback(std::string token = "") {
+    ServerOptions o;
+    o.host = "127.0.0.1";
+    o.port = 0;
+    o.token = std::move(token);
+    return o;
+}
+
+httplib::Client client_for(const HttpServer& server) {
+    httplib::Client c("127.0.0.1", server.bound_port());
+    c.set_connection_timeout(2, 0);
+    c.set_read_timeout(3, 0);
+    return c;
+}
+
+// Checks the status and that the body is the API's JSON (an error object when >= 400).
+json expect_json(const httplib::Result& r, int status, const std::string& what) {
+    EXPECT_TRUE(r) << what << ": " << httplib::to_string(r.error());
+    if (!r) return nullptr;
+    EXPECT_EQ(r->status, status) << what << ": " << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << what;
+    const json body = json::parse(r->body, nullptr, false);
+    EXPECT_FALSE(body.is_discarded()) << what << ": " << r->body;
+    if (status >= 400 && !body.is_discarded()) {
+        EXPECT_EQ(body["error"]["code"], status) << what;
+        EXPECT_TRUE(body["error"]["message"].is_string()) << what;
+    }
+    return body;
+}
+
+// Reads an SSE stream until `count` state events have arrived, for 3 s at most (a stream that
+// sends something else forever must fail the test, not hang it).
+std::vector<json> read_states(httplib::Client& client, const std::string& path, std::size_t count) {
+    std::string buffer;
+    std::vector<json> states;
+    const std::string marker = "event: state\ndata: ";
+    const auto deadline = Clock::now() + std::chrono::seconds(3);
+    client.Get(path, [&](const char* data, std::size_t length) {
+        buffer.append(data, length);
+        for (std::size_t at; (at = buffer.find(marker)) != std::string::npos;) {
+            const std::size_t start = at + marker.size(), end = buffer.find("\n\n", start);
+            if (end == std::string::npos) break;
+            states.push_back(json::parse(buffer.substr(start, end - start), nullptr, false));
+            buffer.erase(0, end + 2);
+        }
+        return states.size() < count && Clock::now() < deadline;
+    });
+    return states;
+}
+
+class HttpTest : public ::testing::Test {
+  protected:
+    HttpTest()
+        : runner_(load_mission_file(mission_file()), RunnerOptions{}),
+          server_(runner_, loopback()),
+          client_(client_for(server_)) {}
+
+    httplib::Result put(const std::string& path, const json& body,
+                        const httplib::Headers& headers = {}) {
+        return client_.Put(path, headers, body.dump(), "application/json");
+    }
+    httplib::Result patch(const std::string& path, const json& body,
+                          const httplib::Headers& headers = {}) {
+        return client_.Patch(path, headers, body.dump(), "application/merge-patch+json");
+    }
+    httplib::Result control(const json& body) {
+        return client_.Post("/api/v1/control", body.dump(), "application/json");
+    }
+
+    Runner runner_;
+    HttpServer server_;
+    httplib::Client client_;
+};
+
+TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
+    const json mission = json::parse(client_.Get("/api/v1/mission")->body);
+    // In an order where each request is valid after the previous ones.
+    const std::vector<std::pair<std::string, std::function<httplib::Result()>>> calls = {
+        {"GET /", [&] { return client_.Get("/"); }},
+        {"GET /api/v1/openapi.json", [&] { return client_.Get("/api/v1/openapi.json"); }},
+        {"GET /api/v1/mission", [&] { return client_.Get("/api/v1/mission"); }},
+        {"PUT /api/v1/mission", [&] { return put("/api/v1/mission", mission); }},
+        {"PATCH /api/v1/mission",
+         [&] {
+             return patch("/api/v1/mission", {{"controller", {{"kappa1", 0.12}}}});
+         }},
+        {"PUT /api/v1/topology/links/{to}/{from}",
+         [&] { return client_.Put("/api/v1/topology/links/3/0"); }},
+        {"DELETE /api/v1/topology/links/{to}/{from}",
+         [&] { return client_.Delete("/api/v1/topology/links/3/0"); }},
+        {"PUT /api/v1/followers/{name}/offset",
+         [&] {
+             return put("/api/v1/followers/AUV1/offset", {0.0, 26.0, 0.0, 0.0, 0.0});
+         }},
+        {"PUT /api/v1/channel/delay",
+         [&] {
+             return put("/api/v1/channel/delay", {{"model", "constant"}, {"value", 1}});
+         }},
+        {"PUT /api/v1/channel/links/{to}/{from}",
+         [&] {
+             return put("/api/v1/channel/links/1/0", {{"loss", 0.1}});
+         }},
+        {"DELETE /api/v1/channel/links/{to}/{from}",
+         [&] { return client_.Delete("/api/v1/channel/links/1/0"); }},
+        {"PUT /api/v1/disturbance",
+         [&] { return put("/api/v1/disturbance", mission["disturbance"]); }},
+        {"PATCH /api/v1/gains",
+         [&] {
+             return patch("/api/v1/gains", {{"trigger", {{"kappa4", 0.11}}}});
+         }},
+        {"GET /api/v1/state", [&] { return client_.Get("/api/v1/state"); }},
+        {"GET /api/v1/metrics", [&] { return client_.Get("/api/v1/metrics"); }},
+        {"GET /api/v1/bounds", [&] { return client_.Get("/api/v1/bounds"); }},
+        {"GET /api/v1/history",
+         [&] { return client_.Get("/api/v1/history?series=d_hat&since=0"); }},
+        {"POST /api/v1/control",
+         [&] {
+             return control({{"action", "step"}, {"unit", "sample"}, {"count", 2}});
+         }},
+    };
+    std::vector<std::string> covered{"GET /api/v1/events"};  // EventsStreamStatesAndParse
+    for (const auto& [name, call] : calls) {
+        SCOPED_TRACE(name);
+        covered.push_back(name);
+        const httplib::Result r = call();
+        ASSERT_TRUE(r) << httplib::to_string(r.error());
+        EXPECT_EQ(r->status, 200) << r->body;
+        EXPECT_FALSE(r->get_header_value("X-Revision").empty());
+        if (name != "GET /") {
+            EXPECT_FALSE(json::parse(r->body, nullptr, false).is_discarded()) << r->body;
+        }
+    }
+    // A route added to the table without a case here fails this test.
+    for (const RouteInfo& route : Api::routes()) {
+        const std::string name = route.method + " " + route.pattern;
+        EXPECT_NE(std::find(covered.begin(), covered.end(), name), covered.end())
+            << name << " untested over HTTP";
+    }
+    EXPECT_EQ(runner_.revision(), 11u);  // one PUT and nine live edits
+
+    const auto csv = client_.Get("/api/v1/history?series=events", {{"Accept", "text/csv"}});
+    ASSERT_TRUE(csv);
+    EXPECT_EQ(csv->get_header_value("Content-Type"), "text/csv");
+    EXPECT_EQ(csv->body.substr(0, 22), "t,AUV1,AUV2,AUV3,AUV4,");
+    const auto head = client_.Head("/api/v1/state");
+    ASSERT_TRUE(head);
+    EXPECT_EQ(head->status, 200);
+}
+
+TEST_F(HttpTest, EveryErrorStatusOverHttp) {
+    expect_json(client_.Patch("/api/v1/mission", "{\"time\": ", "application/json"), 400,
+                "malformed JSON");
+    expect_json(client_.Get("/api/v1/nowhere"), 404, "unknown route");
+    const json follower =
+        expect_json(put("/api/v1/followers/Nemo/offset", {1, 2, 3, 4, 5}), 404, "unknown follower");
+    EXPECT_EQ(follower["error"]["path"], "name");
+    const auto not_allowed = client_.Post("/api/v1/state", "{}", "application/json");
+    expect_json(not_allowed, 405, "wrong method");
+    EXPECT_EQ(not_allowed->get_header_value("Allow"), "GET, HEAD, OPTIONS");
+    const json stale =
+        expect_json(patch("/api/v1/gains", {{"fxtso", {{"k4", 1.5}}}}, {{"If-Match", "\"7\""}}),
+                    409, "stale revision");
+    EXPECT_EQ(stale["error"]["path"], "If-Match");
+    // Over the limit httplib refuses the body itself; the error still has the API's shape.
+    const std::string big(kMaxBodyBytes + 1, ' ');
+    expect_json(client_.Put("/api/v1/mission", big, "application/json"), 413, "too large");
+    expect_json(client_.Put("/api/v1/mission", "name = 'x'", "text/plain"), 415, "not JSON");
+    const json invalid =
+        expect_json(patch("/api/v1/gains", {{"controller", {{"kappa2", -1}}}}), 422, "invalid");
+    EXPECT_EQ(invalid["error"]["path"], "controller.kappa2");
+    EXPECT_EQ(runner_.revision(), 1u);
+
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    HttpServer guarded(runner, loopback("tide"));
+    httplib::Client c = client_for(guarded);
+    expect_json(c.Post("/api/v1/control", R"({"action": "start"})", "application/json"), 401,
+                "no token");
+    c.set_bearer_token_auth("tide");
+    expect_json(c.Post("/api/v1/control", R"({"action": "step"})", "application/json"), 200,
+                "with the token");
+}
+
+TEST_F(HttpTest, EventsStreamStatesAndParse) {
+    ASSERT_TRUE(control({{"action", "speed"}, {"rtf", 100}}));
+    ASSERT_TRUE(control({{"action", "start"}}));
+    const auto start = Clock::now();
+    const std::vector<json> states = read_states(client_, "/api/v1/events?rate=20", 2);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    ASSERT_EQ(states.size(), 2u);
+    EXPECT_LT(elapsed, 2.0);
+    for (const json& s : states) {
+        ASSERT_FALSE(s.is_discarded());
+        EXPECT_EQ(s.at("vehicles").size(), 5u);
+        EXPECT_FALSE(s.at("paused").get<bool>());
+    }
+    EXPECT_GT(states[1]["t"].get<double>(), states[0]["t"].get<double>());  // running: time moved
+    const auto bad = client_.Get("/api/v1/events?rate=0");
+    expect_json(bad, 400, "rate out of range");
+}
+
+TEST_F(HttpTest, LiveOffsetEditShowsInTheNextState) {
+    const json before = json::parse(client_.Get("/api/v1/state")->body);
+    const double y_error = before["vehicles"][0]["formation_error"][1].get<double>();
+    const double y_offset =
+        json::parse(client_.Get("/api/v1/mission")->body)["vehicles"]["followers"][0]["offset"][1];
+
+    const json edit = expect_json(
+        put("/api/v1/followers/AUV1/offset", {0.0, y_offset + 5.0, 0.0, 0.0, 0.0}), 200, "edit");
+    ASSERT_EQ(edit["revision"], 2);
+    expect_json(control({{"action", "step"}}), 200, "step");
+
+    const json after = json::parse(client_.Get("/api/v1/state")->body);
+    EXPECT_EQ(after["revision"], 2);
+    EXPECT_EQ(after["step"], 1);
+    EXPECT_TRUE(after["paused"].get<bool>());
+    // The target moved 5 m in y, so the formation error did (one 10 ms step barely moves the
+    // vehicle).
+    EXPECT_NEAR(after["vehicles"][0]["formation_error"][1].get<double>(), y_error - 5.0, 0.05);
+    EXPECT_EQ(
+        json::parse(client_.Get("/api/v1/mission")->body)["vehicles"]["followers"][0]["offset"][1],
+        y_offset + 5.0);
+}
+
+TEST_F(HttpTest, ConcurrentReadsAndEditsWhileRunningFast) {
+    ASSERT_TRUE(control({{"action", "speed"}, {"rtf", 1000}}));
+    ASSERT_TRUE(control({{"action", "start"}}));
+    std::atomic<int> responses{0}, edits_applied{0}, malformed{0};
+    const auto until = Clock::now() + std::chrono::milliseconds(900);
+    const auto work = [&](int id) {
+        httplib::Client c = client_for(server_);
+        for (int k = 0; Clock::now() < until; ++k) {
+            std::vector<httplib::Result> results;
+            results.push_back(c.Get("/api/v1/state"));
+            auto mission = c.Get("/api/v1/mission");
+            const std::string etag = mission ? mission->get_header_value("ETag") : "";
+            results.push_back(std::move(mission));
+            // Conditional edits race each other: 200 for the winner, 409 for the rest.
+            const json gains = {{"trigger", {{"kappa4", 0.05 + 0.001 * ((id + k) % 20)}}}};
+            results.push_back(
+                c.Patch("/api/v1/gains", {{"If-Match", etag}}, gains.dump(), "application/json"));
+            results.push_back(c.Put("/api/v1/followers/AUV" + std::to_string(id + 1) + "/offset",
+                                    json::array({0.0, 20.0 + k % 10, 0.0, 0.0, 0.0}).dump(),
+                                    "application/json"));
+            results.push_back(
+                c.Patch("/api/v1/gains", R"({"fxtdo": {"k1": -1}})", "application/json"));  // 422
+            for (const auto& r : results) {
+                ++responses;
+                const bool ok_status =
+                    r && (r->status == 200 || r->status == 409 || r->status == 422);
+                const json body = r ? json::parse(r->body, nullptr, false) : json();
+                const bool well_formed = ok_status && !body.is_discarded() &&
+                                         (r->status == 200 || body["error"]["code"] == r->status);
+                if (!well_formed) ++malformed;
+                if (r && r->status == 200 && body.contains("revision") &&
+                    r->get_header_value("X-Revision") != "") {
+                    ++edits_applied;
+                }
+            }
+        }
+    };
+    std::vector<std::thread> clients;
+    for (int id = 0; id < 4; ++id) clients.emplace_back(work, id);
+    for (auto& t : clients) t.join();
+
+    EXPECT_EQ(malformed.load(), 0);
+    EXPECT_GT(responses.load(), 40);
+    EXPECT_GT(edits_applied.load(), 0);
+    const json state = json::parse(client_.Get("/api/v1/state")->body);
+    EXPECT_NE(state["status"], "diverged") << state["divergence"];
+    EXPECT_GT(state["t"].get<double>(), 1.0);
+    EXPECT_EQ(state["revision"].get<std::uint64_t>(), runner_.revision());
+}
+
+// Sends raw request bytes (httplib::Client always adds Content-Length) and returns the reply.
+std::string raw_exchange(int port, const std::string& request) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<std::uint16_t>(port));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    timeval timeout{2, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    std::string reply;
+    if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0 &&
+        ::send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
+        char buffer[4096];
+        for (ssize_t n; (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;)
+            reply.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(fd);
+    return reply;
+}
+
+TEST_F(HttpTest, PutWithoutContentLengthHasAnEmptyBody) {
+    // What `curl -X PUT URL` sends: RFC 9112 reads it as an empty body, not a malformed request.
+    const std::string reply = raw_exchange(
+        server_.bound_port(),
+        "PUT /api/v1/topology/links/3/0 HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(reply.substr(0, 15), "HTTP/1.1 200 OK") << reply;
+    EXPECT_EQ(runner_.revision(), 2u);
+    EXPECT_EQ(runner_.mission().topology.leader[2], 1.0);
+}
+
+TEST(HttpSecurity, NonLoopbackNeedsAToken) {
+    EXPECT_TRUE(is_loopback_host("127.0.0.1"));
+    EXPECT_TRUE(is_loopback_host("127.1.2.3"));
+    EXPECT_TRUE(is_loopback_host("::1"));
+    EXPECT_TRUE(is_loopback_host("localhost"));
+    EXPECT_FALSE(is_loopback_host("0.0.0.0"));
+    EXPECT_FALSE(is_loopback_host("::"));
+    EXPECT_FALSE(is_loopback_host("10.0.0.1"));
+    EXPECT_FALSE(is_loopback_host("example.org"));
+
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    ServerOptions open;
+    open.host = "0.0.0.0";
+    open.port = 0;
+    try {
+        HttpServer refused(runner, open);
+        ADD_FAILURE() << "listened on 0.0.0.0 without a token";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("without a token"), std::string::npos) << e.what();
+    }
+    open.token = "kelp";
+    HttpServer guarded(runner, open);
+    EXPECT_GT(guarded.bound_port(), 0);
+}
+
+TEST(HttpServerStop, StopEndsOpenStreamsPromptly) {
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    HttpServer server(runner, loopback());
+    std::atomic<bool> streaming{false};
+    std::atomic<Clock::time_point> ended{Clock::time_point::max()};
+    std::thread reader([&] {
+        httplib::Client c = client_for(server);
+        // 0.1 Hz: the second state would be 10 s away, so only stop() can end this read.
+        c.Get("/api/v1/events?rate=0.1", [&](const char*, std::size_t) {
+            streaming = true;
+            return true;
+        });
+        ended = Clock::now();
+    });
+    const auto deadline = Clock::now() + std::chrono::seconds(2);
+    while (!streaming && Clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(streaming);
+    const auto start = Clock::now();
+    std::thread stopper([&] { server.stop(); });
+    // Had stop() left the stream open, the reader would end only at the next state, 10 s on.
+    reader.join();
+    stopper.join();
+    EXPECT_LT(std::chrono::duration<double>(ended.load() - start).count(), 1.0);
+    server.stop();  // idempotent
+    httplib::Client late = client_for(server);
+    late.set_connection_timeout(0, 200'000);
+    EXPECT_FALSE(late.Get("/api/v1/state"));
+}
+
+}  // namespace
+}  // namespace shoal

@@ -1,0 +1,47 @@
+#include "ui/commands.hpp"
+
+#include <chrono>
+#include <exception>
+#include <iterator>
+
+#include "sim/mission_json.hpp"
+
+namespace shoal {
+
+std::string command_name(const Command& command) {
+    static constexpr const char* kNames[] = {"start", "pause", "step", "reset", "speed", "open", "edit"};
+    static_assert(std::size(kNames) == std::variant_size_v<Command>);
+    return kNames[command.index()];
+}
+
+void RunnerCommands::submit(Command command) {
+    std::string what = command_name(command);
+    pending_.emplace_back(std::move(what), runner_.submit(std::move(command)));
+}
+
+void RunnerCommands::save_mission(const Mission& mission, const std::string& path) {
+    CommandResult result{true, 200, "", "saved " + path, runner_.revision()};
+    try {
+        save_mission_file(mission, path);
+    } catch (const std::exception& e) {
+        result = CommandResult{false, 500, "", e.what(), runner_.revision()};
+    }
+    done_.push_back({"save " + path, std::move(result)});
+}
+
+std::vector<Outcome> RunnerCommands::take_outcomes() {
+    // Futures resolve on the simulation thread between two steps; only finished ones are taken,
+    // in the order they were sent, so a frame never waits on the runner.
+    std::size_t ready = 0;
+    while (ready < pending_.size() &&
+           pending_[ready].second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        ++ready;
+    }
+    for (std::size_t k = 0; k < ready; ++k) done_.push_back({pending_[k].first, pending_[k].second.get()});
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(ready));
+    std::vector<Outcome> out;
+    out.swap(done_);
+    return out;
+}
+
+}  // namespace shoal

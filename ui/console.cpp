@@ -1,0 +1,270 @@
+#include "ui/console.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include <imgui.h>
+
+#include "sim/metrics.hpp"
+#include "sim/mission_json.hpp"
+#include "ui/locate.hpp"
+#include "ui/panels.hpp"
+
+namespace shoal {
+
+namespace {
+
+constexpr std::size_t kMaxRows = 20000;      // a cache this long drops its oldest rows in chunks
+constexpr std::size_t kTrimRows = 2000;
+constexpr std::size_t kMaxMessages = 20;
+constexpr double kMaxSpeed = 1000.0, kMinSpeed = 0.1;   // the runner's real-time factor range
+
+constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                          ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                          ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+}  // namespace
+
+// ---- history --------------------------------------------------------------------------------
+
+void HistoryCache::clear(const Runner& runner, const Snapshot& snapshot) {
+    names_ = snapshot.names;
+    offsets_.clear();
+    int offset = 0;
+    for (const std::string& series : Runner::series_names()) {
+        offsets_.emplace_back(series, offset);
+        offset += static_cast<int>(runner.columns(series).size());
+    }
+    t_.clear();
+    columns_.assign(static_cast<std::size_t>(offset), {});
+    events_.assign(names_.size(), {});
+}
+
+void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool reset) {
+    if (reset || snapshot.names != names_ || offsets_.empty() || (!t_.empty() && snapshot.t < t_.back())) {
+        clear(runner, snapshot);
+    }
+    const double since = t_.empty() ? -std::numeric_limits<double>::infinity() : t_.back();
+    const std::vector<HistoryRow> rows = runner.history({}, since);
+    if (rows.empty()) return;
+    if (rows.front().values.size() != columns_.size()) {
+        // The runner changed its layout under us (a new mission between two reads): start over.
+        clear(runner, snapshot);
+        return;
+    }
+    const int events = offset("events");
+    for (const HistoryRow& row : rows) {
+        t_.push_back(row.t);
+        for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].push_back(row.values[c]);
+        for (std::size_t i = 0; i < events_.size(); ++i) {
+            if (row.values[static_cast<std::size_t>(events) + i] > 0.5) events_[i].push_back(row.t);
+        }
+    }
+    if (t_.size() > kMaxRows) {
+        const auto cut = static_cast<std::ptrdiff_t>(kTrimRows);
+        const double first = t_[kTrimRows];
+        t_.erase(t_.begin(), t_.begin() + cut);
+        for (auto& c : columns_) c.erase(c.begin(), c.begin() + cut);
+        for (auto& e : events_) e.erase(e.begin(), std::lower_bound(e.begin(), e.end(), first));
+    }
+}
+
+int HistoryCache::offset(std::string_view series) const {
+    for (const auto& [name, offset] : offsets_) {
+        if (name == series) return offset;
+    }
+    throw std::out_of_range("unknown history series '" + std::string(series) + "'");
+}
+
+std::span<const double> HistoryCache::follower(std::string_view series, int i, int k) const {
+    if (i < 0 || i >= followers() || k < 0 || k >= 5) throw std::out_of_range("no such follower or component");
+    return columns_.at(static_cast<std::size_t>(offset(series) + 5 * i + k));
+}
+
+std::span<const double> HistoryCache::leader(int k) const {
+    return columns_.at(static_cast<std::size_t>(offset("leader") + k));
+}
+
+std::span<const double> HistoryCache::event_times(int i) const { return events_.at(static_cast<std::size_t>(i)); }
+
+// ---- the sink panels write to -----------------------------------------------------------------
+
+// Forwards to the console's sink and keeps the console's picture of the mission ahead of the
+// runner: an edit shows at once (no flicker back to the old value while the runner applies
+// it), and carries the revision it builds on, so an edit made elsewhere meanwhile is refused
+// (409) rather than silently overwritten.
+class Console::Sink final : public Commands {
+public:
+    explicit Sink(Console& console) : c_(console) {}
+
+    void submit(Command command) override {
+        if (auto* edit = std::get_if<command::EditMission>(&command)) {
+            if (!edit->if_revision) edit->if_revision = c_.expected_revision_;
+            ++c_.expected_revision_;
+            c_.adopt(edit->mission);
+        } else if (auto* replace = std::get_if<command::ReplaceMission>(&command)) {
+            ++c_.expected_revision_;
+            c_.adopt(replace->mission);
+            c_.history_reset_ = true;
+        } else if (std::holds_alternative<command::Reset>(command)) {
+            c_.history_reset_ = true;
+        }
+        c_.commands_.submit(std::move(command));
+    }
+
+    void save_mission(const Mission& mission, const std::string& path) override {
+        c_.commands_.save_mission(mission, path);
+    }
+
+    std::vector<Outcome> take_outcomes() override { return c_.commands_.take_outcomes(); }
+
+private:
+    Console& c_;
+};
+
+// ---- console ----------------------------------------------------------------------------------
+
+Console::Console(Runner& runner, Commands& commands, ConsoleOptions options)
+    : runner_(runner), commands_(commands), options_(std::move(options)), sink_(std::make_unique<Sink>(*this)) {
+    state_.mission_path = options_.mission_path;
+    state_.revision = runner_.revision();
+    expected_revision_ = state_.revision;
+    adopt(runner_.mission());
+    panels_[static_cast<int>(PanelId::mission)] = make_mission_panel();
+    panels_[static_cast<int>(PanelId::formation)] = make_formation_panel();
+    panels_[static_cast<int>(PanelId::topology)] = make_topology_panel();
+    panels_[static_cast<int>(PanelId::offsets)] = make_offsets_panel();
+    panels_[static_cast<int>(PanelId::delays)] = make_delays_panel();
+    panels_[static_cast<int>(PanelId::disturbances)] = make_disturbances_panel();
+    panels_[static_cast<int>(PanelId::gains)] = make_gains_panel();
+    panels_[static_cast<int>(PanelId::plots)] = make_plots_panel();
+    panels_[static_cast<int>(PanelId::metrics)] = make_metrics_panel();
+}
+
+Console::~Console() = default;
+
+void Console::adopt(const Mission& mission) {
+    state_.mission = mission;
+    ++state_.mission_serial;
+    state_.bounds = calc_mission_bounds(mission);
+    state_.warnings = theorem_warnings(mission);
+}
+
+void Console::refresh() {
+    snapshot_ = runner_.snapshot();
+    bool refused = false;
+    for (Outcome& o : commands_.take_outcomes()) {
+        refused = refused || !o.result.ok;
+        std::string text = o.what + (o.result.ok ? ": " : " refused: ");
+        if (!o.result.path.empty()) text += o.result.path + ": ";
+        text += o.result.message.empty() ? "done" : o.result.message;
+        state_.messages.push_back({std::move(text), o.result.ok});
+    }
+    if (state_.messages.size() > kMaxMessages) {
+        state_.messages.erase(state_.messages.begin(),
+                              state_.messages.end() - static_cast<std::ptrdiff_t>(kMaxMessages));
+    }
+    // The runner's mission is taken once it has caught up with every edit sent from here (or
+    // moved past them: an edit from elsewhere), and at once when one of ours was refused.
+    const std::uint64_t revision = runner_.revision();
+    if (refused || (revision != state_.revision && revision >= expected_revision_)) {
+        state_.revision = revision;
+        expected_revision_ = revision;
+        adopt(runner_.mission());
+    }
+    state_.history.update(runner_, *snapshot_, history_reset_);
+    if (history_reset_) state_.events.clear();
+    history_reset_ = false;
+
+    for (const TriggerEvent& e : runner_.events_since(last_event_seq_)) {
+        state_.events.push_back(e);
+        last_event_seq_ = e.seq;
+    }
+    const double oldest = snapshot_->t - kRecentEvents;
+    state_.events.erase(std::remove_if(state_.events.begin(), state_.events.end(),
+                                       [&](const TriggerEvent& e) { return e.t < oldest || e.t > snapshot_->t; }),
+                        state_.events.end());
+}
+
+// Keys, by the character they type so that both platforms agree: space start/pause, n next
+// sample, s one integration step, R reset, + and - double and halve the speed. Nothing while a
+// text field has the keyboard.
+void Console::shortcuts() {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    const Snapshot& s = *snapshot_;
+    for (const ImWchar c : io.InputQueueCharacters) {
+        switch (c) {
+            case ' ':
+                if (s.paused) {
+                    sink_->submit(command::Start{});
+                } else {
+                    sink_->submit(command::Pause{});
+                }
+                break;
+            case 'n':
+                sink_->submit(command::Step{true, 1});
+                break;
+            case 's':
+                sink_->submit(command::Step{false, 1});
+                break;
+            case 'R':
+                sink_->submit(command::Reset{});
+                break;
+            case '+':
+                if (s.rtf > 0.0) sink_->submit(command::Speed{std::min(kMaxSpeed, s.rtf * 2.0)});
+                break;
+            case '-':
+                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinSpeed, s.rtf / 2.0) : kMaxSpeed});
+                break;
+            default:
+                break;
+        }
+    }
+}
+
+void Console::draw_window(const WindowInfo& window, const Rect& rect) {
+    ImGui::SetNextWindowPos(rect.min);
+    ImGui::SetNextWindowSize(ImVec2(rect.width(), rect.height()));
+    std::string title = window.title;
+    if (window.id == WindowId::mission) title += ": " + snapshot_->mission_name;
+    title += std::string("###") + window.title;
+    ImGuiWindowFlags flags = kWindowFlags;
+    if (window.id == WindowId::mission) flags |= ImGuiWindowFlags_NoScrollbar;   // a bar, sized to fit
+    if (ImGui::Begin(title.c_str(), nullptr, flags)) {
+        if (window.count == 1) {
+            panels_[static_cast<int>(window.panels[0])]->draw(*snapshot_, state_, *sink_);
+        } else if (ImGui::BeginTabBar("##tabs")) {
+            for (int k = 0; k < window.count; ++k) {
+                const PanelId id = window.panels[k];
+                const bool open = ImGui::BeginTabItem(panel_info(id).title);
+                locate(std::string("tab.") + panel_info(id).name);
+                if (open) {
+                    ImGui::BeginChild(panel_info(id).name, ImVec2(0, 0), false);   // its own scroll position
+                    panels_[static_cast<int>(id)]->draw(*snapshot_, state_, *sink_);
+                    ImGui::EndChild();
+                    ImGui::EndTabItem();
+                }
+            }
+            ImGui::EndTabBar();
+        }
+    }
+    ImGui::End();
+}
+
+void Console::frame() {
+    const WidgetLocator::Frame naming(widgets_);
+    refresh();
+    shortcuts();
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    if (options_.only) {
+        const PanelInfo& info = panel_info(*options_.only);
+        const WindowInfo solo{window_of(info.id), info.title, {info.id}, 1};
+        draw_window(solo, Rect{{0, 0}, display});
+        return;
+    }
+    for (const WindowInfo& window : windows()) draw_window(window, window_rect(window.id, display));
+}
+
+}  // namespace shoal

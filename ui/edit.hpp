@@ -1,0 +1,51 @@
+// What every editor panel does with the mission: edit a copy, check it with validate_mission
+// and send it as one live edit, or show the refusal where the user is typing. Fields commit
+// when the user lets go (release of a drag, Enter or focus leaving a text field), so a gesture
+// is one edit, and the value being dragged is held here until then.
+#pragma once
+
+#include <cfloat>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <imgui.h>
+
+#include "sim/mission.hpp"
+#include "ui/commands.hpp"
+
+namespace shoal {
+
+// A refused edit: where it was made (an ImGui item id, to show the reason beside it) and why.
+struct Refusal {
+    unsigned int where = 0;
+    std::string path, message;
+};
+
+// Sends `edited` as an EditMission when validate_mission accepts it; otherwise returns the reason.
+std::optional<Refusal> send_edit(Commands& commands, const Mission& edited, unsigned int where = 0);
+
+// Red, wrapped text: a refusal or a parse error, right where the edit was made.
+void error_text(const std::string& text);
+
+class FieldDrafts {
+public:
+    // A drag field (double-click or Ctrl+click types a value); the new value once the user lets go.
+    std::optional<double> drag(const char* label, double value, float speed, double lo = -DBL_MAX,
+                               double hi = DBL_MAX, const char* format = "%.4g");
+    // An expression of t (muparser, sim/expression.hpp): the parse error shows under the field as
+    // you type; the text is returned when the field is left with a text that parses. `name`
+    // names the field for ui/locate.hpp.
+    std::optional<std::string> expression(const char* label, const std::string& value, std::string_view name = {});
+
+private:
+    unsigned int active_ = 0;   // the drag field being dragged or typed into
+    double active_value_ = 0;
+    struct Text {
+        std::string text, error;
+    };
+    std::map<unsigned int, Text> texts_;   // expression fields being typed, or left unparsed
+};
+
+}  // namespace shoal

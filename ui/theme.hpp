@@ -1,0 +1,27 @@
+// The console's look: font, ImGui style and the colours every panel shares (one colour per
+// follower everywhere: view, plots, raster, tables).
+#pragma once
+
+#include <imgui.h>
+
+namespace shoal {
+
+// GLSL version for the OpenGL3 backend: both platforms ask for a 3.3 core context.
+inline constexpr const char* kGlslVersion = "#version 330 core";
+
+// Sets fonts (DejaVu Sans with Greek, arrows and math symbols when the system has it, ImGui's
+// built-in font otherwise), the style, and no imgui.ini (the layout is fixed, nothing to keep).
+void configure_imgui();   // on the current ImGui context
+
+ImVec4 clear_colour();
+ImU32 follower_colour(int follower);   // 0-based, cycles through ten
+ImU32 leader_colour();
+ImU32 slot_colour();                   // target slots p0 + o_i
+ImU32 link_colour();
+ImU32 flash_colour();                  // a link while an event message crosses it
+ImU32 error_colour();
+ImU32 ok_colour();
+ImU32 muted_colour();                  // secondary text, grid lines
+ImVec4 as_vec4(ImU32 colour);
+
+}  // namespace shoal

@@ -1,0 +1,277 @@
+// The OpenAPI 3.0 description of /api/v1, kept as data. tests/test_api.cpp checks that every
+// route of Api::routes() appears here with its method, so the two cannot drift apart silently.
+#include "web/api.hpp"
+
+namespace shoal {
+
+namespace {
+
+constexpr const char* kDocument = R"json(
+{
+  "openapi": "3.0.3",
+  "info": {
+    "title": "shoal",
+    "version": "1",
+    "description": "Live multi-AUV formation simulation: read the state, edit the mission between two steps, pace the run. Mutating requests need 'Authorization: Bearer <token>' when the server has a token. Every error is {\"error\": {\"code\", \"type\", \"message\", \"path\"}}. Responses carry the mission revision in X-Revision; edits accept If-Match with the revision the client saw. Reference: docs/api.md."
+  },
+  "servers": [{"url": "http://127.0.0.1:8080"}],
+  "components": {
+    "securitySchemes": {"bearer": {"type": "http", "scheme": "bearer"}},
+    "parameters": {
+      "IfMatch": {"name": "If-Match", "in": "header", "required": false, "schema": {"type": "string"},
+                  "description": "the mission revision the edit is based on (7, \"7\" or W/\"7\"); 409 when the mission has moved on"},
+      "To": {"name": "to", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 1},
+             "description": "receiving follower, 1..n"},
+      "From": {"name": "from", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 0},
+               "description": "sending follower 1..n, or 0 for the leader"}
+    },
+    "schemas": {
+      "Error": {
+        "type": "object",
+        "properties": {
+          "error": {
+            "type": "object",
+            "properties": {
+              "code": {"type": "integer", "description": "the HTTP status"},
+              "type": {"type": "string", "description": "e.g. malformed_json, unknown_route, unknown_follower, method_not_allowed, stale_revision, payload_too_large, unsupported_media_type, invalid_mission, invalid_body, unauthorized"},
+              "message": {"type": "string"},
+              "path": {"type": "string", "nullable": true, "description": "JSON path of the offending field (e.g. controller.kappa1), or the parameter or header"}
+            },
+            "required": ["code", "type", "message", "path"]
+          }
+        }
+      },
+      "Mission": {"type": "object", "description": "a mission document, as in missions/*.json (docs/missions.md)"},
+      "MergePatch": {"type": "object", "description": "an RFC 7396 JSON merge patch of the mission document"},
+      "Edit": {
+        "type": "object",
+        "properties": {
+          "revision": {"type": "integer", "description": "the mission revision after the edit"},
+          "message": {"type": "string"},
+          "warnings": {"type": "array", "items": {"type": "string"}, "description": "theorem conditions the mission breaks"}
+        }
+      },
+      "Vec5": {"type": "array", "items": {"type": "number", "nullable": true}, "minItems": 5, "maxItems": 5,
+               "description": "x y z theta psi"},
+      "Delay": {
+        "type": "object",
+        "properties": {
+          "model": {"type": "string", "enum": ["constant", "expression", "acoustic"]},
+          "value": {"type": "number"},
+          "expression": {"type": "string"},
+          "sound_speed": {"type": "number"},
+          "processing": {"type": "number"}
+        }
+      },
+      "Vehicle": {
+        "type": "object",
+        "properties": {
+          "name": {"type": "string"},
+          "eta": {"$ref": "#/components/schemas/Vec5"},
+          "v": {"$ref": "#/components/schemas/Vec5"},
+          "p_hat": {"$ref": "#/components/schemas/Vec5"},
+          "v_hat": {"$ref": "#/components/schemas/Vec5"},
+          "d_hat": {"$ref": "#/components/schemas/Vec5"},
+          "d_true": {"$ref": "#/components/schemas/Vec5"},
+          "U": {"$ref": "#/components/schemas/Vec5"},
+          "U_event": {"$ref": "#/components/schemas/Vec5"},
+          "formation_error": {"$ref": "#/components/schemas/Vec5"},
+          "events": {"type": "integer"}
+        }
+      },
+      "State": {
+        "type": "object",
+        "properties": {
+          "mission": {"type": "string"},
+          "revision": {"type": "integer"},
+          "sequence": {"type": "integer"},
+          "t": {"type": "number"},
+          "step": {"type": "integer"},
+          "samples": {"type": "integer"},
+          "status": {"type": "string", "enum": ["running", "finished", "diverged"]},
+          "divergence": {"type": "string", "nullable": true},
+          "paused": {"type": "boolean"},
+          "rtf": {"type": "number"},
+          "measured_rtf": {"type": "number"},
+          "leader": {"type": "object", "properties": {"p": {"$ref": "#/components/schemas/Vec5"}, "v": {"$ref": "#/components/schemas/Vec5"}}},
+          "vehicles": {"type": "array", "items": {"$ref": "#/components/schemas/Vehicle"}}
+        }
+      }
+    },
+    "responses": {
+      "Edit": {"description": "applied; the new revision", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Edit"}}}},
+      "Error": {"description": "refused (400, 401, 404, 405, 409, 413, 415, 422)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}
+    }
+  },
+  "paths": {
+    "/": {
+      "get": {"summary": "a page linking to the API documents", "responses": {"200": {"description": "HTML", "content": {"text/html": {}}}}}
+    },
+    "/api/v1/openapi.json": {
+      "get": {"summary": "this document", "responses": {"200": {"description": "OpenAPI 3.0", "content": {"application/json": {}}}}}
+    },
+    "/api/v1/mission": {
+      "get": {
+        "summary": "the current mission; ETag and X-Revision carry its revision",
+        "responses": {"200": {"description": "the mission", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Mission"}}}}}
+      },
+      "put": {
+        "summary": "replace the mission and reset the world (paused)",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Mission"}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      },
+      "patch": {
+        "summary": "live edit: an RFC 7396 merge patch of the mission, applied between two steps (the world is kept)",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {
+          "application/merge-patch+json": {"schema": {"$ref": "#/components/schemas/MergePatch"}},
+          "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/topology/links/{to}/{from}": {
+      "parameters": [{"$ref": "#/components/parameters/To"}, {"$ref": "#/components/parameters/From"}],
+      "put": {
+        "summary": "add a link (or set its weight): follower {to} hears {from}",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": false, "content": {"application/json": {"schema": {"type": "object", "properties": {"weight": {"type": "number", "default": 1}}}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      },
+      "delete": {
+        "summary": "remove a link (and its channel override); refused if a follower would be left unreachable",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/followers/{name}/offset": {
+      "put": {
+        "summary": "set a follower's formation offset",
+        "security": [{"bearer": []}],
+        "parameters": [{"name": "name", "in": "path", "required": true, "schema": {"type": "string"}}, {"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"oneOf": [
+          {"$ref": "#/components/schemas/Vec5"},
+          {"type": "object", "properties": {"offset": {"$ref": "#/components/schemas/Vec5"}}, "required": ["offset"]}]}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/channel/delay": {
+      "put": {
+        "summary": "the delay model of every link without an override",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Delay"}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/channel/links/{to}/{from}": {
+      "parameters": [{"$ref": "#/components/parameters/To"}, {"$ref": "#/components/parameters/From"}],
+      "put": {
+        "summary": "set one link's channel override (delay and/or loss probability)",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "properties": {
+          "delay": {"$ref": "#/components/schemas/Delay"}, "loss": {"type": "number", "minimum": 0, "maximum": 1}}}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      },
+      "delete": {
+        "summary": "remove one link's channel override",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/disturbance": {
+      "put": {
+        "summary": "replace the disturbance (frame, per-DOF segments, noise)",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object"}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/gains": {
+      "patch": {
+        "summary": "merge patch restricted to fxtdo, fxtso, observers, controller, consensus, trigger",
+        "security": [{"bearer": []}],
+        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
+        "requestBody": {"required": true, "content": {
+          "application/merge-patch+json": {"schema": {"$ref": "#/components/schemas/MergePatch"}},
+          "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}},
+        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/state": {
+      "get": {
+        "summary": "the latest snapshot: time, status, every vehicle's true and estimated state, inputs, events",
+        "responses": {"200": {"description": "the state", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/State"}}}}}
+      }
+    },
+    "/api/v1/metrics": {
+      "get": {
+        "summary": "the run's report so far (as metrics.json of shoal run)",
+        "responses": {"200": {"description": "the metrics", "content": {"application/json": {}}}}
+      }
+    },
+    "/api/v1/bounds": {
+      "get": {
+        "summary": "Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities of the current mission",
+        "responses": {"200": {"description": "the bounds", "content": {"application/json": {}}}}
+      }
+    },
+    "/api/v1/history": {
+      "get": {
+        "summary": "the recent samples of the plotted series",
+        "parameters": [
+          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "comma-separated series names (all when absent)"},
+          {"name": "since", "in": "query", "required": false, "schema": {"type": "number"}, "description": "only samples with t > since"}
+        ],
+        "responses": {
+          "200": {"description": "{series, columns, rows}, or CSV with Accept: text/csv", "content": {
+            "application/json": {"schema": {"type": "object", "properties": {
+              "series": {"type": "array", "items": {"type": "string"}},
+              "columns": {"type": "array", "items": {"type": "string"}},
+              "rows": {"type": "array", "items": {"type": "array", "items": {"type": "number", "nullable": true}}}}}},
+            "text/csv": {}}},
+          "400": {"$ref": "#/components/responses/Error"}
+        }
+      }
+    },
+    "/api/v1/control": {
+      "post": {
+        "summary": "start, pause, step (count steps or samples), reset, or set the speed (rtf 0 = as fast as possible, else 0.1..1000)",
+        "security": [{"bearer": []}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["action"], "properties": {
+          "action": {"type": "string", "enum": ["start", "pause", "step", "reset", "speed"]},
+          "count": {"type": "integer", "minimum": 1},
+          "unit": {"type": "string", "enum": ["step", "sample"]},
+          "rtf": {"type": "number"}}}}}},
+        "responses": {"200": {"description": "taken", "content": {"application/json": {}}}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/events": {
+      "get": {
+        "summary": "Server-Sent Events: 'state' (the /state document) at the chosen rate, 'trigger' {seq, t, follower, name} for every trigger event",
+        "parameters": [
+          {"name": "rate", "in": "query", "required": false, "schema": {"type": "number", "minimum": 0.1, "maximum": 100, "default": 10}},
+          {"name": "after", "in": "query", "required": false, "schema": {"type": "integer"}, "description": "send trigger events with seq > after (Last-Event-ID does the same)"}
+        ],
+        "responses": {"200": {"description": "an event stream", "content": {"text/event-stream": {}}}, "400": {"$ref": "#/components/responses/Error"}}
+      }
+    }
+  }
+}
+)json";
+
+}  // namespace
+
+nlohmann::json openapi_document() {
+    static const nlohmann::json document = nlohmann::json::parse(kDocument);
+    return document;
+}
+
+}  // namespace shoal

@@ -1,0 +1,211 @@
+// cpp-httplib around Api: one catch-all route per method, so the routing (and its 404/405)
+// stays in the API's table; the event stream pumped chunk by chunk; httplib's own refusals
+// (413 over the payload limit, malformed requests) given the API's error body.
+#include "web/server.hpp"  // first: Eigen must precede httplib.h, whose <resolv.h> defines `_res`
+
+#include <arpa/inet.h>
+#include <httplib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "web/api.hpp"
+
+namespace shoal {
+
+namespace {
+
+// Streams beyond this leave too few workers for the REST requests, so they are refused (503).
+int max_streams(int threads) {
+    return std::max(1, threads - 2);
+}
+
+std::string transport_error_type(int status) {
+    switch (status) {
+        case 400:
+            return "bad_request";
+        case 413:
+            return "payload_too_large";
+        case 414:
+            return "uri_too_long";
+        default:
+            return "http_error";
+    }
+}
+
+}  // namespace
+
+bool is_loopback_host(const std::string& host) {
+    if (host == "localhost") return true;
+    in_addr v4{};
+    if (inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+    in6_addr v6{};
+    if (inet_pton(AF_INET6, host.c_str(), &v6) == 1) return IN6_IS_ADDR_LOOPBACK(&v6);
+    return false;
+}
+
+struct HttpServer::Impl {
+    Impl(Runner& runner, ServerOptions o)
+        : options(std::move(o)), api(runner, ApiOptions{options.token}) {}
+
+    void serve(const httplib::Request& req, std::string body, httplib::Response& res);
+
+    ServerOptions options;
+    Api api;
+    httplib::Server server;
+    int port = -1;
+    std::atomic<bool> stopping{false};
+    std::atomic<bool> finished{false};  // listen_after_bind returned
+    std::atomic<int> streams{0};
+    std::thread thread;
+    std::mutex stop_mutex;
+};
+
+void HttpServer::Impl::serve(const httplib::Request& req, std::string body,
+                             httplib::Response& res) {
+    ApiRequest request;
+    request.method = req.method;
+    request.path = req.path;
+    for (const auto& [key, value] : req.params)
+        request.query.emplace(key, value);  // first value wins
+    for (const auto& [key, value] : req.headers) request.headers.emplace(key, value);
+    request.body = std::move(body);
+    ApiResponse r = api.handle(request);
+
+    if (r.stream && req.method == "HEAD") r.stream.reset();
+    if (r.stream && streams.fetch_add(1) >= max_streams(options.threads)) {
+        streams.fetch_sub(1);
+        r = error_response(503, "too_many_streams",
+                           "every stream slot is taken (" +
+                               std::to_string(max_streams(options.threads)) +
+                               "); close one or raise the server's thread count");
+    }
+    res.status = r.status;
+    for (const auto& [key, value] : r.headers) res.set_header(key, value);
+    if (!r.stream) {
+        if (!r.body.empty() || !r.content_type.empty()) res.set_content(r.body, r.content_type);
+        return;
+    }
+    res.set_chunked_content_provider(
+        r.content_type,
+        [this, stream = r.stream](std::size_t, httplib::DataSink& sink) {
+            const std::string chunk = stream->next(stopping);
+            if (chunk.empty()) {
+                sink.done();
+                return true;
+            }
+            return sink.write(chunk.data(), chunk.size());  // false: the client left
+        },
+        [this](bool) { streams.fetch_sub(1); });
+}
+
+HttpServer::HttpServer(Runner& runner, ServerOptions options)
+    : impl_(std::make_unique<Impl>(runner, std::move(options))) {
+    Impl& s = *impl_;
+    const ServerOptions& o = s.options;
+    if (o.token.empty() && !is_loopback_host(o.host)) {
+        throw std::runtime_error(
+            "refusing to listen on " + o.host +
+            " without a token: anyone who reaches it could edit or reset the run; give --token "
+            "(or SHOAL_TOKEN), or listen on 127.0.0.1");
+    }
+    if (o.threads < 2) throw std::runtime_error("the server needs at least 2 worker threads");
+
+    s.server.new_task_queue = [n = o.threads] {
+        return new httplib::ThreadPool(static_cast<std::size_t>(n));
+    };
+    s.server.set_payload_max_length(kMaxBodyBytes);
+    // stop() waits for idle keep-alive connections to time out; keep that wait short.
+    s.server.set_keep_alive_timeout(1);
+    const auto handler = [&s](const httplib::Request& req, httplib::Response& res) {
+        s.serve(req, req.body, res);
+    };
+    // Methods with a body read it themselves: httplib 0.11 answers 400 to a request with neither
+    // Content-Length nor chunked encoding, which RFC 9112 (6.3) reads as an empty body (what
+    // `curl -X PUT URL` sends for the body-optional routes).
+    const auto with_body = [&s](const httplib::Request& req, httplib::Response& res,
+                                const httplib::ContentReader& read) {
+        std::string body;
+        if (req.is_multipart_form_data()) {
+            const ApiResponse e = error_response(
+                415, "unsupported_media_type", "the body must be JSON, not a form", "Content-Type");
+            res.status = e.status;
+            res.set_content(e.body, e.content_type);
+            return;
+        }
+        if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
+            const bool complete = read([&body](const char* data, std::size_t length) {
+                body.append(data, length);
+                return true;
+            });
+            // Unread: httplib has set the status (413 over the limit), the error handler sets the
+            // body.
+            if (!complete) return;
+        }
+        s.serve(req, std::move(body), res);
+    };
+    s.server.Get(".*", handler);
+    s.server.Post(".*", with_body);
+    s.server.Put(".*", with_body);
+    s.server.Patch(".*", with_body);
+    s.server.Delete(".*", handler);
+    s.server.Options(".*", handler);
+    s.server.set_error_handler(
+        httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+            // A body means the API wrote this error itself.
+            if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+            const std::string type = transport_error_type(res.status);
+            const std::string message =
+                res.status == 413 ? "the body is over " + std::to_string(kMaxBodyBytes) + " bytes"
+                                  : "the request was refused by the HTTP layer";
+            const ApiResponse e = error_response(res.status, type, message);
+            res.set_content(e.body, e.content_type);
+            return httplib::Server::HandlerResponse::Handled;
+        }));
+
+    if (o.port == 0) {
+        s.port = s.server.bind_to_any_port(o.host);
+    } else if (s.server.bind_to_port(o.host, o.port)) {
+        s.port = o.port;
+    }
+    if (s.port < 0) {
+        throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                                 ": " + std::strerror(errno));
+    }
+    s.thread = std::thread([&s] {
+        s.server.listen_after_bind();
+        s.finished = true;
+    });
+    // httplib's stop() does nothing until listening has begun, so a stop() right after
+    // construction would otherwise leave the thread running forever.
+    while (!s.server.is_running() && !s.finished)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+HttpServer::~HttpServer() {
+    stop();
+}
+
+int HttpServer::bound_port() const {
+    return impl_->port;
+}
+
+std::string HttpServer::url() const {
+    const std::string& host = impl_->options.host;
+    const bool v6 = host.find(':') != std::string::npos;
+    return "http://" + (v6 ? "[" + host + "]" : host) + ":" + std::to_string(impl_->port);
+}
+
+void HttpServer::stop() {
+    const std::lock_guard<std::mutex> lock(impl_->stop_mutex);
+    impl_->stopping = true;  // event streams end at their next slice
+    impl_->server.stop();
+    if (impl_->thread.joinable()) impl_->thread.join();
+}
+
+}  // namespace shoal
