@@ -1,5 +1,7 @@
 #include "app/console.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,6 +48,14 @@ Size parse_size(const std::string& text) {
     Size s;
     std::sscanf(text.c_str(), "%dx%d", &s.width, &s.height);
     return s;
+}
+
+// CPU time of the whole process (every thread: llvmpipe's rasteriser threads, the runner), s.
+double process_cpu_seconds() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -139,6 +149,7 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     runner.run_command(command::Start{});
     const long count = frames > 0 ? frames : 200;
     std::vector<double> draw_ms, total_ms;
+    const double cpu_start = process_cpu_seconds();
     for (long k = 0; k < count; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
         renderer.frame(console);
@@ -148,6 +159,7 @@ int ConsoleCommandLine::Options::snapshot_command() const {
         draw_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
     }
+    const double cpu_ms = 1e3 * (process_cpu_seconds() - cpu_start) / static_cast<double>(count);
     const auto snap = runner.snapshot();
     double mean = 0;
     for (const double t : total_ms) mean += t / static_cast<double>(total_ms.size());
@@ -156,6 +168,8 @@ int ConsoleCommandLine::Options::snapshot_command() const {
                 percentile(total_ms, 0.5), percentile(total_ms, 0.95));
     std::printf("  of which up to the read-back:         median %.2f ms, p95 %.2f ms\n", percentile(draw_ms, 0.5),
                 percentile(draw_ms, 0.95));
+    std::printf("  CPU time per frame, all threads:      %.2f ms (a busy machine inflates the wall time, not this)\n",
+                cpu_ms);
     const ImGuiIO& io = ImGui::GetIO();   // the renderer's context, current after its frames
     std::printf("  last frame: %d vertices, %d indices, %d windows\n", io.MetricsRenderVertices,
                 io.MetricsRenderIndices, io.MetricsRenderWindows);

@@ -1,6 +1,7 @@
 // shoal: the command line. `run` simulates a mission headless and prints its report, `bounds`
 // prints the theorem bounds, `validate` checks a mission file, `compare` writes the article's
-// Section 4 report, `serve` runs it live behind the HTTP API (app/serve.cpp).
+// Section 4 report, `serve` runs it live behind the HTTP API (app/serve.cpp), `snapshot` and
+// `console` draw the mission console off-screen or in a window (app/console.cpp).
 #include <unistd.h>
 
 #include <chrono>

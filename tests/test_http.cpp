@@ -364,6 +364,14 @@ TEST(HttpSecurity, NonLoopbackNeedsAToken) {
     EXPECT_GT(guarded.bound_port(), 0);
 }
 
+TEST(HttpSecurity, APortInUseIsRefused) {
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    HttpServer first(runner, loopback());
+    ServerOptions same = loopback();
+    same.port = first.bound_port();
+    EXPECT_THROW(HttpServer(runner, same), std::runtime_error);
+}
+
 TEST(HttpServerStop, StopEndsOpenStreamsPromptly) {
     Runner runner(load_mission_file(mission_file()), RunnerOptions{});
     HttpServer server(runner, loopback());

@@ -20,9 +20,10 @@ constexpr std::size_t kTrimRows = 2000;
 constexpr std::size_t kMaxMessages = 20;
 constexpr double kMaxSpeed = 1000.0, kMinSpeed = 0.1;   // the runner's real-time factor range
 
+// Tiled, fixed windows; no background, the frame's clear colour is theirs (ui/theme.cpp).
 constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                           ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
-                                          ImGuiWindowFlags_NoBringToFrontOnFocus;
+                                          ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground;
 
 }  // namespace
 
@@ -230,6 +231,8 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
     std::string title = window.title;
     if (window.id == WindowId::mission) title += ": " + snapshot_->mission_name;
     title += std::string("###") + window.title;
+    // Without a background ImGui draws no border either; the frame lines go underneath instead.
+    ImGui::GetBackgroundDrawList()->AddRect(rect.min, rect.max, ImGui::GetColorU32(ImGuiCol_Border));
     ImGuiWindowFlags flags = kWindowFlags;
     if (window.id == WindowId::mission) flags |= ImGuiWindowFlags_NoScrollbar;   // a bar, sized to fit
     if (ImGui::Begin(title.c_str(), nullptr, flags)) {

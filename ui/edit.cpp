@@ -11,11 +11,11 @@
 
 namespace shoal {
 
-std::optional<Refusal> send_edit(Commands& commands, const Mission& edited, unsigned int where) {
+std::optional<Refusal> send_edit(Commands& commands, const Mission& edited) {
     try {
         validate_mission(edited);
     } catch (const MissionError& e) {
-        return Refusal{where, e.path(), e.what()};
+        return Refusal{e.what()};
     }
     commands.submit(command::EditMission{edited, std::nullopt});
     return std::nullopt;

@@ -17,14 +17,13 @@
 
 namespace shoal {
 
-// A refused edit: where it was made (an ImGui item id, to show the reason beside it) and why.
+// A refused edit: validate_mission's message, "JSON path: reason".
 struct Refusal {
-    unsigned int where = 0;
-    std::string path, message;
+    std::string message;
 };
 
 // Sends `edited` as an EditMission when validate_mission accepts it; otherwise returns the reason.
-std::optional<Refusal> send_edit(Commands& commands, const Mission& edited, unsigned int where = 0);
+std::optional<Refusal> send_edit(Commands& commands, const Mission& edited);
 
 // Red, wrapped text: a refusal or a parse error, right where the edit was made.
 void error_text(const std::string& text);

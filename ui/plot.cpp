@@ -183,7 +183,7 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour)
             if (in_period < kOn) {
                 const float u0 = s / len, u1 = e / len;
                 dl->AddLine(ImVec2(a.x + (b.x - a.x) * u0, a.y + (b.y - a.y) * u0),
-                            ImVec2(a.x + (b.x - a.x) * u1, a.y + (b.y - a.y) * u1), colour, 1.2f);
+                            ImVec2(a.x + (b.x - a.x) * u1, a.y + (b.y - a.y) * u1), colour, 1.0f);
             }
             s = e;
         }
@@ -267,7 +267,7 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
         } else if (line.dashed) {
             dashed_polyline(dl, points, line.colour);
         } else if (points.size() >= 2) {
-            dl->AddPolyline(points.data(), static_cast<int>(points.size()), line.colour, ImDrawFlags_None, 1.2f);
+            dl->AddPolyline(points.data(), static_cast<int>(points.size()), line.colour, ImDrawFlags_None, 1.0f);
         } else if (points.size() == 1) {   // a first sample: a dot, until there is a line to draw
             dl->AddCircleFilled(points[0], 2.0f, line.colour, 8);
         }

@@ -50,15 +50,17 @@ void configure_imgui() {
     style.ScrollbarSize = 11.0f;
     style.WindowBorderSize = 1.0f;
     ImVec4* c = style.Colors;
-    c[ImGuiCol_WindowBg] = ImVec4(0.075f, 0.090f, 0.110f, 1.0f);
-    c[ImGuiCol_ChildBg] = ImVec4(0.060f, 0.072f, 0.090f, 1.0f);
+    // The tiled windows draw no background of their own: the frame is cleared to this colour
+    // instead, which costs a software rasteriser a memset rather than shading every pixel.
+    c[ImGuiCol_WindowBg] = clear_colour();
+    c[ImGuiCol_ChildBg] = ImVec4(0, 0, 0, 0);
     c[ImGuiCol_TitleBg] = ImVec4(0.11f, 0.19f, 0.30f, 1.0f);
     c[ImGuiCol_TitleBgActive] = ImVec4(0.11f, 0.19f, 0.30f, 1.0f);
     c[ImGuiCol_TitleBgCollapsed] = ImVec4(0.11f, 0.19f, 0.30f, 1.0f);
     c[ImGuiCol_Border] = ImVec4(0.22f, 0.27f, 0.33f, 1.0f);
 }
 
-ImVec4 clear_colour() { return ImVec4(0.04f, 0.05f, 0.06f, 1.0f); }
+ImVec4 clear_colour() { return ImVec4(0.075f, 0.090f, 0.110f, 1.0f); }
 
 ImU32 follower_colour(int follower) {
     const int k = static_cast<int>(std::size(kFollowers));

@@ -13,7 +13,7 @@ inline constexpr const char* kGlslVersion = "#version 330 core";
 // built-in font otherwise), the style, and no imgui.ini (the layout is fixed, nothing to keep).
 void configure_imgui();   // on the current ImGui context
 
-ImVec4 clear_colour();
+ImVec4 clear_colour();   // also the tiled windows' background (they draw none)
 ImU32 follower_colour(int follower);   // 0-based, cycles through ten
 ImU32 leader_colour();
 ImU32 slot_colour();                   // target slots p0 + o_i

@@ -140,7 +140,11 @@ ApiResponse json_response(const json& body, int status = 200) {
 
 void tag_revision(ApiResponse& r, std::uint64_t revision) {
     r.headers["X-Revision"] = std::to_string(revision);
-    r.headers["ETag"] = "\"" + std::to_string(revision) + "\"";
+    // Appended piece by piece: GCC 12 misreports `"\"" + std::string` (-Wrestrict, PR 105329).
+    std::string tag = "\"";
+    tag += std::to_string(revision);
+    tag += '"';
+    r.headers["ETag"] = std::move(tag);
 }
 
 json vec5_json(const Vec5& x) {

@@ -5,6 +5,7 @@
 
 #include <arpa/inet.h>
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <atomic>
@@ -120,6 +121,12 @@ HttpServer::HttpServer(Runner& runner, ServerOptions options)
         return new httplib::ThreadPool(static_cast<std::size_t>(n));
     };
     s.server.set_payload_max_length(kMaxBodyBytes);
+    // httplib's default also sets SO_REUSEPORT, which lets a second server bind the same port and
+    // silently take half the connections; SO_REUSEADDR alone still allows a quick restart.
+    s.server.set_socket_options([](socket_t sock) {
+        const int yes = 1;
+        ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
     // stop() waits for idle keep-alive connections to time out; keep that wait short.
     s.server.set_keep_alive_timeout(1);
     const auto handler = [&s](const httplib::Request& req, httplib::Response& res) {

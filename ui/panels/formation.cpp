@@ -199,7 +199,7 @@ private:
             for (int i = 0; i < n; ++i) {
                 line.clear();
                 for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen(trail_point(i, r)));
-                dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(follower_colour(i), 130), ImDrawFlags_None, 1.2f);
+                dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(follower_colour(i), 130), ImDrawFlags_None, 1.0f);
             }
         }
 

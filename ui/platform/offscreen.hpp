@@ -31,8 +31,6 @@ public:
     Image read() const;   // the last frame
 
     ImGuiContext* context() const { return imgui_; }
-    int width() const { return width_; }
-    int height() const { return height_; }
 
 private:
     void make_current() const;
