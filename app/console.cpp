@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <imgui.h>
 
+#include "app/size.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
@@ -26,29 +27,6 @@ namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
-constexpr long kMaxStepsPerCommand = 10'000'000;   // Runner's limit for one Step command
-
-struct Size {
-    int width = 1600, height = 900;
-};
-
-CLI::Validator size_validator() {
-    return CLI::Validator(
-        [](const std::string& text) {
-            int w = 0, h = 0;
-            char tail = 0;
-            const bool ok = std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= 200 && h >= 150 &&
-                            w <= 8192 && h <= 8192;
-            return ok ? std::string() : "must be WIDTHxHEIGHT between 200x150 and 8192x8192, got " + text;
-        },
-        "WxH");
-}
-
-Size parse_size(const std::string& text) {
-    Size s;
-    std::sscanf(text.c_str(), "%dx%d", &s.width, &s.height);
-    return s;
-}
 
 // CPU time of the whole process (every thread: llvmpipe's rasteriser threads, the runner), s.
 double process_cpu_seconds() {
@@ -101,14 +79,14 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
     o.snapshot->add_option("mission", o.mission, "mission file (JSON)")->required();
     o.snapshot->add_option("--at", o.at, "simulated time to run to, s")->check(CLI::NonNegativeNumber);
     o.snapshot->add_option("--out", o.out, "PNG to write")->capture_default_str();
-    o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator())->capture_default_str();
+    o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
     o.snapshot->add_option("--panel", o.panel, "draw this panel alone")->check(CLI::IsMember(names));
     o.snapshot->add_flag("--bench", o.bench, "time off-screen frames with the mission running (real time) instead");
     o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")->check(CLI::PositiveNumber);
 
     o.console = app.add_subcommand("console", "open the mission console in a window (GLFW)");
     o.console->add_option("mission", o.mission, "mission file (JSON)")->required();
-    o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")->check(size_validator())->capture_default_str();
+    o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
     o.console->add_option("--frames", o.frames, "close after this many frames and print the frame times")
         ->check(CLI::PositiveNumber);
     o.console->add_flag("--start", o.start, "start the run at once (otherwise it waits, paused, for Start)");

@@ -1,7 +1,8 @@
 // shoal: the command line. `run` simulates a mission headless and prints its report, `bounds`
 // prints the theorem bounds, `validate` checks a mission file, `compare` writes the article's
-// Section 4 report, `serve` runs it live behind the HTTP API (app/serve.cpp), `snapshot` and
-// `console` draw the mission console off-screen or in a window (app/console.cpp).
+// Section 4 report, `serve` runs it live behind the HTTP API and its console, in a window or for
+// browsers (app/serve.cpp), `snapshot` and `console` draw the mission console off-screen or in
+// a window (app/console.cpp).
 #include <unistd.h>
 
 #include <chrono>
@@ -10,15 +11,19 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include <CLI/CLI.hpp>
 
 #include "app/console.hpp"
 #include "app/serve.hpp"
+#include "app/size.hpp"
 #include "sim/compare.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/run.hpp"
+#include "sim/runner.hpp"
+#include "ui/remote_console.hpp"
 
 namespace {
 
@@ -159,18 +164,25 @@ int main(int argc, char** argv) {
     serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")->check(CLI::Range(0, 65535));
     serve->add_option("--listen", serve_options.listen, "address to listen on; other than loopback needs a token");
     serve->add_option("--token", serve_options.token, "bearer token every change must carry")->envname("SHOAL_TOKEN");
-    serve->add_option("--rtf", serve_options.rtf, "real-time factor: 0 (as fast as possible) or 0.1..1000")
-        ->check(CLI::Validator(
-            [](const std::string& text) {
-                char* end = nullptr;
-                const double rtf = std::strtod(text.c_str(), &end);
-                const bool ok = end != text.c_str() && *end == '\0' && (rtf == 0.0 || (rtf >= 0.1 && rtf <= 1000.0));
-                return ok ? std::string() : "must be 0 or in [0.1, 1000], got " + text;
-            },
-            "RTF"));
+    // The range is the Runner's to check (it throws, naming rtf and the range: exit 1).
+    serve->add_option("--rtf", serve_options.rtf, "real-time factor: " + shoal::real_time_factor_range());
     serve->add_flag("--paused", serve_options.paused, "start paused (POST /api/v1/control {\"action\":\"start\"})");
     serve->add_option("--history", serve_options.history, "samples kept for GET /api/v1/history")
         ->check(CLI::PositiveNumber);
+    const std::map<std::string, shoal::ConsoleMode> console_modes = {{"auto", shoal::ConsoleMode::automatic},
+                                                                      {"headless", shoal::ConsoleMode::headless},
+                                                                      {"window", shoal::ConsoleMode::window},
+                                                                      {"none", shoal::ConsoleMode::none}};
+    serve->add_option("--console", serve_options.console,
+                      "where the console is drawn: auto (a window if there is a display, else headless), headless "
+                      "(off-screen, served to browsers at the printed URL), window, none")
+        ->transform(CLI::CheckedTransformer(console_modes, CLI::ignore_case));
+    serve->add_flag_callback("--headless", [&] { serve_options.console = shoal::ConsoleMode::headless; },
+                             "same as --console headless: no window, the console is served to browsers");
+    serve->add_option("--size", serve_options.size, "the console's size WIDTHxHEIGHT until a browser or window sets it")
+        ->check(shoal::size_validator({shoal::kMinConsoleWidth, shoal::kMinConsoleHeight},
+                                      {shoal::kMaxConsoleWidth, shoal::kMaxConsoleHeight}))
+        ->capture_default_str();
 
     const shoal::ConsoleCommandLine console_commands(app);   // snapshot, console (app/console.cpp)
 

@@ -1,21 +1,42 @@
-// `shoal serve`: loads the mission, starts the Runner and the HTTP server, prints
+// `shoal serve`: loads the mission, starts the Runner, the console and the HTTP server, prints
 // "listening on URL" on stdout (scripts and tests read the port from it when --port 0), and
-// waits for SIGINT or SIGTERM to stop both cleanly.
+// waits for SIGINT or SIGTERM (or the console window closing) to stop them all cleanly.
 #include "app/serve.hpp"
 
 #include <signal.h>
 
+#include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
+#include "app/size.hpp"
+#include "app/web_console.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
+#include "ui/commands.hpp"
+#include "ui/console.hpp"
+#include "ui/platform/window.hpp"
 #include "web/server.hpp"
 
 namespace shoal {
 
+namespace {
+
+bool has_display() {
+    for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY"}) {
+        const char* value = std::getenv(name);
+        if (value != nullptr && *value != '\0') return true;
+    }
+    return false;
+}
+
+}  // namespace
+
 int cmd_serve(const ServeOptions& options) {
     const Mission mission = load_mission_file(options.mission);
+    const Size size = parse_size(options.size);
 
     // Blocked before any thread starts, so every thread inherits the mask and the signals wait
     // for sigwait below instead of killing the process mid-step.
@@ -33,23 +54,70 @@ int cmd_serve(const ServeOptions& options) {
     runner_options.start_paused = options.paused;
     Runner runner(mission, runner_options);
 
+    const bool window = options.console == ConsoleMode::window ||
+                        (options.console == ConsoleMode::automatic && has_display());
+    WebConsole web_console(options.console == ConsoleMode::none
+                               ? "this server was started with --console none"
+                               : "the console is in a desktop window on the server; start shoal serve with "
+                                 "--headless to use it from a browser");
+    RemoteConsoleOptions remote;
+    remote.mission_path = options.mission;
+    remote.width = size.width;
+    remote.height = size.height;
+    const bool headless = options.console == ConsoleMode::headless ||
+                          (options.console == ConsoleMode::automatic && !window);
+    if (headless) web_console.start(runner, remote);
+
     ServerOptions server_options;
     server_options.host = options.listen;
     server_options.port = options.port;
     server_options.token = options.token;
+    server_options.console = &web_console;
     HttpServer server(runner, server_options);
 
-    std::fprintf(stderr, "shoal serve: mission '%s' (%zu followers), %s, rtf %g%s\n",
-                 mission.name.c_str(), mission.vehicles.followers.size(),
-                 options.paused ? "paused" : "running", options.rtf,
-                 options.token.empty() ? "" : ", bearer token required for changes");
+    std::fprintf(stderr, "shoal serve: mission '%s' (%zu followers), %s, rtf %g%s; console %s\n",
+                 mission.name.c_str(), mission.vehicles.followers.size(), options.paused ? "paused" : "running",
+                 options.rtf, options.token.empty() ? "" : ", bearer token required for changes and the console",
+                 window ? "in a window" : headless ? "in the browser at the URL below" : "off");
     std::printf("listening on %s\n", server.url().c_str());
     std::fflush(stdout);
 
     int received = 0;
-    sigwait(&signals, &received);
-    std::fprintf(stderr, "shoal serve: %s, stopping\n", received == SIGINT ? "SIGINT" : "SIGTERM");
+    bool window_closed = false;
+    if (window) {
+        // GLFW wants the main thread; the signals are waited for beside it and close the window.
+        std::atomic<bool> close{false};
+        std::thread waiter([&] {
+            sigwait(&signals, &received);
+            close = true;
+        });
+        RunnerCommands commands(runner);
+        ConsoleOptions console_options;
+        console_options.mission_path = options.mission;
+        Console console(runner, commands, console_options);
+        WindowOptions window_options;
+        window_options.title = "shoal console: " + mission.name;
+        window_options.width = size.width;
+        window_options.height = size.height;
+        window_options.close = &close;
+        try {
+            run_window(console, window_options);
+            if (!close) {   // closed by hand: stop too
+                window_closed = true;
+                pthread_kill(waiter.native_handle(), SIGTERM);
+            }
+        } catch (const NoDisplay& e) {
+            std::fprintf(stderr, "shoal serve: no window (%s); serving the console to browsers instead\n", e.what());
+            web_console.start(runner, remote);
+        }
+        waiter.join();
+    } else {
+        sigwait(&signals, &received);
+    }
+    std::fprintf(stderr, "shoal serve: %s, stopping\n",
+                 window_closed ? "window closed" : received == SIGINT ? "SIGINT" : "SIGTERM");
     server.stop();
+    web_console.stop();
     return 0;
 }
 

@@ -9,6 +9,7 @@ SHOAL_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib curl
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
+  chromium libturbojpeg0-dev
 )
 
 missing=()

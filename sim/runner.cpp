@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -13,9 +14,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr long kMaxStepsPerCommand = 10'000'000;   // a single "step" request
 constexpr std::size_t kMaxEventsKept = 100'000;
-constexpr double kMinRtf = 0.1, kMaxRtf = 1000.0;
 constexpr auto kMetricsEvery = std::chrono::milliseconds(250);
 constexpr const char* kAxes[5] = {"x", "y", "z", "theta", "psi"};
 
@@ -29,7 +28,7 @@ constexpr SeriesSpec kSeries[] = {
     {"formation_error", 5, true}, {"velocity_error", 5, true}, {"d", 5, true},     {"d_hat", 5, true},
     {"p_hat_error", 5, true},     {"v_hat_error", 5, true},    {"p_hat", 5, true}, {"U", 5, true},
     {"U_event", 5, true},         {"e1", 5, true},             {"s", 5, true},     {"events", 1, true},
-    {"leader", 5, false},
+    {"eta", 5, true},             {"leader", 5, false},
 };
 
 int series_width(const SeriesSpec& s, int n) { return s.per_follower ? s.width * n : s.width; }
@@ -53,7 +52,27 @@ CommandResult refused(int status, std::string path, std::string message, std::ui
     return CommandResult{false, status, std::move(path), std::move(message), revision};
 }
 
+CommandResult stale_revision(std::uint64_t wanted, std::uint64_t current) {
+    return refused(409, "", "the mission is at revision " + std::to_string(current) + ", not " + std::to_string(wanted),
+                   current);
+}
+
+std::string format_number(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+}
+
 }  // namespace
+
+bool valid_real_time_factor(double rtf) {
+    return rtf == 0.0 || (rtf >= kMinRealTimeFactor && rtf <= kMaxRealTimeFactor);
+}
+
+std::string real_time_factor_range() {
+    return "0 (as fast as possible) or in [" + format_number(kMinRealTimeFactor) + ", " +
+           format_number(kMaxRealTimeFactor) + "]";
+}
 
 void Pacer::reset(double sim_time, Clock::time_point wall) {
     sim_origin_ = sim_time;
@@ -84,6 +103,9 @@ const std::vector<std::string>& Runner::series_names() {
 }
 
 Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options) {
+    if (!valid_real_time_factor(options.rtf)) {
+        throw std::invalid_argument("rtf must be " + real_time_factor_range() + ", got " + format_number(options.rtf));
+    }
     validate_mission(mission);
     mission_ = mission;
     paused_ = options.start_paused;
@@ -197,6 +219,11 @@ std::vector<HistoryRow> Runner::history(const std::vector<std::string>& series, 
     return rows;
 }
 
+std::uint64_t Runner::newest_event_seq() const {
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    return event_seq_;
+}
+
 std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t limit) const {
     const std::lock_guard<std::mutex> lock(history_mutex_);
     std::vector<TriggerEvent> out;
@@ -282,11 +309,12 @@ CommandResult Runner::apply(Command& c) {
                 paused_ = true;
                 load(model_->mission, false);
             } else if constexpr (std::is_same_v<T, command::Speed>) {
-                if (!(cmd.rtf == 0.0 || (cmd.rtf >= kMinRtf && cmd.rtf <= kMaxRtf))) {
-                    return refused(422, "rtf", "real-time factor must be 0 (as fast as possible) or in [0.1, 1000]", rev);
+                if (!valid_real_time_factor(cmd.rtf)) {
+                    return refused(422, "rtf", "real-time factor must be " + real_time_factor_range(), rev);
                 }
                 pacer_.set_rtf(cmd.rtf, world_.t, Clock::now());
             } else if constexpr (std::is_same_v<T, command::ReplaceMission>) {
+                if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
                 try {
                     validate_mission(cmd.mission);
                     load(cmd.mission, false);
@@ -298,10 +326,7 @@ CommandResult Runner::apply(Command& c) {
                 mission_ = cmd.mission;
                 return CommandResult{true, 200, "", "mission replaced; the world is reset", ++revision_};
             } else if constexpr (std::is_same_v<T, command::EditMission>) {
-                if (cmd.if_revision && *cmd.if_revision != rev) {
-                    return refused(409, "", "the mission is at revision " + std::to_string(rev) + ", not " +
-                                                std::to_string(*cmd.if_revision), rev);
-                }
+                if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
                 const Mission& old = model_->mission;
                 if (cmd.mission.vehicles.followers.size() != old.vehicles.followers.size()) {
                     return refused(422, "vehicles.followers",
@@ -362,6 +387,7 @@ void Runner::record_sample() {
     put(r.e1);
     put(r.s);
     for (int i = 0; i < n; ++i) row.values.push_back(r.event[i]);
+    put(r.eta);
     row.values.insert(row.values.end(), r.leader.p.data(), r.leader.p.data() + 5);
 
     const std::lock_guard<std::mutex> lock(history_mutex_);

@@ -26,6 +26,17 @@
 
 namespace shoal {
 
+// The real-time factors a runner takes: 0 (as fast as possible) or one in this range, the same
+// for the API, the command line and the console, so that all three refuse the same values.
+inline constexpr double kMinRealTimeFactor = 0.1;
+inline constexpr double kMaxRealTimeFactor = 1000.0;
+// The most integration steps one Step command takes (the simulation thread is busy meanwhile).
+inline constexpr long kMaxStepsPerCommand = 10'000'000;
+
+bool valid_real_time_factor(double rtf);
+// "0 (as fast as possible) or in [0.1, 1000]", for messages.
+std::string real_time_factor_range();
+
 // Real-time pacing, apart from the physics: how many steps are due after `wall` seconds of
 // running at real-time factor `rtf` (0 = as fast as possible: no limit).
 class Pacer {
@@ -78,7 +89,7 @@ struct HistoryRow {
 struct RunnerOptions {
     std::size_t history_length = 4000;      // samples kept (4000 x T = 2000 s at T = 0.5)
     long publish_every = 10;                // steps between snapshots when running fast
-    double rtf = 1.0;
+    double rtf = 1.0;                       // valid_real_time_factor, else the Runner throws
     bool start_paused = true;
 };
 
@@ -104,6 +115,7 @@ struct Speed {
 };
 struct ReplaceMission {    // new mission, world reset
     Mission mission;
+    std::optional<std::uint64_t> if_revision = std::nullopt;   // refuse (409) unless the revision is still this
 };
 struct EditMission {       // live edit: validated, applied between two steps, world kept
     Mission mission;
@@ -116,7 +128,8 @@ using Command = std::variant<command::Start, command::Pause, command::Step, comm
 
 class Runner {
 public:
-    Runner(const Mission& mission, RunnerOptions options = {});   // throws MissionError
+    // Throws MissionError for an invalid mission, std::invalid_argument for an invalid rtf.
+    Runner(const Mission& mission, RunnerOptions options = {});
     ~Runner();
     Runner(const Runner&) = delete;
     Runner& operator=(const Runner&) = delete;
@@ -138,6 +151,9 @@ public:
 
     // Trigger events with seq > after (at most `limit`), oldest first.
     std::vector<TriggerEvent> events_since(std::uint64_t after, std::size_t limit = 10000) const;
+    // The seq of the newest trigger event so far (0 before the first); it keeps growing across
+    // resets, so "events after this" never repeats an old one.
+    std::uint64_t newest_event_seq() const;
 
     // Blocks until a snapshot newer than `sequence` is published or the timeout passes.
     std::shared_ptr<const Snapshot> wait_snapshot(std::uint64_t sequence, std::chrono::milliseconds timeout) const;

@@ -5,7 +5,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -87,6 +89,26 @@ TEST_F(ApiTest, PutMissionReplacesAndResets) {
     const json state = body_of(call("GET", "/api/v1/state"));
     EXPECT_EQ(state.at("mission"), "replaced");
     EXPECT_EQ(state.at("step"), 0);
+}
+
+TEST_F(ApiTest, PutMissionHonoursIfMatch) {
+    ASSERT_EQ(control({{"action", "step"}, {"count", 5}}).status, 200);
+    json m = mission();
+    m["name"] = "replaced";
+    ApiRequest r = request("PUT", "/api/v1/mission", m.dump());
+    r.headers["If-Match"] = "\"2\"";  // the mission is at 1
+    expect_error(api_.handle(r), 409, "stale_revision", "If-Match");
+    const json unchanged = body_of(call("GET", "/api/v1/state"));
+    EXPECT_EQ(unchanged.at("mission"), "paper");
+    EXPECT_EQ(unchanged.at("step"), 5) << "a refused replacement does not reset the world";
+
+    r.headers["If-Match"] = "W/\"1\"";
+    const ApiResponse ok = api_.handle(r);
+    ASSERT_EQ(ok.status, 200) << ok.body;
+    EXPECT_EQ(body_of(ok).at("revision"), 2);
+    EXPECT_EQ(body_of(call("GET", "/api/v1/state")).at("mission"), "replaced");
+    expect_error(api_.handle(r), 409, "stale_revision", "If-Match");  // revision 1 is gone
+    EXPECT_EQ(runner_.revision(), 2u);
 }
 
 TEST_F(ApiTest, PatchMissionIsAMergePatchWithIfMatch) {
@@ -423,10 +445,18 @@ TEST_F(ApiTest, EventStreamSendsStateAtTheRateAndEveryTrigger) {
     stop = true;
     EXPECT_TRUE(open.stream->next(stop).empty());
 
-    // Without ?after= the stream starts from now: no old triggers.
+    // Without ?after= the stream starts from now: no old triggers, and every new one.
+    const std::uint64_t newest = runner_.newest_event_seq();
+    ASSERT_EQ(newest, triggers.back().seq);
     const ApiResponse fresh = call("GET", "/api/v1/events");
     stop = false;
     EXPECT_TRUE(events_of(fresh.stream->next(stop), "trigger").empty());
+    ASSERT_EQ(control({{"action", "step"}, {"unit", "sample"}, {"count", 6}}).status, 200);
+    const auto newer = runner_.events_since(newest);
+    ASSERT_FALSE(newer.empty()) << "the paper mission keeps triggering in its first seconds";
+    const auto streamed = events_of(fresh.stream->next(stop), "trigger");
+    ASSERT_EQ(streamed.size(), newer.size());
+    EXPECT_EQ(streamed.front().at("seq"), newest + 1);
 
     r.query["rate"] = "1000";
     expect_error(api_.handle(r), 400, "bad_query", "rate");
@@ -445,11 +475,36 @@ TEST(ApiRoutes, EveryRouteIsInTheOpenApiDocument) {
         std::string method = r.method;
         for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
         EXPECT_TRUE(paths[r.pattern].contains(method)) << r.method << " " << r.pattern;
-        EXPECT_TRUE(r.pattern == "/" || r.pattern.starts_with(kApiPrefix)) << r.pattern;
+        EXPECT_TRUE(r.pattern == "/" || r.pattern == "/console" || r.pattern.starts_with(kApiPrefix)) << r.pattern;
     }
     // ...and the document describes nothing that is not served.
     for (const auto& item : paths.items()) EXPECT_TRUE(served.contains(item.key())) << item.key();
     EXPECT_GE(Api::routes().size(), 19u);
+}
+
+// docs/api.md's GET /history paragraph and the OpenAPI `series` parameter name every series.
+TEST(ApiRoutes, EveryHistorySeriesIsDocumented) {
+    std::ifstream in(std::string(SHOAL_SOURCE_DIR) + "/docs/api.md");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string doc = text.str();
+    const std::size_t start = doc.find("`GET /history");
+    ASSERT_NE(start, std::string::npos) << "docs/api.md has no GET /history paragraph";
+    const std::string history = doc.substr(start, doc.find("\n#", start) - start);
+    // The OpenAPI text lists them after its colon, comma-separated.
+    std::set<std::string> described;
+    const json openapi = openapi_document();
+    for (const json& p : openapi.at("paths").at("/api/v1/history").at("get").at("parameters")) {
+        if (p.at("name") != "series") continue;
+        const std::string text = p.at("description").get<std::string>();
+        std::stringstream list(text.substr(text.find(": ") + 2));
+        for (std::string name; std::getline(list >> std::ws, name, ',');) described.insert(name);
+    }
+    const auto& names = Runner::series_names();
+    for (const std::string& name : names) {
+        EXPECT_NE(history.find("`" + name + "`"), std::string::npos) << name << " is not in docs/api.md";
+    }
+    EXPECT_EQ(described, std::set<std::string>(names.begin(), names.end())) << "the OpenAPI series text";
 }
 
 TEST_F(ApiTest, OpenApiAndIndexAreServed) {

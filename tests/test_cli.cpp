@@ -70,10 +70,12 @@ struct Result {
     std::string out, err;
 };
 
-// Runs `shoal ARGS` (ARGS already quoted), capturing stdout and stderr separately.
-Result shoal(const TempDir& dir, const std::string& args) {
+// Runs `shoal ARGS` (ARGS already quoted), capturing stdout and stderr separately; with a
+// timeout, killed after that many seconds (exit 124).
+Result shoal(const TempDir& dir, const std::string& args, int timeout_seconds = 0) {
     const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
-    const std::string cmd = quote(SHOAL_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
+    const std::string limit = timeout_seconds > 0 ? "timeout " + std::to_string(timeout_seconds) + " " : "";
+    const std::string cmd = limit + quote(SHOAL_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
                             quote(err.string()) + " </dev/null";
     const int status = std::system(cmd.c_str());
     Result r;
@@ -204,6 +206,17 @@ TEST(Cli, BoundsPrintsTheoremOneBound) {
     EXPECT_TRUE(contains(r.out, "29.9")) << r.out;
     EXPECT_TRUE(contains(r.out, "T_e")) << r.out;
     EXPECT_TRUE(contains(r.out, "T_s")) << r.out;
+}
+
+TEST(Cli, ServeRefusesARealTimeFactorOutOfRange) {
+    TempDir dir;
+    // Under `timeout`: a server that took the value would run until killed (exit 124), not hang the test.
+    const Result r = shoal(dir, "serve " + quote(mission_path("paper")) + " --port 0 --rtf 5000", 10);
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, "rtf")) << r.err;
+    EXPECT_TRUE(contains(r.err, "[0.1, 1000]")) << r.err;
+    EXPECT_TRUE(contains(r.err, "5000")) << r.err;
+    EXPECT_FALSE(contains(r.out, "listening")) << r.out;
 }
 
 TEST(Cli, RunOnAMissingFileExitsTwoNamingIt) {

@@ -21,21 +21,33 @@ using nlohmann::json;
 
 namespace {
 
-// One compare run shared by every test of this file (about ten seconds on two cores).
+// One compare run (about twelve seconds of CPU) shared by every test of this file. Under CTest,
+// where each test is a process of its own, the fixture test compare_report writes it once and
+// names it in SHOAL_COMPARE_REPORT (CMakeLists.txt), its exit status being that test's verdict;
+// run directly, the suite makes its own in a temporary folder.
 class CompareReport : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        out_ = new fs::path(fs::temp_directory_path() / ("shoal-compare-" + std::to_string(::getpid())));
-        fs::remove_all(*out_);
-        const std::string cmd = std::string(SHOAL_BINARY) + " compare --out '" + out_->string() + "' > '" +
-                                out_->string() + ".log' 2>&1";
-        exit_code_ = std::system(cmd.c_str());
+        if (const char* shared = std::getenv("SHOAL_COMPARE_REPORT")) {
+            out_ = new fs::path(shared);
+            owned_ = false;
+            exit_code_ = fs::exists(*out_) ? 0 : -1;
+        } else {
+            out_ = new fs::path(fs::temp_directory_path() / ("shoal-compare-" + std::to_string(::getpid())));
+            owned_ = true;
+            fs::remove_all(*out_);
+            const std::string cmd = std::string(SHOAL_BINARY) + " compare --out '" + out_->string() + "' > '" +
+                                    out_->string() + ".log' 2>&1";
+            exit_code_ = std::system(cmd.c_str());
+        }
         std::ifstream in(*out_ / "summary.json");
         if (in) summary_ = new json(json::parse(in));
     }
     static void TearDownTestSuite() {
-        fs::remove_all(*out_);
-        fs::remove(out_->string() + ".log");
+        if (owned_) {
+            fs::remove_all(*out_);
+            fs::remove(out_->string() + ".log");
+        }
         delete out_;
         delete summary_;
     }
@@ -57,10 +69,12 @@ protected:
         return ss.str();
     }
     static fs::path* out_;
+    static bool owned_;   // made by this process, removed at the end
     static json* summary_;
     static int exit_code_;
 };
 fs::path* CompareReport::out_ = nullptr;
+bool CompareReport::owned_ = false;
 json* CompareReport::summary_ = nullptr;
 int CompareReport::exit_code_ = -1;
 
@@ -102,7 +116,7 @@ double mean_estimation_error(const fs::path& csv, double t0, double t1) {
 }  // namespace
 
 TEST_F(CompareReport, ExitsCleanlyAndWritesEveryPromisedFile) {
-    EXPECT_EQ(exit_code_, 0) << read(out_->string() + ".log");
+    EXPECT_EQ(exit_code_, 0) << (owned_ ? read(out_->string() + ".log") : "no report in " + out_->string());
     std::vector<std::string> promised = shoal::figure_files();
     for (const char* t : {"table3_events", "table4_topology_b_noise", "observers", "leader_observer",
                           "formation_settling", "tradeoff", "compensation", "ablation", "literal"}) {

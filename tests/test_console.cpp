@@ -4,7 +4,8 @@
 //
 // Golden images live in tests/golden/ and are regenerated only on request:
 //     SHOAL_UPDATE_GOLDEN=1 build/shoal_tests --gtest_filter='Console*'   (or scripts/update-golden.sh)
-// A mismatch writes the image it got beside the test binary's working directory.
+// A mismatch writes the image it got beside the test binary's working directory. The comparison
+// (tests/support/golden.cpp) is the browser tests' too.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
+#include "tests/support/golden.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/layout.hpp"
@@ -32,7 +34,6 @@ using namespace shoal;
 
 namespace {
 
-const std::string kGolden = SHOAL_SOURCE_DIR "/tests/golden/";
 constexpr int kWidth = 1600, kHeight = 900;
 
 Mission paper() { return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json"); }
@@ -58,61 +59,6 @@ std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
         EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok);
     }
     return r;
-}
-
-bool update_golden() {
-    const char* v = std::getenv("SHOAL_UPDATE_GOLDEN");
-    return v && std::string(v) == "1";
-}
-
-// Per-tile mean colour, compared channel by channel: a glyph or a line moved by a pixel barely
-// changes a tile's mean, a missing panel or an empty plot changes it by far more.
-struct TileDifference {
-    double worst = 0;
-    int x = 0, y = 0;   // the worst tile's top-left pixel
-};
-
-TileDifference compare_tiles(const Image& a, const Image& b, int tile) {
-    TileDifference d;
-    for (int ty = 0; ty < a.height; ty += tile) {
-        for (int tx = 0; tx < a.width; tx += tile) {
-            double sum_a[3] = {}, sum_b[3] = {};
-            int count = 0;
-            for (int y = ty; y < std::min(ty + tile, a.height); ++y) {
-                for (int x = tx; x < std::min(tx + tile, a.width); ++x) {
-                    for (int c = 0; c < 3; ++c) sum_a[c] += a.pixel(x, y)[c], sum_b[c] += b.pixel(x, y)[c];
-                    ++count;
-                }
-            }
-            for (int c = 0; c < 3; ++c) {
-                const double diff = std::abs(sum_a[c] - sum_b[c]) / count;
-                if (diff > d.worst) d = {diff, tx, ty};
-            }
-        }
-    }
-    return d;
-}
-
-// Against tests/golden/NAME.png, or (SHOAL_UPDATE_GOLDEN=1) writes it.
-void expect_matches_golden(const Image& image, const std::string& name) {
-    const std::string path = kGolden + name + ".png";
-    if (update_golden()) {
-        write_png(image, path);
-        GTEST_SKIP() << "golden image written: " << path;
-    }
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing; SHOAL_UPDATE_GOLDEN=1 writes it";
-    const Image golden = read_png(path);
-    ASSERT_EQ(golden.width, image.width);
-    ASSERT_EQ(golden.height, image.height);
-    constexpr int kTile = 20;
-    constexpr double kTolerance = 10.0;   // of 255, in one tile's mean of one channel
-    const TileDifference d = compare_tiles(image, golden, kTile);
-    if (d.worst > kTolerance) {
-        const std::string actual = std::filesystem::absolute(name + "-actual.png").string();
-        write_png(image, actual);
-        ADD_FAILURE() << name << ": the " << kTile << " px tile at (" << d.x << ", " << d.y << ") differs by " << d.worst
-                      << " > " << kTolerance << " from the golden image; got " << actual;
-    }
 }
 
 struct Stats {
@@ -393,6 +339,42 @@ TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
     ASSERT_TRUE(runner->run_command(command::Reset{}).ok);
     cache.update(*runner, *runner->snapshot(), false);
     EXPECT_EQ(cache.size(), 0u) << "after a reset the cache starts over";
+}
+
+// The formation view's trails are the sampled true poses: an offset edit moves the slot, never
+// the trail, whose newest point stays by its vehicle.
+TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
+    auto runner = runner_at(paper(), 30.0);
+    RecordingCommands sink;
+    Console console(*runner, sink, {"", PanelId::formation});
+    auto at = [&](const std::string& name) {
+        const auto r = console.widgets().find(name);
+        EXPECT_TRUE(r.has_value()) << name << " was not drawn";
+        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f) : ImVec2(0, 0);
+    };
+    auto distance = [&](const std::string& a, const std::string& b) {
+        const ImVec2 p = at(a), q = at(b);
+        return std::hypot(p.x - q.x, p.y - q.y);
+    };
+    // Pixels per metre of the fitted view, from two slots a known distance apart.
+    auto pixels_per_metre = [&] {
+        const auto& f = console.state().mission.vehicles.followers;
+        return distance("formation.slot[0]", "formation.slot[1]") /
+               std::hypot(f[0].offset[0] - f[1].offset[0], f[0].offset[1] - f[1].offset[1]);
+    };
+
+    render_offscreen(console, 800, 600);
+    EXPECT_LT(distance("formation.trail[0]", "formation.vehicle[0]"), 2.0 * pixels_per_metre())
+        << "the newest sample is at most half a second old";
+
+    Mission edited = runner->mission();
+    edited.vehicles.followers[0].offset[0] += 30.0;
+    ASSERT_TRUE(runner->run_command(command::EditMission{edited, std::nullopt}).ok);
+    render_offscreen(console, 800, 600);
+    const double metre = pixels_per_metre();
+    EXPECT_GT(distance("formation.slot[0]", "formation.vehicle[0]"), 20.0 * metre) << "the edit moved AUV1's slot";
+    EXPECT_LT(distance("formation.trail[0]", "formation.vehicle[0]"), 2.0 * metre)
+        << "and left its trail where AUV1 went";
 }
 
 TEST(ConsoleCommands, RunnerCommandsForwardAndReport) {

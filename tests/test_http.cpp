@@ -156,7 +156,10 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
              return control({{"action", "step"}, {"unit", "sample"}, {"count", 2}});
          }},
     };
-    std::vector<std::string> covered{"GET /api/v1/events"};  // EventsStreamStatesAndParse
+    // EventsStreamStatesAndParse; the console's routes against a console: test_web_console.cpp.
+    std::vector<std::string> covered{"GET /api/v1/events",           "GET /console",
+                                     "GET /api/v1/console",          "GET /api/v1/console/frame",
+                                     "POST /api/v1/console/input",   "GET /api/v1/console/widgets"};
     for (const auto& [name, call] : calls) {
         SCOPED_TRACE(name);
         covered.push_back(name);

@@ -4,7 +4,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
@@ -212,4 +215,113 @@ TEST(Runner, HistoryAndEventsAreBoundedAndOrdered) {
     EXPECT_EQ(static_cast<long>(events.size()), total);   // every trigger event, in order
     for (std::size_t k = 1; k < events.size(); ++k) EXPECT_GT(events[k].seq, events[k - 1].seq);
     EXPECT_TRUE(r.events_since(events.back().seq).empty());
+}
+
+TEST(Runner, ReplaceMissionWithARevisionIsRefusedOnceTheMissionMoved) {
+    Runner r(paper(), paused_options());
+    ASSERT_TRUE(r.run_command(command::Step{false, 5}).ok);
+    const std::uint64_t rev = r.revision();
+    Mission other = paper();
+    other.name = "replaced";
+
+    const CommandResult stale = r.run_command(command::ReplaceMission{other, rev + 1});
+    EXPECT_FALSE(stale.ok);
+    EXPECT_EQ(stale.status, 409);
+    EXPECT_EQ(stale.revision, rev);
+    EXPECT_EQ(r.revision(), rev) << "a refused replacement changes nothing";
+    EXPECT_EQ(r.snapshot()->mission_name, "paper");
+    EXPECT_EQ(r.snapshot()->step, 5) << "nor resets the world";
+
+    const CommandResult ok = r.run_command(command::ReplaceMission{other, rev});
+    ASSERT_TRUE(ok.ok) << ok.message;
+    EXPECT_EQ(ok.revision, rev + 1);
+    EXPECT_EQ(r.snapshot()->mission_name, "replaced");
+    EXPECT_EQ(r.snapshot()->step, 0);
+    EXPECT_EQ(r.run_command(command::ReplaceMission{paper(), rev}).status, 409) << "the revision it named is gone";
+    EXPECT_TRUE(r.run_command(command::ReplaceMission{paper()}).ok) << "without a revision: whatever it is";
+}
+
+TEST(Runner, RealTimeFactorOutOfRangeIsRefusedAtConstruction) {
+    for (const double rtf : {0.05, 5000.0, -1.0, std::nan(""), HUGE_VAL}) {
+        RunnerOptions o = paused_options();
+        o.rtf = rtf;
+        try {
+            Runner r(paper(), o);
+            ADD_FAILURE() << "rtf " << rtf << " was taken";
+        } catch (const std::invalid_argument& e) {
+            const std::string message = e.what();
+            EXPECT_NE(message.find("rtf"), std::string::npos) << message;
+            EXPECT_NE(message.find("[0.1, 1000]"), std::string::npos) << message;
+        }
+    }
+    for (const double rtf : {0.0, kMinRealTimeFactor, 1.0, kMaxRealTimeFactor}) {
+        RunnerOptions o = paused_options();
+        o.rtf = rtf;
+        EXPECT_EQ(Runner(paper(), o).snapshot()->rtf, rtf);
+    }
+    // The Speed command takes exactly the same range.
+    Runner r(paper(), paused_options());
+    EXPECT_TRUE(r.run_command(command::Speed{kMaxRealTimeFactor}).ok);
+    EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMaxRealTimeFactor, 2e3)}).status, 422);
+    EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMinRealTimeFactor, 0.0)}).status, 422);
+}
+
+TEST(Runner, NewestEventSeqIsTheLastEventsAndSurvivesAReset) {
+    Runner r(paper(), paused_options());
+    EXPECT_EQ(r.newest_event_seq(), 0u) << "no event before the first step";
+    ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok);
+    const auto events = r.events_since(0);
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(r.newest_event_seq(), events.back().seq);
+
+    const std::uint64_t before_reset = r.newest_event_seq();
+    ASSERT_TRUE(r.run_command(command::Reset{}).ok);
+    EXPECT_TRUE(r.events_since(0).empty());
+    EXPECT_EQ(r.newest_event_seq(), before_reset) << "seq keeps growing: a stream never sees one twice";
+    ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok);
+    const auto fresh = r.events_since(before_reset);
+    ASSERT_FALSE(fresh.empty());
+    EXPECT_EQ(fresh.front().seq, before_reset + 1);
+    EXPECT_EQ(r.newest_event_seq(), fresh.back().seq);
+}
+
+TEST(Runner, EtaSeriesIsTheTruePoseAndDoesNotMoveWithAnOffsetEdit) {
+    Runner r(paper(), paused_options());
+    ASSERT_TRUE(r.run_command(command::Step{true, 4}).ok);   // t = 2.0: the sample at 2.0 is the next step's
+    const auto at_two = r.snapshot();
+    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok);
+
+    const std::vector<std::string> cols = r.columns("eta");
+    ASSERT_EQ(cols.size(), 25u);
+    EXPECT_EQ(cols.front(), "AUV1_x");
+    EXPECT_EQ(cols.back(), "AUV5_psi");
+    const auto rows = r.history({"eta", "formation_error", "leader"}, -1.0);
+    ASSERT_EQ(rows.size(), 5u);
+    ASSERT_EQ(rows.back().values.size(), 25u + 25u + 5u);
+    EXPECT_DOUBLE_EQ(rows.back().t, 2.0);
+    const Mission m = r.mission();
+    for (const auto& row : rows) {
+        for (int i = 0; i < 5; ++i) {
+            for (int k = 0; k < 5; ++k) {
+                const double eta = row.values[5 * i + k], error = row.values[25 + 5 * i + k], leader = row.values[50 + k];
+                EXPECT_NEAR(eta, error + m.vehicles.followers[i].offset[k] + leader, 1e-9) << "t " << row.t;
+            }
+        }
+    }
+    for (int i = 0; i < 5; ++i) {
+        for (int k = 0; k < 5; ++k) EXPECT_EQ(rows.back().values[5 * i + k], at_two->eta(k, i)) << i << " " << k;
+    }
+
+    // An offset edit moves the formation error of the samples to come, never the poses kept.
+    Mission edited = m;
+    edited.vehicles.followers[0].offset[0] += 20.0;
+    ASSERT_TRUE(r.run_command(command::EditMission{edited, std::nullopt}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{true, 1}).ok);   // to t = 2.5, and its sample
+    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok);
+    const auto later = r.history({"eta"}, -1.0);
+    ASSERT_EQ(later.size(), 6u);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        EXPECT_EQ(std::vector<double>(rows[k].values.begin(), rows[k].values.begin() + 25), later[k].values);
+    }
+    EXPECT_NEAR(later.back().values[0], later[4].values[0], 2.0) << "AUV1 does not jump 20 m in half a second";
 }

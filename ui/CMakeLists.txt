@@ -20,7 +20,10 @@ set_source_files_properties(${SHOAL_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp PROPE
   COMPILE_OPTIONS "-include;${SHOAL_IMGUI_INCLUDE}/backends/imgui_impl_opengl3_loader.h")
 target_link_libraries(shoal_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW3)
 
+# The web console's frames are JPEG (Debian: libturbojpeg0-dev).
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+
 file(GLOB SHOAL_UI_SOURCES CONFIGURE_DEPENDS *.cpp panels/*.cpp platform/*.cpp)
 add_library(shoal_ui STATIC ${SHOAL_UI_SOURCES})
-target_link_libraries(shoal_ui PUBLIC shoal_sim shoal_imgui_backends ${CMAKE_DL_LIBS})
+target_link_libraries(shoal_ui PUBLIC shoal_sim shoal_imgui_backends PkgConfig::TURBOJPEG ${CMAKE_DL_LIBS})
 target_compile_options(shoal_ui PRIVATE ${SHOAL_WARNINGS})

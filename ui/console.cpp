@@ -18,7 +18,6 @@ namespace {
 constexpr std::size_t kMaxRows = 20000;      // a cache this long drops its oldest rows in chunks
 constexpr std::size_t kTrimRows = 2000;
 constexpr std::size_t kMaxMessages = 20;
-constexpr double kMaxSpeed = 1000.0, kMinSpeed = 0.1;   // the runner's real-time factor range
 
 // Tiled, fixed windows; no background, the frame's clear colour is theirs (ui/theme.cpp).
 constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
@@ -214,10 +213,10 @@ void Console::shortcuts() {
                 sink_->submit(command::Reset{});
                 break;
             case '+':
-                if (s.rtf > 0.0) sink_->submit(command::Speed{std::min(kMaxSpeed, s.rtf * 2.0)});
+                if (s.rtf > 0.0) sink_->submit(command::Speed{std::min(kMaxRealTimeFactor, s.rtf * 2.0)});
                 break;
             case '-':
-                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinSpeed, s.rtf / 2.0) : kMaxSpeed});
+                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinRealTimeFactor, s.rtf / 2.0) : kMaxRealTimeFactor});
                 break;
             default:
                 break;

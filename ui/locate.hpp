@@ -16,6 +16,7 @@ namespace shoal {
 class WidgetLocator {
 public:
     std::optional<Rect> find(std::string_view name) const;
+    const std::map<std::string, Rect, std::less<>>& all() const { return rects_; }
 
     // Collects the names given while one frame of a console is drawn on this thread.
     class Frame {

@@ -19,6 +19,7 @@
 
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
+#include "web/console_page.hpp"
 
 namespace shoal {
 
@@ -318,19 +319,13 @@ int override_index(const json& doc, int to, int from) {
 
 // ---- handlers -----------------------------------------------------------------------------
 
-ApiResponse get_index(Runner&, const ApiRequest&, const Params&) {
+// The web console's page (web/console/index.html, compiled in): it shows the console's frames,
+// forwards input, and links the API reference; without a console it says why.
+ApiResponse get_page(Runner&, const ApiRequest&, const Params&) {
     ApiResponse r;
     r.content_type = "text/html; charset=utf-8";
-    r.body =
-        "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>shoal</title></head><body>\n"
-        "<h1>shoal</h1>\n<p>The multi-AUV formation simulator's HTTP API, version 1.</p>\n<ul>\n"
-        "<li><a href=\"/api/v1/openapi.json\">/api/v1/openapi.json</a>: every route (OpenAPI "
-        "3.0)</li>\n"
-        "<li><a href=\"/api/v1/state\">/api/v1/state</a>: the live state</li>\n"
-        "<li><a href=\"/api/v1/mission\">/api/v1/mission</a>: the mission</li>\n"
-        "<li><a href=\"/api/v1/metrics\">/api/v1/metrics</a>: the run's report so far</li>\n"
-        "<li><a href=\"/api/v1/events\">/api/v1/events</a>: state and trigger events (SSE)</li>\n"
-        "</ul>\n<p>Reference: docs/api.md in the source tree.</p>\n</body></html>\n";
+    r.headers["Cache-Control"] = "no-cache";
+    r.body = std::string(console_page());
     return r;
 }
 
@@ -347,13 +342,12 @@ ApiResponse get_mission(Runner& runner, const ApiRequest&, const Params&) {
 
 ApiResponse put_mission(Runner& runner, const ApiRequest& req, const Params&) {
     const json body = parse_body(req);
-    // Checked before the command: ReplaceMission carries no revision condition of its own.
-    if (const auto wanted = if_match(req); wanted && *wanted != runner.revision()) {
-        throw stale(*wanted, runner.revision());
-    }
+    const std::optional<std::uint64_t> wanted = if_match(req);
     Mission m = mission_from_json(body);
     const std::vector<std::string> warnings = theorem_warnings(m);
-    const CommandResult r = run(runner, command::ReplaceMission{std::move(m)});
+    // The revision is compared on the simulation thread, so no edit can slip in between.
+    const CommandResult r = run(runner, command::ReplaceMission{std::move(m), wanted});
+    if (!r.ok && r.status == 409 && wanted) throw stale(*wanted, r.revision);
     check(r);
     return edit_response(r, warnings);
 }
@@ -642,8 +636,8 @@ ApiResponse post_control(Runner& runner, const ApiRequest& req, const Params&) {
         only_keys(body, {"action", "rtf"});
         const auto it = body.find("rtf");
         if (it == body.end() || !it->is_number()) {
-            throw ApiError(422, "invalid_body",
-                           "speed needs rtf: 0 (as fast as possible) or 0.1..1000", "rtf");
+            throw ApiError(422, "invalid_body", "speed needs rtf: " + real_time_factor_range(),
+                           "rtf");
         }
         c = command::Speed{it->get<double>()};
     } else {
@@ -686,8 +680,7 @@ ApiResponse get_events(Runner& runner, const ApiRequest& req, const Params&) {
         }
         after = *value;
     } else {
-        const auto all = runner.events_since(0, std::numeric_limits<std::size_t>::max());
-        if (!all.empty()) after = all.back().seq;
+        after = runner.newest_event_seq();
     }
     ApiResponse r;
     r.content_type = "text/event-stream";
@@ -696,22 +689,104 @@ ApiResponse get_events(Runner& runner, const ApiRequest& req, const Params&) {
     return r;
 }
 
+// ---- the web console ----------------------------------------------------------------------
+
+constexpr auto kMaxFrameWait = std::chrono::milliseconds(5000);
+constexpr auto kDefaultFrameWait = std::chrono::milliseconds(1000);
+
+ConsoleService& available(ConsoleService* console) {
+    if (console == nullptr) {
+        throw ApiError(503, "console_unavailable", "this server has no web console (started with --no-console)");
+    }
+    if (const std::string why = console->unavailable_reason(); !why.empty()) {
+        throw ApiError(503, "console_unavailable", why);
+    }
+    return *console;
+}
+
+ApiResponse get_console(ConsoleService* console, const ApiRequest&, const Params&) {
+    if (console == nullptr) {
+        return json_response({{"available", false}, {"reason", "this server has no web console (started with --no-console)"}});
+    }
+    return json_response(console->status());
+}
+
+ApiResponse get_console_frame(ConsoleService* console, const ApiRequest& req, const Params&) {
+    ConsoleService& c = available(console);
+    std::uint64_t after = 0;
+    if (const std::string* s = find_query(req, "after")) {
+        const auto value = parse_number<std::uint64_t>(trim(*s));
+        if (!value) throw ApiError(400, "bad_query", "after must be a frame seq (a whole number)", "after");
+        after = *value;
+    }
+    auto wait = kDefaultFrameWait;
+    if (const std::string* s = find_query(req, "wait_ms")) {
+        const auto value = parse_number<long>(trim(*s));
+        if (!value || *value < 0 || *value > kMaxFrameWait.count()) {
+            throw ApiError(400, "bad_query", "wait_ms must be a whole number of ms in [0, 5000]", "wait_ms");
+        }
+        wait = std::chrono::milliseconds(*value);
+    }
+    const std::string* viewer = find_query(req, "viewer");
+    if (viewer != nullptr && (viewer->empty() || viewer->size() > 64)) {
+        throw ApiError(400, "bad_query", "viewer must be an id of 1 to 64 characters", "viewer");
+    }
+    const auto frame = c.wait_frame(after, wait, viewer != nullptr ? *viewer : "anonymous");
+    available(console);   // it may have failed while we waited
+    ApiResponse r;
+    r.headers["Cache-Control"] = "no-store";
+    if (!frame) {
+        r.status = 204;
+        r.content_type.clear();
+        return r;
+    }
+    r.content_type = "image/jpeg";
+    r.body = frame->jpeg;
+    r.headers["X-Frame-Seq"] = std::to_string(frame->seq);
+    r.headers["X-Input-Seq"] = std::to_string(frame->input_seq);
+    r.headers["X-Frame-Width"] = std::to_string(frame->width);
+    r.headers["X-Frame-Height"] = std::to_string(frame->height);
+    return r;
+}
+
+ApiResponse post_console_input(ConsoleService* console, const ApiRequest& req, const Params&) {
+    ConsoleService& c = available(console);
+    const json body = parse_body(req);
+    try {
+        return json_response({{"input_seq", c.push_input(body)}});
+    } catch (const ConsoleInputError& e) {
+        throw ApiError(422, "invalid_input", e.what(), e.path);
+    }
+}
+
+ApiResponse get_console_widgets(ConsoleService* console, const ApiRequest&, const Params&) {
+    return json_response(available(console).widgets());
+}
+
 // ---- the route table ----------------------------------------------------------------------
 
 using Handler = ApiResponse (*)(Runner&, const ApiRequest&, const Params&);
+using ConsoleHandler = ApiResponse (*)(ConsoleService*, const ApiRequest&, const Params&);
 
 // What a route's body must be: checked (415) before its handler runs.
 enum class Body { none, optional_json, json, merge_patch };
 
+// A route has one handler: of the run (Runner) or of the web console (ConsoleService).
 struct Route {
     const char* method;
     const char* pattern;
     Body body;
     Handler handler;
+    ConsoleHandler console_handler = nullptr;
 };
 
 const std::array kRoutes = {
-    Route{"GET", "/", Body::none, get_index},
+    Route{"GET", "/", Body::none, get_page},
+    Route{"GET", "/console", Body::none, get_page},
+    Route{"GET", "/api/v1/console", Body::none, nullptr, get_console},
+    Route{"GET", "/api/v1/console/frame", Body::none, nullptr, get_console_frame},
+    Route{"POST", "/api/v1/console/input", Body::json, nullptr, post_console_input},
+    Route{"GET", "/api/v1/console/widgets", Body::none, nullptr, get_console_widgets},
     Route{"GET", "/api/v1/openapi.json", Body::none, get_openapi},
     Route{"GET", "/api/v1/mission", Body::none, get_mission},
     Route{"PUT", "/api/v1/mission", Body::json, put_mission},
@@ -910,14 +985,14 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
         e.headers["Allow"] = allow;
         throw e;
     }
-    if (mutating(method) && !options_.token.empty()) {
+    if ((mutating(method) || route->console_handler != nullptr) && !options_.token.empty()) {
         const std::string* auth = find_header(request, "Authorization");
         const std::string_view given = auth == nullptr ? std::string_view() : trim(*auth);
         const bool bearer = given.size() > 7 && iequals(given.substr(0, 7), "Bearer ");
         if (!bearer || !same_secret(trim(given.substr(7)), options_.token)) {
             ApiError e(401, "unauthorized",
                        auth == nullptr
-                           ? "this server needs Authorization: Bearer <token> for changes"
+                           ? "this server needs Authorization: Bearer <token> for changes and for its console"
                            : "wrong bearer token",
                        "Authorization");
             e.headers["WWW-Authenticate"] = "Bearer";
@@ -930,7 +1005,8 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
                            std::to_string(kMaxBodyBytes) + " are accepted");
     }
     check_content_type(route->body, request);
-    return route->handler(runner_, request, params);
+    return route->console_handler != nullptr ? route->console_handler(options_.console, request, params)
+                                             : route->handler(runner_, request, params);
 }
 
 }  // namespace shoal

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sim/runner.hpp"
+#include "web/console_service.hpp"
 
 namespace shoal {
 
@@ -42,6 +43,9 @@ struct ApiResponse {
 
 struct ApiOptions {
     std::string token;  // non-empty: every mutating request needs "Authorization: Bearer <token>"
+    // The web console behind / and /api/v1/console/*; null: those routes answer 503. Its routes
+    // need the token for reads too: a frame shows everything the API would.
+    ConsoleService* console = nullptr;
 };
 
 struct RouteInfo {

@@ -33,7 +33,7 @@ constexpr const char* kDocument = R"json(
             "type": "object",
             "properties": {
               "code": {"type": "integer", "description": "the HTTP status"},
-              "type": {"type": "string", "description": "e.g. malformed_json, unknown_route, unknown_follower, method_not_allowed, stale_revision, payload_too_large, unsupported_media_type, invalid_mission, invalid_body, unauthorized"},
+              "type": {"type": "string", "description": "e.g. malformed_json, unknown_route, unknown_follower, method_not_allowed, stale_revision, payload_too_large, unsupported_media_type, invalid_mission, invalid_body, invalid_input, unauthorized, console_unavailable"},
               "message": {"type": "string"},
               "path": {"type": "string", "nullable": true, "description": "JSON path of the offending field (e.g. controller.kappa1), or the parameter or header"}
             },
@@ -72,7 +72,7 @@ constexpr const char* kDocument = R"json(
           "p_hat": {"$ref": "#/components/schemas/Vec5"},
           "v_hat": {"$ref": "#/components/schemas/Vec5"},
           "d_hat": {"$ref": "#/components/schemas/Vec5"},
-          "d_true": {"$ref": "#/components/schemas/Vec5"},
+          "d_true": {"allOf": [{"$ref": "#/components/schemas/Vec5"}], "description": "the true lumped disturbance over the previous step: five nulls until two steps have been taken"},
           "U": {"$ref": "#/components/schemas/Vec5"},
           "U_event": {"$ref": "#/components/schemas/Vec5"},
           "formation_error": {"$ref": "#/components/schemas/Vec5"},
@@ -100,12 +100,55 @@ constexpr const char* kDocument = R"json(
     },
     "responses": {
       "Edit": {"description": "applied; the new revision", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Edit"}}}},
-      "Error": {"description": "refused (400, 401, 404, 405, 409, 413, 415, 422)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}
+      "Error": {"description": "refused (400, 401, 404, 405, 409, 413, 415, 422, 503)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}
     }
   },
   "paths": {
     "/": {
-      "get": {"summary": "a page linking to the API documents", "responses": {"200": {"description": "HTML", "content": {"text/html": {}}}}}
+      "get": {"summary": "the web console's page: the console's frames, live, with mouse and keyboard input forwarded to it; links this document", "responses": {"200": {"description": "HTML", "content": {"text/html": {}}}}}
+    },
+    "/console": {
+      "get": {"summary": "the same page as /", "responses": {"200": {"description": "HTML", "content": {"text/html": {}}}}}
+    },
+    "/api/v1/console": {
+      "get": {
+        "summary": "the web console's status: available (or why not), viewers, frames drawn and sent, fps, last render time, size",
+        "security": [{"bearer": []}],
+        "responses": {"200": {"description": "status", "content": {"application/json": {}}}, "401": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/console/frame": {
+      "get": {
+        "summary": "long poll: the console's newest frame once it is newer than 'after', as JPEG; headers X-Frame-Seq, X-Input-Seq (the newest input event it reflects), X-Frame-Width, X-Frame-Height. The console is drawn only while some viewer asks.",
+        "security": [{"bearer": []}],
+        "parameters": [
+          {"name": "after", "in": "query", "required": false, "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "the X-Frame-Seq the client has"},
+          {"name": "wait_ms", "in": "query", "required": false, "schema": {"type": "integer", "minimum": 0, "maximum": 5000, "default": 1000}},
+          {"name": "viewer", "in": "query", "required": false, "schema": {"type": "string", "maxLength": 64}, "description": "an id per page, to count viewers"}
+        ],
+        "responses": {
+          "200": {"description": "a frame", "content": {"image/jpeg": {}}},
+          "204": {"description": "no newer frame within wait_ms (the picture did not change)"},
+          "400": {"$ref": "#/components/responses/Error"},
+          "401": {"$ref": "#/components/responses/Error"},
+          "503": {"$ref": "#/components/responses/Error"}
+        }
+      }
+    },
+    "/api/v1/console/input": {
+      "post": {
+        "summary": "input for the console, applied in order between frames: mouse_move {x, y}, mouse_down/mouse_up {x, y, button 0 left 1 right 2 middle, ctrl, shift, alt, super}, wheel {dx, dy} in lines, key_down/key_up {key: DOM key name, modifiers}, text {text}, resize {width, height}, leave",
+        "security": [{"bearer": []}],
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["events"], "properties": {"events": {"type": "array", "maxItems": 1000, "items": {"type": "object", "required": ["type"]}}}}}}},
+        "responses": {"200": {"description": "queued; input_seq is the seq of the last event (compare X-Input-Seq)", "content": {"application/json": {}}}, "default": {"$ref": "#/components/responses/Error"}}
+      }
+    },
+    "/api/v1/console/widgets": {
+      "get": {
+        "summary": "where the console's named widgets (mission.start, mission.pause, topology.a[i][j], offsets.o[i][k], tab.NAME, ...) were drawn in the newest frame, in frame pixels: {frame_seq, width, height, widgets: {name: {x, y, w, h}}}",
+        "security": [{"bearer": []}],
+        "responses": {"200": {"description": "widget rectangles", "content": {"application/json": {}}}, "401": {"$ref": "#/components/responses/Error"}, "503": {"$ref": "#/components/responses/Error"}}
+      }
     },
     "/api/v1/openapi.json": {
       "get": {"summary": "this document", "responses": {"200": {"description": "OpenAPI 3.0", "content": {"application/json": {}}}}}
@@ -227,7 +270,7 @@ constexpr const char* kDocument = R"json(
       "get": {
         "summary": "the recent samples of the plotted series",
         "parameters": [
-          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "comma-separated series names (all when absent)"},
+          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "comma-separated series names (all when absent): formation_error, velocity_error, d, d_hat, p_hat_error, v_hat_error, p_hat, U, U_event, e1, s, events, eta, leader"},
           {"name": "since", "in": "query", "required": false, "schema": {"type": "number"}, "description": "only samples with t > since"}
         ],
         "responses": {

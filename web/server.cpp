@@ -52,7 +52,7 @@ bool is_loopback_host(const std::string& host) {
 
 struct HttpServer::Impl {
     Impl(Runner& runner, ServerOptions o)
-        : options(std::move(o)), api(runner, ApiOptions{options.token}) {}
+        : options(std::move(o)), api(runner, ApiOptions{options.token, options.console}) {}
 
     void serve(const httplib::Request& req, std::string body, httplib::Response& res);
 

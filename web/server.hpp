@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/runner.hpp"
+#include "web/console_service.hpp"
 
 namespace shoal {
 
@@ -14,7 +15,8 @@ struct ServerOptions {
     std::string host = "127.0.0.1";
     int port = 8080;    // 0: any free port (see HttpServer::bound_port)
     std::string token;  // empty: no authentication, allowed on loopback addresses only
-    int threads = 8;    // worker threads; each open event stream holds one
+    int threads = 16;   // worker threads; each open event stream and each waiting frame request holds one
+    ConsoleService* console = nullptr;  // the web console (web/console_service.hpp), if any
 };
 
 // 127.0.0.0/8, ::1 and "localhost".

@@ -111,17 +111,15 @@ private:
             slots[i] = {leader.x + o[0], leader.y + o[1]};
             estimates[i] = {s.p_hat(0, i), s.p_hat(1, i)};
         }
-        // Positions along the trail: eta = formation error + offset + leader (history has no eta).
+        // The trails are the true positions sampled (not rebuilt from the formation error and
+        // today's offsets, which would move the whole trail when an offset is edited).
         std::vector<std::span<const double>> ex(n), ey(n);
         std::span<const double> lx, ly;
         if (history_ok) {
-            for (int i = 0; i < n; ++i) ex[i] = h.follower("formation_error", i, 0), ey[i] = h.follower("formation_error", i, 1);
+            for (int i = 0; i < n; ++i) ex[i] = h.follower("eta", i, 0), ey[i] = h.follower("eta", i, 1);
             lx = h.leader(0), ly = h.leader(1);
         }
-        auto trail_point = [&](int i, std::size_t r) {
-            const auto& o = m.vehicles.followers[i].offset;
-            return Xy{ex[i][r] + o[0] + lx[r], ey[i][r] + o[1] + ly[r]};
-        };
+        auto trail_point = [&](int i, std::size_t r) { return Xy{ex[i][r], ey[i][r]}; };
 
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::InvisibleButton("##top", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
@@ -200,6 +198,8 @@ private:
                 line.clear();
                 for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen(trail_point(i, r)));
                 dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(follower_colour(i), 130), ImDrawFlags_None, 1.0f);
+                const ImVec2 head = line.back();
+                locate("formation.trail[" + std::to_string(i) + "]", Rect{head, head});
             }
         }
 
@@ -222,7 +222,9 @@ private:
         }
         vehicle(dl, screen(leader), s.leader.p(4), 9.0f, leader_colour(), "L");
         for (int i = 0; i < n; ++i) {
-            vehicle(dl, screen(followers[i]), s.eta(4, i), 7.5f, follower_colour(i), std::to_string(i + 1).c_str());
+            const ImVec2 q = screen(followers[i]);
+            vehicle(dl, q, s.eta(4, i), 7.5f, follower_colour(i), std::to_string(i + 1).c_str());
+            locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
         }
         legend(dl, at);
         dl->PopClipRect();
@@ -335,22 +337,13 @@ private:
 
     void depth_profile(const Snapshot& s, const ConsoleState& state) {
         const HistoryCache& h = state.history;
-        const int n = h.followers();
-        const Mission& m = state.mission;
         depth_window_.span = std::max(trail_, 1.0);
         depth_window_.track(s.t);
-        depth_.resize(static_cast<std::size_t>(n));
         std::vector<PlotLine> lines;
         lines.push_back({"leader", leader_colour(), h.t(), h.leader(2)});
-        if (n == static_cast<int>(m.vehicles.followers.size())) {
-            for (int i = 0; i < n; ++i) {
-                const auto e = h.follower("formation_error", i, 2);
-                const auto l = h.leader(2);
-                depth_[i].resize(e.size());
-                for (std::size_t r = 0; r < e.size(); ++r) depth_[i][r] = e[r] + m.vehicles.followers[i].offset[2] + l[r];
-                lines.push_back({i < static_cast<int>(s.names.size()) ? std::string_view(s.names[i]) : "",
-                                 follower_colour(i), h.t(), depth_[i]});
-            }
+        for (int i = 0; i < h.followers(); ++i) {
+            lines.push_back({i < static_cast<int>(s.names.size()) ? std::string_view(s.names[i]) : "",
+                             follower_colour(i), h.t(), h.follower("eta", i, 2)});
         }
         PlotOptions options;
         options.title = "depth z (m, down)";
@@ -369,7 +362,6 @@ private:
     Xy drag_from_{0, 0};   // where the drag of a slot began, in the world
     std::optional<Refusal> refusal_;
     TimeWindow depth_window_;
-    std::vector<std::vector<double>> depth_;
 };
 
 }  // namespace

@@ -53,18 +53,23 @@ public:
         ImGui::BeginDisabled(!running);
         if (s.paused) {
             if (ImGui::Button("\u25B6 Start", ImVec2(70, 0))) out.submit(command::Start{});
-        } else if (ImGui::Button("\u275A\u275A Pause", ImVec2(70, 0))) {
-            out.submit(command::Pause{});
+            locate("mission.start");
+        } else {
+            if (ImGui::Button("\u275A\u275A Pause", ImVec2(70, 0))) out.submit(command::Pause{});
+            locate("mission.pause");
         }
         ImGui::SameLine();
         if (ImGui::Button("Step 0.5 s")) out.submit(command::Step{true, 1});
+        locate("mission.step_sample");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("to the next sample (key n)");
         ImGui::SameLine();
         if (ImGui::Button("Step h")) out.submit(command::Step{false, 1});
+        locate("mission.step");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("one integration step (key s)");
         ImGui::EndDisabled();
         ImGui::SameLine();
         if (ImGui::Button("Reset")) out.submit(command::Reset{});
+        locate("mission.reset");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("back to t = 0 with the current mission (key R)");
 
         same_line_if_fits(300.0f);

@@ -54,9 +54,9 @@ gl::Proc osmesa_proc(const char* name) { return reinterpret_cast<gl::Proc>(osmes
 
 }  // namespace
 
-OffscreenRenderer::OffscreenRenderer(int width, int height)
-    : width_(width), height_(height), buffer_(static_cast<std::size_t>(width) * height * 4) {
+OffscreenRenderer::OffscreenRenderer(int width, int height) : width_(width), height_(height) {
     if (width < 1 || height < 1) throw std::invalid_argument("an off-screen image needs a positive size");
+    buffer_.resize(static_cast<std::size_t>(width) * height * 4);
     const OsMesa& api = osmesa();
     const int attributes[] = {OSMESA_FORMAT,       OSMESA_RGBA,         OSMESA_DEPTH_BITS, 0,
                               OSMESA_STENCIL_BITS, 0,                   OSMESA_PROFILE,    OSMESA_CORE_PROFILE,
@@ -112,6 +112,13 @@ void OffscreenRenderer::frame(const std::function<void()>& draw) {
 
 void OffscreenRenderer::frame(Console& console) {
     frame([&] { console.frame(); });
+}
+
+void OffscreenRenderer::resize(int width, int height) {
+    if (width < 1 || height < 1) throw std::invalid_argument("an off-screen image needs a positive size");
+    width_ = width;
+    height_ = height;
+    buffer_.assign(static_cast<std::size_t>(width) * height * 4, 0);   // bound by the next make_current
 }
 
 Image OffscreenRenderer::read() const {

@@ -29,8 +29,12 @@ public:
     void frame(const std::function<void()>& draw);
     void frame(Console& console);
     Image read() const;   // the last frame
+    // The next frames are width x height (the web console follows its viewer's window).
+    void resize(int width, int height);
 
     ImGuiContext* context() const { return imgui_; }
+    int width() const { return width_; }
+    int height() const { return height_; }
 
 private:
     void make_current() const;

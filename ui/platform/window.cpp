@@ -70,7 +70,8 @@ WindowStats run_window(Console& console, const WindowOptions& options) {
 
     std::vector<double> times;
     WindowStats stats;
-    while (!glfwWindowShouldClose(made.window) && (options.max_frames <= 0 || stats.frames < options.max_frames)) {
+    while (!glfwWindowShouldClose(made.window) && (options.max_frames <= 0 || stats.frames < options.max_frames) &&
+           !(options.close && options.close->load())) {
         const auto start = std::chrono::steady_clock::now();
         glfwPollEvents();
         ImGui_ImplOpenGL3_NewFrame();

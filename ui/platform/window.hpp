@@ -2,6 +2,7 @@
 // every frame with the same code the off-screen renderer uses.
 #pragma once
 
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,7 @@ struct WindowOptions {
     int width = 1600, height = 900;
     long max_frames = 0;      // > 0: close after this many frames (tests, timing)
     bool vsync = true;
+    const std::atomic<bool>* close = nullptr;   // set from any thread: the window closes (shoal serve's signals)
 };
 
 struct WindowStats {
