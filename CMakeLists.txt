@@ -137,6 +137,11 @@ if(SHOAL_BUILD_TESTS)
   add_test(NAME console_window_xvfb
            COMMAND xvfb-run -a $<TARGET_FILE:shoal> console ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json --frames 30)
   set_tests_properties(console_window_xvfb PROPERTIES TIMEOUT 60)
+  # `shoal serve` picks its console: a window with a display, the browser without one.
+  add_test(NAME serve_console_modes
+           COMMAND xvfb-run -a bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/serve-console-modes.sh
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(serve_console_modes PROPERTIES TIMEOUT 60)
   # The curl-only operator script of docs/api.md, against a real `shoal serve`.
   add_test(NAME live_edit_script
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>
