@@ -226,12 +226,12 @@ public:
     JpegEncoder(const JpegEncoder&) = delete;
     JpegEncoder& operator=(const JpegEncoder&) = delete;
 
-    // 4:4:4, no chroma subsampling: the console is small coloured text on a dark ground, which
-    // 4:2:0 would smear.
+    // 4:2:0: at quality 85 the console's coloured text on its dark ground looks the same as
+    // without subsampling, and a browser decodes it about 15 % faster (docs/performance.md).
     std::string encode(const Image& image, int quality) {
         unsigned char* out = nullptr;
         unsigned long size = 0;
-        if (tjCompress2(handle_, image.rgba.data(), image.width, 0, image.height, TJPF_RGBA, &out, &size, TJSAMP_444,
+        if (tjCompress2(handle_, image.rgba.data(), image.width, 0, image.height, TJPF_RGBA, &out, &size, TJSAMP_420,
                         quality, TJFLAG_FASTDCT) != 0) {
             throw std::runtime_error(std::string("libturbojpeg: ") + tjGetErrorStr2(handle_));
         }
@@ -354,7 +354,7 @@ void RemoteConsole::render_loop() {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.max_fps));
     std::deque<std::pair<std::uint64_t, RemoteInput>> pending;   // taken from input_, not yet applied
     std::uint64_t applied = 0, seq = 0;
-    Image previous;
+    Image image, previous;
     int unchanged = 0;
     Clock::time_point last_start{};
     for (;;) {
@@ -367,9 +367,11 @@ void RemoteConsole::render_loop() {
                     wake_render_.wait_for(lock, options_.viewer_timeout);
                     continue;
                 }
+                // Input is drawn at up to twice the frame rate: what the operator does shows
+                // sooner, and a stream of mouse moves still leaves the cores some rest.
                 const bool input = !input_.empty() || !pending.empty();
-                const auto due = last_start + (input || unchanged < kUnchangedBeforeIdle
-                                                   ? period
+                const auto due = last_start + (input                               ? period / 2
+                                               : unchanged < kUnchangedBeforeIdle ? period
                                                    : std::chrono::duration_cast<Clock::duration>(kIdlePeriod));
                 if (now >= due) break;
                 wake_render_.wait_until(lock, due);
@@ -380,9 +382,13 @@ void RemoteConsole::render_loop() {
         last_start = Clock::now();
         const bool had_input = !pending.empty();
         ImGui::SetCurrentContext(renderer->context());
+        const int width = renderer->width(), height = renderer->height();
         applied = apply_input(pending, *renderer, applied);
+        // ImGui's tables and tab bars measure themselves in their first frame and settle in the
+        // next: the first frame, and the first at a new size, is drawn twice and shown once.
+        if (seq == 0 || renderer->width() != width || renderer->height() != height) renderer->frame(console);
         renderer->frame(console);
-        Image image = renderer->read();
+        renderer->read_into(image);
         const bool changed = image.width != previous.width || image.height != previous.height ||
                              image.rgba != previous.rgba;
         std::shared_ptr<RemoteFrame> frame;
@@ -394,7 +400,7 @@ void RemoteConsole::render_loop() {
             frame->height = image.height;
             frame->jpeg = encoder->encode(image, options_.jpeg_quality);
             frame->widgets = console.widgets().all();
-            previous = std::move(image);
+            std::swap(previous, image);   // two buffers, reused: no 6 MB allocation a frame
         }
         unchanged = changed || had_input ? 0 : unchanged + 1;
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - last_start).count();

@@ -336,6 +336,7 @@ TEST_F(WebConsole, DISABLED_MeasureFrameRateAndInputLatency) {
     const json stats = browser_->evaluate("window.shoal.stats");
     const long drawn = stats["frames"].get<long>() - frames_before;
     const std::vector<double> latencies = stats["latencies_ms"].get<std::vector<double>>();
+    const std::vector<double> decodes = stats["decode_ms"].get<std::vector<double>>();
     const json state = get("/api/v1/state"), console_after = get("/api/v1/console");
     ASSERT_TRUE(console_after.is_object());
     ASSERT_FALSE(latencies.empty()) << "no input-to-frame latency was recorded for " << moves << " mouse moves";
@@ -349,6 +350,8 @@ TEST_F(WebConsole, DISABLED_MeasureFrameRateAndInputLatency) {
            << stats["fps"].get<double>() << " fps)\n"
            << "  input-to-frame latency over " << latencies.size() << " of " << moves << " mouse moves: median "
            << median << " ms, p95 " << p95 << " ms, max " << percentile(latencies, 1.0) << " ms\n"
+           << "  in the page, from a frame's headers to its picture drawn: median "
+           << (decodes.empty() ? 0.0 : percentile(decodes, 0.5)) << " ms\n"
            << "  server: " << console_after["frames_drawn"].get<long>() - console_before["frames_drawn"].get<long>()
            << " frames drawn, " << console_after["frames_sent"].get<long>() - console_before["frames_sent"].get<long>()
            << " sent; last frame " << console_after["render_ms"].get<double>() << " ms to draw, read back and encode\n"

@@ -122,10 +122,17 @@ void OffscreenRenderer::resize(int width, int height) {
 }
 
 Image OffscreenRenderer::read() const {
-    make_current();
-    Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * height_ * 4)};
-    gl::read_rgba(width_, height_, image.rgba.data());
+    Image image;
+    read_into(image);
     return image;
+}
+
+void OffscreenRenderer::read_into(Image& image) const {
+    make_current();
+    image.width = width_;
+    image.height = height_;
+    image.rgba.resize(static_cast<std::size_t>(width_) * height_ * 4);
+    gl::read_rgba(width_, height_, image.rgba.data());
 }
 
 Image render_offscreen(Console& console, int width, int height, int frames) {

@@ -29,6 +29,7 @@ public:
     void frame(const std::function<void()>& draw);
     void frame(Console& console);
     Image read() const;   // the last frame
+    void read_into(Image& image) const;   // the same into `image`, reusing its buffer
     // The next frames are width x height (the web console follows its viewer's window).
     void resize(int width, int height);
 
