@@ -12,9 +12,11 @@ esac
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/deps.sh"
 build="$root/build-$kind"
-flags="-fsanitize=$kind -fno-omit-frame-pointer -g -O1"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHOAL_NATIVE=OFF \
-  -DSHOAL_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$kind" >/dev/null
+# -O1 as the sanitizers' manuals advise; -g1 (line tables) is all a report's stack needs and
+# halves the compile time of -g. Debug keeps assertions (Eigen's bounds checks among them) on.
+flags="-fsanitize=$kind -fno-omit-frame-pointer -O1 -g1"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$flags" \
+  -DSHOAL_NATIVE=OFF -DSHOAL_BUILD_BENCH=OFF -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$kind" >/dev/null
 cmake --build "$build" -j "$(nproc)" --target shoal_sanitizer_tests
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
 export ASAN_OPTIONS="halt_on_error=1 detect_leaks=1"
