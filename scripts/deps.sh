@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages shoal builds with, only those that are missing.
-# Sourced by run.sh and test.sh; safe to run again.
+# Installs the Debian 12 packages shoal builds with, and any named as arguments (a benchmark's
+# tools: scripts/bench-api.sh asks for wrk), only those that are missing. Run by build.sh,
+# sanitize.sh and the benchmark scripts; safe to run again.
 set -euo pipefail
 
 SHOAL_PACKAGES=(
@@ -10,6 +11,7 @@ SHOAL_PACKAGES=(
   python3 python3-numpy python3-matplotlib curl
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
   chromium libturbojpeg0-dev
+  "$@"
 )
 
 missing=()

@@ -129,6 +129,9 @@ HttpServer::HttpServer(Runner& runner, ServerOptions options)
     });
     // stop() waits for idle keep-alive connections to time out; keep that wait short.
     s.server.set_keep_alive_timeout(1);
+    // httplib writes a response's headers and body apart: with Nagle's algorithm the body waits
+    // for the client's delayed ACK, 40 ms on Linux, on every keep-alive request.
+    s.server.set_tcp_nodelay(true);
     const auto handler = [&s](const httplib::Request& req, httplib::Response& res) {
         s.serve(req, req.body, res);
     };
