@@ -301,10 +301,12 @@ std::shared_ptr<const RemoteFrame> RemoteConsole::wait_frame(std::uint64_t after
     std::unique_lock lock(mutex_);
     viewers_[viewer] = Clock::now();
     status_.viewers = static_cast<int>(viewers_.size());
+    ++waiting_;
     wake_render_.notify_all();
     frame_ready_.wait_for(lock, timeout, [&] {
         return stop_ || !status_.unavailable.empty() || (frame_ && frame_->seq > after);
     });
+    --waiting_;
     viewers_[viewer] = Clock::now();   // a viewer waiting on a still picture is still watching
     if (!frame_ || frame_->seq <= after) return nullptr;
     ++status_.frames_sent;
@@ -363,13 +365,16 @@ void RemoteConsole::render_loop() {
             for (;;) {
                 if (stop_) return;
                 const auto now = Clock::now();
-                if (!watched(now)) {
+                const bool input = !input_.empty() || !pending.empty();
+                // A frame is drawn when a viewer waits for one (a page asks for the next while it
+                // decodes the last), or to apply input at once; a frame nobody would fetch before
+                // the next one is made would only take the cores from the browser.
+                if (!watched(now) || (waiting_ == 0 && !input)) {
                     wake_render_.wait_for(lock, options_.viewer_timeout);
                     continue;
                 }
                 // Input is drawn at up to twice the frame rate: what the operator does shows
                 // sooner, and a stream of mouse moves still leaves the cores some rest.
-                const bool input = !input_.empty() || !pending.empty();
                 const auto due = last_start + (input                               ? period / 2
                                                : unchanged < kUnchangedBeforeIdle ? period
                                                    : std::chrono::duration_cast<Clock::duration>(kIdlePeriod));

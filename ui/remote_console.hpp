@@ -1,7 +1,8 @@
 // The console for a browser (issue 6): the same Console, drawn off-screen (OSMesa) on a thread
 // of its own while some viewer asks for frames, each frame JPEG-encoded (libturbojpeg) and
 // published as an immutable buffer; input that viewers send is fed into ImGui between frames.
-// Nothing is drawn while nobody watches, and a picture that did not change is not re-sent.
+// Nothing is drawn while nobody watches or nobody waits for the next frame, and a picture that
+// did not change is not re-sent.
 #pragma once
 
 #include <chrono>
@@ -105,6 +106,7 @@ private:
     std::condition_variable wake_render_, frame_ready_;
     bool stop_ = false;
     std::map<std::string, std::chrono::steady_clock::time_point> viewers_;   // last request of each
+    int waiting_ = 0;   // requests in wait_frame now
     std::deque<Queued> input_;
     std::uint64_t input_seq_ = 0;
     std::shared_ptr<const RemoteFrame> frame_;
