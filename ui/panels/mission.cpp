@@ -80,7 +80,8 @@ public:
         float rtf = fastest ? 1.0f : static_cast<float>(s.rtf);
         if (!speed_active_) speed_ = rtf;
         ImGui::SetNextItemWidth(150.0f);
-        ImGui::SliderFloat("real-time factor", &speed_, 0.1f, 1000.0f, "x%.2g", ImGuiSliderFlags_Logarithmic);
+        ImGui::SliderFloat("real-time factor", &speed_, static_cast<float>(kMinRealTimeFactor),
+                           static_cast<float>(kMaxRealTimeFactor), "x%.2g", ImGuiSliderFlags_Logarithmic);
         speed_active_ = ImGui::IsItemActive();
         if (ImGui::IsItemDeactivatedAfterEdit()) out.submit(command::Speed{speed_});
         ImGui::EndDisabled();
