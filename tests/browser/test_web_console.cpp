@@ -246,6 +246,28 @@ TEST_F(WebConsole, OffsetTypedIntoThePageReachesTheMission) {
     EXPECT_EQ(mission, expected) << "only that offset changes";
 }
 
+TEST_F(WebConsole, CanvasFollowsTheWindowsSize) {
+    open(kPaused);
+    ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
+    // A smaller browser window: the page asks for a console its size (less the status bar),
+    // and the server draws it so.
+    browser_->call("Emulation.setDeviceMetricsOverride",
+                   {{"width", 1200}, {"height", 724}, {"deviceScaleFactor", 1}, {"mobile", false}});
+    EXPECT_TRUE(browser_->wait_until(
+        "document.getElementById('console').width === 1200 && document.getElementById('console').height === 700",
+        20s))
+        << "canvas " << browser_->evaluate("document.getElementById('console').width + 'x' + "
+                                           "document.getElementById('console').height");
+    const json console = get("/api/v1/console");
+    EXPECT_EQ(console["width"], 1200) << console.dump();
+    EXPECT_EQ(console["height"], 700) << console.dump();
+    const json widgets = get("/api/v1/console/widgets");
+    EXPECT_EQ(widgets["width"], 1200);
+    const json start = widgets["widgets"]["mission.start"];
+    ASSERT_TRUE(start.is_object()) << widgets.dump();
+    EXPECT_LT(start["x"].get<double>() + start["w"].get<double>(), 1200.0) << "the layout fits the new size";
+}
+
 TEST_F(WebConsole, TokenIsAskedForAndThenUnlocksFrames) {
     open(kPausedWithToken);
     ASSERT_TRUE(wait_for_status("token required", 15s)) << status();
