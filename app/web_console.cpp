@@ -21,7 +21,6 @@ void WebConsole::stop() {
     {
         const std::lock_guard lock(mutex_);
         console = std::move(console_);
-        converted_.reset();
     }
     // Requests still waiting on it hold their own reference; the last one out joins the thread.
 }
@@ -46,12 +45,8 @@ std::shared_ptr<const ConsoleFrame> WebConsole::wait_frame(std::uint64_t after, 
     if (!c) return nullptr;
     const auto frame = c->wait_frame(after, timeout, viewer);
     if (!frame) return nullptr;
-    const std::lock_guard lock(mutex_);
-    if (!converted_ || converted_->seq != frame->seq) {
-        converted_ = std::make_shared<const ConsoleFrame>(
-            ConsoleFrame{frame->seq, frame->input_seq, frame->width, frame->height, frame->jpeg});
-    }
-    return converted_;
+    return std::make_shared<const ConsoleFrame>(
+        ConsoleFrame{frame->seq, frame->input_seq, frame->width, frame->height, frame->jpeg});
 }
 
 std::uint64_t WebConsole::push_input(const json& batch) {

@@ -34,8 +34,6 @@ private:
     mutable std::mutex mutex_;
     std::string reason_;
     std::shared_ptr<RemoteConsole> console_;
-    // The newest frame as ConsoleFrame, made once per frame however many viewers fetch it.
-    std::shared_ptr<const ConsoleFrame> converted_;
 };
 
 }  // namespace shoal

@@ -141,7 +141,7 @@ TEST_F(RemoteConsoleTest, DrawsNothingUntilAViewerAsks) {
     EXPECT_EQ(frame->seq, 1u);
     EXPECT_EQ(frame->width, 1280);
     EXPECT_EQ(frame->height, 720);
-    const Decoded d = decode_jpeg(frame->jpeg);
+    const Decoded d = decode_jpeg(*frame->jpeg);
     ASSERT_EQ(d.width, 1280) << "the frame is a JPEG of the console's size";
     ASSERT_EQ(d.height, 720);
     int lo = 255, hi = 0;
@@ -208,7 +208,7 @@ TEST_F(RemoteConsoleTest, FollowsAResize) {
     const auto f = frame_where(console, [](const RemoteFrame& f) { return f.width == 900; });
     ASSERT_NE(f, nullptr);
     EXPECT_EQ(f->height, 500);
-    EXPECT_EQ(decode_jpeg(f->jpeg).width, 900);
+    EXPECT_EQ(decode_jpeg(*f->jpeg).width, 900);
     EXPECT_EQ(console.status().width, 900);
 }
 
@@ -239,7 +239,7 @@ public:
 
     std::string reason;
     std::shared_ptr<const ConsoleFrame> frame =
-        std::make_shared<const ConsoleFrame>(ConsoleFrame{7, 3, 640, 480, std::string("\xff\xd8 jpeg bytes", 13)});
+        std::make_shared<const ConsoleFrame>(ConsoleFrame{7, 3, 640, 480, std::make_shared<const std::string>("\xff\xd8 jpeg bytes", 13)});
     std::vector<std::string> viewers;
     std::vector<json> batches;
 };
@@ -281,7 +281,7 @@ TEST_F(ConsoleRoutes, PageFramesInputWidgetsAndStatus) {
     ASSERT_TRUE(frame);
     EXPECT_EQ(frame->status, 200);
     EXPECT_EQ(frame->get_header_value("Content-Type"), "image/jpeg");
-    EXPECT_EQ(frame->body, console_.frame->jpeg);
+    EXPECT_EQ(frame->body, *console_.frame->jpeg);
     EXPECT_EQ(frame->get_header_value("X-Frame-Seq"), "7");
     EXPECT_EQ(frame->get_header_value("X-Input-Seq"), "3");
     EXPECT_EQ(frame->get_header_value("X-Frame-Width"), "640");

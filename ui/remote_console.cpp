@@ -1,6 +1,7 @@
 #include "ui/remote_console.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cfloat>
 #include <cmath>
 #include <set>
@@ -154,6 +155,13 @@ RemoteInput parse_event(const json& e, const std::string& at) {
     return in;
 }
 
+void set_modifiers(ImGuiIO& io, const RemoteInput& e) {
+    io.KeyCtrl = e.ctrl;
+    io.KeyShift = e.shift;
+    io.KeyAlt = e.alt;
+    io.KeySuper = e.super;
+}
+
 // Feeds queued events into ImGui 1.86's state-based input for one frame. That API sees only the
 // state at each NewFrame, so a press and its release in one frame would be a click nobody saw:
 // each button and key changes at most once a frame, and the rest waits for the next. A press
@@ -179,7 +187,7 @@ std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pen
                     io.MousePos = ImVec2(e.x, e.y);
                     if (e.kind == K::mouse_down) return applied;
                 }
-                io.KeyCtrl = e.ctrl, io.KeyShift = e.shift, io.KeyAlt = e.alt, io.KeySuper = e.super;
+                set_modifiers(io, e);
                 io.MouseDown[e.button] = e.kind == K::mouse_down;
                 button_changed[e.button] = true;
                 break;
@@ -190,7 +198,7 @@ std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pen
             case K::key_down:
             case K::key_up:
                 if (e.key >= 0 && keys_changed.contains(e.key)) return applied;
-                io.KeyCtrl = e.ctrl, io.KeyShift = e.shift, io.KeyAlt = e.alt, io.KeySuper = e.super;
+                set_modifiers(io, e);
                 if (e.key >= 0) {
                     io.KeysDown[io.KeyMap[e.key]] = e.kind == K::key_down;
                     keys_changed.insert(e.key);
@@ -292,7 +300,6 @@ RemoteConsole::~RemoteConsole() {
 
 bool RemoteConsole::watched(Clock::time_point now) {
     std::erase_if(viewers_, [&](const auto& v) { return now - v.second > options_.viewer_timeout; });
-    status_.viewers = static_cast<int>(viewers_.size());
     return !viewers_.empty();
 }
 
@@ -300,7 +307,6 @@ std::shared_ptr<const RemoteFrame> RemoteConsole::wait_frame(std::uint64_t after
                                                              const std::string& viewer) {
     std::unique_lock lock(mutex_);
     viewers_[viewer] = Clock::now();
-    status_.viewers = static_cast<int>(viewers_.size());
     ++waiting_;
     wake_render_.notify_all();
     frame_ready_.wait_for(lock, timeout, [&] {
@@ -333,6 +339,10 @@ RemoteConsoleStatus RemoteConsole::status() const {
     const std::lock_guard lock(mutex_);
     RemoteConsoleStatus s = status_;
     s.input_seq = input_seq_;
+    const auto now = Clock::now();
+    s.viewers = static_cast<int>(std::count_if(viewers_.begin(), viewers_.end(), [&](const auto& v) {
+        return now - v.second <= options_.viewer_timeout;
+    }));
     return s;
 }
 
@@ -403,7 +413,7 @@ void RemoteConsole::render_loop() {
             frame->input_seq = applied;
             frame->width = image.width;
             frame->height = image.height;
-            frame->jpeg = encoder->encode(image, options_.jpeg_quality);
+            frame->jpeg = std::make_shared<const std::string>(encoder->encode(image, options_.jpeg_quality));
             frame->widgets = console.widgets().all();
             std::swap(previous, image);   // two buffers, reused: no 6 MB allocation a frame
         }

@@ -52,7 +52,7 @@ std::vector<RemoteInput> parse_remote_input(const nlohmann::json& batch);
 struct RemoteFrame {
     std::uint64_t seq = 0, input_seq = 0;
     int width = 0, height = 0;
-    std::string jpeg;
+    std::shared_ptr<const std::string> jpeg;   // shared with whoever serves it, never copied
     std::map<std::string, Rect, std::less<>> widgets;   // ui/locate.hpp names, frame pixels
 };
 
@@ -67,7 +67,7 @@ struct RemoteConsoleOptions {
 
 struct RemoteConsoleStatus {
     std::string unavailable;   // why frames cannot be made; empty when they can
-    int viewers = 0;
+    int viewers = 0;           // pages that asked for a frame within viewer_timeout
     std::uint64_t frames_drawn = 0, frames_sent = 0, input_seq = 0;
     double fps = 0;            // frames drawn per second over the last second
     double render_ms = 0;      // the last frame: draw, read back, compare, encode

@@ -694,10 +694,11 @@ ApiResponse get_events(Runner& runner, const ApiRequest& req, const Params&) {
 constexpr auto kMaxFrameWait = std::chrono::milliseconds(5000);
 constexpr auto kDefaultFrameWait = std::chrono::milliseconds(1000);
 
+// A server made without a console service (an API-only embedding, the tests').
+constexpr const char* kNoConsole = "this server has no web console";
+
 ConsoleService& available(ConsoleService* console) {
-    if (console == nullptr) {
-        throw ApiError(503, "console_unavailable", "this server has no web console (started with --no-console)");
-    }
+    if (console == nullptr) throw ApiError(503, "console_unavailable", kNoConsole);
     if (const std::string why = console->unavailable_reason(); !why.empty()) {
         throw ApiError(503, "console_unavailable", why);
     }
@@ -706,7 +707,7 @@ ConsoleService& available(ConsoleService* console) {
 
 ApiResponse get_console(ConsoleService* console, const ApiRequest&, const Params&) {
     if (console == nullptr) {
-        return json_response({{"available", false}, {"reason", "this server has no web console (started with --no-console)"}});
+        return json_response({{"available", false}, {"reason", kNoConsole}});
     }
     return json_response(console->status());
 }
@@ -741,7 +742,7 @@ ApiResponse get_console_frame(ConsoleService* console, const ApiRequest& req, co
         return r;
     }
     r.content_type = "image/jpeg";
-    r.body = frame->jpeg;
+    r.body = *frame->jpeg;
     r.headers["X-Frame-Seq"] = std::to_string(frame->seq);
     r.headers["X-Input-Seq"] = std::to_string(frame->input_seq);
     r.headers["X-Frame-Width"] = std::to_string(frame->width);
