@@ -30,6 +30,9 @@ if(SHOAL_NATIVE)
     # GCC PR 105593) wherever Eigen's AVX-512 kernels are inlined.
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
+else()
+  # Same bits on every x86-64: the pinned hashes of tests/test_pins.cpp are checked only here.
+  add_compile_definitions(SHOAL_PORTABLE=1)
 endif()
 
 # control/: the article's algorithms, pure (Eigen only).
@@ -129,7 +132,8 @@ if(SHOAL_BUILD_TESTS)
   # under ThreadSanitizer and AddressSanitizer. Not part of the default build, nor of CTest (the
   # same tests run in shoal_tests).
   add_executable(shoal_sanitizer_tests EXCLUDE_FROM_ALL
-                 tests/test_runner.cpp tests/test_api.cpp tests/test_http.cpp tests/test_mission_json.cpp)
+                 tests/test_runner.cpp tests/test_api.cpp tests/test_http.cpp tests/test_mission_json.cpp
+                 tests/test_pins.cpp)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_sanitizer_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
