@@ -67,7 +67,8 @@ bool flag(const json& event, const std::string& at, const char* name) {
 }
 
 void only_keys(const json& event, const std::string& at, std::initializer_list<const char*> allowed) {
-    for (const auto& [key, value] : event.items()) {
+    for (const auto& item : event.items()) {
+        const std::string& key = item.key();   // clang 14 cannot capture a structured binding
         if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
             throw RemoteInputError(at + "." + key, "unknown field '" + key + "' for this event type");
         }
@@ -162,13 +163,15 @@ void set_modifiers(ImGuiIO& io, const RemoteInput& e) {
     io.KeySuper = e.super;
 }
 
+}  // namespace
+
 // Feeds queued events into ImGui 1.86's state-based input for one frame. That API sees only the
 // state at each NewFrame, so a press and its release in one frame would be a click nobody saw:
 // each button and key changes at most once a frame, and the rest waits for the next. A press
 // away from the pointer moves it first, so the widget under it is hovered when the press lands.
 // A resize happens only at the start of a frame. Returns the seq of the last event applied.
-std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending, OffscreenRenderer& renderer,
-                          std::uint64_t applied) {
+std::uint64_t apply_remote_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending, OffscreenRenderer& renderer,
+                                 std::uint64_t applied) {
     ImGuiIO& io = ImGui::GetIO();
     bool button_changed[5] = {};
     std::set<int> keys_changed;
@@ -223,6 +226,8 @@ std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pen
     }
     return applied;
 }
+
+namespace {
 
 // libturbojpeg's compressor, kept for the render thread's life (it caches its tables).
 class JpegEncoder {
@@ -398,7 +403,7 @@ void RemoteConsole::render_loop() {
         const bool had_input = !pending.empty();
         ImGui::SetCurrentContext(renderer->context());
         const int width = renderer->width(), height = renderer->height();
-        applied = apply_input(pending, *renderer, applied);
+        applied = apply_remote_input(pending, *renderer, applied);
         // ImGui's tables and tab bars measure themselves in their first frame and settle in the
         // next: the first frame, and the first at a new size, is drawn twice and shown once.
         if (seq == 0 || renderer->width() != width || renderer->height() != height) renderer->frame(console);

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sim/runner.hpp"
@@ -48,6 +49,12 @@ inline constexpr int kMaxConsoleWidth = 3840, kMaxConsoleHeight = 2160;
 
 // Parses {"events": [...]} (docs/api.md, POST /api/v1/console/input) whole, or throws.
 std::vector<RemoteInput> parse_remote_input(const nlohmann::json& batch);
+
+class OffscreenRenderer;
+// Feeds queued events (seq, event) into the renderer's ImGui context for one frame, as the render
+// thread does before drawing; returns the seq of the last event applied (fuzz/ calls it too).
+std::uint64_t apply_remote_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending,
+                                 OffscreenRenderer& renderer, std::uint64_t applied);
 
 struct RemoteFrame {
     std::uint64_t seq = 0, input_seq = 0;
