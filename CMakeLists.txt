@@ -16,6 +16,18 @@ option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
 # Turn off for binaries that must run elsewhere, or under valgrind (no AVX-512 there).
 option(SHOAL_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 
+# fuzz/ (scripts/fuzz.sh): libFuzzer targets under ASan and UBSan. Everything is compiled with
+# coverage instrumentation (fuzzer-no-link); only the fuzz executables link libFuzzer's main.
+option(SHOAL_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
+if(SHOAL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SHOAL_FUZZ needs clang (scripts/fuzz.sh uses clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -87,6 +99,9 @@ target_compile_options(shoal_web PRIVATE ${SHOAL_WARNINGS})
 # ui/: the ImGui console and its GLFW window / OSMesa off-screen platforms (ui/CMakeLists.txt).
 add_subdirectory(ui)
 
+# fuzz/: the fuzz targets (replayed by the tests) and, with SHOAL_FUZZ, the fuzzers.
+add_subdirectory(fuzz)
+
 # app/: the command line.
 file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(shoal ${SHOAL_APP_SOURCES})
@@ -109,6 +124,7 @@ if(SHOAL_BUILD_TESTS)
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
   target_link_libraries(shoal_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_link_libraries(shoal_tests PRIVATE shoal_ui shoal_test_support)
+  target_link_libraries(shoal_tests PRIVATE shoal_fuzz_console)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

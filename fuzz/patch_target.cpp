@@ -1,0 +1,52 @@
+// A live edit as PATCH /api/v1/mission makes it: a JSON Merge Patch on the current mission,
+// validated (Runner::apply_merge_patch), then applied by the Runner between two steps of a world
+// that has already run. One Runner serves every input; each starts from the paper mission reset.
+#include "fuzz/support.hpp"
+#include "fuzz/targets.hpp"
+#include "sim/mission_json.hpp"
+#include "sim/runner.hpp"
+
+namespace shoal::fuzz {
+
+namespace {
+
+Runner& shared_runner() {
+    static Runner runner(paper_mission(), RunnerOptions{});
+    return runner;
+}
+
+std::string check_snapshot(const Snapshot& s) {
+    if (s.status != RunStatus::running) return "";
+    if (!s.eta.allFinite() || !s.v.allFinite() || !std::isfinite(s.t)) {
+        return "a running world published a non-finite state at t = " + std::to_string(s.t);
+    }
+    return "";
+}
+
+}  // namespace
+
+std::string patch_input(std::string_view data) {
+    return guarded([&]() -> std::string {
+        const nlohmann::json patch = parse_json(data);
+        if (patch.is_discarded()) return "";
+        Runner& runner = shared_runner();
+        if (!runner.run_command(command::ReplaceMission{paper_mission()}).ok)
+            return "the paper mission is refused";
+        runner.run_command(command::Step{false, 10});
+        Mission edited;
+        try {
+            edited = Runner::apply_merge_patch(runner.mission(), patch);
+        } catch (const MissionError&) {
+            return "";
+        }
+        const CommandResult r = runner.run_command(command::EditMission{edited, std::nullopt});
+        if (!r.ok && (r.status < 400 || r.status >= 500 || r.message.empty())) {
+            return "edit refused without a clear reason: " + std::to_string(r.status) + " " +
+                   r.message;
+        }
+        runner.run_command(command::Step{false, 20});
+        return check_snapshot(*runner.snapshot());
+    });
+}
+
+}  // namespace shoal::fuzz

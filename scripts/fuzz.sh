@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of fuzz/ (clang-14, ASan + UBSan, build-fuzz/) and runs each for a
+# bounded time from its seed corpus (fuzz/make_seeds.py) with the generated dictionary
+# (fuzz/make_dictionary.cpp). A finding stops its target; the input is left in
+# build-fuzz/findings/<target>/ and the script fails. docs/reliability.md has the figures.
+#   scripts/fuzz.sh [-t SECONDS] [-r RUNS] [TARGET...]
+#     -t  seconds per target (default 30; FUZZ_TIME)    -r  stop each after RUNS executions
+#     TARGET: mission patch api console expression (default: all)
+# The corpus each run grows is kept in build-fuzz/corpus/<target>/ and seeds the next run.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+seconds="${FUZZ_TIME:-30}"
+runs=""
+while getopts "t:r:" opt; do
+  case "$opt" in
+    t) seconds="$OPTARG" ;;
+    r) runs="$OPTARG" ;;
+    *) echo "usage: scripts/fuzz.sh [-t SECONDS] [-r RUNS] [TARGET...]" >&2; exit 2 ;;
+  esac
+done
+shift $((OPTIND - 1))
+all=(mission patch api console expression)
+targets=("${@:-${all[@]}}")
+for t in "${targets[@]}"; do
+  [[ " ${all[*]} " == *" $t "* ]] || { echo "scripts/fuzz.sh: unknown target '$t'; one of ${all[*]}" >&2; exit 2; }
+done
+
+bash "$root/scripts/deps.sh"
+build="$root/build-fuzz"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# Debug keeps assertions (Eigen's bounds checks) on; -O2 for speed, -g1 for the reports' stacks.
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" "${launcher[@]}" -DSHOAL_FUZZ=ON -DSHOAL_NATIVE=OFF \
+  -DSHOAL_BUILD_TESTS=OFF -DSHOAL_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" -j "$(nproc)" --target shoal_fuzzers
+
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=0:allocator_may_return_null=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+shopt -s globstar nullglob
+"$build/fuzz/fuzz_make_dictionary" "$root"/missions/**/*.json > "$build/shoal.dict"
+rm -rf "$build/seeds"
+python3 "$root/fuzz/make_seeds.py" "$root" "$build/seeds"
+
+# The longest input each target takes: a mission with a few hundred followers, a session of
+# requests, a batch of about a hundred events, an expression of a line.
+declare -A max_len=([mission]=16384 [patch]=8192 [api]=16384 [console]=8192 [expression]=512)
+status=0
+summary=()
+for t in "${targets[@]}"; do
+  corpus="$build/corpus/$t"
+  findings="$build/findings/$t"
+  mkdir -p "$corpus" "$findings"
+  log="$build/fuzz-$t.log"
+  args=(-dict="$build/shoal.dict" -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096
+        -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/")
+  [ -n "$runs" ] && args+=(-runs="$runs")
+  echo "fuzz $t: ${seconds} s" >&2
+  rc=0
+  "$build/fuzz/fuzz_$t" "${args[@]}" "$corpus" "$build/seeds/$t" >"$log" 2>&1 || rc=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  line=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
+  cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$line")
+  ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$line")
+  corp=$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$line")
+  summary+=("$(printf '%-11s execs %-10s cov %-6s ft %-6s corpus %-6s %s' "$t" "${execs:-?}" \
+    "${cov:-?}" "${ft:-?}" "${corp:-?}" "$([ "$rc" -eq 0 ] && echo ok || echo "FINDING (exit $rc)")")")
+  if [ "$rc" -ne 0 ]; then
+    status=1
+    echo "fuzz $t found something (exit $rc); input in $findings/, log $log:" >&2
+    grep -E 'ERROR|finding|SUMMARY|runtime error|Test unit written' "$log" | head -20 >&2 || true
+  fi
+done
+printf '%s\n' "${summary[@]}"
+exit "$status"
