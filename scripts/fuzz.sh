@@ -3,19 +3,22 @@
 # bounded time from its seed corpus (fuzz/make_seeds.py) with the generated dictionary
 # (fuzz/make_dictionary.cpp). A finding stops its target; the input is left in
 # build-fuzz/findings/<target>/ and the script fails. docs/reliability.md has the figures.
-#   scripts/fuzz.sh [-t SECONDS] [-r RUNS] [TARGET...]
+#   scripts/fuzz.sh [-t SECONDS] [-r RUNS] [-p] [TARGET...]
 #     -t  seconds per target (default 30; FUZZ_TIME)    -r  stop each after RUNS executions
+#     -p  run the targets at the same time (the long runs), not one after the other
 #     TARGET: mission patch api console expression (default: all)
 # The corpus each run grows is kept in build-fuzz/corpus/<target>/ and seeds the next run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${FUZZ_TIME:-30}"
 runs=""
-while getopts "t:r:" opt; do
+parallel=0
+while getopts "t:r:p" opt; do
   case "$opt" in
     t) seconds="$OPTARG" ;;
     r) runs="$OPTARG" ;;
-    *) echo "usage: scripts/fuzz.sh [-t SECONDS] [-r RUNS] [TARGET...]" >&2; exit 2 ;;
+    p) parallel=1 ;;
+    *) echo "usage: scripts/fuzz.sh [-t SECONDS] [-r RUNS] [-p] [TARGET...]" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -45,31 +48,42 @@ python3 "$root/fuzz/make_seeds.py" "$root" "$build/seeds"
 # The longest input each target takes: a mission with a few hundred followers, a session of
 # requests, a batch of about a hundred events, an expression of a line.
 declare -A max_len=([mission]=16384 [patch]=8192 [api]=16384 [console]=8192 [expression]=512)
-status=0
-summary=()
-for t in "${targets[@]}"; do
-  corpus="$build/corpus/$t"
-  findings="$build/findings/$t"
+
+# Runs one target; its log and summary line go to $FUZZ_LOGS (default build-fuzz/logs).
+logs="${FUZZ_LOGS:-$build/logs}"
+mkdir -p "$logs"
+fuzz_target() {
+  local t="$1" corpus="$build/corpus/$1" findings="$build/findings/$1" log="$logs/fuzz-$1.log"
   mkdir -p "$corpus" "$findings"
-  log="$build/fuzz-$t.log"
-  args=(-dict="$build/shoal.dict" -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096
-        -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/")
+  local args=(-dict="$build/shoal.dict" -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096
+              -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/")
   [ -n "$runs" ] && args+=(-runs="$runs")
   echo "fuzz $t: ${seconds} s" >&2
-  rc=0
+  local rc=0
   "$build/fuzz/fuzz_$t" "${args[@]}" "$corpus" "$build/seeds/$t" >"$log" 2>&1 || rc=$?
+  local execs line cov ft corp
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   line=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$line")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$line")
   corp=$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$line")
-  summary+=("$(printf '%-11s execs %-10s cov %-6s ft %-6s corpus %-6s %s' "$t" "${execs:-?}" \
-    "${cov:-?}" "${ft:-?}" "${corp:-?}" "$([ "$rc" -eq 0 ] && echo ok || echo "FINDING (exit $rc)")")")
+  printf '%-11s execs %-10s cov %-6s ft %-6s corpus %-6s %s\n' "$t" "${execs:-?}" "${cov:-?}" \
+    "${ft:-?}" "${corp:-?}" "$([ "$rc" -eq 0 ] && echo ok || echo "FINDING (exit $rc)")" \
+    > "$logs/fuzz-$t.summary"
   if [ "$rc" -ne 0 ]; then
-    status=1
     echo "fuzz $t found something (exit $rc); input in $findings/, log $log:" >&2
     grep -E 'ERROR|finding|SUMMARY|runtime error|Test unit written' "$log" | head -20 >&2 || true
   fi
-done
-printf '%s\n' "${summary[@]}"
+  return "$rc"
+}
+
+status=0
+if [ "$parallel" -eq 1 ]; then
+  pids=()
+  for t in "${targets[@]}"; do fuzz_target "$t" & pids+=($!); done
+  for p in "${pids[@]}"; do wait "$p" || status=1; done
+else
+  for t in "${targets[@]}"; do fuzz_target "$t" || status=1; done
+fi
+for t in "${targets[@]}"; do cat "$logs/fuzz-$t.summary"; done
 exit "$status"

@@ -1,6 +1,8 @@
 #include "ui/platform/gl.hpp"
 
+#include <array>
 #include <cstring>
+#include <iterator>
 #include <vector>
 
 // Debian's imgui ships this stripped gl3w loader with its OpenGL3 backend; the backend is built
@@ -12,11 +14,17 @@
 namespace shoal::gl {
 
 bool load(GetProcAddress get) {
-    if (imgl3wInit2(reinterpret_cast<GL3WGetProcAddressProc>(get)) != GL3W_OK) return false;
-    for (const GL3WglProc p : imgl3wProcs.ptr) {
-        if (p == nullptr) return false;
+    // Not imgl3wInit2: Debian's loader (imgui 1.86) declares the table ptr[53] but lists 54
+    // functions, so its load_procs writes ptr[53], out of that array's bounds (UBSan, found by
+    // fuzz/console; docs/reliability.md). The union's struct has all 54: fill it whole instead.
+    std::array<GL3WglProc, std::size(proc_names)> procs{};
+    static_assert(sizeof(procs) == sizeof(imgl3wProcs));
+    for (std::size_t i = 0; i < procs.size(); ++i) {
+        procs[i] = reinterpret_cast<GL3WGetProcAddressProc>(get)(proc_names[i]);
+        if (procs[i] == nullptr) return false;
     }
-    return true;
+    std::memcpy(&imgl3wProcs, procs.data(), sizeof procs);
+    return parse_version() == GL3W_OK;
 }
 
 void begin_frame(int width, int height, float r, float g, float b) {
