@@ -8,6 +8,8 @@
 #     -p  run the targets at the same time (the long runs), not one after the other
 #     TARGET: mission patch api console expression (default: all)
 # The corpus each run grows is kept in build-fuzz/corpus/<target>/ and seeds the next run.
+# An input that runs longer than FUZZ_TIMEOUT seconds (default 60, wall clock) is a finding;
+# raise it for runs that are niced on a busy machine.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${FUZZ_TIME:-30}"
@@ -55,7 +57,7 @@ mkdir -p "$logs"
 fuzz_target() {
   local t="$1" corpus="$build/corpus/$1" findings="$build/findings/$1" log="$logs/fuzz-$1.log"
   mkdir -p "$corpus" "$findings"
-  local args=(-dict="$build/shoal.dict" -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096
+  local args=(-dict="$build/shoal.dict" -max_len="${max_len[$t]}" -timeout="${FUZZ_TIMEOUT:-60}" -rss_limit_mb=4096
               -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/")
   [ -n "$runs" ] && args+=(-runs="$runs")
   echo "fuzz $t: ${seconds} s" >&2
