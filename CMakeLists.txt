@@ -48,6 +48,22 @@ add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
 
+# study/: studies over many runs (`shoal compare`, `shoal sweep`) and their reports; sim holds
+# no report text.
+file(GLOB SHOAL_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
+add_library(shoal_study STATIC ${SHOAL_STUDY_SOURCES})
+target_link_libraries(shoal_study PUBLIC shoal_sim)
+target_compile_options(shoal_study PRIVATE ${SHOAL_WARNINGS})
+# `shoal sweep --mpi` (OpenMPI from Debian), on by default where CMake finds it.
+# (The project is C++ only, so the CXX component: its target carries the C API shoal calls.)
+find_package(MPI COMPONENTS CXX QUIET)
+option(SHOAL_MPI "Build `shoal sweep --mpi` (needs an MPI implementation)" ${MPI_CXX_FOUND})
+if(SHOAL_MPI)
+  find_package(MPI COMPONENTS CXX REQUIRED)
+  target_link_libraries(shoal_study PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(shoal_study PRIVATE SHOAL_HAVE_MPI=1)
+endif()
+
 # web/: the HTTP API (cpp-httplib). Debian's libcpp-httplib-dev is a compiled library with a
 # pkg-config file and no CMake package; its Cflags (OpenSSL, zlib, Brotli switches) change the
 # classes' layout, so they must reach every file that includes httplib.h.
@@ -90,10 +106,27 @@ add_subdirectory(ui)
 # app/: the command line.
 file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(shoal ${SHOAL_APP_SOURCES})
-target_link_libraries(shoal PRIVATE shoal_web CLI11::CLI11)
+target_link_libraries(shoal PRIVATE shoal_web shoal_study CLI11::CLI11)
 target_link_libraries(shoal PRIVATE shoal_ui)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
+# The commit a sweep's sweep.json names: read at configure time, and configure re-runs when
+# the checked-out commit moves.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE SHOAL_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SHOAL_COMMIT)
+  set(SHOAL_COMMIT unknown)
+else()
+  foreach(ref HEAD logs/HEAD)
+    execute_process(COMMAND git rev-parse --git-path ${ref} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                    OUTPUT_VARIABLE SHOAL_GIT_FILE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    get_filename_component(SHOAL_GIT_FILE ${SHOAL_GIT_FILE} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    if(EXISTS ${SHOAL_GIT_FILE})
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SHOAL_GIT_FILE})
+    endif()
+  endforeach()
+endif()
 target_compile_definitions(shoal PRIVATE SHOAL_VERSION="${PROJECT_VERSION}" SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_source_files_properties(app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS SHOAL_COMMIT="${SHOAL_COMMIT}")
 find_package(Threads REQUIRED)
 target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 
@@ -107,7 +140,7 @@ if(SHOAL_BUILD_TESTS)
   target_compile_options(shoal_test_support PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_test_support PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
-  target_link_libraries(shoal_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
+  target_link_libraries(shoal_tests PRIVATE shoal_web shoal_study GTest::gtest GTest::gtest_main)
   target_link_libraries(shoal_tests PRIVATE shoal_ui shoal_test_support)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_tests PRIVATE
@@ -146,6 +179,14 @@ if(SHOAL_BUILD_TESTS)
            COMMAND xvfb-run -a bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/serve-console-modes.sh
                    $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
   set_tests_properties(serve_console_modes PROPERTIES TIMEOUT 60)
+  # `shoal sweep`: the smoke sweep byte for byte over --jobs, shards (GNU parallel) merged, MPI
+  # ranks and kill -9 + --resume; the report script's statistics (issue 13).
+  add_test(NAME sweep_determinism
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/sweep-determinism.sh $<TARGET_FILE:shoal>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/missions/sweeps/smoke.json)
+  set_tests_properties(sweep_determinism PROPERTIES TIMEOUT 300)
+  add_test(NAME sweep_report_statistics
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_report.py --self-test)
   # The curl-only operator script of docs/api.md, against a real `shoal serve`.
   add_test(NAME live_edit_script
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>

@@ -5,24 +5,25 @@
 // a window (app/console.cpp).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 
-#include <CLI/CLI.hpp>
-
 #include "app/console.hpp"
 #include "app/serve.hpp"
 #include "app/size.hpp"
-#include "sim/compare.hpp"
+#include "app/sweep.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/run.hpp"
 #include "sim/runner.hpp"
+#include "study/compare.hpp"
+#include "study/process.hpp"
 #include "ui/remote_console.hpp"
 
 namespace {
@@ -35,12 +36,13 @@ constexpr int kExitDiverged = 3;
 
 void print_progress(double fraction) {
     const int width = 40, filled = static_cast<int>(fraction * width);
-    std::fprintf(stderr, "\r[%.*s%*s] %3d %%", filled, "########################################", width - filled, "",
-                 static_cast<int>(fraction * 100.0));
+    std::fprintf(stderr, "\r[%.*s%*s] %3d %%", filled, "########################################",
+                 width - filled, "", static_cast<int>(fraction * 100.0));
     std::fflush(stderr);
 }
 
-int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir, bool bench) {
+int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir,
+            bool bench) {
     const shoal::Mission mission = shoal::load_mission_file(path);
     shoal::RunOptions options;
     options.t_end = t_end;
@@ -55,14 +57,16 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
     if (show_progress) options.progress = print_progress;
     const auto start = std::chrono::steady_clock::now();
     const shoal::RunResult result = shoal::run_mission(mission, options);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (show_progress) std::fprintf(stderr, "\r%60s\r", "");
     if (bench) {
-        std::printf("%s: %.3f s wall for %.0f s simulated (%s)\n", path.c_str(), wall, result.metrics.t_end,
-                    shoal::status_name(result.metrics.status).c_str());
+        std::printf("%s: %.3f s wall for %.0f s simulated (%s)\n", path.c_str(), wall,
+                    result.metrics.t_end, shoal::status_name(result.metrics.status).c_str());
     } else {
         std::cout << shoal::format_report(result.metrics);
-        std::printf("\nwall time %.3f s, state hash %016llx\n", wall, static_cast<unsigned long long>(result.hash));
+        std::printf("\nwall time %.3f s, state hash %016llx\n", wall,
+                    static_cast<unsigned long long>(result.hash));
     }
     if (!out_dir.empty() && !bench) {
         std::ofstream metrics(std::filesystem::path(out_dir) / "metrics.json");
@@ -79,16 +83,18 @@ int cmd_bounds(const std::string& path) {
     std::printf("  lambda2(sym L)         = %.6f\n", b.lambda2);
     std::printf("  lambda_min(sym(L+R))   = %.6f\n", b.lambda_min);
     std::printf("  a_i0,min               = %.6f\n", b.leader_weight_min);
-    for (int k = 0; k < 6; ++k) std::printf("  varpi_%d                = %.6f\n", k + 1, b.varpi[k]);
+    for (int k = 0; k < 6; ++k)
+        std::printf("  varpi_%d                = %.6f\n", k + 1, b.varpi[k]);
     std::printf("  T_d (Theorem 1)        = %.3f s   (article: ~30 s)\n", b.T_d);
     std::printf("  T_e (Theorem 2)        = %.3f s   (article: ~15 s)\n", b.T_e);
-    std::printf("  T_s (Theorem 3)        = %.3f s   (article: ~102 s; Omega = %.3g)\n", b.T_s, m.bounds.omega);
+    std::printf("  T_s (Theorem 3)        = %.3f s   (article: ~102 s; Omega = %.3g)\n", b.T_s,
+                m.bounds.omega);
     for (const auto& w : shoal::theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
     return kExitOk;
 }
 
-int cmd_compare(const std::string& missions, const std::string& out, int jobs, std::optional<double> t_end,
-                bool figures) {
+int cmd_compare(const std::string& missions, const std::string& out, int jobs,
+                std::optional<double> t_end, bool figures) {
     shoal::CompareOptions options;
     options.missions_dir = missions;
     options.out_dir = out;
@@ -99,9 +105,10 @@ int cmd_compare(const std::string& missions, const std::string& out, int jobs, s
     shoal::CompareResult result = shoal::run_compare(options);
     if (figures) {
         // The figures are drawn by matplotlib (Debian's python3-matplotlib) from the runs' CSV.
-        const std::string command =
-            "/usr/bin/python3 '" SHOAL_SOURCE_DIR "/scripts/figures.py' '" + out + "' '" + missions + "'";
-        if (std::system(command.c_str()) != 0) throw std::runtime_error("drawing the figures failed: " + command);
+        // No shell between us and the script: --out may hold any character (issue 12 item 8).
+        shoal::run_process_checked(
+            {"/usr/bin/python3", SHOAL_SOURCE_DIR "/scripts/figures.py", out, missions},
+            "drawing the figures");
         for (const auto& f : shoal::figure_files()) result.files.push_back(f);
     }
     int missing = 0;
@@ -111,15 +118,17 @@ int cmd_compare(const std::string& missions, const std::string& out, int jobs, s
             ++missing;
         }
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("shoal compare: %zu runs, %zu files in %s (%.1f s); read %s/report.md\n", result.runs.size(),
-                result.files.size(), out.c_str(), wall, out.c_str());
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("shoal compare: %zu runs, %zu files in %s (%.1f s); read %s/report.md\n",
+                result.runs.size(), result.files.size(), out.c_str(), wall, out.c_str());
     return missing == 0 ? kExitOk : kExitError;
 }
 
 int cmd_validate(const std::string& path) {
     const shoal::Mission m = shoal::load_mission_file(path);
-    std::printf("%s: valid mission '%s' (%zu followers)\n", path.c_str(), m.name.c_str(), m.vehicles.followers.size());
+    std::printf("%s: valid mission '%s' (%zu followers)\n", path.c_str(), m.name.c_str(),
+                m.vehicles.followers.size());
     for (const auto& w : shoal::theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
     return kExitOk;
 }
@@ -135,56 +144,75 @@ int main(int argc, char** argv) {
     std::optional<double> t_end;
     std::string out_dir;
     bool bench = false;
-    auto* run = app.add_subcommand("run", "simulate a mission headless as fast as possible and print its report");
+    auto* run = app.add_subcommand(
+        "run", "simulate a mission headless as fast as possible and print its report");
     run->add_option("mission", mission, "mission file (JSON)")->required();
     run->add_option("--t-end", t_end, "stop at this simulated time, s")->check(CLI::PositiveNumber);
     run->add_option("--out", out_dir, "write metrics.json and timeseries.csv into this folder");
     run->add_flag("--bench", bench, "time the run only (no files, no report)");
 
-    auto* bounds = app.add_subcommand("bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
+    auto* bounds = app.add_subcommand(
+        "bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
     bounds->add_option("mission", mission, "mission file (JSON)")->required();
-    auto* validate = app.add_subcommand("validate", "check a mission file; exit 2 with the reason if it is refused");
+    auto* validate = app.add_subcommand(
+        "validate", "check a mission file; exit 2 with the reason if it is refused");
     validate->add_option("mission", mission, "mission file (JSON)")->required();
 
     std::string missions_dir = SHOAL_SOURCE_DIR "/missions";
     std::string compare_out = "out/compare";
     int jobs = 0;
     bool no_figures = false;
-    auto* compare = app.add_subcommand("compare", "run every shipped variant in parallel and write the Section 4 report");
-    compare->add_option("--missions", missions_dir, "folder with paper.json, variants/, ablation/, sweep/");
+    auto* compare = app.add_subcommand(
+        "compare", "run every shipped variant in parallel and write the Section 4 report");
+    compare->add_option("--missions", missions_dir,
+                        "folder with paper.json, variants/, ablation/, sweep/");
     compare->add_option("--out", compare_out, "report folder");
-    compare->add_option("--jobs", jobs, "parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+    compare->add_option("--jobs", jobs, "parallel runs (default: one per core)")
+        ->check(CLI::NonNegativeNumber);
     compare->add_option("--t-end", t_end, "stop every run at this simulated time, s (quick checks)")
         ->check(CLI::PositiveNumber);
     compare->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
 
     shoal::ServeOptions serve_options;
-    auto* serve = app.add_subcommand("serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
+    auto* serve = app.add_subcommand(
+        "serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
     serve->add_option("mission", serve_options.mission, "mission file (JSON)")->required();
-    serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")->check(CLI::Range(0, 65535));
-    serve->add_option("--listen", serve_options.listen, "address to listen on; other than loopback needs a token");
-    serve->add_option("--token", serve_options.token, "bearer token every change must carry")->envname("SHOAL_TOKEN");
+    serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")
+        ->check(CLI::Range(0, 65535));
+    serve->add_option("--listen", serve_options.listen,
+                      "address to listen on; other than loopback needs a token");
+    serve->add_option("--token", serve_options.token, "bearer token every change must carry")
+        ->envname("SHOAL_TOKEN");
     // The range is the Runner's to check (it throws, naming rtf and the range: exit 1).
-    serve->add_option("--rtf", serve_options.rtf, "real-time factor: " + shoal::real_time_factor_range());
-    serve->add_flag("--paused", serve_options.paused, "start paused (POST /api/v1/control {\"action\":\"start\"})");
+    serve->add_option("--rtf", serve_options.rtf,
+                      "real-time factor: " + shoal::real_time_factor_range());
+    serve->add_flag("--paused", serve_options.paused,
+                    "start paused (POST /api/v1/control {\"action\":\"start\"})");
     serve->add_option("--history", serve_options.history, "samples kept for GET /api/v1/history")
         ->check(CLI::PositiveNumber);
-    const std::map<std::string, shoal::ConsoleMode> console_modes = {{"auto", shoal::ConsoleMode::automatic},
-                                                                      {"headless", shoal::ConsoleMode::headless},
-                                                                      {"window", shoal::ConsoleMode::window},
-                                                                      {"none", shoal::ConsoleMode::none}};
-    serve->add_option("--console", serve_options.console,
-                      "where the console is drawn: auto (a window if there is a display, else headless), headless "
-                      "(off-screen, served to browsers at the printed URL), window, none")
+    const std::map<std::string, shoal::ConsoleMode> console_modes = {
+        {"auto", shoal::ConsoleMode::automatic},
+        {"headless", shoal::ConsoleMode::headless},
+        {"window", shoal::ConsoleMode::window},
+        {"none", shoal::ConsoleMode::none}};
+    serve
+        ->add_option("--console", serve_options.console,
+                     "where the console is drawn: auto (a window if there is a display, else "
+                     "headless), headless "
+                     "(off-screen, served to browsers at the printed URL), window, none")
         ->transform(CLI::CheckedTransformer(console_modes, CLI::ignore_case));
-    serve->add_flag_callback("--headless", [&] { serve_options.console = shoal::ConsoleMode::headless; },
-                             "same as --console headless: no window, the console is served to browsers");
-    serve->add_option("--size", serve_options.size, "the console's size WIDTHxHEIGHT until a browser or window sets it")
+    serve->add_flag_callback(
+        "--headless", [&] { serve_options.console = shoal::ConsoleMode::headless; },
+        "same as --console headless: no window, the console is served to browsers");
+    serve
+        ->add_option("--size", serve_options.size,
+                     "the console's size WIDTHxHEIGHT until a browser or window sets it")
         ->check(shoal::size_validator({shoal::kMinConsoleWidth, shoal::kMinConsoleHeight},
                                       {shoal::kMaxConsoleWidth, shoal::kMaxConsoleHeight}))
         ->capture_default_str();
 
-    const shoal::ConsoleCommandLine console_commands(app);   // snapshot, console (app/console.cpp)
+    const shoal::ConsoleCommandLine console_commands(app);  // snapshot, console (app/console.cpp)
+    const shoal::SweepCommandLine sweep_commands(app);      // sweep, sweep merge (app/sweep.cpp)
 
     CLI11_PARSE(app, argc, argv);
     try {
@@ -194,6 +222,7 @@ int main(int argc, char** argv) {
         if (*compare) return cmd_compare(missions_dir, compare_out, jobs, t_end, !no_figures);
         if (*serve) return shoal::cmd_serve(serve_options);
         if (const auto code = console_commands.run()) return *code;
+        if (const auto code = sweep_commands.run()) return *code;
     } catch (const shoal::MissionError& e) {
         std::fprintf(stderr, "shoal: invalid mission: %s\n", e.what());
         return kExitInvalidMission;

@@ -5,7 +5,7 @@
 
 Reads OUT/summary.json and OUT/runs/<id>/timeseries.csv (written by `shoal compare`), the
 missions' offsets from MISSIONS_DIR, and writes OUT/figures/figNN_*.png (the list is
-`figure_files()` in sim/compare.cpp). Figure numbers follow the article's Section 4.
+`figure_files()` in study/compare.cpp). Figure numbers follow the article's Section 4.
 """
 import json
 import pathlib

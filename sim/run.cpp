@@ -22,7 +22,7 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
             options.progress(double(state.step) / double(model->total_steps));
         }
     }
-    return RunResult{metrics.finish(state), state_hash(state)};
+    return RunResult{metrics.finish(state), state_hash(state), state.divergence};
 }
 
 }  // namespace shoal

@@ -12,14 +12,15 @@
 namespace shoal {
 
 struct RunOptions {
-    std::optional<double> t_end;                  // overrides mission.time.end
-    std::ostream* timeseries = nullptr;           // CSV, one row per sample
-    std::function<void(double fraction)> progress;   // called about every 1 % of the run
+    std::optional<double> t_end;                    // overrides mission.time.end
+    std::ostream* timeseries = nullptr;             // CSV, one row per sample
+    std::function<void(double fraction)> progress;  // called about every 1 % of the run
 };
 
 struct RunResult {
     RunMetrics metrics;
-    std::uint64_t hash = 0;   // state_hash at the end
+    std::uint64_t hash = 0;  // state_hash at the end
+    Divergence divergence;   // where and in what, when metrics.status is diverged
 };
 
 // The mission must be valid (validate_mission); throws std::invalid_argument otherwise.

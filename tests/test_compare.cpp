@@ -8,13 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "sim/compare.hpp"
+#include "study/compare.hpp"
+#include "study/process.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -26,18 +26,19 @@ namespace {
 // names it in SHOAL_COMPARE_REPORT (CMakeLists.txt), its exit status being that test's verdict;
 // run directly, the suite makes its own in a temporary folder.
 class CompareReport : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         if (const char* shared = std::getenv("SHOAL_COMPARE_REPORT")) {
             out_ = new fs::path(shared);
             owned_ = false;
             exit_code_ = fs::exists(*out_) ? 0 : -1;
         } else {
-            out_ = new fs::path(fs::temp_directory_path() / ("shoal-compare-" + std::to_string(::getpid())));
+            out_ = new fs::path(fs::temp_directory_path() /
+                                ("shoal-compare-" + std::to_string(::getpid())));
             owned_ = true;
             fs::remove_all(*out_);
-            const std::string cmd = std::string(SHOAL_BINARY) + " compare --out '" + out_->string() + "' > '" +
-                                    out_->string() + ".log' 2>&1";
+            const std::string cmd = std::string(SHOAL_BINARY) + " compare --out '" +
+                                    out_->string() + "' > '" + out_->string() + ".log' 2>&1";
             exit_code_ = std::system(cmd.c_str());
         }
         std::ifstream in(*out_ / "summary.json");
@@ -69,7 +70,7 @@ protected:
         return ss.str();
     }
     static fs::path* out_;
-    static bool owned_;   // made by this process, removed at the end
+    static bool owned_;  // made by this process, removed at the end
     static json* summary_;
     static int exit_code_;
 };
@@ -103,10 +104,12 @@ double mean_estimation_error(const fs::path& csv, double t0, double t1) {
     while (std::getline(in, line)) {
         std::vector<double> row;
         std::stringstream rs(line);
-        for (std::string cell; std::getline(rs, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+        for (std::string cell; std::getline(rs, cell, ',');)
+            row.push_back(std::strtod(cell.c_str(), nullptr));
         if (row[0] < t0 || row[0] >= t1 || std::isnan(row[d[0]])) continue;
         double worst = 0;
-        for (std::size_t k = 0; k < d.size(); ++k) worst = std::max(worst, std::abs(row[d_hat[k]] - row[d[k]]));
+        for (std::size_t k = 0; k < d.size(); ++k)
+            worst = std::max(worst, std::abs(row[d_hat[k]] - row[d[k]]));
         sum += worst;
         ++count;
     }
@@ -116,10 +119,12 @@ double mean_estimation_error(const fs::path& csv, double t0, double t1) {
 }  // namespace
 
 TEST_F(CompareReport, ExitsCleanlyAndWritesEveryPromisedFile) {
-    EXPECT_EQ(exit_code_, 0) << (owned_ ? read(out_->string() + ".log") : "no report in " + out_->string());
+    EXPECT_EQ(exit_code_, 0) << (owned_ ? read(out_->string() + ".log")
+                                        : "no report in " + out_->string());
     std::vector<std::string> promised = shoal::figure_files();
-    for (const char* t : {"table3_events", "table4_topology_b_noise", "observers", "leader_observer",
-                          "formation_settling", "tradeoff", "compensation", "ablation", "literal"}) {
+    for (const char* t :
+         {"table3_events", "table4_topology_b_noise", "observers", "leader_observer",
+          "formation_settling", "tradeoff", "compensation", "ablation", "literal"}) {
         promised.push_back(std::string("tables/") + t + ".md");
     }
     promised.push_back("report.md");
@@ -139,7 +144,8 @@ TEST_F(CompareReport, ExitsCleanlyAndWritesEveryPromisedFile) {
     const std::string report = read(*out_ / "report.md");
     for (const auto& v : shoal::find_variants(SHOAL_SOURCE_DIR "/missions")) {
         EXPECT_TRUE(fs::exists(*out_ / "runs" / v.id / "metrics.json")) << v.id;
-        EXPECT_NE(report.find("`" + v.id + "`"), std::string::npos) << v.id << " missing from report.md";
+        EXPECT_NE(report.find("`" + v.id + "`"), std::string::npos)
+            << v.id << " missing from report.md";
     }
     for (const auto& f : promised) {
         if (f != "report.md" && f != "summary.json") {
@@ -150,7 +156,8 @@ TEST_F(CompareReport, ExitsCleanlyAndWritesEveryPromisedFile) {
 
 TEST_F(CompareReport, EveryComparisonVariantRunsToTheEnd) {
     for (const auto& [id, m] : summary().items()) {
-        if (id == "paper-literal" || id.rfind("ablation/", 0) == 0) continue;   // meant to show failures
+        if (id == "paper-literal" || id.rfind("ablation/", 0) == 0)
+            continue;  // meant to show failures
         EXPECT_EQ(m.at("status"), "finished") << id << ": " << m.at("divergence");
     }
     EXPECT_EQ(run("paper-literal").at("status"), "diverged");
@@ -179,21 +186,22 @@ TEST_F(CompareReport, AblationShowsWhatEverySwitchIsFor) {
     auto worse = [](const json& m, const json& base) {
         if (m.at("status") == "diverged") return true;
         for (const char* q : {"formation_position", "disturbance", "leader_position"}) {
-            const double x = m.at("steady").at(q).get<double>(), y = base.at("steady").at(q).get<double>();
+            const double x = m.at("steady").at(q).get<double>(),
+                         y = base.at("steady").at(q).get<double>();
             if (x > 2.0 * y && x - y > 1e-3) return true;
         }
         double saving = 0, base_saving = 0;
         for (const auto& f : m.at("followers")) saving += f.at("saving_rate").get<double>();
         for (const auto& f : base.at("followers")) base_saving += f.at("saving_rate").get<double>();
-        if (saving < base_saving - 0.5) return true;   // 10 points per follower on average
+        if (saving < base_saving - 0.5) return true;  // 10 points per follower on average
         const json& ts = m.at("settling").at("formation_position");
         const json& tb = base.at("settling").at("formation_position");
         return ts.is_string() || (tb.is_number() && ts.get<double>() > tb.get<double>() + 5.0);
     };
     const json& a = run("paper");
     const json& b = run("paper-topology-b-noise");
-    for (const char* s : {"holds-control", "coupling-paper", "compensation-none", "no-power-cap", "initial-zero",
-                          "k3-13", "gamma-1"}) {
+    for (const char* s : {"holds-control", "coupling-paper", "compensation-none", "no-power-cap",
+                          "initial-zero", "k3-13", "gamma-1"}) {
         EXPECT_TRUE(worse(run(std::string("ablation/paper-") + s), a)) << s;
     }
     for (const char* s : {"gamma-1", "no-input-filter", "no-average"}) {
@@ -208,8 +216,8 @@ TEST_F(CompareReport, AblationShowsWhatEverySwitchIsFor) {
 TEST_F(CompareReport, ReportGivesAVerdictPerClaim) {
     const std::string report = read(*out_ / "report.md");
     EXPECT_NE(report.find("## Verdicts, claim by claim"), std::string::npos);
-    for (const char* claim : {"Table 3", "Table 4", "Theorem 1", "Theorem 2", "Theorem 3", "Fig. 14", "FSMC",
-                              "DO and ESO", "scheme as printed"}) {
+    for (const char* claim : {"Table 3", "Table 4", "Theorem 1", "Theorem 2", "Theorem 3",
+                              "Fig. 14", "FSMC", "DO and ESO", "scheme as printed"}) {
         EXPECT_NE(report.find(claim), std::string::npos) << claim;
     }
     // The literal scheme's failure is stated, not hidden.
@@ -251,21 +259,45 @@ std::set<std::string> changed_fields(const std::string& file, const std::string&
 TEST(ShippedVariants, DifferFromTheirBaseInTheirOwnFieldsOnly) {
     using S = std::set<std::string>;
     EXPECT_EQ(changed_fields("variants/paper-do.json", "paper.json"), S({"observers.disturbance"}));
-    EXPECT_EQ(changed_fields("variants/paper-eso.json", "paper.json"), S({"observers.disturbance"}));
+    EXPECT_EQ(changed_fields("variants/paper-eso.json", "paper.json"),
+              S({"observers.disturbance"}));
     EXPECT_EQ(changed_fields("variants/paper-fsmc.json", "paper.json"), S({"controller.law"}));
-    EXPECT_EQ(changed_fields("variants/paper-time-triggered.json", "paper.json"), S({"trigger.mode"}));
-    EXPECT_EQ(changed_fields("variants/paper-no-predict.json", "paper.json"), S({"channel.compensation"}));
-    EXPECT_EQ(changed_fields("variants/paper-fxetc-topology-b-noise.json", "paper-topology-b-noise.json"),
-              S({"controller.law"}));
+    EXPECT_EQ(changed_fields("variants/paper-time-triggered.json", "paper.json"),
+              S({"trigger.mode"}));
+    EXPECT_EQ(changed_fields("variants/paper-no-predict.json", "paper.json"),
+              S({"channel.compensation"}));
+    EXPECT_EQ(
+        changed_fields("variants/paper-fxetc-topology-b-noise.json", "paper-topology-b-noise.json"),
+        S({"controller.law"}));
     EXPECT_EQ(changed_fields("paper-topology-b-noise.json", "paper.json"),
               S({"topology.adjacency", "topology.leader", "channel.measurement_noise_variance"}));
     EXPECT_EQ(changed_fields("ablation/paper-k3-13.json", "paper.json"), S({"fxtdo.k3"}));
-    EXPECT_EQ(changed_fields("ablation/paper-gamma-1.json", "paper.json"), S({"consensus.neighbour_weight"}));
+    EXPECT_EQ(changed_fields("ablation/paper-gamma-1.json", "paper.json"),
+              S({"consensus.neighbour_weight"}));
     EXPECT_EQ(changed_fields("ablation/b-noise-no-average.json", "paper-topology-b-noise.json"),
               S({"sampling.average"}));
     // The practical mission is the literal one plus exactly the nine switches of section 9.
     EXPECT_EQ(changed_fields("paper.json", "paper-literal.json"),
-              S({"trigger.holds", "controller.coupling", "channel.compensation", "controller.power_cap",
-                 "observers.initial_estimate", "fxtdo.k3", "consensus.neighbour_weight", "fxtdo.input_filter_tau",
-                 "sampling.average"}));
+              S({"trigger.holds", "controller.coupling", "channel.compensation",
+                 "controller.power_cap", "observers.initial_estimate", "fxtdo.k3",
+                 "consensus.neighbour_weight", "fxtdo.input_filter_tau", "sampling.average"}));
+}
+
+// Issue 12 item 8: the figure script is spawned with an argument vector, never through a shell,
+// so an --out path holding a quote and a command substitution is just a folder name. Through
+// `sh -c` with the path in single quotes, the quote ends the quoting and `$(touch ...)` runs.
+TEST(CompareCommand, OutPathWithAQuoteIsAFolderNotAShellCommand) {
+    const fs::path root =
+        fs::temp_directory_path() / ("shoal-compare-quote-" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    fs::create_directories(root);
+    const fs::path pwned = root / "pwned";
+    const fs::path out = root / ("q'$(touch " + pwned.string() + ")'q");
+    const int code =
+        shoal::run_process({SHOAL_BINARY, "compare", "--t-end", "3", "--out", out.string()});
+    EXPECT_EQ(code, 0);
+    EXPECT_FALSE(fs::exists(pwned)) << "the --out path was run as a shell command";
+    for (const auto& f : shoal::figure_files()) EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_TRUE(fs::exists(out / "report.md"));
+    fs::remove_all(root);
 }

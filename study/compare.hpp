@@ -14,24 +14,24 @@
 namespace shoal {
 
 struct CompareOptions {
-    std::string missions_dir;              // holds paper.json, variants/, ablation/, sweep/
+    std::string missions_dir;  // holds paper.json, variants/, ablation/, sweep/
     std::string out_dir;
-    int jobs = 0;                          // 0: one per core
-    std::optional<double> t_end;           // shorten every run (tests); the report says so
-    std::function<void(const std::string& line)> log;   // progress, one line per finished run
+    int jobs = 0;                 // 0: one per core
+    std::optional<double> t_end;  // shorten every run (tests); the report says so
+    std::function<void(const std::string& line)> log;  // progress, one line per finished run
 };
 
 struct VariantRun {
-    std::string id;          // path below missions_dir without ".json", e.g. "ablation/paper-k3-13"
+    std::string id;  // path below missions_dir without ".json", e.g. "ablation/paper-k3-13"
     std::string file;
-    bool timeseries = false; // the figures need its time series
+    bool timeseries = false;  // the figures need its time series
     RunMetrics metrics;
     double wall_seconds = 0;
 };
 
 struct CompareResult {
     std::vector<VariantRun> runs;
-    std::vector<std::string> files;   // every file written, relative to out_dir
+    std::vector<std::string> files;  // every file written, relative to out_dir
 };
 
 // Every mission below missions_dir (top level, variants/, ablation/, sweep/), sorted by id.
