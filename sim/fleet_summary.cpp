@@ -16,8 +16,9 @@ double quantile_sorted(const std::vector<double>& sorted, double q) {
 }
 
 FleetSummary summarize(std::vector<double> values) {
-    values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
-                 values.end());
+    values.erase(
+        std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
+        values.end());
     FleetSummary s;
     s.count = values.size();
     if (values.empty()) {

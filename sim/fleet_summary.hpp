@@ -10,7 +10,7 @@ namespace shoal {
 
 struct FleetSummary {
     double min = 0, median = 0, p95 = 0, max = 0;
-    std::size_t count = 0;   // values summarised (NaNs are skipped)
+    std::size_t count = 0;  // values summarised (NaNs are skipped)
 };
 
 // Percentiles by linear interpolation between order statistics (numpy's default). Takes the

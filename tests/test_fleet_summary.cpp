@@ -26,7 +26,8 @@ TEST(FleetSummary, SkipsNaNAndReportsEmptyAsNaN) {
     EXPECT_DOUBLE_EQ(s.median, 3.0);
     const FleetSummary e = summarize({nan});
     EXPECT_EQ(e.count, 0u);
-    EXPECT_TRUE(std::isnan(e.min) && std::isnan(e.median) && std::isnan(e.p95) && std::isnan(e.max));
+    EXPECT_TRUE(std::isnan(e.min) && std::isnan(e.median) && std::isnan(e.p95) &&
+                std::isnan(e.max));
 }
 
 TEST(FleetSummary, SingleFollowerIsItsOwnSummary) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "sim/metrics.hpp"
@@ -34,7 +35,9 @@ void fnv(std::uint64_t& h, const void* data, std::size_t bytes) {
     const auto* p = static_cast<const unsigned char*>(data);
     for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
 }
-void fnv(std::uint64_t& h, const Mat5X& x) { fnv(h, x.data(), sizeof(double) * x.size()); }
+void fnv(std::uint64_t& h, const Mat5X& x) {
+    fnv(h, x.data(), sizeof(double) * x.size());
+}
 
 // Runs to the end, hashing what every sample logs (SampleRecord), in a fixed order.
 Pinned run_pinned(const Mission& mission) {
@@ -98,7 +101,19 @@ void expect_steady(const RunMetrics& m, const std::array<double, kQuantities>& s
     }
 }
 
+// Prints what is pinned, at full precision: the figures a commit that moves a pin quotes.
+void print_pinned(const Pinned& p) {
+    std::printf("events");
+    for (const auto& f : p.metrics.followers) std::printf(" %ld", f.events);
+    std::printf("\nsettling");
+    for (double v : p.metrics.settling) std::printf(" %.17g", v);
+    std::printf("\nsteady");
+    for (double v : p.metrics.steady) std::printf(" %.17g", v);
+    std::printf("\n");
+}
+
 void expect_hashes(const Pinned& p, std::uint64_t state, std::uint64_t trajectory) {
+    print_pinned(p);
     ::testing::Test::RecordProperty("state_hash", std::to_string(p.state));
     ::testing::Test::RecordProperty("trajectory_hash", std::to_string(p.trajectory));
     std::printf("state hash %llu, trajectory hash %llu\n", (unsigned long long)p.state,
@@ -111,27 +126,34 @@ void expect_hashes(const Pinned& p, std::uint64_t state, std::uint64_t trajector
 TEST(PaperPins, PracticalMission) {
     const Pinned p = run_pinned(load("paper"));
     ASSERT_EQ(p.metrics.status, RunStatus::finished) << p.metrics.divergence;
-    expect_events(p.metrics, {0, 0, 0, 0, 0});
-    expect_settling(p.metrics, {0, 0, 0, 0, 0});
-    expect_steady(p.metrics, {0, 0, 0, 0, 0});
-    expect_hashes(p, 0, 0);
+    expect_events(p.metrics, {369, 390, 386, 396, 403});
+    expect_settling(p.metrics, {11.5, 0, 0, 22, 15.5});
+    expect_steady(p.metrics, {0.0081176308079170499, 0.0088737185500839463, 0.00043382373717118175,
+                              0.0089504058297704466, 0.00045336923841457515});
+    expect_hashes(p, 7969520750480469899ull, 15470477662193395388ull);
 }
 
 TEST(PaperPins, TopologyBWithNoise) {
     const Pinned p = run_pinned(load("paper-topology-b-noise"));
     ASSERT_EQ(p.metrics.status, RunStatus::finished) << p.metrics.divergence;
-    expect_events(p.metrics, {0, 0, 0, 0, 0});
-    expect_settling(p.metrics, {0, 0, 0, 0, 0});
-    expect_steady(p.metrics, {0, 0, 0, 0, 0});
-    expect_hashes(p, 0, 0);
+    // With noise the 0.02 tolerances on d and on the angles are never held: "never" is pinned.
+    const double never = std::numeric_limits<double>::infinity();
+    expect_events(p.metrics, {921, 888, 733, 876, 997});
+    expect_settling(p.metrics, {never, 37.5, 0, 20, never});
+    expect_steady(p.metrics, {1.3612249998825312, 0.040154715465209101, 0.0028929303565299251,
+                              0.030267730484786592, 0.027882465186478068});
+    expect_hashes(p, 2432598290009369201ull, 18421612345898278923ull);
 }
 
 // SCENARIO.md section 9: the literal scheme leaves the rails at t = 0.02 s.
 TEST(PaperPins, LiteralMissionDiverges) {
     const Pinned p = run_pinned(load("paper-literal"));
     ASSERT_EQ(p.metrics.status, RunStatus::diverged);
-    EXPECT_EQ(p.metrics.divergence, "");
-    expect_hashes(p, 0, 0);
+    EXPECT_EQ(
+        p.metrics.divergence,
+        "diverged at t = 0.02 s: AUV1 theta = 2.2661 rad (pitch beyond +-85 deg, J(eta) singular)");
+    for (const auto& f : p.metrics.followers) EXPECT_EQ(f.events, 1) << f.name;  // the t = 0 event
+    expect_hashes(p, 1072282212158260968ull, 8380824994648534165ull);
 }
 
 }  // namespace
