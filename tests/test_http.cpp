@@ -266,10 +266,12 @@ TEST_F(HttpTest, ConcurrentReadsAndEditsWhileRunningFast) {
     ASSERT_TRUE(control({{"action", "speed"}, {"rtf", 1000}}));
     ASSERT_TRUE(control({{"action", "start"}}));
     std::atomic<int> responses{0}, edits_applied{0}, malformed{0};
-    const auto until = Clock::now() + std::chrono::milliseconds(900);
+    // A fixed number of rounds, not a time window: on a loaded machine a window counts the
+    // machine's load, not the server's behaviour.
+    constexpr int kRounds = 12;
     const auto work = [&](int id) {
         httplib::Client c = client_for(server_);
-        for (int k = 0; Clock::now() < until; ++k) {
+        for (int k = 0; k < kRounds; ++k) {
             std::vector<httplib::Result> results;
             results.push_back(c.Get("/api/v1/state"));
             auto mission = c.Get("/api/v1/mission");
@@ -304,7 +306,7 @@ TEST_F(HttpTest, ConcurrentReadsAndEditsWhileRunningFast) {
     for (auto& t : clients) t.join();
 
     EXPECT_EQ(malformed.load(), 0);
-    EXPECT_GT(responses.load(), 40);
+    EXPECT_EQ(responses.load(), 4 * kRounds * 5);
     EXPECT_GT(edits_applied.load(), 0);
     const json state = json::parse(client_.Get("/api/v1/state")->body);
     EXPECT_NE(state["status"], "diverged") << state["divergence"];
