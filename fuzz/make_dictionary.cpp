@@ -72,9 +72,8 @@ int main(int argc, char** argv) {
     for (int k = 1; k < argc; ++k) {
         try {
             walk(shoal::mission_to_json(shoal::load_mission_file(argv[k])), tokens);
-        } catch (const std::exception& e) {
-            std::cerr << argv[k] << ": " << e.what() << "\n";
-            return 1;
+        } catch (const shoal::MissionError&) {
+            // Not a mission (missions/sweeps/ holds sweep specifications): nothing to take.
         }
     }
     for (const auto& route : shoal::Api::routes()) {
