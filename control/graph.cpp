@@ -18,32 +18,16 @@ Eigen::MatrixXd leader_laplacian(const Graph& g) {
     return LR;
 }
 
-std::vector<int> unreachable_followers(const Graph& g) {
-    const int n = static_cast<int>(g.leader.size());
-    std::vector<char> reached(n, 0);
-    std::vector<int> frontier;
-    for (int i = 0; i < n; ++i) {
-        if (g.leader(i) > 0.0) {
-            reached[i] = 1;
-            frontier.push_back(i);
+Graph graph_from_edges(int n, std::span<const TopologyEdge> edges) {
+    Graph g{Eigen::MatrixXd::Zero(n, n), Eigen::VectorXd::Zero(n)};
+    for (const TopologyEdge& e : edges) {
+        if (e.from == kLeaderSender) {
+            g.leader(e.to) = e.weight;
+        } else {
+            g.adjacency(e.to, e.from) = e.weight;
         }
     }
-    // Information flows from j to i when a_ij > 0.
-    while (!frontier.empty()) {
-        const int j = frontier.back();
-        frontier.pop_back();
-        for (int i = 0; i < n; ++i) {
-            if (!reached[i] && g.adjacency(i, j) > 0.0) {
-                reached[i] = 1;
-                frontier.push_back(i);
-            }
-        }
-    }
-    std::vector<int> missing;
-    for (int i = 0; i < n; ++i) {
-        if (!reached[i]) missing.push_back(i);
-    }
-    return missing;
+    return g;
 }
 
 namespace {

@@ -2,9 +2,11 @@
 // follower j, a_i0 = weight with which i hears the leader; L = C - A, R = diag(a_i0).
 #pragma once
 
+#include <Eigen/Dense>
+#include <span>
 #include <vector>
 
-#include <Eigen/Dense>
+#include "control/topology_edge.hpp"
 
 namespace shoal {
 
@@ -17,9 +19,8 @@ Eigen::MatrixXd laplacian(const Graph& g);        // L = C - A
 Eigen::MatrixXd leader_laplacian(const Graph& g); // L + R
 Eigen::VectorXd in_degree(const Graph& g);        // c_i
 
-// Followers (0-based) that no chain of links connects to the leader; empty iff L + R is
-// non-singular for these non-negative weights.
-std::vector<int> unreachable_followers(const Graph& g);
+// The dense matrices of a topology's edges (control/topology_edge.hpp) for n followers.
+Graph graph_from_edges(int n, std::span<const TopologyEdge> edges);
 
 // lambda2 of the symmetric part of the follower Laplacian (Theorem 2's varpi_1..4).
 double lambda2_sym(const Graph& g);

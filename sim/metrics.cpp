@@ -100,11 +100,7 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
 
 Bounds calc_mission_bounds(const Mission& m) {
     const int n = static_cast<int>(m.vehicles.followers.size());
-    Graph g{Eigen::MatrixXd(n, n), Eigen::VectorXd(n)};
-    for (int i = 0; i < n; ++i) {
-        g.leader(i) = m.topology.leader[i];
-        for (int j = 0; j < n; ++j) g.adjacency(i, j) = m.topology.adjacency[i][j];
-    }
+    const Graph g = graph_from_edges(n, m.topology.edges);
     BoundInputs in;
     in.fxtdo = {m.fxtdo.k1, m.fxtdo.k2, m.fxtdo.k3, m.observers.alpha, m.observers.beta};
     in.k4 = m.fxtso.k4;

@@ -3,6 +3,8 @@
 
 #include <numbers>
 
+#include "sim/topology.hpp"
+
 namespace shoal {
 
 namespace {
@@ -29,15 +31,16 @@ Mission make_paper_literal_mission() {
         {"AUV5", {10, 50, 1, a, a}, nu0, {-25, 25, 0, 0, 0}},
     };
 
-    // Topology A: ring 1-2-4-5-3-1 both ways, the leader talks to 1 and 2.
-    constexpr int n = 5;
-    m.topology.adjacency.assign(n, std::vector<double>(n, 0.0));
+    // Topology A: ring 1-2-4-5-3-1 both ways, the leader talks to 1 and 2; written as the
+    // article draws it, a 5 x 5 matrix.
+    m.topology.form = TopologyForm::dense;
     constexpr int ring[][2] = {{1, 2}, {2, 4}, {4, 5}, {5, 3}, {3, 1}};
     for (const auto& edge : ring) {
-        m.topology.adjacency[edge[0] - 1][edge[1] - 1] = 1.0;
-        m.topology.adjacency[edge[1] - 1][edge[0] - 1] = 1.0;
+        set_link_weight(m.topology, edge[0] - 1, edge[1] - 1, 1.0);
+        set_link_weight(m.topology, edge[1] - 1, edge[0] - 1, 1.0);
     }
-    m.topology.leader = {1, 1, 0, 0, 0};
+    set_link_weight(m.topology, 0, kLeaderSender, 1.0);
+    set_link_weight(m.topology, 1, kLeaderSender, 1.0);
 
     // Article eq. (7) and Section 4: body-frame accelerations on surge, pitch and yaw.
     m.disturbance.dofs[0] =

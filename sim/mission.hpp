@@ -9,43 +9,52 @@
 #include <string>
 #include <vector>
 
+#include "control/topology_edge.hpp"
+
 namespace shoal {
 
 using Vec5Array = std::array<double, 5>;
 
 // SCENARIO.md section 8: diagonal 5-DOF model (surge, sway, heave, pitch, yaw).
 struct VehicleParameters {
-    Vec5Array mass{215, 265, 265, 80, 80};     // m11 m22 m33 m55 m66
-    Vec5Array damping{70, 100, 100, 50, 50};   // d11 d22 d33 d55 d66
-    double restoring = 69.42;                  // W_GML = rho g Vol GM_L, N m
+    Vec5Array mass{215, 265, 265, 80, 80};    // m11 m22 m33 m55 m66
+    Vec5Array damping{70, 100, 100, 50, 50};  // d11 d22 d33 d55 d66
+    double restoring = 69.42;                 // W_GML = rho g Vol GM_L, N m
 };
 
 struct FollowerSpec {
-    std::string name;            // shown in reports, e.g. "AUV1"
-    Vec5Array eta{};             // x y z theta psi
-    Vec5Array nu{};              // u v w q r (body frame)
-    Vec5Array offset{};          // formation offset o_i
+    std::string name;    // shown in reports, e.g. "AUV1"
+    Vec5Array eta{};     // x y z theta psi
+    Vec5Array nu{};      // u v w q r (body frame)
+    Vec5Array offset{};  // formation offset o_i
 };
 
 struct VehiclesSpec {
-    std::string preset = "formation-literature";   // or "remus100"
-    std::optional<VehicleParameters> parameters;   // overrides the preset when given
-    double variation = 0.10;                       // delta ~ U[-variation, variation]
-    std::optional<Vec5Array> thrust_limit;         // per-DOF |tau| <= tau_max; none by default
+    std::string preset = "formation-literature";  // or "remus100"
+    std::optional<VehicleParameters> parameters;  // overrides the preset when given
+    double variation = 0.10;                      // delta ~ U[-variation, variation]
+    std::optional<Vec5Array> thrust_limit;        // per-DOF |tau| <= tau_max; none by default
     std::vector<FollowerSpec> followers;
 };
 
 // SCENARIO.md section 1: spiral dive.
 struct LeaderSpec {
-    double radius = 60.0;                 // R, m
+    double radius = 60.0;                           // R, m
     double omega = 0.002 * 3.14159265358979323846;  // w, rad/s
-    double climb = 0.03;                  // c, m/s (z grows: diving in NED)
+    double climb = 0.03;                            // c, m/s (z grows: diving in NED)
 };
 
-// a_ij: follower i receives from follower j. leader[i] = a_i0.
+// How a topology was written, so that saving gives it back in the same form: `dense` is the
+// n x n matrix a_ij with the leader column a_i0 (the article's five followers), `sparse` an edge
+// list (docs/missions.md).
+enum class TopologyForm { dense, sparse };
+
+// The communication graph, expanded: `edges` is what every consumer reads (control/
+// topology_edge.hpp: 0-based, from == kLeaderSender is the leader), sorted by (to, from), with no
+// duplicates, no self loops and positive weights (validate_mission checks it).
 struct TopologySpec {
-    std::vector<std::vector<double>> adjacency;
-    std::vector<double> leader;
+    std::vector<TopologyEdge> edges;
+    TopologyForm form = TopologyForm::sparse;
 };
 
 struct DelaySpec {
@@ -58,8 +67,8 @@ struct DelaySpec {
 };
 
 struct LinkSpec {
-    int to = 0;      // receiving follower, 1-based
-    int from = 0;    // sending follower, 1-based; 0 is the leader
+    int to = 0;    // receiving follower, 1-based
+    int from = 0;  // sending follower, 1-based; 0 is the leader
     std::optional<DelaySpec> delay;
     std::optional<double> loss;
 };
@@ -67,30 +76,30 @@ struct LinkSpec {
 enum class Compensation { none, predict };
 
 struct ChannelSpec {
-    DelaySpec delay;                 // every link unless a link overrides it
-    double loss = 0.0;               // probability a message is lost
-    std::vector<LinkSpec> links;     // per-link overrides
-    double measurement_noise_variance = 0.0;   // Gaussian, on every measured eta and eta'
+    DelaySpec delay;                          // every link unless a link overrides it
+    double loss = 0.0;                        // probability a message is lost
+    std::vector<LinkSpec> links;              // per-link overrides
+    double measurement_noise_variance = 0.0;  // Gaussian, on every measured eta and eta'
     Compensation compensation = Compensation::none;
-    bool compensate_event_messages = false;    // also propagate message 3 as delta + a eps
+    bool compensate_event_messages = false;  // also propagate message 3 as delta + a eps
 };
 
 enum class DisturbanceFrame { body_acceleration, body_force, earth_acceleration };
 
 struct DisturbanceSegment {
     double until = std::numeric_limits<double>::infinity();  // segment covers (previous, until]
-    std::string expression;                                    // muparser, of t
+    std::string expression;                                  // muparser, of t
 };
 
 struct DisturbanceSpec {
     DisturbanceFrame frame = DisturbanceFrame::body_acceleration;
-    std::array<std::vector<DisturbanceSegment>, 5> dofs;   // u v w q r; empty = 0
-    double noise_std = 0.0;                                 // Gaussian added per step, per DOF
+    std::array<std::vector<DisturbanceSegment>, 5> dofs;  // u v w q r; empty = 0
+    double noise_std = 0.0;                               // Gaussian added per step, per DOF
 };
 
 struct FxtdoSpec {
     double k1 = 0.2, k2 = 0.3, k3 = 13.0;
-    double input_filter_tau = 0.0;   // s; 0 = no filter (SCENARIO.md section 9)
+    double input_filter_tau = 0.0;  // s; 0 = no filter (SCENARIO.md section 9)
 };
 
 struct FxtsoSpec {
@@ -103,7 +112,7 @@ enum class InitialEstimate { zero, leader_plan };
 enum class DisturbanceObserver { fxtdo, linear_do, eso };
 
 struct ObserversSpec {
-    double alpha = 0.6, beta = 1.2;   // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
+    double alpha = 0.6, beta = 1.2;  // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
     InitialEstimate initial_estimate = InitialEstimate::zero;
     DisturbanceObserver disturbance = DisturbanceObserver::fxtdo;
 };
@@ -112,12 +121,12 @@ struct ObserversSpec {
 // Default bandwidths: the smallest of 1, 2, 3, 5, 10, 20 rad/s at which the practical mission
 // survives its disturbances with that observer (docs/baselines.md).
 struct LinearDoSpec {
-    double bandwidth = 2.0;   // l, rad/s
+    double bandwidth = 2.0;  // l, rad/s
 };
 
 // Linear extended state observer with both poles at -omega_o (Gao's bandwidth tuning).
 struct EsoSpec {
-    double bandwidth = 5.0;   // omega_o, rad/s
+    double bandwidth = 5.0;  // omega_o, rad/s
 };
 
 enum class Coupling { paper, local };
@@ -133,23 +142,24 @@ struct ControllerSpec {
     double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
     ControlLaw law = ControlLaw::et_fxsmc;
     Coupling coupling = Coupling::paper;
-    std::optional<double> power_cap;      // X: powers > 1 continue linearly beyond |x| > X
-    double linear_zone = 0.0;             // eps: powers < 1 are linear inside |x| < eps
-    std::optional<double> accel_limit;    // U_max: each component of U clamped to +-U_max
+    std::optional<double> power_cap;    // X: powers > 1 continue linearly beyond |x| > X
+    double linear_zone = 0.0;           // eps: powers < 1 are linear inside |x| < eps
+    std::optional<double> accel_limit;  // U_max: each component of U clamped to +-U_max
 };
 
 struct ConsensusSpec {
-    double neighbour_weight = 1.0;   // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
+    double neighbour_weight = 1.0;  // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
 };
 
 enum class Holds { control, broadcast };
-enum class TriggerMode { event, time };   // time: every sample is an event
+enum class TriggerMode { event, time };  // time: every sample is an event
 
 struct TriggerSpec {
     TriggerMode mode = TriggerMode::event;
     Holds holds = Holds::control;
     double kappa4 = 0.1, kappa5 = 0.2;
-    double static_threshold = 0.2;   // fxetc: W = |U_c - U_h| - c; default kappa5, the relative part dropped
+    double static_threshold =
+        0.2;  // fxetc: W = |U_c - U_h| - c; default kappa5, the relative part dropped
 };
 
 struct SamplingSpec {
@@ -158,17 +168,17 @@ struct SamplingSpec {
 };
 
 struct TimeSpec {
-    double step = 0.01;    // h, s
-    double end = 800.0;    // run length, s
+    double step = 0.01;  // h, s
+    double end = 800.0;  // run length, s
 };
 
 struct BoundsSpec {
-    double omega = 0.5;    // Omega in Theorem 3
+    double omega = 0.5;  // Omega in Theorem 3
 };
 
 struct MetricsSpec {
-    double window_end = 400.0;          // settling window [0, window_end)
-    double steady_window = 100.0;       // steady state: mean over the last this many seconds
+    double window_end = 400.0;     // settling window [0, window_end)
+    double steady_window = 100.0;  // steady state: mean over the last this many seconds
     double disturbance_tolerance = 0.02;
     double leader_position_tolerance = 0.1;
     double leader_velocity_tolerance = 0.02;
@@ -190,7 +200,7 @@ struct Mission {
     FxtdoSpec fxtdo;
     FxtsoSpec fxtso;
     ObserversSpec observers;
-    LinearDoSpec linear_do;   // JSON "do"
+    LinearDoSpec linear_do;  // JSON "do"
     EsoSpec eso;
     ControllerSpec controller;
     ConsensusSpec consensus;

@@ -2,9 +2,6 @@
 // whole-mission validation and the article's theorem conditions as warnings.
 #include "sim/mission_json.hpp"
 
-#include "sim/expression.hpp"
-
-
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -21,6 +18,10 @@
 #include <string_view>
 #include <unordered_map>
 #include <utility>
+
+#include "control/reachability.hpp"
+#include "sim/expression.hpp"
+#include "sim/topology.hpp"
 
 namespace shoal {
 
@@ -347,18 +348,134 @@ void read_vehicles(const json& j, const std::string& path, VehiclesSpec& v) {
     }
 }
 
-void read_topology(const json& j, const std::string& path, TopologySpec& t) {
-    const Fields f(j, path, {"adjacency", "leader"});
-    if (const json* rows = f.find("adjacency")) {
-        const std::string rows_path = f.path("adjacency");
-        read_array(*rows, rows_path);
-        t.adjacency.clear();
-        t.adjacency.reserve(rows->size());
-        for (std::size_t i = 0; i < rows->size(); ++i) {
-            t.adjacency.push_back(read_numbers((*rows)[i], index_path(rows_path, i)));
+// Each entry of the dense form is a_ij >= 0 (a_ii = 0) or a_i0 >= 0; the positive ones become
+// edges, visited row by row so that they come out sorted by (to, from), the leader first.
+void read_dense_topology(const json& rows, const json& leader, const std::string& path,
+                         std::size_t n, TopologySpec& t) {
+    const std::string rows_path = child_path(path, "adjacency");
+    const std::string leader_path = child_path(path, "leader");
+    read_array(rows, rows_path);
+    if (rows.size() != n) {
+        refuse(rows_path, "expected " + std::to_string(n) + " rows (one per follower), got " +
+                              std::to_string(rows.size()));
+    }
+    read_array(leader, leader_path);
+    if (leader.size() != n) {
+        refuse(leader_path, "expected " + std::to_string(n) + " entries (one per follower), got " +
+                                std::to_string(leader.size()));
+    }
+    const auto weight = [](const json& v, const std::string& at) {
+        const double a = read_number(v, at);
+        if (a < 0) refuse(at, "a weight must be finite and non-negative, got " + format_number(a));
+        return a;
+    };
+    t.edges.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::string row_path = index_path(rows_path, i);
+        const json& row = read_array(rows[i], row_path);
+        if (row.size() != n) {
+            refuse(row_path, "expected " + std::to_string(n) + " entries (one per follower), got " +
+                                 std::to_string(row.size()));
+        }
+        const int to = static_cast<int>(i);
+        if (const double a = weight(leader[i], index_path(leader_path, i)); a > 0) {
+            t.edges.push_back({to, kLeaderSender, a});
+        }
+        for (std::size_t j = 0; j < n; ++j) {
+            const std::string at = index_path(row_path, j);
+            const double a = weight(row[j], at);
+            if (i == j && a != 0) {
+                refuse(at, "a follower does not receive from itself: a_ii must be 0, got " +
+                               format_number(a));
+            }
+            if (a > 0) t.edges.push_back({to, static_cast<int>(j), a});
         }
     }
-    if (const json* leader = f.find("leader")) t.leader = read_numbers(*leader, f.path("leader"));
+    t.form = TopologyForm::dense;
+}
+
+// The sparse form: [to, from] or [to, from, weight], followers 1..n, from 0 the leader, as in
+// channel.links and the API's link routes.
+void read_edge_list(const json& list, const std::string& path, std::size_t n, TopologySpec& t) {
+    read_array(list, path);
+    const int count = static_cast<int>(n);
+    t.edges.clear();
+    t.edges.reserve(list.size());
+    std::vector<std::size_t> written_at;  // JSON index of each edge, for duplicate messages
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::string at = index_path(path, k);
+        const json& e = list[k];
+        if (!e.is_array() || e.size() < 2 || e.size() > 3) {
+            refuse(at, "expected [to, from] or [to, from, weight], got " +
+                           (e.is_array() ? std::to_string(e.size()) + " elements" : describe(e)));
+        }
+        const int to = read_int(e[0], index_path(at, 0));
+        const int from = read_int(e[1], index_path(at, 1));
+        if (to < 1 || to > count) {
+            refuse(index_path(at, 0), "must be a follower number 1.." + std::to_string(count) +
+                                          ", got " + std::to_string(to));
+        }
+        if (from < 0 || from > count) {
+            refuse(index_path(at, 1), "must be 0 (the leader) or a follower number 1.." +
+                                          std::to_string(count) + ", got " + std::to_string(from));
+        }
+        if (from == to) {
+            refuse(at, "a follower does not receive from itself: " + std::to_string(to) +
+                           " hears " + std::to_string(from));
+        }
+        double weight = 1.0;
+        if (e.size() == 3) {
+            weight = read_number(e[2], index_path(at, 2));
+            if (!(weight > 0)) {
+                refuse(index_path(at, 2),
+                       "a link's weight must be positive (leave a link out "
+                       "to remove it), got " +
+                           format_number(weight));
+            }
+        }
+        t.edges.push_back({to - 1, from - 1, weight});
+        written_at.push_back(k);
+    }
+    std::vector<std::size_t> order(t.edges.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return edge_before(t.edges[a], t.edges[b]);
+    });
+    std::vector<TopologyEdge> sorted;
+    sorted.reserve(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const TopologyEdge& e = t.edges[order[k]];
+        if (k > 0 && !edge_before(t.edges[order[k - 1]], e)) {
+            refuse(index_path(path, written_at[order[k]]),
+                   "duplicate link: " + index_path(path, written_at[order[k - 1]]) +
+                       " already links " + std::to_string(e.to + 1) + " from " +
+                       std::to_string(e.from + 1));
+        }
+        sorted.push_back(e);
+    }
+    t.edges = std::move(sorted);
+    t.form = TopologyForm::sparse;
+}
+
+void read_topology(const json& j, const std::string& path, std::size_t n, TopologySpec& t) {
+    const Fields f(j, path, {"adjacency", "leader", "edges"});
+    const json* rows = f.find("adjacency");
+    const json* leader = f.find("leader");
+    const json* edges = f.find("edges");
+    if (edges != nullptr && (rows != nullptr || leader != nullptr)) {
+        refuse(f.path(rows != nullptr ? "adjacency" : "leader"),
+               "a topology is either the matrix (adjacency and leader) or an edge list (edges), "
+               "not both");
+    }
+    if (edges != nullptr) {
+        read_edge_list(*edges, f.path("edges"), n, t);
+    } else if (rows != nullptr || leader != nullptr) {
+        if (rows == nullptr)
+            refuse(f.path("adjacency"), "the matrix form needs adjacency and leader");
+        if (leader == nullptr)
+            refuse(f.path("leader"), "the matrix form needs adjacency and leader");
+        read_dense_topology(*rows, *leader, path, n, t);
+    }
 }
 
 void read_channel(const json& j, const std::string& path, ChannelSpec& c) {
@@ -436,6 +553,30 @@ Json delay_json(const DelaySpec& d) {
     return j;
 }
 
+// The form it was written in: the matrix, or [to, from, weight] 1-based (from 0: the leader).
+template <class Json>
+Json topology_json(const TopologySpec& t, std::size_t n) {
+    Json j;
+    if (t.form == TopologyForm::dense) {
+        std::vector<std::vector<double>> rows(n, std::vector<double>(n, 0.0));
+        std::vector<double> leader(n, 0.0);
+        for (const TopologyEdge& e : t.edges) {
+            const auto to = static_cast<std::size_t>(e.to);
+            (e.from == kLeaderSender ? leader[to] : rows[to][static_cast<std::size_t>(e.from)]) =
+                e.weight;
+        }
+        j["adjacency"] = Json::array();
+        for (const auto& row : rows) j["adjacency"].push_back(Json(row));
+        j["leader"] = Json(leader);
+        return j;
+    }
+    j["edges"] = Json::array();
+    for (const TopologyEdge& e : t.edges) {
+        j["edges"].push_back(Json::array({e.to + 1, e.from + 1, e.weight}));
+    }
+    return j;
+}
+
 // Built for both json (sorted keys, the declared return type) and ordered_json (the file
 // keeps the order of Mission's members, which reads better).
 template <class Json>
@@ -475,9 +616,7 @@ Json mission_json(const Mission& m) {
     j["leader"]["omega"] = m.leader.omega;
     j["leader"]["climb"] = m.leader.climb;
 
-    j["topology"]["adjacency"] = Json::array();
-    for (const auto& row : m.topology.adjacency) j["topology"]["adjacency"].push_back(Json(row));
-    j["topology"]["leader"] = Json(m.topology.leader);
+    j["topology"] = topology_json<Json>(m.topology, m.vehicles.followers.size());
 
     Json& channel = j["channel"];
     channel["delay"] = delay_json<Json>(m.channel.delay);
@@ -581,7 +720,6 @@ void require_non_negative(double x, const std::string& path) {
     if (!std::isfinite(x) || x < 0) refuse(path, "must be non-negative, got " + format_number(x));
 }
 
-
 // The simulator's own expression type, with failures turned into refusals at `path`.
 TimeExpression compile_expression(const std::string& text, const std::string& path) {
     try {
@@ -639,6 +777,14 @@ void validate_delay(const DelaySpec& d, const std::string& path, const Mission& 
     }
 }
 
+void check_fleet_size(std::size_t n) {
+    if (n == 0) refuse("vehicles.followers", "at least one follower is needed");
+    if (n > static_cast<std::size_t>(kMaxFollowers)) {
+        refuse("vehicles.followers", "at most " + std::to_string(kMaxFollowers) +
+                                         " followers are supported, got " + std::to_string(n));
+    }
+}
+
 void validate_time(const Mission& m) {
     require_positive(m.time.step, "time.step");
     require_positive(m.time.end, "time.end");
@@ -678,11 +824,7 @@ void validate_vehicles(const Mission& m) {
     }
 
     const std::size_t n = v.followers.size();
-    if (n == 0) refuse("vehicles.followers", "at least one follower is needed");
-    if (n > static_cast<std::size_t>(kMaxFollowers)) {
-        refuse("vehicles.followers", "at most " + std::to_string(kMaxFollowers) +
-                                         " followers are supported, got " + std::to_string(n));
-    }
+    check_fleet_size(n);
     // Checked here, before the n x n topology, because it depends on the fleet size alone.
     if (m.controller.coupling == Coupling::paper &&
         n > static_cast<std::size_t>(kMaxDenseFollowers)) {
@@ -730,83 +872,39 @@ void validate_leader(const LeaderSpec& l) {
     }
 }
 
+// The expanded edges, however they were written: in range, sorted by (to, from) without
+// duplicates, positive weights, every follower reachable. O(followers + links).
 void validate_topology(const Mission& m) {
     const TopologySpec& t = m.topology;
     const auto& followers = m.vehicles.followers;
-    const std::size_t n = followers.size();
-    if (t.adjacency.size() != n) {
-        refuse("topology.adjacency", "expected " + std::to_string(n) +
-                                         " rows (one per follower), got " +
-                                         std::to_string(t.adjacency.size()));
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::string row_path = index_path("topology.adjacency", i);
-        if (t.adjacency[i].size() != n) {
-            refuse(row_path, "expected " + std::to_string(n) + " entries (one per follower), got " +
-                                 std::to_string(t.adjacency[i].size()));
+    const int n = static_cast<int>(followers.size());
+    for (std::size_t k = 0; k < t.edges.size(); ++k) {
+        const TopologyEdge& e = t.edges[k];
+        const std::string path = index_path("topology.edges", k);
+        if (e.to < 0 || e.to >= n || e.from < kLeaderSender || e.from >= n) {
+            refuse(path, "link to " + std::to_string(e.to) + " from " + std::to_string(e.from) +
+                             " is outside the fleet (0-based followers 0.." +
+                             std::to_string(n - 1) + ", -1 the leader)");
         }
-        for (std::size_t j = 0; j < n; ++j) {
-            const double a = t.adjacency[i][j];
-            const std::string path = index_path(row_path, j);
-            if (!std::isfinite(a) || a < 0) {
-                refuse(path, "a weight must be finite and non-negative, got " + format_number(a));
-            }
-            if (i == j && a != 0) {
-                refuse(path, "a follower does not receive from itself: a_ii must be 0, got " +
-                                 format_number(a));
-            }
+        if (e.to == e.from) {
+            refuse(path, "a follower does not receive from itself: " + followers[e.to].name);
+        }
+        if (!std::isfinite(e.weight) || !(e.weight > 0)) {
+            refuse(path,
+                   "a link's weight must be finite and positive, got " + format_number(e.weight));
+        }
+        if (k > 0 && !edge_before(t.edges[k - 1], e)) {
+            refuse(path, "links must be sorted by (to, from) without duplicates");
         }
     }
-    if (t.leader.size() != n) {
-        refuse("topology.leader", "expected " + std::to_string(n) +
-                                      " entries (one per follower), got " +
-                                      std::to_string(t.leader.size()));
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(t.leader[i]) || t.leader[i] < 0) {
-            refuse(index_path("topology.leader", i),
-                   "a weight must be finite and non-negative, got " + format_number(t.leader[i]));
-        }
-    }
-
-    // Reachability from the leader (then L + R is non-singular): information flows j -> i
-    // when a_ij > 0. The receiver lists are built row by row to keep the O(n^2) scan
-    // cache-friendly.
-    std::vector<std::vector<std::size_t>> receivers(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = 0; j < n; ++j) {
-            if (t.adjacency[i][j] > 0) receivers[j].push_back(i);
-        }
-    }
-    std::vector<bool> reached(n, false);
-    std::vector<std::size_t> frontier;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (t.leader[i] > 0) {
-            reached[i] = true;
-            frontier.push_back(i);
-        }
-    }
-    while (!frontier.empty()) {
-        const std::size_t j = frontier.back();
-        frontier.pop_back();
-        for (const std::size_t i : receivers[j]) {
-            if (!reached[i]) {
-                reached[i] = true;
-                frontier.push_back(i);
-            }
-        }
-    }
-    std::vector<std::string> unreachable;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!reached[i]) unreachable.push_back(followers[i].name);
-    }
+    const std::vector<int> unreachable = unreachable_followers(n, t.edges);
     if (!unreachable.empty()) {
         // A huge fleet would make the message unreadable; the first names locate the problem.
         constexpr std::size_t kListed = 20;
         std::string names;
         for (std::size_t k = 0; k < std::min(kListed, unreachable.size()); ++k) {
             if (k > 0) names += ", ";
-            names += unreachable[k];
+            names += followers[unreachable[k]].name;
         }
         if (unreachable.size() > kListed) {
             names += " and " + std::to_string(unreachable.size() - kListed) + " more";
@@ -840,8 +938,7 @@ void validate_channel(const Mission& m) {
             refuse(path + ".from", "must be 0 (the leader) or a follower number 1.." +
                                        std::to_string(n) + ", got " + std::to_string(link.from));
         }
-        const double weight = link.from == 0 ? m.topology.leader[link.to - 1]
-                                             : m.topology.adjacency[link.to - 1][link.from - 1];
+        const double weight = link_weight(m.topology, link.to - 1, link.from - 1);
         if (weight <= 0) {
             const std::string sender =
                 link.from == 0 ? "the leader" : "follower " + std::to_string(link.from);
@@ -946,8 +1043,9 @@ void validate_gains(const Mission& m) {
                                           std::pair{m.eso.bandwidth, "eso.bandwidth"}}) {
         require_positive(bandwidth, path);
         if (bandwidth * m.time.step >= 1.0) {
-            refuse(path, "bandwidth x time.step must stay below 1 for a stable explicit step, got " +
-                             format_number(bandwidth * m.time.step));
+            refuse(path,
+                   "bandwidth x time.step must stay below 1 for a stable explicit step, got " +
+                       format_number(bandwidth * m.time.step));
         }
     }
 }
@@ -985,10 +1083,10 @@ void check_ratio(std::vector<std::string>& out, const char* family, double p1, d
 
 Mission mission_from_json(const nlohmann::json& j) {
     Mission m;
-    const Fields f(j, "",
-                   {"name", "description", "seed", "time", "sampling", "vehicles", "leader",
-                    "topology", "channel", "disturbance", "fxtdo", "fxtso", "observers", "do", "eso",
-                    "controller", "consensus", "trigger", "bounds", "metrics"});
+    const Fields f(j, "", {"name",       "description", "seed",      "time",    "sampling",
+                           "vehicles",   "leader",      "topology",  "channel", "disturbance",
+                           "fxtdo",      "fxtso",       "observers", "do",      "eso",
+                           "controller", "consensus",   "trigger",   "bounds",  "metrics"});
     f.string("name", m.name);
     f.string("description", m.description);
     if (const json* seed = f.find("seed")) m.seed = read_seed(*seed, "seed");
@@ -1009,7 +1107,11 @@ Mission mission_from_json(const nlohmann::json& j) {
         s.number("omega", m.leader.omega);
         s.number("climb", m.leader.climb);
     }
-    if (const json* v = f.find("topology")) read_topology(*v, "topology", m.topology);
+    // The topology's shape depends on the fleet's size, so that is checked first.
+    check_fleet_size(m.vehicles.followers.size());
+    if (const json* v = f.find("topology")) {
+        read_topology(*v, "topology", m.vehicles.followers.size(), m.topology);
+    }
     if (const json* v = f.find("channel")) read_channel(*v, "channel", m.channel);
     if (const json* v = f.find("disturbance")) read_disturbance(*v, "disturbance", m.disturbance);
     if (const json* v = f.find("fxtdo")) {
@@ -1037,9 +1139,9 @@ Mission mission_from_json(const nlohmann::json& j) {
         ControllerSpec& c = m.controller;
         const Fields s(
             *v, "controller",
-            {"rho1",   "rho2", "rho3",     "rho4",      "beta1",       "beta2",      "beta3",
-             "beta4",  "b1",   "b2",       "b3",        "b4",          "kappa1",     "kappa2",
-             "kappa3", "chi",  "law", "coupling", "power_cap", "linear_zone", "accel_limit"});
+            {"rho1",   "rho2", "rho3", "rho4",     "beta1",     "beta2",       "beta3",
+             "beta4",  "b1",   "b2",   "b3",       "b4",        "kappa1",      "kappa2",
+             "kappa3", "chi",  "law",  "coupling", "power_cap", "linear_zone", "accel_limit"});
         s.number("rho1", c.rho1);
         s.number("rho2", c.rho2);
         s.number("rho3", c.rho3);

@@ -50,12 +50,7 @@ std::unique_ptr<Model> make_model(const Mission& mi) {
     m->steps_per_sample = std::lround(mi.sampling.period / mi.time.step);
     m->total_steps = std::lround(mi.time.end / mi.time.step);
 
-    m->graph.adjacency.resize(n, n);
-    m->graph.leader.resize(n);
-    for (int i = 0; i < n; ++i) {
-        m->graph.leader(i) = mi.topology.leader[i];
-        for (int j = 0; j < n; ++j) m->graph.adjacency(i, j) = mi.topology.adjacency[i][j];
-    }
+    m->graph = graph_from_edges(n, mi.topology.edges);
     m->self_weight = in_degree(m->graph) + m->graph.leader;
     if (mi.controller.coupling == Coupling::paper) m->LR_inverse = leader_laplacian(m->graph).inverse();
 

@@ -22,6 +22,7 @@
 
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
+#include "sim/topology.hpp"
 #include "tests/support/golden.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -215,14 +216,15 @@ protected:
 
 TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
     const Mission original = paper();
-    ASSERT_EQ(original.topology.adjacency[0][2], 1.0) << "the test expects AUV1 to hear AUV3 in paper.json";
+    ASSERT_EQ(link_weight(original.topology, 0, 2), 1.0)
+        << "the test expects AUV1 to hear AUV3 in paper.json";
 
     click(centre("topology.a[0][2]"));
     ASSERT_EQ(sink_.commands.size(), 1u);
     const auto* link = std::get_if<command::EditMission>(&sink_.commands[0]);
     ASSERT_NE(link, nullptr) << "a checkbox click must send a live edit";
     Mission expected = original;
-    expected.topology.adjacency[0][2] = 0.0;
+    set_link_weight(expected.topology, 0, 2, 0.0);
     EXPECT_EQ(mission_to_json(link->mission), mission_to_json(expected)) << "the edit differs in that link only";
     EXPECT_EQ(link->if_revision, runner_->revision()) << "the edit names the revision it builds on";
 
@@ -283,7 +285,8 @@ TEST_F(ConsoleInput, UnreachableTopologyIsRefusedInPlaceAndNotSent) {
     click(centre("topology.leader[1]"));   // now nobody hears the leader
     EXPECT_EQ(sink_.commands.size(), 1u) << "an edit leaving followers unreachable must not be sent";
     EXPECT_TRUE(console_->widgets().find("topology.refusal").has_value()) << "the reason is shown in place";
-    EXPECT_EQ(console_->state().mission.topology.leader[1], 1.0) << "the refused link stays as it was";
+    EXPECT_EQ(link_weight(console_->state().mission.topology, 1, kLeaderSender), 1.0)
+        << "the refused link stays as it was";
 }
 
 TEST_F(ConsoleInput, OpenReplacesTheMissionAndSaveWritesIt) {

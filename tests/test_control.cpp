@@ -16,6 +16,7 @@
 #include "control/fxtdo.hpp"
 #include "control/graph.hpp"
 #include "control/leader_observer.hpp"
+#include "control/reachability.hpp"
 #include "control/sig.hpp"
 #include "sim/leader.hpp"
 
@@ -60,6 +61,19 @@ Graph make_graph(int n, const std::vector<std::pair<int, int>>& both_ways, const
     }
     for (int i : hears_leader) g.leader(i - 1) = 1.0;
     return g;
+}
+
+// The graph's links as edges, for the one reachability function (control/reachability.hpp).
+std::vector<int> unreachable_followers(const Graph& g) {
+    std::vector<TopologyEdge> edges;
+    const int n = static_cast<int>(g.leader.size());
+    for (int i = 0; i < n; ++i) {
+        if (g.leader(i) > 0.0) edges.push_back({i, kLeaderSender, g.leader(i)});
+        for (int j = 0; j < n; ++j) {
+            if (g.adjacency(i, j) > 0.0) edges.push_back({i, j, g.adjacency(i, j)});
+        }
+    }
+    return unreachable_followers(n, edges);
 }
 
 // SCENARIO.md section 2, topology A: ring 1-2-4-5-3-1 both ways, leader to 1 and 2.

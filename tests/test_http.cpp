@@ -19,6 +19,7 @@
 
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
+#include "sim/topology.hpp"
 #include "web/api.hpp"
 #include "web/server.hpp"
 
@@ -339,7 +340,7 @@ TEST_F(HttpTest, PutWithoutContentLengthHasAnEmptyBody) {
         "PUT /api/v1/topology/links/3/0 HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
     EXPECT_EQ(reply.substr(0, 15), "HTTP/1.1 200 OK") << reply;
     EXPECT_EQ(runner_.revision(), 2u);
-    EXPECT_EQ(runner_.mission().topology.leader[2], 1.0);
+    EXPECT_EQ(link_weight(runner_.mission().topology, 2, kLeaderSender), 1.0);
 }
 
 TEST(HttpSecurity, NonLoopbackNeedsAToken) {

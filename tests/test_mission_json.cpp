@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sim/mission_json.hpp"
+#include "sim/topology.hpp"
 
 namespace shoal {
 namespace {
@@ -85,18 +86,21 @@ TEST(PaperLiteralMission, HoldsTable2AndTopologyA) {
     EXPECT_EQ(m.vehicles.followers[4].offset[1], 25.0);
 
     // Ring 1-2-4-5-3-1 both ways: 10 directed edges, symmetric, leader to 1 and 2.
-    double edges = 0;
-    for (std::size_t i = 0; i < 5; ++i) {
-        for (std::size_t j = 0; j < 5; ++j) {
-            edges += m.topology.adjacency[i][j];
-            EXPECT_EQ(m.topology.adjacency[i][j], m.topology.adjacency[j][i]);
-        }
+    int follower_links = 0;
+    for (const TopologyEdge& e : m.topology.edges) {
+        if (e.from == kLeaderSender) continue;
+        ++follower_links;
+        EXPECT_EQ(e.weight, 1.0);
+        EXPECT_EQ(link_weight(m.topology, e.from, e.to), 1.0) << e.to << " " << e.from;
     }
-    EXPECT_EQ(edges, 10.0);
-    EXPECT_EQ(m.topology.adjacency[1][3], 1.0);  // a_24
-    EXPECT_EQ(m.topology.adjacency[4][2], 1.0);  // a_53
-    EXPECT_EQ(m.topology.adjacency[0][3], 0.0);  // a_14
-    EXPECT_EQ(m.topology.leader, (std::vector<double>{1, 1, 0, 0, 0}));
+    EXPECT_EQ(follower_links, 10);
+    EXPECT_EQ(link_weight(m.topology, 1, 3), 1.0);  // a_24
+    EXPECT_EQ(link_weight(m.topology, 4, 2), 1.0);  // a_53
+    EXPECT_EQ(link_weight(m.topology, 0, 3), 0.0);  // a_14
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_EQ(link_weight(m.topology, i, kLeaderSender), i < 2 ? 1.0 : 0.0) << i;
+    }
+    EXPECT_TRUE(std::is_sorted(m.topology.edges.begin(), m.topology.edges.end(), edge_before));
 
     ASSERT_EQ(m.disturbance.dofs[0].size(), 2u);
     EXPECT_EQ(m.disturbance.dofs[0][0].until, 400.0);
@@ -392,9 +396,9 @@ TEST(MissionJsonRefuses, NegativeWeightAndSelfLoop) {
 TEST(MissionJsonRefuses, UnreachableFollowersAreNamed) {
     Mission m = make_paper_literal_mission();
     // Cut AUV3 and AUV5 off: nobody sends to them (they may still send to others).
-    for (std::size_t j = 0; j < 5; ++j) {
-        m.topology.adjacency[2][j] = 0;
-        m.topology.adjacency[4][j] = 0;
+    for (int j = kLeaderSender; j < 5; ++j) {
+        set_link_weight(m.topology, 2, j, 0.0);
+        set_link_weight(m.topology, 4, j, 0.0);
     }
     try {
         validate_mission(m);
@@ -407,7 +411,7 @@ TEST(MissionJsonRefuses, UnreachableFollowersAreNamed) {
     // Information flows j -> i when a_ij > 0: AUV5 still sends to AUV3 and AUV4, but that
     // does not make it reachable.
     Mission one = make_paper_literal_mission();
-    one.topology.adjacency[4] = {0, 0, 0, 0, 0};
+    for (int j = kLeaderSender; j < 5; ++j) set_link_weight(one.topology, 4, j, 0.0);
     expect_mission_refused(one, "topology", "follower AUV5 is not reachable");
 }
 

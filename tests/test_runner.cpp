@@ -11,6 +11,7 @@
 
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
+#include "sim/topology.hpp"
 
 using namespace shoal;
 using namespace std::chrono_literals;
@@ -130,7 +131,7 @@ TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
 
     // An unreachable follower is refused with its name, and nothing changes.
     Mission bad = r.mission();
-    bad.topology.leader = {0, 0, 0, 0, 0};
+    for (int i = 0; i < 5; ++i) set_link_weight(bad.topology, i, kLeaderSender, 0.0);
     const CommandResult refused = r.run_command(command::EditMission{bad, std::nullopt});
     EXPECT_FALSE(refused.ok);
     EXPECT_EQ(refused.status, 422);
@@ -167,8 +168,9 @@ TEST(Runner, LiveTopologyEditKeepsTheFormationConverging) {
     ASSERT_TRUE(r.run_command(command::Step{true, 120}).ok);   // 60 s: converged
     Mission m = r.mission();
     // Drop the ring link 4-5 both ways and let the leader talk to 3 as well.
-    m.topology.adjacency[3][4] = m.topology.adjacency[4][3] = 0;
-    m.topology.leader[2] = 1;
+    set_link_weight(m.topology, 3, 4, 0.0);
+    set_link_weight(m.topology, 4, 3, 0.0);
+    set_link_weight(m.topology, 2, kLeaderSender, 1.0);
     ASSERT_TRUE(r.run_command(command::EditMission{m, std::nullopt}).ok);
     ASSERT_TRUE(r.run_command(command::Step{true, 240}).ok);   // 120 s more
     const auto s = r.snapshot();

@@ -19,6 +19,7 @@
 
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
+#include "sim/topology.hpp"
 #include "web/console_page.hpp"
 
 namespace shoal {
@@ -303,11 +304,6 @@ std::pair<int, int> link_ends(const Params& params, const Mission& m) {
     return {*to, *from};
 }
 
-json& link_weight(json& doc, int to, int from) {
-    json& topology = doc["topology"];
-    return from == 0 ? topology["leader"][to - 1] : topology["adjacency"][to - 1][from - 1];
-}
-
 // The index of the channel.links override for (to, from), or -1.
 int override_index(const json& doc, int to, int from) {
     const json& links = doc.at("channel").at("links");
@@ -393,29 +389,30 @@ ApiResponse put_link(Runner& runner, const ApiRequest& req, const Params& params
     }
     return apply_edit(runner, req, [&](const Mission& base) {
         const auto [to, from] = link_ends(params, base);
-        return edit_json(
-            base, [&, to = to, from = from](json& doc) { link_weight(doc, to, from) = weight; });
+        Mission edited = base;
+        set_link_weight(edited.topology, to - 1, from - 1, weight);
+        validate_mission(edited);
+        return edited;
     });
 }
 
 ApiResponse delete_link(Runner& runner, const ApiRequest& req, const Params& params) {
     return apply_edit(runner, req, [&](const Mission& base) {
         const auto [to, from] = link_ends(params, base);
-        return edit_json(base, [&, to = to, from = from](json& doc) {
-            json& weight = link_weight(doc, to, from);
-            if (!(weight.get<double>() > 0)) {
-                throw ApiError(404, "unknown_link",
-                               "follower " + std::to_string(to) + " does not receive from " +
-                                   (from == 0 ? std::string("the leader")
-                                              : "follower " + std::to_string(from)));
-            }
-            weight = 0.0;
-            // The link's channel override goes with it (the loader refuses overrides of absent
-            // links).
-            if (const int k = override_index(doc, to, from); k >= 0) {
-                doc["channel"]["links"].erase(static_cast<std::size_t>(k));
-            }
-        });
+        if (!(link_weight(base.topology, to - 1, from - 1) > 0)) {
+            throw ApiError(
+                404, "unknown_link",
+                "follower " + std::to_string(to) + " does not receive from " +
+                    (from == 0 ? std::string("the leader") : "follower " + std::to_string(from)));
+        }
+        Mission edited = base;
+        set_link_weight(edited.topology, to - 1, from - 1, 0.0);
+        // The link's channel override goes with it (the loader refuses overrides of absent
+        // links).
+        std::erase_if(edited.channel.links,
+                      [&](const LinkSpec& l) { return l.to == to && l.from == from; });
+        validate_mission(edited);
+        return edited;
     });
 }
 

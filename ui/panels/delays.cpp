@@ -150,16 +150,12 @@ private:
 
     void per_link(const Snapshot& s, const Mission& m, Commands& out) {
         const int n = static_cast<int>(m.vehicles.followers.size());
-        if (static_cast<int>(m.topology.adjacency.size()) != n) return;
         struct Link {
             int to, from;   // 1-based; from 0 = the leader
         };
         std::vector<Link> links;
-        for (int i = 0; i < n; ++i) {
-            if (m.topology.leader[i] > 0) links.push_back({i + 1, 0});
-            for (int j = 0; j < n; ++j) {
-                if (m.topology.adjacency[i][j] > 0) links.push_back({i + 1, j + 1});
-            }
+        for (const TopologyEdge& e : m.topology.edges) {
+            if (e.to < n && e.from < n) links.push_back({e.to + 1, e.from + 1});
         }
         ImGui::Text("Per link (%zu links of the live topology)", links.size());
         const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit |

@@ -275,7 +275,6 @@ private:
                const std::vector<Xy>& followers) const {
         const Mission& m = state.mission;
         const int n = static_cast<int>(followers.size());
-        if (static_cast<int>(m.topology.adjacency.size()) != n || static_cast<int>(m.topology.leader.size()) != n) return;
         auto position = [&](int v) { return v < 0 ? leader : followers[v]; };
         auto arrow = [&](int from, int to, ImU32 colour, float thickness) {
             const ImVec2 a = screen(position(from)), b = screen(position(to));
@@ -287,18 +286,16 @@ private:
             dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 6 - u.y * 3, tip.y - u.y * 6 + u.x * 3),
                                   ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3), colour);
         };
-        for (int i = 0; i < n; ++i) {
-            if (m.topology.leader[i] > 0) arrow(-1, i, link_colour(), 1.0f);
-            for (int j = 0; j < n; ++j) {
-                if (m.topology.adjacency[i][j] > 0) arrow(j, i, link_colour(), 1.0f);
-            }
+        for (const TopologyEdge& e : m.topology.edges) {
+            if (e.to < n && e.from < n) arrow(e.from, e.to, link_colour(), 1.0f);
         }
         // Message 3 of each recent event, on every link that carries it, while it is in flight.
         for (const TriggerEvent& e : state.events) {
             const int j = e.follower;
             if (j < 0 || j >= n) continue;
-            for (int i = 0; i < n; ++i) {
-                if (!(m.topology.adjacency[i][j] > 0)) continue;
+            for (const TopologyEdge& link : m.topology.edges) {
+                if (link.from != j || link.to >= n) continue;
+                const int i = link.to;
                 const Xy a = position(j), b = position(i);
                 const double delay = delays_(i, j, e.t, std::hypot(a.x - b.x, a.y - b.y));
                 const double u = (s.t - e.t) / delay;

@@ -11,6 +11,7 @@
 #include <imgui.h>
 
 #include "sim/metrics.hpp"
+#include "sim/topology.hpp"
 #include "ui/edit.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
@@ -75,7 +76,6 @@ public:
 
 private:
     void matrix(const Mission& m, int n, Commands& out) {
-        if (static_cast<int>(m.topology.adjacency.size()) != n || static_cast<int>(m.topology.leader.size()) != n) return;
         const ImGuiTableFlags flags = ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_BordersInnerV;
         if (!ImGui::BeginTable("##adjacency", n + 2, flags)) return;
         ImGui::TableSetupColumn("");
@@ -103,7 +103,7 @@ private:
                     ImGui::TextColored(as_vec4(muted_colour()), "  \u2013");
                     continue;
                 }
-                const double weight = leader ? m.topology.leader[i] : m.topology.adjacency[i][j];
+                const double weight = link_weight(m.topology, i, leader ? kLeaderSender : j);
                 bool on = weight > 0;
                 const bool refused = refused_ && refused_->to == i && refused_->from == (leader ? -1 : j);
                 ImGui::PushID(i * (n + 1) + j);
@@ -125,8 +125,7 @@ private:
 
     void toggle(const Mission& m, int i, int j, bool on, Commands& out) {
         Mission edited = m;
-        double& weight = j < 0 ? edited.topology.leader[i] : edited.topology.adjacency[i][j];
-        weight = on ? 1.0 : 0.0;
+        set_link_weight(edited.topology, i, j < 0 ? kLeaderSender : j, on ? 1.0 : 0.0);
         if (!on) drop_override(edited, i, j);
         if (const auto refusal = send_edit(out, edited)) {
             refused_ = RefusedLink{i, j, refusal->message, calc_mission_bounds(edited)};
@@ -139,7 +138,7 @@ private:
     void graph(const Mission& m, int n, ImVec2 size) const {
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::Dummy(size);
-        if (n == 0 || static_cast<int>(m.topology.adjacency.size()) != n) return;
+        if (n == 0) return;
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const ImVec2 centre(at.x + size.x * 0.5f, at.y + size.y * 0.5f);
         const float radius = std::min(size.x, size.y) * 0.5f - 14.0f;
@@ -158,11 +157,13 @@ private:
             dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 6 - u.y * 3, tip.y - u.y * 6 + u.x * 3),
                                   ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3), colour);
         };
-        for (int i = 0; i < n; ++i) {
-            for (int j = 0; j < n; ++j) {
-                if (m.topology.adjacency[i][j] > 0) arrow(p[j], p[i], IM_COL32(170, 180, 195, 200));
+        for (const TopologyEdge& e : m.topology.edges) {
+            if (e.to >= n || e.from >= n) continue;
+            if (e.from == kLeaderSender) {
+                arrow(centre, p[e.to], leader_colour());
+            } else {
+                arrow(p[e.from], p[e.to], IM_COL32(170, 180, 195, 200));
             }
-            if (m.topology.leader[i] > 0) arrow(centre, p[i], leader_colour());
         }
         if (refused_) {
             const ImVec2 from = refused_->from < 0 ? centre : p[refused_->from];
