@@ -20,6 +20,7 @@ struct VehicleParameters {
     Vec5Array mass{215, 265, 265, 80, 80};    // m11 m22 m33 m55 m66
     Vec5Array damping{70, 100, 100, 50, 50};  // d11 d22 d33 d55 d66
     double restoring = 69.42;                 // W_GML = rho g Vol GM_L, N m
+    friend bool operator==(const VehicleParameters&, const VehicleParameters&) = default;
 };
 
 struct FollowerSpec {
@@ -27,6 +28,41 @@ struct FollowerSpec {
     Vec5Array eta{};     // x y z theta psi
     Vec5Array nu{};      // u v w q r (body frame)
     Vec5Array offset{};  // formation offset o_i
+    friend bool operator==(const FollowerSpec&, const FollowerSpec&) = default;
+};
+
+// A generated fleet (docs/missions.md): `count` followers named name_prefix1..name_prefixN on
+// the slots of a formation pattern, started scattered around their slots.
+enum class FormationPattern { grid, wedge, circle, line };
+
+// The offsets o_i in the horizontal plane (z, theta, psi offsets 0). Unrotated, the pattern
+// trails the leader along -x; `orientation` turns it about the z axis.
+struct FormationSpec {
+    FormationPattern pattern = FormationPattern::grid;
+    double spacing = 10.0;                   // m between neighbouring slots
+    int columns = 0;                         // grid: slots per row; 0 = ceil(sqrt(n))
+    double half_angle = 0.7853981633974483;  // wedge: each arm's angle from the axis, rad
+    double orientation = 0.0;                // rad, about z
+    friend bool operator==(const FormationSpec&, const FormationSpec&) = default;
+};
+
+// Seeded initial-state scatter: each follower starts at start + offset + a uniform draw.
+struct ScatterSpec {
+    double position = 0.0;        // m: x, y, z each in [-position, position]
+    double angle = 0.0;           // rad: theta, psi each in [-angle, angle]
+    unsigned long long seed = 1;  // its own stream: the mission's seed does not move the fleet
+    friend bool operator==(const ScatterSpec&, const ScatterSpec&) = default;
+};
+
+struct FleetSpec {
+    std::string name_prefix = "AUV";
+    FormationSpec formation;
+    // The state the slots are laid around at t = 0; absent: the leader's planned start p_0(0)
+    // with the leader's body velocity (so the fleet starts moving with it).
+    std::optional<Vec5Array> start_eta;
+    std::optional<Vec5Array> start_nu;
+    ScatterSpec scatter;
+    friend bool operator==(const FleetSpec&, const FleetSpec&) = default;
 };
 
 struct VehiclesSpec {
@@ -34,7 +70,11 @@ struct VehiclesSpec {
     std::optional<VehicleParameters> parameters;  // overrides the preset when given
     double variation = 0.10;                      // delta ~ U[-variation, variation]
     std::optional<Vec5Array> thrust_limit;        // per-DOF |tau| <= tau_max; none by default
-    std::vector<FollowerSpec> followers;
+    // How the followers were written: a generated fleet (saved as the recipe plus the followers
+    // that differ from it) or, when absent, the list itself.
+    std::optional<FleetSpec> fleet;
+    std::vector<FollowerSpec> followers;  // expanded: what every consumer reads
+    friend bool operator==(const VehiclesSpec&, const VehiclesSpec&) = default;
 };
 
 // SCENARIO.md section 1: spiral dive.
@@ -42,6 +82,7 @@ struct LeaderSpec {
     double radius = 60.0;                           // R, m
     double omega = 0.002 * 3.14159265358979323846;  // w, rad/s
     double climb = 0.03;                            // c, m/s (z grows: diving in NED)
+    friend bool operator==(const LeaderSpec&, const LeaderSpec&) = default;
 };
 
 // How a topology was written, so that saving gives it back in the same form: `dense` is the
@@ -49,12 +90,42 @@ struct LeaderSpec {
 // list (docs/missions.md).
 enum class TopologyForm { dense, sparse };
 
+// Generated follower links, each both ways (docs/missions.md).
+enum class LinkPattern { ring, path, grid, nearest, geometric, complete };
+
+struct LinkGeneratorSpec {
+    LinkPattern pattern = LinkPattern::ring;
+    int neighbours = 2;           // ring, path: k (even, k/2 each side); grid: 4 or 8; nearest: k
+    int columns = 0;              // grid: followers per row; 0 = ceil(sqrt(n)), as the formation
+    double radius = 0.0;          // geometric: m, between formation slots
+    double probability = 1.0;     // geometric: each pair within the radius kept with it
+    unsigned long long seed = 1;  // geometric
+    double weight = 1.0;          // a_ij of every generated link
+    friend bool operator==(const LinkGeneratorSpec&, const LinkGeneratorSpec&) = default;
+};
+
+// Leader links by rule: the `count` followers nearest the leader's slot (offset 0), or every
+// `count`-th follower (1, 1 + count, 1 + 2 count, ...).
+enum class LeaderRule { nearest, every };
+
+struct LeaderLinksSpec {
+    LeaderRule rule = LeaderRule::every;
+    int count = 1;
+    double weight = 1.0;  // a_i0
+    friend bool operator==(const LeaderLinksSpec&, const LeaderLinksSpec&) = default;
+};
+
 // The communication graph, expanded: `edges` is what every consumer reads (control/
 // topology_edge.hpp: 0-based, from == kLeaderSender is the leader), sorted by (to, from), with no
 // duplicates, no self loops and positive weights (validate_mission checks it).
+// `generator` and `leader_links` are the sparse form's recipe: edges = what they generate, then
+// the written edge list applied on top (a weight sets a link, 0 removes one).
 struct TopologySpec {
     std::vector<TopologyEdge> edges;
     TopologyForm form = TopologyForm::sparse;
+    std::optional<LinkGeneratorSpec> generator;
+    std::optional<LeaderLinksSpec> leader_links;
+    friend bool operator==(const TopologySpec&, const TopologySpec&) = default;
 };
 
 struct DelaySpec {
@@ -64,6 +135,7 @@ struct DelaySpec {
     std::string expression = "2 + sin(0.1*pi*t)";  // muparser, of t (send time), s
     double sound_speed = 1500.0;                   // acoustic: range / c + processing
     double processing = 0.0;
+    friend bool operator==(const DelaySpec&, const DelaySpec&) = default;
 };
 
 struct LinkSpec {
@@ -71,6 +143,7 @@ struct LinkSpec {
     int from = 0;  // sending follower, 1-based; 0 is the leader
     std::optional<DelaySpec> delay;
     std::optional<double> loss;
+    friend bool operator==(const LinkSpec&, const LinkSpec&) = default;
 };
 
 enum class Compensation { none, predict };
@@ -82,6 +155,7 @@ struct ChannelSpec {
     double measurement_noise_variance = 0.0;  // Gaussian, on every measured eta and eta'
     Compensation compensation = Compensation::none;
     bool compensate_event_messages = false;  // also propagate message 3 as delta + a eps
+    friend bool operator==(const ChannelSpec&, const ChannelSpec&) = default;
 };
 
 enum class DisturbanceFrame { body_acceleration, body_force, earth_acceleration };
@@ -89,21 +163,25 @@ enum class DisturbanceFrame { body_acceleration, body_force, earth_acceleration 
 struct DisturbanceSegment {
     double until = std::numeric_limits<double>::infinity();  // segment covers (previous, until]
     std::string expression;                                  // muparser, of t
+    friend bool operator==(const DisturbanceSegment&, const DisturbanceSegment&) = default;
 };
 
 struct DisturbanceSpec {
     DisturbanceFrame frame = DisturbanceFrame::body_acceleration;
     std::array<std::vector<DisturbanceSegment>, 5> dofs;  // u v w q r; empty = 0
     double noise_std = 0.0;                               // Gaussian added per step, per DOF
+    friend bool operator==(const DisturbanceSpec&, const DisturbanceSpec&) = default;
 };
 
 struct FxtdoSpec {
     double k1 = 0.2, k2 = 0.3, k3 = 13.0;
     double input_filter_tau = 0.0;  // s; 0 = no filter (SCENARIO.md section 9)
+    friend bool operator==(const FxtdoSpec&, const FxtdoSpec&) = default;
 };
 
 struct FxtsoSpec {
     double k4 = 1.0, k5 = 1.0, k6 = 1.0, k7 = 1.0;
+    friend bool operator==(const FxtsoSpec&, const FxtsoSpec&) = default;
 };
 
 enum class InitialEstimate { zero, leader_plan };
@@ -115,6 +193,7 @@ struct ObserversSpec {
     double alpha = 0.6, beta = 1.2;  // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
     InitialEstimate initial_estimate = InitialEstimate::zero;
     DisturbanceObserver disturbance = DisturbanceObserver::fxtdo;
+    friend bool operator==(const ObserversSpec&, const ObserversSpec&) = default;
 };
 
 // Linear disturbance observer: d^ = z + l v, z' = -l (d^ + U)  (first order, bandwidth l).
@@ -122,11 +201,13 @@ struct ObserversSpec {
 // survives its disturbances with that observer (docs/baselines.md).
 struct LinearDoSpec {
     double bandwidth = 2.0;  // l, rad/s
+    friend bool operator==(const LinearDoSpec&, const LinearDoSpec&) = default;
 };
 
 // Linear extended state observer with both poles at -omega_o (Gao's bandwidth tuning).
 struct EsoSpec {
     double bandwidth = 5.0;  // omega_o, rad/s
+    friend bool operator==(const EsoSpec&, const EsoSpec&) = default;
 };
 
 enum class Coupling { paper, local };
@@ -145,10 +226,12 @@ struct ControllerSpec {
     std::optional<double> power_cap;    // X: powers > 1 continue linearly beyond |x| > X
     double linear_zone = 0.0;           // eps: powers < 1 are linear inside |x| < eps
     std::optional<double> accel_limit;  // U_max: each component of U clamped to +-U_max
+    friend bool operator==(const ControllerSpec&, const ControllerSpec&) = default;
 };
 
 struct ConsensusSpec {
     double neighbour_weight = 1.0;  // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
+    friend bool operator==(const ConsensusSpec&, const ConsensusSpec&) = default;
 };
 
 enum class Holds { control, broadcast };
@@ -160,20 +243,24 @@ struct TriggerSpec {
     double kappa4 = 0.1, kappa5 = 0.2;
     double static_threshold =
         0.2;  // fxetc: W = |U_c - U_h| - c; default kappa5, the relative part dropped
+    friend bool operator==(const TriggerSpec&, const TriggerSpec&) = default;
 };
 
 struct SamplingSpec {
     double period = 0.5;   // T, s
     bool average = false;  // integrate-and-dump over (t_m - T, t_m]
+    friend bool operator==(const SamplingSpec&, const SamplingSpec&) = default;
 };
 
 struct TimeSpec {
     double step = 0.01;  // h, s
     double end = 800.0;  // run length, s
+    friend bool operator==(const TimeSpec&, const TimeSpec&) = default;
 };
 
 struct BoundsSpec {
     double omega = 0.5;  // Omega in Theorem 3
+    friend bool operator==(const BoundsSpec&, const BoundsSpec&) = default;
 };
 
 struct MetricsSpec {
@@ -184,8 +271,12 @@ struct MetricsSpec {
     double leader_velocity_tolerance = 0.02;
     double formation_position_tolerance = 0.2;
     double formation_angle_tolerance = 0.02;
+    friend bool operator==(const MetricsSpec&, const MetricsSpec&) = default;
 };
 
+// Structures compare member by member (operator==), so that round trips compare missions rather
+// than their JSON text. Doubles compare by value: a NaN never equals itself, and no valid
+// mission holds one.
 struct Mission {
     std::string name = "mission";
     std::string description;
@@ -207,11 +298,18 @@ struct Mission {
     TriggerSpec trigger;
     BoundsSpec bounds;
     MetricsSpec metrics;
+    friend bool operator==(const Mission&, const Mission&) = default;
 };
 
 // Largest fleet a mission may hold; the dense (L+R)^-1 of `paper` coupling is capped lower.
 inline constexpr int kMaxFollowers = 10000;
 inline constexpr int kMaxDenseFollowers = 2000;
+// `complete` links n (n - 1) pairs: beyond this many followers use a sparse generator.
+inline constexpr int kMaxCompleteFollowers = 200;
+// Links of a topology (about 100 per follower of the largest fleet), and the neighbours a
+// ring, path or nearest generator may give each follower.
+inline constexpr int kMaxLinks = 1000000;
+inline constexpr int kMaxGeneratedNeighbours = 100;
 
 // The article's scenario (SCENARIO.md sections 1-8): five followers, topology A, its disturbances.
 Mission make_paper_literal_mission();

@@ -2,11 +2,10 @@
 // canonical saving (load then save gives the same mission).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/mission.hpp"
 
@@ -15,13 +14,15 @@ namespace shoal {
 // A refused mission: `path` is a JSON pointer-like path such as "controller.kappa1" or
 // "topology.adjacency[2][3]"; `reason` says what is wrong with the value there.
 class MissionError : public std::runtime_error {
-public:
+  public:
     MissionError(std::string path, std::string reason)
-        : std::runtime_error(path + ": " + reason), path_(std::move(path)), reason_(std::move(reason)) {}
+        : std::runtime_error(path + ": " + reason),
+          path_(std::move(path)),
+          reason_(std::move(reason)) {}
     const std::string& path() const { return path_; }
     const std::string& reason() const { return reason_; }
 
-private:
+  private:
     std::string path_;
     std::string reason_;
 };
@@ -29,7 +30,13 @@ private:
 // Parses and validates; throws MissionError. Keys absent from the JSON take the defaults of
 // `Mission` (the article as written); unknown keys are refused.
 Mission mission_from_json(const nlohmann::json& j);
-Mission load_mission_file(const std::string& path);   // also MissionError for I/O and syntax
+Mission load_mission_file(const std::string& path);  // also MissionError for I/O and syntax
+
+// One follower's fields edited as JSON (any of name, eta, nu, offset, e.g. {"offset": [...]}),
+// read as the loader reads them (refusals at vehicles.followers[i].KEY), then validated. Works
+// the same for a listed and a generated fleet (whose file then records the follower as an
+// override). Throws MissionError; std::out_of_range for an index past the fleet.
+Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::json& fields);
 
 // Every field, in a fixed order.
 nlohmann::json mission_to_json(const Mission& m);

@@ -438,8 +438,7 @@ ApiResponse put_offset(Runner& runner, const ApiRequest& req, const Params& para
                            "name");
         }
         const auto i = static_cast<std::size_t>(it - followers.begin());
-        return edit_json(base,
-                         [&](json& doc) { doc["vehicles"]["followers"][i]["offset"] = offset; });
+        return edit_follower(base, i, {{"offset", offset}});
     });
 }
 

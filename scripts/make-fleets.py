@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""Writes the shipped fleet missions missions/scale/fleet-{100,1000,10000}.json (issue 10):
+the practical configuration of missions/paper.json (SCENARIO.md sections 9 and 10: local
+coupling, predict, ...) on a generated fleet, so that each file stays a few kilobytes at any N.
+
+    python3 scripts/make-fleets.py
+
+Each fleet: a square grid of slots 10 m apart (the leader ahead of its first row), started 2 m
+and 0.05 rad from its slot at most (seeded), on the grid's 8-neighbour links (3 to 8 per
+follower), with a leader link to every 4th follower so that no follower is more than 4 hops
+from the leader (docs/missions.md).
+"""
+import copy
+import json
+import pathlib
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+MISSIONS = ROOT / "missions"
+
+paper = json.loads((MISSIONS / "paper.json").read_text())
+
+for count in (100, 1000, 10000):
+    m = copy.deepcopy(paper)
+    m["name"] = f"fleet-{count}"
+    m["description"] = (
+        f"{count} followers on a 10 m grid with 8-neighbour links and a leader link to every "
+        "4th follower, under the practical switches of paper.json (SCENARIO.md sections 9-10)."
+    )
+    vehicles = m["vehicles"]
+    del vehicles["followers"]
+    vehicles["fleet"] = {
+        "count": count,
+        "name_prefix": "AUV",
+        "formation": {"pattern": "grid", "spacing": 10.0, "columns": 0,
+                      "half_angle": 0.7853981633974483, "orientation": 0.0},
+        "start": {"eta": None, "nu": None},
+        "scatter": {"position": 2.0, "angle": 0.05, "seed": 1},
+        "overrides": [],
+    }
+    m["topology"] = {
+        "generator": {"pattern": "grid", "neighbours": 8, "columns": 0, "radius": 0.0,
+                      "probability": 1.0, "seed": 1, "weight": 1.0},
+        "leader_links": {"every": 4, "weight": 1.0},
+        "edges": [],
+    }
+    out = MISSIONS / "scale" / f"fleet-{count}.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(m, indent=2) + "\n")
+    print(out.relative_to(ROOT), out.stat().st_size, "bytes")

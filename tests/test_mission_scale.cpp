@@ -1,0 +1,81 @@
+// The shipped fleet missions (missions/scale/): small files, sparse links a few hops from the
+// leader, the compact form kept through a save, and fleet-100 converging.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "control/reachability.hpp"
+#include "sim/metrics.hpp"
+#include "sim/mission_json.hpp"
+#include "sim/world.hpp"
+
+namespace shoal {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fleet_path(int n) {
+    return std::string(SHOAL_SOURCE_DIR) + "/missions/scale/fleet-" + std::to_string(n) + ".json";
+}
+
+class ShippedFleet : public ::testing::TestWithParam<int> {};
+
+TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
+    const int n = GetParam();
+    const std::string path = fleet_path(n);
+    EXPECT_LE(fs::file_size(path), 64u * 1024u) << "issue 10: at most 64 KiB";
+    const Mission m = load_mission_file(path);
+    ASSERT_EQ(static_cast<int>(m.vehicles.followers.size()), n);
+    EXPECT_EQ(m.controller.coupling, Coupling::local);
+    EXPECT_EQ(m.channel.compensation, Compensation::predict);
+
+    std::vector<int> degree(static_cast<std::size_t>(n), 0);
+    for (const auto& e : m.topology.edges) {
+        if (e.from != kLeaderSender) ++degree[e.to];
+    }
+    const double mean = std::accumulate(degree.begin(), degree.end(), 0.0) / n;
+    EXPECT_GE(mean, 4.0);
+    EXPECT_LE(mean, 8.0);
+    EXPECT_LE(*std::max_element(degree.begin(), degree.end()), 8);
+
+    const std::vector<int> hops = leader_hops(n, m.topology.edges);
+    EXPECT_EQ(std::count(hops.begin(), hops.end(), -1), 0);
+    EXPECT_LE(*std::max_element(hops.begin(), hops.end()), 4) << "leader links spread";
+
+    // Saved, it stays compact: the recipe, no follower list and no expanded links.
+    const nlohmann::json saved = mission_to_json(m);
+    EXPECT_LE(saved.dump(2).size(), 64u * 1024u);
+    EXPECT_FALSE(saved["vehicles"].contains("followers"));
+    EXPECT_TRUE(saved["topology"]["edges"].empty());
+    EXPECT_EQ(mission_from_json(saved), m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Missions, ShippedFleet, ::testing::Values(100, 1000, 10000));
+
+// fleet-100 settles within the formation tolerance (0.2 m) well inside 150 s; the full 800 s of
+// fleet-100 and fleet-1000 are reported in docs/missions.md.
+TEST(ShippedFleet100, Converges) {
+    Mission m = load_mission_file(fleet_path(100));
+    m.time.end = 150.0;
+    m.metrics.window_end = 150.0;
+    m.metrics.steady_window = 30.0;
+    const auto model = make_model(m);
+    WorldState s = make_world(*model);
+    MetricsAccumulator acc(*model);
+    while (s.status == RunStatus::running) {
+        step(*model, s);
+        if (s.sampled) acc.add(s.sample);
+    }
+    const RunMetrics r = acc.finish(s);
+    EXPECT_EQ(s.status, RunStatus::finished);
+    EXPECT_LT(r.settling[kFormationPosition], 120.0) << "worst follower's formation settling";
+    EXPECT_LT(r.steady[kFormationPosition], 0.05) << "worst follower's steady formation error";
+}
+
+}  // namespace
+}  // namespace shoal
