@@ -6,6 +6,7 @@
 
 #include "sim/formation.hpp"
 #include "sim/json_fields.hpp"
+#include "sim/mission_field_visitors.hpp"
 #include "sim/mission_sections.hpp"
 
 namespace shoal {
@@ -13,15 +14,6 @@ namespace shoal {
 namespace {
 
 using nlohmann::json;
-
-void read_formation(const json& j, const std::string& path, FormationSpec& f) {
-    const Fields s(j, path, {"pattern", "spacing", "columns", "half_angle", "orientation"});
-    s.choice("pattern", f.pattern, kFormationPatterns);
-    s.number("spacing", f.spacing);
-    if (const json* v = s.find("columns")) f.columns = read_int(*v, s.path("columns"));
-    s.number("half_angle", f.half_angle);
-    s.number("orientation", f.orientation);
-}
 
 void read_optional_vec5(const Fields& s, std::string_view key, std::optional<Vec5Array>& out) {
     if (const json* v = s.find(key)) {
@@ -73,20 +65,13 @@ void read_fleet(const json& j, const std::string& path, const LeaderSpec& leader
     }
     FleetSpec fleet;
     f.string("name_prefix", fleet.name_prefix);
-    if (const json* v = f.find("formation"))
-        read_formation(*v, f.path("formation"), fleet.formation);
+    if (const json* v = f.find("formation")) read_plain(*v, f.path("formation"), fleet.formation);
     if (const json* v = f.find("start")) {
         const Fields s(*v, f.path("start"), {"eta", "nu"});
         read_optional_vec5(s, "eta", fleet.start_eta);
         read_optional_vec5(s, "nu", fleet.start_nu);
     }
-    if (const json* v = f.find("scatter")) {
-        const Fields s(*v, f.path("scatter"), {"position", "angle", "seed"});
-        s.number("position", fleet.scatter.position);
-        s.number("angle", fleet.scatter.angle);
-        if (const json* seed = s.find("seed"))
-            fleet.scatter.seed = read_seed(*seed, s.path("seed"));
-    }
+    if (const json* v = f.find("scatter")) read_plain(*v, f.path("scatter"), fleet.scatter);
     v.followers = generate_fleet(fleet, count, leader);
     if (const json* list = f.find("overrides"))
         apply_overrides(*list, f.path("overrides"), v.followers);
@@ -100,17 +85,10 @@ Json fleet_json(const VehiclesSpec& v, const LeaderSpec& leader) {
     Json j;
     j["count"] = count;
     j["name_prefix"] = fleet.name_prefix;
-    const FormationSpec& f = fleet.formation;
-    j["formation"]["pattern"] = name_of(kFormationPatterns, f.pattern);
-    j["formation"]["spacing"] = f.spacing;
-    j["formation"]["columns"] = f.columns;
-    j["formation"]["half_angle"] = f.half_angle;
-    j["formation"]["orientation"] = f.orientation;
+    write_section(j["formation"], fleet.formation);
     j["start"]["eta"] = optional_vec5_json<Json>(fleet.start_eta);
     j["start"]["nu"] = optional_vec5_json<Json>(fleet.start_nu);
-    j["scatter"]["position"] = fleet.scatter.position;
-    j["scatter"]["angle"] = fleet.scatter.angle;
-    j["scatter"]["seed"] = fleet.scatter.seed;
+    write_section(j["scatter"], fleet.scatter);
     // What an edit changed since the fleet was generated: only those followers, only those fields.
     const std::vector<FollowerSpec> generated = generate_fleet(fleet, count, leader);
     j["overrides"] = Json::array();

@@ -135,6 +135,9 @@ std::vector<double> read_numbers(const json& v, const std::string& path) {
 }
 
 Fields::Fields(const json& j, std::string path, std::initializer_list<std::string_view> keys)
+    : Fields(j, std::move(path), std::span<const std::string_view>(keys.begin(), keys.size())) {}
+
+Fields::Fields(const json& j, std::string path, std::span<const std::string_view> keys)
     : j_(j), path_(std::move(path)) {
     if (!j_.is_object()) {
         refuse(path_.empty() ? kRootPath : path_, "expected an object, got " + describe(j_));
@@ -153,16 +156,8 @@ Fields::Fields(const json& j, std::string path, std::initializer_list<std::strin
     }
 }
 
-void require_finite(double x, const std::string& path) {
-    if (!std::isfinite(x)) refuse(path, "must be a finite number, got " + format_number(x));
-}
-
 void require_positive(double x, const std::string& path) {
     if (!std::isfinite(x) || x <= 0) refuse(path, "must be positive, got " + format_number(x));
-}
-
-void require_non_negative(double x, const std::string& path) {
-    if (!std::isfinite(x) || x < 0) refuse(path, "must be non-negative, got " + format_number(x));
 }
 
 void require_probability(double p, const std::string& path) {

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -55,6 +56,7 @@ E read_choice(const nlohmann::json& v, const std::string& path,
 class Fields {
   public:
     Fields(const nlohmann::json& j, std::string path, std::initializer_list<std::string_view> keys);
+    Fields(const nlohmann::json& j, std::string path, std::span<const std::string_view> keys);
 
     const nlohmann::json* find(std::string_view key) const {
         const auto it = j_.find(key);
@@ -90,9 +92,7 @@ class Fields {
 };
 
 // Range checks of values already read.
-void require_finite(double x, const std::string& path);
 void require_positive(double x, const std::string& path);
-void require_non_negative(double x, const std::string& path);
 void require_probability(double p, const std::string& path);
 
 }  // namespace shoal

@@ -1,7 +1,10 @@
 #include "sim/mission_docs.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "sim/mission_field_visitors.hpp"
 
@@ -166,6 +169,28 @@ std::string mission_field_table() {
     rows(out, "disturbance", m.disturbance);
     visit_plain_sections(m, [&](const char* key, const auto& s) { rows(out, key, s); });
     return out;
+}
+
+void write_field_table(const std::string& markdown_path) {
+    std::ifstream in(markdown_path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read " + markdown_path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string doc = text.str();
+    const std::string begin = kFieldTableBegin;
+    const auto a = doc.find(begin), b = doc.find(kFieldTableEnd);
+    if (a == std::string::npos || b == std::string::npos || b < a) {
+        throw std::runtime_error(markdown_path + " lacks the markers " + begin + " and " +
+                                 kFieldTableEnd);
+    }
+    doc.replace(a + begin.size(), b - a - begin.size(), mission_field_table());
+    const std::string temp = markdown_path + ".tmp";
+    {
+        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+        out << doc;
+        if (!out) throw std::runtime_error("cannot write " + temp);
+    }
+    std::filesystem::rename(temp, markdown_path);
 }
 
 json mission_schema() {

@@ -3,8 +3,8 @@
 // Internal to sim/.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,8 +25,8 @@ struct KeyCollector {
     void field(const FieldInfo& info, T&) {
         keys.push_back(info.name);
     }
-    template <class E, std::size_t N>
-    void choice(const FieldInfo& info, E&, const std::array<Named<E>, N>&) {
+    template <class T, class E, std::size_t N>
+    void choice(const FieldInfo& info, T&, const std::array<Named<E>, N>&) {
         keys.push_back(info.name);
     }
 };
@@ -67,12 +67,25 @@ class SectionReader {
     const Fields& f_;
 };
 
-// One JSON object read into a section: its declared keys plus `extra` (the keys the caller
-// reads itself); anything else is refused.
 template <class S>
 void read_section(const Fields& f, S& s) {
     SectionReader r(f);
     visit_fields(s, r);
+}
+
+// A section's object: the keys its fields declare (sim/mission_fields.hpp) plus `extra`, the
+// ones the caller reads itself.
+template <class S>
+Fields section_object(const nlohmann::json& j, const std::string& path, const S& s,
+                      std::initializer_list<std::string_view> extra = {}) {
+    std::vector<std::string_view> keys = section_keys(s);
+    keys.insert(keys.end(), extra.begin(), extra.end());
+    return Fields(j, path, keys);
+}
+
+template <class S>
+void read_plain(const nlohmann::json& j, const std::string& path, S& s) {
+    read_section(section_object(j, path, s), s);
 }
 
 template <class Json>

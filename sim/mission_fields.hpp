@@ -53,6 +53,9 @@ inline constexpr Range any_range() {
     return {};
 }
 
+// Every link weight a_ij, a_i0, however written.
+inline constexpr Range kWeightRange = positive_up_to(1e6);
+
 struct FieldInfo {
     std::string_view name;  // the JSON key
     std::string_view unit;  // SI, "" for none
@@ -143,7 +146,7 @@ requires Same<S, LinkGeneratorSpec>::value void visit_fields(S& s, V& v) {
              "geometric: each pair within the radius kept with it"},
             s.probability);
     v.field({"seed", "", {}, "geometric: its own random stream"}, s.seed);
-    v.field({"weight", "", positive_up_to(1e6), "a_ij of every generated link"}, s.weight);
+    v.field({"weight", "", kWeightRange, "a_ij of every generated link"}, s.weight);
 }
 
 template <class S, class V>

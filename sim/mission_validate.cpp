@@ -11,6 +11,7 @@
 #include "control/reachability.hpp"
 #include "sim/expression.hpp"
 #include "sim/json_fields.hpp"
+#include "sim/mission_field_visitors.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/mission_sections.hpp"
 #include "sim/topology.hpp"
@@ -18,18 +19,41 @@
 namespace shoal {
 
 namespace {
-constexpr double kHalfPi = 1.5707963267948966;
+// What an expression may evaluate to at the checked times.
+constexpr Range kDelayRange = non_negative_up_to(1000.0);  // as a constant delay, s
+constexpr Range kDisturbanceRange = within(-1e6, 1e6);     // in the frame's unit
+// The followers' and the leader's initial pitch: J(eta) is singular at pi/2.
+constexpr double kMaxInitialPitch = 1.4;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }  // namespace
+
+std::vector<double> expression_check_times(const Mission& m) {
+    const double period = m.sampling.period;
+    if (!(period > 0) || !(m.time.end > 0) || !std::isfinite(m.time.end / period)) return {0.0};
+    const double samples = std::floor(m.time.end / period + 1e-9);
+    std::vector<double> times;
+    if (samples + 1 <= kExpressionChecks) {
+        for (double k = 0; k <= samples; ++k) times.push_back(k * period);
+        return times;
+    }
+    // The first half of the checks on the first samples, the rest spread evenly to the end.
+    const int head = kExpressionChecks / 2, tail = kExpressionChecks - head;
+    for (int k = 0; k < head; ++k) times.push_back(k * period);
+    for (int k = 1; k <= tail; ++k) {
+        const double sample = std::floor(samples * k / tail);
+        if (sample >= head) times.push_back(sample * period);
+    }
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    return times;
+}
 
 void validate_generator(const LinkGeneratorSpec& g, int n) {
     const std::string path = "topology.generator";
-    require_positive(g.weight, path + ".weight");
+    check_ranges(g, path);
     const auto neighbours = [&](bool even) {
-        if (g.neighbours < 1 || g.neighbours > kMaxGeneratedNeighbours ||
-            (even && g.neighbours % 2 != 0)) {
-            refuse(path + ".neighbours", std::string("must be ") + (even ? "an even number " : "") +
-                                             "in 1.." + std::to_string(kMaxGeneratedNeighbours) +
-                                             ", got " + std::to_string(g.neighbours));
+        if (even && g.neighbours % 2 != 0) {
+            refuse(path + ".neighbours", "must be an even number (k/2 on each side), got " +
+                                             std::to_string(g.neighbours));
         }
     };
     switch (g.pattern) {
@@ -45,17 +69,9 @@ void validate_generator(const LinkGeneratorSpec& g, int n) {
                 refuse(path + ".neighbours",
                        "a grid links 4 or 8 neighbours, got " + std::to_string(g.neighbours));
             }
-            if (g.columns < 0) {
-                refuse(path + ".columns",
-                       "must be >= 0 (0: ceil(sqrt(n))), got " + std::to_string(g.columns));
-            }
             break;
         case LinkPattern::geometric:
             require_positive(g.radius, path + ".radius");
-            if (!std::isfinite(g.probability) || g.probability <= 0 || g.probability > 1) {
-                refuse(path + ".probability",
-                       "must be in (0, 1], got " + format_number(g.probability));
-            }
             break;
         case LinkPattern::complete:
             if (n > kMaxCompleteFollowers) {
@@ -75,7 +91,10 @@ void validate_leader_links(const LeaderLinksSpec& l) {
         refuse(path + key,
                "must be 1.." + std::to_string(kMaxFollowers) + ", got " + std::to_string(l.count));
     }
-    require_positive(l.weight, path + ".weight");
+    if (!std::isfinite(l.weight) || !kWeightRange.contains(l.weight)) {
+        refuse(path + ".weight",
+               "must be " + describe_range(kWeightRange, "") + ", got " + format_number(l.weight));
+    }
 }
 
 void check_fleet_size(std::size_t n) {
@@ -105,50 +124,36 @@ double evaluate_expression(const TimeExpression& e, double t, const std::string&
     }
 }
 
-// Only the chosen model's fields are range-checked: the others are inert, and refusing a
-// stale value there would block switching models.
-void validate_delay(const DelaySpec& d, const std::string& path, const Mission& m) {
-    require_finite(d.value, child_path(path, "value"));
-    require_finite(d.sound_speed, child_path(path, "sound_speed"));
-    require_finite(d.processing, child_path(path, "processing"));
-    switch (d.model) {
-        case DelaySpec::Model::constant:
-            if (d.value < 0) {
-                refuse(child_path(path, "value"),
-                       "a delay cannot be negative, got " + format_number(d.value));
-            }
-            break;
-        case DelaySpec::Model::acoustic:
-            require_positive(d.sound_speed, child_path(path, "sound_speed"));
-            if (d.processing < 0) {
-                refuse(child_path(path, "processing"),
-                       "a processing delay cannot be negative, got " + format_number(d.processing));
-            }
-            break;
-        case DelaySpec::Model::expression: {
-            const std::string expr_path = child_path(path, "expression");
-            const TimeExpression delay = compile_expression(d.expression, expr_path);
-            // The channel evaluates the delay at send times, which are sample times.
-            const double period = m.sampling.period;
-            const auto samples = static_cast<long long>(std::floor(m.time.end / period + 1e-9));
-            for (long long k = 0; k <= samples; ++k) {
-                const double t = static_cast<double>(k) * period;
-                const double value = evaluate_expression(delay, t, expr_path);
-                if (!std::isfinite(value) || value < 0) {
-                    refuse(expr_path, "evaluates to " + format_number(value) +
-                                          " at t = " + format_number(t) +
-                                          " s; a delay must be finite and non-negative");
-                }
-            }
-            break;
+// Delays are evaluated at send times, which are sample times: the delay and disturbance
+// expressions are checked at expression_check_times(m), a bounded set, so that validation costs
+// the same for any run length.
+void check_expression_values(const TimeExpression& e, const Mission& m, const std::string& path,
+                             double after, double until, const Range& allowed,
+                             std::string_view what) {
+    for (const double t : expression_check_times(m)) {
+        if (t <= after || t > until) continue;  // another segment's times
+        const double value = evaluate_expression(e, t, path);
+        if (!std::isfinite(value) || !allowed.contains(value)) {
+            refuse(path, "evaluates to " + format_number(value) + " at t = " + format_number(t) +
+                             " s; " + std::string(what) + " must be " +
+                             describe_range(allowed, "") + " there");
         }
     }
 }
 
+void validate_delay(const DelaySpec& d, const std::string& path, const Mission& m) {
+    check_ranges(d, path);
+    if (d.model == DelaySpec::Model::expression) {
+        const std::string expr_path = child_path(path, "expression");
+        const TimeExpression delay = compile_expression(d.expression, expr_path);
+        check_expression_values(delay, m, expr_path, -kInfinity, kInfinity, kDelayRange,
+                                "a delay (s)");
+    }
+}
+
 void validate_time(const Mission& m) {
-    require_positive(m.time.step, "time.step");
-    require_positive(m.time.end, "time.end");
-    require_positive(m.sampling.period, "sampling.period");
+    check_ranges(m.time, "time");
+    check_ranges(m.sampling, "sampling");
     const double ratio = m.sampling.period / m.time.step;
     const double whole = std::round(ratio);
     if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
@@ -156,29 +161,22 @@ void validate_time(const Mission& m) {
                                       format_number(m.time.step) +
                                       " s); period / step = " + format_number(ratio));
     }
+    const double steps = m.time.end / m.time.step;
+    if (steps > kMaxSteps) {
+        refuse("time.end", "the run would take " + format_number(steps) +
+                               " integration steps (time.end / time.step); at most " +
+                               format_number(kMaxSteps) + " are allowed");
+    }
 }
 
 void validate_fleet(const FleetSpec& fleet) {
-    const std::string path = "vehicles.fleet";
-    const FormationSpec& f = fleet.formation;
-    require_positive(f.spacing, path + ".formation.spacing");
-    if (f.columns < 0) {
-        refuse(path + ".formation.columns",
-               "must be >= 0 (0: ceil(sqrt(count))), got " + std::to_string(f.columns));
-    }
-    if (!std::isfinite(f.half_angle) || f.half_angle <= 0 || f.half_angle > kHalfPi) {
-        refuse(path + ".formation.half_angle",
-               "must be in (0, pi/2] rad, got " + format_number(f.half_angle));
-    }
-    require_finite(f.orientation, path + ".formation.orientation");
-    for (const auto& [start, key] : {std::pair{&fleet.start_eta, "eta"}, {&fleet.start_nu, "nu"}}) {
-        if (!*start) continue;
-        for (std::size_t k = 0; k < 5; ++k) {
-            require_finite((**start)[k], index_path(path + ".start." + key, k));
-        }
-    }
-    require_non_negative(fleet.scatter.position, path + ".scatter.position");
-    require_non_negative(fleet.scatter.angle, path + ".scatter.angle");
+    check_ranges(fleet.formation, "vehicles.fleet.formation");
+    check_ranges(fleet.scatter, "vehicles.fleet.scatter");
+    // The start is a follower's state: the same ranges as a follower's eta and nu.
+    FollowerSpec start;
+    start.eta = fleet.start_eta.value_or(Vec5Array{});
+    start.nu = fleet.start_nu.value_or(Vec5Array{});
+    check_ranges(start, "vehicles.fleet.start");
 }
 
 void validate_vehicles(const Mission& m) {
@@ -189,23 +187,8 @@ void validate_vehicles(const Mission& m) {
         refuse("vehicles.preset",
                "expected one of " + quoted_list(kPresets) + ", got \"" + v.preset + "\"");
     }
-    if (v.parameters) {
-        for (std::size_t k = 0; k < 5; ++k) {
-            require_positive(v.parameters->mass[k], index_path("vehicles.parameters.mass", k));
-            require_positive(v.parameters->damping[k],
-                             index_path("vehicles.parameters.damping", k));
-        }
-        require_non_negative(v.parameters->restoring, "vehicles.parameters.restoring");
-    }
-    if (!std::isfinite(v.variation) || v.variation < 0 || v.variation > 0.5) {
-        refuse("vehicles.variation", "must be in [0, 0.5], got " + format_number(v.variation));
-    }
-    if (v.thrust_limit) {
-        for (std::size_t k = 0; k < 5; ++k) {
-            require_positive((*v.thrust_limit)[k], index_path("vehicles.thrust_limit", k));
-        }
-    }
-
+    check_ranges(v, "vehicles");
+    if (v.parameters) check_ranges(*v.parameters, "vehicles.parameters");
     if (v.fleet) validate_fleet(*v.fleet);
     const std::size_t n = v.followers.size();
     check_fleet_size(n);
@@ -226,33 +209,27 @@ void validate_vehicles(const Mission& m) {
             refuse(path + ".name", "\"" + f.name + "\" is already the name of " +
                                        index_path("vehicles.followers", it->second));
         }
-        for (std::size_t k = 0; k < 5; ++k) {
-            require_finite(f.eta[k], index_path(path + ".eta", k));
-            require_finite(f.nu[k], index_path(path + ".nu", k));
-            require_finite(f.offset[k], index_path(path + ".offset", k));
-        }
-        if (std::abs(f.eta[3]) >= 1.4) {
+        check_ranges(f, path);
+        if (std::abs(f.eta[3]) >= kMaxInitialPitch) {
             refuse(path + ".eta[3]",
-                   "initial pitch must satisfy |theta| < 1.4 rad (J is singular "
-                   "at pi/2), got " +
-                       format_number(f.eta[3]));
+                   "initial pitch must satisfy |theta| < " + format_number(kMaxInitialPitch) +
+                       " rad (J is singular at pi/2), got " + format_number(f.eta[3]));
         }
     }
 }
 
 void validate_leader(const LeaderSpec& l) {
-    require_finite(l.radius, "leader.radius");
-    require_finite(l.omega, "leader.omega");
-    require_finite(l.climb, "leader.climb");
+    check_ranges(l, "leader");
     // theta0 = -atan(c / (R w)): needs R w != 0 and the same pitch margin as the followers.
     if (l.radius * l.omega == 0) {
         refuse(l.radius == 0 ? "leader.radius" : "leader.omega",
                "the leader's pitch -atan(c / (R w)) needs R w != 0");
     }
     const double pitch = std::atan(l.climb / (l.radius * l.omega));
-    if (std::abs(pitch) >= 1.4) {
+    if (std::abs(pitch) >= kMaxInitialPitch) {
         refuse("leader.climb", "the leader's pitch atan(c / (R w)) = " + format_number(pitch) +
-                                   " rad is too steep; |theta| < 1.4 rad is needed");
+                                   " rad is too steep; |theta| < " +
+                                   format_number(kMaxInitialPitch) + " rad is needed");
     }
 }
 
@@ -279,9 +256,9 @@ void validate_topology(const Mission& m) {
         if (e.to == e.from) {
             refuse(path, "a follower does not receive from itself: " + followers[e.to].name);
         }
-        if (!std::isfinite(e.weight) || !(e.weight > 0)) {
-            refuse(path,
-                   "a link's weight must be finite and positive, got " + format_number(e.weight));
+        if (!std::isfinite(e.weight) || !kWeightRange.contains(e.weight)) {
+            refuse(path, "a link's weight must be " + describe_range(kWeightRange, "") +
+                             ", got " + format_number(e.weight));
         }
         if (k > 0 && !edge_before(t.edges[k - 1], e)) {
             refuse(path, "links must be sorted by (to, from) without duplicates");
@@ -308,8 +285,8 @@ void validate_topology(const Mission& m) {
 void validate_channel(const Mission& m) {
     const ChannelSpec& c = m.channel;
     const int n = static_cast<int>(m.vehicles.followers.size());
+    check_ranges(c, "channel");
     validate_delay(c.delay, "channel.delay", m);
-    require_probability(c.loss, "channel.loss");
     std::map<std::pair<int, int>, std::size_t> seen;
     for (std::size_t k = 0; k < c.links.size(); ++k) {
         const LinkSpec& link = c.links[k];
@@ -337,10 +314,11 @@ void validate_channel(const Mission& m) {
         if (link.delay) validate_delay(*link.delay, path + ".delay", m);
         if (link.loss) require_probability(*link.loss, path + ".loss");
     }
-    require_non_negative(c.measurement_noise_variance, "channel.measurement_noise_variance");
 }
 
-void validate_disturbance(const DisturbanceSpec& d) {
+void validate_disturbance(const Mission& m) {
+    const DisturbanceSpec& d = m.disturbance;
+    check_ranges(d, "disturbance");
     for (std::size_t k = 0; k < kDofNames.size(); ++k) {
         const std::string list_path = "disturbance.dofs." + std::string(kDofNames[k]);
         double previous = -std::numeric_limits<double>::infinity();
@@ -358,74 +336,28 @@ void validate_disturbance(const DisturbanceSpec& d) {
                                             format_number(segment.until) + " does not follow " +
                                             format_number(previous));
             }
+            const std::string expr_path = path + ".expression";
+            check_expression_values(compile_expression(segment.expression, expr_path), m, expr_path,
+                                    previous, segment.until, kDisturbanceRange, "a disturbance");
             previous = segment.until;
-            compile_expression(segment.expression, path + ".expression");  // parsing is the check
         }
     }
-    require_non_negative(d.noise_std, "disturbance.noise_std");
 }
 
 void validate_gains(const Mission& m) {
-    const std::pair<double, const char*> positive[] = {
-        {m.fxtdo.k1, "fxtdo.k1"},
-        {m.fxtdo.k2, "fxtdo.k2"},
-        {m.fxtdo.k3, "fxtdo.k3"},
-        {m.fxtso.k4, "fxtso.k4"},
-        {m.fxtso.k5, "fxtso.k5"},
-        {m.fxtso.k6, "fxtso.k6"},
-        {m.fxtso.k7, "fxtso.k7"},
-        {m.controller.rho1, "controller.rho1"},
-        {m.controller.rho2, "controller.rho2"},
-        {m.controller.rho3, "controller.rho3"},
-        {m.controller.rho4, "controller.rho4"},
-        {m.controller.beta1, "controller.beta1"},
-        {m.controller.beta2, "controller.beta2"},
-        {m.controller.beta3, "controller.beta3"},
-        {m.controller.beta4, "controller.beta4"},
-        {m.controller.b1, "controller.b1"},
-        {m.controller.b2, "controller.b2"},
-        {m.controller.b3, "controller.b3"},
-        {m.controller.b4, "controller.b4"},
-        {m.controller.kappa1, "controller.kappa1"},
-        {m.controller.kappa2, "controller.kappa2"},
-        {m.controller.kappa3, "controller.kappa3"},
-        {m.controller.chi, "controller.chi"},
-        {m.bounds.omega, "bounds.omega"},
-        {m.metrics.window_end, "metrics.window_end"},
-        {m.metrics.steady_window, "metrics.steady_window"},
-        {m.metrics.disturbance_tolerance, "metrics.disturbance_tolerance"},
-        {m.metrics.leader_position_tolerance, "metrics.leader_position_tolerance"},
-        {m.metrics.leader_velocity_tolerance, "metrics.leader_velocity_tolerance"},
-        {m.metrics.formation_position_tolerance, "metrics.formation_position_tolerance"},
-        {m.metrics.formation_angle_tolerance, "metrics.formation_angle_tolerance"},
-    };
-    for (const auto& [value, path] : positive) require_positive(value, path);
-
-    require_non_negative(m.fxtdo.input_filter_tau, "fxtdo.input_filter_tau");
-    const double alpha = m.observers.alpha;
-    if (!std::isfinite(alpha) || alpha <= 0 || alpha >= 1) {
-        refuse("observers.alpha", "must be in (0, 1), got " + format_number(alpha));
-    }
-    const double beta = m.observers.beta;
-    if (!std::isfinite(beta) || beta <= 1) {
-        refuse("observers.beta", "must be greater than 1, got " + format_number(beta));
-    }
-    if (m.controller.power_cap) require_positive(*m.controller.power_cap, "controller.power_cap");
-    require_non_negative(m.controller.linear_zone, "controller.linear_zone");
-    if (m.controller.accel_limit) {
-        require_positive(*m.controller.accel_limit, "controller.accel_limit");
-    }
-    const double gamma = m.consensus.neighbour_weight;
-    if (!std::isfinite(gamma) || gamma <= 0 || gamma > 1) {
-        refuse("consensus.neighbour_weight", "must be in (0, 1], got " + format_number(gamma));
-    }
-    require_non_negative(m.trigger.kappa4, "trigger.kappa4");
-    require_non_negative(m.trigger.kappa5, "trigger.kappa5");
-    require_non_negative(m.trigger.static_threshold, "trigger.static_threshold");
+    check_ranges(m.fxtdo, "fxtdo");
+    check_ranges(m.fxtso, "fxtso");
+    check_ranges(m.observers, "observers");
+    check_ranges(m.controller, "controller");
+    check_ranges(m.consensus, "consensus");
+    check_ranges(m.trigger, "trigger");
+    check_ranges(m.bounds, "bounds");
+    check_ranges(m.metrics, "metrics");
+    check_ranges(m.linear_do, "do");
+    check_ranges(m.eso, "eso");
     // Explicit Euler on a first/second-order linear observer is stable while h * bandwidth < 1.
     for (const auto& [bandwidth, path] : {std::pair{m.linear_do.bandwidth, "do.bandwidth"},
                                           std::pair{m.eso.bandwidth, "eso.bandwidth"}}) {
-        require_positive(bandwidth, path);
         if (bandwidth * m.time.step >= 1.0) {
             refuse(path,
                    "bandwidth x time.step must stay below 1 for a stable explicit step, got " +
@@ -442,7 +374,7 @@ void validate_mission(const Mission& m) {
     validate_leader(m.leader);
     validate_topology(m);
     validate_channel(m);
-    validate_disturbance(m.disturbance);
+    validate_disturbance(m);
     validate_gains(m);
 }
 

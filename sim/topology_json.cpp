@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/json_fields.hpp"
+#include "sim/mission_field_visitors.hpp"
 #include "sim/mission_sections.hpp"
 #include "sim/topology_generators.hpp"
 
@@ -127,18 +128,6 @@ void read_edge_list(const json& list, const std::string& path, std::size_t n, bo
     t.edges = std::move(sorted);
 }
 
-void read_generator(const json& j, const std::string& path, LinkGeneratorSpec& g) {
-    const Fields s(j, path,
-                   {"pattern", "neighbours", "columns", "radius", "probability", "seed", "weight"});
-    s.choice("pattern", g.pattern, kLinkPatterns);
-    if (const json* v = s.find("neighbours")) g.neighbours = read_int(*v, s.path("neighbours"));
-    if (const json* v = s.find("columns")) g.columns = read_int(*v, s.path("columns"));
-    s.number("radius", g.radius);
-    s.number("probability", g.probability);
-    if (const json* v = s.find("seed")) g.seed = read_seed(*v, s.path("seed"));
-    s.number("weight", g.weight);
-}
-
 // {"every": m} or {"nearest": k}, and an optional weight.
 void read_leader_links(const json& j, const std::string& path, LeaderLinksSpec& l) {
     const Fields s(j, path, {"every", "nearest", "weight"});
@@ -161,7 +150,7 @@ void read_sparse_topology(const Fields& f, const std::vector<FollowerSpec>& foll
     t.generator.reset();
     t.leader_links.reset();
     if (const json* g = f.find("generator"); g != nullptr && !g->is_null()) {
-        read_generator(*g, f.path("generator"), t.generator.emplace());
+        read_plain(*g, f.path("generator"), t.generator.emplace());
         validate_generator(*t.generator, static_cast<int>(followers.size()));
     }
     if (const json* l = f.find("leader_links"); l != nullptr && !l->is_null()) {
@@ -228,15 +217,7 @@ Json topology_json(const Mission& m) {
         j["leader"] = Json(leader);
         return j;
     }
-    if (const auto& g = t.generator) {
-        j["generator"]["pattern"] = name_of(kLinkPatterns, g->pattern);
-        j["generator"]["neighbours"] = g->neighbours;
-        j["generator"]["columns"] = g->columns;
-        j["generator"]["radius"] = g->radius;
-        j["generator"]["probability"] = g->probability;
-        j["generator"]["seed"] = g->seed;
-        j["generator"]["weight"] = g->weight;
-    }
+    if (t.generator) write_section(j["generator"], *t.generator);
     if (const auto& l = t.leader_links) {
         j["leader_links"][std::string(l->rule == LeaderRule::every ? "every" : "nearest")] =
             l->count;

@@ -418,15 +418,15 @@ TEST(MissionJsonRefuses, UnreachableFollowersAreNamed) {
 TEST(MissionJsonRefuses, NegativeConstantDelay) {
     json j = literal_json();
     j["channel"]["delay"] = {{"model", "constant"}, {"value", -1}};
-    expect_json_refused(j, "channel.delay.value", "cannot be negative, got -1");
+    expect_json_refused(j, "channel.delay.value", "non-negative and at most 1000 s, got -1");
 }
 
 TEST(MissionJsonRefuses, AcousticDelayFields) {
     json j = literal_json();
     j["channel"]["delay"] = {{"model", "acoustic"}, {"processing", -0.1}};
-    expect_json_refused(j, "channel.delay.processing", "cannot be negative");
+    expect_json_refused(j, "channel.delay.processing", "non-negative");
     j["channel"]["delay"] = {{"model", "acoustic"}, {"sound_speed", 0}};
-    expect_json_refused(j, "channel.delay.sound_speed", "positive");
+    expect_json_refused(j, "channel.delay.sound_speed", "in [100, 10000] m/s");
 }
 
 TEST(MissionJsonRefuses, UnparsableDelayExpression) {
@@ -540,7 +540,7 @@ TEST(MissionJsonRefuses, ObserverExponents) {
     expect_json_refused(j, "observers.alpha", "(0, 1)");
     json k = literal_json();
     k["observers"]["beta"] = 1.0;
-    expect_json_refused(k, "observers.beta", "greater than 1");
+    expect_json_refused(k, "observers.beta", "in (1, 10]");
 }
 
 TEST(MissionJsonRefuses, PracticalSwitchRanges) {

@@ -1,5 +1,5 @@
 // Gains: every parameter of the article's Table 1 and kappa4, kappa5, chi, with the switches of
-// SCENARIO.md section 9, each theorem condition shown held or broken (theorem_warnings), and the
+// SCENARIO.md section 9, each theorem condition shown held or broken (broken_theorem_conditions), and the
 // bounds T_d, T_e, T_s of the mission as it stands.
 #include <algorithm>
 #include <cmath>
@@ -18,28 +18,25 @@ namespace shoal {
 
 namespace {
 
-// A condition the article's theorems need, and how theorem_warnings words its breach.
+// A condition the article's theorems need (sim/mission_json.hpp), as the panel names it.
 struct Condition {
     const char* text;
-    std::vector<const char*> marks;   // a warning containing all of these is this condition's
+    TheoremCondition id;
 };
 
 const std::vector<Condition>& conditions() {
+    using C = TheoremCondition;
     static const std::vector<Condition> list = {
-        {"Thm 4: \u03C1\u2081..\u03C1\u2084, \u03B2\u2081..\u03B2\u2084 positive odd integers", {"is not a positive odd integer"}},
-        {"Thm 4: \u03C1\u2082 < \u03C1\u2081", {"rho2 = ", " < rho1 = "}},
-        {"Thm 4: \u03C1\u2084 < \u03C1\u2083", {"rho4 = ", " < rho3 = "}},
-        {"Thm 4: \u03B2\u2082 > \u03B2\u2081", {"beta2 = ", " > beta1 = "}},
-        {"Thm 4: \u03B2\u2084 > \u03B2\u2083", {"beta4 = ", " > beta3 = "}},
-        {"Thm 4: \u03C1\u2084/\u03C1\u2083 = \u03C1\u2082/(2\u03C1\u2081 - \u03C1\u2082)", {"rho2/(2 rho1 - rho2)"}},
-        {"Thm 4: \u03B2\u2084/\u03B2\u2083 = \u03B2\u2082/(2\u03B2\u2081 - \u03B2\u2082)", {"beta2/(2 beta1 - beta2)"}},
-        {"Thm 3: \u03BA\u2083 > \u03BA\u2084 + \u03BA\u2085 (trigger below the robust gain)", {"kappa3 = "}},
+        {"Thm 4: \u03C1\u2081..\u03C1\u2084, \u03B2\u2081..\u03B2\u2084 positive odd integers", C::odd_powers},
+        {"Thm 4: \u03C1\u2082 < \u03C1\u2081", C::rho2_below_rho1},
+        {"Thm 4: \u03C1\u2084 < \u03C1\u2083", C::rho4_below_rho3},
+        {"Thm 4: \u03B2\u2082 > \u03B2\u2081", C::beta2_above_beta1},
+        {"Thm 4: \u03B2\u2084 > \u03B2\u2083", C::beta4_above_beta3},
+        {"Thm 4: \u03C1\u2084/\u03C1\u2083 = \u03C1\u2082/(2\u03C1\u2081 - \u03C1\u2082)", C::rho_ratio},
+        {"Thm 4: \u03B2\u2084/\u03B2\u2083 = \u03B2\u2082/(2\u03B2\u2081 - \u03B2\u2082)", C::beta_ratio},
+        {"Thm 3: \u03BA\u2083 > \u03BA\u2084 + \u03BA\u2085 (trigger below the robust gain)", C::trigger_below_robust_gain},
     };
     return list;
-}
-
-bool matches(const std::string& warning, const Condition& c) {
-    return std::all_of(c.marks.begin(), c.marks.end(), [&](const char* m) { return warning.find(m) != std::string::npos; });
 }
 
 std::string seconds(double v) {
@@ -124,25 +121,17 @@ public:
 
 private:
     void theorems(const ConsoleState& state) {
-        std::vector<bool> used(state.warnings.size(), false);
+        const std::vector<TheoremWarning> broken = broken_theorem_conditions(state.mission);
         ImGui::TextUnformatted("Theorem conditions");
         for (const Condition& c : conditions()) {
-            const std::string* breach = nullptr;
-            for (std::size_t k = 0; k < state.warnings.size(); ++k) {
-                if (!used[k] && matches(state.warnings[k], c)) {
-                    used[k] = true;
-                    if (!breach) breach = &state.warnings[k];
-                }
-            }
-            if (breach) {
+            const auto breach = std::find_if(broken.begin(), broken.end(),
+                                             [&](const TheoremWarning& w) { return w.condition == c.id; });
+            if (breach != broken.end()) {
                 ImGui::TextColored(as_vec4(error_colour()), "\u2717 broken  %s", c.text);
-                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", breach->c_str());
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", breach->text.c_str());
             } else {
                 ImGui::TextColored(as_vec4(ok_colour()), "\u2713 held    %s", c.text);
             }
-        }
-        for (std::size_t k = 0; k < state.warnings.size(); ++k) {
-            if (!used[k]) ImGui::TextColored(as_vec4(error_colour()), "\u2717 broken  %s", state.warnings[k].c_str());
         }
         const Bounds& b = state.bounds;
         ImGui::Text("T_d = %s   T_e = %s   T_s = %s", seconds(b.T_d).c_str(), seconds(b.T_e).c_str(), seconds(b.T_s).c_str());

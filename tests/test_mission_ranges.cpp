@@ -1,0 +1,132 @@
+// Every number of a mission has a physical range (sim/mission_fields.hpp, docs/missions.md) and
+// is refused outside it at its path; the run length is bounded, and validation evaluates the
+// expressions at a bounded number of times whatever the run's length.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "sim/mission_docs.hpp"
+#include "sim/mission_fields.hpp"
+#include "sim/mission_json.hpp"
+
+namespace shoal {
+namespace {
+
+using nlohmann::json;
+
+json paper() {
+    return mission_to_json(make_paper_literal_mission());
+}
+
+void expect_json_refused(const json& j, const std::string& path, const std::string& keyword) {
+    try {
+        mission_from_json(j);
+        ADD_FAILURE() << "accepted; expected a refusal at " << path;
+    } catch (const MissionError& e) {
+        EXPECT_EQ(e.path(), path) << e.what();
+        EXPECT_NE(e.reason().find(keyword), std::string::npos)
+            << "reason \"" << e.reason() << "\" lacks \"" << keyword << "\"";
+    }
+}
+
+json with(const std::string& pointer, const json& value) {
+    json j = paper();
+    j[json::json_pointer(pointer)] = value;
+    return j;
+}
+
+// Issue 12 item 4: absurd but finite numbers.
+TEST(MissionRanges, AbsurdButFiniteNumbersAreRefused) {
+    json delay = paper();
+    delay["channel"]["delay"] = {{"model", "constant"}, {"value", 1e12}};
+    expect_json_refused(delay, "channel.delay.value", "at most 1000 s, got 1e+12");
+    expect_json_refused(with("/vehicles/followers/2/offset/0", 1e308),
+                        "vehicles.followers[2].offset[0]", "in [-100000, 100000] m, rad");
+    expect_json_refused(with("/vehicles/followers/0/eta/1", -1e9), "vehicles.followers[0].eta[1]",
+                        "in [-1000000, 1000000]");
+    expect_json_refused(with("/controller/kappa1", 1e300), "controller.kappa1", "at most 1000000");
+    expect_json_refused(with("/leader/omega", 1e5), "leader.omega", "in [-10, 10] rad/s");
+    expect_json_refused(with("/channel/measurement_noise_variance", 1e9),
+                        "channel.measurement_noise_variance", "at most 10000");
+    expect_json_refused(with("/sampling/period", 1e6), "sampling.period", "at most 100 s");
+    json link = paper();
+    link["channel"]["links"] = {
+        {{"to", 1}, {"from", 0}, {"delay", {{"model", "constant"}, {"value", 5e3}}}}};
+    expect_json_refused(link, "channel.links[0].delay.value", "at most 1000 s");
+    json weight = paper();
+    weight["topology"]["adjacency"][0][1] = 1e9;
+    expect_json_refused(weight, "topology.edges[1]", "at most 1000000");
+}
+
+// Issue 12 item 3: the run length is bounded.
+TEST(MissionRanges, RunLengthIsBounded) {
+    expect_json_refused(with("/time/end", 1e308), "time.end", "at most 1000000 s");
+    expect_json_refused(with("/time/end", 8e7), "time.end", "at most 1000000 s");
+    json steps = paper();
+    steps["time"]["step"] = 1e-4;
+    steps["sampling"]["period"] = 0.01;
+    steps["time"]["end"] = 1e5;  // 1e9 steps
+    expect_json_refused(steps, "time.end", "at most 1e+08 are allowed");
+    EXPECT_NO_THROW(mission_from_json(with("/time/end", kMaxRunSeconds)));
+}
+
+// Issue 12 item 3: validation evaluates the expressions at a bounded number of times, so that
+// the longest allowed run validates as fast as a short one; a value refused at a checked time is
+// named with its time.
+TEST(MissionRanges, ExpressionsAreCheckedAtABoundedNumberOfTimes) {
+    Mission m = make_paper_literal_mission();
+    EXPECT_EQ(expression_check_times(m).size(), 1601u) << "800 s at T = 0.5 s: every sample";
+    m.time.end = kMaxRunSeconds;
+    const std::vector<double> times = expression_check_times(m);
+    EXPECT_LE(times.size(), static_cast<std::size_t>(kExpressionChecks));
+    EXPECT_EQ(times.front(), 0.0);
+    EXPECT_EQ(times.back(), kMaxRunSeconds) << "the spread reaches the end";
+    EXPECT_TRUE(std::is_sorted(times.begin(), times.end()));
+    EXPECT_NO_THROW(validate_mission(m));
+
+    json late = with("/time/end", kMaxRunSeconds);
+    late["channel"]["delay"]["expression"] = "t < 900000 ? 2 : -1";
+    expect_json_refused(late, "channel.delay.expression", "at t = ");
+    json huge = paper();
+    huge["disturbance"]["dofs"]["u"][0]["expression"] = "1e12";
+    expect_json_refused(huge, "disturbance.dofs.u[0].expression", "evaluates to 1e+12 at t = 0 s");
+}
+
+// issue 11 item 1: the field table of docs/missions.md is generated (`shoal mission-docs`).
+TEST(MissionDocs, CheckedInFieldTableIsTheGeneratedOne) {
+    std::ifstream in(std::string(SHOAL_SOURCE_DIR) + "/docs/missions.md");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string doc = text.str();
+    const std::string begin = kFieldTableBegin;
+    const std::string end = kFieldTableEnd;
+    const auto a = doc.find(begin), b = doc.find(end);
+    ASSERT_NE(a, std::string::npos) << "docs/missions.md lacks the generated table's markers";
+    ASSERT_NE(b, std::string::npos);
+    EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), mission_field_table())
+        << "run: build/shoal mission-docs --write docs/missions.md";
+}
+
+TEST(MissionDocs, SchemaHoldsEveryDeclaredField) {
+    const json schema = mission_schema();
+    const json& p = schema["properties"];
+    EXPECT_EQ(p["time"]["properties"]["end"]["maximum"], kMaxRunSeconds);
+    EXPECT_EQ(p["controller"]["properties"]["coupling"]["enum"], json({"paper", "local"}));
+    EXPECT_TRUE(p["vehicles"]["properties"].contains("fleet"));
+    EXPECT_TRUE(p["topology"]["properties"].contains("generator"));
+    EXPECT_FALSE(schema["additionalProperties"].get<bool>());
+    // Every key the writer writes is in the schema.
+    const json doc = mission_to_json(make_paper_literal_mission());
+    for (auto it = doc.begin(); it != doc.end(); ++it) {
+        EXPECT_TRUE(p.contains(it.key())) << it.key();
+        if (!it->is_object()) continue;
+        for (auto f = it->begin(); f != it->end(); ++f) {
+            EXPECT_TRUE(p[it.key()]["properties"].contains(f.key())) << it.key() << "." << f.key();
+        }
+    }
+}
+
+}  // namespace
+}  // namespace shoal
