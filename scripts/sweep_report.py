@@ -169,7 +169,7 @@ def draw_success(sw, plt, figures):
         labels = [g[0] for g in groups]
         stats = [rate(g[1]) for g in groups]
         x = list(range(len(groups)))
-        ax.errorbar(x, [s[2] for s in stats], yerr=[[s[2] - s[3] for s in stats], [s[4] - s[2] for s in stats]],
+        ax.errorbar(x, [s[2] for s in stats], yerr=[[max(0.0, s[2] - s[3]) for s in stats], [max(0.0, s[4] - s[2]) for s in stats]],
                     fmt="o", capsize=3)
         ax.set_xticks(x)
         ax.set_xticklabels(labels, rotation=45, ha="right", fontsize=7)

@@ -170,19 +170,19 @@ std::vector<std::string> split_csv_row(const std::string& row) {
 
 std::string row_header(const SweepSpec& spec) {
     std::string h = "index";
-    for (const auto& a : spec.axes) h += "," + a.name;
+    for (const auto& a : spec.axes) (h += ',') += a.name;
     if (!seed_is_axis(spec)) h += ",seed";
-    for (const auto& c : columns()) h += "," + c.head.name;
+    for (const auto& c : columns()) (h += ',') += c.head.name;
     return h;
 }
 
 std::string format_row(const SweepSpec& spec, const SweepPoint& point,
                        const PointOutcome& outcome) {
     std::string r = std::to_string(point.index);
-    for (const auto& v : point.values) r += "," + csv_field(value_text(v));
+    for (const auto& v : point.values) (r += ',') += csv_field(value_text(v));
     if (!seed_is_axis(spec)) {
         const nlohmann::json doc = point_mission_json(spec, point);
-        r += "," + csv_field(value_text(doc.value("seed", nlohmann::json(nullptr))));
+        (r += ',') += csv_field(value_text(doc.value("seed", nlohmann::json(nullptr))));
     }
     for (const auto& c : columns()) {
         std::string cell;
@@ -197,7 +197,7 @@ std::string format_row(const SweepSpec& spec, const SweepPoint& point,
             if (ch == '\n' || ch == '\r' || ch == '\t')
                 ch = ' ';  // one line per row, no tabs (the journal's separator)
         }
-        r += "," + csv_field(cell);
+        (r += ',') += csv_field(cell);
     }
     return r;
 }
