@@ -122,6 +122,7 @@ class Sweep:
         self.report = self.manifest.get("report") or {}
         tolerance = self.manifest["base"]["metrics"]["formation_position_tolerance"]
         self.tolerance = self.report.get("steady_tolerance", tolerance)
+        self.settled = self.report.get("success_settled", ["formation_position", "formation_angle"])
         for r in self.rows:
             r["success"] = self.success(r)
         self.metrics = [m for m in METRICS if self.rows and m in self.rows[0]]
@@ -129,7 +130,7 @@ class Sweep:
     def success(self, r):
         if r["status"] != "finished":
             return False
-        if r["settling_formation_position"] in ("never", "") or r["settling_formation_angle"] in ("never", ""):
+        if any(r["settling_" + q] in ("never", "") for q in self.settled):
             return False
         steady = number(r["steady_formation_position"])
         return isinstance(steady, float) and steady <= self.tolerance
@@ -157,6 +158,8 @@ class Sweep:
 
 
 def rate(rows):
+    """Successes, runs, rate and its Wilson interval over the rows that ran (invalid ones excluded)."""
+    rows = [r for r in rows if r["status"] != "invalid"]
     s = sum(1 for r in rows if r["success"])
     lo, hi = wilson(s, len(rows))
     return s, len(rows), (s / len(rows) if rows else float("nan")), lo, hi
@@ -193,6 +196,9 @@ def draw_map(sw, plt, np, figures, x_axis, y_axis, metric):
             rows = [r for r in xrows if id(r) in yset]
             if not rows:
                 continue
+            if all(r["status"] == "invalid" for r in rows):
+                cells[(ylab, xlab)] = (float("nan"), len(rows))
+                continue
             if metric == "success":
                 grid[i, j] = rate(rows)[2]
             else:
@@ -213,6 +219,8 @@ def draw_map(sw, plt, np, figures, x_axis, y_axis, metric):
         for j in range(len(xs)):
             if not np.isnan(grid[i, j]):
                 ax.text(j, i, f"{grid[i, j]:.2f}", ha="center", va="center", fontsize=7)
+            elif (ys[i], xs[j]) in cells:
+                ax.text(j, i, "invalid", ha="center", va="center", fontsize=6, color="grey")
     fig.colorbar(image, ax=ax, label=metric)
     ax.set_title(f"{metric} over {x_axis} x {y_axis} (mean over the other axes)")
     fig.tight_layout()
@@ -270,7 +278,7 @@ def draw_axes_metrics(sw, plt, figures):
     return table_rows
 
 
-def draw_pareto(sw, plt, figures, maximise, minimise):
+def draw_pareto(sw, plt, figures, maximise, minimise, name):
     pts, rows = [], []
     for r in sw.rows:
         a, b = number(r[maximise]), number(r[minimise])
@@ -287,7 +295,7 @@ def draw_pareto(sw, plt, figures, maximise, minimise):
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(figures / "pareto.png", dpi=110)
+    fig.savefig(figures / name, dpi=110)
     plt.close(fig)
     return [rows[k] for k in front]
 
@@ -317,13 +325,14 @@ def write_report(out):
           f"Spec `{m['spec_file']}` over base `{m['base_file']}`; {m['points']} points, sampler "
           f"{m['sampler']['kind']}" + (f", t_end {m['t_end']} s" if m.get("t_end") else "") +
           f"; shoal {m['shoal']['version']} ({m['shoal']['commit']}); fingerprint {m['fingerprint']}.\n",
-          "Success: the run finished, the formation settled (position and angle) inside the metrics window, and "
+          f"Success: the run finished, settled ({', '.join(sw.settled)}) inside the metrics window, and "
           f"its steady formation error is at most {fmt(sw.tolerance)} m.\n"]
     s, n, p, lo, hi = rate(sw.rows)
     status = {k: sum(1 for r in sw.rows if r["status"] == k) for k in ("finished", "diverged", "invalid")}
     md.append("## Success rate\n")
     md.append(f"**{s} of {n} runs succeed: {pct(p)} (95 % Wilson interval {pct(lo)} to {pct(hi)}).** "
-              f"Status: {status['finished']} finished, {status['diverged']} diverged, {status['invalid']} invalid.\n")
+              f"Status: {status['finished']} finished, {status['diverged']} diverged, {status['invalid']} invalid"
+              + (" (invalid points are left out of every rate)" if status["invalid"] else "") + ".\n")
     rows = []
     for axis in sw.axes:
         for label, group in sw.groups(axis):
@@ -340,11 +349,17 @@ def write_report(out):
         md.append(f"## Stability map: {metric} over {x_axis} x {y_axis}\n")
         md.append("![stability map](figures/stability_map.png)\n")
         if metric == "success":
+            def key(k):
+                return tuple(number(x) if isinstance(number(x), float) else 0.0 for x in k) + k
+
+            invalid = [k for k, v in cells.items() if math.isnan(v[0])]
             failing = [(k, v) for k, v in cells.items() if v[0] < 0.5]
+            if invalid:
+                md.append(f"{len(invalid)} cells hold only invalid points (grey, marked invalid).\n")
             if failing:
-                md.append(f"Cells where fewer than half the runs succeed ({len(failing)} of {len(cells)}):\n")
+                md.append(f"Cells where fewer than half the runs succeed ({len(failing)} of {len(cells) - len(invalid)}):\n")
                 md.append(table([y_axis, x_axis, "success", "runs"],
-                                [[k[0], k[1], pct(v[0]), v[1]] for k, v in sorted(failing)]))
+                                [[k[0], k[1], pct(v[0]), v[1]] for k, v in sorted(failing, key=lambda kv: key(kv[0]))]))
             else:
                 md.append(f"Every one of the {len(cells)} cells succeeds in at least half its runs.\n")
 
@@ -363,14 +378,16 @@ def write_report(out):
         md.append(table(["axis", "metric", "rho", "runs"], [[a, b, fmt(r, 2), k] for a, b, r, k in corr]))
         md.append("\n![axes against metrics](figures/axes_vs_metrics.png)\n")
 
-    if "pareto" in sw.report:
-        maximise, minimise = sw.report["pareto"]["maximize"], sw.report["pareto"]["minimize"]
-        front = draw_pareto(sw, plt, figures, maximise, minimise)
+    pareto = sw.report.get("pareto", [])
+    for k, pair in enumerate(pareto if isinstance(pareto, list) else [pareto]):
+        maximise, minimise = pair["maximize"], pair["minimize"]
+        name = "pareto.png" if k == 0 else f"pareto-{k + 1}.png"
+        front = draw_pareto(sw, plt, figures, maximise, minimise, name)
         md.append(f"## Trade-off: {maximise} against {minimise} (Pareto front)\n")
         md.append(table(["index"] + sw.axes + [maximise, minimise],
-                        [[r["index"]] + [r[a] for a in sw.axes] + [fmt(number(r[maximise]), 4), fmt(number(r[minimise]), 4)]
-                         for r in front]))
-        md.append("\n![Pareto front](figures/pareto.png)\n")
+                        [[r["index"]] + [fmt(number(r[a]), 4) for a in sw.axes] +
+                         [fmt(number(r[maximise]), 4), fmt(number(r[minimise]), 4)] for r in front]))
+        md.append(f"\n![Pareto front](figures/{name})\n")
 
     md.append("## Worst runs\n")
     md.append("Each reruns alone, writing its mission and time series: the command beside it.\n\n")

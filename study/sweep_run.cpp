@@ -297,7 +297,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& o, SweepCluste
         for (auto& t : pool) t.join();
         if (failure) std::rethrow_exception(failure);
         journal.sync();
-        out.ran = static_cast<long>(pending.size());   // by every process together
+        out.ran = static_cast<long>(pending.size());  // by every process together
     }
     cluster.barrier();  // every rank's journal is complete
     if (cluster.rank() != 0) return out;

@@ -64,11 +64,11 @@ void read_interval(SweepAxis& a, const json& j, const std::string& where, bool l
     if (log && (a.from <= 0 || a.to <= 0)) refuse(where, "logspace needs from > 0 and to > 0");
     for (long k = 0; k < count; ++k) {
         const double f = count == 1 ? 0.0 : double(k) / double(count - 1);
-        a.values.push_back(
-            log ? std::exp(std::log(a.from) + f * (std::log(a.to) - std::log(a.from)))
-                : a.from + f * (a.to - a.from));
+        a.values.push_back(log ? a.from * std::pow(a.to / a.from, f)
+                               : a.from + f * (a.to - a.from));
     }
-    if (count > 1) a.values.back() = a.to;  // exact end point, whatever the rounding
+    a.values.front() = a.from;  // exact end points, whatever the rounding
+    if (count > 1) a.values.back() = a.to;
 }
 
 // range: {"from", "to", "step"} of integers, both ends included.
