@@ -19,6 +19,7 @@
 #include "app/size.hpp"
 #include "app/sweep.hpp"
 #include "sim/metrics.hpp"
+#include "sim/mission_docs.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/run.hpp"
 #include "sim/runner.hpp"
@@ -158,6 +159,11 @@ int main(int argc, char** argv) {
         "validate", "check a mission file; exit 2 with the reason if it is refused");
     validate->add_option("mission", mission, "mission file (JSON)")->required();
 
+    std::string docs_file;
+    auto* mission_docs = app.add_subcommand(
+        "mission-docs", "print the mission field table of docs/missions.md (from sim/mission_fields.hpp)");
+    mission_docs->add_option("--write", docs_file, "replace the table in this markdown file instead");
+
     std::string missions_dir = SHOAL_SOURCE_DIR "/missions";
     std::string compare_out = "out/compare";
     int jobs = 0;
@@ -219,6 +225,14 @@ int main(int argc, char** argv) {
         if (*run) return cmd_run(mission, t_end, out_dir, bench);
         if (*bounds) return cmd_bounds(mission);
         if (*validate) return cmd_validate(mission);
+        if (*mission_docs) {
+            if (docs_file.empty()) {
+                std::fputs(shoal::mission_field_table().c_str(), stdout);
+            } else {
+                shoal::write_field_table(docs_file);
+            }
+            return 0;
+        }
         if (*compare) return cmd_compare(missions_dir, compare_out, jobs, t_end, !no_figures);
         if (*serve) return shoal::cmd_serve(serve_options);
         if (const auto code = console_commands.run()) return *code;

@@ -71,6 +71,12 @@ void rows(std::string& out, const std::string& path, const S& s) {
     visit_fields(s, t);
 }
 
+// OpenAPI 3.0 has no null type: a value that may be null is marked nullable.
+json nullable(json schema) {
+    schema["nullable"] = true;
+    return schema;
+}
+
 // The schema of one field.
 class SchemaProperties {
   public:
@@ -91,8 +97,11 @@ class SchemaProperties {
 
     static json number(const Range& r) {
         json s = {{"type", "number"}};
-        if (std::isfinite(r.min)) s[r.min_open ? "exclusiveMinimum" : "minimum"] = r.min;
-        if (std::isfinite(r.max)) s[r.max_open ? "exclusiveMaximum" : "maximum"] = r.max;
+        // OpenAPI 3.0's dialect: exclusiveMinimum is a flag beside minimum.
+        if (std::isfinite(r.min)) s["minimum"] = r.min;
+        if (std::isfinite(r.max)) s["maximum"] = r.max;
+        if (std::isfinite(r.min) && r.min_open) s["exclusiveMinimum"] = true;
+        if (std::isfinite(r.max) && r.max_open) s["exclusiveMaximum"] = true;
         return s;
     }
     template <class T>
@@ -112,7 +121,7 @@ class SchemaProperties {
         } else if constexpr (std::is_same_v<T, Vec5Array>) {
             return {{"type", "array"}, {"items", number(r)}, {"minItems", 5}, {"maxItems", 5}};
         } else {
-            return {{"oneOf", {schema_of<typename T::value_type>(r), {{"type", "null"}}}}};
+            return nullable(schema_of<typename T::value_type>(r));
         }
     }
 
@@ -196,7 +205,7 @@ void write_field_table(const std::string& markdown_path) {
 json mission_schema() {
     const Mission m;
     const json vec5 = SchemaProperties::schema_of<Vec5Array>(within(-1e6, 1e6));
-    const json nullable_vec5 = {{"oneOf", {vec5, {{"type", "null"}}}}};
+    const json nullable_vec5 = nullable(vec5);
     json follower = object_schema(FollowerSpec{});
     json override_entry = object_schema(FollowerSpec{}, {{"follower", {{"type", "integer"}}}});
     override_entry["required"] = {"follower"};
@@ -214,46 +223,45 @@ json mission_schema() {
           {"overrides", array_of(override_entry)}}},
         {"required", {"count"}},
         {"additionalProperties", false}};
-    const json parameters = {{"oneOf", {object_schema(VehicleParameters{}), {{"type", "null"}}}}};
-    const json vehicles =
-        object_schema(m.vehicles, {{"parameters", parameters},
-                                   {"followers", array_of(follower)},
-                                   {"fleet", {{"oneOf", {fleet, {{"type", "null"}}}}}}});
+    const json parameters = nullable(object_schema(VehicleParameters{}));
+    const json vehicles = object_schema(m.vehicles, {{"parameters", parameters},
+                                                     {"followers", array_of(follower)},
+                                                     {"fleet", nullable(fleet)}});
     const json weights = array_of({{"type", "number"}, {"minimum", 0}});
     const json edge = {{"type", "array"},
                        {"items", {{"type", "number"}}},
                        {"minItems", 2},
                        {"maxItems", 3},
                        {"description", "[to, from, weight?], followers 1..n, from 0 the leader"}};
-    const json leader_links = {{"type", "object"},
-                               {"properties",
-                                {{"every", {{"type", "integer"}, {"minimum", 1}}},
-                                 {"nearest", {{"type", "integer"}, {"minimum", 1}}},
-                                 {"weight", {{"type", "number"}, {"exclusiveMinimum", 0}}}}},
-                               {"additionalProperties", false}};
-    const json topology = {
+    const json leader_links = {
         {"type", "object"},
         {"properties",
-         {{"adjacency", array_of(weights)},
-          {"leader", weights},
-          {"generator", {{"oneOf", {object_schema(LinkGeneratorSpec{}), {{"type", "null"}}}}}},
-          {"leader_links", {{"oneOf", {leader_links, {{"type", "null"}}}}}},
-          {"edges", array_of(edge)}}},
+         {{"every", {{"type", "integer"}, {"minimum", 1}}},
+          {"nearest", {{"type", "integer"}, {"minimum", 1}}},
+          {"weight", {{"type", "number"}, {"minimum", 0}, {"exclusiveMinimum", true}}}}},
         {"additionalProperties", false}};
+    const json topology = {{"type", "object"},
+                           {"properties",
+                            {{"adjacency", array_of(weights)},
+                             {"leader", weights},
+                             {"generator", nullable(object_schema(LinkGeneratorSpec{}))},
+                             {"leader_links", nullable(leader_links)},
+                             {"edges", array_of(edge)}}},
+                           {"additionalProperties", false}};
     const json delay = object_schema(m.channel.delay);
     const json link = {{"type", "object"},
                        {"properties",
                         {{"to", {{"type", "integer"}}},
                          {"from", {{"type", "integer"}}},
-                         {"delay", {{"oneOf", {delay, {{"type", "null"}}}}}},
-                         {"loss", {{"type", {"number", "null"}}}}}},
+                         {"delay", nullable(delay)},
+                         {"loss", {{"type", "number"}, {"nullable", true}}}}},
                        {"additionalProperties", false}};
     const json channel = object_schema(m.channel, {{"delay", delay}, {"links", array_of(link)}});
-    const json segment = {
-        {"type", "object"},
-        {"properties",
-         {{"until", {{"type", {"number", "null"}}}}, {"expression", {{"type", "string"}}}}},
-        {"additionalProperties", false}};
+    const json segment = {{"type", "object"},
+                          {"properties",
+                           {{"until", {{"type", "number"}, {"nullable", true}}},
+                            {"expression", {{"type", "string"}}}}},
+                          {"additionalProperties", false}};
     json dofs = {{"type", "object"}, {"additionalProperties", false}};
     for (const auto dof : kDofNames) dofs["properties"][std::string(dof)] = array_of(segment);
     const json disturbance = object_schema(m.disturbance, {{"dofs", dofs}});

@@ -113,6 +113,7 @@ TEST(MissionDocs, SchemaHoldsEveryDeclaredField) {
     const json schema = mission_schema();
     const json& p = schema["properties"];
     EXPECT_EQ(p["time"]["properties"]["end"]["maximum"], kMaxRunSeconds);
+    EXPECT_EQ(p["time"]["properties"]["end"]["exclusiveMinimum"], true);
     EXPECT_EQ(p["controller"]["properties"]["coupling"]["enum"], json({"paper", "local"}));
     EXPECT_TRUE(p["vehicles"]["properties"].contains("fleet"));
     EXPECT_TRUE(p["topology"]["properties"].contains("generator"));

@@ -2,6 +2,8 @@
 // route of Api::routes() appears here with its method, so the two cannot drift apart silently.
 #include "web/api.hpp"
 
+#include "sim/mission_docs.hpp"
+
 namespace shoal {
 
 namespace {
@@ -313,7 +315,11 @@ constexpr const char* kDocument = R"json(
 }  // namespace
 
 nlohmann::json openapi_document() {
-    static const nlohmann::json document = nlohmann::json::parse(kDocument);
+    static const nlohmann::json document = [] {
+        nlohmann::json d = nlohmann::json::parse(kDocument);
+        d["components"]["schemas"]["Mission"] = mission_schema();   // from the field declarations
+        return d;
+    }();
     return document;
 }
 
