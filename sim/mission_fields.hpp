@@ -13,6 +13,7 @@
 #include <limits>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "sim/mission.hpp"
 #include "sim/mission_names.hpp"
@@ -27,6 +28,12 @@ inline constexpr double kMaxSteps = 1e8;
 // the first half of them and the rest spread evenly to the end (the engine checks every value
 // while it runs).
 inline constexpr int kExpressionChecks = 4096;
+
+// The sample times at which validate_mission evaluates the delay and disturbance expressions:
+// every sample of a run of up to kExpressionChecks samples (sim/mission_fields.hpp), else the
+// first half of them and the rest spread evenly to time.end, so that validating costs the same
+// for any run length. The engine checks every value it uses while it runs.
+std::vector<double> expression_check_times(const Mission& m);
 
 // A closed or half-open interval of allowed values.
 struct Range {

@@ -47,32 +47,8 @@ void save_mission_file(const Mission& m, const std::string& path);
 // mission_from_json calls it. Throws MissionError with the path of the offending field.
 void validate_mission(const Mission& m);
 
-// The sample times at which validate_mission evaluates the delay and disturbance expressions:
-// every sample of a run of up to kExpressionChecks samples (sim/mission_fields.hpp), else the
-// first half of them and the rest spread evenly to time.end, so that validating costs the same
-// for any run length. The engine checks every value it uses while it runs.
-std::vector<double> expression_check_times(const Mission& m);
-
-// The conditions of the article's theorems a mission may break (accepted, but reported).
-enum class TheoremCondition {
-    odd_powers,                 // Theorem 4: rho1..4, beta1..4 positive odd integers
-    rho2_below_rho1,            // Theorem 4
-    rho4_below_rho3,            // Theorem 4
-    beta2_above_beta1,          // Theorem 4
-    beta4_above_beta3,          // Theorem 4
-    rho_ratio,                  // Theorem 4: rho4/rho3 = rho2/(2 rho1 - rho2)
-    beta_ratio,                 // Theorem 4: beta4/beta3 = beta2/(2 beta1 - beta2)
-    trigger_below_robust_gain,  // Theorem 3: kappa3 > kappa4 + kappa5
-};
-
-struct TheoremWarning {
-    TheoremCondition condition;
-    std::string text;  // e.g. "Theorem 4: rho4/rho3 = 0.3 != rho2/(2 rho1 - rho2) = 0.333"
-};
-
-// Each broken condition once per offending value, in a fixed order.
-std::vector<TheoremWarning> broken_theorem_conditions(const Mission& m);
-// Their texts (reports, the API).
+// Conditions of the article's theorems that the mission breaks (accepted, but reported):
+// e.g. "Theorem 4: rho4/rho3 = 0.333 != rho2/(2 rho1 - rho2) = 0.333".
 std::vector<std::string> theorem_warnings(const Mission& m);
 
 }  // namespace shoal

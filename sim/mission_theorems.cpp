@@ -6,6 +6,7 @@
 
 #include "sim/json_fields.hpp"
 #include "sim/mission_json.hpp"
+#include "sim/mission_theorems.hpp"
 
 namespace shoal {
 

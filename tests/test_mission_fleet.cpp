@@ -126,7 +126,7 @@ TEST(TopologyGenerators, NearestNeighboursOverTheSlots) {
 
 TEST(TopologyGenerators, GeometricIsSeededAndWithinTheRadius) {
     LinkGeneratorSpec g = pattern(LinkPattern::geometric, 2);
-    g.radius = 15.0;   // a 10 m grid: the 4 sides (10 m) and the diagonals (14.1 m)
+    g.radius = 15.0;  // a 10 m grid: the 4 sides (10 m) and the diagonals (14.1 m)
     const auto all = generate(g, 100);
     expect_symmetric_and_sorted(all);
     EXPECT_EQ(all, generate(pattern(LinkPattern::grid, 8), 100));
@@ -147,9 +147,9 @@ TEST(TopologyGenerators, CompleteAndLeaderRules) {
     TopologySpec t;
     t.leader_links = LeaderLinksSpec{LeaderRule::every, 4, 0.5};
     const auto every = generated_edges(t, grid_followers(10));
-    EXPECT_EQ(every, (std::vector<TopologyEdge>{{0, kLeaderSender, 0.5},
-                                                {4, kLeaderSender, 0.5},
-                                                {8, kLeaderSender, 0.5}}));
+    EXPECT_EQ(every,
+              (std::vector<TopologyEdge>{
+                  {0, kLeaderSender, 0.5}, {4, kLeaderSender, 0.5}, {8, kLeaderSender, 0.5}}));
     // The slots nearest the leader (offset 0) of a 3-column grid: the first row's middle,
     // then its two sides.
     t.leader_links = LeaderLinksSpec{LeaderRule::nearest, 3, 1.0};
@@ -168,8 +168,8 @@ TEST(TopologyGenerators, WrittenEdgesAreTheDifference) {
     set_link_weight(edited, 2, 3, 0.5);              // re-weighted
     set_link_weight(edited, 4, kLeaderSender, 1.0);  // added
     const auto written = written_difference(base, edited.edges);
-    EXPECT_EQ(written, (std::vector<TopologyEdge>{
-                           {0, 1, 0.0}, {2, 3, 0.5}, {4, kLeaderSender, 1.0}}));
+    EXPECT_EQ(written,
+              (std::vector<TopologyEdge>{{0, 1, 0.0}, {2, 3, 0.5}, {4, kLeaderSender, 1.0}}));
     EXPECT_EQ(apply_written_edges(base, written), edited.edges);
 }
 
@@ -185,8 +185,8 @@ TEST(Formation, PatternsKeepTheirSpacingAndLeaveTheLeadersSlot) {
         for (std::size_t i = 0; i < slots.size(); ++i) {
             EXPECT_GE(std::hypot(slots[i][0], slots[i][1]), 8.0 - 1e-9) << "leader's slot, " << i;
             for (std::size_t j = 0; j < i; ++j) {
-                closest = std::min(closest, std::hypot(slots[i][0] - slots[j][0],
-                                                       slots[i][1] - slots[j][1]));
+                closest = std::min(
+                    closest, std::hypot(slots[i][0] - slots[j][0], slots[i][1] - slots[j][1]));
             }
         }
         EXPECT_NEAR(closest, 8.0, 1e-9) << static_cast<int>(p);
@@ -208,7 +208,8 @@ TEST(Formation, ScatterIsSeededAndBounded) {
     }();
     double largest = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-        for (int k = 0; k < 3; ++k) largest = std::max(largest, std::abs(a[i].eta[k] - centred[i].eta[k]));
+        for (int k = 0; k < 3; ++k)
+            largest = std::max(largest, std::abs(a[i].eta[k] - centred[i].eta[k]));
         for (int k = 3; k < 5; ++k) EXPECT_LE(std::abs(a[i].eta[k] - centred[i].eta[k]), 0.1);
         EXPECT_EQ(a[i].nu, centred[i].nu);
     }
@@ -251,8 +252,8 @@ TEST(FleetJson, CompactInCompactOut) {
 TEST(FleetJson, AnEditOfOneFollowerIsWrittenAsThatFollowerOnly) {
     Mission m = mission_from_json(fleet_mission(100));
     m = edit_follower(m, 16, {{"offset", {1, 2, 0, 0, 0}}});
-    set_link_weight(m.topology, 3, 40, 0.25);   // a new long link
-    set_link_weight(m.topology, 1, 0, 0.0);     // a generated one removed
+    set_link_weight(m.topology, 3, 40, 0.25);  // a new long link
+    set_link_weight(m.topology, 1, 0, 0.0);    // a generated one removed
     validate_mission(m);
     const json once = mission_to_json(m);
     const json& overrides = once["vehicles"]["fleet"]["overrides"];
@@ -271,13 +272,14 @@ TEST(FleetJson, RefusalsNameTheirPath) {
     };
     expect_json_refused(with("/vehicles/fleet/count", 0), "vehicles.fleet.count", "1..10000");
     expect_json_refused(with("/vehicles/fleet/count", 10001), "vehicles.fleet.count", "got 10001");
-    expect_json_refused(with("/vehicles/followers", json::array()), "vehicles.followers", "not both");
+    expect_json_refused(with("/vehicles/followers", json::array()), "vehicles.followers",
+                        "not both");
     expect_json_refused(with("/vehicles/fleet/formation/pattern", "star"),
                         "vehicles.fleet.formation.pattern", "\"grid\", \"wedge\"");
     expect_json_refused(with("/vehicles/fleet/formation/spacing", 0),
                         "vehicles.fleet.formation.spacing", "positive");
     expect_json_refused(with("/vehicles/fleet/formation/half_angle", 2),
-                        "vehicles.fleet.formation.half_angle", "(0, pi/2]");
+                        "vehicles.fleet.formation.half_angle", "at most 1.570796327 rad");
     expect_json_refused(with("/vehicles/fleet/scatter/position", -1),
                         "vehicles.fleet.scatter.position", "non-negative");
     expect_json_refused(with("/vehicles/fleet/shape", 1), "vehicles.fleet.shape", "unknown key");
@@ -292,24 +294,28 @@ TEST(FleetJson, RefusalsNameTheirPath) {
                         "4 or 8");
     expect_json_refused(with("/topology/generator", {{"pattern", "ring"}, {"neighbours", 3}}),
                         "topology.generator.neighbours", "even");
-    expect_json_refused(with("/topology/generator", {{"pattern", "ring"}, {"neighbours", 1000000000}}),
-                        "topology.generator.neighbours", "1..100");
+    expect_json_refused(
+        with("/topology/generator", {{"pattern", "ring"}, {"neighbours", 1000000000}}),
+        "topology.generator.neighbours", "in [1, 100]");
     expect_json_refused(with("/topology/generator", {{"pattern", "nearest"}, {"neighbours", 0}}),
-                        "topology.generator.neighbours", "1..100");
+                        "topology.generator.neighbours", "in [1, 100]");
     expect_json_refused(with("/topology/generator", {{"pattern", "geometric"}}),
                         "topology.generator.radius", "positive");
     expect_json_refused(
         with("/topology/generator", {{"pattern", "geometric"}, {"radius", 20}, {"probability", 2}}),
-        "topology.generator.probability", "(0, 1]");
-    expect_json_refused(with("/topology/generator", {{"pattern", "complete"}}),
-                        "topology.generator.pattern", "limited to 200");
-    expect_json_refused(with("/topology/generator/weight", -1), "topology.generator.weight", "positive");
+        "topology.generator.probability", "at most 1, got 2");
+    json complete = with("/topology/generator", {{"pattern", "complete"}});
+    complete["vehicles"]["fleet"]["count"] = 201;
+    expect_json_refused(complete, "topology.generator.pattern", "limited to 200");
+    expect_json_refused(with("/topology/generator/weight", -1), "topology.generator.weight",
+                        "positive");
     expect_json_refused(with("/topology/leader_links", {{"every", 2}, {"nearest", 3}}),
                         "topology.leader_links", "exactly one rule");
-    expect_json_refused(with("/topology/leader_links", {{"every", 0}}), "topology.leader_links.every",
-                        "1..10000");
+    expect_json_refused(with("/topology/leader_links", {{"every", 0}}),
+                        "topology.leader_links.every", "1..10000");
     expect_json_refused(with("/topology/leader", {1}), "topology.leader", "not both");
-    expect_json_refused(with("/topology/edges", {{1, 2, -1}}), "topology.edges[0][2]", "or 0 to remove");
+    expect_json_refused(with("/topology/edges", {{1, 2, -1}}), "topology.edges[0][2]",
+                        "or 0 to remove");
     // Without a recipe, weight 0 means nothing and is refused.
     json plain = base;
     plain["topology"] = {{"edges", {{1, 0}, {2, 1, 0}}}};
@@ -317,7 +323,7 @@ TEST(FleetJson, RefusalsNameTheirPath) {
     // A recipe that leaves followers unreachable is refused like any topology.
     expect_json_refused(with("/topology/leader_links", nullptr), "topology", "are not reachable");
     // Geometric links over every pair of a 10 000 fleet would be 10^8: refused, not built.
-    json huge = with("/topology/generator", {{"pattern", "geometric"}, {"radius", 1e6}});
+    json huge = with("/topology/generator", {{"pattern", "geometric"}, {"radius", 1e5}});
     huge["vehicles"]["fleet"]["count"] = 10000;
     expect_json_refused(huge, "topology", "exceed the limit of 1000000");
 }

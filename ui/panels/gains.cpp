@@ -10,6 +10,7 @@
 #include <imgui.h>
 
 #include "sim/mission_json.hpp"
+#include "sim/mission_theorems.hpp"
 #include "ui/edit.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
