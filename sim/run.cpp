@@ -11,9 +11,11 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
     WorldState state = make_world(*model);
     MetricsAccumulator metrics(*model);
     if (options.timeseries) write_timeseries_header(*options.timeseries, *model);
+    if (options.observer) options.observer->on_mission(MissionChange::start, mi, 1, state);
     const long report_every = std::max(1L, model->total_steps / 100);
     while (state.status == RunStatus::running) {
         step(*model, state);
+        if (options.observer) options.observer->on_step(*model, state);
         if (state.sampled) {
             metrics.add(state.sample);
             if (options.timeseries) write_timeseries_row(*options.timeseries, state.sample);

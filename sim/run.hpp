@@ -8,6 +8,7 @@
 
 #include "sim/metrics.hpp"
 #include "sim/mission.hpp"
+#include "sim/run_observer.hpp"
 
 namespace shoal {
 
@@ -15,6 +16,7 @@ struct RunOptions {
     std::optional<double> t_end;                  // overrides mission.time.end
     std::ostream* timeseries = nullptr;           // CSV, one row per sample
     std::function<void(double fraction)> progress;   // called about every 1 % of the run
+    RunObserver* observer = nullptr;              // told of the mission (revision 1) and every step
 };
 
 struct RunResult {

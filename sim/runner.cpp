@@ -111,6 +111,7 @@ Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options
     paused_ = options.start_paused;
     pacer_.set_rtf(options.rtf, 0.0, Clock::now());
     load(mission, false);
+    notify(MissionChange::start, revision_);
     publish();
     thread_ = std::thread([this] { loop(); });
 }
@@ -308,6 +309,7 @@ CommandResult Runner::apply(Command& c) {
             } else if constexpr (std::is_same_v<T, command::Reset>) {
                 paused_ = true;
                 load(model_->mission, false);
+                notify(MissionChange::reset, rev);
             } else if constexpr (std::is_same_v<T, command::Speed>) {
                 if (!valid_real_time_factor(cmd.rtf)) {
                     return refused(422, "rtf", "real-time factor must be " + real_time_factor_range(), rev);
@@ -322,9 +324,9 @@ CommandResult Runner::apply(Command& c) {
                     return refused(422, e.path(), e.reason(), rev);
                 }
                 paused_ = true;
-                const std::lock_guard<std::mutex> lock(mission_mutex_);
-                mission_ = cmd.mission;
-                return CommandResult{true, 200, "", "mission replaced; the world is reset", ++revision_};
+                const std::uint64_t now = set_mission(cmd.mission);
+                notify(MissionChange::replace, now);
+                return CommandResult{true, 200, "", "mission replaced; the world is reset", now};
             } else if constexpr (std::is_same_v<T, command::EditMission>) {
                 if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
                 const Mission& old = model_->mission;
@@ -350,18 +352,29 @@ CommandResult Runner::apply(Command& c) {
                 } catch (const MissionError& e) {
                     return refused(422, e.path(), e.reason(), rev);
                 }
-                const std::lock_guard<std::mutex> lock(mission_mutex_);
-                mission_ = cmd.mission;
-                return CommandResult{true, 200, "", "applied between two steps", ++revision_};
+                const std::uint64_t now = set_mission(cmd.mission);
+                notify(MissionChange::edit, now);
+                return CommandResult{true, 200, "", "applied between two steps", now};
             }
             return CommandResult{true, 200, "", "", rev};
         },
         c);
 }
 
+std::uint64_t Runner::set_mission(const Mission& m) {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    mission_ = m;
+    return ++revision_;
+}
+
+void Runner::notify(MissionChange change, std::uint64_t revision) {
+    if (options_.observer) options_.observer->on_mission(change, model_->mission, revision, world_);
+}
+
 void Runner::advance(long steps) {
     for (long k = 0; k < steps && world_.status == RunStatus::running; ++k) {
         step(*model_, world_);
+        if (options_.observer) options_.observer->on_step(*model_, world_);
         if (world_.sampled) record_sample();
     }
 }

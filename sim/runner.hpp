@@ -22,6 +22,7 @@
 
 #include "sim/metrics.hpp"
 #include "sim/mission.hpp"
+#include "sim/run_observer.hpp"
 #include "sim/world.hpp"
 
 namespace shoal {
@@ -91,6 +92,9 @@ struct RunnerOptions {
     long publish_every = 10;                // steps between snapshots when running fast
     double rtf = 1.0;                       // valid_real_time_factor, else the Runner throws
     bool start_paused = true;
+    // Told of every mission change and step, from the simulation thread (a recorder); not owned,
+    // must outlive the Runner.
+    RunObserver* observer = nullptr;
 };
 
 // The result of a command: ok, or the reason (with the JSON path for mission edits).
@@ -173,6 +177,8 @@ private:
     void advance(long steps);
     void record_sample();
     void publish();
+    std::uint64_t set_mission(const Mission& m);   // the accepted mission, its new revision
+    void notify(MissionChange change, std::uint64_t revision);
 
     RunnerOptions options_;
     // Owned by the simulation thread (the constructor sets them up before it starts).
