@@ -48,6 +48,15 @@ add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
 
+# record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
+# CRC-32), the recorder thread, replay and verify.
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+file(GLOB SHOAL_RECORD_SOURCES CONFIGURE_DEPENDS record/*.cpp)
+add_library(shoal_record STATIC ${SHOAL_RECORD_SOURCES})
+target_link_libraries(shoal_record PUBLIC shoal_sim PkgConfig::ZSTD ZLIB::ZLIB)
+target_compile_options(shoal_record PRIVATE ${SHOAL_WARNINGS})
+
 # web/: the HTTP API (cpp-httplib). Debian's libcpp-httplib-dev is a compiled library with a
 # pkg-config file and no CMake package; its Cflags (OpenSSL, zlib, Brotli switches) change the
 # classes' layout, so they must reach every file that includes httplib.h.
@@ -92,6 +101,7 @@ file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(shoal ${SHOAL_APP_SOURCES})
 target_link_libraries(shoal PRIVATE shoal_web CLI11::CLI11)
 target_link_libraries(shoal PRIVATE shoal_ui)
+target_link_libraries(shoal PRIVATE shoal_record)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
 target_compile_definitions(shoal PRIVATE SHOAL_VERSION="${PROJECT_VERSION}" SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
@@ -109,6 +119,7 @@ if(SHOAL_BUILD_TESTS)
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
   target_link_libraries(shoal_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_link_libraries(shoal_tests PRIVATE shoal_ui shoal_test_support)
+  target_link_libraries(shoal_tests PRIVATE shoal_record)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -137,6 +148,12 @@ if(SHOAL_BUILD_TESTS)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_sanitizer_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # The recording tests alone (tests/test_record*.cpp, also in shoal_tests), for building only them.
+  add_executable(shoal_record_tests EXCLUDE_FROM_ALL tests/test_record.cpp tests/test_record_mcap.cpp)
+  target_link_libraries(shoal_record_tests PRIVATE shoal_record GTest::gtest GTest::gtest_main)
+  target_compile_options(shoal_record_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_definitions(shoal_record_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                                        SHOAL_BINARY="$<TARGET_FILE:shoal>")
   # A real GLFW window under a virtual X server: opens, draws 30 frames, closes cleanly.
   add_test(NAME console_window_xvfb
            COMMAND xvfb-run -a $<TARGET_FILE:shoal> console ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json --frames 30)
@@ -151,6 +168,12 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
+  # tests/mcap/: shoal's recordings checked by Foxglove's own reader, @mcap/core (pinned;
+  # `npm ci` at test time), and damaged copies refused by it (docs/recordings.md).
+  add_test(NAME mcap_independent_check
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap/check.sh $<TARGET_FILE:shoal>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(mcap_independent_check PROPERTIES TIMEOUT 300)
   # tests/browser/: the web-served console through headless Chromium (DevTools protocol over a
   # pipe) against a real `shoal serve --headless` (tests/browser/README.md). An executable of its
   # own: every test starts a browser and a server, and they take one test at a time

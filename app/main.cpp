@@ -16,8 +16,10 @@
 #include <CLI/CLI.hpp>
 
 #include "app/console.hpp"
+#include "app/replay.hpp"
 #include "app/serve.hpp"
 #include "app/size.hpp"
+#include "record/recorder.hpp"
 #include "sim/compare.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
@@ -40,10 +42,16 @@ void print_progress(double fraction) {
     std::fflush(stderr);
 }
 
-int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir, bool bench) {
+int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir, bool bench,
+            const shoal::RecorderOptions& record) {
     const shoal::Mission mission = shoal::load_mission_file(path);
     shoal::RunOptions options;
     options.t_end = t_end;
+    std::optional<shoal::Recorder> recorder;
+    if (!record.path.empty()) {
+        recorder.emplace(record);
+        options.observer = &*recorder;
+    }
     std::ofstream csv;
     if (!out_dir.empty() && !bench) {
         std::filesystem::create_directories(out_dir);
@@ -55,8 +63,15 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
     if (show_progress) options.progress = print_progress;
     const auto start = std::chrono::steady_clock::now();
     const shoal::RunResult result = shoal::run_mission(mission, options);
+    const std::optional<shoal::RecorderStats> recorded =
+        recorder ? std::optional<shoal::RecorderStats>(recorder->finish()) : std::nullopt;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (show_progress) std::fprintf(stderr, "\r%60s\r", "");
+    if (recorded) {
+        if (!recorded->error.empty()) throw std::runtime_error("recording " + record.path + ": " + recorded->error);
+        std::fprintf(stderr, "shoal run: recorded %ld samples to %s (%.2f MB)\n", recorded->samples,
+                     record.path.c_str(), static_cast<double>(recorded->bytes) / 1e6);
+    }
     if (bench) {
         std::printf("%s: %.3f s wall for %.0f s simulated (%s)\n", path.c_str(), wall, result.metrics.t_end,
                     shoal::status_name(result.metrics.status).c_str());
@@ -140,6 +155,10 @@ int main(int argc, char** argv) {
     run->add_option("--t-end", t_end, "stop at this simulated time, s")->check(CLI::PositiveNumber);
     run->add_option("--out", out_dir, "write metrics.json and timeseries.csv into this folder");
     run->add_flag("--bench", bench, "time the run only (no files, no report)");
+    shoal::RecorderOptions run_record;
+    run_record.when_full = shoal::RecorderOptions::WhenFull::block;   // headless: lose nothing
+    run->add_option("--record", run_record.path, "record the run to this MCAP file (docs/recordings.md)");
+    run->add_flag("--record-messages", run_record.messages, "also record every message sent and delivered");
 
     auto* bounds = app.add_subcommand("bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
     bounds->add_option("mission", mission, "mission file (JSON)")->required();
@@ -179,21 +198,26 @@ int main(int argc, char** argv) {
         ->transform(CLI::CheckedTransformer(console_modes, CLI::ignore_case));
     serve->add_flag_callback("--headless", [&] { serve_options.console = shoal::ConsoleMode::headless; },
                              "same as --console headless: no window, the console is served to browsers");
+    serve->add_option("--record", serve_options.record,
+                      "record the session to this MCAP file: missions, edits, samples (docs/recordings.md)");
+    serve->add_flag("--record-messages", serve_options.record_messages, "also record every message sent and delivered");
     serve->add_option("--size", serve_options.size, "the console's size WIDTHxHEIGHT until a browser or window sets it")
         ->check(shoal::size_validator({shoal::kMinConsoleWidth, shoal::kMinConsoleHeight},
                                       {shoal::kMaxConsoleWidth, shoal::kMaxConsoleHeight}))
         ->capture_default_str();
 
     const shoal::ConsoleCommandLine console_commands(app);   // snapshot, console (app/console.cpp)
+    const shoal::ReplayCommandLine replay_command(app);       // replay (app/replay.cpp)
 
     CLI11_PARSE(app, argc, argv);
     try {
-        if (*run) return cmd_run(mission, t_end, out_dir, bench);
+        if (*run) return cmd_run(mission, t_end, out_dir, bench, run_record);
         if (*bounds) return cmd_bounds(mission);
         if (*validate) return cmd_validate(mission);
         if (*compare) return cmd_compare(missions_dir, compare_out, jobs, t_end, !no_figures);
         if (*serve) return shoal::cmd_serve(serve_options);
         if (const auto code = console_commands.run()) return *code;
+        if (const auto code = replay_command.run()) return *code;
     } catch (const shoal::MissionError& e) {
         std::fprintf(stderr, "shoal: invalid mission: %s\n", e.what());
         return kExitInvalidMission;

@@ -8,11 +8,13 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "app/size.hpp"
 #include "app/web_console.hpp"
+#include "record/recorder.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
 #include "ui/commands.hpp"
@@ -48,7 +50,17 @@ int cmd_serve(const ServeOptions& options) {
         throw std::runtime_error("cannot block SIGINT/SIGTERM");
     }
 
+    // Declared before the runner, so that it outlives the runner's thread, which calls it.
+    std::optional<Recorder> recorder;
+    if (!options.record.empty()) {
+        RecorderOptions record;
+        record.path = options.record;
+        record.messages = options.record_messages;
+        record.when_full = RecorderOptions::WhenFull::drop;   // never block the simulation
+        recorder.emplace(record);
+    }
     RunnerOptions runner_options;
+    runner_options.observer = recorder ? &*recorder : nullptr;
     runner_options.history_length = options.history;
     runner_options.rtf = options.rtf;
     runner_options.start_paused = options.paused;
@@ -118,6 +130,13 @@ int cmd_serve(const ServeOptions& options) {
                  window_closed ? "window closed" : received == SIGINT ? "SIGINT" : "SIGTERM");
     server.stop();
     web_console.stop();
+    if (recorder) {
+        const RecorderStats r = recorder->finish();
+        if (!r.error.empty()) std::fprintf(stderr, "shoal serve: recording %s stopped early: %s\n", options.record.c_str(), r.error.c_str());
+        std::fprintf(stderr, "shoal serve: recorded %ld samples, %ld mission changes to %s (%.2f MB)%s\n", r.samples,
+                     r.mission_changes, options.record.c_str(), static_cast<double>(r.bytes) / 1e6,
+                     r.dropped > 0 ? (", " + std::to_string(r.dropped) + " samples dropped").c_str() : "");
+    }
     return 0;
 }
 

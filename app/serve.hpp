@@ -20,6 +20,8 @@ struct ServeOptions {
     std::size_t history = 4000;  // samples kept for GET /history
     ConsoleMode console = ConsoleMode::automatic;
     std::string size = "1600x900";   // the console's first size (the browser's window then sets it)
+    std::string record;              // --record FILE: the session to MCAP (record/recorder.hpp)
+    bool record_messages = false;
 };
 
 // Returns the exit code; throws MissionError for a refused mission (main turns it into exit 2).

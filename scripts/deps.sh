@@ -11,7 +11,7 @@ SHOAL_PACKAGES=(
   python3 python3-numpy python3-matplotlib curl
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
   chromium libturbojpeg0-dev
-  libopenmpi-dev openmpi-bin libzstd-dev parallel
+  libopenmpi-dev openmpi-bin libzstd-dev zlib1g-dev parallel
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   "$@"
 )

@@ -1,0 +1,27 @@
+// `shoal replay FILE`: what a recording holds (and, for one cut short, what was lost);
+// `--verify` re-simulates it and compares the state hash at every recorded sample
+// (record/verify.hpp). Registered on the command line by ReplayCommandLine, like app/console.hpp.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+namespace CLI {
+class App;
+}
+
+namespace shoal {
+
+class ReplayCommandLine {
+  public:
+    explicit ReplayCommandLine(CLI::App& app);
+    ~ReplayCommandLine();
+    // The exit code when `replay` was given; nothing otherwise.
+    std::optional<int> run() const;
+
+  private:
+    struct Options;
+    std::unique_ptr<Options> options_;
+};
+
+}  // namespace shoal

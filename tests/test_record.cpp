@@ -1,0 +1,305 @@
+// Recordings (record/): a run or a live session recorded to MCAP replays bit for bit through
+// `verify_recording`, which also names the first sample that differs when one does; a
+// recording cut by kill -9 still opens up to its last complete chunk.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "record/recorder.hpp"
+#include "record/recording.hpp"
+#include "record/verify.hpp"
+#include "sim/mission_json.hpp"
+#include "sim/run.hpp"
+#include "sim/runner.hpp"
+
+namespace shoal {
+namespace {
+
+std::string temp_path(const std::string& name) {
+    return (std::filesystem::temp_directory_path() /
+            ("shoal-test-" + std::to_string(::getpid()) + "-" + name))
+        .string();
+}
+
+Mission paper(double t_end) {
+    Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
+    m.time.end = t_end;
+    return m;
+}
+
+RecorderOptions recording_to(const std::string& path, bool messages = false) {
+    RecorderOptions o;
+    o.path = path;
+    o.messages = messages;
+    o.when_full = RecorderOptions::WhenFull::block;
+    return o;
+}
+
+// Copies a recording message by message through `edit` (which may change or drop one).
+void copy_recording(const std::string& from, const std::string& to,
+                    const std::function<bool(std::string_view topic, std::string& data)>& edit) {
+    mcap::Reader in(from);
+    mcap::Writer out(to);
+    for (const auto& s : in.schemas()) out.add_schema(s.name, s.encoding, s.data);
+    for (const auto& c : in.channels())
+        out.add_channel(c.schema_id, c.topic, c.message_encoding, c.metadata);
+    in.messages([&](const mcap::MessageView& m) {
+        std::string data(m.data);
+        if (edit(in.channels()[m.channel].topic, data)) out.write(m.channel, m.log_time, data);
+    });
+    out.close();
+}
+
+TEST(Record, ARunRecordsEverySampleAndVerifies) {
+    const std::string path = temp_path("run.mcap");
+    Recorder recorder(recording_to(path));
+    RunOptions options;
+    options.observer = &recorder;
+    const RunResult result = run_mission(paper(30), options);
+    const RecorderStats stats = recorder.finish();
+    EXPECT_TRUE(stats.error.empty()) << stats.error;
+    EXPECT_EQ(stats.dropped, 0);
+
+    const Recording rec(path);
+    EXPECT_FALSE(rec.recovery());
+    EXPECT_EQ(rec.file().verify(), stats.messages);
+    ASSERT_EQ(rec.size(),
+              60u);  // t = 0, 0.5, ..., 29.5 with T = 0.5 (the run ends before t = 30's)
+    EXPECT_EQ(static_cast<long>(rec.size()), stats.samples);
+    ASSERT_EQ(rec.missions().size(), 1u);
+    EXPECT_EQ(mission_to_json(rec.missions()[0].mission), mission_to_json(paper(30)));
+
+    // The recorded sample is the world's, value for value.
+    const recording::Sample first = rec.sample(0), last = rec.sample(rec.size() - 1);
+    EXPECT_EQ(first.record.t, 0.0);
+    EXPECT_EQ(last.record.t, 29.5);
+    EXPECT_EQ(first.record.eta.cols(), 5);
+    long events = 0;
+    for (std::size_t k = 0; k < rec.size(); ++k) {
+        for (const char e : rec.sample(k).record.event) events += e;
+    }
+    long reported = 0;
+    for (const auto& f : result.metrics.followers) reported += f.events;
+    EXPECT_EQ(events, reported);
+
+    const VerifyResult v = verify_recording(rec);
+    EXPECT_TRUE(v.ok()) << v.problem;
+    EXPECT_EQ(v.samples, rec.size());
+    std::filesystem::remove(path);
+}
+
+TEST(Record, ALiveSessionWithAnOffsetAndADelayEditMidRunVerifiesBitForBit) {
+    const std::string path = temp_path("live.mcap");
+    Recorder recorder(recording_to(path, true));
+    RunnerOptions options;
+    options.observer = &recorder;
+    options.rtf = 0.0;  // as fast as possible: the edits land wherever the thread is
+    options.start_paused = true;
+    {
+        Runner runner(paper(90), options);
+        ASSERT_TRUE(runner.run_command(command::Step{true, 40}).ok);  // to t = 20 s
+        Mission offset = runner.mission();
+        offset.vehicles.followers[0].offset[1] = 35.0;
+        ASSERT_TRUE(runner.run_command(command::EditMission{offset, std::nullopt}).ok);
+        ASSERT_TRUE(runner.run_command(command::Start{}).ok);
+        runner.wait_snapshot(runner.snapshot()->sequence + 3, std::chrono::seconds(10));
+        Mission delay = runner.mission();
+        delay.channel.delay.model = DelaySpec::Model::constant;
+        delay.channel.delay.value = 3.5;
+        ASSERT_TRUE(runner.run_command(command::EditMission{delay, std::nullopt}).ok);
+        for (int k = 0; k < 600 && runner.snapshot()->status == RunStatus::running; ++k) {
+            runner.wait_snapshot(runner.snapshot()->sequence, std::chrono::milliseconds(100));
+        }
+        ASSERT_EQ(runner.snapshot()->status, RunStatus::finished);
+    }
+    const RecorderStats stats = recorder.finish();
+    ASSERT_TRUE(stats.error.empty()) << stats.error;
+
+    const Recording rec(path);
+    ASSERT_EQ(rec.missions().size(), 3u);
+    EXPECT_EQ(rec.missions()[1].change, MissionChange::edit);
+    EXPECT_EQ(rec.missions()[1].t, 20.0);  // 40 samples in: just before the one at t = 20 s
+    EXPECT_EQ(rec.missions()[1].mission.vehicles.followers[0].offset[1], 35.0);
+    EXPECT_EQ(rec.missions()[2].mission.channel.delay.value, 3.5);
+    EXPECT_EQ(rec.missions()[2].revision, 3u);
+    ASSERT_NE(rec.file().channel(recording::kMessagesTopic), nullptr);
+    EXPECT_EQ(rec.file().verify(), stats.messages);
+
+    const VerifyResult v = verify_recording(rec);
+    EXPECT_TRUE(v.ok()) << v.problem
+                        << (v.mismatch ? " mismatch at sample " + std::to_string(v.mismatch->sample)
+                                       : "");
+    EXPECT_EQ(v.samples, rec.size());
+    EXPECT_EQ(v.changes, 2u);
+
+    // Without the delay edit, the re-simulation departs from the recording after it.
+    const std::string without = temp_path("live-without-edit.mcap");
+    int missions = 0;
+    copy_recording(path, without, [&](std::string_view topic, std::string&) {
+        return topic != recording::kMissionTopic || ++missions != 3;
+    });
+    const Recording missing(without);
+    const VerifyResult w = verify_recording(missing);
+    ASSERT_TRUE(w.mismatch);
+    EXPECT_GT(w.mismatch->t, rec.missions()[2].t);
+    EXPECT_NE(w.mismatch->recorded, w.mismatch->replayed.value_or(0));
+    std::filesystem::remove(path);
+    std::filesystem::remove(without);
+}
+
+TEST(Record, VerifyNamesTheFirstSampleThatDiffers) {
+    const std::string path = temp_path("tamper.mcap");
+    {
+        Recorder recorder(recording_to(path));
+        RunOptions options;
+        options.observer = &recorder;
+        run_mission(paper(10), options);
+    }
+    const std::string tampered = temp_path("tampered.mcap");
+    int samples = 0;
+    copy_recording(path, tampered, [&](std::string_view topic, std::string& data) {
+        if (topic == recording::kSampleTopic && samples++ == 7) {
+            const auto at = data.find("\"hash\":\"") + 8;
+            data[at] = data[at] == '0' ? '1' : '0';
+        }
+        return true;
+    });
+    const VerifyResult v = verify_recording(Recording(tampered));
+    ASSERT_TRUE(v.mismatch);
+    EXPECT_EQ(v.mismatch->sample, 7u);
+    EXPECT_EQ(v.mismatch->t, 3.5);
+    EXPECT_EQ(v.samples, 7u);
+    std::filesystem::remove(path);
+    std::filesystem::remove(tampered);
+}
+
+TEST(Record, ResetsAndReplacedMissionsStartNewSegmentsThatVerify) {
+    const std::string path = temp_path("segments.mcap");
+    Recorder recorder(recording_to(path));
+    RunnerOptions options;
+    options.observer = &recorder;
+    options.rtf = 0.0;
+    {
+        Runner runner(paper(20), options);
+        ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok);
+        ASSERT_TRUE(runner.run_command(command::Reset{}).ok);
+        ASSERT_TRUE(runner.run_command(command::Step{true, 15}).ok);
+        Mission other = paper(20);
+        other.vehicles.followers[2].offset[0] = -30.0;
+        ASSERT_TRUE(runner.run_command(command::ReplaceMission{other, std::nullopt}).ok);
+        ASSERT_TRUE(runner.run_command(command::Step{true, 12}).ok);
+    }
+    recorder.finish();
+    const Recording rec(path);
+    ASSERT_EQ(rec.missions().size(), 3u);
+    EXPECT_EQ(rec.missions()[1].change, MissionChange::reset);
+    EXPECT_EQ(rec.missions()[1].t, 5.0);
+    EXPECT_EQ(rec.missions()[2].change, MissionChange::replace);
+    // Session time never goes back, though every segment's world starts at t = 0.
+    for (std::size_t k = 1; k < rec.size(); ++k)
+        EXPECT_GT(rec.samples()[k].log_time, rec.samples()[k - 1].log_time);
+    EXPECT_EQ(rec.size(), 10u + 15u + 12u);
+    const VerifyResult v = verify_recording(rec);
+    EXPECT_TRUE(v.ok()) << v.problem;
+    EXPECT_EQ(v.samples, rec.size());
+    std::filesystem::remove(path);
+}
+
+TEST(Record, ADroppingRecorderCountsWhatItDroppedAndWhatItKeptVerifies) {
+    const std::string path = temp_path("drop.mcap");
+    RecorderOptions o = recording_to(path);
+    o.when_full = RecorderOptions::WhenFull::drop;
+    o.queue_bytes = 1;  // room for one item at a time
+    Recorder recorder(o);
+    RunOptions options;
+    options.observer = &recorder;
+    run_mission(paper(20), options);
+    const RecorderStats stats = recorder.finish();
+    EXPECT_EQ(stats.samples + stats.dropped, 40);
+    const Recording rec(path);
+    EXPECT_EQ(static_cast<long>(rec.size()), stats.samples);
+    EXPECT_EQ(rec.dropped_samples(), stats.dropped);
+    EXPECT_TRUE(verify_recording(rec).ok());
+    std::filesystem::remove(path);
+}
+
+TEST(Record, AnUnwritableFileIsRefusedWithItsReason) {
+    try {
+        Recorder r(recording_to("/nonexistent-folder/x.mcap"));
+        FAIL();
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/x.mcap"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(Record, NotAShoalRecordingIsRefused) {
+    const std::string path = temp_path("other.mcap");
+    {
+        mcap::Writer w(path);
+        w.add_channel(0, "/other", "json");
+        w.close();
+    }
+    EXPECT_THROW(Recording{path}, std::invalid_argument);
+    std::filesystem::remove(path);
+}
+
+// kill -9 in the middle of `shoal serve --record`: the file opens up to its last complete
+// chunk, `shoal replay` says what was lost, and what is there verifies.
+TEST(Record, ARecordingCutByKill9IsRecoveredUpToItsLastCompleteChunk) {
+    const std::string path = temp_path("killed.mcap");
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        setpgid(0, 0);
+        const int null = ::open("/dev/null", O_WRONLY);
+        dup2(null, 1);
+        dup2(null, 2);
+        execl(SHOAL_BINARY, SHOAL_BINARY, "serve", SHOAL_SOURCE_DIR "/missions/paper.json",
+              "--port", "0", "--console", "none", "--rtf", "200", "--record", path.c_str(),
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    // Wait (bounded) until several chunks are on disk, then kill without warning.
+    bool enough = false;
+    for (int k = 0; k < 300 && !enough; ++k) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        std::error_code ec;
+        enough = std::filesystem::file_size(path, ec) > 150'000 && !ec;
+    }
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(enough) << "the recording did not grow";
+    ASSERT_TRUE(WIFSIGNALED(status));
+
+    const Recording rec(path);
+    ASSERT_TRUE(rec.recovery());
+    EXPECT_LE(rec.recovery()->readable_bytes, rec.recovery()->file_bytes);
+    EXPECT_GT(rec.size(), 10u);
+    EXPECT_THROW(rec.file().verify(), mcap::FormatError);
+    const VerifyResult v = verify_recording(rec);
+    EXPECT_TRUE(v.ok()) << v.problem;
+    EXPECT_EQ(v.samples, rec.size());
+
+    const std::string command = std::string(SHOAL_BINARY) + " replay " + path + " 2>&1";
+    FILE* out = popen(command.c_str(), "r");
+    ASSERT_NE(out, nullptr);
+    std::string text;
+    char buf[512];
+    while (fgets(buf, sizeof buf, out)) text += buf;
+    EXPECT_EQ(pclose(out), 0) << text;
+    EXPECT_NE(text.find("recovered"), std::string::npos) << text;
+    EXPECT_NE(text.find("lost"), std::string::npos) << text;
+    std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace shoal
