@@ -13,6 +13,7 @@
 #include <imgui.h>
 
 #include "app/size.hpp"
+#include "record/verify.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
@@ -76,7 +77,7 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
     for (const PanelInfo& p : panels()) names.emplace_back(p.name);
 
     o.snapshot = app.add_subcommand("snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
-    o.snapshot->add_option("mission", o.mission, "mission file (JSON)")->required();
+    o.snapshot->add_option("mission", o.mission, "mission file (JSON), or a recording (.mcap): drawn at session time --at")->required();
     o.snapshot->add_option("--at", o.at, "simulated time to run to, s")->check(CLI::NonNegativeNumber);
     o.snapshot->add_option("--out", o.out, "PNG to write")->capture_default_str();
     o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
@@ -101,15 +102,19 @@ std::optional<int> ConsoleCommandLine::run() const {
 }
 
 int ConsoleCommandLine::Options::snapshot_command() const {
-    const Mission m = load_mission_file(mission);
+    // A recording (.mcap) is drawn at session time --at from its re-simulation (docs/recordings.md).
+    const bool recording = mission.ends_with(".mcap");
+    const Mission m = recording ? Mission{} : load_mission_file(mission);
     const Size s = parse_size(size);
     RunnerOptions runner_options;
     runner_options.start_paused = true;
-    Runner runner(m, runner_options);
-    run_to(runner, m, at);
+    const std::unique_ptr<Runner> owned = recording ? resimulate_to(Recording(mission), at, runner_options)
+                                                    : std::make_unique<Runner>(m, runner_options);
+    Runner& runner = *owned;
+    if (!recording) run_to(runner, m, at);
     RunnerCommands commands(runner);
     ConsoleOptions console_options;
-    console_options.mission_path = mission;
+    console_options.mission_path = recording ? "" : mission;
     console_options.only = find_panel(panel);
     Console console(runner, commands, console_options);
 

@@ -61,7 +61,8 @@ int bench_seek(const std::string& path, int count) {
     const auto open_start = std::chrono::steady_clock::now();
     const Recording rec(path);
     const double open_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - open_start).count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - open_start)
+            .count();
     if (rec.size() == 0) throw std::runtime_error(path + " holds no samples");
     std::mt19937_64 rng(1);
     std::uniform_int_distribution<std::uint64_t> when(rec.start_time(), rec.end_time());
@@ -71,14 +72,19 @@ int bench_seek(const std::string& path, int count) {
         rec.drop_cache();
         const auto start = std::chrono::steady_clock::now();
         const recording::Sample s = rec.sample(rec.sample_index_at(when(rng)));
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
         checksum += s.record.t;
     }
     std::sort(ms.begin(), ms.end());
-    std::printf("%s: %zu samples, %zu chunks; open %.1f ms; seek (cold, %d random times): median %.2f ms, p95 %.2f "
-                "ms, max %.2f ms (checksum %g)\n",
-                path.c_str(), rec.size(), rec.file().chunks().size(), open_ms, count, ms[ms.size() / 2],
-                ms[static_cast<std::size_t>(0.95 * static_cast<double>(ms.size() - 1))], ms.back(), checksum);
+    std::printf(
+        "%s: %zu samples, %zu chunks; open %.1f ms; seek (cold, %d random times): median %.2f ms, "
+        "p95 %.2f "
+        "ms, max %.2f ms (checksum %g)\n",
+        path.c_str(), rec.size(), rec.file().chunks().size(), open_ms, count, ms[ms.size() / 2],
+        ms[static_cast<std::size_t>(0.95 * static_cast<double>(ms.size() - 1))], ms.back(),
+        checksum);
     return kExitOk;
 }
 

@@ -10,9 +10,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr const char* kLogName = "shoal";
 
-std::size_t sample_bytes(const SampleRecord& r) {
-    return sizeof(SampleRecord) +
-           sizeof(double) * (12 * 5 * static_cast<std::size_t>(r.eta.cols()) + 15) + r.event.size();
+// What a queued world holds, roughly: the samples' and the state's 5-vectors, the messages in
+// flight.
+std::size_t world_bytes(const WorldState& w) {
+    std::size_t in_flight = 0;
+    for (const auto& l : w.leader_links) in_flight += l.in_flight.size() * sizeof(l.current);
+    for (const auto& l : w.state_links) in_flight += l.in_flight.size() * sizeof(l.current);
+    for (const auto& l : w.event_links) in_flight += l.in_flight.size() * sizeof(l.current);
+    return sizeof(WorldState) + sizeof(double) * 5 * static_cast<std::size_t>(w.eta.cols()) * 40 +
+           in_flight;
 }
 
 std::string fmt(double x) {
@@ -135,10 +141,8 @@ void Recorder::on_step(const Model& model, const WorldState& world) {
     }
     if (options_.messages) track_messages(model, world);
     if (world.sampled) {
-        SampleItem item{world.sample, world.step, state_hash(world), world.status,
-                        segment_base_ + world.sample.t};
-        const std::size_t bytes = sample_bytes(item.record);
-        push(std::move(item), bytes, true);
+        const std::size_t bytes = world_bytes(world);
+        push(SampleItem{world, segment_base_ + world.sample.t}, bytes, true);
     }
     if (world.status != RunStatus::running && !ended_) {
         ended_ = true;
@@ -174,19 +178,20 @@ void Recorder::write(Item& item) {
                 writer_->write(ch_scene_, at, json_.text());
             } else if constexpr (std::is_same_v<T, SampleItem>) {
                 json_.clear();
-                recording::encode_sample(json_, layout_.names, it.record, it.step, it.hash,
-                                         it.status);
+                const SampleRecord& record = it.world.sample;
+                recording::encode_sample(json_, layout_.names, record, it.world.step,
+                                         state_hash(it.world), it.world.status);
                 writer_->write(ch_sample_, at, json_.text());
                 json_.clear();
-                recording::encode_transforms(json_, it.session, layout_, it.record);
+                recording::encode_transforms(json_, it.session, layout_, record);
                 writer_->write(ch_tf_, at, json_.text());
                 json_.clear();
-                recording::encode_scene_links(json_, it.session, layout_, it.record);
+                recording::encode_scene_links(json_, it.session, layout_, record);
                 writer_->write(ch_scene_, at, json_.text());
                 std::string fired;
                 int count = 0;
-                for (std::size_t i = 0; i < it.record.event.size(); ++i) {
-                    if (!it.record.event[i]) continue;
+                for (std::size_t i = 0; i < record.event.size(); ++i) {
+                    if (!record.event[i]) continue;
                     if (++count <= 20) fired += (count > 1 ? ", " : "") + layout_.names[i];
                 }
                 if (count > 20) fired += " and " + std::to_string(count - 20) + " more";

@@ -72,11 +72,10 @@ class Recorder final : public RunObserver {
         recording::Layout layout;
         double session;
     };
+    // The whole world, copied (a few tens of microseconds at n = 5): its state_hash, ten
+    // times dearer than the copy, is taken on the writer thread, not the simulation's.
     struct SampleItem {
-        SampleRecord record;
-        long step;
-        std::uint64_t hash;
-        RunStatus status;
+        WorldState world;
         double session;
     };
     struct EndItem {  // the run finished or diverged

@@ -1,7 +1,9 @@
 #include "record/verify.hpp"
 
 #include <map>
+#include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "sim/runner.hpp"
 
@@ -29,12 +31,70 @@ class HashCollector final : public RunObserver {
     RunStatus status() const { return status_; }
 
   private:
-    int segment_ = 0;   // bumps at every reset or replaced mission
+    int segment_ = 0;  // bumps at every reset or replaced mission
     std::map<std::pair<int, long>, std::uint64_t> hashes_;
     RunStatus status_ = RunStatus::running;
 };
 
+// Applies one recorded change through the command the live session used.
+CommandResult apply_change(Runner& runner, const recording::MissionRevision& change) {
+    switch (change.change) {
+        case MissionChange::edit:
+            return runner.run_command(command::EditMission{change.mission, std::nullopt});
+        case MissionChange::replace:
+            return runner.run_command(command::ReplaceMission{change.mission, std::nullopt});
+        case MissionChange::reset:
+            return runner.run_command(command::Reset{});
+        case MissionChange::start:
+            break;
+    }
+    CommandResult r;
+    r.ok = false;
+    r.message = "a second start";
+    return r;
+}
+
+std::string refused(const recording::MissionRevision& change, const CommandResult& r) {
+    return "the recorded " + std::string(recording::change_name(change.change)) + " at step " +
+           std::to_string(change.step) + " was refused: " + (r.path.empty() ? "" : r.path + ": ") +
+           r.message;
+}
+
+// Steps a paused runner from `step` to `target` (or until its run ends); "" or what refused.
+std::string step_to(Runner& runner, long& step, long target) {
+    while (step < target && runner.snapshot()->status == RunStatus::running) {
+        const long n = std::min(target - step, kMaxStepsPerCommand);
+        const CommandResult r = runner.run_command(command::Step{false, n});
+        if (!r.ok)
+            return "stepping to step " + std::to_string(target) + " was refused: " + r.message;
+        step = runner.snapshot()->step;
+    }
+    return "";
+}
+
 }  // namespace
+
+std::unique_ptr<Runner> resimulate_to(const Recording& rec, double session_seconds,
+                                      RunnerOptions options) {
+    const auto& missions = rec.missions();
+    options.start_paused = true;
+    auto runner = std::make_unique<Runner>(missions.front().mission, options);
+    if (rec.size() == 0) return runner;
+    const std::size_t k = rec.sample_index_at(recording::to_log_time(session_seconds));
+    const std::uint64_t until = rec.samples()[k].log_time;
+    long step = 0;
+    for (std::size_t m = 1; m < missions.size() && missions[m].log_time <= until; ++m) {
+        std::string problem = step_to(*runner, step, missions[m].step);
+        const CommandResult r =
+            problem.empty() ? apply_change(*runner, missions[m]) : CommandResult{};
+        if (problem.empty() && !r.ok) problem = refused(missions[m], r);
+        if (!problem.empty()) throw std::runtime_error(rec.path() + ": " + problem);
+        if (missions[m].change != MissionChange::edit) step = 0;
+    }
+    const std::string problem = step_to(*runner, step, rec.sample(k).step);
+    if (!problem.empty()) throw std::runtime_error(rec.path() + ": " + problem);
+    return runner;
+}
 
 VerifyResult verify_recording(const Recording& rec, const std::function<void(double)>& progress) {
     VerifyResult result;
@@ -81,19 +141,9 @@ VerifyResult verify_recording(const Recording& rec, const std::function<void(dou
 
     long step = 0;  // the re-simulated world's step
     auto advance_to = [&](long target) {
-        while (step < target && collector.status() == RunStatus::running) {
-            const long n = std::min(target - step, kMaxStepsPerCommand);
-            const CommandResult r = runner.run_command(command::Step{false, n});
-            if (!r.ok) {
-                result.problem =
-                    "stepping to step " + std::to_string(target) + " was refused: " + r.message;
-                return false;
-            }
-            step = runner.snapshot()->step;
-            if (progress && !rec.samples().empty())
-                progress(double(step) / double(std::max(1L, last_step.back())));
-        }
-        return true;
+        result.problem = step_to(runner, step, target);
+        if (progress) progress(double(step) / double(std::max(1L, last_step.back())));
+        return result.problem.empty();
     };
     for (std::size_t m = 1; m < missions.size() && result.problem.empty(); ++m) {
         const auto& change = missions[m];
@@ -104,25 +154,9 @@ VerifyResult verify_recording(const Recording& rec, const std::function<void(dou
                              status_name(collector.status()) + " at step " + std::to_string(step);
             break;
         }
-        CommandResult r;
-        switch (change.change) {
-            case MissionChange::edit:
-                r = runner.run_command(command::EditMission{change.mission, std::nullopt});
-                break;
-            case MissionChange::replace:
-                r = runner.run_command(command::ReplaceMission{change.mission, std::nullopt});
-                break;
-            case MissionChange::reset:
-                r = runner.run_command(command::Reset{});
-                break;
-            case MissionChange::start:
-                r.ok = false, r.message = "a second start";
-                break;
-        }
+        const CommandResult r = apply_change(runner, change);
         if (!r.ok) {
-            result.problem = "the recorded " + std::string(recording::change_name(change.change)) +
-                             " at step " + std::to_string(change.step) +
-                             " was refused: " + (r.path.empty() ? "" : r.path + ": ") + r.message;
+            result.problem = refused(change, r);
             break;
         }
         if (change.change != MissionChange::edit) step = 0;

@@ -61,7 +61,7 @@ async function checkFile(path) {
   const bytes = new Uint8Array(fs.readFileSync(path));
 
   // 1. Every record, front to back.
-  const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+  const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true, includeChunks: true });
   stream.append(bytes);
   const streamed = [];
   const counts = new Map();
