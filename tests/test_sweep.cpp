@@ -4,7 +4,9 @@
 // (tests/scripts/sweep-determinism.sh, CTest sweep_determinism).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,6 +15,7 @@
 
 #include "sim/leader.hpp"
 #include "study/sweep_journal.hpp"
+#include "study/sweep_progress.hpp"
 #include "study/sweep_row.hpp"
 #include "study/sweep_run.hpp"
 #include "study/sweep_spec.hpp"
@@ -258,3 +261,33 @@ TEST(SweepJournal, ATornLastLineIsIgnoredAndTheRunRedone) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string progress_text(bool terminal, long total) {
+    std::FILE* f = std::tmpfile();
+    shoal::SweepProgress p(total, 0, terminal, f);
+    for (long k = 1; k <= total; ++k) p.update(k, k / 10);
+    p.finish(total, total / 10);
+    std::rewind(f);
+    std::string text;
+    for (int c; (c = std::fgetc(f)) != EOF;) text += static_cast<char>(c);
+    std::fclose(f);
+    return text;
+}
+
+}  // namespace
+
+// Not a terminal (a log, a batch job): a line at the first run, then one every 5 % of the points,
+// the last one once.
+TEST(SweepProgress, ALineEveryFivePercentOffATerminalAndABarOnOne) {
+    const std::string log = progress_text(false, 200);
+    EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 21);  // the first run, then every 10th
+    EXPECT_NE(log.find("sweep:  50 %  100/200"), std::string::npos) << log;
+    EXPECT_NE(log.find("200/200"), std::string::npos);
+    EXPECT_NE(log.find("failures 20"), std::string::npos);
+    const std::string bar = progress_text(true, 10);
+    EXPECT_EQ(std::count(bar.begin(), bar.end(), '\n'),
+              1);  // redrawn in place, one newline at the end
+    EXPECT_NE(bar.find("[###############---------------]  50 %"), std::string::npos) << bar;
+}
