@@ -151,6 +151,11 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
+  # Issue 12 item 9: kill -9 in a burst of edits leaves a whole mission at an accepted revision.
+  add_test(NAME autosave_kill
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/autosave-kill.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(autosave_kill PROPERTIES TIMEOUT 120)
   # tests/browser/: the web-served console through headless Chromium (DevTools protocol over a
   # pipe) against a real `shoal serve --headless` (tests/browser/README.md). An executable of its
   # own: every test starts a browser and a server, and they take one test at a time

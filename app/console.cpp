@@ -47,7 +47,7 @@ void run_to(Runner& runner, const Mission& mission, double seconds) {
     while (steps > 0 && runner.snapshot()->status == RunStatus::running) {
         const long chunk = std::min(steps, kMaxStepsPerCommand);
         const CommandResult r = runner.run_command(command::Step{false, chunk});
-        if (!r.ok) throw std::runtime_error("stepping to t = " + std::to_string(seconds) + " s: " + r.message);
+        if (!r.ok()) throw std::runtime_error("stepping to t = " + std::to_string(seconds) + " s: " + r.message);
         steps -= chunk;
     }
 }

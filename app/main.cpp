@@ -163,12 +163,20 @@ int main(int argc, char** argv) {
     serve->add_option("mission", serve_options.mission, "mission file (JSON)")->required();
     serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")->check(CLI::Range(0, 65535));
     serve->add_option("--listen", serve_options.listen, "address to listen on; other than loopback needs a token");
-    serve->add_option("--token", serve_options.token, "bearer token every change must carry")->envname("SHOAL_TOKEN");
+    serve->add_option("--token", serve_options.token, "bearer token every API route needs (docs/security.md)")
+        ->envname("SHOAL_TOKEN");
+    serve->add_option("--token-file", serve_options.token_file, "file whose first line is the token (not in ps)");
+    serve->add_option("--allow-host", serve_options.allow_hosts,
+                      "a Host name to answer besides loopback and --listen (repeatable; * for any)");
     // The range is the Runner's to check (it throws, naming rtf and the range: exit 1).
     serve->add_option("--rtf", serve_options.rtf, "real-time factor: " + shoal::real_time_factor_range());
     serve->add_flag("--paused", serve_options.paused, "start paused (POST /api/v1/control {\"action\":\"start\"})");
     serve->add_option("--history", serve_options.history, "samples kept for GET /api/v1/history")
         ->check(CLI::PositiveNumber);
+    serve->add_option("--autosave", serve_options.autosave,
+                      "file the live mission is saved to at every accepted edit (default: in the state folder "
+                      "beside a copy of the mission; off: none)");
+    serve->add_flag("--resume", serve_options.resume, "start from the autosaved mission of a previous serve");
     const std::map<std::string, shoal::ConsoleMode> console_modes = {{"auto", shoal::ConsoleMode::automatic},
                                                                       {"headless", shoal::ConsoleMode::headless},
                                                                       {"window", shoal::ConsoleMode::window},

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace shoal {
 
@@ -13,14 +14,25 @@ enum class ConsoleMode { automatic, headless, window, none };
 struct ServeOptions {
     std::string mission;  // mission file
     std::string listen = "127.0.0.1";
-    int port = 8080;    // 0: any free port (printed)
-    std::string token;  // --token or SHOAL_TOKEN
-    double rtf = 1.0;   // 0: as fast as possible
+    int port = 8080;         // 0: any free port (printed)
+    std::string token;       // --token or SHOAL_TOKEN
+    std::string token_file;  // --token-file: the token is its first line (kept out of ps and logs)
+    std::vector<std::string> allow_hosts;  // --allow-host: Host names answered besides loopback
+    double rtf = 1.0;                      // 0: as fast as possible
     bool paused = false;
     std::size_t history = 4000;  // samples kept for GET /history
+    // The live mission, written durably at every accepted revision: empty for the default,
+    // state_folder(mission)/autosave.json (beside a copy of the mission as started); "off": none.
+    std::string autosave;
+    bool resume = false;  // start from the autosaved mission when there is one
     ConsoleMode console = ConsoleMode::automatic;
-    std::string size = "1600x900";   // the console's first size (the browser's window then sets it)
+    std::string size = "1600x900";  // the console's first size (the browser's window then sets it)
 };
+
+// Where `shoal serve MISSION` keeps its state by default: $SHOAL_STATE_DIR, else
+// $XDG_STATE_HOME/shoal (~/.local/state/shoal), then a folder per mission file (its name and a
+// hash of its absolute path).
+std::string state_folder(const std::string& mission_path);
 
 // Returns the exit code; throws MissionError for a refused mission (main turns it into exit 2).
 int cmd_serve(const ServeOptions& options);

@@ -18,7 +18,7 @@ trap cleanup EXIT
 
 # The server reads it from the environment, the script sends it: the token path is exercised too.
 export SHOAL_TOKEN="live-edit-test-$$"
-"$SHOAL" serve "$HERE/../missions/paper.json" --port 0 --paused --headless > "$OUT/stdout" 2> "$OUT/stderr" &
+"$SHOAL" serve "$HERE/../missions/paper.json" --port 0 --paused --headless --autosave "$OUT/autosave.json" > "$OUT/stdout" 2> "$OUT/stderr" &
 PID=$!
 
 URL=""

@@ -6,7 +6,8 @@
 #
 #   examples/live-edit.sh [BASE_URL]     default http://127.0.0.1:8080
 #
-# SHOAL_TOKEN, when set, is sent as the bearer token (a server started with --token needs it).
+# SHOAL_TOKEN, when set, is sent as the bearer token (a server started with --token needs it for
+# every route, reads included).
 set -euo pipefail
 
 BASE=${1:-http://127.0.0.1:8080}
@@ -24,7 +25,7 @@ fail() {
   exit 1
 }
 # -f: an HTTP error status fails the call, and with it the script.
-get() { curl -fsS "$API$1"; }
+get() { curl -fsS "${AUTH[@]}" "$API$1"; }
 send() {   # METHOD PATH BODY
   curl -fsS -X "$1" "${AUTH[@]}" -H "Content-Type: application/json" --data-binary "$3" "$API$2"
 }
@@ -83,7 +84,7 @@ echo "   applied between t = $t_before s and t = $t_edit s, revision $offset_rev
 
 echo "5. watch AUV1 move into its new slot: its formation error in y jumps to about -5 m, then closes"
 wait_until "$(awk -v t="$t_edit" 'BEGIN { print t + 30 }')"
-curl -fsS -H "Accept: text/csv" "$API/history?series=formation_error&since=$t_before" > "$WORK/history.csv"
+curl -fsS "${AUTH[@]}" -H "Accept: text/csv" "$API/history?series=formation_error&since=$t_before" > "$WORK/history.csv"
 head -n 1 "$WORK/history.csv" | grep -q '^t,AUV1_x,AUV1_y,' || fail "unexpected history columns: $(head -c 200 "$WORK/history.csv")"
 # Column 3 is AUV1_y: the largest deviation after the edit, and the latest value.
 read -r worst latest < <(awk -F, 'NR > 1 { if (NR == 2 || $3 < worst) worst = $3; latest = $3 } END { print worst, latest }' \
@@ -94,7 +95,7 @@ awk -v e="$latest" 'BEGIN { exit !(e > -0.5 && e < 0.5) }' || fail "AUV1 did not
 
 echo "6. one second of /events: state at 5 Hz and every trigger event"
 status=0
-curl -fs -N --max-time 1 "$API/events?rate=5" > "$WORK/events.txt" || status=$?
+curl -fs -N --max-time 1 "${AUTH[@]}" "$API/events?rate=5" > "$WORK/events.txt" || status=$?
 [ "$status" -eq 28 ] || fail "the event stream ended early (curl exit $status)"   # 28: our --max-time
 states=$(grep -c '^event: state$' "$WORK/events.txt" || true)
 triggers=$(grep -c '^event: trigger$' "$WORK/events.txt" || true)

@@ -5,12 +5,16 @@
 # the load). Prints the figures; asserts no speed.
 # Usage: scripts/bench-api.sh [build dir, default build]
 #   DURATION=10 THREADS=2 CONNECTIONS=16: wrk's -d (s), -t and -c
+#   MISSION=missions/scale/fleet-10000.json QUERY='vehicles=1-50': another mission, and the query
+#   of GET /state (issue 10: /state?vehicles=1-50 on fleet-10000 under 5 ms)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
 duration="${DURATION:-10}"
 threads="${THREADS:-2}"
 connections="${CONNECTIONS:-16}"
+mission="${MISSION:-$root/missions/paper.json}"
+query="${QUERY:-}"
 bash "$root/scripts/deps.sh" wrk
 [ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" --target shoal >/dev/null
@@ -26,16 +30,16 @@ cleanup() {
 }
 trap cleanup EXIT
 # No console: the figure is the API's, not the off-screen renderer's.
-"$build/shoal" serve "$root/missions/paper.json" --port 0 --console none >"$work/stdout" 2>"$work/stderr" &
+"$build/shoal" serve "$mission" --port 0 --console none --autosave off >"$work/stdout" 2>"$work/stderr" &
 server=$!
-for _ in $(seq 100); do
+for _ in $(seq 600); do
   grep -q '^listening on ' "$work/stdout" && break
   kill -0 "$server" 2>/dev/null || { cat "$work/stderr" >&2; exit 1; }
   sleep 0.1
 done
 url="$(sed -n 's/^listening on //p' "$work/stdout")"
 [ -n "$url" ] || { echo "bench-api: the server printed no URL" >&2; cat "$work/stderr" >&2; exit 1; }
-state="$url/api/v1/state"
+state="$url/api/v1/state${query:+?$query}"
 
 # Simulated time and a wall clock read together, as "t wall".
 sample() { python3 -c '
@@ -61,6 +65,7 @@ wait "$load"
 load1="$(sample)"
 
 echo "machine: $(nproc) CPUs, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1); load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "mission: $mission"
 echo "command: wrk -t$threads -c$connections -d${duration}s --latency $state"
 sed -n '/Latency Distribution/,/Requests\/sec/p' "$work/wrk" | grep -v '^ *Socket' || cat "$work/wrk"
 grep -E 'Socket errors|Non-2xx' "$work/wrk" || true

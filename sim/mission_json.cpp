@@ -3,6 +3,7 @@
 #include "sim/mission_json.hpp"
 
 #include "sim/expression.hpp"
+#include "sim/number_text.hpp"
 
 
 #include <algorithm>
@@ -33,13 +34,6 @@ constexpr const char* kRootPath = "(file)";
 
 [[noreturn]] void refuse(const std::string& path, const std::string& reason) {
     throw MissionError(path, reason);
-}
-
-std::string format_number(double x) {
-    std::ostringstream out;
-    out.precision(10);
-    out << x;
-    return out.str();
 }
 
 std::string child_path(const std::string& parent, std::string_view key) {

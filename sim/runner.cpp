@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <stdexcept>
 
 #include "sim/mission_json.hpp"
+#include "sim/number_text.hpp"
+#include "sim/sample_series.hpp"
 
 namespace shoal {
 
@@ -14,32 +15,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr std::size_t kMaxEventsKept = 100'000;
 constexpr auto kMetricsEvery = std::chrono::milliseconds(250);
-constexpr const char* kAxes[5] = {"x", "y", "z", "theta", "psi"};
-
-// Series of the history buffers: name and width per follower (the leader's is not per follower).
-struct SeriesSpec {
-    const char* name;
-    int width;          // components per follower
-    bool per_follower;
-};
-constexpr SeriesSpec kSeries[] = {
-    {"formation_error", 5, true}, {"velocity_error", 5, true}, {"d", 5, true},     {"d_hat", 5, true},
-    {"p_hat_error", 5, true},     {"v_hat_error", 5, true},    {"p_hat", 5, true}, {"U", 5, true},
-    {"U_event", 5, true},         {"e1", 5, true},             {"s", 5, true},     {"events", 1, true},
-    {"eta", 5, true},             {"leader", 5, false},
-};
-
-int series_width(const SeriesSpec& s, int n) { return s.per_follower ? s.width * n : s.width; }
+// The width of a history series' block in a row of n followers.
+Eigen::Index block_width(const SampleSeries& s, Eigen::Index n) {
+    return s.scope == SeriesScope::follower ? s.width * n : s.width;
+}
 
 // Moves each link's queue and current message across a topology edit; links that are new start
 // empty (they pull nowhere until their first message arrives).
 template <int N>
-std::vector<LinkState<N>> remap_links(const std::vector<LinkModel>& old_models, std::vector<LinkState<N>>& old_states,
+std::vector<LinkState<N>> remap_links(const std::vector<LinkModel>& old_models,
+                                      std::vector<LinkState<N>>& old_states,
                                       const std::vector<LinkModel>& new_models) {
     std::map<std::pair<int, int>, std::size_t> index;
-    for (std::size_t k = 0; k < old_models.size(); ++k) index[{old_models[k].from, old_models[k].to}] = k;
+    for (std::size_t k = 0; k < old_models.size(); ++k)
+        index[{old_models[k].from, old_models[k].to}] = k;
     std::vector<LinkState<N>> out(new_models.size());
     for (std::size_t k = 0; k < new_models.size(); ++k) {
         const auto it = index.find({new_models[k].from, new_models[k].to});
@@ -48,22 +38,51 @@ std::vector<LinkState<N>> remap_links(const std::vector<LinkModel>& old_models, 
     return out;
 }
 
-CommandResult refused(int status, std::string path, std::string message, std::uint64_t revision) {
-    return CommandResult{false, status, std::move(path), std::move(message), revision};
+CommandResult refused(RefusalKind kind, std::string path, std::string message,
+                      std::uint64_t revision) {
+    return CommandResult{kind, std::move(path), std::move(message), revision};
+}
+
+CommandResult accepted(std::string message, std::uint64_t revision) {
+    return CommandResult{RefusalKind::none, "", std::move(message), revision};
 }
 
 CommandResult stale_revision(std::uint64_t wanted, std::uint64_t current) {
-    return refused(409, "", "the mission is at revision " + std::to_string(current) + ", not " + std::to_string(wanted),
-                   current);
+    return refused(
+        RefusalKind::stale, "",
+        "the mission is at revision " + std::to_string(current) + ", not " + std::to_string(wanted),
+        current);
 }
 
-std::string format_number(double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
-    return text;
+// Integration steps a Step command asks for, or nullopt when that is more than
+// kMaxStepsPerCommand (computed without overflow, whatever the count).
+std::optional<long> steps_wanted(const command::Step& cmd, long step, long steps_per_sample) {
+    if (!cmd.sample)
+        return cmd.count <= kMaxStepsPerCommand ? std::optional<long>(cmd.count) : std::nullopt;
+    const long first = steps_per_sample - step % steps_per_sample;  // to the next sample
+    if (first > kMaxStepsPerCommand ||
+        cmd.count - 1 > (kMaxStepsPerCommand - first) / steps_per_sample) {
+        return std::nullopt;
+    }
+    return first + (cmd.count - 1) * steps_per_sample;
 }
 
 }  // namespace
+
+SeriesFrame snapshot_frame(const Snapshot& s) {
+    SeriesFrame f;
+    f.leader = &s.leader;
+    f.offsets = &s.offsets;
+    f.eta = &s.eta;
+    f.v = &s.v;
+    f.p_hat = &s.p_hat;
+    f.v_hat = &s.v_hat;
+    f.d = &s.d_true;
+    f.d_hat = &s.d_hat;
+    f.U = &s.U;
+    f.U_event = &s.U_event;
+    return f;
+}
 
 bool valid_real_time_factor(double rtf) {
     return rtf == 0.0 || (rtf >= kMinRealTimeFactor && rtf <= kMaxRealTimeFactor);
@@ -94,23 +113,20 @@ long Pacer::steps_due(double sim_time, double h, Clock::time_point wall, long ma
 }
 
 const std::vector<std::string>& Runner::series_names() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> v;
-        for (const auto& s : kSeries) v.emplace_back(s.name);
-        return v;
-    }();
-    return names;
+    return history_series_names();
 }
 
 Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options) {
     if (!valid_real_time_factor(options.rtf)) {
-        throw std::invalid_argument("rtf must be " + real_time_factor_range() + ", got " + format_number(options.rtf));
+        throw std::invalid_argument("rtf must be " + real_time_factor_range() + ", got " +
+                                    format_number(options.rtf));
     }
     validate_mission(mission);
     mission_ = mission;
     paused_ = options.start_paused;
     pacer_.set_rtf(options.rtf, 0.0, Clock::now());
     load(mission, false);
+    if (options_.persist) options_.persist(mission_, revision_);
     publish();
     thread_ = std::thread([this] { loop(); });
 }
@@ -123,7 +139,8 @@ Runner::~Runner() {
     queue_cv_.notify_all();
     thread_.join();
     // Commands still queued are answered, so no caller waits forever.
-    for (auto& p : queue_) p.done.set_value(refused(503, "", "the runner stopped", revision_));
+    for (auto& p : queue_)
+        p.done.set_value(refused(RefusalKind::stopped, "", "the runner stopped", revision_));
 }
 
 std::future<CommandResult> Runner::submit(Command c) {
@@ -132,7 +149,7 @@ std::future<CommandResult> Runner::submit(Command c) {
     {
         const std::lock_guard<std::mutex> lock(queue_mutex_);
         if (stop_) {
-            p.done.set_value(refused(503, "", "the runner stopped", revision()));
+            p.done.set_value(refused(RefusalKind::stopped, "", "the runner stopped", revision()));
             return future;
         }
         queue_.push_back(std::move(p));
@@ -146,7 +163,8 @@ std::shared_ptr<const Snapshot> Runner::snapshot() const {
     return snapshot_;
 }
 
-std::shared_ptr<const Snapshot> Runner::wait_snapshot(std::uint64_t sequence, std::chrono::milliseconds timeout) const {
+std::shared_ptr<const Snapshot> Runner::wait_snapshot(std::uint64_t sequence,
+                                                      std::chrono::milliseconds timeout) const {
     std::unique_lock<std::mutex> lock(snapshot_mutex_);
     snapshot_cv_.wait_for(lock, timeout, [&] { return snapshot_->sequence > sequence; });
     return snapshot_;
@@ -162,57 +180,72 @@ std::uint64_t Runner::revision() const {
     return revision_;
 }
 
-std::vector<std::string> Runner::columns(const std::string& series) const {
+std::vector<std::string> Runner::columns(const std::string& series,
+                                         const std::vector<int>* followers) const {
+    const SampleSeries* s = find_series(series);
+    if (s == nullptr || !s->history) throw std::out_of_range("unknown series '" + series + "'");
     std::vector<std::string> names;
     {
         const std::lock_guard<std::mutex> lock(history_mutex_);
         names = history_names_;
     }
-    for (const auto& s : kSeries) {
-        if (series != s.name) continue;
-        std::vector<std::string> cols;
-        if (!s.per_follower) {
-            for (int k = 0; k < s.width; ++k) cols.push_back(std::string(s.name) + "_" + kAxes[k]);
-            return cols;
-        }
-        for (const auto& f : names) {
-            if (s.width == 1) {
-                cols.push_back(f);
-                continue;
-            }
-            for (int k = 0; k < s.width; ++k) cols.push_back(f + "_" + kAxes[k]);
-        }
+    std::vector<std::string> cols;
+    if (s->scope == SeriesScope::leader) {
+        for (int k = 0; k < s->width; ++k)
+            cols.push_back(std::string(s->name) + "_" + kAxisNames[k]);
         return cols;
     }
-    throw std::out_of_range("unknown series '" + series + "'");
+    const auto column_names = [&](const std::string& f) {
+        if (s->width == 1) {
+            cols.push_back(f);
+            return;
+        }
+        for (int k = 0; k < s->width; ++k) cols.push_back(f + "_" + kAxisNames[k]);
+    };
+    if (followers == nullptr) {
+        for (const auto& f : names) column_names(f);
+    } else {
+        for (const int i : *followers) {
+            if (i >= 0 && static_cast<std::size_t>(i) < names.size())
+                column_names(names[static_cast<std::size_t>(i)]);
+        }
+    }
+    return cols;
 }
 
-std::vector<HistoryRow> Runner::history(const std::vector<std::string>& series, double since) const {
+std::vector<HistoryRow> Runner::history(const std::vector<std::string>& series, double since,
+                                        const std::vector<int>* followers) const {
     const std::lock_guard<std::mutex> lock(history_mutex_);
-    const int n = static_cast<int>(history_names_.size());
-    // Column ranges of the requested series within a stored row.
-    std::vector<std::pair<int, int>> ranges;
-    const std::vector<std::string>& wanted = series.empty() ? series_names() : series;
-    for (const auto& name : wanted) {
-        int offset = 0;
-        bool found = false;
-        for (const auto& s : kSeries) {
-            const int w = series_width(s, n);
+    const auto n = static_cast<Eigen::Index>(history_names_.size());
+    // Column ranges of the requested series (and followers) within a stored row.
+    std::vector<std::pair<Eigen::Index, Eigen::Index>> ranges;
+    for (const auto& name : series.empty() ? series_names() : series) {
+        Eigen::Index offset = 0;
+        const SampleSeries* found = nullptr;
+        for (const SampleSeries& s : sample_series()) {
+            if (!s.history) continue;
             if (name == s.name) {
-                ranges.emplace_back(offset, w);
-                found = true;
+                found = &s;
                 break;
             }
-            offset += w;
+            offset += block_width(s, n);
         }
-        if (!found) throw std::out_of_range("unknown series '" + name + "'");
+        if (found == nullptr) throw std::out_of_range("unknown series '" + name + "'");
+        if (found->scope == SeriesScope::leader || followers == nullptr) {
+            ranges.emplace_back(offset, block_width(*found, n));
+            continue;
+        }
+        for (const int i : *followers) {
+            if (i >= 0 && i < n) ranges.emplace_back(offset + i * found->width, found->width);
+        }
     }
     std::vector<HistoryRow> rows;
     for (const auto& row : history_) {
         if (!(row.t > since)) continue;
         HistoryRow out{row.t, {}};
         for (const auto& [offset, width] : ranges) {
-            out.values.insert(out.values.end(), row.values.begin() + offset, row.values.begin() + offset + width);
+            out.values.insert(out.values.end(), row.values.begin() + offset,
+                              row.values.begin() + offset + width);
         }
         rows.push_back(std::move(out));
     }
@@ -233,12 +266,6 @@ std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t 
     return out;
 }
 
-Mission Runner::apply_merge_patch(const Mission& base, const nlohmann::json& patch) {
-    nlohmann::json j = mission_to_json(base);
-    j.merge_patch(patch);
-    return mission_from_json(j);
-}
-
 void Runner::load(const Mission& m, bool keep_world) {
     auto model = make_model(m);
     if (!keep_world) {
@@ -250,16 +277,21 @@ void Runner::load(const Mission& m, bool keep_world) {
         history_names_.clear();
         for (const auto& f : m.vehicles.followers) history_names_.push_back(f.name);
     } else {
-        world_.leader_links = remap_links(model_->leader_links, world_.leader_links, model->leader_links);
-        world_.state_links = remap_links(model_->state_links, world_.state_links, model->state_links);
-        world_.event_links = remap_links(model_->event_links, world_.event_links, model->event_links);
+        world_.leader_links =
+            remap_links(model_->leader_links, world_.leader_links, model->leader_links);
+        world_.state_links =
+            remap_links(model_->state_links, world_.state_links, model->state_links);
+        world_.event_links =
+            remap_links(model_->event_links, world_.event_links, model->event_links);
         // A switched or retuned linear observer continues from the current estimate.
         const Mission& old = model_->mission;
         const int n = model->n;
         Mat5X v(5, n);
-        for (int i = 0; i < n; ++i) v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
+        for (int i = 0; i < n; ++i)
+            v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
         const Eigen::Map<const Eigen::ArrayXd> v_flat(v.data(), 5 * n);
-        if (m.observers.disturbance != old.observers.disturbance || m.linear_do.bandwidth != old.linear_do.bandwidth) {
+        if (m.observers.disturbance != old.observers.disturbance ||
+            m.linear_do.bandwidth != old.linear_do.bandwidth) {
             world_.linear_do.z = world_.d_hat - m.linear_do.bandwidth * v_flat;
         }
         if (m.observers.disturbance != old.observers.disturbance) {
@@ -272,8 +304,10 @@ void Runner::load(const Mission& m, bool keep_world) {
             world_.f_filtered = f_flat;
             world_.fxtdo.d_hat = world_.d_hat;
         }
-        if (world_.status == RunStatus::finished && world_.step < model->total_steps) world_.status = RunStatus::running;
-        if (world_.status == RunStatus::running && world_.step >= model->total_steps) world_.status = RunStatus::finished;
+        if (world_.status == RunStatus::finished && world_.step < model->total_steps)
+            world_.status = RunStatus::running;
+        if (world_.status == RunStatus::running && world_.step >= model->total_steps)
+            world_.status = RunStatus::finished;
         metrics_->rebind(*model);
     }
     model_ = std::move(model);
@@ -294,69 +328,97 @@ CommandResult Runner::apply(Command& c) {
                 paused_ = true;
             } else if constexpr (std::is_same_v<T, command::Step>) {
                 if (world_.status != RunStatus::running) {
-                    return refused(409, "", "the run has " + status_name(world_.status) + "; reset it first", rev);
+                    return refused(RefusalKind::conflict, "",
+                                   "the run has " + status_name(world_.status) + "; reset it first",
+                                   rev);
                 }
-                if (cmd.count < 1) return refused(422, "count", "must be at least 1", rev);
+                if (cmd.count < 1)
+                    return refused(RefusalKind::invalid, "count", "must be at least 1", rev);
+                const std::optional<long> steps =
+                    steps_wanted(cmd, world_.step, model_->steps_per_sample);
+                if (!steps) {
+                    return refused(RefusalKind::invalid, "count",
+                                   std::to_string(cmd.count) +
+                                       (cmd.sample ? " samples" : " steps") + " is more than " +
+                                       std::to_string(kMaxStepsPerCommand) +
+                                       " integration steps at once",
+                                   rev);
+                }
                 paused_ = true;
-                const long sps = model_->steps_per_sample;
-                long steps = cmd.count;
-                if (cmd.sample) steps = (sps - world_.step % sps) + (cmd.count - 1) * sps;
-                if (steps > kMaxStepsPerCommand) {
-                    return refused(422, "count", "at most " + std::to_string(kMaxStepsPerCommand) + " steps at once", rev);
-                }
-                advance(steps);
+                advance(*steps);
             } else if constexpr (std::is_same_v<T, command::Reset>) {
                 paused_ = true;
                 load(model_->mission, false);
             } else if constexpr (std::is_same_v<T, command::Speed>) {
                 if (!valid_real_time_factor(cmd.rtf)) {
-                    return refused(422, "rtf", "real-time factor must be " + real_time_factor_range(), rev);
+                    return refused(RefusalKind::invalid, "rtf",
+                                   "real-time factor must be " + real_time_factor_range(), rev);
                 }
                 pacer_.set_rtf(cmd.rtf, world_.t, Clock::now());
             } else if constexpr (std::is_same_v<T, command::ReplaceMission>) {
-                if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
+                if (cmd.if_revision && *cmd.if_revision != rev)
+                    return stale_revision(*cmd.if_revision, rev);
                 try {
                     validate_mission(cmd.mission);
                     load(cmd.mission, false);
                 } catch (const MissionError& e) {
-                    return refused(422, e.path(), e.reason(), rev);
+                    return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
                 }
                 paused_ = true;
-                const std::lock_guard<std::mutex> lock(mission_mutex_);
-                mission_ = cmd.mission;
-                return CommandResult{true, 200, "", "mission replaced; the world is reset", ++revision_};
+                return accept_mission(cmd.mission, "mission replaced; the world is reset");
             } else if constexpr (std::is_same_v<T, command::EditMission>) {
-                if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
+                if (cmd.if_revision && *cmd.if_revision != rev)
+                    return stale_revision(*cmd.if_revision, rev);
                 const Mission& old = model_->mission;
                 if (cmd.mission.vehicles.followers.size() != old.vehicles.followers.size()) {
-                    return refused(422, "vehicles.followers",
-                                   "a live edit keeps the followers; changing their number needs PUT /mission", rev);
+                    return refused(RefusalKind::invalid, "vehicles.followers",
+                                   "a live edit keeps the followers; replacing the mission changes "
+                                   "their number",
+                                   rev);
                 }
                 for (std::size_t i = 0; i < old.vehicles.followers.size(); ++i) {
                     if (cmd.mission.vehicles.followers[i].name != old.vehicles.followers[i].name) {
-                        return refused(422, "vehicles.followers[" + std::to_string(i) + "].name",
+                        return refused(RefusalKind::invalid,
+                                       "vehicles.followers[" + std::to_string(i) + "].name",
                                        "a live edit keeps the followers' names", rev);
                     }
                 }
                 if (cmd.mission.time.step != old.time.step) {
-                    return refused(422, "time.step", "the integration step changes only with PUT /mission", rev);
+                    return refused(RefusalKind::invalid, "time.step",
+                                   "the integration step changes only with a new mission", rev);
                 }
                 if (cmd.mission.sampling.period != old.sampling.period) {
-                    return refused(422, "sampling.period", "the sampling period changes only with PUT /mission", rev);
+                    return refused(RefusalKind::invalid, "sampling.period",
+                                   "the sampling period changes only with a new mission", rev);
                 }
                 try {
                     validate_mission(cmd.mission);
                     load(cmd.mission, true);
                 } catch (const MissionError& e) {
-                    return refused(422, e.path(), e.reason(), rev);
+                    return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
                 }
-                const std::lock_guard<std::mutex> lock(mission_mutex_);
-                mission_ = cmd.mission;
-                return CommandResult{true, 200, "", "applied between two steps", ++revision_};
+                return accept_mission(cmd.mission, "applied between two steps");
             }
-            return CommandResult{true, 200, "", "", rev};
+            return accepted("", rev);
         },
         c);
+}
+
+CommandResult Runner::accept_mission(const Mission& m, std::string message) {
+    std::uint64_t revision = 0;
+    {
+        const std::lock_guard<std::mutex> lock(mission_mutex_);
+        mission_ = m;
+        revision = ++revision_;
+    }
+    if (options_.persist) {
+        try {
+            options_.persist(m, revision);
+        } catch (const std::exception& e) {
+            message += std::string("; not saved: ") + e.what();
+        }
+    }
+    return accepted(std::move(message), revision);
 }
 
 void Runner::advance(long steps) {
@@ -372,27 +434,26 @@ void Runner::record_sample() {
     const int n = model_->n;
     HistoryRow row;
     row.t = r.t;
-    row.values.reserve(std::size(kSeries) * 5 * n);
-    auto put = [&](const Mat5X& x) { row.values.insert(row.values.end(), x.data(), x.data() + x.size()); };
-    const Mat5X p0 = r.leader.p.replicate(1, n), v0 = r.leader.v.replicate(1, n);
-    put(r.eta - model_->offsets - p0);
-    put(r.v - v0);
-    put(r.d_true);
-    put(r.d_hat);
-    put(r.p_hat - p0);
-    put(r.v_hat - v0);
-    put(r.p_hat);
-    put(r.U_held);
-    put(r.U_event);
-    put(r.e1);
-    put(r.s);
-    for (int i = 0; i < n; ++i) row.values.push_back(r.event[i]);
-    put(r.eta);
-    row.values.insert(row.values.end(), r.leader.p.data(), r.leader.p.data() + 5);
+    const SeriesFrame frame = sample_frame(r, &model_->offsets);
+    for (const SampleSeries& s : sample_series()) {
+        if (!s.history) continue;
+        const std::size_t at = row.values.size();
+        row.values.resize(at + static_cast<std::size_t>(block_width(s, n)));
+        if (s.scope == SeriesScope::leader) {
+            s.read(frame, 0, row.values.data() + at);
+            continue;
+        }
+        for (int i = 0; i < n; ++i)
+            s.read(frame, i, row.values.data() + at + static_cast<std::size_t>(i * s.width));
+    }
 
     const std::lock_guard<std::mutex> lock(history_mutex_);
+    // The memory budget bounds the rows of a big fleet (10 000 followers: about 5 MB a row).
+    const std::size_t row_bytes = std::max<std::size_t>(1, row.values.size() * sizeof(double));
+    const std::size_t kept = std::clamp<std::size_t>(
+        kMaxHistoryBytes / row_bytes, 2, std::max<std::size_t>(2, options_.history_length));
     history_.push_back(std::move(row));
-    while (history_.size() > options_.history_length) history_.pop_front();
+    while (history_.size() > kept) history_.pop_front();
     for (int i = 0; i < n; ++i) {
         if (!r.event[i]) continue;
         events_.push_back({++event_seq_, r.t, i});
@@ -402,7 +463,8 @@ void Runner::record_sample() {
 
 void Runner::publish() {
     const auto now = Clock::now();
-    if (!metrics_snapshot_ || paused_ || world_.status != RunStatus::running || now - last_metrics_ >= kMetricsEvery) {
+    if (!metrics_snapshot_ || paused_ || world_.status != RunStatus::running ||
+        now - last_metrics_ >= kMetricsEvery) {
         metrics_snapshot_ = std::make_shared<const RunMetrics>(metrics_->finish(world_));
         last_metrics_ = now;
     }
@@ -429,14 +491,18 @@ void Runner::publish() {
     s->leader = leader_state(model_->mission.leader, world_.t);
     s->eta = world_.eta;
     s->v.resize(5, n);
-    for (int i = 0; i < n; ++i) s->v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
+    for (int i = 0; i < n; ++i)
+        s->v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
     s->p_hat = world_.p_hat;
     s->v_hat = world_.v_hat;
     s->d_hat = Eigen::Map<const Mat5X>(world_.d_hat.data(), 5, n);
     s->d_true = world_.d_true;
     s->U = world_.U_applied;
     s->U_event = world_.U_event;
-    s->formation_error = world_.eta - model_->offsets - s->leader.p.replicate(1, n);
+    s->offsets = model_->offsets;
+    s->formation_error.resize(5, n);
+    for (int i = 0; i < n; ++i)
+        s->formation_error.col(i) = formation_error(world_.eta, model_->offsets, s->leader.p, i);
     s->events = world_.events;
     s->samples = world_.samples;
     s->metrics = metrics_snapshot_;
@@ -458,9 +524,11 @@ void Runner::loop() {
                 queue_cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
             } else if (queue_.empty() && pacer_.rtf() > 0.0 &&
                        pacer_.steps_due(world_.t, model_->h, Clock::now(), 1) == 0) {
-                // Paced and ahead of the wall clock: sleep until the next step is due, or a command.
+                // Paced and ahead of the wall clock: sleep until the next step is due, or a
+                // command.
                 const auto wait = std::chrono::duration<double>(model_->h / pacer_.rtf());
-                queue_cv_.wait_for(lock, std::chrono::duration_cast<std::chrono::microseconds>(wait));
+                queue_cv_.wait_for(lock,
+                                   std::chrono::duration_cast<std::chrono::microseconds>(wait));
             }
             if (stop_) return;
             batch.swap(queue_);
@@ -469,14 +537,15 @@ void Runner::loop() {
         std::vector<CommandResult> results;
         for (auto& p : batch) results.push_back(apply(p.command));
         if (!batch.empty()) publish();
-        for (std::size_t k = 0; k < batch.size(); ++k) batch[k].done.set_value(std::move(results[k]));
+        for (std::size_t k = 0; k < batch.size(); ++k)
+            batch[k].done.set_value(std::move(results[k]));
 
         if (paused_ || world_.status != RunStatus::running) continue;
         const long chunk = std::max(1L, options_.publish_every);
         const auto now = Clock::now();
         long due = pacer_.steps_due(world_.t, model_->h, now, 100 * chunk);
         if (pacer_.rtf() > 0.0 && due == 100 * chunk) {
-            pacer_.reset(world_.t, now);   // fell far behind (a loaded machine): drop the backlog
+            pacer_.reset(world_.t, now);  // fell far behind (a loaded machine): drop the backlog
         }
         if (due == 0) continue;
         while (due > 0 && world_.status == RunStatus::running) {
@@ -485,7 +554,7 @@ void Runner::loop() {
             due -= n;
             publish();
             const std::lock_guard<std::mutex> lock(queue_mutex_);
-            if (!queue_.empty() || stop_) break;   // commands go between two steps, promptly
+            if (!queue_.empty() || stop_) break;  // commands go between two steps, promptly
         }
     }
 }

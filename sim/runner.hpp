@@ -9,19 +9,20 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
 #include <variant>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "sim/metrics.hpp"
 #include "sim/mission.hpp"
+#include "sim/sample_series.hpp"
 #include "sim/world.hpp"
 
 namespace shoal {
@@ -32,6 +33,11 @@ inline constexpr double kMinRealTimeFactor = 0.1;
 inline constexpr double kMaxRealTimeFactor = 1000.0;
 // The most integration steps one Step command takes (the simulation thread is busy meanwhile).
 inline constexpr long kMaxStepsPerCommand = 10'000'000;
+// Trigger events kept for the event stream (GET /events); older ones are dropped.
+inline constexpr std::size_t kMaxEventsKept = 100'000;
+// The history's memory: fewer rows than RunnerOptions::history_length are kept when a row is
+// big (a large fleet), never fewer than two.
+inline constexpr std::size_t kMaxHistoryBytes = std::size_t{512} << 20;
 
 bool valid_real_time_factor(double rtf);
 // "0 (as fast as possible) or in [0.1, 1000]", for messages.
@@ -40,14 +46,15 @@ std::string real_time_factor_range();
 // Real-time pacing, apart from the physics: how many steps are due after `wall` seconds of
 // running at real-time factor `rtf` (0 = as fast as possible: no limit).
 class Pacer {
-public:
+  public:
     void reset(double sim_time, std::chrono::steady_clock::time_point wall);
     void set_rtf(double rtf, double sim_time, std::chrono::steady_clock::time_point wall);
     double rtf() const { return rtf_; }
     // Steps due so that simulated time keeps up with rtf x wall time (capped at max_steps).
-    long steps_due(double sim_time, double h, std::chrono::steady_clock::time_point wall, long max_steps) const;
+    long steps_due(double sim_time, double h, std::chrono::steady_clock::time_point wall,
+                   long max_steps) const;
 
-private:
+  private:
     double rtf_ = 1.0;
     double sim_origin_ = 0.0;
     std::chrono::steady_clock::time_point wall_origin_{};
@@ -55,23 +62,27 @@ private:
 
 // What every reader sees; never changes once published.
 struct Snapshot {
-    std::uint64_t revision = 0;     // mission revision: bumps at every accepted edit
-    std::uint64_t sequence = 0;     // bumps at every publish
+    std::uint64_t revision = 0;  // mission revision: bumps at every accepted edit
+    std::uint64_t sequence = 0;  // bumps at every publish
     std::string mission_name;
     double t = 0;
     long step = 0;
     RunStatus status = RunStatus::running;
     std::string divergence;
     bool paused = true;
-    double rtf = 1.0;               // requested real-time factor; 0 = as fast as possible
-    double measured_rtf = 0;        // simulated / wall seconds over the last second
+    double rtf = 1.0;         // requested real-time factor; 0 = as fast as possible
+    double measured_rtf = 0;  // simulated / wall seconds over the last second
     std::vector<std::string> names;
     LeaderState leader;
     Mat5X eta, v, p_hat, v_hat, d_hat, d_true, U, U_event, formation_error;
+    Mat5X offsets;  // the formation offsets in force
     std::vector<long> events;
     long samples = 0;
-    std::shared_ptr<const RunMetrics> metrics;   // the run's report so far
+    std::shared_ptr<const RunMetrics> metrics;  // the run's report so far
 };
+
+// The snapshot as a frame of the sample series (the series with a `state` name read from it).
+SeriesFrame snapshot_frame(const Snapshot& s);
 
 // A trigger event, for the event stream.
 struct TriggerEvent {
@@ -83,51 +94,70 @@ struct TriggerEvent {
 // One sample of the plotted series, kept in bounded ring buffers.
 struct HistoryRow {
     double t = 0;
-    std::vector<double> values;     // laid out as History::columns()
+    std::vector<double> values;  // laid out as History::columns()
 };
 
 struct RunnerOptions {
-    std::size_t history_length = 4000;      // samples kept (4000 x T = 2000 s at T = 0.5)
-    long publish_every = 10;                // steps between snapshots when running fast
-    double rtf = 1.0;                       // valid_real_time_factor, else the Runner throws
+    std::size_t history_length =
+        4000;  // samples kept (4000 x T = 2000 s at T = 0.5), within kMaxHistoryBytes
+    long publish_every = 10;  // steps between snapshots when running fast
+    double rtf = 1.0;         // valid_real_time_factor, else the Runner throws
     bool start_paused = true;
+    // Called on the simulation thread with the first mission and every accepted one (edit or
+    // replacement) and its revision, before the command is answered: an edit a client has been
+    // told about is already on disk (app/serve.cpp's autosave). A throw does not refuse the
+    // edit (the run has it); its message is added to the answer's.
+    std::function<void(const Mission&, std::uint64_t revision)> persist;
 };
 
-// The result of a command: ok, or the reason (with the JSON path for mission edits).
+// Why the runner refused a command; the web layer maps each kind to its HTTP status, the
+// console to its message colour. The runner names no routes and knows no status codes.
+enum class RefusalKind {
+    none,      // accepted
+    invalid,   // a value out of range, or an edited mission that does not validate (`path` says
+               // where)
+    stale,     // the command named a mission revision that is gone
+    conflict,  // the run's state forbids it (a step after the run finished or diverged)
+    stopped,   // the runner is shutting down
+    failed,    // it could not be carried out (a save that hit an I/O error)
+};
+
+// The result of a command: accepted, or refused with its kind and reason.
 struct CommandResult {
-    bool ok = true;
-    int status = 200;                // HTTP-like: 200, 404, 409, 422
-    std::string path;                // JSON path of the offending field, when any
+    RefusalKind refusal = RefusalKind::none;
+    std::string path;  // JSON path of the offending field, when any
     std::string message;
-    std::uint64_t revision = 0;      // mission revision after the command
+    std::uint64_t revision = 0;  // mission revision after the command
+    bool ok() const { return refusal == RefusalKind::none; }
 };
 
 namespace command {
 struct Start {};
 struct Pause {};
 struct Step {
-    bool sample = false;   // false: one integration step; true: up to the next sample
+    bool sample = false;  // false: one integration step; true: up to the next sample
     long count = 1;
 };
 struct Reset {};
 struct Speed {
-    double rtf = 1.0;      // 0: as fast as possible
+    double rtf = 1.0;  // 0: as fast as possible
 };
-struct ReplaceMission {    // new mission, world reset
+struct ReplaceMission {  // new mission, world reset
     Mission mission;
-    std::optional<std::uint64_t> if_revision = std::nullopt;   // refuse (409) unless the revision is still this
+    std::optional<std::uint64_t> if_revision =
+        std::nullopt;  // refused as stale unless the revision is still this
 };
-struct EditMission {       // live edit: validated, applied between two steps, world kept
+struct EditMission {  // live edit: validated, applied between two steps, world kept
     Mission mission;
-    std::optional<std::uint64_t> if_revision;   // refuse (409) unless the revision is still this
+    std::optional<std::uint64_t> if_revision;  // refused as stale unless the revision is still this
 };
 }  // namespace command
 
-using Command = std::variant<command::Start, command::Pause, command::Step, command::Reset, command::Speed,
-                             command::ReplaceMission, command::EditMission>;
+using Command = std::variant<command::Start, command::Pause, command::Step, command::Reset,
+                             command::Speed, command::ReplaceMission, command::EditMission>;
 
 class Runner {
-public:
+  public:
     // Throws MissionError for an invalid mission, std::invalid_argument for an invalid rtf.
     Runner(const Mission& mission, RunnerOptions options = {});
     ~Runner();
@@ -142,12 +172,16 @@ public:
     Mission mission() const;
     std::uint64_t revision() const;
 
-    // Series names and their column layout in HistoryRow::values.
-    static const std::vector<std::string>& series_names();   // e.g. "formation_error", "d_hat"
-    std::vector<std::string> columns(const std::string& series) const;   // "AUV1_x", ...
-    // Rows with t > since for the named series (all when empty); throws std::out_of_range for an
-    // unknown series name.
-    std::vector<HistoryRow> history(const std::vector<std::string>& series, double since) const;
+    // The history's series (sim/sample_series.hpp) and their column layout in HistoryRow::values,
+    // for every follower or only those of `followers` (0-based, in that order).
+    static const std::vector<std::string>& series_names();  // e.g. "formation_error", "d_hat"
+    std::vector<std::string> columns(
+        const std::string& series,
+        const std::vector<int>* followers = nullptr) const;  // "AUV1_x", ...
+    // Rows with t > since for the named series (all when empty) and followers (all when null);
+    // throws std::out_of_range for an unknown series name.
+    std::vector<HistoryRow> history(const std::vector<std::string>& series, double since,
+                                    const std::vector<int>* followers = nullptr) const;
 
     // Trigger events with seq > after (at most `limit`), oldest first.
     std::vector<TriggerEvent> events_since(std::uint64_t after, std::size_t limit = 10000) const;
@@ -156,13 +190,10 @@ public:
     std::uint64_t newest_event_seq() const;
 
     // Blocks until a snapshot newer than `sequence` is published or the timeout passes.
-    std::shared_ptr<const Snapshot> wait_snapshot(std::uint64_t sequence, std::chrono::milliseconds timeout) const;
+    std::shared_ptr<const Snapshot> wait_snapshot(std::uint64_t sequence,
+                                                  std::chrono::milliseconds timeout) const;
 
-    // Converts a live edit: JSON Merge Patch (RFC 7396) on the mission's JSON, validated.
-    // Throws MissionError with the JSON path.
-    static Mission apply_merge_patch(const Mission& base, const nlohmann::json& patch);
-
-private:
+  private:
     struct Pending {
         Command command;
         std::promise<CommandResult> done;
@@ -173,6 +204,8 @@ private:
     void advance(long steps);
     void record_sample();
     void publish();
+    // The accepted mission: stored, persisted, its new revision and message.
+    CommandResult accept_mission(const Mission& m, std::string message);
 
     RunnerOptions options_;
     // Owned by the simulation thread (the constructor sets them up before it starts).
@@ -181,7 +214,7 @@ private:
     std::unique_ptr<MetricsAccumulator> metrics_;
     Pacer pacer_;
     bool paused_ = true;
-    long step_budget_ = 0;      // single-stepping: steps still to take
+    long step_budget_ = 0;  // single-stepping: steps still to take
     bool step_to_sample_ = false;
     double measured_rtf_ = 0;
     std::chrono::steady_clock::time_point rate_wall_{};
@@ -189,7 +222,7 @@ private:
     std::chrono::steady_clock::time_point last_metrics_{};
     std::shared_ptr<const RunMetrics> metrics_snapshot_;
 
-    mutable std::mutex mission_mutex_;   // guards mission_ and revision_ for readers
+    mutable std::mutex mission_mutex_;  // guards mission_ and revision_ for readers
     Mission mission_;
     std::uint64_t revision_ = 1;
 
@@ -205,7 +238,7 @@ private:
 
     mutable std::mutex history_mutex_;
     std::deque<HistoryRow> history_;
-    std::vector<std::string> history_names_;   // follower names the columns were laid out for
+    std::vector<std::string> history_names_;  // follower names the columns were laid out for
     std::deque<TriggerEvent> events_;
     std::uint64_t event_seq_ = 0;
 

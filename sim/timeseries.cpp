@@ -1,38 +1,47 @@
 #include "sim/timeseries.hpp"
 
-#include <array>
 #include <cmath>
 #include <cstdio>
+
+#include "sim/sample_series.hpp"
 
 namespace shoal {
 
 namespace {
-constexpr std::array<const char*, 5> kAxes = {"x", "y", "z", "theta", "psi"};
-// Per follower, in this order; each block has the five components.
-constexpr std::array<const char*, 11> kBlocks = {"eta", "v",     "p_hat", "v_hat", "d", "d_hat",
-                                                  "U",   "U_event", "e1",    "e2",    "s"};
 
 void put(std::ostream& out, double x) {
-    char buf[32];
     if (std::isnan(x)) {
         out << ",nan";
         return;
     }
+    char buf[32];
     std::snprintf(buf, sizeof buf, ",%.9g", x);
     out << buf;
 }
+
+bool in_csv(const SampleSeries& s, SeriesScope scope) {
+    return s.csv != nullptr && s.scope == scope;
+}
+
 }  // namespace
 
+// The leader's series first, then one block of every follower series per follower.
 void write_timeseries_header(std::ostream& out, const Model& m) {
     out << "t";
-    for (const char* q : {"p0", "v0"}) {
-        for (const char* a : kAxes) out << ',' << q << '_' << a;
+    for (const SampleSeries& s : sample_series()) {
+        if (!in_csv(s, SeriesScope::leader)) continue;
+        for (int k = 0; k < s.width; ++k) out << ',' << s.csv << '_' << kAxisNames[k];
     }
     for (const auto& f : m.mission.vehicles.followers) {
-        for (const char* b : kBlocks) {
-            for (const char* a : kAxes) out << ',' << f.name << '_' << b << '_' << a;
+        for (const SampleSeries& s : sample_series()) {
+            if (!in_csv(s, SeriesScope::follower)) continue;
+            if (s.width == 1) {
+                out << ',' << f.name << '_' << s.csv;
+                continue;
+            }
+            for (int k = 0; k < s.width; ++k)
+                out << ',' << f.name << '_' << s.csv << '_' << kAxisNames[k];
         }
-        out << ',' << f.name << "_event";
     }
     out << '\n';
 }
@@ -41,15 +50,19 @@ void write_timeseries_row(std::ostream& out, const SampleRecord& r) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", r.t);
     out << buf;
-    for (int k = 0; k < 5; ++k) put(out, r.leader.p(k));
-    for (int k = 0; k < 5; ++k) put(out, r.leader.v(k));
-    const std::array<const Mat5X*, 11> blocks = {&r.eta,    &r.v,       &r.p_hat, &r.v_hat, &r.d_true, &r.d_hat,
-                                                 &r.U_held, &r.U_event, &r.e1,    &r.e2,    &r.s};
+    const SeriesFrame frame = sample_frame(r, nullptr);
+    double values[5];
+    for (const SampleSeries& s : sample_series()) {
+        if (!in_csv(s, SeriesScope::leader)) continue;
+        s.read(frame, 0, values);
+        for (int k = 0; k < s.width; ++k) put(out, values[k]);
+    }
     for (Eigen::Index i = 0; i < r.eta.cols(); ++i) {
-        for (const Mat5X* b : blocks) {
-            for (int k = 0; k < 5; ++k) put(out, (*b)(k, i));
+        for (const SampleSeries& s : sample_series()) {
+            if (!in_csv(s, SeriesScope::follower)) continue;
+            s.read(frame, i, values);
+            for (int k = 0; k < s.width; ++k) put(out, values[k]);
         }
-        out << ',' << int(r.event[i]);
     }
     out << '\n';
 }

@@ -3,6 +3,7 @@
 // event stream pumped by hand, and the OpenAPI document checked against the route table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "sim/mission_json.hpp"
+#include "sim/number_text.hpp"
 #include "sim/runner.hpp"
 #include "web/api.hpp"
 
@@ -197,24 +199,107 @@ TEST_F(ApiTest, InvalidMissionIs422WithItsPath) {
     EXPECT_EQ(runner_.revision(), 2u);
 }
 
-TEST(ApiToken, MutatingRequestsNeedTheBearerToken) {
+// Issue 12 item 6: with a token every /api/v1 route needs it, reads included (a network peer
+// must not see the mission); the page and the API's description stay public.
+TEST(ApiToken, EveryApiRouteNeedsTheBearerTokenButThePageAndOpenApi) {
     Runner runner(paper(), RunnerOptions{});
-    Api api(runner, ApiOptions{"s3cret"});
+    ApiOptions options;
+    options.token = "s3cret";
+    Api api(runner, options);
     const std::string patch = R"({"trigger": {"kappa5": 0.25}})";
     ApiRequest r = request("PATCH", "/api/v1/gains", patch);
     const ApiResponse missing = api.handle(r);
     expect_error(missing, 401, "unauthorized", "Authorization");
     EXPECT_EQ(missing.headers.at("WWW-Authenticate"), "Bearer");
+    EXPECT_FALSE(missing.headers.contains("X-Revision")) << "not even the revision leaks";
     r.headers["Authorization"] = "Bearer s3cre";
     expect_error(api.handle(r), 401, "unauthorized", "Authorization");
     r.headers["Authorization"] = "Basic s3cret";
     expect_error(api.handle(r), 401, "unauthorized", "Authorization");
     r.headers["Authorization"] = "Bearer s3cret";
     EXPECT_EQ(api.handle(r).status, 200);
-    // Reads need no token.
-    EXPECT_EQ(api.handle(request("GET", "/api/v1/state")).status, 200);
+
+    for (const RouteInfo& route : Api::routes()) {
+        std::string path = route.pattern;
+        for (const auto& [from, to] : {std::pair<std::string, std::string>{"{to}", "1"},
+                                       {"{from}", "0"},
+                                       {"{name}", "AUV1"}}) {
+            if (const auto at = path.find(from); at != std::string::npos)
+                path.replace(at, from.size(), to);
+        }
+        const ApiResponse anonymous = api.handle(request(route.method, path));
+        if (route.access == Access::open) {
+            EXPECT_EQ(anonymous.status, 200) << route.method << " " << path;
+            EXPECT_TRUE(route.pattern == "/" || route.pattern == "/console" ||
+                        route.pattern == "/api/v1/openapi.json")
+                << route.pattern << " is open";
+        } else {
+            expect_error(anonymous, 401, "unauthorized", "Authorization");
+            EXPECT_TRUE(route.pattern.starts_with(kApiPrefix)) << route.pattern;
+        }
+    }
+    ApiRequest state = request("GET", "/api/v1/state");
+    expect_error(api.handle(state), 401, "unauthorized", "Authorization");
+    state.headers["authorization"] = "bearer s3cret";  // header and scheme case-insensitive
+    EXPECT_EQ(api.handle(state).status, 200);
+}
+
+// Issue 12 item 5: DNS rebinding shows as a foreign Host; a cross-site page as a foreign Origin.
+TEST(ApiHosts, OnlyLoopbackListenedAndAllowedHostsAreAnswered) {
+    Runner runner(paper(), RunnerOptions{});
+    ApiOptions options;
+    options.allowed_hosts = {"shoal.lab", "10.1.2.3"};
+    Api api(runner, options);
+    ApiRequest r = request("GET", "/api/v1/state");
+    for (const char* host :
+         {"127.0.0.1:8080", "localhost", "LOCALHOST:1", "[::1]:8080", "127.7.7.7", "shoal.lab:8080",
+          "Shoal.Lab", "10.1.2.3:80", "app.localhost:3000"}) {
+        r.headers["Host"] = host;
+        EXPECT_EQ(api.handle(r).status, 200) << host;
+    }
+    for (const char* host : {"evil.example:8080", "127.0.0.1.evil.example", "shoal.lab.evil",
+                             "[::2]:8080", "", "[::1", "0.0.0.0:8080"}) {
+        r.headers["Host"] = host;
+        const ApiResponse refused = api.handle(r);
+        expect_error(refused, 403, "forbidden_host", "Host");
+    }
+    // The page too: a rebinding page must not even read it.
+    ApiRequest page = request("GET", "/");
+    page.headers["Host"] = "evil.example";
+    expect_error(api.handle(page), 403, "forbidden_host", "Host");
+}
+
+TEST(ApiHosts, MutatingRequestsFromAnotherOriginAreRefused) {
+    Runner runner(paper(), RunnerOptions{});
+    ApiOptions options;
+    options.allowed_hosts = {"console.lab"};
+    Api api(runner, options);
+    const std::uint64_t revision = runner.revision();
+    ApiRequest edit = request("PATCH", "/api/v1/gains", R"({"trigger": {"kappa5": 0.25}})");
+    edit.headers["Host"] = "127.0.0.1:8080";
+    for (const char* origin : {"http://evil.example", "null", "http://127.0.0.1:9999",
+                               "http://localhost:8080", "garbage"}) {
+        edit.headers["Origin"] = origin;
+        expect_error(api.handle(edit), 403, "forbidden_origin", "Origin");
+    }
+    EXPECT_EQ(runner.revision(), revision) << "a refused request changes nothing";
     ApiRequest control = request("POST", "/api/v1/control", R"({"action": "start"})");
-    expect_error(api.handle(control), 401, "unauthorized", "Authorization");
+    control.headers["Host"] = "localhost:8080";
+    control.headers["Origin"] = "http://evil.example";
+    expect_error(api.handle(control), 403, "forbidden_origin", "Origin");
+    EXPECT_TRUE(runner.snapshot()->paused);
+    // Reads from another origin are not refused here (the browser keeps their answers from the
+    // page, as no CORS header allows it); the same origin and allowed names may change the run.
+    ApiRequest read = request("GET", "/api/v1/state");
+    read.headers["Host"] = "127.0.0.1:8080";
+    read.headers["Origin"] = "http://evil.example";
+    EXPECT_EQ(api.handle(read).status, 200);
+    for (const char* origin : {"http://127.0.0.1:8080", "https://console.lab"}) {
+        edit.headers["Origin"] = origin;
+        EXPECT_EQ(api.handle(edit).status, 200) << origin << ": " << api.handle(edit).body;
+    }
+    edit.headers.erase("Origin");  // curl and scripts send none
+    EXPECT_EQ(api.handle(edit).status, 200);
 }
 
 TEST_F(ApiTest, TopologyLinksAreAddedAndRemoved) {
@@ -399,6 +484,27 @@ TEST_F(ApiTest, ControlActions) {
     expect_error(control({{"action", "start"}, {"rtf", 2}}), 422, "invalid_body", "rtf");
 }
 
+// Issue 12 item 2: (count - 1) * steps_per_sample overflowed, and the run took 8 steps.
+TEST_F(ApiTest, AStepCountThatWouldOverflowIsRefused) {
+    const long before = runner_.snapshot()->step;
+    for (const json& count : {json(9223372036854775807LL), json(9223372036854775807LL / 2),
+                              json(kMaxStepsPerCommand)}) {
+        const ApiResponse r = control({{"action", "step"}, {"count", count}, {"unit", "sample"}});
+        expect_error(r, 422, "invalid_body", "count");
+        EXPECT_NE(body_of(r)["error"]["message"].get<std::string>().find(
+                      std::to_string(kMaxStepsPerCommand)),
+                  std::string::npos)
+            << r.body;
+    }
+    expect_error(control({{"action", "step"}, {"count", 18446744073709551615ULL}}), 422,
+                 "invalid_body", "count");
+    expect_error(control({{"action", "step"}, {"count", kMaxStepsPerCommand + 1}}), 422,
+                 "invalid_body", "count");
+    EXPECT_EQ(runner_.snapshot()->step, before) << "a refused step takes none";
+    EXPECT_EQ(control({{"action", "step"}, {"count", 3}, {"unit", "sample"}}).status, 200);
+    EXPECT_GT(runner_.snapshot()->step, before);
+}
+
 // The data lines of the events of `type` in an SSE text, parsed.
 std::vector<json> events_of(const std::string& text, const std::string& type) {
     std::vector<json> out;
@@ -464,6 +570,99 @@ TEST_F(ApiTest, EventStreamSendsStateAtTheRateAndEveryTrigger) {
     expect_error(api_.handle(r), 400, "bad_query", "rate");
 }
 
+// A fleet of n built from the paper mission (until the shipped missions/scale/ fleets land):
+// every follower hears the leader, slots on a 10 m grid. The one place that writes a topology.
+Mission fleet(int n) {
+    Mission m = paper();
+    const FollowerSpec model = m.vehicles.followers.front();
+    m.vehicles.followers.clear();
+    for (int i = 0; i < n; ++i) {
+        FollowerSpec f = model;
+        f.name = "AUV" + std::to_string(i + 1);
+        f.offset = {10.0 * (i % 10), 10.0 * (i / 10), 0, 0, 0};
+        f.eta[0] += f.offset[0];
+        f.eta[1] += f.offset[1];
+        m.vehicles.followers.push_back(f);
+    }
+    m.topology.adjacency.assign(static_cast<std::size_t>(n),
+                                std::vector<double>(static_cast<std::size_t>(n), 0.0));
+    m.topology.leader.assign(static_cast<std::size_t>(n), 1.0);
+    m.channel.links.clear();
+    return m;
+}
+
+// Issue 10: vehicle and field selections on /state, /history and /events; the fleet summary.
+TEST(ApiFleet, StateHistoryAndEventsTakeVehicleAndFieldSelections) {
+    Runner runner(fleet(60), RunnerOptions{});
+    Api api(runner);
+    ASSERT_TRUE(runner.run_command(command::Step{true, 3}).ok());
+    ApiRequest r = request("GET", "/api/v1/state");
+    r.query["vehicles"] = "2-4,AUV10,3";
+    r.query["fields"] = "eta,events";
+    const ApiResponse state = api.handle(r);
+    ASSERT_EQ(state.status, 200) << state.body;
+    const json body = body_of(state);
+    ASSERT_EQ(body.at("vehicles").size(), 4u);
+    EXPECT_EQ(body["vehicles"][0]["index"], 2);
+    EXPECT_EQ(body["vehicles"][3]["name"], "AUV10");
+    EXPECT_EQ(body["vehicles"][0].size(), 4u)
+        << body["vehicles"][0].dump() << ": index, name, eta, events";
+    EXPECT_TRUE(body["vehicles"][0].contains("eta"));
+    EXPECT_EQ(body["followers"], 60);
+    const json& fleet_summary = body.at("fleet");
+    EXPECT_EQ(fleet_summary["followers"], 60);
+    EXPECT_EQ(fleet_summary["formation_error"]["count"], 60);
+    EXPECT_LE(fleet_summary["formation_error"]["min"].get<double>(),
+              fleet_summary["formation_error"]["median"].get<double>());
+    EXPECT_LE(fleet_summary["formation_error"]["p95"].get<double>(),
+              fleet_summary["formation_error"]["max"].get<double>());
+    ASSERT_EQ(fleet_summary["worst"].size(), 5u);
+    EXPECT_DOUBLE_EQ(fleet_summary["worst"][0]["formation_error"].get<double>(),
+                     fleet_summary["formation_error"]["max"].get<double>());
+
+    for (const char* bad : {"0-3", "AUV61", "5-2", "1-61", "2,,3", "x-y", "-"}) {
+        r.query["vehicles"] = bad;
+        expect_error(api.handle(r), 400, "bad_query", "vehicles");
+    }
+    r.query["vehicles"] = "1";
+    r.query["fields"] = "eta,speed";
+    expect_error(api.handle(r), 400, "bad_query", "fields");
+
+    ApiRequest h = request("GET", "/api/v1/history");
+    h.query["series"] = "eta,leader";
+    h.query["vehicles"] = "3,1";
+    const json history = body_of(api.handle(h));
+    const std::vector<std::string> columns = history.at("columns");
+    ASSERT_EQ(columns.size(), 1u + 10u + 5u);
+    EXPECT_EQ(columns[1], "AUV3_x");
+    EXPECT_EQ(columns[6], "AUV1_x");
+    EXPECT_EQ(columns[11], "leader_x");
+    const json full = body_of(api.handle(request("GET", "/api/v1/history")));
+    ASSERT_GE(history.at("rows").size(), 2u);
+    ASSERT_EQ(history.at("rows").size(), full.at("rows").size());
+    EXPECT_EQ(history["rows"][0].size(), columns.size());
+    const std::vector<std::string> all_columns = full.at("columns");
+    const auto at = static_cast<std::size_t>(
+        std::find(all_columns.begin(), all_columns.end(), "AUV3_y") - all_columns.begin());
+    ASSERT_LT(at, all_columns.size());
+    EXPECT_EQ(history["rows"][1][2], full["rows"][1][at]) << "the selection reads the same values";
+    h.query["vehicles"] = "AUV0";
+    expect_error(api.handle(h), 400, "bad_query", "vehicles");
+
+    // A big fleet's event stream: the summary, and only the vehicles asked for.
+    std::atomic<bool> stop{false};
+    const ApiResponse events = api.handle(request("GET", "/api/v1/events"));
+    ASSERT_NE(events.stream, nullptr);
+    const json summary_only = events_of(events.stream->next(stop), "state").at(0);
+    EXPECT_TRUE(summary_only.at("vehicles").empty());
+    EXPECT_EQ(summary_only.at("fleet").at("followers"), 60);
+    ApiRequest selected = request("GET", "/api/v1/events");
+    selected.query["vehicles"] = "1-8";
+    const ApiResponse some = api.handle(selected);
+    ASSERT_NE(some.stream, nullptr);
+    EXPECT_EQ(events_of(some.stream->next(stop), "state").at(0).at("vehicles").size(), 8u);
+}
+
 TEST(ApiRoutes, EveryRouteIsInTheOpenApiDocument) {
     const json doc = openapi_document();
     EXPECT_EQ(doc.at("openapi").get<std::string>().substr(0, 2), "3.");
@@ -475,7 +674,9 @@ TEST(ApiRoutes, EveryRouteIsInTheOpenApiDocument) {
         std::string method = r.method;
         for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
         EXPECT_TRUE(paths[r.pattern].contains(method)) << r.method << " " << r.pattern;
-        EXPECT_TRUE(r.pattern == "/" || r.pattern == "/console" || r.pattern.starts_with(kApiPrefix)) << r.pattern;
+        EXPECT_TRUE(r.pattern == "/" || r.pattern == "/console" ||
+                    r.pattern.starts_with(kApiPrefix))
+            << r.pattern;
     }
     // ...and the document describes nothing that is not served.
     for (const auto& item : paths.items()) EXPECT_TRUE(served.contains(item.key())) << item.key();
@@ -502,9 +703,47 @@ TEST(ApiRoutes, EveryHistorySeriesIsDocumented) {
     }
     const auto& names = Runner::series_names();
     for (const std::string& name : names) {
-        EXPECT_NE(history.find("`" + name + "`"), std::string::npos) << name << " is not in docs/api.md";
+        EXPECT_NE(history.find("`" + name + "`"), std::string::npos)
+            << name << " is not in docs/api.md";
     }
-    EXPECT_EQ(described, std::set<std::string>(names.begin(), names.end())) << "the OpenAPI series text";
+    EXPECT_EQ(described, std::set<std::string>(names.begin(), names.end()))
+        << "the OpenAPI series text";
+}
+
+// docs/security.md quotes every limit with the value of its constant.
+TEST(ApiLimits, SecurityPageQuotesEveryLimit) {
+    std::ifstream in(std::string(SHOAL_SOURCE_DIR) + "/docs/security.md");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string doc = text.str();
+    namespace l = limits;
+    const auto seconds = [](auto d) { return std::to_string(d.count()) + " s"; };
+    const std::vector<std::pair<std::string, std::string>> quoted = {
+        {"kMaxBodyBytes", std::to_string(l::kMaxBodyBytes) + " bytes"},
+        {"kMaxHeadBytes", std::to_string(l::kMaxHeadBytes) + " bytes"},
+        {"kMaxConnections", std::to_string(l::kMaxConnections) + " connections"},
+        {"kMaxBufferedBytes", std::to_string(l::kMaxBufferedBytes) + " bytes"},
+        {"kHeadTimeout", seconds(l::kHeadTimeout)},
+        {"kBodyTimeout", seconds(l::kBodyTimeout)},
+        {"kIdleTimeout", seconds(l::kIdleTimeout)},
+        {"kWriteTimeout", seconds(l::kWriteTimeout)},
+        {"kCommandTimeout", seconds(l::kCommandTimeout)},
+        {"kEditAttempts", std::to_string(l::kEditAttempts) + " "},
+        {"kMinEventRate`, `kMaxEventRate",
+         format_number(l::kMinEventRate) + " to " + format_number(l::kMaxEventRate)},
+        {"kWorkersKeptFromStreams", std::to_string(l::kWorkersKeptFromStreams) + " workers"},
+        {"kMaxFrameWait", std::to_string(l::kMaxFrameWait.count()) + " ms"},
+        {"kMaxViewerIdBytes", std::to_string(l::kMaxViewerIdBytes) + " bytes"},
+        {"kMaxSelectionItems", std::to_string(l::kMaxSelectionItems) + " items"},
+        {"kMaxAllowedHosts", std::to_string(l::kMaxAllowedHosts) + " "},
+        {"kMaxStepsPerCommand", std::to_string(kMaxStepsPerCommand) + " "},
+        {"kMaxHistoryBytes", std::to_string(kMaxHistoryBytes) + " bytes"},
+        {"kMaxEventsKept", std::to_string(kMaxEventsKept) + " "},
+    };
+    for (const auto& [name, value] : quoted) {
+        EXPECT_NE(doc.find("| `" + name + "` | " + value), std::string::npos)
+            << "docs/security.md should have the row | `" << name << "` | " << value << "...";
+    }
 }
 
 TEST_F(ApiTest, OpenApiAndIndexAreServed) {

@@ -56,7 +56,7 @@ std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
     auto r = std::make_unique<Runner>(m, o);
     const long steps = std::lround(seconds / m.time.step);
     if (steps > 0) {
-        EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok);
+        EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok());
     }
     return r;
 }
@@ -333,10 +333,10 @@ TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
     for (const auto& row : rows) events += static_cast<long>(row.values[25 + 2]);
     EXPECT_EQ(static_cast<long>(cache.event_times(2).size()), events);
 
-    ASSERT_TRUE(runner->run_command(command::Step{false, 100}).ok);
+    ASSERT_TRUE(runner->run_command(command::Step{false, 100}).ok());
     cache.update(*runner, *runner->snapshot(), false);
     EXPECT_EQ(cache.size(), rows.size() + 2) << "one more second: two more samples, appended";
-    ASSERT_TRUE(runner->run_command(command::Reset{}).ok);
+    ASSERT_TRUE(runner->run_command(command::Reset{}).ok());
     cache.update(*runner, *runner->snapshot(), false);
     EXPECT_EQ(cache.size(), 0u) << "after a reset the cache starts over";
 }
@@ -369,7 +369,7 @@ TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
 
     Mission edited = runner->mission();
     edited.vehicles.followers[0].offset[0] += 30.0;
-    ASSERT_TRUE(runner->run_command(command::EditMission{edited, std::nullopt}).ok);
+    ASSERT_TRUE(runner->run_command(command::EditMission{edited, std::nullopt}).ok());
     render_offscreen(console, 800, 600);
     const double metre = pixels_per_metre();
     EXPECT_GT(distance("formation.slot[0]", "formation.vehicle[0]"), 20.0 * metre) << "the edit moved AUV1's slot";
@@ -389,16 +389,16 @@ TEST(ConsoleCommands, RunnerCommandsForwardAndReport) {
     }
     ASSERT_EQ(outcomes.size(), 2u);
     EXPECT_EQ(outcomes[0].what, "speed");
-    EXPECT_FALSE(outcomes[0].result.ok);
+    EXPECT_FALSE(outcomes[0].result.ok());
     EXPECT_EQ(outcomes[1].what, "step");
-    EXPECT_TRUE(outcomes[1].result.ok);
+    EXPECT_TRUE(outcomes[1].result.ok());
     EXPECT_NEAR(runner->snapshot()->t, 1.0, 1e-9);
 
     const std::string path = (std::filesystem::temp_directory_path() / "shoal-console-save.json").string();
     commands.save_mission(runner->mission(), path);
     outcomes = commands.take_outcomes();
     ASSERT_EQ(outcomes.size(), 1u);
-    EXPECT_TRUE(outcomes[0].result.ok) << outcomes[0].result.message;
+    EXPECT_TRUE(outcomes[0].result.ok()) << outcomes[0].result.message;
     EXPECT_EQ(mission_to_json(load_mission_file(path)), mission_to_json(runner->mission()));
     std::filesystem::remove(path);
 }

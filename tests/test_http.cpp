@@ -157,9 +157,9 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
          }},
     };
     // EventsStreamStatesAndParse; the console's routes against a console: test_web_console.cpp.
-    std::vector<std::string> covered{"GET /api/v1/events",           "GET /console",
-                                     "GET /api/v1/console",          "GET /api/v1/console/frame",
-                                     "POST /api/v1/console/input",   "GET /api/v1/console/widgets"};
+    std::vector<std::string> covered{"GET /api/v1/events",         "GET /console",
+                                     "GET /api/v1/console",        "GET /api/v1/console/frame",
+                                     "POST /api/v1/console/input", "GET /api/v1/console/widgets"};
     for (const auto& [name, call] : calls) {
         SCOPED_TRACE(name);
         covered.push_back(name);
@@ -336,10 +336,86 @@ TEST_F(HttpTest, PutWithoutContentLengthHasAnEmptyBody) {
     // What `curl -X PUT URL` sends: RFC 9112 reads it as an empty body, not a malformed request.
     const std::string reply = raw_exchange(
         server_.bound_port(),
-        "PUT /api/v1/topology/links/3/0 HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+        "PUT /api/v1/topology/links/3/0 HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
     EXPECT_EQ(reply.substr(0, 15), "HTTP/1.1 200 OK") << reply;
     EXPECT_EQ(runner_.revision(), 2u);
     EXPECT_EQ(runner_.mission().topology.leader[2], 1.0);
+}
+
+// Issue 12 item 5 over real HTTP: a page on evil.example whose name resolves to 127.0.0.1 (DNS
+// rebinding) sends Host: evil.example; a cross-site page sends its Origin.
+TEST_F(HttpTest, ForeignHostAndCrossSiteChangesAre403) {
+    const std::string rebound = raw_exchange(
+        server_.bound_port(),
+        "GET /api/v1/mission HTTP/1.1\r\nHost: evil.example:8080\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(rebound.substr(0, 12), "HTTP/1.1 403") << rebound;
+    EXPECT_NE(rebound.find("\"forbidden_host\""), std::string::npos) << rebound;
+    EXPECT_EQ(rebound.find("\"vehicles\""), std::string::npos) << "the mission leaked";
+    const json refused =
+        expect_json(client_.Post("/api/v1/control", {{"Origin", "http://evil.example"}},
+                                 R"({"action": "start"})", "application/json"),
+                    403, "a cross-site control");
+    EXPECT_EQ(refused["error"]["type"], "forbidden_origin");
+    EXPECT_TRUE(runner_.snapshot()->paused);
+    const std::string own = "http://127.0.0.1:" + std::to_string(server_.bound_port());
+    expect_json(client_.Post("/api/v1/control", {{"Origin", own}}, R"({"action": "pause"})",
+                             "application/json"),
+                200, "the server's own page");
+}
+
+// Issue 12 item 6 over real HTTP: every /api/v1 read needs the token too.
+TEST(HttpSecurity, ATokenGuardsReads) {
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    HttpServer server(runner, loopback("kelp"));
+    httplib::Client c = client_for(server);
+    for (const char* path : {"/api/v1/mission", "/api/v1/state", "/api/v1/metrics",
+                             "/api/v1/history", "/api/v1/bounds", "/api/v1/events"}) {
+        expect_json(c.Get(path), 401, path);
+    }
+    const auto page = c.Get("/");
+    ASSERT_TRUE(page);
+    EXPECT_EQ(page->status, 200);
+    expect_json(c.Get("/api/v1/openapi.json"), 200, "the API's description");
+    expect_json(c.Get("/api/v1/state", {{"Authorization", "Bearer kelp"}}), 200, "with the token");
+}
+
+// Issue 12 item 7: connections that send half a request, or nothing, wait in the gate and hold
+// no worker, so a normal request is answered at once. The limits here are generous (a loaded
+// machine must not fail it); before the gate, each of the 16 workers sat out a 5 s read
+// timeout per slow connection and the answer came after about a minute.
+TEST(HttpSlowClients, TwoHundredSlowOrIdleConnectionsDoNotStarveARequest) {
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    HttpServer server(runner, loopback());
+    std::vector<int> slow;
+    for (int k = 0; k < 200; ++k) {
+        const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in address{};
+        address.sin_family = AF_INET;
+        address.sin_port = htons(static_cast<std::uint16_t>(server.bound_port()));
+        address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+        // Half a request head, half a body, or nothing at all.
+        const std::string part = k % 3 == 0 ? "GET /api/v1/state HTTP/1.1\r\nHost: 127.0"
+                                 : k % 3 == 1
+                                     ? "PUT /api/v1/mission HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                       "Content-Type: application/json\r\n"
+                                       "Content-Length: 1000\r\n\r\n{\"na"
+                                     : "";
+        if (!part.empty()) {
+            ASSERT_EQ(::send(fd, part.data(), part.size(), 0), ssize_t(part.size()));
+        }
+        slow.push_back(fd);
+    }
+    httplib::Client c("127.0.0.1", server.bound_port());
+    c.set_connection_timeout(5, 0);
+    c.set_read_timeout(5, 0);
+    const auto start = Clock::now();
+    const auto r = c.Get("/api/v1/state");
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    ASSERT_TRUE(r) << httplib::to_string(r.error()) << " after " << seconds << " s";
+    EXPECT_EQ(r->status, 200);
+    std::printf("GET /state with 200 slow connections open: answered in %.1f ms\n", seconds * 1e3);
+    for (const int fd : slow) ::close(fd);
 }
 
 TEST(HttpSecurity, NonLoopbackNeedsAToken) {

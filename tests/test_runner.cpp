@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "sim/live_edit.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
 
@@ -17,7 +18,9 @@ using namespace std::chrono_literals;
 
 namespace {
 
-Mission paper() { return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json"); }
+Mission paper() {
+    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
+}
 
 RunnerOptions paused_options() {
     RunnerOptions o;
@@ -27,10 +30,12 @@ RunnerOptions paused_options() {
 
 // Polls snapshots until `done` holds or the timeout passes (the runner works on its own thread).
 template <class Pred>
-std::shared_ptr<const Snapshot> wait_until(const Runner& r, Pred done, std::chrono::milliseconds timeout = 10s) {
+std::shared_ptr<const Snapshot> wait_until(const Runner& r, Pred done,
+                                           std::chrono::milliseconds timeout = 10s) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     auto s = r.snapshot();
-    while (!done(*s) && std::chrono::steady_clock::now() < end) s = r.wait_snapshot(s->sequence, 50ms);
+    while (!done(*s) && std::chrono::steady_clock::now() < end)
+        s = r.wait_snapshot(s->sequence, 50ms);
     return s;
 }
 
@@ -46,7 +51,7 @@ TEST(Pacer, StepsDueFollowTheRealTimeFactor) {
     EXPECT_EQ(p.steps_due(10.3, 0.01, t0 + 100ms, 1000), 0);    // ahead of the clock: wait
     EXPECT_EQ(p.steps_due(10.0, 0.01, t0 + 100s, 1000), 1000);  // capped
     p.set_rtf(0.0, 10.0, t0);
-    EXPECT_EQ(p.steps_due(10.0, 0.01, t0, 77), 77);             // as fast as possible
+    EXPECT_EQ(p.steps_due(10.0, 0.01, t0, 77), 77);  // as fast as possible
 }
 
 TEST(Runner, StartsPausedAndSingleSteps) {
@@ -57,46 +62,46 @@ TEST(Runner, StartsPausedAndSingleSteps) {
     std::this_thread::sleep_for(50ms);
     EXPECT_EQ(r.snapshot()->step, 0) << "a paused runner must not step";
 
-    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok());
     EXPECT_EQ(r.snapshot()->step, 1);
     EXPECT_NEAR(r.snapshot()->t, 0.01, 1e-12);
-    ASSERT_TRUE(r.run_command(command::Step{true, 1}).ok);   // to the next sample: t = 0.5
+    ASSERT_TRUE(r.run_command(command::Step{true, 1}).ok());  // to the next sample: t = 0.5
     EXPECT_EQ(r.snapshot()->step, 50);
-    ASSERT_TRUE(r.run_command(command::Step{true, 2}).ok);   // two more sampling periods
+    ASSERT_TRUE(r.run_command(command::Step{true, 2}).ok());  // two more sampling periods
     EXPECT_EQ(r.snapshot()->step, 150);
-    EXPECT_EQ(r.snapshot()->samples, 3);   // t = 0, 0.5, 1.0 logged (t = 1.5 is the next step's)
-    EXPECT_FALSE(r.run_command(command::Step{false, 0}).ok);
+    EXPECT_EQ(r.snapshot()->samples, 3);  // t = 0, 0.5, 1.0 logged (t = 1.5 is the next step's)
+    EXPECT_FALSE(r.run_command(command::Step{false, 0}).ok());
 }
 
 TEST(Runner, StartPauseResetAndSpeed) {
     Runner r(paper(), paused_options());
-    ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok);   // as fast as possible
-    ASSERT_TRUE(r.run_command(command::Start{}).ok);
+    ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok());  // as fast as possible
+    ASSERT_TRUE(r.run_command(command::Start{}).ok());
     auto s = wait_until(r, [](const Snapshot& x) { return x.t > 20.0; });
     EXPECT_GT(s->t, 20.0);
     EXPECT_FALSE(s->paused);
-    ASSERT_TRUE(r.run_command(command::Pause{}).ok);
+    ASSERT_TRUE(r.run_command(command::Pause{}).ok());
     const double t_paused = r.snapshot()->t;
     std::this_thread::sleep_for(50ms);
     EXPECT_EQ(r.snapshot()->t, t_paused);
     EXPECT_TRUE(r.snapshot()->paused);
 
-    ASSERT_TRUE(r.run_command(command::Reset{}).ok);
+    ASSERT_TRUE(r.run_command(command::Reset{}).ok());
     EXPECT_EQ(r.snapshot()->step, 0);
     EXPECT_TRUE(r.history({}, -1.0).empty());
 
     const CommandResult bad = r.run_command(command::Speed{0.05});
-    EXPECT_FALSE(bad.ok);
-    EXPECT_EQ(bad.status, 422);
+    EXPECT_FALSE(bad.ok());
+    EXPECT_EQ(bad.refusal, RefusalKind::invalid);
     EXPECT_EQ(bad.path, "rtf");
-    EXPECT_TRUE(r.run_command(command::Speed{10.0}).ok);
+    EXPECT_TRUE(r.run_command(command::Speed{10.0}).ok());
     EXPECT_EQ(r.snapshot()->rtf, 10.0);
 }
 
 TEST(Runner, PacedRunKeepsNearItsRealTimeFactor) {
     Runner r(paper(), paused_options());
-    ASSERT_TRUE(r.run_command(command::Speed{20.0}).ok);
-    ASSERT_TRUE(r.run_command(command::Start{}).ok);
+    ASSERT_TRUE(r.run_command(command::Speed{20.0}).ok());
+    ASSERT_TRUE(r.run_command(command::Start{}).ok());
     std::this_thread::sleep_for(300ms);
     const double t = r.snapshot()->t;
     // 0.3 s at 20x is 6 s simulated; a shared machine may lag, but pacing must never run ahead
@@ -107,14 +112,14 @@ TEST(Runner, PacedRunKeepsNearItsRealTimeFactor) {
 
 TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
     Runner r(paper(), paused_options());
-    ASSERT_TRUE(r.run_command(command::Step{true, 4}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{true, 4}).ok());
     const auto before = r.snapshot();
     const std::uint64_t rev = before->revision;
 
     Mission m = r.mission();
     m.vehicles.followers[2].offset = {-30, 0, 0, 0, 0};
     const CommandResult ok = r.run_command(command::EditMission{m, rev});
-    ASSERT_TRUE(ok.ok) << ok.message;
+    ASSERT_TRUE(ok.ok()) << ok.message;
     EXPECT_EQ(ok.revision, rev + 1);
     const auto after = r.snapshot();
     EXPECT_EQ(after->revision, rev + 1);
@@ -125,15 +130,15 @@ TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
 
     // A stale revision is refused (409) and changes nothing.
     const CommandResult stale = r.run_command(command::EditMission{m, rev});
-    EXPECT_FALSE(stale.ok);
-    EXPECT_EQ(stale.status, 409);
+    EXPECT_FALSE(stale.ok());
+    EXPECT_EQ(stale.refusal, RefusalKind::stale);
 
     // An unreachable follower is refused with its name, and nothing changes.
     Mission bad = r.mission();
     bad.topology.leader = {0, 0, 0, 0, 0};
     const CommandResult refused = r.run_command(command::EditMission{bad, std::nullopt});
-    EXPECT_FALSE(refused.ok);
-    EXPECT_EQ(refused.status, 422);
+    EXPECT_FALSE(refused.ok());
+    EXPECT_EQ(refused.refusal, RefusalKind::invalid);
     EXPECT_EQ(refused.path, "topology");
     EXPECT_NE(refused.message.find("AUV1"), std::string::npos) << refused.message;
     EXPECT_EQ(r.revision(), rev + 1);
@@ -150,11 +155,11 @@ TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
 
 TEST(Runner, MergePatchIsValidatedWithItsPath) {
     const Mission base = paper();
-    const Mission m = Runner::apply_merge_patch(base, {{"controller", {{"kappa1", 0.2}}}});
+    const Mission m = apply_merge_patch(base, {{"controller", {{"kappa1", 0.2}}}});
     EXPECT_EQ(m.controller.kappa1, 0.2);
     EXPECT_EQ(m.controller.kappa2, base.controller.kappa2);
     try {
-        Runner::apply_merge_patch(base, {{"controller", {{"kappa1", -1}}}});
+        apply_merge_patch(base, {{"controller", {{"kappa1", -1}}}});
         FAIL() << "a negative gain must be refused";
     } catch (const MissionError& e) {
         EXPECT_EQ(e.path(), "controller.kappa1");
@@ -164,13 +169,13 @@ TEST(Runner, MergePatchIsValidatedWithItsPath) {
 // A live topology edit that keeps every follower reachable keeps the formation converging.
 TEST(Runner, LiveTopologyEditKeepsTheFormationConverging) {
     Runner r(paper(), paused_options());
-    ASSERT_TRUE(r.run_command(command::Step{true, 120}).ok);   // 60 s: converged
+    ASSERT_TRUE(r.run_command(command::Step{true, 120}).ok());  // 60 s: converged
     Mission m = r.mission();
     // Drop the ring link 4-5 both ways and let the leader talk to 3 as well.
     m.topology.adjacency[3][4] = m.topology.adjacency[4][3] = 0;
     m.topology.leader[2] = 1;
-    ASSERT_TRUE(r.run_command(command::EditMission{m, std::nullopt}).ok);
-    ASSERT_TRUE(r.run_command(command::Step{true, 240}).ok);   // 120 s more
+    ASSERT_TRUE(r.run_command(command::EditMission{m, std::nullopt}).ok());
+    ASSERT_TRUE(r.run_command(command::Step{true, 240}).ok());  // 120 s more
     const auto s = r.snapshot();
     EXPECT_EQ(s->status, RunStatus::running);
     for (int i = 0; i < 5; ++i) {
@@ -180,16 +185,16 @@ TEST(Runner, LiveTopologyEditKeepsTheFormationConverging) {
 
 TEST(Runner, DivergenceStopsTheRunnerAndKeepsItUp) {
     Runner r(load_mission_file(SHOAL_SOURCE_DIR "/missions/paper-literal.json"), paused_options());
-    ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok);
-    ASSERT_TRUE(r.run_command(command::Start{}).ok);
+    ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok());
+    ASSERT_TRUE(r.run_command(command::Start{}).ok());
     const auto s = wait_until(r, [](const Snapshot& x) { return x.status != RunStatus::running; });
     EXPECT_EQ(s->status, RunStatus::diverged);
     EXPECT_NE(s->divergence.find("AUV"), std::string::npos);
     EXPECT_LT(s->t, 1.0);
     const CommandResult step = r.run_command(command::Step{false, 1});
-    EXPECT_FALSE(step.ok);
-    EXPECT_EQ(step.status, 409);
-    ASSERT_TRUE(r.run_command(command::Reset{}).ok);   // and it can start over
+    EXPECT_FALSE(step.ok());
+    EXPECT_EQ(step.refusal, RefusalKind::conflict);
+    ASSERT_TRUE(r.run_command(command::Reset{}).ok());  // and it can start over
     EXPECT_EQ(r.snapshot()->status, RunStatus::running);
     EXPECT_EQ(r.snapshot()->t, 0.0);
 }
@@ -198,7 +203,7 @@ TEST(Runner, HistoryAndEventsAreBoundedAndOrdered) {
     RunnerOptions o = paused_options();
     o.history_length = 30;
     Runner r(paper(), o);
-    ASSERT_TRUE(r.run_command(command::Step{true, 100}).ok);   // 100 samples
+    ASSERT_TRUE(r.run_command(command::Step{true, 100}).ok());  // 100 samples
     const auto rows = r.history({"formation_error", "events"}, -1.0);
     ASSERT_EQ(rows.size(), 30u);
     EXPECT_EQ(rows.front().values.size(), 5u * 5u + 5u);
@@ -212,33 +217,35 @@ TEST(Runner, HistoryAndEventsAreBoundedAndOrdered) {
     ASSERT_FALSE(events.empty());
     long total = 0;
     for (long e : r.snapshot()->events) total += e;
-    EXPECT_EQ(static_cast<long>(events.size()), total);   // every trigger event, in order
+    EXPECT_EQ(static_cast<long>(events.size()), total);  // every trigger event, in order
     for (std::size_t k = 1; k < events.size(); ++k) EXPECT_GT(events[k].seq, events[k - 1].seq);
     EXPECT_TRUE(r.events_since(events.back().seq).empty());
 }
 
 TEST(Runner, ReplaceMissionWithARevisionIsRefusedOnceTheMissionMoved) {
     Runner r(paper(), paused_options());
-    ASSERT_TRUE(r.run_command(command::Step{false, 5}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{false, 5}).ok());
     const std::uint64_t rev = r.revision();
     Mission other = paper();
     other.name = "replaced";
 
     const CommandResult stale = r.run_command(command::ReplaceMission{other, rev + 1});
-    EXPECT_FALSE(stale.ok);
-    EXPECT_EQ(stale.status, 409);
+    EXPECT_FALSE(stale.ok());
+    EXPECT_EQ(stale.refusal, RefusalKind::stale);
     EXPECT_EQ(stale.revision, rev);
     EXPECT_EQ(r.revision(), rev) << "a refused replacement changes nothing";
     EXPECT_EQ(r.snapshot()->mission_name, "paper");
     EXPECT_EQ(r.snapshot()->step, 5) << "nor resets the world";
 
     const CommandResult ok = r.run_command(command::ReplaceMission{other, rev});
-    ASSERT_TRUE(ok.ok) << ok.message;
+    ASSERT_TRUE(ok.ok()) << ok.message;
     EXPECT_EQ(ok.revision, rev + 1);
     EXPECT_EQ(r.snapshot()->mission_name, "replaced");
     EXPECT_EQ(r.snapshot()->step, 0);
-    EXPECT_EQ(r.run_command(command::ReplaceMission{paper(), rev}).status, 409) << "the revision it named is gone";
-    EXPECT_TRUE(r.run_command(command::ReplaceMission{paper()}).ok) << "without a revision: whatever it is";
+    EXPECT_EQ(r.run_command(command::ReplaceMission{paper(), rev}).refusal, RefusalKind::stale)
+        << "the revision it named is gone";
+    EXPECT_TRUE(r.run_command(command::ReplaceMission{paper()}).ok())
+        << "without a revision: whatever it is";
 }
 
 TEST(Runner, RealTimeFactorOutOfRangeIsRefusedAtConstruction) {
@@ -261,24 +268,27 @@ TEST(Runner, RealTimeFactorOutOfRangeIsRefusedAtConstruction) {
     }
     // The Speed command takes exactly the same range.
     Runner r(paper(), paused_options());
-    EXPECT_TRUE(r.run_command(command::Speed{kMaxRealTimeFactor}).ok);
-    EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMaxRealTimeFactor, 2e3)}).status, 422);
-    EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMinRealTimeFactor, 0.0)}).status, 422);
+    EXPECT_TRUE(r.run_command(command::Speed{kMaxRealTimeFactor}).ok());
+    EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMaxRealTimeFactor, 2e3)}).refusal,
+              RefusalKind::invalid);
+    EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMinRealTimeFactor, 0.0)}).refusal,
+              RefusalKind::invalid);
 }
 
 TEST(Runner, NewestEventSeqIsTheLastEventsAndSurvivesAReset) {
     Runner r(paper(), paused_options());
     EXPECT_EQ(r.newest_event_seq(), 0u) << "no event before the first step";
-    ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok());
     const auto events = r.events_since(0);
     ASSERT_FALSE(events.empty());
     EXPECT_EQ(r.newest_event_seq(), events.back().seq);
 
     const std::uint64_t before_reset = r.newest_event_seq();
-    ASSERT_TRUE(r.run_command(command::Reset{}).ok);
+    ASSERT_TRUE(r.run_command(command::Reset{}).ok());
     EXPECT_TRUE(r.events_since(0).empty());
-    EXPECT_EQ(r.newest_event_seq(), before_reset) << "seq keeps growing: a stream never sees one twice";
-    ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok);
+    EXPECT_EQ(r.newest_event_seq(), before_reset)
+        << "seq keeps growing: a stream never sees one twice";
+    ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok());
     const auto fresh = r.events_since(before_reset);
     ASSERT_FALSE(fresh.empty());
     EXPECT_EQ(fresh.front().seq, before_reset + 1);
@@ -287,9 +297,10 @@ TEST(Runner, NewestEventSeqIsTheLastEventsAndSurvivesAReset) {
 
 TEST(Runner, EtaSeriesIsTheTruePoseAndDoesNotMoveWithAnOffsetEdit) {
     Runner r(paper(), paused_options());
-    ASSERT_TRUE(r.run_command(command::Step{true, 4}).ok);   // t = 2.0: the sample at 2.0 is the next step's
+    ASSERT_TRUE(r.run_command(command::Step{true, 4})
+                    .ok());  // t = 2.0: the sample at 2.0 is the next step's
     const auto at_two = r.snapshot();
-    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok);
+    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok());
 
     const std::vector<std::string> cols = r.columns("eta");
     ASSERT_EQ(cols.size(), 25u);
@@ -303,25 +314,30 @@ TEST(Runner, EtaSeriesIsTheTruePoseAndDoesNotMoveWithAnOffsetEdit) {
     for (const auto& row : rows) {
         for (int i = 0; i < 5; ++i) {
             for (int k = 0; k < 5; ++k) {
-                const double eta = row.values[5 * i + k], error = row.values[25 + 5 * i + k], leader = row.values[50 + k];
-                EXPECT_NEAR(eta, error + m.vehicles.followers[i].offset[k] + leader, 1e-9) << "t " << row.t;
+                const double eta = row.values[5 * i + k], error = row.values[25 + 5 * i + k],
+                             leader = row.values[50 + k];
+                EXPECT_NEAR(eta, error + m.vehicles.followers[i].offset[k] + leader, 1e-9)
+                    << "t " << row.t;
             }
         }
     }
     for (int i = 0; i < 5; ++i) {
-        for (int k = 0; k < 5; ++k) EXPECT_EQ(rows.back().values[5 * i + k], at_two->eta(k, i)) << i << " " << k;
+        for (int k = 0; k < 5; ++k)
+            EXPECT_EQ(rows.back().values[5 * i + k], at_two->eta(k, i)) << i << " " << k;
     }
 
     // An offset edit moves the formation error of the samples to come, never the poses kept.
     Mission edited = m;
     edited.vehicles.followers[0].offset[0] += 20.0;
-    ASSERT_TRUE(r.run_command(command::EditMission{edited, std::nullopt}).ok);
-    ASSERT_TRUE(r.run_command(command::Step{true, 1}).ok);   // to t = 2.5, and its sample
-    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok);
+    ASSERT_TRUE(r.run_command(command::EditMission{edited, std::nullopt}).ok());
+    ASSERT_TRUE(r.run_command(command::Step{true, 1}).ok());  // to t = 2.5, and its sample
+    ASSERT_TRUE(r.run_command(command::Step{false, 1}).ok());
     const auto later = r.history({"eta"}, -1.0);
     ASSERT_EQ(later.size(), 6u);
     for (std::size_t k = 0; k < rows.size(); ++k) {
-        EXPECT_EQ(std::vector<double>(rows[k].values.begin(), rows[k].values.begin() + 25), later[k].values);
+        EXPECT_EQ(std::vector<double>(rows[k].values.begin(), rows[k].values.begin() + 25),
+                  later[k].values);
     }
-    EXPECT_NEAR(later.back().values[0], later[4].values[0], 2.0) << "AUV1 does not jump 20 m in half a second";
+    EXPECT_NEAR(later.back().values[0], later[4].values[0], 2.0)
+        << "AUV1 does not jump 20 m in half a second";
 }

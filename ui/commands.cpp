@@ -20,11 +20,11 @@ void RunnerCommands::submit(Command command) {
 }
 
 void RunnerCommands::save_mission(const Mission& mission, const std::string& path) {
-    CommandResult result{true, 200, "", "saved " + path, runner_.revision()};
+    CommandResult result{RefusalKind::none, "", "saved " + path, runner_.revision()};
     try {
         save_mission_file(mission, path);
     } catch (const std::exception& e) {
-        result = CommandResult{false, 500, "", e.what(), runner_.revision()};
+        result = CommandResult{RefusalKind::failed, "", e.what(), runner_.revision()};
     }
     done_.push_back({"save " + path, std::move(result)});
 }

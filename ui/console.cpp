@@ -155,11 +155,11 @@ void Console::refresh() {
     snapshot_ = runner_.snapshot();
     bool refused = false;
     for (Outcome& o : commands_.take_outcomes()) {
-        refused = refused || !o.result.ok;
-        std::string text = o.what + (o.result.ok ? ": " : " refused: ");
+        refused = refused || !o.result.ok();
+        std::string text = o.what + (o.result.ok() ? ": " : " refused: ");
         if (!o.result.path.empty()) text += o.result.path + ": ";
         text += o.result.message.empty() ? "done" : o.result.message;
-        state_.messages.push_back({std::move(text), o.result.ok});
+        state_.messages.push_back({std::move(text), o.result.ok()});
     }
     if (state_.messages.size() > kMaxMessages) {
         state_.messages.erase(state_.messages.begin(),

@@ -1,81 +1,48 @@
 // The HTTP API without the HTTP (llama.cpp's server layout): requests and responses as plain
-// data, one flat route table, one error wrapper. Handlers turn requests into Runner commands and
-// snapshots into JSON; they know no sockets, so tests call Api::handle directly and
-// web/server.* only carries bytes.
+// data (web/http_message.hpp), one flat route table, one error wrapper. Handlers, one file per
+// resource (web/api_mission.cpp, web/api_run.cpp, web/api_console.cpp), turn requests into
+// Runner commands and snapshots into JSON; they know no sockets, so tests and the fuzzer call
+// Api::handle directly and web/server.* only carries bytes.
 #pragma once
 
-#include <atomic>
-#include <chrono>
-#include <cstddef>
-#include <cstdint>
-#include <map>
-#include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "sim/runner.hpp"
 #include "web/console_service.hpp"
+#include "web/event_stream.hpp"
+#include "web/http_message.hpp"
+#include "web/limits.hpp"
+#include "web/state_json.hpp"
 
 namespace shoal {
 
 inline constexpr const char* kApiPrefix = "/api/v1";
-inline constexpr std::size_t kMaxBodyBytes = std::size_t{1} << 20;  // 1 MiB; larger is 413
-
-// Header names are matched case-insensitively (HTTP semantics), whatever their spelling here.
-struct ApiRequest {
-    std::string method, path;  // path without the query string, percent-decoded
-    std::map<std::string, std::string> query, headers;
-    std::string body;
-};
-
-class EventStream;
-
-struct ApiResponse {
-    int status = 200;
-    std::string content_type = "application/json";
-    std::string body;
-    std::map<std::string, std::string> headers;
-    // Set for GET /events only: the body is this stream, which the transport pumps until the
-    // client leaves or the server stops.
-    std::shared_ptr<EventStream> stream;
-};
+inline constexpr std::size_t kMaxBodyBytes = limits::kMaxBodyBytes;
 
 struct ApiOptions {
-    std::string token;  // non-empty: every mutating request needs "Authorization: Bearer <token>"
-    // The web console behind / and /api/v1/console/*; null: those routes answer 503. Its routes
-    // need the token for reads too: a frame shows everything the API would.
+    // Non-empty: every route of the table declared Access::token (all of /api/v1 but
+    // openapi.json) needs "Authorization: Bearer <token>".
+    std::string token;
+    // The web console behind / and /api/v1/console/*; null: those routes answer 503.
     ConsoleService* console = nullptr;
+    // Host names accepted besides loopback ones (localhost, 127.0.0.0/8, ::1): the --listen
+    // address and each --allow-host. "*" accepts any Host (no DNS-rebinding defence).
+    std::vector<std::string> allowed_hosts;
 };
+
+// Who may call a route when the server has a token.
+enum class Access { open, token };
 
 struct RouteInfo {
     std::string method, pattern;  // pattern segments "{name}" match one path segment
+    Access access;
 };
 
-// The error body every failure carries: {"error": {"code", "type", "message", "path"}}; `code`
-// is the HTTP status (as llama.cpp's server does), `type` names the failure for scripts, `path`
-// is the JSON path of the offending field or parameter (null when there is none).
-ApiResponse error_response(int status, const std::string& type, const std::string& message,
-                           const std::string& path = "");
-
-// The /state document of one snapshot (also the `state` event of the stream).
-nlohmann::json state_json(const Snapshot& s);
-
-// Server-Sent Events for GET /events: a `state` event every 1/rate seconds and, before it, one
-// `trigger` event (with `id: seq`, so a reconnecting client can send Last-Event-ID) for every
-// trigger event since the previous call.
-class EventStream {
-  public:
-    EventStream(const Runner& runner, double rate_hz, std::uint64_t after_seq);
-    // Waits until the next state is due and returns the text to send; empty once `stop` is set.
-    std::string next(const std::atomic<bool>& stop);
-
-  private:
-    const Runner& runner_;
-    std::chrono::steady_clock::duration period_;
-    std::chrono::steady_clock::time_point due_;
-    std::uint64_t last_seq_;
-};
+// 127.0.0.0/8, ::1, "localhost" and names under .localhost (RFC 6761).
+bool is_loopback_host(std::string_view host);
+// True when `host` (a Host header's name, without its port) is one the server answers to.
+bool host_allowed(std::string_view host, const std::vector<std::string>& allowed);
 
 class Api {
   public:

@@ -1,5 +1,8 @@
 // The OpenAPI 3.0 description of /api/v1, kept as data. tests/test_api.cpp checks that every
 // route of Api::routes() appears here with its method, so the two cannot drift apart silently.
+#include <cctype>
+
+#include "sim/sample_series.hpp"
 #include "web/api.hpp"
 
 namespace shoal {
@@ -12,7 +15,7 @@ constexpr const char* kDocument = R"json(
   "info": {
     "title": "shoal",
     "version": "1",
-    "description": "Live multi-AUV formation simulation: read the state, edit the mission between two steps, pace the run. Mutating requests need 'Authorization: Bearer <token>' when the server has a token. Every error is {\"error\": {\"code\", \"type\", \"message\", \"path\"}}. Responses carry the mission revision in X-Revision; edits accept If-Match with the revision the client saw. Reference: docs/api.md."
+    "description": "Live multi-AUV formation simulation: read the state, edit the mission between two steps, pace the run. On a server with a token, every /api/v1 route but this document needs 'Authorization: Bearer <token>' (the routes marked with the bearer security requirement). Hosts other than loopback, the listen address and --allow-host names are refused (403), and so are changes from another site's page. Every error is {\"error\": {\"code\", \"type\", \"message\", \"path\"}}. Responses carry the mission revision in X-Revision; edits accept If-Match with the revision the client saw. Reference: docs/api.md."
   },
   "servers": [{"url": "http://127.0.0.1:8080"}],
   "components": {
@@ -20,6 +23,10 @@ constexpr const char* kDocument = R"json(
     "parameters": {
       "IfMatch": {"name": "If-Match", "in": "header", "required": false, "schema": {"type": "string"},
                   "description": "the mission revision the edit is based on (7, \"7\" or W/\"7\"); 409 when the mission has moved on"},
+      "Vehicles": {"name": "vehicles", "in": "query", "required": false, "schema": {"type": "string"},
+                   "description": "followers: 1-based indexes, ranges such as 1-50 and names, comma-separated (at most 256 items), or all, or none; default all (for /events of a fleet over 20, none)"},
+      "Fields": {"name": "fields", "in": "query", "required": false, "schema": {"type": "string"},
+                 "description": "per-vehicle fields of the state, comma-separated: eta, v, p_hat, v_hat, d_hat, d_true, U, U_event, formation_error, events (default all)"},
       "To": {"name": "to", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 1},
              "description": "receiving follower, 1..n"},
       "From": {"name": "from", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 0},
@@ -63,9 +70,24 @@ constexpr const char* kDocument = R"json(
           "processing": {"type": "number"}
         }
       },
+      "Summary": {"type": "object", "properties": {"min": {"type": "number", "nullable": true}, "median": {"type": "number", "nullable": true}, "p95": {"type": "number", "nullable": true}, "max": {"type": "number", "nullable": true}, "count": {"type": "integer"}}},
+      "Fleet": {
+        "type": "object",
+        "description": "per-follower quantities summarised over the fleet (sim/fleet_summary.hpp)",
+        "properties": {
+          "followers": {"type": "integer"},
+          "formation_error": {"$ref": "#/components/schemas/Summary"},
+          "velocity_error": {"$ref": "#/components/schemas/Summary"},
+          "leader_estimate_error": {"$ref": "#/components/schemas/Summary"},
+          "disturbance_estimate_error": {"$ref": "#/components/schemas/Summary"},
+          "events": {"$ref": "#/components/schemas/Summary"},
+          "worst": {"type": "array", "items": {"type": "object", "properties": {"index": {"type": "integer"}, "name": {"type": "string"}, "formation_error": {"type": "number"}}}}
+        }
+      },
       "Vehicle": {
         "type": "object",
         "properties": {
+          "index": {"type": "integer", "description": "1-based"},
           "name": {"type": "string"},
           "eta": {"$ref": "#/components/schemas/Vec5"},
           "v": {"$ref": "#/components/schemas/Vec5"},
@@ -94,7 +116,9 @@ constexpr const char* kDocument = R"json(
           "rtf": {"type": "number"},
           "measured_rtf": {"type": "number"},
           "leader": {"type": "object", "properties": {"p": {"$ref": "#/components/schemas/Vec5"}, "v": {"$ref": "#/components/schemas/Vec5"}}},
-          "vehicles": {"type": "array", "items": {"$ref": "#/components/schemas/Vehicle"}}
+          "followers": {"type": "integer"},
+          "fleet": {"$ref": "#/components/schemas/Fleet"},
+          "vehicles": {"type": "array", "items": {"$ref": "#/components/schemas/Vehicle"}, "description": "the selected vehicles"}
         }
       }
     },
@@ -250,8 +274,9 @@ constexpr const char* kDocument = R"json(
     },
     "/api/v1/state": {
       "get": {
-        "summary": "the latest snapshot: time, status, every vehicle's true and estimated state, inputs, events",
-        "responses": {"200": {"description": "the state", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/State"}}}}}
+        "summary": "the latest snapshot: time, status, the fleet summary, and the selected vehicles' true and estimated states, inputs and events",
+        "parameters": [{"$ref": "#/components/parameters/Vehicles"}, {"$ref": "#/components/parameters/Fields"}],
+        "responses": {"200": {"description": "the state", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/State"}}}}, "400": {"$ref": "#/components/responses/Error"}}
       }
     },
     "/api/v1/metrics": {
@@ -270,7 +295,8 @@ constexpr const char* kDocument = R"json(
       "get": {
         "summary": "the recent samples of the plotted series",
         "parameters": [
-          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "comma-separated series names (all when absent): formation_error, velocity_error, d, d_hat, p_hat_error, v_hat_error, p_hat, U, U_event, e1, s, events, eta, leader"},
+          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "written from sim/sample_series.hpp"},
+          {"$ref": "#/components/parameters/Vehicles"},
           {"name": "since", "in": "query", "required": false, "schema": {"type": "number"}, "description": "only samples with t > since"}
         ],
         "responses": {
@@ -301,7 +327,8 @@ constexpr const char* kDocument = R"json(
         "summary": "Server-Sent Events: 'state' (the /state document) at the chosen rate, 'trigger' {seq, t, follower, name} for every trigger event",
         "parameters": [
           {"name": "rate", "in": "query", "required": false, "schema": {"type": "number", "minimum": 0.1, "maximum": 100, "default": 10}},
-          {"name": "after", "in": "query", "required": false, "schema": {"type": "integer"}, "description": "send trigger events with seq > after (Last-Event-ID does the same)"}
+          {"name": "after", "in": "query", "required": false, "schema": {"type": "integer"}, "description": "send trigger events with seq > after (Last-Event-ID does the same)"},
+          {"$ref": "#/components/parameters/Vehicles"}, {"$ref": "#/components/parameters/Fields"}
         ],
         "responses": {"200": {"description": "an event stream", "content": {"text/event-stream": {}}}, "400": {"$ref": "#/components/responses/Error"}}
       }
@@ -310,10 +337,40 @@ constexpr const char* kDocument = R"json(
 }
 )json";
 
+// What the route table and the series table say, written into the document rather than beside it:
+// each route's access, and the history's series.
+nlohmann::json make_document() {
+    nlohmann::json doc = nlohmann::json::parse(kDocument);
+    for (const RouteInfo& r : Api::routes()) {
+        std::string method = r.method;
+        for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        nlohmann::json& op = doc["paths"][r.pattern][method];
+        if (r.access == Access::token) {
+            op["security"] = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
+            op["responses"]["401"] = {{"$ref", "#/components/responses/Error"}};
+        } else {
+            op.erase("security");
+        }
+        op["responses"]["403"] = {{"$ref", "#/components/responses/Error"}};
+    }
+    std::string series;
+    for (const SampleSeries& s : sample_series()) {
+        if (!s.history) continue;
+        series += series.empty() ? "" : ", ";
+        series += s.name;
+    }
+    for (nlohmann::json& p : doc["paths"]["/api/v1/history"]["get"]["parameters"]) {
+        if (p.value("name", "") == "series") {
+            p["description"] = "comma-separated series names (all when absent): " + series;
+        }
+    }
+    return doc;
+}
+
 }  // namespace
 
 nlohmann::json openapi_document() {
-    static const nlohmann::json document = nlohmann::json::parse(kDocument);
+    static const nlohmann::json document = make_document();
     return document;
 }
 

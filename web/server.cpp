@@ -1,11 +1,15 @@
 // cpp-httplib around Api: one catch-all route per method, so the routing (and its 404/405)
 // stays in the API's table; the event stream pumped chunk by chunk; httplib's own refusals
-// (413 over the payload limit, malformed requests) given the API's error body.
+// (413 over the payload limit, malformed requests) given the API's error body. Connections wait
+// for their requests in the ConnectionGate, not on workers: httplib parses and answers each
+// complete request on a worker, and the connection goes back to the gate between requests.
 #include "web/server.hpp"  // first: Eigen must precede httplib.h, whose <resolv.h> defines `_res`
 
 #include <arpa/inet.h>
 #include <httplib.h>
+#include <poll.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -16,6 +20,7 @@
 #include <thread>
 
 #include "web/api.hpp"
+#include "web/connection_gate.hpp"
 
 namespace shoal {
 
@@ -23,8 +28,147 @@ namespace {
 
 // Streams beyond this leave too few workers for the REST requests, so they are refused (503).
 int max_streams(int threads) {
-    return std::max(1, threads - 2);
+    return std::max(1, threads - limits::kWorkersKeptFromStreams);
 }
+
+bool wait_for(int fd, short events, std::chrono::milliseconds timeout) {
+    pollfd p{fd, events, 0};
+    for (;;) {
+        const int n = poll(&p, 1, static_cast<int>(timeout.count()));
+        if (n < 0 && errno == EINTR) continue;
+        return n > 0 && (p.revents & events) != 0;
+    }
+}
+
+std::string address_of(const sockaddr_storage& a, int& port) {
+    char text[INET6_ADDRSTRLEN] = "";
+    if (a.ss_family == AF_INET) {
+        const auto& v4 = reinterpret_cast<const sockaddr_in&>(a);
+        inet_ntop(AF_INET, &v4.sin_addr, text, sizeof text);
+        port = ntohs(v4.sin_port);
+    } else if (a.ss_family == AF_INET6) {
+        const auto& v6 = reinterpret_cast<const sockaddr_in6&>(a);
+        inet_ntop(AF_INET6, &v6.sin6_addr, text, sizeof text);
+        port = ntohs(v6.sin6_port);
+    }
+    return text;
+}
+
+// A connection as httplib reads it: the request the gate buffered, then nothing (the gate saw
+// the whole request, so reading past it means httplib and the gate disagree: the connection is
+// closed after this answer). Writes go to the socket, each wait bounded by kWriteTimeout.
+class GatedStream final : public httplib::Stream {
+  public:
+    GatedStream(int fd, std::string buffered) : fd_(fd), buffered_(std::move(buffered)) {}
+
+    bool is_readable() const override { return at_ < buffered_.size(); }
+    bool is_writable() const override { return wait_for(fd_, POLLOUT, limits::kWriteTimeout); }
+    ssize_t read(char* ptr, size_t size) override {
+        if (at_ >= buffered_.size()) {
+            overread_ = true;
+            return -1;
+        }
+        const std::size_t n = std::min(size, buffered_.size() - at_);
+        std::memcpy(ptr, buffered_.data() + at_, n);
+        at_ += n;
+        return static_cast<ssize_t>(n);
+    }
+    ssize_t write(const char* ptr, size_t size) override {
+        std::size_t done = 0;
+        while (done < size) {
+            const ssize_t n = send(fd_, ptr + done, size - done, MSG_NOSIGNAL);
+            if (n > 0) {
+                done += static_cast<std::size_t>(n);
+            } else if (n < 0 && errno == EINTR) {
+                continue;
+            } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) &&
+                       wait_for(fd_, POLLOUT, limits::kWriteTimeout)) {
+                continue;
+            } else {
+                return -1;
+            }
+        }
+        return static_cast<ssize_t>(done);
+    }
+    void get_remote_ip_and_port(std::string& ip, int& port) const override {
+        sockaddr_storage a{};
+        socklen_t len = sizeof a;
+        if (getpeername(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, port);
+    }
+    void get_local_ip_and_port(std::string& ip, int& port) const override {
+        sockaddr_storage a{};
+        socklen_t len = sizeof a;
+        if (getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, port);
+    }
+    socket_t socket() const override { return fd_; }
+
+    bool overread() const { return overread_; }
+    std::string leftover() const { return buffered_.substr(std::min(at_, buffered_.size())); }
+
+  private:
+    int fd_;
+    std::string buffered_;
+    std::size_t at_ = 0;
+    bool overread_ = false;
+};
+
+// httplib's accept loop hands each new socket to the gate instead of a worker (the task queue
+// runs that hand-over inline); workers run process_request on complete requests only.
+class GatedServer final : public httplib::Server {
+  public:
+    explicit GatedServer(int threads)
+        : gate_([this](ReadyConnection c) {
+              workers_.enqueue([this, c = std::move(c)]() mutable { answer(std::move(c)); });
+          }),
+          workers_(static_cast<std::size_t>(threads)) {
+        new_task_queue = [] { return new InlineQueue; };
+    }
+    ~GatedServer() override { shut(); }
+
+    // After httplib's stop(): no new connections; the gate closes the waiting ones, then the
+    // workers finish what they hold.
+    void shut() {
+        const std::lock_guard<std::mutex> lock(shut_mutex_);
+        if (shut_) return;
+        shut_ = true;
+        gate_.stop();
+        workers_.shutdown();
+    }
+    std::size_t waiting_connections() const { return gate_.held(); }
+    // httplib listens with a backlog of 5, which drops connections (and costs clients a 1 s SYN
+    // retry) whenever more arrive at once; listen() again on Linux just widens it.
+    void widen_backlog() { ::listen(svr_sock_, SOMAXCONN); }
+
+  private:
+    struct InlineQueue final : httplib::TaskQueue {
+        void enqueue(std::function<void()> fn) override { fn(); }
+        void shutdown() override {}
+    };
+
+    bool process_and_close_socket(socket_t sock) override {
+        gate_.add(sock);
+        return true;
+    }
+
+    void answer(ReadyConnection c) {
+        GatedStream stream(c.fd, std::move(c.buffered));
+        bool closed = false;
+        const bool ok = process_request(stream, false, closed, [&](httplib::Request& req) {
+            stream.get_remote_ip_and_port(req.remote_addr, req.remote_port);
+        });
+        if (!ok || closed || stream.overread()) {
+            shutdown(c.fd, SHUT_RDWR);
+            close(c.fd);
+            return;
+        }
+        gate_.add(c.fd, stream.leftover(), true);
+    }
+
+    ConnectionGate gate_;
+    httplib::ThreadPool workers_;
+    std::mutex shut_mutex_;
+    bool shut_ = false;
+};
 
 std::string transport_error_type(int status) {
     switch (status) {
@@ -41,24 +185,23 @@ std::string transport_error_type(int status) {
 
 }  // namespace
 
-bool is_loopback_host(const std::string& host) {
-    if (host == "localhost") return true;
-    in_addr v4{};
-    if (inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
-    in6_addr v6{};
-    if (inet_pton(AF_INET6, host.c_str(), &v6) == 1) return IN6_IS_ADDR_LOOPBACK(&v6);
-    return false;
-}
-
 struct HttpServer::Impl {
     Impl(Runner& runner, ServerOptions o)
-        : options(std::move(o)), api(runner, ApiOptions{options.token, options.console}) {}
+        : options(std::move(o)), api(runner, api_options(options)) {}
+
+    static ApiOptions api_options(const ServerOptions& o) {
+        ApiOptions a{o.token, o.console, o.allow_hosts};
+        // The address it listens on is a name clients use, unless it is a wildcard (a page
+        // could reach 0.0.0.0 as a name for this machine).
+        if (o.host != "0.0.0.0" && o.host != "::") a.allowed_hosts.push_back(o.host);
+        return a;
+    }
 
     void serve(const httplib::Request& req, std::string body, httplib::Response& res);
 
     ServerOptions options;
     Api api;
-    httplib::Server server;
+    GatedServer server{std::max(2, options.threads)};
     int port = -1;
     std::atomic<bool> stopping{false};
     std::atomic<bool> finished{false};  // listen_after_bind returned
@@ -117,9 +260,6 @@ HttpServer::HttpServer(Runner& runner, ServerOptions options)
     }
     if (o.threads < 2) throw std::runtime_error("the server needs at least 2 worker threads");
 
-    s.server.new_task_queue = [n = o.threads] {
-        return new httplib::ThreadPool(static_cast<std::size_t>(n));
-    };
     s.server.set_payload_max_length(kMaxBodyBytes);
     // httplib's default also sets SO_REUSEPORT, which lets a second server bind the same port and
     // silently take half the connections; SO_REUSEADDR alone still allows a quick restart.
@@ -127,8 +267,6 @@ HttpServer::HttpServer(Runner& runner, ServerOptions options)
         const int yes = 1;
         ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     });
-    // stop() waits for idle keep-alive connections to time out; keep that wait short.
-    s.server.set_keep_alive_timeout(1);
     // httplib writes a response's headers and body apart: with Nagle's algorithm the body waits
     // for the client's delayed ACK, 40 ms on Linux, on every keep-alive request.
     s.server.set_tcp_nodelay(true);
@@ -183,6 +321,7 @@ HttpServer::HttpServer(Runner& runner, ServerOptions options)
     } else if (s.server.bind_to_port(o.host, o.port)) {
         s.port = o.port;
     }
+    if (s.port >= 0) s.server.widen_backlog();
     if (s.port < 0) {
         throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
                                  ": " + std::strerror(errno));
@@ -216,6 +355,7 @@ void HttpServer::stop() {
     impl_->stopping = true;  // event streams end at their next slice
     impl_->server.stop();
     if (impl_->thread.joinable()) impl_->thread.join();
+    impl_->server.shut();
 }
 
 }  // namespace shoal

@@ -5,8 +5,10 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sim/runner.hpp"
+#include "web/api.hpp"
 #include "web/console_service.hpp"
 
 namespace shoal {
@@ -15,12 +17,12 @@ struct ServerOptions {
     std::string host = "127.0.0.1";
     int port = 8080;    // 0: any free port (see HttpServer::bound_port)
     std::string token;  // empty: no authentication, allowed on loopback addresses only
-    int threads = 16;   // worker threads; each open event stream and each waiting frame request holds one
+    // Host names answered besides loopback ones and `host` (ApiOptions::allowed_hosts).
+    std::vector<std::string> allow_hosts;
+    int threads =
+        16;  // worker threads; each open event stream and each waiting frame request holds one
     ConsoleService* console = nullptr;  // the web console (web/console_service.hpp), if any
 };
-
-// 127.0.0.0/8, ::1 and "localhost".
-bool is_loopback_host(const std::string& host);
 
 class HttpServer {
   public:

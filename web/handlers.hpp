@@ -1,0 +1,68 @@
+// What the route table (web/api.cpp) is made of: one handler signature, and every handler,
+// grouped by the resource file that defines it. Handlers know no sockets: they read an
+// ApiRequest, send the runner commands or read its snapshots, and return an ApiResponse or throw
+// ApiError / MissionError for the one error wrapper (Api::handle) to turn into the error body.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "sim/runner.hpp"
+#include "web/console_service.hpp"
+#include "web/http_message.hpp"
+
+namespace shoal {
+
+// What a handler may use: the run, and the web console when the server has one (else null).
+struct ApiContext {
+    Runner& runner;
+    ConsoleService* console;
+};
+
+using Params = std::map<std::string, std::string>;  // the route pattern's {name} segments
+using Handler = ApiResponse (*)(const ApiContext&, const ApiRequest&, const Params&);
+
+// ---- the runner, as the handlers call it (web/api.cpp) ----------------------------------
+
+// The mission and the revision it belongs to, read consistently.
+struct VersionedMission {
+    Mission mission;
+    std::uint64_t revision = 0;
+};
+VersionedMission current_mission(const Runner& runner);
+
+// Submits and waits up to limits::kCommandTimeout (else 503 runner_busy).
+CommandResult run_command(Runner& runner, Command c);
+// Throws the ApiError of a refusal: stale 409, conflict 409, stopped 503, invalid 422 with
+// `invalid_type` (invalid_mission for edits, invalid_body for controls).
+void check(const CommandResult& r, const char* invalid_type = "invalid_mission");
+
+// ---- web/api_mission.cpp: the mission and its live edits ----------------------------------
+ApiResponse get_mission(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_mission(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse patch_mission(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse patch_gains(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_link(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse delete_link(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_offset(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_channel_delay(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_channel_link(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse delete_channel_link(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_disturbance(const ApiContext&, const ApiRequest&, const Params&);
+
+// ---- web/api_run.cpp: the run (state, metrics, bounds, history, control, events) ---------
+ApiResponse get_state(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_metrics(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_bounds(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_history(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse post_control(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_events(const ApiContext&, const ApiRequest&, const Params&);
+
+// ---- web/api_console.cpp: the web console and its page ----------------------------------
+ApiResponse get_page(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_console(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_console_frame(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse post_console_input(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_console_widgets(const ApiContext&, const ApiRequest&, const Params&);
+
+}  // namespace shoal
