@@ -22,6 +22,9 @@ namespace {
 
 using State = RequestExtent::State;
 
+// How long a refused connection is read (and ignored) before it is closed.
+constexpr auto kLinger = std::chrono::seconds(2);
+
 std::string lower(std::string_view s) {
     std::string out(s);
     for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -238,6 +241,20 @@ void ConnectionGate::drop(int fd, const std::string& response) {
     close(fd);
 }
 
+void ConnectionGate::linger(int fd, const std::string& response) {
+    const auto it = pending_.find(fd);
+    if (it == pending_.end()) return drop(fd, response);
+    [[maybe_unused]] const auto n =
+        send(fd, response.data(), response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    shutdown(fd, SHUT_WR);
+    Pending& p = it->second;
+    buffered_bytes_ -= p.buffered.size();
+    p.buffered.clear();
+    p.buffered.shrink_to_fit();
+    p.draining = true;
+    p.deadline = Clock::now() + kLinger;
+}
+
 // The connection that has waited longest for its request makes room: a slow client loses its
 // place before a new one is turned away.
 void ConnectionGate::evict_oldest() {
@@ -255,17 +272,17 @@ void ConnectionGate::check(int fd, Pending& p) {
         request_extent(p.buffered, limits::kMaxHeadBytes, limits::kMaxBodyBytes);
     if (e.state == State::too_large) {
         const bool head = e.head_end == 0;
-        drop(fd, head ? refusal(431, "Request Header Fields Too Large", "headers_too_large",
-                                "the request line and headers are over " +
-                                    std::to_string(limits::kMaxHeadBytes) + " bytes")
-                      : refusal(413, "Payload Too Large", "payload_too_large",
-                                "the body is over " + std::to_string(limits::kMaxBodyBytes) +
-                                    " bytes"));
+        linger(fd, head ? refusal(431, "Request Header Fields Too Large", "headers_too_large",
+                                  "the request line and headers are over " +
+                                      std::to_string(limits::kMaxHeadBytes) + " bytes")
+                        : refusal(413, "Payload Too Large", "payload_too_large",
+                                  "the body is over " + std::to_string(limits::kMaxBodyBytes) +
+                                      " bytes"));
         return;
     }
     if (e.state == State::malformed) {
-        drop(fd, refusal(400, "Bad Request", "bad_request",
-                         "the request's framing (Content-Length or chunks) cannot be read"));
+        linger(fd, refusal(400, "Bad Request", "bad_request",
+                           "the request's framing (Content-Length or chunks) cannot be read"));
         return;
     }
     if (e.state == State::incomplete) {
@@ -299,6 +316,14 @@ void ConnectionGate::on_readable(int fd) {
     Pending& p = it->second;
     const bool was_empty = p.buffered.empty();
     char buf[64 * 1024];
+    if (p.draining) {
+        for (;;) {
+            const ssize_t n = recv(fd, buf, sizeof buf, 0);
+            if (n > 0 || (n < 0 && errno == EINTR)) continue;
+            if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
+            return drop(fd);  // the client has closed: done
+        }
+    }
     for (;;) {
         const ssize_t n = recv(fd, buf, sizeof buf, 0);
         if (n > 0) {
@@ -351,7 +376,7 @@ void ConnectionGate::loop() {
         now = Clock::now();
         std::vector<std::pair<int, bool>> expired;  // fd, had bytes
         for (const auto& [fd, p] : pending_) {
-            if (p.deadline <= now) expired.emplace_back(fd, !p.buffered.empty());
+            if (p.deadline <= now) expired.emplace_back(fd, !p.buffered.empty() && !p.draining);
         }
         for (const auto& [fd, started] : expired) {
             drop(fd, started

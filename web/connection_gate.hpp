@@ -54,12 +54,16 @@ class ConnectionGate {
         Clock::time_point deadline;  // head (or idle) deadline, then the body's
         bool head_seen = false;
         bool continued = false;  // 100 Continue sent
+        bool draining = false;   // refused: its answer sent, what it still sends is discarded
     };
     void loop();
     void accept_inbox();
     void on_readable(int fd);
     // Closes `fd`, first sending `response` (a whole HTTP response) when not empty.
     void drop(int fd, const std::string& response = {});
+    // Sends `response`, stops writing and reads (discarding) until the client closes or a short
+    // while passes: closing with unread bytes would reset the connection and lose the answer.
+    void linger(int fd, const std::string& response);
     void evict_oldest();
     void check(int fd, Pending& p);
 
