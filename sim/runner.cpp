@@ -127,6 +127,7 @@ Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options
     pacer_.set_rtf(options.rtf, 0.0, Clock::now());
     load(mission, false);
     if (options_.persist) options_.persist(mission_, revision_);
+    notify(MissionChange::start, revision_);
     publish();
     thread_ = std::thread([this] { loop(); });
 }
@@ -349,6 +350,7 @@ CommandResult Runner::apply(Command& c) {
             } else if constexpr (std::is_same_v<T, command::Reset>) {
                 paused_ = true;
                 load(model_->mission, false);
+                notify(MissionChange::reset, rev);
             } else if constexpr (std::is_same_v<T, command::Speed>) {
                 if (!valid_real_time_factor(cmd.rtf)) {
                     return refused(RefusalKind::invalid, "rtf",
@@ -365,7 +367,7 @@ CommandResult Runner::apply(Command& c) {
                     return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
                 }
                 paused_ = true;
-                return accept_mission(cmd.mission, "mission replaced; the world is reset");
+                return accept_mission(cmd.mission, MissionChange::replace, "mission replaced; the world is reset");
             } else if constexpr (std::is_same_v<T, command::EditMission>) {
                 if (cmd.if_revision && *cmd.if_revision != rev)
                     return stale_revision(*cmd.if_revision, rev);
@@ -397,14 +399,14 @@ CommandResult Runner::apply(Command& c) {
                 } catch (const MissionError& e) {
                     return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
                 }
-                return accept_mission(cmd.mission, "applied between two steps");
+                return accept_mission(cmd.mission, MissionChange::edit, "applied between two steps");
             }
             return accepted("", rev);
         },
         c);
 }
 
-CommandResult Runner::accept_mission(const Mission& m, std::string message) {
+CommandResult Runner::accept_mission(const Mission& m, MissionChange change, std::string message) {
     std::uint64_t revision = 0;
     {
         const std::lock_guard<std::mutex> lock(mission_mutex_);
@@ -418,12 +420,18 @@ CommandResult Runner::accept_mission(const Mission& m, std::string message) {
             message += std::string("; not saved: ") + e.what();
         }
     }
+    notify(change, revision);
     return accepted(std::move(message), revision);
+}
+
+void Runner::notify(MissionChange change, std::uint64_t revision) {
+    if (options_.observer) options_.observer->on_mission(change, model_->mission, revision, world_);
 }
 
 void Runner::advance(long steps) {
     for (long k = 0; k < steps && world_.status == RunStatus::running; ++k) {
         step(*model_, world_);
+        if (options_.observer) options_.observer->on_step(*model_, world_);
         if (world_.sampled) record_sample();
     }
 }

@@ -22,6 +22,7 @@
 
 #include "sim/metrics.hpp"
 #include "sim/mission.hpp"
+#include "sim/run_observer.hpp"
 #include "sim/sample_series.hpp"
 #include "sim/world.hpp"
 
@@ -108,6 +109,9 @@ struct RunnerOptions {
     // told about is already on disk (app/serve.cpp's autosave). A throw does not refuse the
     // edit (the run has it); its message is added to the answer's.
     std::function<void(const Mission&, std::uint64_t revision)> persist;
+    // Told of every mission change and step, from the simulation thread (a recorder); not owned,
+    // must outlive the Runner.
+    RunObserver* observer = nullptr;
 };
 
 // Why the runner refused a command; the web layer maps each kind to its HTTP status, the
@@ -204,8 +208,9 @@ class Runner {
     void advance(long steps);
     void record_sample();
     void publish();
-    // The accepted mission: stored, persisted, its new revision and message.
-    CommandResult accept_mission(const Mission& m, std::string message);
+    // The accepted mission: stored, persisted, observed; its new revision and message.
+    CommandResult accept_mission(const Mission& m, MissionChange change, std::string message);
+    void notify(MissionChange change, std::uint64_t revision);
 
     RunnerOptions options_;
     // Owned by the simulation thread (the constructor sets them up before it starts).
