@@ -49,7 +49,7 @@ CommandResult apply_change(Runner& runner, const recording::MissionRevision& cha
             break;
     }
     CommandResult r;
-    r.ok = false;
+    r.refusal = RefusalKind::invalid;
     r.message = "a second start";
     return r;
 }
@@ -65,7 +65,7 @@ std::string step_to(Runner& runner, long& step, long target) {
     while (step < target && runner.snapshot()->status == RunStatus::running) {
         const long n = std::min(target - step, kMaxStepsPerCommand);
         const CommandResult r = runner.run_command(command::Step{false, n});
-        if (!r.ok)
+        if (!r.ok())
             return "stepping to step " + std::to_string(target) + " was refused: " + r.message;
         step = runner.snapshot()->step;
     }
@@ -87,7 +87,7 @@ std::unique_ptr<Runner> resimulate_to(const Recording& rec, double session_secon
         std::string problem = step_to(*runner, step, missions[m].step);
         const CommandResult r =
             problem.empty() ? apply_change(*runner, missions[m]) : CommandResult{};
-        if (problem.empty() && !r.ok) problem = refused(missions[m], r);
+        if (problem.empty() && !r.ok()) problem = refused(missions[m], r);
         if (!problem.empty()) throw std::runtime_error(rec.path() + ": " + problem);
         if (missions[m].change != MissionChange::edit) step = 0;
     }
@@ -155,7 +155,7 @@ VerifyResult verify_recording(const Recording& rec, const std::function<void(dou
             break;
         }
         const CommandResult r = apply_change(runner, change);
-        if (!r.ok) {
+        if (!r.ok()) {
             result.problem = refused(change, r);
             break;
         }

@@ -1,5 +1,7 @@
 #include "sim/json_fields.hpp"
 
+#include "sim/number_text.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -11,13 +13,6 @@ using nlohmann::json;
 
 [[noreturn]] void refuse(const std::string& path, const std::string& reason) {
     throw MissionError(path, reason);
-}
-
-std::string format_number(double x) {
-    std::ostringstream out;
-    out.precision(10);
-    out << x;
-    return out.str();
 }
 
 std::string child_path(const std::string& parent, std::string_view key) {

@@ -21,7 +21,7 @@ namespace shoal {
 inline constexpr const char* kRootPath = "(file)";
 
 [[noreturn]] void refuse(const std::string& path, const std::string& reason);
-std::string format_number(double x);  // 10 significant digits, for messages
+// format_number: sim/number_text.hpp (the shortest text that reads back exactly).
 std::string child_path(const std::string& parent, std::string_view key);
 std::string index_path(const std::string& parent, std::size_t i);
 std::string describe(const nlohmann::json& v);  // "a number", "an object", ...

@@ -104,16 +104,16 @@ TEST(Record, ALiveSessionWithAnOffsetAndADelayEditMidRunVerifiesBitForBit) {
     options.start_paused = true;
     {
         Runner runner(paper(90), options);
-        ASSERT_TRUE(runner.run_command(command::Step{true, 40}).ok);  // to t = 20 s
+        ASSERT_TRUE(runner.run_command(command::Step{true, 40}).ok());  // to t = 20 s
         Mission offset = runner.mission();
         offset.vehicles.followers[0].offset[1] = 35.0;
-        ASSERT_TRUE(runner.run_command(command::EditMission{offset, std::nullopt}).ok);
-        ASSERT_TRUE(runner.run_command(command::Start{}).ok);
+        ASSERT_TRUE(runner.run_command(command::EditMission{offset, std::nullopt}).ok());
+        ASSERT_TRUE(runner.run_command(command::Start{}).ok());
         runner.wait_snapshot(runner.snapshot()->sequence + 3, std::chrono::seconds(10));
         Mission delay = runner.mission();
         delay.channel.delay.model = DelaySpec::Model::constant;
         delay.channel.delay.value = 3.5;
-        ASSERT_TRUE(runner.run_command(command::EditMission{delay, std::nullopt}).ok);
+        ASSERT_TRUE(runner.run_command(command::EditMission{delay, std::nullopt}).ok());
         for (int k = 0; k < 600 && runner.snapshot()->status == RunStatus::running; ++k) {
             runner.wait_snapshot(runner.snapshot()->sequence, std::chrono::milliseconds(100));
         }
@@ -188,13 +188,13 @@ TEST(Record, ResetsAndReplacedMissionsStartNewSegmentsThatVerify) {
     options.rtf = 0.0;
     {
         Runner runner(paper(20), options);
-        ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok);
-        ASSERT_TRUE(runner.run_command(command::Reset{}).ok);
-        ASSERT_TRUE(runner.run_command(command::Step{true, 15}).ok);
+        ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok());
+        ASSERT_TRUE(runner.run_command(command::Reset{}).ok());
+        ASSERT_TRUE(runner.run_command(command::Step{true, 15}).ok());
         Mission other = paper(20);
         other.vehicles.followers[2].offset[0] = -30.0;
-        ASSERT_TRUE(runner.run_command(command::ReplaceMission{other, std::nullopt}).ok);
-        ASSERT_TRUE(runner.run_command(command::Step{true, 12}).ok);
+        ASSERT_TRUE(runner.run_command(command::ReplaceMission{other, std::nullopt}).ok());
+        ASSERT_TRUE(runner.run_command(command::Step{true, 12}).ok());
     }
     recorder.finish();
     const Recording rec(path);
