@@ -86,7 +86,9 @@ json WebConsole::status() const {
             {"fps", s.fps},
             {"render_ms", s.render_ms},
             {"width", s.width},
-            {"height", s.height}};
+            {"height", s.height},
+            {"errors", s.errors},
+            {"last_error", s.last_error.empty() ? json(nullptr) : json(s.last_error)}};
 }
 
 }  // namespace shoal

@@ -321,7 +321,7 @@ TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
     const Mission m = paper();
     auto runner = runner_at(m, 5.0);
     HistoryCache cache;
-    cache.update(*runner, *runner->snapshot(), false);
+    cache.update(*runner, *runner->snapshot(), false, {});
     const auto rows = runner->history({"d_hat", "events"}, -1.0);
     ASSERT_EQ(cache.size(), rows.size());
     ASSERT_EQ(cache.followers(), 5);
@@ -334,10 +334,10 @@ TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
     EXPECT_EQ(static_cast<long>(cache.event_times(2).size()), events);
 
     ASSERT_TRUE(runner->run_command(command::Step{false, 100}).ok);
-    cache.update(*runner, *runner->snapshot(), false);
+    cache.update(*runner, *runner->snapshot(), false, {});
     EXPECT_EQ(cache.size(), rows.size() + 2) << "one more second: two more samples, appended";
     ASSERT_TRUE(runner->run_command(command::Reset{}).ok);
-    cache.update(*runner, *runner->snapshot(), false);
+    cache.update(*runner, *runner->snapshot(), false, {});
     EXPECT_EQ(cache.size(), 0u) << "after a reset the cache starts over";
 }
 

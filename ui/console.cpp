@@ -10,13 +10,13 @@
 #include "sim/mission_json.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
+#include "ui/theme.hpp"
+#include "ui/unwind.hpp"
 
 namespace shoal {
 
 namespace {
 
-constexpr std::size_t kMaxRows = 20000;      // a cache this long drops its oldest rows in chunks
-constexpr std::size_t kTrimRows = 2000;
 constexpr std::size_t kMaxMessages = 20;
 
 // Tiled, fixed windows; no background, the frame's clear colour is theirs (ui/theme.cpp).
@@ -25,68 +25,6 @@ constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowF
                                           ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground;
 
 }  // namespace
-
-// ---- history --------------------------------------------------------------------------------
-
-void HistoryCache::clear(const Runner& runner, const Snapshot& snapshot) {
-    names_ = snapshot.names;
-    offsets_.clear();
-    int offset = 0;
-    for (const std::string& series : Runner::series_names()) {
-        offsets_.emplace_back(series, offset);
-        offset += static_cast<int>(runner.columns(series).size());
-    }
-    t_.clear();
-    columns_.assign(static_cast<std::size_t>(offset), {});
-    events_.assign(names_.size(), {});
-}
-
-void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool reset) {
-    if (reset || snapshot.names != names_ || offsets_.empty() || (!t_.empty() && snapshot.t < t_.back())) {
-        clear(runner, snapshot);
-    }
-    const double since = t_.empty() ? -std::numeric_limits<double>::infinity() : t_.back();
-    const std::vector<HistoryRow> rows = runner.history({}, since);
-    if (rows.empty()) return;
-    if (rows.front().values.size() != columns_.size()) {
-        // The runner changed its layout under us (a new mission between two reads): start over.
-        clear(runner, snapshot);
-        return;
-    }
-    const int events = offset("events");
-    for (const HistoryRow& row : rows) {
-        t_.push_back(row.t);
-        for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].push_back(row.values[c]);
-        for (std::size_t i = 0; i < events_.size(); ++i) {
-            if (row.values[static_cast<std::size_t>(events) + i] > 0.5) events_[i].push_back(row.t);
-        }
-    }
-    if (t_.size() > kMaxRows) {
-        const auto cut = static_cast<std::ptrdiff_t>(kTrimRows);
-        const double first = t_[kTrimRows];
-        t_.erase(t_.begin(), t_.begin() + cut);
-        for (auto& c : columns_) c.erase(c.begin(), c.begin() + cut);
-        for (auto& e : events_) e.erase(e.begin(), std::lower_bound(e.begin(), e.end(), first));
-    }
-}
-
-int HistoryCache::offset(std::string_view series) const {
-    for (const auto& [name, offset] : offsets_) {
-        if (name == series) return offset;
-    }
-    throw std::out_of_range("unknown history series '" + std::string(series) + "'");
-}
-
-std::span<const double> HistoryCache::follower(std::string_view series, int i, int k) const {
-    if (i < 0 || i >= followers() || k < 0 || k >= 5) throw std::out_of_range("no such follower or component");
-    return columns_.at(static_cast<std::size_t>(offset(series) + 5 * i + k));
-}
-
-std::span<const double> HistoryCache::leader(int k) const {
-    return columns_.at(static_cast<std::size_t>(offset("leader") + k));
-}
-
-std::span<const double> HistoryCache::event_times(int i) const { return events_.at(static_cast<std::size_t>(i)); }
 
 // ---- the sink panels write to -----------------------------------------------------------------
 
@@ -147,8 +85,10 @@ Console::~Console() = default;
 void Console::adopt(const Mission& mission) {
     state_.mission = mission;
     ++state_.mission_serial;
-    state_.bounds = calc_mission_bounds(mission);
+    state_.bounds_from_run = mission.vehicles.followers.size() > static_cast<std::size_t>(kConsoleBoundsFollowers);
+    state_.bounds = state_.bounds_from_run ? Bounds{} : calc_mission_bounds(mission);
     state_.warnings = theorem_warnings(mission);
+    state_.selection.fit(static_cast<int>(mission.vehicles.followers.size()));
 }
 
 void Console::refresh() {
@@ -173,7 +113,9 @@ void Console::refresh() {
         expected_revision_ = revision;
         adopt(runner_.mission());
     }
-    state_.history.update(runner_, *snapshot_, history_reset_);
+    if (state_.bounds_from_run && snapshot_->metrics) state_.bounds = snapshot_->metrics->bounds;
+    state_.selection.fit(static_cast<int>(snapshot_->names.size()));
+    state_.history.update(runner_, *snapshot_, history_reset_, state_.selection.followers());
     if (history_reset_) state_.events.clear();
     history_reset_ = false;
 
@@ -224,6 +166,28 @@ void Console::shortcuts() {
     }
 }
 
+// A panel that throws is drawn no further this frame: ImGui's stacks are unwound to where the
+// panel began (ui/unwind.hpp), the error shows in its place
+// and in the mission bar, and every other panel draws as usual. (ImGui's own assertions abort
+// and cannot be caught: the panels stay within ImGui's limits by construction, see
+// tests/test_console_scale.cpp.)
+void Console::draw_panel(PanelId id) {
+    const DrawMark mark = mark_draw();
+    try {
+        panels_[static_cast<int>(id)]->draw(*snapshot_, state_, *sink_);
+        return;
+    } catch (const std::exception& e) {
+        state_.panel_error = std::string(panel_info(id).title) + ": " + e.what();
+    }
+    ++state_.panel_errors;
+    unwind_draw(mark);
+    ImGui::PushStyleColor(ImGuiCol_Text, error_colour());
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextUnformatted(("this panel failed to draw: " + state_.panel_error).c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::PopStyleColor();
+}
+
 void Console::draw_window(const WindowInfo& window, const Rect& rect) {
     ImGui::SetNextWindowPos(rect.min);
     ImGui::SetNextWindowSize(ImVec2(rect.width(), rect.height()));
@@ -236,7 +200,7 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
     if (window.id == WindowId::mission) flags |= ImGuiWindowFlags_NoScrollbar;   // a bar, sized to fit
     if (ImGui::Begin(title.c_str(), nullptr, flags)) {
         if (window.count == 1) {
-            panels_[static_cast<int>(window.panels[0])]->draw(*snapshot_, state_, *sink_);
+            draw_panel(window.panels[0]);
         } else if (ImGui::BeginTabBar("##tabs")) {
             for (int k = 0; k < window.count; ++k) {
                 const PanelId id = window.panels[k];
@@ -244,7 +208,7 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
                 locate(std::string("tab.") + panel_info(id).name);
                 if (open) {
                     ImGui::BeginChild(panel_info(id).name, ImVec2(0, 0), false);   // its own scroll position
-                    panels_[static_cast<int>(id)]->draw(*snapshot_, state_, *sink_);
+                    draw_panel(id);
                     ImGui::EndChild();
                     ImGui::EndTabItem();
                 }
@@ -257,8 +221,15 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
 
 void Console::frame() {
     const WidgetLocator::Frame naming(widgets_);
-    refresh();
-    shortcuts();
+    try {
+        refresh();
+        shortcuts();
+    } catch (const std::exception& e) {
+        // Drawn from the last snapshot read, with the reason in the mission bar.
+        state_.panel_error = std::string("reading the run: ") + e.what();
+        ++state_.panel_errors;
+        if (!snapshot_) throw;
+    }
     const ImVec2 display = ImGui::GetIO().DisplaySize;
     if (options_.only) {
         const PanelInfo& info = panel_info(*options_.only);

@@ -17,36 +17,12 @@
 #include "sim/mission.hpp"
 #include "sim/runner.hpp"
 #include "ui/commands.hpp"
+#include "ui/history.hpp"
 #include "ui/layout.hpp"
 #include "ui/locate.hpp"
+#include "ui/selection.hpp"
 
 namespace shoal {
-
-// Every history series as columns (one contiguous vector per column, as plots want them),
-// pulled from Runner::history a frame at a time. Columns are laid out as Runner::columns:
-// a per-follower series holds follower i's component k (x y z theta psi) at 5 i + k.
-class HistoryCache {
-public:
-    // Appends the rows newer than the newest held; starts over after a reset or a new mission.
-    void update(const Runner& runner, const Snapshot& snapshot, bool reset);
-
-    std::span<const double> t() const { return t_; }
-    std::span<const double> follower(std::string_view series, int i, int k) const;   // throws std::out_of_range
-    std::span<const double> leader(int k) const;
-    std::span<const double> event_times(int i) const;   // samples at which follower i's trigger fired
-    int followers() const { return static_cast<int>(names_.size()); }
-    std::size_t size() const { return t_.size(); }
-
-private:
-    int offset(std::string_view series) const;
-    void clear(const Runner& runner, const Snapshot& snapshot);
-
-    std::vector<std::string> names_;
-    std::vector<std::pair<std::string, int>> offsets_;   // series -> first column
-    std::vector<double> t_;
-    std::vector<std::vector<double>> columns_;
-    std::vector<std::vector<double>> events_;
-};
 
 struct ConsoleMessage {
     std::string text;
@@ -58,13 +34,22 @@ struct ConsoleState {
     Mission mission;                    // the runner's, or the console's own edit on its way there
     std::uint64_t revision = 0;         // the runner's revision `mission` was last read at
     std::uint64_t mission_serial = 0;   // bumps whenever `mission` changes: panels drop their drafts
-    Bounds bounds;                      // calc_mission_bounds(mission)
+    Bounds bounds;                      // calc_mission_bounds(mission), or the run's (large fleets)
+    bool bounds_from_run = false;       // `bounds` are the run's: the console's edit is not in them
     std::vector<std::string> warnings;  // theorem_warnings(mission)
     std::string mission_path;           // the file the console was started with
     HistoryCache history;
     std::vector<TriggerEvent> events;   // the last kRecentEvents seconds, for the link flashes
     std::vector<ConsoleMessage> messages;   // outcomes of commands, newest last
+    std::string panel_error;            // the newest exception a panel threw while drawing
+    std::uint64_t panel_errors = 0;     // how many frames' panels threw so far
+    // The followers picked out of the fleet: view state that any panel may change.
+    mutable Selection selection;
 };
+
+// Fleets up to this size get their theorem bounds from the console (dense eigenvalues of the
+// Laplacian at every edit); larger ones show the run's.
+inline constexpr int kConsoleBoundsFollowers = 200;
 
 inline constexpr double kRecentEvents = 10.0;   // s of simulated time
 
@@ -99,6 +84,7 @@ private:
     void shortcuts();
     void adopt(const Mission& mission);
     void draw_window(const WindowInfo& window, const Rect& rect);
+    void draw_panel(PanelId id);
 
     Runner& runner_;
     Commands& commands_;

@@ -21,6 +21,7 @@ constexpr double kMinSpan = 0.5, kMaxSpan = 1e6;
 ImU32 grid_colour() { return IM_COL32(255, 255, 255, 22); }
 ImU32 frame_colour() { return IM_COL32(255, 255, 255, 60); }
 ImU32 text_colour() { return ImGui::GetColorU32(ImGuiCol_Text); }
+ImU32 band_fill(ImU32 c) { return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(60) << IM_COL32_A_SHIFT); }
 
 // Decimals enough to tell neighbouring ticks apart.
 int tick_decimals(double step) {
@@ -41,12 +42,20 @@ std::string format_tick(double v, int decimals) {
 
 // Header row: title on the left, then the legend (one entry per distinct label), then a note.
 float draw_header(ImDrawList* dl, ImVec2 at, float width, std::string_view title, std::span<const PlotLine> lines,
-                  std::string_view note) {
+                  std::span<const PlotBand> bands, std::string_view note) {
     const float h = ImGui::GetTextLineHeight();
     const float right = at.x + width;
     float x = at.x;
     dl->AddText(at, text_colour(), title.data(), title.data() + title.size());
     x += ImGui::CalcTextSize(title.data(), title.data() + title.size()).x + 12.0f;
+    for (const PlotBand& band : bands) {
+        const float w = ImGui::CalcTextSize(band.label.data(), band.label.data() + band.label.size()).x;
+        if (x + 16.0f + w > right) break;
+        dl->AddRectFilled(ImVec2(x, at.y + h * 0.2f), ImVec2(x + 12.0f, at.y + h * 0.9f), band_fill(band.colour));
+        dl->AddLine(ImVec2(x, at.y + h * 0.55f), ImVec2(x + 12.0f, at.y + h * 0.55f), band.colour, 1.5f);
+        dl->AddText(ImVec2(x + 15.0f, at.y), band.colour, band.label.data(), band.label.data() + band.label.size());
+        x += 15.0f + w + 8.0f;
+    }
     for (std::size_t k = 0; k < lines.size(); ++k) {
         const PlotLine& line = lines[k];
         if (line.label.empty()) continue;
@@ -191,6 +200,40 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour)
     }
 }
 
+// The band's range shaded one pixel column at a time (the column's lowest low to its highest
+// high), so a band of any length costs at most one rectangle per column.
+void draw_band(ImDrawList* dl, const PlotBand& band, double t0, double t1, const ImRect& body, double y0, double y1,
+               bool invert) {
+    const std::size_t n = std::min({band.t.size(), band.lo.size(), band.hi.size()});
+    if (n == 0) return;
+    std::size_t i = lower_index(band.t.first(n), t0);
+    if (i > 0) --i;
+    const double sx = body.GetWidth() / (t1 - t0), sy = body.GetHeight() / (y1 - y0);
+    auto y_of = [&](double v) {
+        const float u = static_cast<float>((v - y0) * sy);
+        return invert ? body.Min.y + u : body.Max.y - u;
+    };
+    const ImU32 fill = band_fill(band.colour);
+    while (i < n && band.t[i] <= t1 + 1.0 / sx) {
+        const double column = std::floor((band.t[i] - t0) * sx);
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        std::size_t j = i;
+        for (; j < n && std::floor((band.t[j] - t0) * sx) == column; ++j) {
+            if (std::isfinite(band.lo[j])) lo = std::min(lo, band.lo[j]);
+            if (std::isfinite(band.hi[j])) hi = std::max(hi, band.hi[j]);
+        }
+        // Each column also reaches its right neighbour's first sample: no gaps between columns.
+        const double x0 = (band.t[i] - t0) * sx;
+        const double x1 = j < n ? (band.t[j] - t0) * sx : x0 + 1.0;
+        if (lo <= hi) {
+            const float a = y_of(lo), b = y_of(hi);
+            dl->AddRectFilled(ImVec2(body.Min.x + static_cast<float>(x0), std::min(a, b)),
+                              ImVec2(body.Min.x + static_cast<float>(std::max(x1, x0 + 1.0)), std::max(a, b) + 1.0f), fill);
+        }
+        i = j;
+    }
+}
+
 }  // namespace
 
 void TimeWindow::track(double latest) {
@@ -223,7 +266,7 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
     const bool hovered = area.hovered;
 
     draw_header(dl, ImVec2(outer.Min.x + 2.0f, outer.Min.y), outer.GetWidth() - 4.0f, options.title, lines,
-                options.note);
+                options.bands, options.note);
     const double t0 = window.begin(), t1 = window.end;
 
     // y range over what is visible
@@ -234,6 +277,13 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
             if (!std::isfinite(line.y[i])) continue;
             lo = std::min(lo, line.y[i]);
             hi = std::max(hi, line.y[i]);
+        }
+    }
+    for (const PlotBand& band : options.bands) {
+        const std::size_t n = std::min({band.t.size(), band.lo.size(), band.hi.size()});
+        for (std::size_t i = lower_index(band.t.first(n), t0); i < n && band.t[i] <= t1; ++i) {
+            if (std::isfinite(band.lo[i])) lo = std::min(lo, band.lo[i]);
+            if (std::isfinite(band.hi[i])) hi = std::max(hi, band.hi[i]);
         }
     }
     if (!(lo <= hi)) lo = 0.0, hi = 1.0;
@@ -260,6 +310,11 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
 
     dl->PushClipRect(body.Min, body.Max, true);
     static thread_local std::vector<ImVec2> points;
+    for (const PlotBand& band : options.bands) {
+        draw_band(dl, band, t0, t1, body, y0, y1, options.invert_y);
+        decimate(PlotLine{band.label, band.colour, band.t, band.mid}, t0, t1, body, y0, y1, options.invert_y, points);
+        if (points.size() >= 2) dl->AddPolyline(points.data(), static_cast<int>(points.size()), band.colour, ImDrawFlags_None, 1.5f);
+    }
     for (const PlotLine& line : lines) {
         decimate(line, t0, t1, body, y0, y1, options.invert_y, points);
         if (options.markers) {
@@ -279,12 +334,20 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
     dl->PopClipRect();
 
     // Hover read-out: the value of every line at the sample nearest the mouse.
-    if (hovered && !lines.empty()) {
+    if (hovered && (!lines.empty() || !options.bands.empty())) {
         const double mouse_t = t0 + (ImGui::GetIO().MousePos.x - body.Min.x) / body.GetWidth() * (t1 - t0);
         dl->AddLine(ImVec2(ImGui::GetIO().MousePos.x, body.Min.y), ImVec2(ImGui::GetIO().MousePos.x, body.Max.y),
                     IM_COL32(255, 255, 255, 90));
         ImGui::BeginTooltip();
         ImGui::Text("t = %.2f s", mouse_t);
+        for (const PlotBand& band : options.bands) {
+            const std::size_t n = std::min({band.t.size(), band.lo.size(), band.mid.size(), band.hi.size()});
+            if (n == 0) continue;
+            std::size_t i = std::min(lower_index(band.t.first(n), mouse_t), n - 1);
+            if (i > 0 && std::abs(band.t[i - 1] - mouse_t) < std::abs(band.t[i] - mouse_t)) --i;
+            ImGui::TextColored(as_vec4(band.colour), "%.*s min %.4g  median %.4g  max %.4g",
+                               static_cast<int>(band.label.size()), band.label.data(), band.lo[i], band.mid[i], band.hi[i]);
+        }
         for (const PlotLine& line : lines) {
             const std::size_t n = std::min(line.t.size(), line.y.size());
             if (n == 0) continue;
@@ -327,7 +390,12 @@ void event_raster(const char* id, ImVec2 size, TimeWindow& window, std::span<con
         for (std::size_t i = lower_index(row.times, t0); i < row.times.size() && row.times[i] <= t1; ++i) {
             const float x = body.Min.x + static_cast<float>((row.times[i] - t0) * sx);
             if (x - last_x < 1.0f) continue;   // one tick per pixel is all a screen can show
-            dl->AddLine(ImVec2(x, a), ImVec2(x, b), row.colour, 1.0f);
+            ImU32 colour = row.colour;
+            if (i < row.weights.size()) {
+                const double w = std::clamp(row.weights[i], 0.0, 1.0);
+                colour = (colour & ~IM_COL32_A_MASK) | (static_cast<ImU32>(40 + 215 * w) << IM_COL32_A_SHIFT);
+            }
+            dl->AddLine(ImVec2(x, a), ImVec2(x, b), colour, 1.0f);
             last_x = x;
         }
     }

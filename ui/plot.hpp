@@ -35,12 +35,20 @@ struct PlotLine {
     bool dashed = false;            // estimates, dashed beside the true value they estimate
 };
 
+// A fleet band: the range [lo, hi] across followers shaded, its middle (the median) as a line.
+struct PlotBand {
+    std::string_view label;   // legend and read-out, e.g. "fleet (1000)"
+    ImU32 colour = 0;
+    std::span<const double> t, lo, mid, hi;   // same length, t ascending
+};
+
 struct PlotOptions {
     std::string_view title;
     std::string_view note;        // after the legend, e.g. "solid d, dashed d^"
     bool invert_y = false;        // depth grows downwards
     bool markers = false;         // points only (inter-event intervals)
     double cursor_t = NAN;        // a vertical marker, e.g. the current time in a preview
+    std::span<const PlotBand> bands;   // drawn under the lines
 };
 
 // A plot of `size` (x <= 0: the available width) at the cursor.
@@ -51,6 +59,7 @@ struct RasterRow {
     std::string_view label;
     ImU32 colour = 0;
     std::span<const double> times;   // ascending event times
+    std::span<const double> weights;   // per event in [0, 1] (its tick's opacity); none: all 1
 };
 
 // One row per entry, a tick per event; the hover read-out gives the event time and the interval

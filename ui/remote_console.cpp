@@ -285,7 +285,15 @@ RemoteConsole::RemoteConsole(Runner& runner, RemoteConsoleOptions options)
     }
     status_.width = options_.width;
     status_.height = options_.height;
-    thread_ = std::thread([this] { render_loop(); });
+    thread_ = std::thread([this] {
+        try {
+            render_loop();
+        } catch (const std::exception& e) {   // outside any one frame (set-up, teardown): no more frames
+            const std::lock_guard lock(mutex_);
+            status_.unavailable = std::string("the console's render thread stopped: ") + e.what();
+            frame_ready_.notify_all();
+        }
+    });
 }
 
 RemoteConsole::~RemoteConsole() {
@@ -361,7 +369,17 @@ void RemoteConsole::render_loop() {
     RunnerCommands commands(runner_);
     ConsoleOptions console_options;
     console_options.mission_path = options_.mission_path;
-    Console console(runner_, commands, console_options);
+    std::unique_ptr<Console> made;
+    try {
+        made = std::make_unique<Console>(runner_, commands, console_options);
+    } catch (const std::exception& e) {
+        const std::lock_guard lock(mutex_);
+        status_.unavailable = std::string("the console could not start: ") + e.what();
+        frame_ready_.notify_all();
+        return;
+    }
+    Console& console = *made;
+    std::uint64_t panel_errors = 0;
 
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.max_fps));
     std::deque<std::pair<std::uint64_t, RemoteInput>> pending;   // taken from input_, not yet applied
@@ -396,27 +414,40 @@ void RemoteConsole::render_loop() {
         }
         last_start = Clock::now();
         const bool had_input = !pending.empty();
-        ImGui::SetCurrentContext(renderer->context());
-        const int width = renderer->width(), height = renderer->height();
-        applied = apply_input(pending, *renderer, applied);
-        // ImGui's tables and tab bars measure themselves in their first frame and settle in the
-        // next: the first frame, and the first at a new size, is drawn twice and shown once.
-        if (seq == 0 || renderer->width() != width || renderer->height() != height) renderer->frame(console);
-        renderer->frame(console);
-        renderer->read_into(image);
-        const bool changed = image.width != previous.width || image.height != previous.height ||
-                             image.rgba != previous.rgba;
+        // No exception of one frame ends the thread (and with it the server): the frame is
+        // dropped, the failure counted and shown in GET /console, and the next frame drawn.
         std::shared_ptr<RemoteFrame> frame;
-        if (changed) {
-            frame = std::make_shared<RemoteFrame>();
-            frame->seq = ++seq;
-            frame->input_seq = applied;
-            frame->width = image.width;
-            frame->height = image.height;
-            frame->jpeg = std::make_shared<const std::string>(encoder->encode(image, options_.jpeg_quality));
-            frame->widgets = console.widgets().all();
-            std::swap(previous, image);   // two buffers, reused: no 6 MB allocation a frame
+        bool changed = false;
+        std::string failure;
+        try {
+            ImGui::SetCurrentContext(renderer->context());
+            const int width = renderer->width(), height = renderer->height();
+            applied = apply_input(pending, *renderer, applied);
+            // ImGui's tables and tab bars measure themselves in their first frame and settle in the
+            // next: the first frame, and the first at a new size, is drawn twice and shown once.
+            if (seq == 0 || renderer->width() != width || renderer->height() != height) renderer->frame(console);
+            renderer->frame(console);
+            renderer->read_into(image);
+            changed = image.width != previous.width || image.height != previous.height || image.rgba != previous.rgba;
+            if (changed) {
+                frame = std::make_shared<RemoteFrame>();
+                frame->seq = seq + 1;
+                frame->input_seq = applied;
+                frame->width = image.width;
+                frame->height = image.height;
+                frame->jpeg = std::make_shared<const std::string>(encoder->encode(image, options_.jpeg_quality));
+                frame->widgets = console.widgets().all();
+                seq = frame->seq;
+                std::swap(previous, image);   // two buffers, reused: no 6 MB allocation a frame
+            }
+        } catch (const std::exception& e) {
+            failure = std::string("frame failed: ") + e.what();
+        } catch (...) {
+            failure = "frame failed: unknown exception";
         }
+        if (!failure.empty()) frame.reset(), changed = false;
+        const bool panel_failed = console.state().panel_errors != panel_errors;
+        panel_errors = console.state().panel_errors;
         unchanged = changed || had_input ? 0 : unchanged + 1;
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - last_start).count();
         {
@@ -425,6 +456,10 @@ void RemoteConsole::render_loop() {
             status_.render_ms = ms;
             status_.width = renderer->width();
             status_.height = renderer->height();
+            if (!failure.empty() || panel_failed) {
+                ++status_.errors;
+                status_.last_error = failure.empty() ? "a panel failed to draw: " + console.state().panel_error : failure;
+            }
             drawn_.push_back(last_start);
             while (!drawn_.empty() && last_start - drawn_.front() > std::chrono::seconds(1)) drawn_.pop_front();
             status_.fps = static_cast<double>(drawn_.size());

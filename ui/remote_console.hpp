@@ -72,6 +72,10 @@ struct RemoteConsoleStatus {
     double fps = 0;            // frames drawn per second over the last second
     double render_ms = 0;      // the last frame: draw, read back, compare, encode
     int width = 0, height = 0;
+    // Frames that failed (an exception while drawing, reading back or encoding: the frame is
+    // dropped, the render thread goes on) or in which a panel failed to draw (shown in its place).
+    std::uint64_t errors = 0;
+    std::string last_error;    // the newest such failure, empty when none
 };
 
 class RemoteConsole {

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "ui/selection.hpp"
+
 namespace shoal {
 
 namespace {
@@ -66,6 +68,13 @@ ImU32 follower_colour(int follower) {
     const int k = static_cast<int>(std::size(kFollowers));
     return kFollowers[((follower % k) + k) % k];
 }
+
+ImU32 follower_colour(int follower, int followers, int place_in_selection) {
+    if (followers <= kFewFollowers || place_in_selection < 0) return follower_colour(follower);
+    return follower_colour(place_in_selection);
+}
+
+ImU32 fleet_colour() { return IM_COL32(150, 178, 210, 255); }
 
 ImU32 leader_colour() { return IM_COL32(240, 240, 240, 255); }
 ImU32 slot_colour() { return IM_COL32(200, 200, 200, 150); }

@@ -15,6 +15,10 @@ void configure_imgui();   // on the current ImGui context
 
 ImVec4 clear_colour();   // also the tiled windows' background (they draw none)
 ImU32 follower_colour(int follower);   // 0-based, cycles through ten
+// A follower's colour where it is drawn alone: its own in a fleet of kFewFollowers or fewer,
+// else its place in the selection's (so that eight picked out of thousands never share one).
+ImU32 follower_colour(int follower, int followers, int place_in_selection);
+ImU32 fleet_colour();                  // the fleet band, and a large fleet's unselected vehicles
 ImU32 leader_colour();
 ImU32 slot_colour();                   // target slots p0 + o_i
 ImU32 link_colour();

@@ -1,7 +1,7 @@
 // Delays & channel: the delay model of every link (constant, expression of the send time t, or
 // the acoustic range model range / c + processing) with a preview, loss, measurement noise and
 // the compensation mode; and per-link overrides of delay and loss for the links of the live
-// topology, with each link's delay now.
+// topology (clipped: a screenful of rows for any topology), with each link's delay now.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -13,6 +13,7 @@
 
 #include "sim/channel.hpp"
 #include "ui/edit.hpp"
+#include "ui/graph_edges.hpp"
 #include "ui/panels.hpp"
 #include "ui/plot.hpp"
 #include "ui/theme.hpp"
@@ -33,6 +34,7 @@ public:
         const Mission& m = state.mission;
         if (serial_ != state.mission_serial) {
             rebuild_preview(m);
+            edges_ = graph_edges(m);
             serial_ = state.mission_serial;
         }
         ImGui::PushItemWidth(150.0f);
@@ -149,18 +151,7 @@ private:
     }
 
     void per_link(const Snapshot& s, const Mission& m, Commands& out) {
-        const int n = static_cast<int>(m.vehicles.followers.size());
-        if (static_cast<int>(m.topology.adjacency.size()) != n) return;
-        struct Link {
-            int to, from;   // 1-based; from 0 = the leader
-        };
-        std::vector<Link> links;
-        for (int i = 0; i < n; ++i) {
-            if (m.topology.leader[i] > 0) links.push_back({i + 1, 0});
-            for (int j = 0; j < n; ++j) {
-                if (m.topology.adjacency[i][j] > 0) links.push_back({i + 1, j + 1});
-            }
-        }
+        const std::vector<GraphEdge>& links = edges_;
         ImGui::Text("Per link (%zu links of the live topology)", links.size());
         const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit |
                                       ImGuiTableFlags_BordersInnerV;
@@ -172,7 +163,24 @@ private:
         ImGui::TableSetupColumn("own loss", ImGuiTableColumnFlags_WidthFixed, 90.0f);
         ImGui::TableSetupColumn("now");
         ImGui::TableHeadersRow();
-        for (const Link& l : links) {
+        // Only the visible rows are drawn: a topology of any size costs a screenful of rows.
+        ImGuiListClipper clipper;
+        clipper.Begin(static_cast<int>(links.size()));
+        while (clipper.Step()) {
+            for (int row = clipper.DisplayStart; row < clipper.DisplayEnd; ++row) {
+                link_row(s, m, Link{links[static_cast<std::size_t>(row)].to + 1, links[static_cast<std::size_t>(row)].from + 1}, out);
+            }
+        }
+        ImGui::EndTable();
+        if (link_refusal_) error_text(link_refusal_->message);
+    }
+
+    struct Link {
+        int to, from;   // 1-based; from 0 = the leader
+    };
+
+    void link_row(const Snapshot& s, const Mission& m, Link l, Commands& out) {
+        {
             const auto it = std::find_if(m.channel.links.begin(), m.channel.links.end(),
                                          [&](const LinkSpec& x) { return x.to == l.to && x.from == l.from; });
             const LinkSpec* spec = it != m.channel.links.end() ? &*it : nullptr;
@@ -229,8 +237,6 @@ private:
             ImGui::TextUnformatted(now(s, l.to, l.from).c_str());
             ImGui::PopID();
         }
-        ImGui::EndTable();
-        if (link_refusal_) error_text(link_refusal_->message);
     }
 
     // The link's delay for a message sent now, at the vehicles' current range.
@@ -246,6 +252,7 @@ private:
     }
 
     FieldDrafts drafts_;
+    std::vector<GraphEdge> edges_;
     std::optional<Refusal> refusal_, link_refusal_;
     std::uint64_t serial_ = 0;
     TimeWindow preview_window_;

@@ -2,7 +2,9 @@
 // depth profile. Leader and followers with their trails (Runner history), the target slots
 // p0 + o_i, the links of the live topology (a link lights up while an event message crosses it:
 // Runner::events_since and the link's delay), and the followers' estimates of the leader.
-// Dragging a slot moves that follower's offset.
+// Dragging a slot moves that follower's offset. A large fleet is drawn as points when zoomed
+// out (vehicles when zoomed in), a click picks a follower (Ctrl+click adds), and only the
+// selection's links, slots, trails and labels are drawn: every follower's only when few.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -14,6 +16,7 @@
 
 #include "sim/channel.hpp"
 #include "ui/edit.hpp"
+#include "ui/graph_edges.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/plot.hpp"
@@ -26,6 +29,11 @@ namespace {
 constexpr float kDepthHeight = 120.0f;
 constexpr float kSlotRadius = 6.0f;
 constexpr double kMinExtent = 10.0;   // m: the smallest square the auto-fit shows
+constexpr float kPickRadius = 8.0f;   // px: a click this close to a vehicle picks it
+// A fleet this small is drawn whole (every slot, trail, label and link); a larger one shows
+// vehicles as triangles only where they are at least this many pixels apart, points elsewhere.
+constexpr int kDrawnWhole = 64;
+constexpr float kVehiclePixels = 14.0f;
 
 ImU32 with_alpha(ImU32 c, int alpha) { return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT); }
 
@@ -55,6 +63,7 @@ public:
     void draw(const Snapshot& s, const ConsoleState& state, Commands& out) override {
         if (serial_ != state.mission_serial) {
             delays_.rebuild(state.mission);
+            edges_ = graph_edges(state.mission);
             serial_ = state.mission_serial;
         }
         toolbar();
@@ -91,6 +100,11 @@ private:
         return {centre_.x - (q.y - origin_.y) / scale_, centre_.y + (q.x - origin_.x) / scale_};
     }
 
+    // Drawn one by one (slot, trail, label, estimate, links): every follower of a small fleet,
+    // the selection of a large one.
+    bool whole(int n) const { return n <= kDrawnWhole; }
+    bool detailed(const ConsoleState& state, int n, int i) const { return whole(n) || state.selection.contains(i); }
+
     void top_view(const Snapshot& s, const ConsoleState& state, Commands& out, ImVec2 size) {
         const Mission& m = state.mission;
         const int n = static_cast<int>(s.eta.cols());
@@ -104,22 +118,20 @@ private:
         const bool history_ok = h.followers() == n;
 
         const Xy leader{s.leader.p(0), s.leader.p(1)};
-        std::vector<Xy> followers(n), slots(n), estimates(n);
+        std::vector<Xy> followers(n), slots(n);
         for (int i = 0; i < n; ++i) {
             followers[i] = {s.eta(0, i), s.eta(1, i)};
             const auto& o = m.vehicles.followers[i].offset;
             slots[i] = {leader.x + o[0], leader.y + o[1]};
-            estimates[i] = {s.p_hat(0, i), s.p_hat(1, i)};
         }
         // The trails are the true positions sampled (not rebuilt from the formation error and
         // today's offsets, which would move the whole trail when an offset is edited).
-        std::vector<std::span<const double>> ex(n), ey(n);
-        std::span<const double> lx, ly;
+        std::vector<int> trailed;
         if (history_ok) {
-            for (int i = 0; i < n; ++i) ex[i] = h.follower("eta", i, 0), ey[i] = h.follower("eta", i, 1);
-            lx = h.leader(0), ly = h.leader(1);
+            for (int i = 0; i < n; ++i) {
+                if (h.holds(i) && detailed(state, n, i)) trailed.push_back(i);
+            }
         }
-        auto trail_point = [&](int i, std::size_t r) { return Xy{ex[i][r], ey[i][r]}; };
 
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::InvisibleButton("##top", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
@@ -137,26 +149,36 @@ private:
             };
             for (int i = 0; i < n; ++i) grow(followers[i]), grow(slots[i]);
             if (history_ok) {
-                for (std::size_t r = first; r < t.size(); ++r) {
-                    grow({lx[r], ly[r]});
-                    for (int i = 0; i < n; ++i) grow(trail_point(i, r));
+                const auto lx = h.leader(0), ly = h.leader(1);
+                for (std::size_t r = first; r < t.size(); ++r) grow({lx[r], ly[r]});
+                for (const int i : trailed) {
+                    const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
+                    for (std::size_t r = first; r < t.size(); ++r) grow({ex[r], ey[r]});
                 }
             }
             centre_ = {(x0 + x1) * 0.5, (y0 + y1) * 0.5};
             const double dx = std::max(x1 - x0, kMinExtent) * 1.15, dy = std::max(y1 - y0, kMinExtent) * 1.15;
             scale_ = std::min(size.x / dy, size.y / dx);
         }
+        // Vehicles as triangles where the fleet's spacing leaves room for them (or few are drawn).
+        const double spacing = n > 1 ? std::sqrt(extent_area(followers) / n) : kMinExtent;
+        const bool glyphs = whole(n) || spacing * scale_ >= kVehiclePixels;
 
-        // Interaction: a slot under the mouse is dragged; elsewhere the view pans and zooms.
+        // Interaction: a drawn slot under the mouse is dragged; a click (no drag) picks the
+        // nearest vehicle; elsewhere the view pans and zooms.
         const ImGuiIO& io = ImGui::GetIO();
         if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
             dragged_slot_ = -1;
             for (int i = 0; i < n; ++i) {
+                if (!detailed(state, n, i)) continue;
                 const ImVec2 q = screen(slots[i]);
                 if (std::hypot(q.x - io.MousePos.x, q.y - io.MousePos.y) <= kSlotRadius + 3.0f) dragged_slot_ = i;
             }
             drag_from_ = world(io.MousePos);
+            press_at_ = io.MousePos;
         }
+        const bool released = ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left);
+        const bool click = released && std::hypot(io.MousePos.x - press_at_.x, io.MousePos.y - press_at_.y) < 3.0f;
         if (dragged_slot_ >= 0 && !active) {
             // Released: the offset moves by the drag (to a tenth of a metre), so a drag along one
             // axis leaves the other exactly as it was, wherever on the circle it was grabbed.
@@ -167,6 +189,14 @@ private:
             o[1] += d.y;
             if (o != m.vehicles.followers[dragged_slot_].offset) refusal_ = send_edit(out, edited);
             dragged_slot_ = -1;
+        }
+        if (click) {
+            const int i = nearest(followers, io.MousePos);
+            if (i >= 0 && io.KeyCtrl) {
+                state.selection.toggle(i);
+            } else if (i >= 0) {
+                state.selection.only(i);
+            }
         }
         if (active && dragged_slot_ < 0 && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) &&
             (ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
@@ -188,16 +218,19 @@ private:
         dl->PushClipRect(at, end, true);
         dl->AddRectFilled(at, end, IM_COL32(8, 20, 34, 255));
         grid(dl, at, end);
+        const ImRect view(ImVec2(at.x - 10, at.y - 10), ImVec2(end.x + 10, end.y + 10));   // culling
 
         if (history_ok && first + 1 < t.size()) {
             std::vector<ImVec2> line;
             line.reserve(t.size() - first);
+            const auto lx = h.leader(0), ly = h.leader(1);
             for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen({lx[r], ly[r]}));
             dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(leader_colour(), 110), ImDrawFlags_None, 1.0f);
-            for (int i = 0; i < n; ++i) {
+            for (const int i : trailed) {
+                const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
                 line.clear();
-                for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen(trail_point(i, r)));
-                dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(follower_colour(i), 130), ImDrawFlags_None, 1.0f);
+                for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen({ex[r], ey[r]}));
+                dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(colour(state, n, i), 130), ImDrawFlags_None, 1.0f);
                 const ImVec2 head = line.back();
                 locate("formation.trail[" + std::to_string(i) + "]", Rect{head, head});
             }
@@ -206,37 +239,62 @@ private:
         if (show_links_) links(dl, s, state, leader, followers);
 
         for (int i = 0; i < n; ++i) {
-            const ImU32 c = follower_colour(i);
+            if (!detailed(state, n, i) && !glyphs) continue;
+            const ImU32 c = colour(state, n, i);
             Xy slot = slots[i];
             if (i == dragged_slot_) slot = {slot.x + drag_delta().x, slot.y + drag_delta().y};
             const ImVec2 q = screen(slot);
+            if (!view.Contains(q)) continue;
             dl->AddLine(screen(followers[i]), q, with_alpha(c, 60), 1.0f);
             dl->AddCircle(q, kSlotRadius, with_alpha(c, i == dragged_slot_ ? 255 : 170), 16, 1.5f);
-            locate("formation.slot[" + std::to_string(i) + "]",
-                   Rect{{q.x - kSlotRadius, q.y - kSlotRadius}, {q.x + kSlotRadius, q.y + kSlotRadius}});
-            if (show_estimates_) {
-                const ImVec2 e = screen(estimates[i]);
+            if (detailed(state, n, i)) {
+                locate("formation.slot[" + std::to_string(i) + "]",
+                       Rect{{q.x - kSlotRadius, q.y - kSlotRadius}, {q.x + kSlotRadius, q.y + kSlotRadius}});
+            }
+            if (show_estimates_ && detailed(state, n, i)) {
+                const ImVec2 e = screen({s.p_hat(0, i), s.p_hat(1, i)});
                 dl->AddLine(ImVec2(e.x - 4, e.y), ImVec2(e.x + 4, e.y), c, 1.5f);
                 dl->AddLine(ImVec2(e.x, e.y - 4), ImVec2(e.x, e.y + 4), c, 1.5f);
             }
         }
         vehicle(dl, screen(leader), s.leader.p(4), 9.0f, leader_colour(), "L");
+        // The fleet first, the selection over it.
         for (int i = 0; i < n; ++i) {
+            if (state.selection.contains(i) && !whole(n)) continue;
             const ImVec2 q = screen(followers[i]);
-            vehicle(dl, q, s.eta(4, i), 7.5f, follower_colour(i), std::to_string(i + 1).c_str());
+            if (!view.Contains(q)) continue;
+            if (glyphs) {
+                vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), whole(n) ? std::to_string(i + 1).c_str() : "");
+            } else {
+                dl->AddRectFilled(ImVec2(q.x - 1.5f, q.y - 1.5f), ImVec2(q.x + 1.5f, q.y + 1.5f), fleet_colour());
+            }
+            if (whole(n)) locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
+        }
+        for (const int i : state.selection.followers()) {
+            if (i >= n) continue;
+            const ImVec2 q = screen(followers[i]);
+            if (!whole(n)) vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), s.names[i].c_str());
+            dl->AddCircle(q, 11.0f, IM_COL32(255, 255, 255, 200), 20, 1.5f);
             locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
         }
-        legend(dl, at);
+        legend(dl, at, !whole(n));
         dl->PopClipRect();
 
         if (hovered && dragged_slot_ < 0) {
-            for (int i = 0; i < n; ++i) {
+            bool on_slot = false;
+            for (int i = 0; i < n && !on_slot; ++i) {
+                if (!detailed(state, n, i)) continue;
                 const ImVec2 q = screen(slots[i]);
                 if (std::hypot(q.x - io.MousePos.x, q.y - io.MousePos.y) <= kSlotRadius + 3.0f) {
                     const auto& o = m.vehicles.followers[i].offset;
                     ImGui::SetTooltip("%s slot: p0 + o, o = (%.1f, %.1f, %.1f) m\ndrag to move it",
                                       s.names[i].c_str(), o[0], o[1], o[2]);
+                    on_slot = true;
                 }
+            }
+            if (const int i = nearest(followers, io.MousePos); !on_slot && i >= 0) {
+                ImGui::SetTooltip("%s: %.2f m from its slot\nclick to pick it, Ctrl+click to add it", s.names[i].c_str(),
+                                  s.formation_error.col(i).head<3>().norm());
             }
         } else if (dragged_slot_ >= 0) {
             const auto& o = m.vehicles.followers[dragged_slot_].offset;
@@ -244,6 +302,31 @@ private:
                               o[1] + drag_delta().y);
         }
         if (refusal_) error_text(refusal_->message);
+    }
+
+    // The follower drawn nearest `q`, within kPickRadius; -1 when none is.
+    int nearest(const std::vector<Xy>& followers, ImVec2 q) const {
+        int best = -1;
+        float best_d = kPickRadius;
+        for (int i = 0; i < static_cast<int>(followers.size()); ++i) {
+            const ImVec2 p = screen(followers[i]);
+            const float d = std::hypot(p.x - q.x, p.y - q.y);
+            if (d <= best_d) best = i, best_d = d;
+        }
+        return best;
+    }
+
+    static double extent_area(const std::vector<Xy>& p) {
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        for (const Xy& q : p) {
+            if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+            x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+        }
+        return x0 <= x1 ? std::max(x1 - x0, 1.0) * std::max(y1 - y0, 1.0) : 1.0;
+    }
+
+    static ImU32 colour(const ConsoleState& state, int n, int i) {
+        return follower_colour(i, n, state.selection.place(i));
     }
 
     // How far the dragged slot has moved, rounded to a tenth of a metre.
@@ -271,11 +354,11 @@ private:
         }
     }
 
+    // The links drawn: all of them in a small fleet, those into or out of a selected follower
+    // in a large one. While an event message (message 3) crosses a drawn link, it lights up.
     void links(ImDrawList* dl, const Snapshot& s, const ConsoleState& state, Xy leader,
                const std::vector<Xy>& followers) const {
-        const Mission& m = state.mission;
         const int n = static_cast<int>(followers.size());
-        if (static_cast<int>(m.topology.adjacency.size()) != n || static_cast<int>(m.topology.leader.size()) != n) return;
         auto position = [&](int v) { return v < 0 ? leader : followers[v]; };
         auto arrow = [&](int from, int to, ImU32 colour, float thickness) {
             const ImVec2 a = screen(position(from)), b = screen(position(to));
@@ -287,18 +370,20 @@ private:
             dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 6 - u.y * 3, tip.y - u.y * 6 + u.x * 3),
                                   ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3), colour);
         };
-        for (int i = 0; i < n; ++i) {
-            if (m.topology.leader[i] > 0) arrow(-1, i, link_colour(), 1.0f);
-            for (int j = 0; j < n; ++j) {
-                if (m.topology.adjacency[i][j] > 0) arrow(j, i, link_colour(), 1.0f);
-            }
+        auto drawn = [&](const GraphEdge& e) {
+            return whole(n) || state.selection.contains(e.to) || (e.from >= 0 && state.selection.contains(e.from));
+        };
+        // Senders whose event messages are drawn in flight, with the links they travel on.
+        std::vector<std::vector<int>> out(static_cast<std::size_t>(n));
+        for (const GraphEdge& e : edges_) {
+            if (e.to < 0 || e.to >= n || e.from >= n || !drawn(e)) continue;
+            arrow(e.from, e.to, link_colour(), 1.0f);
+            if (e.from >= 0) out[static_cast<std::size_t>(e.from)].push_back(e.to);
         }
-        // Message 3 of each recent event, on every link that carries it, while it is in flight.
         for (const TriggerEvent& e : state.events) {
             const int j = e.follower;
             if (j < 0 || j >= n) continue;
-            for (int i = 0; i < n; ++i) {
-                if (!(m.topology.adjacency[i][j] > 0)) continue;
+            for (const int i : out[static_cast<std::size_t>(j)]) {
                 const Xy a = position(j), b = position(i);
                 const double delay = delays_(i, j, e.t, std::hypot(a.x - b.x, a.y - b.y));
                 const double u = (s.t - e.t) / delay;
@@ -321,9 +406,10 @@ private:
         dl->AddText(ImVec2(at.x + size * 0.8f, at.y - size * 1.3f), colour, label);
     }
 
-    static void legend(ImDrawList* dl, ImVec2 at) {
+    static void legend(ImDrawList* dl, ImVec2 at, bool fleet) {
         const float x = at.x + 6, y = at.y + 4, lh = ImGui::GetTextLineHeight();
-        dl->AddRectFilled(ImVec2(x - 3, y - 2), ImVec2(x + 170, y + lh * 4 + 2), IM_COL32(0, 0, 0, 120), 3.0f);
+        const float rows = fleet ? 5.0f : 4.0f;
+        dl->AddRectFilled(ImVec2(x - 3, y - 2), ImVec2(x + 170, y + lh * rows + 2), IM_COL32(0, 0, 0, 120), 3.0f);
         vehicle(dl, ImVec2(x + 6, y + lh * 0.5f), 0.0, 6.0f, leader_colour(), "");
         dl->AddText(ImVec2(x + 16, y), leader_colour(), "leader, followers");
         dl->AddCircle(ImVec2(x + 6, y + lh * 1.5f), 5.0f, slot_colour(), 16, 1.5f);
@@ -333,6 +419,10 @@ private:
         dl->AddText(ImVec2(x + 16, y + lh * 2), leader_colour(), "estimate of the leader");
         dl->AddLine(ImVec2(x, y + lh * 3.5f), ImVec2(x + 12, y + lh * 3.5f), flash_colour(), 2.0f);
         dl->AddText(ImVec2(x + 16, y + lh * 3), leader_colour(), "event message in flight");
+        if (fleet) {
+            dl->AddCircle(ImVec2(x + 6, y + lh * 4.5f), 5.0f, IM_COL32(255, 255, 255, 200), 16, 1.5f);
+            dl->AddText(ImVec2(x + 16, y + lh * 4), leader_colour(), "selected: links, slot, trail");
+        }
     }
 
     void depth_profile(const Snapshot& s, const ConsoleState& state) {
@@ -341,18 +431,28 @@ private:
         depth_window_.track(s.t);
         std::vector<PlotLine> lines;
         lines.push_back({"leader", leader_colour(), h.t(), h.leader(2)});
-        for (int i = 0; i < h.followers(); ++i) {
+        const int n = h.followers();
+        for (int i = 0; i < n; ++i) {
+            if (!h.holds(i) || (n > kFewFollowers && !state.selection.contains(i))) continue;
             lines.push_back({i < static_cast<int>(s.names.size()) ? std::string_view(s.names[i]) : "",
-                             follower_colour(i), h.t(), h.follower("eta", i, 2)});
+                             colour(state, n, i), h.t(), h.follower("eta", i, 2)});
         }
         PlotOptions options;
         options.title = "depth z (m, down)";
         options.invert_y = true;
+        if (n > kFewFollowers) {
+            const FleetBand b = h.band("eta", 2);
+            depth_band_ = PlotBand{"fleet", fleet_colour(), h.t(), b.min, b.median, b.max};
+            options.bands = std::span(&depth_band_, 1);
+        }
         plot("depth", ImVec2(0, kDepthHeight), depth_window_, lines, options);
     }
 
     LinkDelays delays_;
+    std::vector<GraphEdge> edges_;
     std::uint64_t serial_ = 0;
+    PlotBand depth_band_;
+    ImVec2 press_at_{0, 0};   // where the left button went down, to tell a click from a drag
     bool show_links_ = true, show_estimates_ = true, fitted_ = true;
     double trail_ = 120.0;
     Xy centre_{0, 0};

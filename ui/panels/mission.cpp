@@ -102,6 +102,8 @@ public:
             ImGui::TextColored(as_vec4(error_colour()), "%s", s.divergence.c_str());   // "diverged at t = ..."
         } else if (!error_.empty()) {
             ImGui::TextColored(as_vec4(error_colour()), "%s", error_.c_str());
+        } else if (!state.panel_error.empty()) {
+            ImGui::TextColored(as_vec4(error_colour()), "%s", state.panel_error.c_str());
         } else if (!state.messages.empty()) {
             const ConsoleMessage& m = state.messages.back();
             ImGui::TextColored(as_vec4(m.ok ? muted_colour() : error_colour()), "%s", m.text.c_str());

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "ui/console.hpp"
 #include "ui/platform/gl.hpp"
 #include "ui/theme.hpp"
+#include "ui/unwind.hpp"
 
 namespace shoal {
 
@@ -103,11 +105,21 @@ void OffscreenRenderer::frame(const std::function<void()>& draw) {
     io.DeltaTime = 1.0f / 60.0f;   // fixed, so that a snapshot does not depend on how fast it was drawn
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
-    draw();
+    const DrawMark mark = mark_draw();
+    std::exception_ptr failure;
+    try {
+        draw();
+    } catch (...) {
+        // Closes what the throw left open, so that the frame ends and the context takes the
+        // next; the caller hears of it (the web console counts it, a test fails on it).
+        unwind_draw(mark);
+        failure = std::current_exception();
+    }
     ImGui::Render();
     const ImVec4 clear = clear_colour();
     gl::begin_frame(width_, height_, clear.x, clear.y, clear.z);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (failure) std::rethrow_exception(failure);
 }
 
 void OffscreenRenderer::frame(Console& console) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <vector>
 
 #define GLFW_INCLUDE_NONE   // GL comes through ui/platform/gl.hpp's table, not <GL/gl.h>
@@ -13,6 +14,7 @@
 #include "ui/console.hpp"
 #include "ui/platform/gl.hpp"
 #include "ui/theme.hpp"
+#include "ui/unwind.hpp"
 
 namespace shoal {
 
@@ -77,7 +79,14 @@ WindowStats run_window(Console& console, const WindowOptions& options) {
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
-        console.frame();
+        const DrawMark mark = mark_draw();
+        try {
+            console.frame();
+        } catch (const std::exception& e) {
+            // A frame that throws is closed where it stopped and shown; the window goes on.
+            unwind_draw(mark);
+            std::fprintf(stderr, "shoal console: a frame failed: %s\n", e.what());
+        }
         ImGui::Render();
         int width = 0, height = 0;
         glfwGetFramebufferSize(made.window, &width, &height);
