@@ -200,38 +200,48 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour)
     }
 }
 
-// The band's range shaded one pixel column at a time (the column's lowest low to its highest
-// high), so a band of any length costs at most one rectangle per column.
+// The band's range shaded as trapezoids between neighbouring samples, or between neighbouring
+// pixel columns (each column's lowest low and highest high) when there are more samples than
+// columns: a band of any length costs at most two triangles per column.
 void draw_band(ImDrawList* dl, const PlotBand& band, double t0, double t1, const ImRect& body, double y0, double y1,
                bool invert) {
     const std::size_t n = std::min({band.t.size(), band.lo.size(), band.hi.size()});
     if (n == 0) return;
-    std::size_t i = lower_index(band.t.first(n), t0);
-    if (i > 0) --i;
+    std::size_t i0 = lower_index(band.t.first(n), t0), i1 = lower_index(band.t.first(n), t1);
+    if (i0 > 0) --i0;
+    if (i1 < n) ++i1;
     const double sx = body.GetWidth() / (t1 - t0), sy = body.GetHeight() / (y1 - y0);
     auto y_of = [&](double v) {
         const float u = static_cast<float>((v - y0) * sy);
         return invert ? body.Min.y + u : body.Max.y - u;
     };
-    const ImU32 fill = band_fill(band.colour);
-    while (i < n && band.t[i] <= t1 + 1.0 / sx) {
-        const double column = std::floor((band.t[i] - t0) * sx);
+    struct Column {
+        float x, lo, hi;
+    };
+    static thread_local std::vector<Column> columns;
+    columns.clear();
+    const bool aggregate = i1 - i0 > 2 * static_cast<std::size_t>(std::max(1.0f, body.GetWidth()));
+    for (std::size_t i = i0; i < i1;) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        const double column = std::floor((band.t[i] - t0) * sx);
         std::size_t j = i;
-        for (; j < n && std::floor((band.t[j] - t0) * sx) == column; ++j) {
+        do {
             if (std::isfinite(band.lo[j])) lo = std::min(lo, band.lo[j]);
             if (std::isfinite(band.hi[j])) hi = std::max(hi, band.hi[j]);
-        }
-        // Each column also reaches its right neighbour's first sample: no gaps between columns.
-        const double x0 = (band.t[i] - t0) * sx;
-        const double x1 = j < n ? (band.t[j] - t0) * sx : x0 + 1.0;
-        if (lo <= hi) {
-            const float a = y_of(lo), b = y_of(hi);
-            dl->AddRectFilled(ImVec2(body.Min.x + static_cast<float>(x0), std::min(a, b)),
-                              ImVec2(body.Min.x + static_cast<float>(std::max(x1, x0 + 1.0)), std::max(a, b) + 1.0f), fill);
-        }
+            ++j;
+        } while (aggregate && j < i1 && std::floor((band.t[j] - t0) * sx) == column);
+        if (lo <= hi) columns.push_back({body.Min.x + static_cast<float>((band.t[i] - t0) * sx), y_of(lo), y_of(hi)});
         i = j;
     }
+    const ImU32 fill = band_fill(band.colour);
+    const ImDrawListFlags flags = dl->Flags;
+    dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;   // neighbouring trapezoids share an edge: no seams
+    for (std::size_t k = 1; k < columns.size(); ++k) {
+        const Column& a = columns[k - 1];
+        const Column& b = columns[k];
+        dl->AddQuadFilled(ImVec2(a.x, a.lo), ImVec2(b.x, b.lo), ImVec2(b.x, b.hi), ImVec2(a.x, a.hi), fill);
+    }
+    dl->Flags = flags;
 }
 
 }  // namespace
