@@ -8,7 +8,9 @@ using nlohmann::json;
 
 WebConsole::WebConsole(std::string reason) : reason_(std::move(reason)) {}
 
-WebConsole::~WebConsole() { stop(); }
+WebConsole::~WebConsole() {
+    stop();
+}
 
 void WebConsole::start(Runner& runner, RemoteConsoleOptions options) {
     auto console = std::make_shared<RemoteConsole>(runner, std::move(options));
@@ -39,7 +41,8 @@ std::string WebConsole::unavailable_reason() const {
     return c->status().unavailable;
 }
 
-std::shared_ptr<const ConsoleFrame> WebConsole::wait_frame(std::uint64_t after, std::chrono::milliseconds timeout,
+std::shared_ptr<const ConsoleFrame> WebConsole::wait_frame(std::uint64_t after,
+                                                           std::chrono::milliseconds timeout,
                                                            const std::string& viewer) {
     const auto c = console();
     if (!c) return nullptr;
@@ -68,7 +71,8 @@ json WebConsole::widgets() const {
     out["width"] = frame->width;
     out["height"] = frame->height;
     for (const auto& [name, r] : frame->widgets) {
-        out["widgets"][name] = {{"x", r.min.x}, {"y", r.min.y}, {"w", r.width()}, {"h", r.height()}};
+        out["widgets"][name] = {
+            {"x", r.min.x}, {"y", r.min.y}, {"w", r.width()}, {"h", r.height()}};
     }
     return out;
 }

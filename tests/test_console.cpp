@@ -3,10 +3,12 @@
 // turned into exactly the commands expected, and the history the plots read.
 //
 // Golden images live in tests/golden/ and are regenerated only on request:
-//     SHOAL_UPDATE_GOLDEN=1 build/shoal_tests --gtest_filter='Console*'   (or scripts/update-golden.sh)
+//     SHOAL_UPDATE_GOLDEN=1 build/shoal_tests --gtest_filter='Console*'   (or
+//     scripts/update-golden.sh)
 // A mismatch writes the image it got beside the test binary's working directory. The comparison
 // (tests/support/golden.cpp) is the browser tests' too.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -17,8 +19,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <imgui.h>
 
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
@@ -36,13 +36,17 @@ namespace {
 
 constexpr int kWidth = 1600, kHeight = 900;
 
-Mission paper() { return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json"); }
+Mission paper() {
+    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
+}
 
 // The sink tests use: remembers every command, answers nothing.
 class RecordingCommands final : public Commands {
-public:
+  public:
     void submit(Command c) override { commands.push_back(std::move(c)); }
-    void save_mission(const Mission& m, const std::string& path) override { saved.emplace_back(m, path); }
+    void save_mission(const Mission& m, const std::string& path) override {
+        saved.emplace_back(m, path);
+    }
     std::vector<Outcome> take_outcomes() override { return {}; }
 
     std::vector<Command> commands;
@@ -62,7 +66,7 @@ std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
 }
 
 struct Stats {
-    double mean[3] = {}, variance = 0;   // variance: of the luminance
+    double mean[3] = {}, variance = 0;  // variance: of the luminance
 };
 
 Stats stats(const Image& image, Rect r) {
@@ -85,7 +89,8 @@ Stats stats(const Image& image, Rect r) {
 // Pixels within `tolerance` of `colour` in each channel.
 int count_colour(const Image& image, Rect r, ImU32 colour, int tolerance) {
     const ImVec4 c = as_vec4(colour);
-    const int rgb[3] = {static_cast<int>(c.x * 255 + 0.5f), static_cast<int>(c.y * 255 + 0.5f), static_cast<int>(c.z * 255 + 0.5f)};
+    const int rgb[3] = {static_cast<int>(c.x * 255 + 0.5f), static_cast<int>(c.y * 255 + 0.5f),
+                        static_cast<int>(c.z * 255 + 0.5f)};
     int count = 0;
     for (int y = static_cast<int>(r.min.y); y < static_cast<int>(r.max.y); ++y) {
         for (int x = static_cast<int>(r.min.x); x < static_cast<int>(r.max.x); ++x) {
@@ -103,23 +108,28 @@ int count_colour(const Image& image, Rect r, ImU32 colour, int tolerance) {
 // else is drawn just above it, and its content is not blank.
 void expect_layout(const Image& image) {
     const ImVec2 display(static_cast<float>(image.width), static_cast<float>(image.height));
-    const float title_h = 14.0f + 2 * 2.0f;   // font size + frame padding (ui/theme.cpp)
+    const float title_h = 14.0f + 2 * 2.0f;  // font size + frame padding (ui/theme.cpp)
     for (const WindowInfo& w : windows()) {
         const Rect r = window_rect(w.id, display);
         const Rect title{{r.min.x + 1, r.min.y + 1}, {r.max.x - 1, r.min.y + title_h - 1}};
         const Stats t = stats(image, title);
-        EXPECT_NEAR(t.mean[2], 77, 25) << w.title << ": no title bar colour at the top of its rectangle";
+        EXPECT_NEAR(t.mean[2], 77, 25)
+            << w.title << ": no title bar colour at the top of its rectangle";
         EXPECT_GT(t.variance, 20.0) << w.title << ": no title text in its title bar";
         if (r.min.y > 4) {
-            const Stats above = stats(image, Rect{{r.min.x + 4, r.min.y - 4}, {r.max.x - 4, r.min.y - 2}});
-            EXPECT_LT(above.mean[2], 60) << w.title << ": a title bar above where the layout puts it";
+            const Stats above =
+                stats(image, Rect{{r.min.x + 4, r.min.y - 4}, {r.max.x - 4, r.min.y - 2}});
+            EXPECT_LT(above.mean[2], 60)
+                << w.title << ": a title bar above where the layout puts it";
         }
         const Rect content{{r.min.x + 4, r.min.y + title_h + 4}, {r.max.x - 4, r.max.y - 4}};
         EXPECT_GT(stats(image, content).variance, 50.0) << w.title << ": its content is blank";
     }
 }
 
-Image render(Console& console, int width = kWidth, int height = kHeight) { return render_offscreen(console, width, height); }
+Image render(Console& console, int width = kWidth, int height = kHeight) {
+    return render_offscreen(console, width, height);
+}
 
 }  // namespace
 
@@ -130,7 +140,8 @@ TEST(ConsoleSnapshot, PaperAtStart) {
     Console console(*runner, sink, {"missions/paper.json", std::nullopt});
     const Image image = render(console);
     ASSERT_EQ(image.width, kWidth);
-    EXPECT_GT(stats(image, Rect{{0, 0}, {kWidth, kHeight}}).variance, 100.0) << "the image is uniform";
+    EXPECT_GT(stats(image, Rect{{0, 0}, {kWidth, kHeight}}).variance, 100.0)
+        << "the image is uniform";
     expect_layout(image);
     expect_matches_golden(image, "console-paper-t0");
     EXPECT_TRUE(sink.commands.empty()) << "drawing alone sends nothing";
@@ -146,9 +157,12 @@ TEST(ConsoleSnapshot, PaperAtThirtySeconds) {
     // The plots have lines: every follower's colour shows in the plots panel, and in the view.
     const ImVec2 display(kWidth, kHeight);
     for (int i = 0; i < 5; ++i) {
-        EXPECT_GT(count_colour(image, window_rect(WindowId::plots, display), follower_colour(i), 40), 300)
+        EXPECT_GT(
+            count_colour(image, window_rect(WindowId::plots, display), follower_colour(i), 40), 300)
             << "no line of follower " << i + 1 << " in the plots";
-        EXPECT_GT(count_colour(image, window_rect(WindowId::formation, display), follower_colour(i), 40), 40)
+        EXPECT_GT(
+            count_colour(image, window_rect(WindowId::formation, display), follower_colour(i), 40),
+            40)
             << "follower " << i + 1 << " missing from the formation view";
     }
     expect_matches_golden(image, "console-paper-t30");
@@ -170,13 +184,13 @@ TEST(ConsoleSnapshot, EveryPanelAlone) {
 // Drives the real widgets: a click on a topology checkbox, then a double-click on an offset
 // field, typing a value and Enter. The runner must get exactly those two edits.
 class ConsoleInput : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         runner_ = runner_at(paper(), 0.0);
         console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
         renderer_ = std::make_unique<OffscreenRenderer>(kWidth, kHeight);
         ImGui::SetCurrentContext(renderer_->context());
-        frames(2);   // windows and tables laid out
+        frames(2);  // windows and tables laid out
     }
 
     void frames(int n) {
@@ -186,7 +200,8 @@ protected:
     ImVec2 centre(const std::string& widget) {
         const auto r = console_->widgets().find(widget);
         EXPECT_TRUE(r.has_value()) << widget << " was not drawn";
-        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f) : ImVec2(-1, -1);
+        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f)
+                 : ImVec2(-1, -1);
     }
 
     void click(ImVec2 at) {
@@ -215,7 +230,8 @@ protected:
 
 TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
     const Mission original = paper();
-    ASSERT_EQ(original.topology.adjacency[0][2], 1.0) << "the test expects AUV1 to hear AUV3 in paper.json";
+    ASSERT_EQ(original.topology.adjacency[0][2], 1.0)
+        << "the test expects AUV1 to hear AUV3 in paper.json";
 
     click(centre("topology.a[0][2]"));
     ASSERT_EQ(sink_.commands.size(), 1u);
@@ -223,15 +239,16 @@ TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
     ASSERT_NE(link, nullptr) << "a checkbox click must send a live edit";
     Mission expected = original;
     expected.topology.adjacency[0][2] = 0.0;
-    EXPECT_EQ(mission_to_json(link->mission), mission_to_json(expected)) << "the edit differs in that link only";
+    EXPECT_EQ(mission_to_json(link->mission), mission_to_json(expected))
+        << "the edit differs in that link only";
     EXPECT_EQ(link->if_revision, runner_->revision()) << "the edit names the revision it builds on";
 
     click(centre("tab.offsets"));
-    const ImVec2 field = centre("offsets.o[1][0]");   // AUV2, x
+    const ImVec2 field = centre("offsets.o[1][0]");  // AUV2, x
     ImGuiIO& io = ImGui::GetIO();
     io.MousePos = field;
     frames(1);
-    for (int k = 0; k < 2; ++k) {   // a double-click turns the drag field into a text field
+    for (int k = 0; k < 2; ++k) {  // a double-click turns the drag field into a text field
         io.MouseDown[0] = true;
         frames(1);
         io.MouseDown[0] = false;
@@ -253,13 +270,13 @@ TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
 
 TEST_F(ConsoleInput, DraggingASlotMovesThatOffset) {
     const Mission original = paper();
-    const ImVec2 slot = centre("formation.slot[2]");   // AUV3, o = (-25, 0)
+    const ImVec2 slot = centre("formation.slot[2]");  // AUV3, o = (-25, 0)
     ImGuiIO& io = ImGui::GetIO();
     io.MousePos = slot;
     frames(1);
     io.MouseDown[0] = true;
     frames(1);
-    for (int k = 1; k <= 8; ++k) {   // 40 px to the right: east, +y
+    for (int k = 1; k <= 8; ++k) {  // 40 px to the right: east, +y
         io.MousePos = ImVec2(slot.x + 5.0f * k, slot.y);
         frames(1);
     }
@@ -270,20 +287,25 @@ TEST_F(ConsoleInput, DraggingASlotMovesThatOffset) {
     const auto* edit = std::get_if<command::EditMission>(&sink_.commands[0]);
     ASSERT_NE(edit, nullptr);
     const auto& moved = edit->mission.vehicles.followers[2].offset;
-    EXPECT_EQ(moved[0], original.vehicles.followers[2].offset[0]) << "a drag to the east leaves x (north) alone";
+    EXPECT_EQ(moved[0], original.vehicles.followers[2].offset[0])
+        << "a drag to the east leaves x (north) alone";
     EXPECT_GT(moved[1], original.vehicles.followers[2].offset[1] + 1.0) << "and moves y (east)";
     Mission expected = original;
     expected.vehicles.followers[2].offset[1] = moved[1];
-    EXPECT_EQ(mission_to_json(edit->mission), mission_to_json(expected)) << "only that offset changes";
+    EXPECT_EQ(mission_to_json(edit->mission), mission_to_json(expected))
+        << "only that offset changes";
 }
 
 TEST_F(ConsoleInput, UnreachableTopologyIsRefusedInPlaceAndNotSent) {
-    click(centre("topology.leader[0]"));   // AUV2 still hears the leader: fine
+    click(centre("topology.leader[0]"));  // AUV2 still hears the leader: fine
     ASSERT_EQ(sink_.commands.size(), 1u);
-    click(centre("topology.leader[1]"));   // now nobody hears the leader
-    EXPECT_EQ(sink_.commands.size(), 1u) << "an edit leaving followers unreachable must not be sent";
-    EXPECT_TRUE(console_->widgets().find("topology.refusal").has_value()) << "the reason is shown in place";
-    EXPECT_EQ(console_->state().mission.topology.leader[1], 1.0) << "the refused link stays as it was";
+    click(centre("topology.leader[1]"));  // now nobody hears the leader
+    EXPECT_EQ(sink_.commands.size(), 1u)
+        << "an edit leaving followers unreachable must not be sent";
+    EXPECT_TRUE(console_->widgets().find("topology.refusal").has_value())
+        << "the reason is shown in place";
+    EXPECT_EQ(console_->state().mission.topology.leader[1], 1.0)
+        << "the refused link stays as it was";
 }
 
 TEST_F(ConsoleInput, OpenReplacesTheMissionAndSaveWritesIt) {
@@ -291,7 +313,7 @@ TEST_F(ConsoleInput, OpenReplacesTheMissionAndSaveWritesIt) {
     click(centre("mission.path"));
     ImGuiIO& io = ImGui::GetIO();
     io.KeyCtrl = true;
-    io.KeysDown[io.KeyMap[ImGuiKey_A]] = true;   // select the path there, then type over it
+    io.KeysDown[io.KeyMap[ImGuiKey_A]] = true;  // select the path there, then type over it
     frames(1);
     io.KeysDown[io.KeyMap[ImGuiKey_A]] = false;
     io.KeyCtrl = false;
@@ -327,7 +349,8 @@ TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
     ASSERT_EQ(cache.followers(), 5);
     for (std::size_t r = 0; r < rows.size(); ++r) {
         EXPECT_EQ(cache.t()[r], rows[r].t);
-        EXPECT_EQ(cache.follower("d_hat", 3, 4)[r], rows[r].values[5 * 3 + 4]) << "AUV4 r component";
+        EXPECT_EQ(cache.follower("d_hat", 3, 4)[r], rows[r].values[5 * 3 + 4])
+            << "AUV4 r component";
     }
     long events = 0;
     for (const auto& row : rows) events += static_cast<long>(row.values[25 + 2]);
@@ -350,7 +373,8 @@ TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
     auto at = [&](const std::string& name) {
         const auto r = console.widgets().find(name);
         EXPECT_TRUE(r.has_value()) << name << " was not drawn";
-        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f) : ImVec2(0, 0);
+        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f)
+                 : ImVec2(0, 0);
     };
     auto distance = [&](const std::string& a, const std::string& b) {
         const ImVec2 p = at(a), q = at(b);
@@ -372,7 +396,8 @@ TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
     ASSERT_TRUE(runner->run_command(command::EditMission{edited, std::nullopt}).ok);
     render_offscreen(console, 800, 600);
     const double metre = pixels_per_metre();
-    EXPECT_GT(distance("formation.slot[0]", "formation.vehicle[0]"), 20.0 * metre) << "the edit moved AUV1's slot";
+    EXPECT_GT(distance("formation.slot[0]", "formation.vehicle[0]"), 20.0 * metre)
+        << "the edit moved AUV1's slot";
     EXPECT_LT(distance("formation.trail[0]", "formation.vehicle[0]"), 2.0 * metre)
         << "and left its trail where AUV1 went";
 }
@@ -380,10 +405,10 @@ TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
 TEST(ConsoleCommands, RunnerCommandsForwardAndReport) {
     auto runner = runner_at(paper(), 0.0);
     RunnerCommands commands(*runner);
-    commands.submit(command::Speed{5000.0});   // out of range: refused by the runner
+    commands.submit(command::Speed{5000.0});  // out of range: refused by the runner
     commands.submit(command::Step{true, 2});
     std::vector<Outcome> outcomes;
-    for (int k = 0; k < 400 && outcomes.size() < 2; ++k) {   // up to 2 s on a busy machine
+    for (int k = 0; k < 400 && outcomes.size() < 2; ++k) {  // up to 2 s on a busy machine
         for (auto& o : commands.take_outcomes()) outcomes.push_back(std::move(o));
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
@@ -394,7 +419,8 @@ TEST(ConsoleCommands, RunnerCommandsForwardAndReport) {
     EXPECT_TRUE(outcomes[1].result.ok);
     EXPECT_NEAR(runner->snapshot()->t, 1.0, 1e-9);
 
-    const std::string path = (std::filesystem::temp_directory_path() / "shoal-console-save.json").string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "shoal-console-save.json").string();
     commands.save_mission(runner->mission(), path);
     outcomes = commands.take_outcomes();
     ASSERT_EQ(outcomes.size(), 1u);
@@ -421,7 +447,8 @@ TEST(ConsoleLive, TypedEditsReachTheRunningRunner) {
     auto centre = [&](const std::string& widget) {
         const auto r = console.widgets().find(widget);
         EXPECT_TRUE(r.has_value()) << widget << " was not drawn";
-        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f) : ImVec2(-1, -1);
+        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f)
+                 : ImVec2(-1, -1);
     };
     auto click = [&](ImVec2 at) {
         io.MousePos = at;
@@ -441,7 +468,7 @@ TEST(ConsoleLive, TypedEditsReachTheRunningRunner) {
     };
     auto type = [&](const std::string& field, const std::string& text) {
         click(centre(field));
-        key(ImGuiKey_A, true);   // select all
+        key(ImGuiKey_A, true);  // select all
         for (const char c : text) io.AddInputCharacter(static_cast<unsigned>(c));
         frames(1);
         key(ImGuiKey_Enter);
@@ -456,11 +483,13 @@ TEST(ConsoleLive, TypedEditsReachTheRunningRunner) {
     frames(2);
 
     type("delays.global.expression", "1.5 + 0.5*sin(0.2*t)");
-    EXPECT_TRUE(wait_for([&] { return runner.mission().channel.delay.expression == "1.5 + 0.5*sin(0.2*t)"; }));
+    EXPECT_TRUE(wait_for(
+        [&] { return runner.mission().channel.delay.expression == "1.5 + 0.5*sin(0.2*t)"; }));
 
     click(centre("tab.disturbances"));
     type("disturbances.u[0]", "5 + sin(t)");
-    EXPECT_TRUE(wait_for([&] { return runner.mission().disturbance.dofs[0][0].expression == "5 + sin(t)"; }));
+    EXPECT_TRUE(wait_for(
+        [&] { return runner.mission().disturbance.dofs[0][0].expression == "5 + sin(t)"; }));
     EXPECT_TRUE(wait_for([&] { return console.state().revision == runner.revision(); }))
         << "the console follows the runner to the revision of its edits";
     EXPECT_EQ(console.state().revision, 3u);

@@ -4,14 +4,15 @@
 // view, a clipped, sorted table, the edge list and the heat map of the topology. And a panel that
 // throws is shown failed while every other one still draws.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
-#include <imgui.h>
-
+#include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
 #include "tests/support/fleet.hpp"
 #include "ui/commands.hpp"
@@ -25,7 +26,7 @@ using namespace shoal;
 namespace {
 
 class NoCommands final : public Commands {
-public:
+  public:
     void submit(Command c) override { commands.push_back(std::move(c)); }
     void save_mission(const Mission&, const std::string&) override {}
     std::vector<Outcome> take_outcomes() override { return {}; }
@@ -40,13 +41,14 @@ double luminance_variance(const Image& image) {
         const double l = 0.3 * p[0] + 0.59 * p[1] + 0.11 * p[2];
         sum += l, sum_sq += l * l;
     }
-    return sum_sq / static_cast<double>(n) - (sum / static_cast<double>(n)) * (sum / static_cast<double>(n));
+    return sum_sq / static_cast<double>(n) -
+           (sum / static_cast<double>(n)) * (sum / static_cast<double>(n));
 }
 
 std::unique_ptr<Runner> runner_for(const Mission& m, double seconds) {
     RunnerOptions o;
     o.start_paused = true;
-    o.history_length = 64;   // a few samples are all these tests read
+    o.history_length = 64;  // a few samples are all these tests read
     auto r = std::make_unique<Runner>(m, o);
     const long steps = std::lround(seconds / m.time.step);
     if (steps > 0) EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok);
@@ -55,9 +57,9 @@ std::unique_ptr<Runner> runner_for(const Mission& m, double seconds) {
 
 // Every panel alone and the whole console, two frames each (the first lays tables out), at
 // the design size; then the topology's heat map and a follower picked in the formation view.
-void draw_everything(int n, double seconds) {
+void draw_everything(const Mission& m, double seconds) {
+    const int n = static_cast<int>(m.vehicles.followers.size());
     SCOPED_TRACE("N = " + std::to_string(n));
-    const Mission m = make_test_fleet(n);
     auto runner = runner_for(m, seconds);
     NoCommands sink;
     OffscreenRenderer renderer(1600, 900);
@@ -79,11 +81,21 @@ void draw_everything(int n, double seconds) {
 
 }  // namespace
 
-TEST(ConsoleScale, EveryPanelDrawsForOneFollower) { draw_everything(1, 1.0); }
-TEST(ConsoleScale, EveryPanelDrawsFor63Followers) { draw_everything(63, 1.0); }
-TEST(ConsoleScale, EveryPanelDrawsFor64Followers) { draw_everything(64, 1.0); }
-TEST(ConsoleScale, EveryPanelDrawsFor65Followers) { draw_everything(65, 1.0); }
-TEST(ConsoleScale, EveryPanelDrawsFor1000Followers) { draw_everything(1000, 1.0); }
+TEST(ConsoleScale, EveryPanelDrawsForOneFollower) {
+    draw_everything(1, 1.0);
+}
+TEST(ConsoleScale, EveryPanelDrawsFor63Followers) {
+    draw_everything(63, 1.0);
+}
+TEST(ConsoleScale, EveryPanelDrawsFor64Followers) {
+    draw_everything(64, 1.0);
+}
+TEST(ConsoleScale, EveryPanelDrawsFor65Followers) {
+    draw_everything(65, 1.0);
+}
+TEST(ConsoleScale, EveryPanelDrawsFor1000Followers) {
+    draw_everything(1000, 1.0);
+}
 
 // An exception in the middle of drawing (inside a window, a child, a table, a tab bar, a pushed
 // ID, colour and style) leaves ImGui able to end the frame and draw the next one.

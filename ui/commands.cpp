@@ -9,7 +9,8 @@
 namespace shoal {
 
 std::string command_name(const Command& command) {
-    static constexpr const char* kNames[] = {"start", "pause", "step", "reset", "speed", "open", "edit"};
+    static constexpr const char* kNames[] = {"start", "pause", "step", "reset",
+                                             "speed", "open",  "edit"};
     static_assert(std::size(kNames) == std::variant_size_v<Command>);
     return kNames[command.index()];
 }
@@ -37,7 +38,8 @@ std::vector<Outcome> RunnerCommands::take_outcomes() {
            pending_[ready].second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         ++ready;
     }
-    for (std::size_t k = 0; k < ready; ++k) done_.push_back({pending_[k].first, pending_[k].second.get()});
+    for (std::size_t k = 0; k < ready; ++k)
+        done_.push_back({pending_[k].first, pending_[k].second.get()});
     pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(ready));
     std::vector<Outcome> out;
     out.swap(done_);

@@ -13,12 +13,12 @@ namespace shoal {
 
 // What became of one command, for the console to show.
 struct Outcome {
-    std::string what;   // "edit", "start", "save missions/x.json", ...
+    std::string what;  // "edit", "start", "save missions/x.json", ...
     CommandResult result;
 };
 
 class Commands {
-public:
+  public:
     virtual ~Commands() = default;
     virtual void submit(Command command) = 0;
     // Saves atomically (save_mission_file): a crash mid-save leaves the old file whole.
@@ -29,13 +29,13 @@ public:
 
 // The app's sink.
 class RunnerCommands final : public Commands {
-public:
+  public:
     explicit RunnerCommands(Runner& runner) : runner_(runner) {}
     void submit(Command command) override;
     void save_mission(const Mission& mission, const std::string& path) override;
     std::vector<Outcome> take_outcomes() override;
 
-private:
+  private:
     Runner& runner_;
     std::vector<std::pair<std::string, std::future<CommandResult>>> pending_;
     std::vector<Outcome> done_;

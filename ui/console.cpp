@@ -1,10 +1,10 @@
 #include "ui/console.hpp"
 
+#include <imgui.h>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
-
-#include <imgui.h>
 
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
@@ -20,9 +20,10 @@ namespace {
 constexpr std::size_t kMaxMessages = 20;
 
 // Tiled, fixed windows; no background, the frame's clear colour is theirs (ui/theme.cpp).
-constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                          ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
-                                          ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground;
+constexpr ImGuiWindowFlags kWindowFlags =
+    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
+    ImGuiWindowFlags_NoBackground;
 
 }  // namespace
 
@@ -33,7 +34,7 @@ constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowF
 // it), and carries the revision it builds on, so an edit made elsewhere meanwhile is refused
 // (409) rather than silently overwritten.
 class Console::Sink final : public Commands {
-public:
+  public:
     explicit Sink(Console& console) : c_(console) {}
 
     void submit(Command command) override {
@@ -57,14 +58,17 @@ public:
 
     std::vector<Outcome> take_outcomes() override { return c_.commands_.take_outcomes(); }
 
-private:
+  private:
     Console& c_;
 };
 
 // ---- console ----------------------------------------------------------------------------------
 
 Console::Console(Runner& runner, Commands& commands, ConsoleOptions options)
-    : runner_(runner), commands_(commands), options_(std::move(options)), sink_(std::make_unique<Sink>(*this)) {
+    : runner_(runner),
+      commands_(commands),
+      options_(std::move(options)),
+      sink_(std::make_unique<Sink>(*this)) {
     state_.mission_path = options_.mission_path;
     state_.revision = runner_.revision();
     expected_revision_ = state_.revision;
@@ -85,7 +89,8 @@ Console::~Console() = default;
 void Console::adopt(const Mission& mission) {
     state_.mission = mission;
     ++state_.mission_serial;
-    state_.bounds_from_run = mission.vehicles.followers.size() > static_cast<std::size_t>(kConsoleBoundsFollowers);
+    state_.bounds_from_run =
+        mission.vehicles.followers.size() > static_cast<std::size_t>(kConsoleBoundsFollowers);
     state_.bounds = state_.bounds_from_run ? Bounds{} : calc_mission_bounds(mission);
     state_.warnings = theorem_warnings(mission);
     state_.selection.fit(static_cast<int>(mission.vehicles.followers.size()));
@@ -124,9 +129,10 @@ void Console::refresh() {
         last_event_seq_ = e.seq;
     }
     const double oldest = snapshot_->t - kRecentEvents;
-    state_.events.erase(std::remove_if(state_.events.begin(), state_.events.end(),
-                                       [&](const TriggerEvent& e) { return e.t < oldest || e.t > snapshot_->t; }),
-                        state_.events.end());
+    state_.events.erase(
+        std::remove_if(state_.events.begin(), state_.events.end(),
+                       [&](const TriggerEvent& e) { return e.t < oldest || e.t > snapshot_->t; }),
+        state_.events.end());
 }
 
 // Keys, by the character they type so that both platforms agree: space start/pause, n next
@@ -155,10 +161,12 @@ void Console::shortcuts() {
                 sink_->submit(command::Reset{});
                 break;
             case '+':
-                if (s.rtf > 0.0) sink_->submit(command::Speed{std::min(kMaxRealTimeFactor, s.rtf * 2.0)});
+                if (s.rtf > 0.0)
+                    sink_->submit(command::Speed{std::min(kMaxRealTimeFactor, s.rtf * 2.0)});
                 break;
             case '-':
-                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinRealTimeFactor, s.rtf / 2.0) : kMaxRealTimeFactor});
+                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinRealTimeFactor, s.rtf / 2.0)
+                                                         : kMaxRealTimeFactor});
                 break;
             default:
                 break;
@@ -195,9 +203,11 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
     if (window.id == WindowId::mission) title += ": " + snapshot_->mission_name;
     title += std::string("###") + window.title;
     // Without a background ImGui draws no border either; the frame lines go underneath instead.
-    ImGui::GetBackgroundDrawList()->AddRect(rect.min, rect.max, ImGui::GetColorU32(ImGuiCol_Border));
+    ImGui::GetBackgroundDrawList()->AddRect(rect.min, rect.max,
+                                            ImGui::GetColorU32(ImGuiCol_Border));
     ImGuiWindowFlags flags = kWindowFlags;
-    if (window.id == WindowId::mission) flags |= ImGuiWindowFlags_NoScrollbar;   // a bar, sized to fit
+    if (window.id == WindowId::mission)
+        flags |= ImGuiWindowFlags_NoScrollbar;  // a bar, sized to fit
     if (ImGui::Begin(title.c_str(), nullptr, flags)) {
         if (window.count == 1) {
             draw_panel(window.panels[0]);
@@ -207,7 +217,8 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
                 const bool open = ImGui::BeginTabItem(panel_info(id).title);
                 locate(std::string("tab.") + panel_info(id).name);
                 if (open) {
-                    ImGui::BeginChild(panel_info(id).name, ImVec2(0, 0), false);   // its own scroll position
+                    ImGui::BeginChild(panel_info(id).name, ImVec2(0, 0),
+                                      false);  // its own scroll position
                     draw_panel(id);
                     ImGui::EndChild();
                     ImGui::EndTabItem();

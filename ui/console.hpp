@@ -31,18 +31,18 @@ struct ConsoleMessage {
 
 // What the console knows beyond the snapshot. Panels read it; only the console writes it.
 struct ConsoleState {
-    Mission mission;                    // the runner's, or the console's own edit on its way there
-    std::uint64_t revision = 0;         // the runner's revision `mission` was last read at
-    std::uint64_t mission_serial = 0;   // bumps whenever `mission` changes: panels drop their drafts
-    Bounds bounds;                      // calc_mission_bounds(mission), or the run's (large fleets)
-    bool bounds_from_run = false;       // `bounds` are the run's: the console's edit is not in them
+    Mission mission;                   // the runner's, or the console's own edit on its way there
+    std::uint64_t revision = 0;        // the runner's revision `mission` was last read at
+    std::uint64_t mission_serial = 0;  // bumps whenever `mission` changes: panels drop their drafts
+    Bounds bounds;                     // calc_mission_bounds(mission), or the run's (large fleets)
+    bool bounds_from_run = false;      // `bounds` are the run's: the console's edit is not in them
     std::vector<std::string> warnings;  // theorem_warnings(mission)
     std::string mission_path;           // the file the console was started with
     HistoryCache history;
-    std::vector<TriggerEvent> events;   // the last kRecentEvents seconds, for the link flashes
-    std::vector<ConsoleMessage> messages;   // outcomes of commands, newest last
-    std::string panel_error;            // the newest exception a panel threw while drawing
-    std::uint64_t panel_errors = 0;     // how many frames' panels threw so far
+    std::vector<TriggerEvent> events;      // the last kRecentEvents seconds, for the link flashes
+    std::vector<ConsoleMessage> messages;  // outcomes of commands, newest last
+    std::string panel_error;               // the newest exception a panel threw while drawing
+    std::uint64_t panel_errors = 0;        // how many frames' panels threw so far
     // The followers picked out of the fleet: view state that any panel may change.
     mutable Selection selection;
 };
@@ -51,22 +51,22 @@ struct ConsoleState {
 // Laplacian at every edit); larger ones show the run's.
 inline constexpr int kConsoleBoundsFollowers = 200;
 
-inline constexpr double kRecentEvents = 10.0;   // s of simulated time
+inline constexpr double kRecentEvents = 10.0;  // s of simulated time
 
 // A console panel: reads a snapshot and the console's state, writes only commands.
 class Panel {
-public:
+  public:
     virtual ~Panel() = default;
     virtual void draw(const Snapshot& snapshot, const ConsoleState& state, Commands& commands) = 0;
 };
 
 struct ConsoleOptions {
-    std::string mission_path;       // shown and used by the mission panel's open/save
-    std::optional<PanelId> only;    // draw this panel alone over the whole display
+    std::string mission_path;     // shown and used by the mission panel's open/save
+    std::optional<PanelId> only;  // draw this panel alone over the whole display
 };
 
 class Console {
-public:
+  public:
     Console(Runner& runner, Commands& commands, ConsoleOptions options = {});
     ~Console();
     Console(const Console&) = delete;
@@ -78,7 +78,7 @@ public:
     // Where the named widgets were drawn in the last frame (ui/locate.hpp).
     const WidgetLocator& widgets() const { return widgets_; }
 
-private:
+  private:
     class Sink;
     void refresh();
     void shortcuts();
@@ -94,7 +94,7 @@ private:
     std::array<std::unique_ptr<Panel>, kPanelCount> panels_;
     std::shared_ptr<const Snapshot> snapshot_;
     WidgetLocator widgets_;
-    std::uint64_t expected_revision_ = 0;   // the runner's revision once every edit sent is applied
+    std::uint64_t expected_revision_ = 0;  // the runner's revision once every edit sent is applied
     std::uint64_t last_event_seq_ = 0;
     bool history_reset_ = false;
 };

@@ -1,8 +1,8 @@
 #include "ui/edit.hpp"
 
-#include <stdexcept>
-
 #include <imgui_stdlib.h>
+
+#include <stdexcept>
 
 #include "sim/expression.hpp"
 #include "sim/mission_json.hpp"
@@ -29,11 +29,12 @@ void error_text(const std::string& text) {
     ImGui::PopStyleColor();
 }
 
-std::optional<double> FieldDrafts::drag(const char* label, double value, float speed, double lo, double hi,
-                                        const char* format) {
+std::optional<double> FieldDrafts::drag(const char* label, double value, float speed, double lo,
+                                        double hi, const char* format) {
     const ImGuiID id = ImGui::GetID(label);
     double v = active_ == id ? active_value_ : value;
-    // Unbounded fields are not clamped, so a typed "inf" stays infinite (a segment that never ends).
+    // Unbounded fields are not clamped, so a typed "inf" stays infinite (a segment that never
+    // ends).
     const bool bounded = lo > -DBL_MAX || hi < DBL_MAX;
     ImGui::DragScalar(label, ImGuiDataType_Double, &v, speed, &lo, &hi, format,
                       bounded ? ImGuiSliderFlags_AlwaysClamp : ImGuiSliderFlags_None);
@@ -49,7 +50,8 @@ std::optional<double> FieldDrafts::drag(const char* label, double value, float s
     return committed;
 }
 
-std::optional<std::string> FieldDrafts::expression(const char* label, const std::string& value, std::string_view name) {
+std::optional<std::string> FieldDrafts::expression(const char* label, const std::string& value,
+                                                   std::string_view name) {
     const ImGuiID id = ImGui::GetID(label);
     auto it = texts_.find(id);
     std::string text = it != texts_.end() ? it->second.text : value;

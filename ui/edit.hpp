@@ -4,13 +4,13 @@
 // is one edit, and the value being dragged is held here until then.
 #pragma once
 
+#include <imgui.h>
+
 #include <cfloat>
 #include <map>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <imgui.h>
 
 #include "sim/mission.hpp"
 #include "ui/commands.hpp"
@@ -29,22 +29,23 @@ std::optional<Refusal> send_edit(Commands& commands, const Mission& edited);
 void error_text(const std::string& text);
 
 class FieldDrafts {
-public:
+  public:
     // A drag field (double-click or Ctrl+click types a value); the new value once the user lets go.
     std::optional<double> drag(const char* label, double value, float speed, double lo = -DBL_MAX,
                                double hi = DBL_MAX, const char* format = "%.4g");
     // An expression of t (muparser, sim/expression.hpp): the parse error shows under the field as
     // you type; the text is returned when the field is left with a text that parses. `name`
     // names the field for ui/locate.hpp.
-    std::optional<std::string> expression(const char* label, const std::string& value, std::string_view name = {});
+    std::optional<std::string> expression(const char* label, const std::string& value,
+                                          std::string_view name = {});
 
-private:
-    unsigned int active_ = 0;   // the drag field being dragged or typed into
+  private:
+    unsigned int active_ = 0;  // the drag field being dragged or typed into
     double active_value_ = 0;
     struct Text {
         std::string text, error;
     };
-    std::map<unsigned int, Text> texts_;   // expression fields being typed, or left unparsed
+    std::map<unsigned int, Text> texts_;  // expression fields being typed, or left unparsed
 };
 
 }  // namespace shoal

@@ -11,23 +11,24 @@ namespace shoal {
 
 namespace {
 
-constexpr std::size_t kMaxRows = 20000;   // a cache this long drops its oldest rows in chunks
+constexpr std::size_t kMaxRows = 20000;  // a cache this long drops its oldest rows in chunks
 constexpr std::size_t kTrimRows = 2000;
 constexpr int kComponents = 5;
-constexpr int kBandComponents = kComponents + 1;   // the xyz infinity norm, then x y z theta psi
+constexpr int kBandComponents = kComponents + 1;  // the xyz infinity norm, then x y z theta psi
 
 }  // namespace
 
 const std::vector<std::string>& HistoryCache::series() {
-    static const std::vector<std::string> names = {"formation_error", "velocity_error", "d",   "d_hat",
-                                                   "p_hat_error",     "p_hat",          "U",   "eta"};
+    static const std::vector<std::string> names = {
+        "formation_error", "velocity_error", "d", "d_hat", "p_hat_error", "p_hat", "U", "eta"};
     return names;
 }
 
 int HistoryCache::series_index(std::string_view name) {
     const auto& s = series();
     const auto it = std::find(s.begin(), s.end(), name);
-    if (it == s.end()) throw std::out_of_range("unknown history series '" + std::string(name) + "'");
+    if (it == s.end())
+        throw std::out_of_range("unknown history series '" + std::string(name) + "'");
     return static_cast<int>(it - s.begin());
 }
 
@@ -35,7 +36,8 @@ void HistoryCache::clear(const Snapshot& snapshot, std::vector<int> held) {
     names_ = snapshot.names;
     held_ = std::move(held);
     slot_.assign(names_.size(), -1);
-    for (std::size_t k = 0; k < held_.size(); ++k) slot_[static_cast<std::size_t>(held_[k])] = static_cast<int>(k);
+    for (std::size_t k = 0; k < held_.size(); ++k)
+        slot_[static_cast<std::size_t>(held_[k])] = static_cast<int>(k);
     t_.clear();
     columns_.assign(series().size(), {});
     for (auto& c : columns_) c.assign(held_.size() * kComponents, {});
@@ -45,7 +47,8 @@ void HistoryCache::clear(const Snapshot& snapshot, std::vector<int> held) {
     triggered_.clear();
 }
 
-void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool reset, const std::vector<int>& selection) {
+void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool reset,
+                          const std::vector<int>& selection) {
     const int n = static_cast<int>(snapshot.names.size());
     std::vector<int> held;
     if (n <= kHoldEveryFollower) {
@@ -56,7 +59,8 @@ void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool r
         }
         std::sort(held.begin(), held.end());
     }
-    if (reset || snapshot.names != names_ || held != held_ || (!t_.empty() && snapshot.t < t_.back())) {
+    if (reset || snapshot.names != names_ || held != held_ ||
+        (!t_.empty() && snapshot.t < t_.back())) {
         clear(snapshot, std::move(held));
     }
     std::vector<std::string> wanted = series();
@@ -64,7 +68,8 @@ void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool r
     wanted.emplace_back("leader");
     const double since = t_.empty() ? -std::numeric_limits<double>::infinity() : t_.back();
     const std::vector<HistoryRow> rows = runner.history(wanted, since);
-    const std::size_t width = series().size() * kComponents * names_.size() + names_.size() + kComponents;
+    const std::size_t width =
+        series().size() * kComponents * names_.size() + names_.size() + kComponents;
     for (const HistoryRow& row : rows) {
         // The runner changed its layout under us (a new mission between two reads): start over.
         if (row.values.size() != width) {
@@ -80,17 +85,20 @@ void HistoryCache::append(const HistoryRow& row) {
     const std::size_t n = names_.size();
     t_.push_back(row.t);
     for (std::size_t s = 0; s < series().size(); ++s) {
-        const double* x = row.values.data() + s * kComponents * n;   // follower i's component k at 5 i + k
+        const double* x =
+            row.values.data() + s * kComponents * n;  // follower i's component k at 5 i + k
         for (std::size_t h = 0; h < held_.size(); ++h) {
             for (int k = 0; k < kComponents; ++k) {
-                columns_[s][h * kComponents + k].push_back(x[static_cast<std::size_t>(held_[h]) * kComponents + k]);
+                columns_[s][h * kComponents + k].push_back(
+                    x[static_cast<std::size_t>(held_[h]) * kComponents + k]);
             }
         }
         for (int k = -1; k < kComponents; ++k) {
             scratch_.resize(n);
             for (std::size_t i = 0; i < n; ++i) {
                 const double* p = x + i * kComponents;
-                scratch_[i] = k >= 0 ? p[k] : std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+                scratch_[i] =
+                    k >= 0 ? p[k] : std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
             }
             const FleetSummary f = summarize(scratch_);
             auto* b = &bands_[(s * kBandComponents + static_cast<std::size_t>(k + 1)) * 3];
@@ -105,7 +113,8 @@ void HistoryCache::append(const HistoryRow& row) {
         if (events[i] > 0.5) events_[i].push_back(row.t), ++fired;
     }
     triggered_.push_back(n > 0 ? static_cast<double>(fired) / static_cast<double>(n) : 0.0);
-    for (int k = 0; k < kComponents; ++k) leader_[k].push_back(events[n + static_cast<std::size_t>(k)]);
+    for (int k = 0; k < kComponents; ++k)
+        leader_[k].push_back(events[n + static_cast<std::size_t>(k)]);
 }
 
 void HistoryCache::trim() {
@@ -128,20 +137,27 @@ bool HistoryCache::holds(int i) const {
 }
 
 std::span<const double> HistoryCache::follower(std::string_view series, int i, int k) const {
-    if (!holds(i) || k < 0 || k >= kComponents) throw std::out_of_range("follower or component not held");
+    if (!holds(i) || k < 0 || k >= kComponents)
+        throw std::out_of_range("follower or component not held");
     const auto slot = static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)]);
-    return columns_[static_cast<std::size_t>(series_index(series))][slot * kComponents + static_cast<std::size_t>(k)];
+    return columns_[static_cast<std::size_t>(series_index(series))]
+                   [slot * kComponents + static_cast<std::size_t>(k)];
 }
 
 FleetBand HistoryCache::band(std::string_view series, int k) const {
     if (k < -1 || k >= kComponents) throw std::out_of_range("no such component");
     const auto* b = &bands_.at((static_cast<std::size_t>(series_index(series)) * kBandComponents +
-                                static_cast<std::size_t>(k + 1)) * 3);
+                                static_cast<std::size_t>(k + 1)) *
+                               3);
     return {b[0], b[1], b[2]};
 }
 
-std::span<const double> HistoryCache::leader(int k) const { return leader_.at(static_cast<std::size_t>(k)); }
+std::span<const double> HistoryCache::leader(int k) const {
+    return leader_.at(static_cast<std::size_t>(k));
+}
 
-std::span<const double> HistoryCache::event_times(int i) const { return events_.at(static_cast<std::size_t>(i)); }
+std::span<const double> HistoryCache::event_times(int i) const {
+    return events_.at(static_cast<std::size_t>(i));
+}
 
 }  // namespace shoal

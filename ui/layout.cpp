@@ -25,21 +25,28 @@ constexpr std::array<WindowInfo, kWindowCount> kWindows = {{
     {WindowId::metrics, "Metrics", {PanelId::metrics}, 1},
     {WindowId::plots, "Plots", {PanelId::plots}, 1},
     {WindowId::formation_editors, "Edit: formation", {PanelId::topology, PanelId::offsets}, 2},
-    {WindowId::control_editors, "Edit: channel & control", {PanelId::delays, PanelId::disturbances, PanelId::gains}, 3},
+    {WindowId::control_editors,
+     "Edit: channel & control",
+     {PanelId::delays, PanelId::disturbances, PanelId::gains},
+     3},
 }};
 
 // Fractions of the 1600 x 900 design: a mission bar across the top; the formation view over the
 // metrics on the left; the plots in the middle; the editors on the right.
 constexpr float kMissionHeight = 66.0f;
 constexpr float kLeftWidth = 0.35f, kMiddleWidth = 0.3375f;
-constexpr float kFormationHeight = 0.64f;     // of the height below the mission bar
+constexpr float kFormationHeight = 0.64f;  // of the height below the mission bar
 constexpr float kFormationEditorsHeight = 0.43f;
 
 }  // namespace
 
-const std::array<PanelInfo, kPanelCount>& panels() { return kPanels; }
+const std::array<PanelInfo, kPanelCount>& panels() {
+    return kPanels;
+}
 
-const PanelInfo& panel_info(PanelId id) { return kPanels[static_cast<int>(id)]; }
+const PanelInfo& panel_info(PanelId id) {
+    return kPanels[static_cast<int>(id)];
+}
 
 std::optional<PanelId> find_panel(std::string_view name) {
     for (const PanelInfo& p : kPanels) {
@@ -48,7 +55,9 @@ std::optional<PanelId> find_panel(std::string_view name) {
     return std::nullopt;
 }
 
-const std::array<WindowInfo, kWindowCount>& windows() { return kWindows; }
+const std::array<WindowInfo, kWindowCount>& windows() {
+    return kWindows;
+}
 
 WindowId window_of(PanelId panel) {
     for (const WindowInfo& w : kWindows) {

@@ -3,20 +3,30 @@
 // it belongs.
 #pragma once
 
+#include <imgui.h>
+
 #include <array>
 #include <optional>
 #include <string_view>
 
-#include <imgui.h>
-
 namespace shoal {
 
-enum class PanelId { mission, formation, topology, offsets, delays, disturbances, gains, plots, metrics };
+enum class PanelId {
+    mission,
+    formation,
+    topology,
+    offsets,
+    delays,
+    disturbances,
+    gains,
+    plots,
+    metrics
+};
 inline constexpr int kPanelCount = 9;
 
 struct PanelInfo {
     PanelId id;
-    const char* name;    // command-line name: `shoal snapshot --panel NAME`
+    const char* name;  // command-line name: `shoal snapshot --panel NAME`
     const char* title;
 };
 
@@ -37,7 +47,7 @@ inline constexpr int kWindowCount = 6;
 struct WindowInfo {
     WindowId id;
     const char* title;
-    std::array<PanelId, 3> panels;   // the tabs, or the one panel (first `count`)
+    std::array<PanelId, 3> panels;  // the tabs, or the one panel (first `count`)
     int count;
 };
 

@@ -19,9 +19,13 @@ WidgetLocator::Frame::Frame(WidgetLocator& locator) : previous_(current) {
     current = &locator;
 }
 
-WidgetLocator::Frame::~Frame() { current = previous_; }
+WidgetLocator::Frame::~Frame() {
+    current = previous_;
+}
 
-void locate(std::string_view name) { locate(name, Rect{ImGui::GetItemRectMin(), ImGui::GetItemRectMax()}); }
+void locate(std::string_view name) {
+    locate(name, Rect{ImGui::GetItemRectMin(), ImGui::GetItemRectMax()});
+}
 
 void locate(std::string_view name, const Rect& rect) {
     if (current) current->rects_.insert_or_assign(std::string(name), rect);

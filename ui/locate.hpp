@@ -14,23 +14,23 @@
 namespace shoal {
 
 class WidgetLocator {
-public:
+  public:
     std::optional<Rect> find(std::string_view name) const;
     const std::map<std::string, Rect, std::less<>>& all() const { return rects_; }
 
     // Collects the names given while one frame of a console is drawn on this thread.
     class Frame {
-    public:
+      public:
         explicit Frame(WidgetLocator& locator);
         ~Frame();
         Frame(const Frame&) = delete;
         Frame& operator=(const Frame&) = delete;
 
-    private:
+      private:
         WidgetLocator* previous_;
     };
 
-private:
+  private:
     friend void locate(std::string_view name, const Rect& rect);
     std::map<std::string, Rect, std::less<>> rects_;
 };

@@ -7,14 +7,14 @@
 
 namespace shoal {
 
-std::unique_ptr<Panel> make_mission_panel();        // ui/panels/mission.cpp
-std::unique_ptr<Panel> make_formation_panel();      // ui/panels/formation.cpp
-std::unique_ptr<Panel> make_topology_panel();       // ui/panels/topology.cpp
-std::unique_ptr<Panel> make_offsets_panel();        // ui/panels/offsets.cpp
-std::unique_ptr<Panel> make_delays_panel();         // ui/panels/delays.cpp
-std::unique_ptr<Panel> make_disturbances_panel();   // ui/panels/disturbances.cpp
-std::unique_ptr<Panel> make_gains_panel();          // ui/panels/gains.cpp
-std::unique_ptr<Panel> make_plots_panel();          // ui/panels/plots.cpp
-std::unique_ptr<Panel> make_metrics_panel();        // ui/panels/metrics.cpp
+std::unique_ptr<Panel> make_mission_panel();       // ui/panels/mission.cpp
+std::unique_ptr<Panel> make_formation_panel();     // ui/panels/formation.cpp
+std::unique_ptr<Panel> make_topology_panel();      // ui/panels/topology.cpp
+std::unique_ptr<Panel> make_offsets_panel();       // ui/panels/offsets.cpp
+std::unique_ptr<Panel> make_delays_panel();        // ui/panels/delays.cpp
+std::unique_ptr<Panel> make_disturbances_panel();  // ui/panels/disturbances.cpp
+std::unique_ptr<Panel> make_gains_panel();         // ui/panels/gains.cpp
+std::unique_ptr<Panel> make_plots_panel();         // ui/panels/plots.cpp
+std::unique_ptr<Panel> make_metrics_panel();       // ui/panels/metrics.cpp
 
 }  // namespace shoal

@@ -1,12 +1,12 @@
 #include "ui/plot.hpp"
 
+#include <imgui_internal.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <imgui_internal.h>
 
 #include "ui/theme.hpp"
 
@@ -14,14 +14,22 @@ namespace shoal {
 
 namespace {
 
-constexpr float kAxisWidth = 48.0f;   // y tick labels
-constexpr double kZoomStep = 1.25;    // per wheel notch
+constexpr float kAxisWidth = 48.0f;  // y tick labels
+constexpr double kZoomStep = 1.25;   // per wheel notch
 constexpr double kMinSpan = 0.5, kMaxSpan = 1e6;
 
-ImU32 grid_colour() { return IM_COL32(255, 255, 255, 22); }
-ImU32 frame_colour() { return IM_COL32(255, 255, 255, 60); }
-ImU32 text_colour() { return ImGui::GetColorU32(ImGuiCol_Text); }
-ImU32 band_fill(ImU32 c) { return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(60) << IM_COL32_A_SHIFT); }
+ImU32 grid_colour() {
+    return IM_COL32(255, 255, 255, 22);
+}
+ImU32 frame_colour() {
+    return IM_COL32(255, 255, 255, 60);
+}
+ImU32 text_colour() {
+    return ImGui::GetColorU32(ImGuiCol_Text);
+}
+ImU32 band_fill(ImU32 c) {
+    return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(60) << IM_COL32_A_SHIFT);
+}
 
 // Decimals enough to tell neighbouring ticks apart.
 int tick_decimals(double step) {
@@ -30,7 +38,7 @@ int tick_decimals(double step) {
 }
 
 std::string format_tick(double v, int decimals) {
-    if (std::abs(v) < 1e-12) v = 0.0;   // no "-0"
+    if (std::abs(v) < 1e-12) v = 0.0;  // no "-0"
     char text[32];
     if (std::abs(v) >= 1e5 || (v != 0.0 && std::abs(v) < 1e-4)) {
         std::snprintf(text, sizeof text, "%.2g", v);
@@ -41,19 +49,24 @@ std::string format_tick(double v, int decimals) {
 }
 
 // Header row: title on the left, then the legend (one entry per distinct label), then a note.
-float draw_header(ImDrawList* dl, ImVec2 at, float width, std::string_view title, std::span<const PlotLine> lines,
-                  std::span<const PlotBand> bands, std::string_view note) {
+float draw_header(ImDrawList* dl, ImVec2 at, float width, std::string_view title,
+                  std::span<const PlotLine> lines, std::span<const PlotBand> bands,
+                  std::string_view note) {
     const float h = ImGui::GetTextLineHeight();
     const float right = at.x + width;
     float x = at.x;
     dl->AddText(at, text_colour(), title.data(), title.data() + title.size());
     x += ImGui::CalcTextSize(title.data(), title.data() + title.size()).x + 12.0f;
     for (const PlotBand& band : bands) {
-        const float w = ImGui::CalcTextSize(band.label.data(), band.label.data() + band.label.size()).x;
+        const float w =
+            ImGui::CalcTextSize(band.label.data(), band.label.data() + band.label.size()).x;
         if (x + 16.0f + w > right) break;
-        dl->AddRectFilled(ImVec2(x, at.y + h * 0.2f), ImVec2(x + 12.0f, at.y + h * 0.9f), band_fill(band.colour));
-        dl->AddLine(ImVec2(x, at.y + h * 0.55f), ImVec2(x + 12.0f, at.y + h * 0.55f), band.colour, 1.5f);
-        dl->AddText(ImVec2(x + 15.0f, at.y), band.colour, band.label.data(), band.label.data() + band.label.size());
+        dl->AddRectFilled(ImVec2(x, at.y + h * 0.2f), ImVec2(x + 12.0f, at.y + h * 0.9f),
+                          band_fill(band.colour));
+        dl->AddLine(ImVec2(x, at.y + h * 0.55f), ImVec2(x + 12.0f, at.y + h * 0.55f), band.colour,
+                    1.5f);
+        dl->AddText(ImVec2(x + 15.0f, at.y), band.colour, band.label.data(),
+                    band.label.data() + band.label.size());
         x += 15.0f + w + 8.0f;
     }
     for (std::size_t k = 0; k < lines.size(); ++k) {
@@ -62,13 +75,17 @@ float draw_header(ImDrawList* dl, ImVec2 at, float width, std::string_view title
         bool seen = false;
         for (std::size_t j = 0; j < k && !seen; ++j) seen = lines[j].label == line.label;
         if (seen) continue;
-        const float w = ImGui::CalcTextSize(line.label.data(), line.label.data() + line.label.size()).x;
+        const float w =
+            ImGui::CalcTextSize(line.label.data(), line.label.data() + line.label.size()).x;
         if (x + 16.0f + w > right) break;
-        dl->AddLine(ImVec2(x, at.y + h * 0.55f), ImVec2(x + 12.0f, at.y + h * 0.55f), line.colour, 2.0f);
-        dl->AddText(ImVec2(x + 15.0f, at.y), line.colour, line.label.data(), line.label.data() + line.label.size());
+        dl->AddLine(ImVec2(x, at.y + h * 0.55f), ImVec2(x + 12.0f, at.y + h * 0.55f), line.colour,
+                    2.0f);
+        dl->AddText(ImVec2(x + 15.0f, at.y), line.colour, line.label.data(),
+                    line.label.data() + line.label.size());
         x += 15.0f + w + 8.0f;
     }
-    if (!note.empty() && x + ImGui::CalcTextSize(note.data(), note.data() + note.size()).x <= right) {
+    if (!note.empty() &&
+        x + ImGui::CalcTextSize(note.data(), note.data() + note.size()).x <= right) {
         dl->AddText(ImVec2(x, at.y), muted_colour(), note.data(), note.data() + note.size());
     }
     return h + 2.0f;
@@ -101,10 +118,12 @@ Area reserve(const char* id, ImVec2 size, float header_height) {
     Area a;
     a.outer = ImRect(at, ImVec2(at.x + size.x, at.y + size.y));
     const float axis_h = ImGui::GetTextLineHeight() + 1.0f;
-    a.body = ImRect(ImVec2(at.x + kAxisWidth, at.y + header_height), ImVec2(at.x + size.x - 4.0f, at.y + size.y - axis_h));
+    a.body = ImRect(ImVec2(at.x + kAxisWidth, at.y + header_height),
+                    ImVec2(at.x + size.x - 4.0f, at.y + size.y - axis_h));
     ImGui::SetCursorScreenPos(a.body.Min);
-    ImGui::InvisibleButton(id, ImVec2(std::max(a.body.GetWidth(), 1.0f), std::max(a.body.GetHeight(), 1.0f)));
-    ImGui::SetItemUsingMouseWheel();   // the wheel zooms the plot instead of scrolling the panel
+    ImGui::InvisibleButton(
+        id, ImVec2(std::max(a.body.GetWidth(), 1.0f), std::max(a.body.GetHeight(), 1.0f)));
+    ImGui::SetItemUsingMouseWheel();  // the wheel zooms the plot instead of scrolling the panel
     a.hovered = ImGui::IsItemHovered();
     a.active = ImGui::IsItemActive();
     ImGui::SetCursorScreenPos(at);
@@ -124,7 +143,8 @@ void handle_time_input(TimeWindow& window, const Area& a) {
         window.span = new_span;
         window.follow = false;
     }
-    if (a.active && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && io.MouseDelta.x != 0.0f) {
+    if (a.active && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) &&
+        io.MouseDelta.x != 0.0f) {
         window.end -= io.MouseDelta.x / a.body.GetWidth() * span;
         window.span = span;
         window.follow = false;
@@ -138,8 +158,8 @@ std::size_t lower_index(std::span<const double> t, double v) {
 
 // Points of one line inside [t0, t1] (one beyond each side for continuity), at most two per
 // pixel column (the column's first extreme, then its other), in screen space.
-void decimate(const PlotLine& line, double t0, double t1, const ImRect& body, double y0, double y1, bool invert,
-              std::vector<ImVec2>& out) {
+void decimate(const PlotLine& line, double t0, double t1, const ImRect& body, double y0, double y1,
+              bool invert, std::vector<ImVec2>& out) {
     out.clear();
     const std::size_t n = std::min(line.t.size(), line.y.size());
     if (n == 0) return;
@@ -151,7 +171,8 @@ void decimate(const PlotLine& line, double t0, double t1, const ImRect& body, do
     auto screen = [&](std::size_t i) {
         const float x = body.Min.x + static_cast<float>((line.t[i] - t0) * sx);
         const double u = (line.y[i] - y0) * sy;
-        const float y = invert ? body.Min.y + static_cast<float>(u) : body.Max.y - static_cast<float>(u);
+        const float y =
+            invert ? body.Min.y + static_cast<float>(u) : body.Max.y - static_cast<float>(u);
         return ImVec2(x, y);
     };
     const std::size_t columns = static_cast<std::size_t>(std::max(1.0f, body.GetWidth()));
@@ -203,8 +224,8 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour)
 // The band's range shaded as trapezoids between neighbouring samples, or between neighbouring
 // pixel columns (each column's lowest low and highest high) when there are more samples than
 // columns: a band of any length costs at most two triangles per column.
-void draw_band(ImDrawList* dl, const PlotBand& band, double t0, double t1, const ImRect& body, double y0, double y1,
-               bool invert) {
+void draw_band(ImDrawList* dl, const PlotBand& band, double t0, double t1, const ImRect& body,
+               double y0, double y1, bool invert) {
     const std::size_t n = std::min({band.t.size(), band.lo.size(), band.hi.size()});
     if (n == 0) return;
     std::size_t i0 = lower_index(band.t.first(n), t0), i1 = lower_index(band.t.first(n), t1);
@@ -230,16 +251,20 @@ void draw_band(ImDrawList* dl, const PlotBand& band, double t0, double t1, const
             if (std::isfinite(band.hi[j])) hi = std::max(hi, band.hi[j]);
             ++j;
         } while (aggregate && j < i1 && std::floor((band.t[j] - t0) * sx) == column);
-        if (lo <= hi) columns.push_back({body.Min.x + static_cast<float>((band.t[i] - t0) * sx), y_of(lo), y_of(hi)});
+        if (lo <= hi)
+            columns.push_back(
+                {body.Min.x + static_cast<float>((band.t[i] - t0) * sx), y_of(lo), y_of(hi)});
         i = j;
     }
     const ImU32 fill = band_fill(band.colour);
     const ImDrawListFlags flags = dl->Flags;
-    dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;   // neighbouring trapezoids share an edge: no seams
+    dl->Flags &=
+        ~ImDrawListFlags_AntiAliasedFill;  // neighbouring trapezoids share an edge: no seams
     for (std::size_t k = 1; k < columns.size(); ++k) {
         const Column& a = columns[k - 1];
         const Column& b = columns[k];
-        dl->AddQuadFilled(ImVec2(a.x, a.lo), ImVec2(b.x, b.lo), ImVec2(b.x, b.hi), ImVec2(a.x, a.hi), fill);
+        dl->AddQuadFilled(ImVec2(a.x, a.lo), ImVec2(b.x, b.lo), ImVec2(b.x, b.hi),
+                          ImVec2(a.x, a.hi), fill);
     }
     dl->Flags = flags;
 }
@@ -256,7 +281,9 @@ double TimeWindow::visible_span() const {
     return follow ? std::clamp(latest_, kMinSpan, span) : span;
 }
 
-double TimeWindow::begin() const { return end - visible_span(); }
+double TimeWindow::begin() const {
+    return end - visible_span();
+}
 
 double nice_step(double range, int count) {
     if (!(range > 0.0) || !std::isfinite(range)) return 1.0;
@@ -266,7 +293,8 @@ double nice_step(double range, int count) {
     return magnitude * (r < 1.5 ? 1.0 : r < 3.5 ? 2.0 : r < 7.5 ? 5.0 : 10.0);
 }
 
-void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotLine> lines, const PlotOptions& options) {
+void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotLine> lines,
+          const PlotOptions& options) {
     ImGui::PushID(id);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const Area area = reserve("##plot", size, ImGui::GetTextLineHeight() + 2.0f);
@@ -275,8 +303,8 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
     const ImRect& body = area.body;
     const bool hovered = area.hovered;
 
-    draw_header(dl, ImVec2(outer.Min.x + 2.0f, outer.Min.y), outer.GetWidth() - 4.0f, options.title, lines,
-                options.bands, options.note);
+    draw_header(dl, ImVec2(outer.Min.x + 2.0f, outer.Min.y), outer.GetWidth() - 4.0f, options.title,
+                lines, options.bands, options.note);
     const double t0 = window.begin(), t1 = window.end;
 
     // y range over what is visible
@@ -306,7 +334,8 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
 
     dl->AddRectFilled(body.Min, body.Max, IM_COL32(0, 0, 0, 60));
     draw_time_axis(dl, body, t0, t1);
-    const double ystep = nice_step(y1 - y0, std::max(2, static_cast<int>(body.GetHeight() / 28.0f)));
+    const double ystep =
+        nice_step(y1 - y0, std::max(2, static_cast<int>(body.GetHeight() / 28.0f)));
     const int ydec = tick_decimals(ystep);
     for (double v = std::ceil(y0 / ystep) * ystep; v <= y1; v += ystep) {
         const float u = static_cast<float>((v - y0) / (y1 - y0)) * body.GetHeight();
@@ -314,7 +343,8 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
         dl->AddLine(ImVec2(body.Min.x, y), ImVec2(body.Max.x, y), grid_colour());
         const std::string label = format_tick(v, ydec);
         const ImVec2 ts = ImGui::CalcTextSize(label.c_str());
-        dl->AddText(ImVec2(body.Min.x - ts.x - 4.0f, y - ts.y * 0.5f), muted_colour(), label.c_str());
+        dl->AddText(ImVec2(body.Min.x - ts.x - 4.0f, y - ts.y * 0.5f), muted_colour(),
+                    label.c_str());
     }
     dl->AddRect(body.Min, body.Max, frame_colour());
 
@@ -322,49 +352,60 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
     static thread_local std::vector<ImVec2> points;
     for (const PlotBand& band : options.bands) {
         draw_band(dl, band, t0, t1, body, y0, y1, options.invert_y);
-        decimate(PlotLine{band.label, band.colour, band.t, band.mid}, t0, t1, body, y0, y1, options.invert_y, points);
-        if (points.size() >= 2) dl->AddPolyline(points.data(), static_cast<int>(points.size()), band.colour, ImDrawFlags_None, 1.5f);
+        decimate(PlotLine{band.label, band.colour, band.t, band.mid}, t0, t1, body, y0, y1,
+                 options.invert_y, points);
+        if (points.size() >= 2)
+            dl->AddPolyline(points.data(), static_cast<int>(points.size()), band.colour,
+                            ImDrawFlags_None, 1.5f);
     }
     for (const PlotLine& line : lines) {
         decimate(line, t0, t1, body, y0, y1, options.invert_y, points);
         if (options.markers) {
-            for (const ImVec2& p : points) dl->AddRectFilled(ImVec2(p.x - 1.5f, p.y - 1.5f), ImVec2(p.x + 1.5f, p.y + 1.5f), line.colour);
+            for (const ImVec2& p : points)
+                dl->AddRectFilled(ImVec2(p.x - 1.5f, p.y - 1.5f), ImVec2(p.x + 1.5f, p.y + 1.5f),
+                                  line.colour);
         } else if (line.dashed) {
             dashed_polyline(dl, points, line.colour);
         } else if (points.size() >= 2) {
-            dl->AddPolyline(points.data(), static_cast<int>(points.size()), line.colour, ImDrawFlags_None, 1.0f);
-        } else if (points.size() == 1) {   // a first sample: a dot, until there is a line to draw
+            dl->AddPolyline(points.data(), static_cast<int>(points.size()), line.colour,
+                            ImDrawFlags_None, 1.0f);
+        } else if (points.size() == 1) {  // a first sample: a dot, until there is a line to draw
             dl->AddCircleFilled(points[0], 2.0f, line.colour, 8);
         }
     }
     if (std::isfinite(options.cursor_t) && options.cursor_t >= t0 && options.cursor_t <= t1) {
-        const float x = body.Min.x + static_cast<float>((options.cursor_t - t0) / (t1 - t0)) * body.GetWidth();
+        const float x =
+            body.Min.x + static_cast<float>((options.cursor_t - t0) / (t1 - t0)) * body.GetWidth();
         dl->AddLine(ImVec2(x, body.Min.y), ImVec2(x, body.Max.y), IM_COL32(255, 255, 255, 120));
     }
     dl->PopClipRect();
 
     // Hover read-out: the value of every line at the sample nearest the mouse.
     if (hovered && (!lines.empty() || !options.bands.empty())) {
-        const double mouse_t = t0 + (ImGui::GetIO().MousePos.x - body.Min.x) / body.GetWidth() * (t1 - t0);
-        dl->AddLine(ImVec2(ImGui::GetIO().MousePos.x, body.Min.y), ImVec2(ImGui::GetIO().MousePos.x, body.Max.y),
-                    IM_COL32(255, 255, 255, 90));
+        const double mouse_t =
+            t0 + (ImGui::GetIO().MousePos.x - body.Min.x) / body.GetWidth() * (t1 - t0);
+        dl->AddLine(ImVec2(ImGui::GetIO().MousePos.x, body.Min.y),
+                    ImVec2(ImGui::GetIO().MousePos.x, body.Max.y), IM_COL32(255, 255, 255, 90));
         ImGui::BeginTooltip();
         ImGui::Text("t = %.2f s", mouse_t);
         for (const PlotBand& band : options.bands) {
-            const std::size_t n = std::min({band.t.size(), band.lo.size(), band.mid.size(), band.hi.size()});
+            const std::size_t n =
+                std::min({band.t.size(), band.lo.size(), band.mid.size(), band.hi.size()});
             if (n == 0) continue;
             std::size_t i = std::min(lower_index(band.t.first(n), mouse_t), n - 1);
             if (i > 0 && std::abs(band.t[i - 1] - mouse_t) < std::abs(band.t[i] - mouse_t)) --i;
             ImGui::TextColored(as_vec4(band.colour), "%.*s min %.4g  median %.4g  max %.4g",
-                               static_cast<int>(band.label.size()), band.label.data(), band.lo[i], band.mid[i], band.hi[i]);
+                               static_cast<int>(band.label.size()), band.label.data(), band.lo[i],
+                               band.mid[i], band.hi[i]);
         }
         for (const PlotLine& line : lines) {
             const std::size_t n = std::min(line.t.size(), line.y.size());
             if (n == 0) continue;
             std::size_t i = std::min(lower_index(line.t.first(n), mouse_t), n - 1);
             if (i > 0 && std::abs(line.t[i - 1] - mouse_t) < std::abs(line.t[i] - mouse_t)) --i;
-            ImGui::TextColored(as_vec4(line.colour), "%.*s%s %.4g", static_cast<int>(line.label.size()),
-                               line.label.data(), line.dashed ? " (est.)" : "", line.y[i]);
+            ImGui::TextColored(as_vec4(line.colour), "%.*s%s %.4g",
+                               static_cast<int>(line.label.size()), line.label.data(),
+                               line.dashed ? " (est.)" : "", line.y[i]);
         }
         ImGui::EndTooltip();
     }
@@ -375,35 +416,42 @@ void event_raster(const char* id, ImVec2 size, TimeWindow& window, std::span<con
                   std::string_view title) {
     ImGui::PushID(id);
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    const Area area = reserve("##raster", size, title.empty() ? 0.0f : ImGui::GetTextLineHeight() + 2.0f);
+    const Area area =
+        reserve("##raster", size, title.empty() ? 0.0f : ImGui::GetTextLineHeight() + 2.0f);
     handle_time_input(window, area);
     const ImRect& outer = area.outer;
     const ImRect& body = area.body;
     const bool hovered = area.hovered;
-    if (!title.empty()) dl->AddText(ImVec2(outer.Min.x + 2.0f, outer.Min.y), text_colour(), title.data(), title.data() + title.size());
+    if (!title.empty())
+        dl->AddText(ImVec2(outer.Min.x + 2.0f, outer.Min.y), text_colour(), title.data(),
+                    title.data() + title.size());
 
     const double t0 = window.begin(), t1 = window.end;
     dl->AddRectFilled(body.Min, body.Max, IM_COL32(0, 0, 0, 60));
     draw_time_axis(dl, body, t0, t1);
     dl->AddRect(body.Min, body.Max, frame_colour());
-    const float row_h = rows.empty() ? body.GetHeight() : body.GetHeight() / static_cast<float>(rows.size());
+    const float row_h =
+        rows.empty() ? body.GetHeight() : body.GetHeight() / static_cast<float>(rows.size());
     const double sx = body.GetWidth() / (t1 - t0);
     dl->PushClipRect(ImVec2(outer.Min.x, body.Min.y), body.Max, true);
     for (std::size_t r = 0; r < rows.size(); ++r) {
         const RasterRow& row = rows[r];
         const float top = body.Min.y + row_h * static_cast<float>(r);
-        const ImVec2 ts = ImGui::CalcTextSize(row.label.data(), row.label.data() + row.label.size());
-        dl->AddText(ImVec2(body.Min.x - ts.x - 4.0f, top + (row_h - ts.y) * 0.5f), row.colour, row.label.data(),
-                    row.label.data() + row.label.size());
+        const ImVec2 ts =
+            ImGui::CalcTextSize(row.label.data(), row.label.data() + row.label.size());
+        dl->AddText(ImVec2(body.Min.x - ts.x - 4.0f, top + (row_h - ts.y) * 0.5f), row.colour,
+                    row.label.data(), row.label.data() + row.label.size());
         const float a = top + row_h * 0.15f, b = top + row_h * 0.85f;
         float last_x = -1.0f;
-        for (std::size_t i = lower_index(row.times, t0); i < row.times.size() && row.times[i] <= t1; ++i) {
+        for (std::size_t i = lower_index(row.times, t0); i < row.times.size() && row.times[i] <= t1;
+             ++i) {
             const float x = body.Min.x + static_cast<float>((row.times[i] - t0) * sx);
-            if (x - last_x < 1.0f) continue;   // one tick per pixel is all a screen can show
+            if (x - last_x < 1.0f) continue;  // one tick per pixel is all a screen can show
             ImU32 colour = row.colour;
             if (i < row.weights.size()) {
                 const double w = std::clamp(row.weights[i], 0.0, 1.0);
-                colour = (colour & ~IM_COL32_A_MASK) | (static_cast<ImU32>(40 + 215 * w) << IM_COL32_A_SHIFT);
+                colour = (colour & ~IM_COL32_A_MASK) |
+                         (static_cast<ImU32>(40 + 215 * w) << IM_COL32_A_SHIFT);
             }
             dl->AddLine(ImVec2(x, a), ImVec2(x, b), colour, 1.0f);
             last_x = x;
@@ -413,11 +461,14 @@ void event_raster(const char* id, ImVec2 size, TimeWindow& window, std::span<con
 
     if (hovered && !rows.empty()) {
         const ImVec2 mouse = ImGui::GetIO().MousePos;
-        const std::size_t r = std::min(rows.size() - 1, static_cast<std::size_t>(std::max(0.0f, (mouse.y - body.Min.y) / row_h)));
+        const std::size_t r =
+            std::min(rows.size() - 1,
+                     static_cast<std::size_t>(std::max(0.0f, (mouse.y - body.Min.y) / row_h)));
         const double mouse_t = t0 + (mouse.x - body.Min.x) / sx;
         const auto& times = rows[r].times;
         ImGui::BeginTooltip();
-        ImGui::TextColored(as_vec4(rows[r].colour), "%.*s", static_cast<int>(rows[r].label.size()), rows[r].label.data());
+        ImGui::TextColored(as_vec4(rows[r].colour), "%.*s", static_cast<int>(rows[r].label.size()),
+                           rows[r].label.data());
         if (times.empty()) {
             ImGui::TextUnformatted("no events");
         } else {

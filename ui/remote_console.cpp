@@ -1,14 +1,14 @@
 #include "ui/remote_console.hpp"
 
+#include <imgui.h>
+#include <turbojpeg.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cfloat>
 #include <cmath>
 #include <set>
 #include <utility>
-
-#include <imgui.h>
-#include <turbojpeg.h>
 
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -30,16 +30,31 @@ constexpr int kUnchangedBeforeIdle = 10;
 // as typed text (a "text" event) or not at all.
 int imgui_key(const std::string& dom) {
     static const std::map<std::string, int, std::less<>> keys = {
-        {"Tab", ImGuiKey_Tab},           {"ArrowLeft", ImGuiKey_LeftArrow}, {"ArrowRight", ImGuiKey_RightArrow},
-        {"ArrowUp", ImGuiKey_UpArrow},   {"ArrowDown", ImGuiKey_DownArrow}, {"PageUp", ImGuiKey_PageUp},
-        {"PageDown", ImGuiKey_PageDown}, {"Home", ImGuiKey_Home},           {"End", ImGuiKey_End},
-        {"Insert", ImGuiKey_Insert},     {"Delete", ImGuiKey_Delete},       {"Backspace", ImGuiKey_Backspace},
-        {" ", ImGuiKey_Space},           {"Enter", ImGuiKey_Enter},         {"Escape", ImGuiKey_Escape},
-        {"a", ImGuiKey_A},               {"c", ImGuiKey_C},                 {"v", ImGuiKey_V},
-        {"x", ImGuiKey_X},               {"y", ImGuiKey_Y},                 {"z", ImGuiKey_Z},
+        {"Tab", ImGuiKey_Tab},
+        {"ArrowLeft", ImGuiKey_LeftArrow},
+        {"ArrowRight", ImGuiKey_RightArrow},
+        {"ArrowUp", ImGuiKey_UpArrow},
+        {"ArrowDown", ImGuiKey_DownArrow},
+        {"PageUp", ImGuiKey_PageUp},
+        {"PageDown", ImGuiKey_PageDown},
+        {"Home", ImGuiKey_Home},
+        {"End", ImGuiKey_End},
+        {"Insert", ImGuiKey_Insert},
+        {"Delete", ImGuiKey_Delete},
+        {"Backspace", ImGuiKey_Backspace},
+        {" ", ImGuiKey_Space},
+        {"Enter", ImGuiKey_Enter},
+        {"Escape", ImGuiKey_Escape},
+        {"a", ImGuiKey_A},
+        {"c", ImGuiKey_C},
+        {"v", ImGuiKey_V},
+        {"x", ImGuiKey_X},
+        {"y", ImGuiKey_Y},
+        {"z", ImGuiKey_Z},
     };
     std::string name = dom;
-    if (name.size() == 1) name[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(name[0])));
+    if (name.size() == 1)
+        name[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(name[0])));
     const auto it = keys.find(name);
     return it == keys.end() ? -1 : it->second;
 }
@@ -52,9 +67,11 @@ const json& field(const json& event, const std::string& at, const char* name) {
 
 float number(const json& event, const std::string& at, const char* name, double lo, double hi) {
     const json& v = field(event, at, name);
-    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi) {
-        throw RemoteInputError(at + "." + name, std::string(name) + " must be a number in [" + std::to_string(lo) +
-                                                    ", " + std::to_string(hi) + "]");
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo ||
+        v.get<double>() > hi) {
+        throw RemoteInputError(at + "." + name, std::string(name) + " must be a number in [" +
+                                                    std::to_string(lo) + ", " + std::to_string(hi) +
+                                                    "]");
     }
     return v.get<float>();
 }
@@ -62,14 +79,17 @@ float number(const json& event, const std::string& at, const char* name, double 
 bool flag(const json& event, const std::string& at, const char* name) {
     const auto it = event.find(name);
     if (it == event.end()) return false;
-    if (!it->is_boolean()) throw RemoteInputError(at + "." + name, std::string(name) + " must be true or false");
+    if (!it->is_boolean())
+        throw RemoteInputError(at + "." + name, std::string(name) + " must be true or false");
     return it->get<bool>();
 }
 
-void only_keys(const json& event, const std::string& at, std::initializer_list<const char*> allowed) {
+void only_keys(const json& event, const std::string& at,
+               std::initializer_list<const char*> allowed) {
     for (const auto& [key, value] : event.items()) {
         if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
-            throw RemoteInputError(at + "." + key, "unknown field '" + key + "' for this event type");
+            throw RemoteInputError(at + "." + key,
+                                   "unknown field '" + key + "' for this event type");
         }
     }
 }
@@ -79,7 +99,7 @@ RemoteInput parse_event(const json& e, const std::string& at) {
     const json& type = field(e, at, "type");
     if (!type.is_string()) throw RemoteInputError(at + ".type", "type must be a string");
     const std::string t = type.get<std::string>();
-    constexpr double kFar = 1e5;   // beyond any console, still finite
+    constexpr double kFar = 1e5;  // beyond any console, still finite
     RemoteInput in;
     if (t == "mouse_move") {
         only_keys(e, at, {"type", "x", "y"});
@@ -93,7 +113,8 @@ RemoteInput parse_event(const json& e, const std::string& at) {
         in.y = number(e, at, "y", -kFar, kFar);
         const json& b = field(e, at, "button");
         if (!b.is_number_integer() || b.get<int>() < 0 || b.get<int>() > 4) {
-            throw RemoteInputError(at + ".button", "button must be 0 (left), 1 (right), 2 (middle), 3 or 4");
+            throw RemoteInputError(at + ".button",
+                                   "button must be 0 (left), 1 (right), 2 (middle), 3 or 4");
         }
         in.button = b.get<int>();
     } else if (t == "wheel") {
@@ -106,7 +127,8 @@ RemoteInput parse_event(const json& e, const std::string& at) {
         in.kind = t == "key_down" ? RemoteInput::Kind::key_down : RemoteInput::Kind::key_up;
         const json& k = field(e, at, "key");
         if (!k.is_string() || k.get<std::string>().empty()) {
-            throw RemoteInputError(at + ".key", "key must be a DOM key name such as \"Enter\" or \"a\"");
+            throw RemoteInputError(at + ".key",
+                                   "key must be a DOM key name such as \"Enter\" or \"a\"");
         }
         in.key = imgui_key(k.get<std::string>());
     } else if (t == "text") {
@@ -141,9 +163,10 @@ RemoteInput parse_event(const json& e, const std::string& at) {
         only_keys(e, at, {"type"});
         in.kind = RemoteInput::Kind::leave;
     } else {
-        throw RemoteInputError(at + ".type", "unknown event type '" + t +
-                                                 "'; one of mouse_move, mouse_down, mouse_up, wheel, key_down, "
-                                                 "key_up, text, resize, leave");
+        throw RemoteInputError(at + ".type",
+                               "unknown event type '" + t +
+                                   "'; one of mouse_move, mouse_down, mouse_up, wheel, key_down, "
+                                   "key_up, text, resize, leave");
     }
     if (in.kind == RemoteInput::Kind::mouse_down || in.kind == RemoteInput::Kind::mouse_up ||
         in.kind == RemoteInput::Kind::key_down || in.kind == RemoteInput::Kind::key_up) {
@@ -167,8 +190,8 @@ void set_modifiers(ImGuiIO& io, const RemoteInput& e) {
 // each button and key changes at most once a frame, and the rest waits for the next. A press
 // away from the pointer moves it first, so the widget under it is hovered when the press lands.
 // A resize happens only at the start of a frame. Returns the seq of the last event applied.
-std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending, OffscreenRenderer& renderer,
-                          std::uint64_t applied) {
+std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending,
+                          OffscreenRenderer& renderer, std::uint64_t applied) {
     ImGuiIO& io = ImGui::GetIO();
     bool button_changed[5] = {};
     std::set<int> keys_changed;
@@ -226,7 +249,7 @@ std::uint64_t apply_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pen
 
 // libturbojpeg's compressor, kept for the render thread's life (it caches its tables).
 class JpegEncoder {
-public:
+  public:
     JpegEncoder() : handle_(tjInitCompress()) {
         if (!handle_) throw std::runtime_error(std::string("libturbojpeg: ") + tjGetErrorStr());
     }
@@ -239,8 +262,8 @@ public:
     std::string encode(const Image& image, int quality) {
         unsigned char* out = nullptr;
         unsigned long size = 0;
-        if (tjCompress2(handle_, image.rgba.data(), image.width, 0, image.height, TJPF_RGBA, &out, &size, TJSAMP_420,
-                        quality, TJFLAG_FASTDCT) != 0) {
+        if (tjCompress2(handle_, image.rgba.data(), image.width, 0, image.height, TJPF_RGBA, &out,
+                        &size, TJSAMP_420, quality, TJFLAG_FASTDCT) != 0) {
             throw std::runtime_error(std::string("libturbojpeg: ") + tjGetErrorStr2(handle_));
         }
         std::string bytes(reinterpret_cast<const char*>(out), size);
@@ -248,22 +271,27 @@ public:
         return bytes;
     }
 
-private:
+  private:
     tjhandle handle_;
 };
 
 }  // namespace
 
 std::vector<RemoteInput> parse_remote_input(const json& batch) {
-    if (!batch.is_object()) throw RemoteInputError("", "the body must be an object {\"events\": [...]}");
+    if (!batch.is_object())
+        throw RemoteInputError("", "the body must be an object {\"events\": [...]}");
     for (const auto& [key, value] : batch.items()) {
-        if (key != "events") throw RemoteInputError(key, "unknown field '" + key + "'; the body is {\"events\": [...]}");
+        if (key != "events")
+            throw RemoteInputError(key,
+                                   "unknown field '" + key + "'; the body is {\"events\": [...]}");
     }
     const auto events = batch.find("events");
-    if (events == batch.end() || !events->is_array()) throw RemoteInputError("events", "events must be an array");
+    if (events == batch.end() || !events->is_array())
+        throw RemoteInputError("events", "events must be an array");
     constexpr std::size_t kMaxEvents = 1000;
     if (events->size() > kMaxEvents) {
-        throw RemoteInputError("events", "at most " + std::to_string(kMaxEvents) + " events a request");
+        throw RemoteInputError("events",
+                               "at most " + std::to_string(kMaxEvents) + " events a request");
     }
     std::vector<RemoteInput> out;
     for (std::size_t k = 0; k < events->size(); ++k) {
@@ -276,9 +304,10 @@ RemoteConsole::RemoteConsole(Runner& runner, RemoteConsoleOptions options)
     : runner_(runner), options_(std::move(options)) {
     if (options_.width < kMinConsoleWidth || options_.width > kMaxConsoleWidth ||
         options_.height < kMinConsoleHeight || options_.height > kMaxConsoleHeight) {
-        throw std::invalid_argument("the web console's size must be within " + std::to_string(kMinConsoleWidth) +
-                                    "x" + std::to_string(kMinConsoleHeight) + " and " +
-                                    std::to_string(kMaxConsoleWidth) + "x" + std::to_string(kMaxConsoleHeight));
+        throw std::invalid_argument(
+            "the web console's size must be within " + std::to_string(kMinConsoleWidth) + "x" +
+            std::to_string(kMinConsoleHeight) + " and " + std::to_string(kMaxConsoleWidth) + "x" +
+            std::to_string(kMaxConsoleHeight));
     }
     if (!(options_.max_fps >= 1 && options_.max_fps <= 120)) {
         throw std::invalid_argument("the web console's frame rate must be within [1, 120] fps");
@@ -288,7 +317,8 @@ RemoteConsole::RemoteConsole(Runner& runner, RemoteConsoleOptions options)
     thread_ = std::thread([this] {
         try {
             render_loop();
-        } catch (const std::exception& e) {   // outside any one frame (set-up, teardown): no more frames
+        } catch (
+            const std::exception& e) {  // outside any one frame (set-up, teardown): no more frames
             const std::lock_guard lock(mutex_);
             status_.unavailable = std::string("the console's render thread stopped: ") + e.what();
             frame_ready_.notify_all();
@@ -307,11 +337,13 @@ RemoteConsole::~RemoteConsole() {
 }
 
 bool RemoteConsole::watched(Clock::time_point now) {
-    std::erase_if(viewers_, [&](const auto& v) { return now - v.second > options_.viewer_timeout; });
+    std::erase_if(viewers_,
+                  [&](const auto& v) { return now - v.second > options_.viewer_timeout; });
     return !viewers_.empty();
 }
 
-std::shared_ptr<const RemoteFrame> RemoteConsole::wait_frame(std::uint64_t after, std::chrono::milliseconds timeout,
+std::shared_ptr<const RemoteFrame> RemoteConsole::wait_frame(std::uint64_t after,
+                                                             std::chrono::milliseconds timeout,
                                                              const std::string& viewer) {
     std::unique_lock lock(mutex_);
     viewers_[viewer] = Clock::now();
@@ -321,7 +353,7 @@ std::shared_ptr<const RemoteFrame> RemoteConsole::wait_frame(std::uint64_t after
         return stop_ || !status_.unavailable.empty() || (frame_ && frame_->seq > after);
     });
     --waiting_;
-    viewers_[viewer] = Clock::now();   // a viewer waiting on a still picture is still watching
+    viewers_[viewer] = Clock::now();  // a viewer waiting on a still picture is still watching
     if (!frame_ || frame_->seq <= after) return nullptr;
     ++status_.frames_sent;
     return frame_;
@@ -348,9 +380,10 @@ RemoteConsoleStatus RemoteConsole::status() const {
     RemoteConsoleStatus s = status_;
     s.input_seq = input_seq_;
     const auto now = Clock::now();
-    s.viewers = static_cast<int>(std::count_if(viewers_.begin(), viewers_.end(), [&](const auto& v) {
-        return now - v.second <= options_.viewer_timeout;
-    }));
+    s.viewers =
+        static_cast<int>(std::count_if(viewers_.begin(), viewers_.end(), [&](const auto& v) {
+            return now - v.second <= options_.viewer_timeout;
+        }));
     return s;
 }
 
@@ -381,8 +414,10 @@ void RemoteConsole::render_loop() {
     Console& console = *made;
     std::uint64_t panel_errors = 0;
 
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.max_fps));
-    std::deque<std::pair<std::uint64_t, RemoteInput>> pending;   // taken from input_, not yet applied
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / options_.max_fps));
+    std::deque<std::pair<std::uint64_t, RemoteInput>>
+        pending;  // taken from input_, not yet applied
     std::uint64_t applied = 0, seq = 0;
     Image image, previous;
     int unchanged = 0;
@@ -403,9 +438,11 @@ void RemoteConsole::render_loop() {
                 }
                 // Input is drawn at up to twice the frame rate: what the operator does shows
                 // sooner, and a stream of mouse moves still leaves the cores some rest.
-                const auto due = last_start + (input                               ? period / 2
-                                               : unchanged < kUnchangedBeforeIdle ? period
-                                                   : std::chrono::duration_cast<Clock::duration>(kIdlePeriod));
+                const auto due =
+                    last_start + (input ? period / 2
+                                  : unchanged < kUnchangedBeforeIdle
+                                      ? period
+                                      : std::chrono::duration_cast<Clock::duration>(kIdlePeriod));
                 if (now >= due) break;
                 wake_render_.wait_until(lock, due);
             }
@@ -425,20 +462,23 @@ void RemoteConsole::render_loop() {
             applied = apply_input(pending, *renderer, applied);
             // ImGui's tables and tab bars measure themselves in their first frame and settle in the
             // next: the first frame, and the first at a new size, is drawn twice and shown once.
-            if (seq == 0 || renderer->width() != width || renderer->height() != height) renderer->frame(console);
+            if (seq == 0 || renderer->width() != width || renderer->height() != height)
+                renderer->frame(console);
             renderer->frame(console);
             renderer->read_into(image);
-            changed = image.width != previous.width || image.height != previous.height || image.rgba != previous.rgba;
+            changed = image.width != previous.width || image.height != previous.height ||
+                      image.rgba != previous.rgba;
             if (changed) {
                 frame = std::make_shared<RemoteFrame>();
                 frame->seq = seq + 1;
                 frame->input_seq = applied;
                 frame->width = image.width;
                 frame->height = image.height;
-                frame->jpeg = std::make_shared<const std::string>(encoder->encode(image, options_.jpeg_quality));
+                frame->jpeg = std::make_shared<const std::string>(
+                    encoder->encode(image, options_.jpeg_quality));
                 frame->widgets = console.widgets().all();
                 seq = frame->seq;
-                std::swap(previous, image);   // two buffers, reused: no 6 MB allocation a frame
+                std::swap(previous, image);  // two buffers, reused: no 6 MB allocation a frame
             }
         } catch (const std::exception& e) {
             failure = std::string("frame failed: ") + e.what();
@@ -449,7 +489,8 @@ void RemoteConsole::render_loop() {
         const bool panel_failed = console.state().panel_errors != panel_errors;
         panel_errors = console.state().panel_errors;
         unchanged = changed || had_input ? 0 : unchanged + 1;
-        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - last_start).count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - last_start).count();
         {
             const std::lock_guard lock(mutex_);
             ++status_.frames_drawn;
@@ -458,10 +499,13 @@ void RemoteConsole::render_loop() {
             status_.height = renderer->height();
             if (!failure.empty() || panel_failed) {
                 ++status_.errors;
-                status_.last_error = failure.empty() ? "a panel failed to draw: " + console.state().panel_error : failure;
+                status_.last_error = failure.empty()
+                                         ? "a panel failed to draw: " + console.state().panel_error
+                                         : failure;
             }
             drawn_.push_back(last_start);
-            while (!drawn_.empty() && last_start - drawn_.front() > std::chrono::seconds(1)) drawn_.pop_front();
+            while (!drawn_.empty() && last_start - drawn_.front() > std::chrono::seconds(1))
+                drawn_.pop_front();
             status_.fps = static_cast<double>(drawn_.size());
             if (frame) frame_ = std::move(frame);
         }

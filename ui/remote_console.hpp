@@ -25,15 +25,25 @@ namespace shoal {
 
 // One input event from a browser, in the console's pixels.
 struct RemoteInput {
-    enum class Kind { mouse_move, mouse_down, mouse_up, wheel, key_down, key_up, text, resize, leave };
+    enum class Kind {
+        mouse_move,
+        mouse_down,
+        mouse_up,
+        wheel,
+        key_down,
+        key_up,
+        text,
+        resize,
+        leave
+    };
     Kind kind = Kind::mouse_move;
-    float x = 0, y = 0;     // mouse_move, mouse_down, mouse_up
-    int button = 0;         // 0 left, 1 right, 2 middle (ImGui's order; the page maps DOM's)
-    float dx = 0, dy = 0;   // wheel, in lines (positive: right, up)
-    int key = -1;           // key_down/up: an ImGuiKey_ (only keys ImGui 1.86 names)
-    bool ctrl = false, shift = false, alt = false, super = false;   // key_down/up
-    std::string text;       // text: UTF-8 as typed
-    int width = 0, height = 0;   // resize
+    float x = 0, y = 0;    // mouse_move, mouse_down, mouse_up
+    int button = 0;        // 0 left, 1 right, 2 middle (ImGui's order; the page maps DOM's)
+    float dx = 0, dy = 0;  // wheel, in lines (positive: right, up)
+    int key = -1;          // key_down/up: an ImGuiKey_ (only keys ImGui 1.86 names)
+    bool ctrl = false, shift = false, alt = false, super = false;  // key_down/up
+    std::string text;                                              // text: UTF-8 as typed
+    int width = 0, height = 0;                                     // resize
 };
 
 // A batch that is not what the input route accepts: `path` names the field ("events[2].type").
@@ -52,12 +62,12 @@ std::vector<RemoteInput> parse_remote_input(const nlohmann::json& batch);
 struct RemoteFrame {
     std::uint64_t seq = 0, input_seq = 0;
     int width = 0, height = 0;
-    std::shared_ptr<const std::string> jpeg;   // shared with whoever serves it, never copied
-    std::map<std::string, Rect, std::less<>> widgets;   // ui/locate.hpp names, frame pixels
+    std::shared_ptr<const std::string> jpeg;  // shared with whoever serves it, never copied
+    std::map<std::string, Rect, std::less<>> widgets;  // ui/locate.hpp names, frame pixels
 };
 
 struct RemoteConsoleOptions {
-    std::string mission_path;   // for the mission panel's open/save
+    std::string mission_path;  // for the mission panel's open/save
     int width = 1600, height = 900;
     double max_fps = 30;
     // A viewer who has not asked for a frame for this long has gone: nothing is drawn for it.
@@ -66,56 +76,57 @@ struct RemoteConsoleOptions {
 };
 
 struct RemoteConsoleStatus {
-    std::string unavailable;   // why frames cannot be made; empty when they can
-    int viewers = 0;           // pages that asked for a frame within viewer_timeout
+    std::string unavailable;  // why frames cannot be made; empty when they can
+    int viewers = 0;          // pages that asked for a frame within viewer_timeout
     std::uint64_t frames_drawn = 0, frames_sent = 0, input_seq = 0;
-    double fps = 0;            // frames drawn per second over the last second
-    double render_ms = 0;      // the last frame: draw, read back, compare, encode
+    double fps = 0;        // frames drawn per second over the last second
+    double render_ms = 0;  // the last frame: draw, read back, compare, encode
     int width = 0, height = 0;
     // Frames that failed (an exception while drawing, reading back or encoding: the frame is
     // dropped, the render thread goes on) or in which a panel failed to draw (shown in its place).
     std::uint64_t errors = 0;
-    std::string last_error;    // the newest such failure, empty when none
+    std::string last_error;  // the newest such failure, empty when none
 };
 
 class RemoteConsole {
-public:
+  public:
     // Starts the render thread; it makes its OSMesa context there (GL contexts belong to one
     // thread) and waits for a viewer.
     RemoteConsole(Runner& runner, RemoteConsoleOptions options);
-    ~RemoteConsole();   // stops and joins the render thread
+    ~RemoteConsole();  // stops and joins the render thread
     RemoteConsole(const RemoteConsole&) = delete;
     RemoteConsole& operator=(const RemoteConsole&) = delete;
 
     // Counts `viewer` as watching, then waits up to `timeout` for a frame newer than `after`;
     // nullptr when none came (or frames cannot be made: see status().unavailable).
-    std::shared_ptr<const RemoteFrame> wait_frame(std::uint64_t after, std::chrono::milliseconds timeout,
+    std::shared_ptr<const RemoteFrame> wait_frame(std::uint64_t after,
+                                                  std::chrono::milliseconds timeout,
                                                   const std::string& viewer);
     // Queues the events for the next frames; returns the seq of the last one.
     std::uint64_t push_input(std::vector<RemoteInput> events);
     std::shared_ptr<const RemoteFrame> newest_frame() const;
     RemoteConsoleStatus status() const;
 
-private:
+  private:
     struct Queued {
         std::uint64_t seq;
         RemoteInput input;
     };
     void render_loop();
-    bool watched(std::chrono::steady_clock::time_point now);   // prunes gone viewers; needs mutex_
+    bool watched(std::chrono::steady_clock::time_point now);  // prunes gone viewers; needs mutex_
 
     Runner& runner_;
     RemoteConsoleOptions options_;
     mutable std::mutex mutex_;
     std::condition_variable wake_render_, frame_ready_;
     bool stop_ = false;
-    std::map<std::string, std::chrono::steady_clock::time_point> viewers_;   // last request of each
-    int waiting_ = 0;   // requests in wait_frame now
+    std::map<std::string, std::chrono::steady_clock::time_point> viewers_;  // last request of each
+    int waiting_ = 0;  // requests in wait_frame now
     std::deque<Queued> input_;
     std::uint64_t input_seq_ = 0;
     std::shared_ptr<const RemoteFrame> frame_;
     RemoteConsoleStatus status_;
-    std::deque<std::chrono::steady_clock::time_point> drawn_;   // the last second's frames, for fps
+    std::deque<std::chrono::steady_clock::time_point> drawn_;  // the last second's frames, for fps
     std::thread thread_;
 };
 

@@ -18,13 +18,16 @@ void Selection::toggle(int follower) {
     if (it != followers_.end()) {
         followers_.erase(it);
     } else {
-        if (static_cast<int>(followers_.size()) >= kMaxSelected) followers_.erase(followers_.begin());
+        if (static_cast<int>(followers_.size()) >= kMaxSelected)
+            followers_.erase(followers_.begin());
         followers_.push_back(follower);
     }
     ++serial_;
 }
 
-void Selection::only(int follower) { set({follower}); }
+void Selection::only(int follower) {
+    set({follower});
+}
 
 void Selection::set(std::vector<int> followers) {
     std::vector<int> picked;
@@ -38,7 +41,9 @@ void Selection::set(std::vector<int> followers) {
     ++serial_;
 }
 
-void Selection::clear() { set({}); }
+void Selection::clear() {
+    set({});
+}
 
 void Selection::fit(int followers) {
     const auto size = followers_.size();

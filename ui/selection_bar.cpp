@@ -1,12 +1,12 @@
 #include "ui/selection_bar.hpp"
 
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
-
-#include <imgui.h>
-#include <imgui_stdlib.h>
 
 #include "ui/theme.hpp"
 
@@ -17,7 +17,8 @@ std::vector<int> worst_followers(const Snapshot& s, int count) {
     std::vector<double> error(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
         const double e = s.formation_error.col(i).head<3>().norm();
-        error[static_cast<std::size_t>(i)] = std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+        error[static_cast<std::size_t>(i)] =
+            std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
     }
     std::vector<int> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), 0);
@@ -40,7 +41,9 @@ void SelectionBar::draw(const char* id, const Snapshot& s, Selection& selection)
         // The filtered followers as indices, then only the visible rows drawn (any fleet size).
         std::vector<int> shown;
         for (int i = 0; i < n; ++i) {
-            if (filter_.empty() || s.names[static_cast<std::size_t>(i)].find(filter_) != std::string::npos) shown.push_back(i);
+            if (filter_.empty() ||
+                s.names[static_cast<std::size_t>(i)].find(filter_) != std::string::npos)
+                shown.push_back(i);
         }
         ImGuiListClipper clipper;
         clipper.Begin(static_cast<int>(shown.size()));
@@ -48,7 +51,8 @@ void SelectionBar::draw(const char* id, const Snapshot& s, Selection& selection)
             for (int r = clipper.DisplayStart; r < clipper.DisplayEnd; ++r) {
                 const int i = shown[static_cast<std::size_t>(r)];
                 ImGui::PushID(i);
-                if (ImGui::Selectable(s.names[static_cast<std::size_t>(i)].c_str(), selection.contains(i),
+                if (ImGui::Selectable(s.names[static_cast<std::size_t>(i)].c_str(),
+                                      selection.contains(i),
                                       ImGuiSelectableFlags_DontClosePopups)) {
                     selection.toggle(i);
                 }
@@ -57,17 +61,20 @@ void SelectionBar::draw(const char* id, const Snapshot& s, Selection& selection)
         }
         ImGui::EndCombo();
     }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("pick up to %d followers to draw one by one", kMaxSelected);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("pick up to %d followers to draw one by one", kMaxSelected);
     ImGui::SameLine();
     if (ImGui::SmallButton("worst")) selection.set(worst_followers(s));
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the %d followers farthest from their slots now", kMaxSelected);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the %d followers farthest from their slots now", kMaxSelected);
     ImGui::SameLine();
     if (ImGui::SmallButton("clear")) selection.clear();
     for (int k = 0; k < static_cast<int>(selection.followers().size()); ++k) {
         const int i = selection.followers()[static_cast<std::size_t>(k)];
         if (i >= n) continue;
         ImGui::SameLine();
-        ImGui::TextColored(as_vec4(follower_colour(i, n, k)), "%s", s.names[static_cast<std::size_t>(i)].c_str());
+        ImGui::TextColored(as_vec4(follower_colour(i, n, k)), "%s",
+                           s.names[static_cast<std::size_t>(i)].c_str());
     }
     if (selection.empty()) {
         ImGui::SameLine();

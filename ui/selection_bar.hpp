@@ -14,11 +14,11 @@ namespace shoal {
 std::vector<int> worst_followers(const Snapshot& snapshot, int count = kMaxSelected);
 
 class SelectionBar {
-public:
+  public:
     // One line at the cursor; `id` keeps two bars apart.
     void draw(const char* id, const Snapshot& snapshot, Selection& selection);
 
-private:
+  private:
     std::string filter_;
 };
 

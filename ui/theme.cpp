@@ -8,13 +8,15 @@ namespace shoal {
 
 namespace {
 
-constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";   // fonts-dejavu-core
+constexpr const char* kFontPath =
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // fonts-dejavu-core
 constexpr float kFontSize = 14.0f;
 
 // Latin-1, Greek (theta, psi, lambda, kappa, ...), punctuation (the double bar of norms),
 // subscripts, arrows, math operators (infinity, <=), geometric shapes (play), dingbats (ticks).
-constexpr ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F, 0x2190, 0x21FF,
-                                    0x2200, 0x22FF, 0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
+constexpr ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F,
+                                    0x2070, 0x209F, 0x2190, 0x21FF, 0x2200, 0x22FF,
+                                    0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
 
 constexpr ImU32 kFollowers[] = {
     IM_COL32(76, 155, 232, 255),  IM_COL32(242, 142, 43, 255),  IM_COL32(89, 195, 106, 255),
@@ -62,7 +64,9 @@ void configure_imgui() {
     c[ImGuiCol_Border] = ImVec4(0.22f, 0.27f, 0.33f, 1.0f);
 }
 
-ImVec4 clear_colour() { return ImVec4(0.075f, 0.090f, 0.110f, 1.0f); }
+ImVec4 clear_colour() {
+    return ImVec4(0.075f, 0.090f, 0.110f, 1.0f);
+}
 
 ImU32 follower_colour(int follower) {
     const int k = static_cast<int>(std::size(kFollowers));
@@ -74,15 +78,33 @@ ImU32 follower_colour(int follower, int followers, int place_in_selection) {
     return follower_colour(place_in_selection);
 }
 
-ImU32 fleet_colour() { return IM_COL32(150, 178, 210, 255); }
+ImU32 fleet_colour() {
+    return IM_COL32(150, 178, 210, 255);
+}
 
-ImU32 leader_colour() { return IM_COL32(240, 240, 240, 255); }
-ImU32 slot_colour() { return IM_COL32(200, 200, 200, 150); }
-ImU32 link_colour() { return IM_COL32(120, 135, 150, 110); }
-ImU32 flash_colour() { return IM_COL32(255, 236, 120, 255); }
-ImU32 error_colour() { return IM_COL32(255, 96, 96, 255); }
-ImU32 ok_colour() { return IM_COL32(110, 210, 120, 255); }
-ImU32 muted_colour() { return IM_COL32(140, 150, 160, 255); }
-ImVec4 as_vec4(ImU32 colour) { return ImGui::ColorConvertU32ToFloat4(colour); }
+ImU32 leader_colour() {
+    return IM_COL32(240, 240, 240, 255);
+}
+ImU32 slot_colour() {
+    return IM_COL32(200, 200, 200, 150);
+}
+ImU32 link_colour() {
+    return IM_COL32(120, 135, 150, 110);
+}
+ImU32 flash_colour() {
+    return IM_COL32(255, 236, 120, 255);
+}
+ImU32 error_colour() {
+    return IM_COL32(255, 96, 96, 255);
+}
+ImU32 ok_colour() {
+    return IM_COL32(110, 210, 120, 255);
+}
+ImU32 muted_colour() {
+    return IM_COL32(140, 150, 160, 255);
+}
+ImVec4 as_vec4(ImU32 colour) {
+    return ImGui::ColorConvertU32ToFloat4(colour);
+}
 
 }  // namespace shoal

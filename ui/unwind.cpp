@@ -33,7 +33,8 @@ void close_scopes(ImGuiContext& g, const DrawMark& mark, const Targets& to) {
     for (;;) {
         ImGuiWindow* w = g.CurrentWindow;
         ImGuiTable* table = g.CurrentTable;
-        if (table != nullptr && table != mark.table && (table->OuterWindow == w || table->InnerWindow == w)) {
+        if (table != nullptr && table != mark.table &&
+            (table->OuterWindow == w || table->InnerWindow == w)) {
             while (w->DC.TreeDepth > 0 && w->DC.TreeDepth > to.tree_depth) ImGui::TreePop();
             pop_ids_to(w, table->ID + static_cast<ImGuiID>(table->InstanceCurrent));
             pop_stacks(g, *to.stacks);
@@ -41,8 +42,10 @@ void close_scopes(ImGuiContext& g, const DrawMark& mark, const Targets& to) {
             continue;
         }
         ImGuiTabBar* bar = g.CurrentTabBar;
-        // A tab bar is this window's when its ID is on this window's ID stack (BeginTabBar pushes it).
-        if (bar != nullptr && g.CurrentTabBarStack.Size > mark.tab_bars && w->IDStack.contains(bar->ID)) {
+        // A tab bar is this window's when its ID is on this window's ID stack (BeginTabBar pushes
+        // it).
+        if (bar != nullptr && g.CurrentTabBarStack.Size > mark.tab_bars &&
+            w->IDStack.contains(bar->ID)) {
             pop_ids_to(w, bar->ID);
             pop_stacks(g, *to.stacks);
             ImGui::EndTabBar();
@@ -81,14 +84,17 @@ void unwind_draw(const DrawMark& mark) {
         // Every window starts with its own ID and empty item-width and wrap stacks (ImGui::Begin).
         const Targets own{0, 1, 0, 0, &g.CurrentWindowStack.back().StackSizesOnBegin};
         close_scopes(g, mark, own);
-        if (g.CurrentWindowStack.Size < windows) continue;   // EndTable closed a scrolling table's body
+        if (g.CurrentWindowStack.Size < windows)
+            continue;  // EndTable closed a scrolling table's body
         if (g.CurrentWindow->Flags & ImGuiWindowFlags_ChildWindow) {
             ImGui::EndChild();
         } else {
-            ImGui::End();   // windows, tooltips and popups alike (End pops the popup stack)
+            ImGui::End();  // windows, tooltips and popups alike (End pops the popup stack)
         }
     }
-    close_scopes(g, mark, Targets{mark.tree_depth, mark.ids, mark.item_widths, mark.text_wraps, &mark.stacks});
+    close_scopes(
+        g, mark,
+        Targets{mark.tree_depth, mark.ids, mark.item_widths, mark.text_wraps, &mark.stacks});
 }
 
 }  // namespace shoal

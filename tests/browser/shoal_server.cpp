@@ -1,11 +1,11 @@
 #include "tests/browser/shoal_server.hpp"
 
+#include <httplib.h>
+
 #include <chrono>
 #include <regex>
 #include <stdexcept>
 #include <thread>
-
-#include <httplib.h>
 
 namespace shoal::browser {
 
@@ -15,8 +15,10 @@ ShoalServer::ShoalServer(ServeOptions options) : directory_("shoal-serve") {
     // the tree is checked out: the golden screenshot has it.
     child.working_directory = SHOAL_SOURCE_DIR;
     child.argv = {SHOAL_BINARY, "serve", "missions/paper.json", "--port", "0"};
-    if (options.console == "headless") child.argv.push_back("--headless");
-    else child.argv.insert(child.argv.end(), {"--console", options.console});
+    if (options.console == "headless")
+        child.argv.push_back("--headless");
+    else
+        child.argv.insert(child.argv.end(), {"--console", options.console});
     if (options.paused) child.argv.push_back("--paused");
     if (!options.token.empty()) child.argv.insert(child.argv.end(), {"--token", options.token});
     child.stdout_path = directory_.path() / "stdout";
@@ -36,24 +38,35 @@ ShoalServer::ShoalServer(ServeOptions options) : directory_("shoal-serve") {
             throw std::runtime_error("shoal serve exited before listening:\n" + log());
         }
         if (std::chrono::steady_clock::now() > deadline) {
-            throw std::runtime_error("shoal serve printed no 'listening on' line in 30 s:\n" + out + log());
+            throw std::runtime_error("shoal serve printed no 'listening on' line in 30 s:\n" + out +
+                                     log());
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
 }
 
-ShoalServer::~ShoalServer() { process_->terminate(std::chrono::seconds(5)); }
+ShoalServer::~ShoalServer() {
+    process_->terminate(std::chrono::seconds(5));
+}
 
 std::unique_ptr<httplib::Client> ShoalServer::client(const std::string& token) const {
     auto c = std::make_unique<httplib::Client>(host_, port_);
     c->set_connection_timeout(2, 0);
-    c->set_read_timeout(5, 0);   // the frame route long-polls for about a second
+    c->set_read_timeout(5, 0);  // the frame route long-polls for about a second
     if (!token.empty()) c->set_bearer_token_auth(token);
     return c;
 }
 
-void ShoalServer::kill() { process_->kill(); }
+void ShoalServer::kill() {
+    process_->kill();
+}
 
-std::string ShoalServer::log() const { return read_text_file(directory_.path() / "stderr"); }
+bool ShoalServer::running() const {
+    return process_->running();
+}
+
+std::string ShoalServer::log() const {
+    return read_text_file(directory_.path() / "stderr");
+}
 
 }  // namespace shoal::browser

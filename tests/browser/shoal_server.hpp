@@ -16,27 +16,29 @@ namespace shoal::browser {
 
 struct ServeOptions {
     bool paused = true;
-    std::string token;                  // --token, when not empty
-    std::string console = "headless";   // --headless, or --console MODE for any other
+    std::string token;                 // --token, when not empty
+    std::string console = "headless";  // --headless, or --console MODE for any other
 };
 
 class ShoalServer {
-public:
+  public:
     // Throws std::runtime_error (with the server's stderr) when it does not come up in 30 s.
     explicit ShoalServer(ServeOptions options = {});
-    ~ShoalServer();   // SIGTERM, SIGKILL after 5 s
+    ~ShoalServer();  // SIGTERM, SIGKILL after 5 s
     ShoalServer(const ShoalServer&) = delete;
     ShoalServer& operator=(const ShoalServer&) = delete;
 
-    const std::string& url() const { return url_; }   // http://HOST:PORT, no trailing slash
+    const std::string& url() const { return url_; }  // http://HOST:PORT, no trailing slash
     // A client with short timeouts; it adds `Authorization: Bearer TOKEN` when given a token.
     std::unique_ptr<httplib::Client> client(const std::string& token = "") const;
     // SIGKILL: what a crashed server looks like to the page.
     void kill();
+    // Whether the server process is still alive.
+    bool running() const;
     // Its stderr so far, for failure messages.
     std::string log() const;
 
-private:
+  private:
     TemporaryDirectory directory_;
     std::unique_ptr<ChildProcess> process_;
     std::string url_, host_;

@@ -11,7 +11,8 @@ namespace {
 
 // The topology, in the one place that knows the mission's form of it.
 void ring_topology(Mission& m, int n) {
-    m.topology.adjacency.assign(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
+    m.topology.adjacency.assign(static_cast<std::size_t>(n),
+                                std::vector<double>(static_cast<std::size_t>(n), 0.0));
     m.topology.leader.assign(static_cast<std::size_t>(n), 0.0);
     for (int i = 0; i < n; ++i) {
         if (n > 1) m.topology.adjacency[i][(i + n - 1) % n] = 1.0;
@@ -34,10 +35,11 @@ Mission make_test_fleet(int n) {
         FollowerSpec f = model;
         f.name = "AUV" + std::to_string(i + 1);
         const double row = i / side, column = i % side;
-        f.offset = {-kFleetSpacing * (row + 1), kFleetSpacing * (column - (side - 1) / 2.0), 0.0, 0.0, 0.0};
+        f.offset = {-kFleetSpacing * (row + 1), kFleetSpacing * (column - (side - 1) / 2.0), 0.0,
+                    0.0, 0.0};
         // The leader starts at (R, 0, 0) of its spiral; each follower a few metres off its slot.
-        f.eta = {m.leader.radius + f.offset[0] + 3.0 * std::sin(1.7 * i), f.offset[1] + 3.0 * std::cos(1.3 * i), 1.0,
-                 model.eta[3], model.eta[4]};
+        f.eta = {m.leader.radius + f.offset[0] + 3.0 * std::sin(1.7 * i),
+                 f.offset[1] + 3.0 * std::cos(1.3 * i), 1.0, model.eta[3], model.eta[4]};
         m.vehicles.followers.push_back(f);
     }
     ring_topology(m, n);

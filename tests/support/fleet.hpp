@@ -8,7 +8,7 @@
 
 namespace shoal {
 
-inline constexpr double kFleetSpacing = 8.0;   // m between neighbouring slots
+inline constexpr double kFleetSpacing = 8.0;  // m between neighbouring slots
 
 Mission make_test_fleet(int followers);
 

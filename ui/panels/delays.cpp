@@ -2,14 +2,14 @@
 // the acoustic range model range / c + processing) with a preview, loss, measurement noise and
 // the compensation mode; and per-link overrides of delay and loss for the links of the live
 // topology (clipped: a screenful of rows for any topology), with each link's delay now.
+#include <imgui.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <imgui.h>
 
 #include "sim/channel.hpp"
 #include "ui/edit.hpp"
@@ -24,10 +24,10 @@ namespace {
 
 constexpr const char* kModels[] = {"constant", "expression of t", "acoustic"};
 constexpr int kPreviewPoints = 400;
-constexpr double kPreviewRange = 25.0;   // m: the acoustic preview assumes neighbours this far apart
+constexpr double kPreviewRange = 25.0;  // m: the acoustic preview assumes neighbours this far apart
 
 class DelaysPanel final : public Panel {
-public:
+  public:
     DelaysPanel() { preview_window_.span = 120.0; }
 
     void draw(const Snapshot& s, const ConsoleState& state, Commands& out) override {
@@ -47,26 +47,31 @@ public:
         preview_window_.track(s.t + preview_window_.span * 0.5);
         PlotLine line{"delay (s)", follower_colour(0), preview_t_, preview_delay_};
         PlotOptions options;
-        options.title = m.channel.delay.model == DelaySpec::Model::acoustic ? "delay vs send time (25 m apart)"
-                                                                            : "delay vs send time";
+        options.title = m.channel.delay.model == DelaySpec::Model::acoustic
+                            ? "delay vs send time (25 m apart)"
+                            : "delay vs send time";
         options.cursor_t = s.t;
         plot("preview", ImVec2(0, 110), preview_window_, std::span(&line, 1), options);
 
-        if (const auto v = drafts_.drag("loss probability", m.channel.loss, 0.005f, 0.0, 1.0, "%.3f")) {
+        if (const auto v =
+                drafts_.drag("loss probability", m.channel.loss, 0.005f, 0.0, 1.0, "%.3f")) {
             Mission edited = m;
             edited.channel.loss = *v;
             refusal_ = send_edit(out, edited);
         }
-        if (const auto v = drafts_.drag("measurement noise variance", m.channel.measurement_noise_variance, 0.0005f,
-                                        0.0, 100.0, "%.4f")) {
+        if (const auto v =
+                drafts_.drag("measurement noise variance", m.channel.measurement_noise_variance,
+                             0.0005f, 0.0, 100.0, "%.4f")) {
             Mission edited = m;
             edited.channel.measurement_noise_variance = *v;
             refusal_ = send_edit(out, edited);
         }
         int compensation = m.channel.compensation == Compensation::predict ? 1 : 0;
-        if (ImGui::Combo("compensation", &compensation, "none (as received)\0predict (leader model)\0")) {
+        if (ImGui::Combo("compensation", &compensation,
+                         "none (as received)\0predict (leader model)\0")) {
             Mission edited = m;
-            edited.channel.compensation = compensation == 1 ? Compensation::predict : Compensation::none;
+            edited.channel.compensation =
+                compensation == 1 ? Compensation::predict : Compensation::none;
             refusal_ = send_edit(out, edited);
         }
         bool events = m.channel.compensate_event_messages;
@@ -81,7 +86,7 @@ public:
         per_link(s, m, out);
     }
 
-private:
+  private:
     // The delay model's fields; the edited model when the user commits a change.
     std::optional<DelaySpec> delay_editor(const std::string& id, const DelaySpec& d, bool compact) {
         ImGui::PushID(id.c_str());
@@ -96,25 +101,29 @@ private:
         if (compact) ImGui::SetNextItemWidth(-1.0f);
         switch (d.model) {
             case DelaySpec::Model::constant:
-                if (const auto v = drafts_.drag(compact ? "##value" : "delay (s)", d.value, 0.01f, 0.0, 1e4, "%.3f s")) {
+                if (const auto v = drafts_.drag(compact ? "##value" : "delay (s)", d.value, 0.01f,
+                                                0.0, 1e4, "%.3f s")) {
                     edited = d;
                     edited->value = *v;
                 }
                 break;
             case DelaySpec::Model::expression:
-                if (const auto text = drafts_.expression(compact ? "##expression" : "tau(t) (s)", d.expression, id + ".expression")) {
+                if (const auto text = drafts_.expression(compact ? "##expression" : "tau(t) (s)",
+                                                         d.expression, id + ".expression")) {
                     edited = d;
                     edited->expression = *text;
                 }
                 break;
             case DelaySpec::Model::acoustic:
                 if (compact) ImGui::SetNextItemWidth(70.0f);
-                if (const auto v = drafts_.drag(compact ? "##c" : "sound speed (m/s)", d.sound_speed, 1.0f, 1.0, 1e5, "%.0f")) {
+                if (const auto v = drafts_.drag(compact ? "##c" : "sound speed (m/s)",
+                                                d.sound_speed, 1.0f, 1.0, 1e5, "%.0f")) {
                     edited = d;
                     edited->sound_speed = *v;
                 }
                 if (compact) ImGui::SameLine(), ImGui::SetNextItemWidth(-1.0f);
-                if (const auto v = drafts_.drag(compact ? "##p" : "processing (s)", d.processing, 0.01f, 0.0, 1e4, "%.3f s")) {
+                if (const auto v = drafts_.drag(compact ? "##p" : "processing (s)", d.processing,
+                                                0.01f, 0.0, 1e4, "%.3f s")) {
                     edited = d;
                     edited->processing = *v;
                 }
@@ -153,9 +162,12 @@ private:
     void per_link(const Snapshot& s, const Mission& m, Commands& out) {
         const std::vector<GraphEdge>& links = edges_;
         ImGui::Text("Per link (%zu links of the live topology)", links.size());
-        const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit |
+        const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
+                                      ImGuiTableFlags_SizingFixedFit |
                                       ImGuiTableFlags_BordersInnerV;
-        if (!ImGui::BeginTable("##links", 5, flags, ImVec2(0, std::max(80.0f, ImGui::GetContentRegionAvail().y)))) return;
+        if (!ImGui::BeginTable("##links", 5, flags,
+                               ImVec2(0, std::max(80.0f, ImGui::GetContentRegionAvail().y))))
+            return;
         ImGui::TableSetupScrollFreeze(0, 1);
         ImGui::TableSetupColumn("link");
         ImGui::TableSetupColumn("own delay");
@@ -168,7 +180,10 @@ private:
         clipper.Begin(static_cast<int>(links.size()));
         while (clipper.Step()) {
             for (int row = clipper.DisplayStart; row < clipper.DisplayEnd; ++row) {
-                link_row(s, m, Link{links[static_cast<std::size_t>(row)].to + 1, links[static_cast<std::size_t>(row)].from + 1}, out);
+                link_row(s, m,
+                         Link{links[static_cast<std::size_t>(row)].to + 1,
+                              links[static_cast<std::size_t>(row)].from + 1},
+                         out);
             }
         }
         ImGui::EndTable();
@@ -176,34 +191,42 @@ private:
     }
 
     struct Link {
-        int to, from;   // 1-based; from 0 = the leader
+        int to, from;  // 1-based; from 0 = the leader
     };
 
     void link_row(const Snapshot& s, const Mission& m, Link l, Commands& out) {
         {
-            const auto it = std::find_if(m.channel.links.begin(), m.channel.links.end(),
-                                         [&](const LinkSpec& x) { return x.to == l.to && x.from == l.from; });
+            const auto it =
+                std::find_if(m.channel.links.begin(), m.channel.links.end(),
+                             [&](const LinkSpec& x) { return x.to == l.to && x.from == l.from; });
             const LinkSpec* spec = it != m.channel.links.end() ? &*it : nullptr;
             const std::string id = std::to_string(l.to) + "<" + std::to_string(l.from);
             ImGui::PushID(id.c_str());
             ImGui::TableNextRow();
             ImGui::TableNextColumn();
-            ImGui::TextColored(as_vec4(follower_colour(l.to - 1)), "%s", m.vehicles.followers[l.to - 1].name.c_str());
+            ImGui::TextColored(as_vec4(follower_colour(l.to - 1)), "%s",
+                               m.vehicles.followers[l.to - 1].name.c_str());
             ImGui::SameLine(0, 2);
             ImGui::TextUnformatted("\u2190");
             ImGui::SameLine(0, 2);
             if (l.from == 0) {
                 ImGui::TextColored(as_vec4(leader_colour()), "leader");
             } else {
-                ImGui::TextColored(as_vec4(follower_colour(l.from - 1)), "%s", m.vehicles.followers[l.from - 1].name.c_str());
+                ImGui::TextColored(as_vec4(follower_colour(l.from - 1)), "%s",
+                                   m.vehicles.followers[l.from - 1].name.c_str());
             }
 
-            // Edits build the link's override from what it has now, then drop it if it overrides nothing.
+            // Edits build the link's override from what it has now, then drop it if it overrides
+            // nothing.
             auto edit_link = [&](auto change) {
                 Mission edited = m;
                 auto& list = edited.channel.links;
-                auto found = std::find_if(list.begin(), list.end(), [&](const LinkSpec& x) { return x.to == l.to && x.from == l.from; });
-                if (found == list.end()) found = list.insert(list.end(), LinkSpec{l.to, l.from, std::nullopt, std::nullopt});
+                auto found = std::find_if(list.begin(), list.end(), [&](const LinkSpec& x) {
+                    return x.to == l.to && x.from == l.from;
+                });
+                if (found == list.end())
+                    found =
+                        list.insert(list.end(), LinkSpec{l.to, l.from, std::nullopt, std::nullopt});
                 change(*found);
                 if (!found->delay && !found->loss) list.erase(found);
                 link_refusal_ = send_edit(out, edited);
@@ -217,14 +240,17 @@ private:
             }
             ImGui::TableNextColumn();
             if (own_delay && spec && spec->delay) {
-                if (auto d = delay_editor("delay", *spec->delay, true)) edit_link([&](LinkSpec& x) { x.delay = *d; });
+                if (auto d = delay_editor("delay", *spec->delay, true))
+                    edit_link([&](LinkSpec& x) { x.delay = *d; });
             } else {
                 ImGui::TextColored(as_vec4(muted_colour()), "as every link");
             }
             ImGui::TableNextColumn();
             bool own_loss = spec && spec->loss;
             if (ImGui::Checkbox("##own_loss", &own_loss)) {
-                edit_link([&](LinkSpec& x) { x.loss = own_loss ? std::optional<double>(m.channel.loss) : std::nullopt; });
+                edit_link([&](LinkSpec& x) {
+                    x.loss = own_loss ? std::optional<double>(m.channel.loss) : std::nullopt;
+                });
             }
             if (spec && spec->loss) {
                 ImGui::SameLine();
@@ -242,9 +268,12 @@ private:
     // The link's delay for a message sent now, at the vehicles' current range.
     std::string now(const Snapshot& s, int to, int from) const {
         const auto it = link_models_.find({to, from});
-        const DelayModel* model = it != link_models_.end() ? &it->second : global_model_ ? &*global_model_ : nullptr;
+        const DelayModel* model = it != link_models_.end() ? &it->second
+                                  : global_model_          ? &*global_model_
+                                                           : nullptr;
         if (!model || to > s.eta.cols() || from > s.eta.cols()) return "-";
-        const Eigen::Vector3d a = from == 0 ? Eigen::Vector3d(s.leader.p.head<3>()) : Eigen::Vector3d(s.eta.col(from - 1).head<3>());
+        const Eigen::Vector3d a = from == 0 ? Eigen::Vector3d(s.leader.p.head<3>())
+                                            : Eigen::Vector3d(s.eta.col(from - 1).head<3>());
         const Eigen::Vector3d b = s.eta.col(to - 1).head<3>();
         char text[32];
         std::snprintf(text, sizeof text, "%.2f s", (*model)(s.t, (a - b).norm()));
@@ -258,11 +287,13 @@ private:
     TimeWindow preview_window_;
     std::vector<double> preview_t_, preview_delay_;
     std::optional<DelayModel> global_model_;
-    std::map<std::pair<int, int>, DelayModel> link_models_;   // (to, from) with their own delay
+    std::map<std::pair<int, int>, DelayModel> link_models_;  // (to, from) with their own delay
 };
 
 }  // namespace
 
-std::unique_ptr<Panel> make_delays_panel() { return std::make_unique<DelaysPanel>(); }
+std::unique_ptr<Panel> make_delays_panel() {
+    return std::make_unique<DelaysPanel>();
+}
 
 }  // namespace shoal

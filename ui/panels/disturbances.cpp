@@ -1,6 +1,8 @@
 // Disturbances: per DOF the time segments, each an expression of t (muparser) up to its end
 // time, with the frame they act in and the noise; parse errors show under the expression as it
 // is typed, and a preview plots every DOF over the run (the one being edited highlighted).
+#include <imgui.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <imgui.h>
 
 #include "sim/disturbance.hpp"
 #include "ui/edit.hpp"
@@ -26,7 +26,7 @@ constexpr const char* kDofNames[5] = {"u surge", "v sway", "w heave", "q pitch",
 constexpr int kPreviewPoints = 800;
 
 class DisturbancesPanel final : public Panel {
-public:
+  public:
     void draw(const Snapshot& s, const ConsoleState& state, Commands& out) override {
         const Mission& m = state.mission;
         if (serial_ != state.mission_serial) {
@@ -36,7 +36,9 @@ public:
         const DisturbanceSpec& d = m.disturbance;
         ImGui::PushItemWidth(170.0f);
         int frame = static_cast<int>(d.frame);
-        if (ImGui::Combo("frame", &frame, "body acceleration (m/s\u00B2, rad/s\u00B2)\0body force (N, N m)\0earth acceleration (added to p'')\0")) {
+        if (ImGui::Combo("frame", &frame,
+                         "body acceleration (m/s\u00B2, rad/s\u00B2)\0body force (N, N m)\0earth "
+                         "acceleration (added to p'')\0")) {
             Mission edited = m;
             edited.disturbance.frame = static_cast<DisturbanceFrame>(frame);
             refusal_ = send_edit(out, edited);
@@ -52,7 +54,8 @@ public:
 
         for (int k = 0; k < 5; ++k) {
             if (k > 0) ImGui::SameLine();
-            const std::string label = std::string(kDofNames[k]) + " (" + std::to_string(d.dofs[k].size()) + ")";
+            const std::string label =
+                std::string(kDofNames[k]) + " (" + std::to_string(d.dofs[k].size()) + ")";
             if (ImGui::RadioButton(label.c_str(), dof_ == k)) dof_ = k;
         }
         segments(s, m, out);
@@ -69,13 +72,15 @@ public:
         options.cursor_t = s.t;
         if (preview_window_.follow) preview_window_.span = m.time.end;
         preview_window_.track(m.time.end);
-        plot("preview", ImVec2(0, std::max(110.0f, ImGui::GetContentRegionAvail().y - 4.0f)), preview_window_, lines, options);
+        plot("preview", ImVec2(0, std::max(110.0f, ImGui::GetContentRegionAvail().y - 4.0f)),
+             preview_window_, lines, options);
     }
 
-private:
+  private:
     void segments(const Snapshot& s, const Mission& m, Commands& out) {
         const auto& list = m.disturbance.dofs[dof_];
-        const ImGuiTableFlags flags = ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV;
+        const ImGuiTableFlags flags =
+            ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV;
         if (ImGui::BeginTable("##segments", 4, flags)) {
             ImGui::TableSetupColumn("from");
             ImGui::TableSetupColumn("until (s)", ImGuiTableColumnFlags_WidthFixed, 70.0f);
@@ -91,25 +96,31 @@ private:
                 ImGui::Text("%.0f", from);
                 ImGui::TableNextColumn();
                 ImGui::SetNextItemWidth(-1.0f);
-                if (const auto v = drafts_.drag("##until", seg.until, 1.0f, -DBL_MAX, DBL_MAX, "%.1f")) {
+                if (const auto v =
+                        drafts_.drag("##until", seg.until, 1.0f, -DBL_MAX, DBL_MAX, "%.1f")) {
                     edit(m, out, [&](auto& l) { l[k].until = *v; });
                 }
-                if (ImGui::IsItemHovered()) ImGui::SetTooltip("end of this segment; type inf for forever");
+                if (ImGui::IsItemHovered())
+                    ImGui::SetTooltip("end of this segment; type inf for forever");
                 ImGui::TableNextColumn();
                 ImGui::SetNextItemWidth(-1.0f);
-                const std::string name = std::string("disturbances.") + kDofs[dof_] + "[" + std::to_string(k) + "]";
+                const std::string name =
+                    std::string("disturbances.") + kDofs[dof_] + "[" + std::to_string(k) + "]";
                 if (const auto text = drafts_.expression("##expression", seg.expression, name)) {
                     edit(m, out, [&](auto& l) { l[k].expression = *text; });
                 }
                 ImGui::TableNextColumn();
-                if (ImGui::SmallButton("\u2715")) edit(m, out, [&](auto& l) { l.erase(l.begin() + static_cast<std::ptrdiff_t>(k)); });
+                if (ImGui::SmallButton("\u2715"))
+                    edit(m, out,
+                         [&](auto& l) { l.erase(l.begin() + static_cast<std::ptrdiff_t>(k)); });
                 if (ImGui::IsItemHovered()) ImGui::SetTooltip("remove this segment");
                 ImGui::PopID();
                 from = seg.until;
             }
             ImGui::EndTable();
         }
-        if (list.empty()) ImGui::TextColored(as_vec4(muted_colour()), "no disturbance on %s", kDofNames[dof_]);
+        if (list.empty())
+            ImGui::TextColored(as_vec4(muted_colour()), "no disturbance on %s", kDofNames[dof_]);
         if (ImGui::SmallButton("+ segment")) {
             // A new last segment runs forever; the one it follows now ends here (or 100 s on).
             edit(m, out, [&](auto& l) {
@@ -125,7 +136,9 @@ private:
             });
         }
         ImGui::SameLine();
-        ImGui::TextColored(as_vec4(muted_colour()), "muparser: sin cos exp abs ... pi, t in s; a DOF is 0 after its last segment");
+        ImGui::TextColored(
+            as_vec4(muted_colour()),
+            "muparser: sin cos exp abs ... pi, t in s; a DOF is 0 after its last segment");
     }
 
     template <class Change>
@@ -164,6 +177,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Panel> make_disturbances_panel() { return std::make_unique<DisturbancesPanel>(); }
+std::unique_ptr<Panel> make_disturbances_panel() {
+    return std::make_unique<DisturbancesPanel>();
+}
 
 }  // namespace shoal

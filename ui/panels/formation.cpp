@@ -5,14 +5,14 @@
 // Dragging a slot moves that follower's offset. A large fleet is drawn as points when zoomed
 // out (vehicles when zoomed in), a click picks a follower (Ctrl+click adds), and only the
 // selection's links, slots, trails and labels are drawn: every follower's only when few.
+#include <imgui.h>
+#include <imgui_internal.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <vector>
-
-#include <imgui.h>
-#include <imgui_internal.h>
 
 #include "sim/channel.hpp"
 #include "ui/edit.hpp"
@@ -28,18 +28,20 @@ namespace {
 
 constexpr float kDepthHeight = 120.0f;
 constexpr float kSlotRadius = 6.0f;
-constexpr double kMinExtent = 10.0;   // m: the smallest square the auto-fit shows
-constexpr float kPickRadius = 8.0f;   // px: a click this close to a vehicle picks it
+constexpr double kMinExtent = 10.0;  // m: the smallest square the auto-fit shows
+constexpr float kPickRadius = 8.0f;  // px: a click this close to a vehicle picks it
 // A fleet this small is drawn whole (every slot, trail, label and link); a larger one shows
 // vehicles as triangles only where they are at least this many pixels apart, points elsewhere.
 constexpr int kDrawnWhole = 64;
 constexpr float kVehiclePixels = 14.0f;
 
-ImU32 with_alpha(ImU32 c, int alpha) { return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT); }
+ImU32 with_alpha(ImU32 c, int alpha) {
+    return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
+}
 
 // The delay of each live link, as the channel evaluates it (sim/channel.hpp), for the flashes.
 class LinkDelays {
-public:
+  public:
     void rebuild(const Mission& m) {
         global_.emplace(m.channel.delay);
         overrides_.clear();
@@ -53,13 +55,13 @@ public:
         return it != overrides_.end() ? it->second(t_send, range) : (*global_)(t_send, range);
     }
 
-private:
+  private:
     std::optional<DelayModel> global_;
     std::map<std::pair<int, int>, DelayModel> overrides_;
 };
 
 class FormationPanel final : public Panel {
-public:
+  public:
     void draw(const Snapshot& s, const ConsoleState& state, Commands& out) override {
         if (serial_ != state.mission_serial) {
             delays_.rebuild(state.mission);
@@ -68,14 +70,15 @@ public:
         }
         toolbar();
         const ImVec2 avail = ImGui::GetContentRegionAvail();
-        const float top_h = std::max(80.0f, avail.y - kDepthHeight - ImGui::GetStyle().ItemSpacing.y);
+        const float top_h =
+            std::max(80.0f, avail.y - kDepthHeight - ImGui::GetStyle().ItemSpacing.y);
         top_view(s, state, out, ImVec2(avail.x, top_h));
         depth_profile(s, state);
     }
 
-private:
+  private:
     struct Xy {
-        double x, y;   // north, east
+        double x, y;  // north, east
     };
 
     void toolbar() {
@@ -103,18 +106,22 @@ private:
     // Drawn one by one (slot, trail, label, estimate, links): every follower of a small fleet,
     // the selection of a large one.
     bool whole(int n) const { return n <= kDrawnWhole; }
-    bool detailed(const ConsoleState& state, int n, int i) const { return whole(n) || state.selection.contains(i); }
+    bool detailed(const ConsoleState& state, int n, int i) const {
+        return whole(n) || state.selection.contains(i);
+    }
 
     void top_view(const Snapshot& s, const ConsoleState& state, Commands& out, ImVec2 size) {
         const Mission& m = state.mission;
         const int n = static_cast<int>(s.eta.cols());
         if (static_cast<int>(m.vehicles.followers.size()) != n) {
-            ImGui::Dummy(size);   // a new fleet on its way to the runner: drawn from its first snapshot
+            ImGui::Dummy(
+                size);  // a new fleet on its way to the runner: drawn from its first snapshot
             return;
         }
         const HistoryCache& h = state.history;
         const std::span<const double> t = h.t();
-        const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), s.t - trail_) - t.begin());
+        const std::size_t first = static_cast<std::size_t>(
+            std::lower_bound(t.begin(), t.end(), s.t - trail_) - t.begin());
         const bool history_ok = h.followers() == n;
 
         const Xy leader{s.leader.p(0), s.leader.p(1)};
@@ -134,8 +141,9 @@ private:
         }
 
         const ImVec2 at = ImGui::GetCursorScreenPos();
-        ImGui::InvisibleButton("##top", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
-                               ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+        ImGui::InvisibleButton(
+            "##top", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
+            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
         ImGui::SetItemUsingMouseWheel();
         const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
         const ImVec2 end(at.x + size.x, at.y + size.y);
@@ -145,7 +153,8 @@ private:
             double x0 = leader.x, x1 = leader.x, y0 = leader.y, y1 = leader.y;
             auto grow = [&](Xy p) {
                 if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
-                x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+                x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+                y1 = std::max(y1, p.y);
             };
             for (int i = 0; i < n; ++i) grow(followers[i]), grow(slots[i]);
             if (history_ok) {
@@ -157,7 +166,8 @@ private:
                 }
             }
             centre_ = {(x0 + x1) * 0.5, (y0 + y1) * 0.5};
-            const double dx = std::max(x1 - x0, kMinExtent) * 1.15, dy = std::max(y1 - y0, kMinExtent) * 1.15;
+            const double dx = std::max(x1 - x0, kMinExtent) * 1.15,
+                         dy = std::max(y1 - y0, kMinExtent) * 1.15;
             scale_ = std::min(size.x / dy, size.y / dx);
         }
         // Vehicles as triangles where the fleet's spacing leaves room for them (or few are drawn).
@@ -172,13 +182,16 @@ private:
             for (int i = 0; i < n; ++i) {
                 if (!detailed(state, n, i)) continue;
                 const ImVec2 q = screen(slots[i]);
-                if (std::hypot(q.x - io.MousePos.x, q.y - io.MousePos.y) <= kSlotRadius + 3.0f) dragged_slot_ = i;
+                if (std::hypot(q.x - io.MousePos.x, q.y - io.MousePos.y) <= kSlotRadius + 3.0f)
+                    dragged_slot_ = i;
             }
             drag_from_ = world(io.MousePos);
             press_at_ = io.MousePos;
         }
-        const bool released = ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left);
-        const bool click = released && std::hypot(io.MousePos.x - press_at_.x, io.MousePos.y - press_at_.y) < 3.0f;
+        const bool released =
+            ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left);
+        const bool click =
+            released && std::hypot(io.MousePos.x - press_at_.x, io.MousePos.y - press_at_.y) < 3.0f;
         if (dragged_slot_ >= 0 && !active) {
             // Released: the offset moves by the drag (to a tenth of a metre), so a drag along one
             // axis leaves the other exactly as it was, wherever on the circle it was grabbed.
@@ -199,7 +212,8 @@ private:
             }
         }
         if (active && dragged_slot_ < 0 && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) &&
-            (ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
+            (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+             ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
             centre_.x += io.MouseDelta.y / scale_;
             centre_.y -= io.MouseDelta.x / scale_;
             fitted_ = false;
@@ -218,19 +232,22 @@ private:
         dl->PushClipRect(at, end, true);
         dl->AddRectFilled(at, end, IM_COL32(8, 20, 34, 255));
         grid(dl, at, end);
-        const ImRect view(ImVec2(at.x - 10, at.y - 10), ImVec2(end.x + 10, end.y + 10));   // culling
+        const ImRect view(ImVec2(at.x - 10, at.y - 10), ImVec2(end.x + 10, end.y + 10));  // culling
 
         if (history_ok && first + 1 < t.size()) {
             std::vector<ImVec2> line;
             line.reserve(t.size() - first);
             const auto lx = h.leader(0), ly = h.leader(1);
             for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen({lx[r], ly[r]}));
-            dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(leader_colour(), 110), ImDrawFlags_None, 1.0f);
+            dl->AddPolyline(line.data(), static_cast<int>(line.size()),
+                            with_alpha(leader_colour(), 110), ImDrawFlags_None, 1.0f);
             for (const int i : trailed) {
                 const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
                 line.clear();
-                for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen({ex[r], ey[r]}));
-                dl->AddPolyline(line.data(), static_cast<int>(line.size()), with_alpha(colour(state, n, i), 130), ImDrawFlags_None, 1.0f);
+                for (std::size_t r = first; r < t.size(); ++r)
+                    line.push_back(screen({ex[r], ey[r]}));
+                dl->AddPolyline(line.data(), static_cast<int>(line.size()),
+                                with_alpha(colour(state, n, i), 130), ImDrawFlags_None, 1.0f);
                 const ImVec2 head = line.back();
                 locate("formation.trail[" + std::to_string(i) + "]", Rect{head, head});
             }
@@ -249,7 +266,8 @@ private:
             dl->AddCircle(q, kSlotRadius, with_alpha(c, i == dragged_slot_ ? 255 : 170), 16, 1.5f);
             if (detailed(state, n, i)) {
                 locate("formation.slot[" + std::to_string(i) + "]",
-                       Rect{{q.x - kSlotRadius, q.y - kSlotRadius}, {q.x + kSlotRadius, q.y + kSlotRadius}});
+                       Rect{{q.x - kSlotRadius, q.y - kSlotRadius},
+                            {q.x + kSlotRadius, q.y + kSlotRadius}});
             }
             if (show_estimates_ && detailed(state, n, i)) {
                 const ImVec2 e = screen({s.p_hat(0, i), s.p_hat(1, i)});
@@ -264,16 +282,19 @@ private:
             const ImVec2 q = screen(followers[i]);
             if (!view.Contains(q)) continue;
             if (glyphs) {
-                vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), whole(n) ? std::to_string(i + 1).c_str() : "");
+                vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i),
+                        whole(n) ? std::to_string(i + 1).c_str() : "");
             } else {
-                dl->AddRectFilled(ImVec2(q.x - 1.5f, q.y - 1.5f), ImVec2(q.x + 1.5f, q.y + 1.5f), fleet_colour());
+                dl->AddRectFilled(ImVec2(q.x - 1.5f, q.y - 1.5f), ImVec2(q.x + 1.5f, q.y + 1.5f),
+                                  fleet_colour());
             }
             if (whole(n)) locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
         }
         for (const int i : state.selection.followers()) {
             if (i >= n) continue;
             const ImVec2 q = screen(followers[i]);
-            if (!whole(n)) vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), s.names[i].c_str());
+            if (!whole(n))
+                vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), s.names[i].c_str());
             dl->AddCircle(q, 11.0f, IM_COL32(255, 255, 255, 200), 20, 1.5f);
             locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
         }
@@ -293,13 +314,14 @@ private:
                 }
             }
             if (const int i = nearest(followers, io.MousePos); !on_slot && i >= 0) {
-                ImGui::SetTooltip("%s: %.2f m from its slot\nclick to pick it, Ctrl+click to add it", s.names[i].c_str(),
-                                  s.formation_error.col(i).head<3>().norm());
+                ImGui::SetTooltip(
+                    "%s: %.2f m from its slot\nclick to pick it, Ctrl+click to add it",
+                    s.names[i].c_str(), s.formation_error.col(i).head<3>().norm());
             }
         } else if (dragged_slot_ >= 0) {
             const auto& o = m.vehicles.followers[dragged_slot_].offset;
-            ImGui::SetTooltip("%s offset (%.1f, %.1f) m", s.names[dragged_slot_].c_str(), o[0] + drag_delta().x,
-                              o[1] + drag_delta().y);
+            ImGui::SetTooltip("%s offset (%.1f, %.1f) m", s.names[dragged_slot_].c_str(),
+                              o[0] + drag_delta().x, o[1] + drag_delta().y);
         }
         if (refusal_) error_text(refusal_->message);
     }
@@ -320,7 +342,8 @@ private:
         double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
         for (const Xy& q : p) {
             if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
-            x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+            x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y),
+            y1 = std::max(y1, q.y);
         }
         return x0 <= x1 ? std::max(x1 - x0, 1.0) * std::max(y1 - y0, 1.0) : 1.0;
     }
@@ -332,11 +355,12 @@ private:
     // How far the dragged slot has moved, rounded to a tenth of a metre.
     Xy drag_delta() const {
         const Xy w = world(ImGui::GetIO().MousePos);
-        return {std::round((w.x - drag_from_.x) * 10.0) / 10.0, std::round((w.y - drag_from_.y) * 10.0) / 10.0};
+        return {std::round((w.x - drag_from_.x) * 10.0) / 10.0,
+                std::round((w.y - drag_from_.y) * 10.0) / 10.0};
     }
 
     void grid(ImDrawList* dl, ImVec2 at, ImVec2 end) const {
-        const Xy a = world(at), b = world(end);   // a: top-left (x max, y min)
+        const Xy a = world(at), b = world(end);  // a: top-left (x max, y min)
         const double step = nice_step(std::max(b.y - a.y, a.x - b.x), 8);
         const ImU32 line = IM_COL32(255, 255, 255, 18), text = with_alpha(muted_colour(), 200);
         char label[32];
@@ -365,13 +389,16 @@ private:
             const float len = std::hypot(b.x - a.x, b.y - a.y);
             if (len < 1.0f) return;
             const ImVec2 u((b.x - a.x) / len, (b.y - a.y) / len);
-            const ImVec2 tip(b.x - u.x * 9.0f, b.y - u.y * 9.0f);   // stop short of the receiver's glyph
+            const ImVec2 tip(b.x - u.x * 9.0f,
+                             b.y - u.y * 9.0f);  // stop short of the receiver's glyph
             dl->AddLine(a, tip, colour, thickness);
             dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 6 - u.y * 3, tip.y - u.y * 6 + u.x * 3),
-                                  ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3), colour);
+                                  ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3),
+                                  colour);
         };
         auto drawn = [&](const GraphEdge& e) {
-            return whole(n) || state.selection.contains(e.to) || (e.from >= 0 && state.selection.contains(e.from));
+            return whole(n) || state.selection.contains(e.to) ||
+                   (e.from >= 0 && state.selection.contains(e.from));
         };
         // Senders whose event messages are drawn in flight, with the links they travel on.
         std::vector<std::vector<int>> out(static_cast<std::size_t>(n));
@@ -395,12 +422,15 @@ private:
         }
     }
 
-    static void vehicle(ImDrawList* dl, ImVec2 at, double psi, float size, ImU32 colour, const char* label) {
+    static void vehicle(ImDrawList* dl, ImVec2 at, double psi, float size, ImU32 colour,
+                        const char* label) {
         // Heading psi from north, clockwise: on screen north is up and east is right.
         const float sx = static_cast<float>(std::sin(psi)), sy = static_cast<float>(-std::cos(psi));
         const ImVec2 nose(at.x + sx * size, at.y + sy * size);
-        const ImVec2 left(at.x - sx * size * 0.6f + sy * size * 0.55f, at.y - sy * size * 0.6f - sx * size * 0.55f);
-        const ImVec2 right(at.x - sx * size * 0.6f - sy * size * 0.55f, at.y - sy * size * 0.6f + sx * size * 0.55f);
+        const ImVec2 left(at.x - sx * size * 0.6f + sy * size * 0.55f,
+                          at.y - sy * size * 0.6f - sx * size * 0.55f);
+        const ImVec2 right(at.x - sx * size * 0.6f - sy * size * 0.55f,
+                           at.y - sy * size * 0.6f + sx * size * 0.55f);
         dl->AddTriangleFilled(nose, left, right, colour);
         dl->AddTriangle(nose, left, right, IM_COL32(0, 0, 0, 160), 1.0f);
         dl->AddText(ImVec2(at.x + size * 0.8f, at.y - size * 1.3f), colour, label);
@@ -409,19 +439,24 @@ private:
     static void legend(ImDrawList* dl, ImVec2 at, bool fleet) {
         const float x = at.x + 6, y = at.y + 4, lh = ImGui::GetTextLineHeight();
         const float rows = fleet ? 5.0f : 4.0f;
-        dl->AddRectFilled(ImVec2(x - 3, y - 2), ImVec2(x + 170, y + lh * rows + 2), IM_COL32(0, 0, 0, 120), 3.0f);
+        dl->AddRectFilled(ImVec2(x - 3, y - 2), ImVec2(x + 170, y + lh * rows + 2),
+                          IM_COL32(0, 0, 0, 120), 3.0f);
         vehicle(dl, ImVec2(x + 6, y + lh * 0.5f), 0.0, 6.0f, leader_colour(), "");
         dl->AddText(ImVec2(x + 16, y), leader_colour(), "leader, followers");
         dl->AddCircle(ImVec2(x + 6, y + lh * 1.5f), 5.0f, slot_colour(), 16, 1.5f);
         dl->AddText(ImVec2(x + 16, y + lh), leader_colour(), "slot p0 + o_i");
-        dl->AddLine(ImVec2(x + 2, y + lh * 2.5f), ImVec2(x + 10, y + lh * 2.5f), leader_colour(), 1.5f);
-        dl->AddLine(ImVec2(x + 6, y + lh * 2.1f), ImVec2(x + 6, y + lh * 2.9f), leader_colour(), 1.5f);
+        dl->AddLine(ImVec2(x + 2, y + lh * 2.5f), ImVec2(x + 10, y + lh * 2.5f), leader_colour(),
+                    1.5f);
+        dl->AddLine(ImVec2(x + 6, y + lh * 2.1f), ImVec2(x + 6, y + lh * 2.9f), leader_colour(),
+                    1.5f);
         dl->AddText(ImVec2(x + 16, y + lh * 2), leader_colour(), "estimate of the leader");
         dl->AddLine(ImVec2(x, y + lh * 3.5f), ImVec2(x + 12, y + lh * 3.5f), flash_colour(), 2.0f);
         dl->AddText(ImVec2(x + 16, y + lh * 3), leader_colour(), "event message in flight");
         if (fleet) {
-            dl->AddCircle(ImVec2(x + 6, y + lh * 4.5f), 5.0f, IM_COL32(255, 255, 255, 200), 16, 1.5f);
-            dl->AddText(ImVec2(x + 16, y + lh * 4), leader_colour(), "selected: links, slot, trail");
+            dl->AddCircle(ImVec2(x + 6, y + lh * 4.5f), 5.0f, IM_COL32(255, 255, 255, 200), 16,
+                          1.5f);
+            dl->AddText(ImVec2(x + 16, y + lh * 4), leader_colour(),
+                        "selected: links, slot, trail");
         }
     }
 
@@ -434,8 +469,9 @@ private:
         const int n = h.followers();
         for (int i = 0; i < n; ++i) {
             if (!h.holds(i) || (n > kFewFollowers && !state.selection.contains(i))) continue;
-            lines.push_back({i < static_cast<int>(s.names.size()) ? std::string_view(s.names[i]) : "",
-                             colour(state, n, i), h.t(), h.follower("eta", i, 2)});
+            lines.push_back(
+                {i < static_cast<int>(s.names.size()) ? std::string_view(s.names[i]) : "",
+                 colour(state, n, i), h.t(), h.follower("eta", i, 2)});
         }
         PlotOptions options;
         options.title = "depth z (m, down)";
@@ -452,20 +488,22 @@ private:
     std::vector<GraphEdge> edges_;
     std::uint64_t serial_ = 0;
     PlotBand depth_band_;
-    ImVec2 press_at_{0, 0};   // where the left button went down, to tell a click from a drag
+    ImVec2 press_at_{0, 0};  // where the left button went down, to tell a click from a drag
     bool show_links_ = true, show_estimates_ = true, fitted_ = true;
     double trail_ = 120.0;
     Xy centre_{0, 0};
     double scale_ = 1.0;
     ImVec2 origin_{0, 0};
     int dragged_slot_ = -1;
-    Xy drag_from_{0, 0};   // where the drag of a slot began, in the world
+    Xy drag_from_{0, 0};  // where the drag of a slot began, in the world
     std::optional<Refusal> refusal_;
     TimeWindow depth_window_;
 };
 
 }  // namespace
 
-std::unique_ptr<Panel> make_formation_panel() { return std::make_unique<FormationPanel>(); }
+std::unique_ptr<Panel> make_formation_panel() {
+    return std::make_unique<FormationPanel>();
+}
 
 }  // namespace shoal

@@ -1,13 +1,13 @@
 // Gains: every parameter of the article's Table 1 and kappa4, kappa5, chi, with the switches of
 // SCENARIO.md section 9, each theorem condition shown held or broken (theorem_warnings), and the
 // bounds T_d, T_e, T_s of the mission as it stands.
+#include <imgui.h>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <imgui.h>
 
 #include "sim/mission_json.hpp"
 #include "ui/edit.hpp"
@@ -21,25 +21,30 @@ namespace {
 // A condition the article's theorems need, and how theorem_warnings words its breach.
 struct Condition {
     const char* text;
-    std::vector<const char*> marks;   // a warning containing all of these is this condition's
+    std::vector<const char*> marks;  // a warning containing all of these is this condition's
 };
 
 const std::vector<Condition>& conditions() {
     static const std::vector<Condition> list = {
-        {"Thm 4: \u03C1\u2081..\u03C1\u2084, \u03B2\u2081..\u03B2\u2084 positive odd integers", {"is not a positive odd integer"}},
+        {"Thm 4: \u03C1\u2081..\u03C1\u2084, \u03B2\u2081..\u03B2\u2084 positive odd integers",
+         {"is not a positive odd integer"}},
         {"Thm 4: \u03C1\u2082 < \u03C1\u2081", {"rho2 = ", " < rho1 = "}},
         {"Thm 4: \u03C1\u2084 < \u03C1\u2083", {"rho4 = ", " < rho3 = "}},
         {"Thm 4: \u03B2\u2082 > \u03B2\u2081", {"beta2 = ", " > beta1 = "}},
         {"Thm 4: \u03B2\u2084 > \u03B2\u2083", {"beta4 = ", " > beta3 = "}},
-        {"Thm 4: \u03C1\u2084/\u03C1\u2083 = \u03C1\u2082/(2\u03C1\u2081 - \u03C1\u2082)", {"rho2/(2 rho1 - rho2)"}},
-        {"Thm 4: \u03B2\u2084/\u03B2\u2083 = \u03B2\u2082/(2\u03B2\u2081 - \u03B2\u2082)", {"beta2/(2 beta1 - beta2)"}},
-        {"Thm 3: \u03BA\u2083 > \u03BA\u2084 + \u03BA\u2085 (trigger below the robust gain)", {"kappa3 = "}},
+        {"Thm 4: \u03C1\u2084/\u03C1\u2083 = \u03C1\u2082/(2\u03C1\u2081 - \u03C1\u2082)",
+         {"rho2/(2 rho1 - rho2)"}},
+        {"Thm 4: \u03B2\u2084/\u03B2\u2083 = \u03B2\u2082/(2\u03B2\u2081 - \u03B2\u2082)",
+         {"beta2/(2 beta1 - beta2)"}},
+        {"Thm 3: \u03BA\u2083 > \u03BA\u2084 + \u03BA\u2085 (trigger below the robust gain)",
+         {"kappa3 = "}},
     };
     return list;
 }
 
 bool matches(const std::string& warning, const Condition& c) {
-    return std::all_of(c.marks.begin(), c.marks.end(), [&](const char* m) { return warning.find(m) != std::string::npos; });
+    return std::all_of(c.marks.begin(), c.marks.end(),
+                       [&](const char* m) { return warning.find(m) != std::string::npos; });
 }
 
 std::string seconds(double v) {
@@ -50,7 +55,7 @@ std::string seconds(double v) {
 }
 
 class GainsPanel final : public Panel {
-public:
+  public:
     void draw(const Snapshot&, const ConsoleState& state, Commands& out) override {
         m_ = &state.mission;
         out_ = &out;
@@ -58,71 +63,132 @@ public:
         if (refusal_) error_text(refusal_->message);
 
         if (section("FxTDO, Theorem 1 (eq. 16)")) {
-            number("k\u2081", [](auto& m) -> auto& { return m.fxtdo.k1; }, 0.01f);
-            number("k\u2082", [](auto& m) -> auto& { return m.fxtdo.k2; }, 0.01f);
-            number("k\u2083", [](auto& m) -> auto& { return m.fxtdo.k3; }, 0.1f);
-            number("\u03B1", [](auto& m) -> auto& { return m.observers.alpha; }, 0.01f, 0.01, 0.99);
-            number("\u03B2", [](auto& m) -> auto& { return m.observers.beta; }, 0.01f, 1.01, 10.0);
-            number("input filter \u03C4 (s)", [](auto& m) -> auto& { return m.fxtdo.input_filter_tau; }, 0.005f, 0.0, 10.0);
-            choice("observer", [](auto& m) -> auto& { return m.observers.disturbance; }, "FxTDO\0linear DO\0ESO\0");
-            number("DO bandwidth", [](auto& m) -> auto& { return m.linear_do.bandwidth; }, 0.1f, 0.01, 99.0);
-            number("ESO bandwidth", [](auto& m) -> auto& { return m.eso.bandwidth; }, 0.1f, 0.01, 99.0);
+            number(
+                "k\u2081", [](auto& m) -> auto& { return m.fxtdo.k1; }, 0.01f);
+            number(
+                "k\u2082", [](auto& m) -> auto& { return m.fxtdo.k2; }, 0.01f);
+            number(
+                "k\u2083", [](auto& m) -> auto& { return m.fxtdo.k3; }, 0.1f);
+            number(
+                "\u03B1", [](auto& m) -> auto& { return m.observers.alpha; }, 0.01f, 0.01, 0.99);
+            number(
+                "\u03B2", [](auto& m) -> auto& { return m.observers.beta; }, 0.01f, 1.01, 10.0);
+            number(
+                "input filter \u03C4 (s)",
+                [](auto& m) -> auto& { return m.fxtdo.input_filter_tau; }, 0.005f, 0.0, 10.0);
+            choice(
+                "observer", [](auto& m) -> auto& { return m.observers.disturbance; },
+                "FxTDO\0linear DO\0ESO\0");
+            number(
+                "DO bandwidth", [](auto& m) -> auto& { return m.linear_do.bandwidth; }, 0.1f, 0.01,
+                99.0);
+            number(
+                "ESO bandwidth", [](auto& m) -> auto& { return m.eso.bandwidth; }, 0.1f, 0.01,
+                99.0);
             end_section();
         }
         if (section("FxTSO, Theorem 2 (eqs. 19-20)")) {
-            number("k\u2084", [](auto& m) -> auto& { return m.fxtso.k4; }, 0.01f);
-            number("k\u2085", [](auto& m) -> auto& { return m.fxtso.k5; }, 0.01f);
-            number("k\u2086", [](auto& m) -> auto& { return m.fxtso.k6; }, 0.01f);
-            number("k\u2087", [](auto& m) -> auto& { return m.fxtso.k7; }, 0.01f);
-            choice("initial estimate", [](auto& m) -> auto& { return m.observers.initial_estimate; }, "zero\0leader plan\0");
+            number(
+                "k\u2084", [](auto& m) -> auto& { return m.fxtso.k4; }, 0.01f);
+            number(
+                "k\u2085", [](auto& m) -> auto& { return m.fxtso.k5; }, 0.01f);
+            number(
+                "k\u2086", [](auto& m) -> auto& { return m.fxtso.k6; }, 0.01f);
+            number(
+                "k\u2087", [](auto& m) -> auto& { return m.fxtso.k7; }, 0.01f);
+            choice(
+                "initial estimate", [](auto& m) -> auto& { return m.observers.initial_estimate; },
+                "zero\0leader plan\0");
             end_section();
         }
         if (section("Sliding surface and law, Theorems 3-4 (eqs. 27-30)")) {
-            number("\u03C1\u2081", [](auto& m) -> auto& { return m.controller.rho1; }, 1.0f);
-            number("\u03C1\u2082", [](auto& m) -> auto& { return m.controller.rho2; }, 1.0f);
-            number("\u03C1\u2083", [](auto& m) -> auto& { return m.controller.rho3; }, 1.0f);
-            number("\u03C1\u2084", [](auto& m) -> auto& { return m.controller.rho4; }, 1.0f);
-            number("\u03B2\u2081", [](auto& m) -> auto& { return m.controller.beta1; }, 1.0f);
-            number("\u03B2\u2082", [](auto& m) -> auto& { return m.controller.beta2; }, 1.0f);
-            number("\u03B2\u2083", [](auto& m) -> auto& { return m.controller.beta3; }, 1.0f);
-            number("\u03B2\u2084", [](auto& m) -> auto& { return m.controller.beta4; }, 1.0f);
-            number("b\u2081", [](auto& m) -> auto& { return m.controller.b1; }, 0.01f);
-            number("b\u2082", [](auto& m) -> auto& { return m.controller.b2; }, 0.01f);
-            number("b\u2083", [](auto& m) -> auto& { return m.controller.b3; }, 0.01f);
-            number("b\u2084", [](auto& m) -> auto& { return m.controller.b4; }, 0.01f);
-            number("\u03BA\u2081", [](auto& m) -> auto& { return m.controller.kappa1; }, 0.01f);
-            number("\u03BA\u2082", [](auto& m) -> auto& { return m.controller.kappa2; }, 0.01f);
-            number("\u03BA\u2083", [](auto& m) -> auto& { return m.controller.kappa3; }, 0.01f);
-            number("\u03C7", [](auto& m) -> auto& { return m.controller.chi; }, 0.01f);
-            choice("law", [](auto& m) -> auto& { return m.controller.law; }, "ET-FxSMC\0FSMC\0FxETC\0");
-            choice("coupling", [](auto& m) -> auto& { return m.controller.coupling; }, "paper (L+R)^-1\0local\0");
-            optional("power cap X", [](auto& m) -> auto& { return m.controller.power_cap; }, 0.01f, 0.1);
-            optional("U limit (m/s\u00B2)", [](auto& m) -> auto& { return m.controller.accel_limit; }, 0.1f, 10.0);
-            number("linear zone \u03B5", [](auto& m) -> auto& { return m.controller.linear_zone; }, 0.001f, 0.0, 10.0);
-            number("neighbour weight \u03B3", [](auto& m) -> auto& { return m.consensus.neighbour_weight; }, 0.01f, 0.01, 1.0);
+            number(
+                "\u03C1\u2081", [](auto& m) -> auto& { return m.controller.rho1; }, 1.0f);
+            number(
+                "\u03C1\u2082", [](auto& m) -> auto& { return m.controller.rho2; }, 1.0f);
+            number(
+                "\u03C1\u2083", [](auto& m) -> auto& { return m.controller.rho3; }, 1.0f);
+            number(
+                "\u03C1\u2084", [](auto& m) -> auto& { return m.controller.rho4; }, 1.0f);
+            number(
+                "\u03B2\u2081", [](auto& m) -> auto& { return m.controller.beta1; }, 1.0f);
+            number(
+                "\u03B2\u2082", [](auto& m) -> auto& { return m.controller.beta2; }, 1.0f);
+            number(
+                "\u03B2\u2083", [](auto& m) -> auto& { return m.controller.beta3; }, 1.0f);
+            number(
+                "\u03B2\u2084", [](auto& m) -> auto& { return m.controller.beta4; }, 1.0f);
+            number(
+                "b\u2081", [](auto& m) -> auto& { return m.controller.b1; }, 0.01f);
+            number(
+                "b\u2082", [](auto& m) -> auto& { return m.controller.b2; }, 0.01f);
+            number(
+                "b\u2083", [](auto& m) -> auto& { return m.controller.b3; }, 0.01f);
+            number(
+                "b\u2084", [](auto& m) -> auto& { return m.controller.b4; }, 0.01f);
+            number(
+                "\u03BA\u2081", [](auto& m) -> auto& { return m.controller.kappa1; }, 0.01f);
+            number(
+                "\u03BA\u2082", [](auto& m) -> auto& { return m.controller.kappa2; }, 0.01f);
+            number(
+                "\u03BA\u2083", [](auto& m) -> auto& { return m.controller.kappa3; }, 0.01f);
+            number(
+                "\u03C7", [](auto& m) -> auto& { return m.controller.chi; }, 0.01f);
+            choice(
+                "law", [](auto& m) -> auto& { return m.controller.law; },
+                "ET-FxSMC\0FSMC\0FxETC\0");
+            choice(
+                "coupling", [](auto& m) -> auto& { return m.controller.coupling; },
+                "paper (L+R)^-1\0local\0");
+            optional(
+                "power cap X", [](auto& m) -> auto& { return m.controller.power_cap; }, 0.01f, 0.1);
+            optional(
+                "U limit (m/s\u00B2)", [](auto& m) -> auto& { return m.controller.accel_limit; },
+                0.1f, 10.0);
+            number(
+                "linear zone \u03B5", [](auto& m) -> auto& { return m.controller.linear_zone; },
+                0.001f, 0.0, 10.0);
+            number(
+                "neighbour weight \u03B3",
+                [](auto& m) -> auto& { return m.consensus.neighbour_weight; }, 0.01f, 0.01, 1.0);
             end_section();
         }
         if (section("Event trigger (eqs. 31-34)")) {
-            number("\u03BA\u2084", [](auto& m) -> auto& { return m.trigger.kappa4; }, 0.01f, 0.0);
-            number("\u03BA\u2085", [](auto& m) -> auto& { return m.trigger.kappa5; }, 0.01f, 0.0);
-            choice("mode", [](auto& m) -> auto& { return m.trigger.mode; }, "event\0time (every sample)\0");
-            choice("holds", [](auto& m) -> auto& { return m.trigger.holds; }, "control\0broadcast\0");
-            number("FxETC threshold", [](auto& m) -> auto& { return m.trigger.static_threshold; }, 0.01f, 0.0);
-            flag("interval averaging", [](auto& m) -> auto& { return m.sampling.average; });
+            number(
+                "\u03BA\u2084", [](auto& m) -> auto& { return m.trigger.kappa4; }, 0.01f, 0.0);
+            number(
+                "\u03BA\u2085", [](auto& m) -> auto& { return m.trigger.kappa5; }, 0.01f, 0.0);
+            choice(
+                "mode", [](auto& m) -> auto& { return m.trigger.mode; },
+                "event\0time (every sample)\0");
+            choice(
+                "holds", [](auto& m) -> auto& { return m.trigger.holds; }, "control\0broadcast\0");
+            number(
+                "FxETC threshold", [](auto& m) -> auto& { return m.trigger.static_threshold; },
+                0.01f, 0.0);
+            flag(
+                "interval averaging", [](auto& m) -> auto& { return m.sampling.average; });
             end_section();
         }
         if (section("Leader, bounds and run", false)) {
-            number("R (m)", [](auto& m) -> auto& { return m.leader.radius; }, 0.5f, 0.0, 1e5);
-            number("\u03C9 (rad/s)", [](auto& m) -> auto& { return m.leader.omega; }, 0.0001f, -10.0, 10.0);
-            number("c (m/s)", [](auto& m) -> auto& { return m.leader.climb; }, 0.001f, -10.0, 10.0);
-            number("\u03A9 (Thm 3)", [](auto& m) -> auto& { return m.bounds.omega; }, 0.01f);
-            number("run end (s)", [](auto& m) -> auto& { return m.time.end; }, 1.0f, 1.0, 1e7);
-            number("settling window (s)", [](auto& m) -> auto& { return m.metrics.window_end; }, 1.0f);
+            number(
+                "R (m)", [](auto& m) -> auto& { return m.leader.radius; }, 0.5f, 0.0, 1e5);
+            number(
+                "\u03C9 (rad/s)", [](auto& m) -> auto& { return m.leader.omega; }, 0.0001f, -10.0,
+                10.0);
+            number(
+                "c (m/s)", [](auto& m) -> auto& { return m.leader.climb; }, 0.001f, -10.0, 10.0);
+            number(
+                "\u03A9 (Thm 3)", [](auto& m) -> auto& { return m.bounds.omega; }, 0.01f);
+            number(
+                "run end (s)", [](auto& m) -> auto& { return m.time.end; }, 1.0f, 1.0, 1e7);
+            number(
+                "settling window (s)", [](auto& m) -> auto& { return m.metrics.window_end; }, 1.0f);
             end_section();
         }
     }
 
-private:
+  private:
     void theorems(const ConsoleState& state) {
         std::vector<bool> used(state.warnings.size(), false);
         ImGui::TextUnformatted("Theorem conditions");
@@ -142,14 +208,18 @@ private:
             }
         }
         for (std::size_t k = 0; k < state.warnings.size(); ++k) {
-            if (!used[k]) ImGui::TextColored(as_vec4(error_colour()), "\u2717 broken  %s", state.warnings[k].c_str());
+            if (!used[k])
+                ImGui::TextColored(as_vec4(error_colour()), "\u2717 broken  %s",
+                                   state.warnings[k].c_str());
         }
         const Bounds& b = state.bounds;
-        ImGui::Text("T_d = %s   T_e = %s   T_s = %s", seconds(b.T_d).c_str(), seconds(b.T_e).c_str(), seconds(b.T_s).c_str());
+        ImGui::Text("T_d = %s   T_e = %s   T_s = %s", seconds(b.T_d).c_str(),
+                    seconds(b.T_e).c_str(), seconds(b.T_s).c_str());
     }
 
     bool section(const char* title, bool open = true) {
-        if (!ImGui::CollapsingHeader(title, open ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return false;
+        if (!ImGui::CollapsingHeader(title, open ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+            return false;
         if (!ImGui::BeginTable(title, 4, ImGuiTableFlags_SizingStretchProp)) return false;
         ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthStretch, 1.0f);
         ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 1.0f);
@@ -224,7 +294,7 @@ private:
         }
     }
 
-    const Mission* m_ = nullptr;   // this frame's mission and sink, for the field helpers
+    const Mission* m_ = nullptr;  // this frame's mission and sink, for the field helpers
     Commands* out_ = nullptr;
     FieldDrafts drafts_;
     std::optional<Refusal> refusal_;
@@ -232,6 +302,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Panel> make_gains_panel() { return std::make_unique<GainsPanel>(); }
+std::unique_ptr<Panel> make_gains_panel() {
+    return std::make_unique<GainsPanel>();
+}
 
 }  // namespace shoal

@@ -1,10 +1,10 @@
 // Mission panel: open and save the mission file, start/pause/step/reset, the real-time factor,
 // and the run's status (running, paused, finished, diverged with its reason), time and speed.
-#include <cstdio>
-#include <string>
-
 #include <imgui.h>
 #include <imgui_stdlib.h>
+
+#include <cstdio>
+#include <string>
 
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
@@ -25,7 +25,7 @@ void same_line_if_fits(float width) {
 }
 
 class MissionPanel final : public Panel {
-public:
+  public:
     void draw(const Snapshot& s, const ConsoleState& state, Commands& out) override {
         if (!path_set_) {
             path_ = state.mission_path;
@@ -37,7 +37,8 @@ public:
         ImGui::SameLine();
         if (ImGui::Button("Open")) open(out);
         locate("mission.open");
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("load the file and replace the mission (the world restarts)");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("load the file and replace the mission (the world restarts)");
         ImGui::SameLine();
         ImGui::BeginDisabled(path_.empty());
         if (ImGui::Button("Save")) {
@@ -46,7 +47,9 @@ public:
         }
         locate("mission.save");
         ImGui::EndDisabled();
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("write the mission as it is now (atomic: a crash never leaves half a file)");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip(
+                "write the mission as it is now (atomic: a crash never leaves half a file)");
 
         same_line_if_fits(320.0f);
         const bool running = s.status == RunStatus::running;
@@ -70,7 +73,8 @@ public:
         ImGui::SameLine();
         if (ImGui::Button("Reset")) out.submit(command::Reset{});
         locate("mission.reset");
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("back to t = 0 with the current mission (key R)");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("back to t = 0 with the current mission (key R)");
 
         same_line_if_fits(300.0f);
         bool fastest = s.rtf == 0.0;
@@ -81,7 +85,8 @@ public:
         if (!speed_active_) speed_ = rtf;
         ImGui::SetNextItemWidth(150.0f);
         ImGui::SliderFloat("real-time factor", &speed_, static_cast<float>(kMinRealTimeFactor),
-                           static_cast<float>(kMaxRealTimeFactor), "x%.2g", ImGuiSliderFlags_Logarithmic);
+                           static_cast<float>(kMaxRealTimeFactor), "x%.2g",
+                           ImGuiSliderFlags_Logarithmic);
         speed_active_ = ImGui::IsItemActive();
         if (ImGui::IsItemDeactivatedAfterEdit()) out.submit(command::Speed{speed_});
         ImGui::EndDisabled();
@@ -89,28 +94,32 @@ public:
         // Second row: status, time, speed; then the newest message or the divergence.
         ImVec4 colour = as_vec4(ok_colour());
         std::string status = status_name(s.status);
-        if (s.status == RunStatus::running && s.paused) status = "paused", colour = as_vec4(muted_colour());
+        if (s.status == RunStatus::running && s.paused)
+            status = "paused", colour = as_vec4(muted_colour());
         if (s.status == RunStatus::diverged) colour = as_vec4(error_colour());
         ImGui::TextColored(colour, "\u25CF %s", status.c_str());
         ImGui::SameLine();
         char speed[32] = "fastest";
         if (s.rtf > 0.0) std::snprintf(speed, sizeof speed, "x%.3g", s.rtf);
-        ImGui::Text("t = %.2f s of %.0f s   step %ld   speed %s (measured x%.2f)   revision %llu", s.t,
-                    state.mission.time.end, s.step, speed, s.measured_rtf, static_cast<unsigned long long>(s.revision));
+        ImGui::Text("t = %.2f s of %.0f s   step %ld   speed %s (measured x%.2f)   revision %llu",
+                    s.t, state.mission.time.end, s.step, speed, s.measured_rtf,
+                    static_cast<unsigned long long>(s.revision));
         ImGui::SameLine(0.0f, 18.0f);
         if (s.status == RunStatus::diverged) {
-            ImGui::TextColored(as_vec4(error_colour()), "%s", s.divergence.c_str());   // "diverged at t = ..."
+            ImGui::TextColored(as_vec4(error_colour()), "%s",
+                               s.divergence.c_str());  // "diverged at t = ..."
         } else if (!error_.empty()) {
             ImGui::TextColored(as_vec4(error_colour()), "%s", error_.c_str());
         } else if (!state.panel_error.empty()) {
             ImGui::TextColored(as_vec4(error_colour()), "%s", state.panel_error.c_str());
         } else if (!state.messages.empty()) {
             const ConsoleMessage& m = state.messages.back();
-            ImGui::TextColored(as_vec4(m.ok ? muted_colour() : error_colour()), "%s", m.text.c_str());
+            ImGui::TextColored(as_vec4(m.ok ? muted_colour() : error_colour()), "%s",
+                               m.text.c_str());
         }
     }
 
-private:
+  private:
     void open(Commands& out) {
         try {
             out.submit(command::ReplaceMission{load_mission_file(path_)});
@@ -129,6 +138,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Panel> make_mission_panel() { return std::make_unique<MissionPanel>(); }
+std::unique_ptr<Panel> make_mission_panel() {
+    return std::make_unique<MissionPanel>();
+}
 
 }  // namespace shoal

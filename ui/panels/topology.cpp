@@ -4,14 +4,14 @@
 // as checkboxes with the graph drawn beside it; under them lambda2, lambda_min and the bounds
 // T_d, T_e, T_s. An edit that would leave a follower unreachable (or is otherwise refused by
 // validate_mission) is not sent: it is shown refused in place, with the reason.
+#include <imgui.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <imgui.h>
 
 #include "sim/metrics.hpp"
 #include "ui/edit.hpp"
@@ -28,15 +28,15 @@ namespace {
 // The checkbox matrix is n + 2 table columns (ImGui allows 64) and n^2 checkboxes: kept for
 // fleets this small, where it still reads.
 constexpr int kMatrixFollowers = 12;
-constexpr int kGraphFollowers = 64;   // the circle drawing of the graph, beside the matrix
+constexpr int kGraphFollowers = 64;  // the circle drawing of the graph, beside the matrix
 
 enum class View { matrix, links, heat_map };
 
 // A link the operator asked for and could not have, with the bounds the edit would have given.
 struct RefusedLink {
-    int to = 0, from = 0;   // from = -1: the leader
+    int to = 0, from = 0;  // from = -1: the leader
     std::string reason;
-    std::optional<Bounds> bounds;   // small fleets only (dense eigenvalues)
+    std::optional<Bounds> bounds;  // small fleets only (dense eigenvalues)
 };
 
 std::string seconds(double v) {
@@ -46,14 +46,13 @@ std::string seconds(double v) {
     return text;
 }
 
-
 class TopologyPanel final : public Panel {
-public:
+  public:
     void draw(const Snapshot&, const ConsoleState& state, Commands& out) override {
         const Mission& m = state.mission;
         const int n = static_cast<int>(m.vehicles.followers.size());
         if (serial_ != state.mission_serial) {
-            refused_.reset();   // the mission moved on: the refusal is stale
+            refused_.reset();  // the mission moved on: the refusal is stale
             edges_ = graph_edges(m);
             serial_ = state.mission_serial;
         }
@@ -61,11 +60,14 @@ public:
         if (*view_ == View::matrix && n > kMatrixFollowers) view_ = View::links;
 
         view_bar(n);
-        const float bottom = 3.0f * ImGui::GetTextLineHeightWithSpacing() + (refused_ ? 2.0f * ImGui::GetTextLineHeightWithSpacing() : 0.0f);
+        const float bottom = 3.0f * ImGui::GetTextLineHeightWithSpacing() +
+                             (refused_ ? 2.0f * ImGui::GetTextLineHeightWithSpacing() : 0.0f);
         const float body_h = std::max(120.0f, ImGui::GetContentRegionAvail().y - bottom);
         switch (*view_) {
             case View::matrix: {
-                ImGui::TextColored(as_vec4(muted_colour()), "row i receives from column j (a_ij), L: from the leader (a_i0)");
+                ImGui::TextColored(
+                    as_vec4(muted_colour()),
+                    "row i receives from column j (a_ij), L: from the leader (a_i0)");
                 const float graph_w = std::min(190.0f, ImGui::GetContentRegionAvail().x * 0.4f);
                 ImGui::BeginGroup();
                 matrix(m, n, out);
@@ -78,28 +80,34 @@ public:
                 links_.draw(m, edges_, state, setter(m, out), body_h);
                 break;
             case View::heat_map:
-                heat_map_.draw(m, edges_, state, setter(m, out), ImVec2(ImGui::GetContentRegionAvail().x, body_h));
+                heat_map_.draw(m, edges_, state, setter(m, out),
+                               ImVec2(ImGui::GetContentRegionAvail().x, body_h));
                 break;
         }
 
         if (refused_) {
-            error_text("refused, not sent: " + m.vehicles.followers[refused_->to].name + " hearing " +
-                       (refused_->from < 0 ? std::string("the leader") : sender_name(m, refused_->from)) + ": " + refused_->reason);
+            error_text(
+                "refused, not sent: " + m.vehicles.followers[refused_->to].name + " hearing " +
+                (refused_->from < 0 ? std::string("the leader") : sender_name(m, refused_->from)) +
+                ": " + refused_->reason);
             locate("topology.refusal");
             if (refused_->bounds) {
-                ImGui::TextColored(as_vec4(error_colour()), "that graph would give lambda_min = %.4g, T_s = %s",
-                                   refused_->bounds->lambda_min, seconds(refused_->bounds->T_s).c_str());
+                ImGui::TextColored(
+                    as_vec4(error_colour()), "that graph would give lambda_min = %.4g, T_s = %s",
+                    refused_->bounds->lambda_min, seconds(refused_->bounds->T_s).c_str());
             }
         }
         ImGui::Separator();
         const Bounds& b = state.bounds;
-        ImGui::Text("\u03BB\u2082(sym L) = %.4f    \u03BB_min(sym(L+R)) = %.4f    a_i0,min = %.3g%s", b.lambda2,
-                    b.lambda_min, b.leader_weight_min, state.bounds_from_run ? "    (the run's)" : "");
-        ImGui::Text("T_d = %s (Thm 1)    T_e = %s (Thm 2)    T_s = %s (Thm 3)", seconds(b.T_d).c_str(),
-                    seconds(b.T_e).c_str(), seconds(b.T_s).c_str());
+        ImGui::Text(
+            "\u03BB\u2082(sym L) = %.4f    \u03BB_min(sym(L+R)) = %.4f    a_i0,min = %.3g%s",
+            b.lambda2, b.lambda_min, b.leader_weight_min,
+            state.bounds_from_run ? "    (the run's)" : "");
+        ImGui::Text("T_d = %s (Thm 1)    T_e = %s (Thm 2)    T_s = %s (Thm 3)",
+                    seconds(b.T_d).c_str(), seconds(b.T_e).c_str(), seconds(b.T_s).c_str());
     }
 
-private:
+  private:
     void view_bar(int n) {
         int v = static_cast<int>(*view_);
         ImGui::BeginDisabled(n > kMatrixFollowers);
@@ -124,7 +132,8 @@ private:
         const Mission edited = with_link(m, to, from, weight);
         if (const auto refusal = send_edit(out, edited)) {
             std::optional<Bounds> bounds;
-            if (static_cast<int>(m.vehicles.followers.size()) <= kConsoleBoundsFollowers) bounds = calc_mission_bounds(edited);
+            if (static_cast<int>(m.vehicles.followers.size()) <= kConsoleBoundsFollowers)
+                bounds = calc_mission_bounds(edited);
             refused_ = RefusedLink{to, from, refusal->message, bounds};
         } else {
             refused_.reset();
@@ -132,15 +141,16 @@ private:
     }
 
     double weight_of(int to, int from) const {
-        const auto it = std::lower_bound(edges_.begin(), edges_.end(), std::pair(to, from), [](const GraphEdge& e, std::pair<int, int> k) {
-            return std::pair(e.to, e.from) < k;
-        });
+        const auto it = std::lower_bound(
+            edges_.begin(), edges_.end(), std::pair(to, from),
+            [](const GraphEdge& e, std::pair<int, int> k) { return std::pair(e.to, e.from) < k; });
         return it != edges_.end() && it->to == to && it->from == from ? it->weight : 0.0;
     }
 
     void matrix(const Mission& m, int n, Commands& out) {
-        if (n > kMatrixFollowers) return;   // n + 2 columns stay far below ImGui's 64
-        const ImGuiTableFlags flags = ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_BordersInnerV;
+        if (n > kMatrixFollowers) return;  // n + 2 columns stay far below ImGui's 64
+        const ImGuiTableFlags flags =
+            ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_BordersInnerV;
         if (!ImGui::BeginTable("##adjacency", n + 2, flags)) return;
         ImGui::TableSetupColumn("");
         for (int j = 0; j < n; ++j) ImGui::TableSetupColumn(std::to_string(j + 1).c_str());
@@ -159,7 +169,8 @@ private:
         for (int i = 0; i < n; ++i) {
             ImGui::TableNextRow();
             ImGui::TableNextColumn();
-            ImGui::TextColored(as_vec4(follower_colour(i)), "%s", m.vehicles.followers[i].name.c_str());
+            ImGui::TextColored(as_vec4(follower_colour(i)), "%s",
+                               m.vehicles.followers[i].name.c_str());
             for (int j = 0; j <= n; ++j) {
                 ImGui::TableNextColumn();
                 const bool leader = j == n;
@@ -180,7 +191,8 @@ private:
                 if (ImGui::IsItemHovered()) {
                     ImGui::SetTooltip("%s %s %s (weight %g)", m.vehicles.followers[i].name.c_str(),
                                       on ? "hears" : "does not hear",
-                                      leader ? "the leader" : m.vehicles.followers[j].name.c_str(), weight);
+                                      leader ? "the leader" : m.vehicles.followers[j].name.c_str(),
+                                      weight);
                 }
                 ImGui::PopID();
             }
@@ -199,21 +211,25 @@ private:
         std::vector<ImVec2> p(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) {
             const double a = -std::numbers::pi / 2 + 2 * std::numbers::pi * i / n;
-            p[i] = ImVec2(centre.x + radius * static_cast<float>(std::cos(a)), centre.y + radius * static_cast<float>(std::sin(a)));
+            p[i] = ImVec2(centre.x + radius * static_cast<float>(std::cos(a)),
+                          centre.y + radius * static_cast<float>(std::sin(a)));
         }
         const float node = n > 30 ? 2.5f : 8.0f;
         auto arrow = [&](ImVec2 a, ImVec2 b, ImU32 colour) {
             const float len = std::hypot(b.x - a.x, b.y - a.y);
             if (len < 2 * node) return;
             const ImVec2 u((b.x - a.x) / len, (b.y - a.y) / len);
-            const ImVec2 from(a.x + u.x * node, a.y + u.y * node), tip(b.x - u.x * node, b.y - u.y * node);
+            const ImVec2 from(a.x + u.x * node, a.y + u.y * node),
+                tip(b.x - u.x * node, b.y - u.y * node);
             dl->AddLine(from, tip, colour, 1.2f);
             dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 6 - u.y * 3, tip.y - u.y * 6 + u.x * 3),
-                                  ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3), colour);
+                                  ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3),
+                                  colour);
         };
         // Follower links first, then the leader's over them (the order the matrix lists them).
         for (const GraphEdge& e : edges_) {
-            if (e.from >= 0 && e.from < n && e.to < n) arrow(p[e.from], p[e.to], IM_COL32(170, 180, 195, 200));
+            if (e.from >= 0 && e.from < n && e.to < n)
+                arrow(p[e.from], p[e.to], IM_COL32(170, 180, 195, 200));
         }
         for (const GraphEdge& e : edges_) {
             if (e.from < 0 && e.to < n) arrow(centre, p[e.to], leader_colour());
@@ -227,7 +243,8 @@ private:
             if (n <= 30) {
                 const std::string label = std::to_string(i + 1);
                 const ImVec2 ts = ImGui::CalcTextSize(label.c_str());
-                dl->AddText(ImVec2(p[i].x - ts.x * 0.5f, p[i].y - ts.y * 0.5f), IM_COL32(0, 0, 0, 255), label.c_str());
+                dl->AddText(ImVec2(p[i].x - ts.x * 0.5f, p[i].y - ts.y * 0.5f),
+                            IM_COL32(0, 0, 0, 255), label.c_str());
             }
         }
         dl->AddCircleFilled(centre, node + 1.0f, leader_colour(), 16);
@@ -235,11 +252,13 @@ private:
     }
 
     SetLink setter(const Mission& m, Commands& out) {
-        return [this, &m, &out](int to, int from, double weight) { set_link(m, to, from, weight, out); };
+        return [this, &m, &out](int to, int from, double weight) {
+            set_link(m, to, from, weight, out);
+        };
     }
 
     std::optional<View> view_;
-    std::vector<GraphEdge> edges_;   // of the mission as the console shows it
+    std::vector<GraphEdge> edges_;  // of the mission as the console shows it
     std::optional<RefusedLink> refused_;
     std::uint64_t serial_ = 0;
     LinkList links_;
@@ -248,6 +267,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Panel> make_topology_panel() { return std::make_unique<TopologyPanel>(); }
+std::unique_ptr<Panel> make_topology_panel() {
+    return std::make_unique<TopologyPanel>();
+}
 
 }  // namespace shoal

@@ -1,12 +1,12 @@
 #include "ui/platform/image.hpp"
 
+#include <stb_image.h>
+#include <stb_image_write.h>
+
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
-
-#include <stb_image.h>
-#include <stb_image_write.h>
 
 namespace shoal {
 
@@ -16,7 +16,8 @@ void write_png(const Image& image, const std::string& path) {
         auto* out = static_cast<std::vector<char>*>(context);
         out->insert(out->end(), static_cast<char*>(data), static_cast<char*>(data) + size);
     };
-    if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.rgba.data(), image.width * 4)) {
+    if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.rgba.data(),
+                                image.width * 4)) {
         throw std::runtime_error("cannot encode " + path + " as PNG");
     }
     const std::filesystem::path target(path);

@@ -1,14 +1,13 @@
 #include "ui/platform/offscreen.hpp"
 
+#include <GL/osmesa.h>
+#include <backends/imgui_impl_opengl3.h>
 #include <dlfcn.h>
+#include <imgui.h>
 
 #include <exception>
 #include <stdexcept>
 #include <string>
-
-#include <GL/osmesa.h>
-#include <imgui.h>
-#include <backends/imgui_impl_opengl3.h>
 
 #include "ui/console.hpp"
 #include "ui/platform/gl.hpp"
@@ -39,8 +38,9 @@ const OsMesa& osmesa() {
         // Kept open for the life of the process: llvmpipe's threads outlive any one context.
         void* library = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
         if (!library) {
-            throw std::runtime_error(std::string("off-screen rendering needs libOSMesa.so.8 (Debian: libosmesa6): ") +
-                                     dlerror());
+            throw std::runtime_error(
+                std::string("off-screen rendering needs libOSMesa.so.8 (Debian: libosmesa6): ") +
+                dlerror());
         }
         OsMesa a;
         resolve(library, "OSMesaCreateContextAttribs", a.create);
@@ -52,17 +52,30 @@ const OsMesa& osmesa() {
     return api;
 }
 
-gl::Proc osmesa_proc(const char* name) { return reinterpret_cast<gl::Proc>(osmesa().get_proc(name)); }
+gl::Proc osmesa_proc(const char* name) {
+    return reinterpret_cast<gl::Proc>(osmesa().get_proc(name));
+}
 
 }  // namespace
 
 OffscreenRenderer::OffscreenRenderer(int width, int height) : width_(width), height_(height) {
-    if (width < 1 || height < 1) throw std::invalid_argument("an off-screen image needs a positive size");
+    if (width < 1 || height < 1)
+        throw std::invalid_argument("an off-screen image needs a positive size");
     buffer_.resize(static_cast<std::size_t>(width) * height * 4);
     const OsMesa& api = osmesa();
-    const int attributes[] = {OSMESA_FORMAT,       OSMESA_RGBA,         OSMESA_DEPTH_BITS, 0,
-                              OSMESA_STENCIL_BITS, 0,                   OSMESA_PROFILE,    OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              0,
+                              OSMESA_STENCIL_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              3,
+                              0};
     osmesa_ = api.create(attributes, nullptr);
     if (!osmesa_) throw std::runtime_error("OSMesa refused an OpenGL 3.3 core context");
     make_current();
@@ -76,7 +89,8 @@ OffscreenRenderer::OffscreenRenderer(int width, int height) : width_(width), hei
     configure_imgui();
     ImGuiIO& io = ImGui::GetIO();
     io.BackendPlatformName = "shoal_offscreen";
-    // No platform backend: keys are their own ImGuiKey_ index, so tests press io.KeysDown[ImGuiKey_Enter].
+    // No platform backend: keys are their own ImGuiKey_ index, so tests press
+    // io.KeysDown[ImGuiKey_Enter].
     for (int k = 0; k < ImGuiKey_COUNT; ++k) io.KeyMap[k] = k;
     ImGui_ImplOpenGL3_Init(kGlslVersion);
     if (previous) ImGui::SetCurrentContext(previous);
@@ -91,8 +105,9 @@ OffscreenRenderer::~OffscreenRenderer() {
 }
 
 void OffscreenRenderer::make_current() const {
-    if (!osmesa().make_current(static_cast<OSMesaContext>(osmesa_), const_cast<unsigned char*>(buffer_.data()),
-                               GL_UNSIGNED_BYTE, width_, height_)) {
+    if (!osmesa().make_current(static_cast<OSMesaContext>(osmesa_),
+                               const_cast<unsigned char*>(buffer_.data()), GL_UNSIGNED_BYTE, width_,
+                               height_)) {
         throw std::runtime_error("OSMesa could not bind its context");
     }
 }
@@ -102,7 +117,8 @@ void OffscreenRenderer::frame(const std::function<void()>& draw) {
     ImGui::SetCurrentContext(imgui_);
     ImGuiIO& io = ImGui::GetIO();
     io.DisplaySize = ImVec2(static_cast<float>(width_), static_cast<float>(height_));
-    io.DeltaTime = 1.0f / 60.0f;   // fixed, so that a snapshot does not depend on how fast it was drawn
+    io.DeltaTime =
+        1.0f / 60.0f;  // fixed, so that a snapshot does not depend on how fast it was drawn
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
     const DrawMark mark = mark_draw();
@@ -127,10 +143,12 @@ void OffscreenRenderer::frame(Console& console) {
 }
 
 void OffscreenRenderer::resize(int width, int height) {
-    if (width < 1 || height < 1) throw std::invalid_argument("an off-screen image needs a positive size");
+    if (width < 1 || height < 1)
+        throw std::invalid_argument("an off-screen image needs a positive size");
     width_ = width;
     height_ = height;
-    buffer_.assign(static_cast<std::size_t>(width) * height * 4, 0);   // bound by the next make_current
+    buffer_.assign(static_cast<std::size_t>(width) * height * 4,
+                   0);  // bound by the next make_current
 }
 
 Image OffscreenRenderer::read() const {

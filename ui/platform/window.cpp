@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <vector>
 
-#define GLFW_INCLUDE_NONE   // GL comes through ui/platform/gl.hpp's table, not <GL/gl.h>
+#define GLFW_INCLUDE_NONE  // GL comes through ui/platform/gl.hpp's table, not <GL/gl.h>
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include "ui/console.hpp"
 #include "ui/platform/gl.hpp"
@@ -26,7 +26,9 @@ std::string glfw_error() {
     return text ? text : "unknown GLFW error";
 }
 
-gl::Proc glfw_proc(const char* name) { return glfwGetProcAddress(name); }
+gl::Proc glfw_proc(const char* name) {
+    return glfwGetProcAddress(name);
+}
 
 double percentile(std::vector<double> v, double q) {
     if (v.empty()) return 0.0;
@@ -57,22 +59,27 @@ WindowStats run_window(Console& console, const WindowOptions& options) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    made.window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
-    if (!made.window) throw std::runtime_error("cannot open a window with OpenGL 3.3 core: " + glfw_error());
+    made.window =
+        glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+    if (!made.window)
+        throw std::runtime_error("cannot open a window with OpenGL 3.3 core: " + glfw_error());
     glfwMakeContextCurrent(made.window);
     glfwSwapInterval(options.vsync ? 1 : 0);
-    if (!gl::load(&glfw_proc)) throw std::runtime_error("the window's OpenGL lacks functions the ImGui backend needs");
+    if (!gl::load(&glfw_proc))
+        throw std::runtime_error("the window's OpenGL lacks functions the ImGui backend needs");
 
     made.imgui = ImGui::CreateContext();
     ImGui::SetCurrentContext(made.imgui);
     configure_imgui();
     made.glfw_backend = ImGui_ImplGlfw_InitForOpenGL(made.window, true);
     made.gl_backend = ImGui_ImplOpenGL3_Init(kGlslVersion);
-    if (!made.glfw_backend || !made.gl_backend) throw std::runtime_error("the ImGui backends did not start");
+    if (!made.glfw_backend || !made.gl_backend)
+        throw std::runtime_error("the ImGui backends did not start");
 
     std::vector<double> times;
     WindowStats stats;
-    while (!glfwWindowShouldClose(made.window) && (options.max_frames <= 0 || stats.frames < options.max_frames) &&
+    while (!glfwWindowShouldClose(made.window) &&
+           (options.max_frames <= 0 || stats.frames < options.max_frames) &&
            !(options.close && options.close->load())) {
         const auto start = std::chrono::steady_clock::now();
         glfwPollEvents();
@@ -94,7 +101,9 @@ WindowStats run_window(Console& console, const WindowOptions& options) {
         gl::begin_frame(width, height, clear.x, clear.y, clear.z);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         glfwSwapBuffers(made.window);
-        times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        times.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
         ++stats.frames;
     }
     if (!times.empty()) {

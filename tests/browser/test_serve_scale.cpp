@@ -1,0 +1,66 @@
+// A real `shoal serve --headless` (no browser needed) given a fleet past ImGui's 64-column table
+// limit by PUT /api/v1/mission, then asked for console frames: before issue 10 the process
+// aborted in BeginTableEx the moment a frame was drawn, losing the whole live session. It must
+// answer every request and stay alive, with no frame and no panel failed.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "sim/mission_json.hpp"
+#include "tests/browser/shoal_server.hpp"
+#include "tests/support/fleet.hpp"
+
+// After Eigen (through the headers above): httplib.h's <resolv.h> defines `_res`.
+#include <httplib.h>
+
+namespace shoal::browser {
+namespace {
+
+using nlohmann::json;
+
+void expect_alive_with_frames(ShoalServer& server, int followers) {
+    SCOPED_TRACE(std::to_string(followers) + " followers");
+    auto client = server.client();
+    client->set_read_timeout(60, 0);  // a first frame of a big fleet on a loaded machine
+    const std::string body = mission_to_json(make_test_fleet(followers)).dump();
+    const auto put = client->Put("/api/v1/mission", body, "application/json");
+    ASSERT_TRUE(put) << "no answer to PUT /mission\n" << server.log();
+    ASSERT_EQ(put->status, 200) << put->body;
+
+    std::uint64_t after = 0;
+    for (int k = 0; k < 3; ++k) {  // three frames in a row, each newer than the last
+        const auto frame =
+            client->Get("/api/v1/console/frame?after=" + std::to_string(after) + "&wait_ms=20000");
+        ASSERT_TRUE(frame) << "the server did not answer a frame request\n" << server.log();
+        if (frame->status == 204) continue;  // the picture had not changed yet
+        ASSERT_EQ(frame->status, 200) << frame->body;
+        EXPECT_EQ(frame->get_header_value("Content-Type"), "image/jpeg");
+        after = std::stoull(frame->get_header_value("X-Frame-Seq"));
+        // Input makes the next frame differ (the mouse over a table row, a hovered button).
+        client->Post("/api/v1/console/input",
+                     R"({"events":[{"type":"mouse_move","x":)" + std::to_string(300 + 40 * k) +
+                         R"(,"y":300}]})",
+                     "application/json");
+    }
+    EXPECT_GT(after, 0u) << "no frame came";
+    const auto status = client->Get("/api/v1/console");
+    ASSERT_TRUE(status) << server.log();
+    const json s = json::parse(status->body);
+    EXPECT_EQ(s.at("available"), true) << status->body;
+    EXPECT_EQ(s.value("errors", -1), 0) << status->body;
+    const auto state = client->Get("/api/v1/state");
+    ASSERT_TRUE(state);
+    EXPECT_EQ(state->status, 200);
+    EXPECT_TRUE(server.running()) << server.log();
+}
+
+TEST(ServeAtScale, FleetsPastTheTableLimitKeepTheServerAlive) {
+    ShoalServer server;
+    for (const int n : {64, 65, 300}) expect_alive_with_frames(server, n);
+}
+
+}  // namespace
+}  // namespace shoal::browser
