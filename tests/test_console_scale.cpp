@@ -82,19 +82,27 @@ void draw_everything(const Mission& m, double seconds) {
 }  // namespace
 
 TEST(ConsoleScale, EveryPanelDrawsForOneFollower) {
-    draw_everything(1, 1.0);
+    draw_everything(make_test_fleet(1), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor63Followers) {
-    draw_everything(63, 1.0);
+    draw_everything(make_test_fleet(63), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor64Followers) {
-    draw_everything(64, 1.0);
+    draw_everything(make_test_fleet(64), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor65Followers) {
-    draw_everything(65, 1.0);
+    draw_everything(make_test_fleet(65), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor1000Followers) {
-    draw_everything(1000, 1.0);
+    draw_everything(make_test_fleet(1000), 1.0);
+}
+
+// The shipped fleet of 10 000 (sparse topology: a dense one would not fit in memory), one
+// sample in, so that the frames are few (llvmpipe draws this slowly).
+TEST(ConsoleScale, EveryPanelDrawsFor10000Followers) {
+    const std::string path = SHOAL_SOURCE_DIR "/missions/scale/fleet-10000.json";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not there yet";
+    draw_everything(load_mission_file(path), 0.5);
 }
 
 // An exception in the middle of drawing (inside a window, a child, a table, a tab bar, a pushed
