@@ -31,21 +31,25 @@ void expect_alive_with_frames(ShoalServer& server, int followers) {
     ASSERT_EQ(put->status, 200) << put->body;
 
     std::uint64_t after = 0;
-    for (int k = 0; k < 3; ++k) {  // three frames in a row, each newer than the last
+    int frames = 0;
+    // Up to three frames, each newer than the last (a still picture is not sent again), in up to
+    // 20 long polls of 5 s on a loaded machine.
+    for (int k = 0; k < 20 && frames < 3; ++k) {
         const auto frame =
-            client->Get("/api/v1/console/frame?after=" + std::to_string(after) + "&wait_ms=20000");
+            client->Get("/api/v1/console/frame?after=" + std::to_string(after) + "&wait_ms=5000");
         ASSERT_TRUE(frame) << "the server did not answer a frame request\n" << server.log();
-        if (frame->status == 204) continue;  // the picture had not changed yet
+        if (frame->status == 204) continue;  // no newer picture yet
         ASSERT_EQ(frame->status, 200) << frame->body;
         EXPECT_EQ(frame->get_header_value("Content-Type"), "image/jpeg");
         after = std::stoull(frame->get_header_value("X-Frame-Seq"));
+        ++frames;
         // Input makes the next frame differ (the mouse over a table row, a hovered button).
         client->Post("/api/v1/console/input",
                      R"({"events":[{"type":"mouse_move","x":)" + std::to_string(300 + 40 * k) +
                          R"(,"y":300}]})",
                      "application/json");
     }
-    EXPECT_GT(after, 0u) << "no frame came";
+    EXPECT_GE(frames, 1) << "no frame came";
     const auto status = client->Get("/api/v1/console");
     ASSERT_TRUE(status) << server.log();
     const json s = json::parse(status->body);

@@ -101,10 +101,9 @@ class MetricsPanel final : public Panel {
     // One row per follower, clipped (only the visible rows are drawn), sortable by any column,
     // worst first (largest formation RMSE) until a header is clicked; a click on a name picks it.
     void followers(const RunMetrics& r, const ConsoleState& state) {
-        // Columns as wide as their contents, scrolled sideways when the panel is narrower.
         const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
-                                      ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollX |
-                                      ImGuiTableFlags_ScrollY | ImGuiTableFlags_Sortable;
+                                      ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_ScrollY |
+                                      ImGuiTableFlags_Sortable;
         const int n = static_cast<int>(r.followers.size());
         const float rows = static_cast<float>(std::min(n, 8) + 1);
         if (!ImGui::BeginTable("##followers", kColumns, flags,
