@@ -1,8 +1,9 @@
 // A live edit as PATCH /api/v1/mission makes it: a JSON Merge Patch on the current mission,
-// validated (Runner::apply_merge_patch), then applied by the Runner between two steps of a world
+// validated (apply_merge_patch, sim/live_edit.hpp), then applied by the Runner between two steps of a world
 // that has already run. One Runner serves every input; each starts from the paper mission reset.
 #include "fuzz/support.hpp"
 #include "fuzz/targets.hpp"
+#include "sim/live_edit.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
 
@@ -30,19 +31,19 @@ std::string patch_input(std::string_view data) {
         const nlohmann::json patch = parse_json(data);
         if (patch.is_discarded()) return "";
         Runner& runner = shared_runner();
-        if (!runner.run_command(command::ReplaceMission{paper_mission()}).ok)
+        if (!runner.run_command(command::ReplaceMission{paper_mission()}).ok())
             return "the paper mission is refused";
         runner.run_command(command::Step{false, 10});
         Mission edited;
         try {
-            edited = Runner::apply_merge_patch(runner.mission(), patch);
+            edited = apply_merge_patch(runner.mission(), patch);
         } catch (const MissionError&) {
             return "";
         }
         const CommandResult r = runner.run_command(command::EditMission{edited, std::nullopt});
-        if (!r.ok && (r.status < 400 || r.status >= 500 || r.message.empty())) {
-            return "edit refused without a clear reason: " + std::to_string(r.status) + " " +
-                   r.message;
+        if (!r.ok() && (r.refusal != RefusalKind::invalid || r.message.empty())) {
+            return "edit refused without a clear reason: kind " +
+                   std::to_string(static_cast<int>(r.refusal)) + " " + r.message;
         }
         runner.run_command(command::Step{false, 20});
         return check_snapshot(*runner.snapshot());

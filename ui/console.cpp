@@ -1,92 +1,31 @@
 #include "ui/console.hpp"
 
+#include <imgui.h>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
-
-#include <imgui.h>
 
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
+#include "ui/theme.hpp"
+#include "ui/unwind.hpp"
 
 namespace shoal {
 
 namespace {
 
-constexpr std::size_t kMaxRows = 20000;      // a cache this long drops its oldest rows in chunks
-constexpr std::size_t kTrimRows = 2000;
 constexpr std::size_t kMaxMessages = 20;
 
 // Tiled, fixed windows; no background, the frame's clear colour is theirs (ui/theme.cpp).
-constexpr ImGuiWindowFlags kWindowFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                          ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
-                                          ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground;
+constexpr ImGuiWindowFlags kWindowFlags =
+    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
+    ImGuiWindowFlags_NoBackground;
 
 }  // namespace
-
-// ---- history --------------------------------------------------------------------------------
-
-void HistoryCache::clear(const Runner& runner, const Snapshot& snapshot) {
-    names_ = snapshot.names;
-    offsets_.clear();
-    int offset = 0;
-    for (const std::string& series : Runner::series_names()) {
-        offsets_.emplace_back(series, offset);
-        offset += static_cast<int>(runner.columns(series).size());
-    }
-    t_.clear();
-    columns_.assign(static_cast<std::size_t>(offset), {});
-    events_.assign(names_.size(), {});
-}
-
-void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool reset) {
-    if (reset || snapshot.names != names_ || offsets_.empty() || (!t_.empty() && snapshot.t < t_.back())) {
-        clear(runner, snapshot);
-    }
-    const double since = t_.empty() ? -std::numeric_limits<double>::infinity() : t_.back();
-    const std::vector<HistoryRow> rows = runner.history({}, since);
-    if (rows.empty()) return;
-    if (rows.front().values.size() != columns_.size()) {
-        // The runner changed its layout under us (a new mission between two reads): start over.
-        clear(runner, snapshot);
-        return;
-    }
-    const int events = offset("events");
-    for (const HistoryRow& row : rows) {
-        t_.push_back(row.t);
-        for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].push_back(row.values[c]);
-        for (std::size_t i = 0; i < events_.size(); ++i) {
-            if (row.values[static_cast<std::size_t>(events) + i] > 0.5) events_[i].push_back(row.t);
-        }
-    }
-    if (t_.size() > kMaxRows) {
-        const auto cut = static_cast<std::ptrdiff_t>(kTrimRows);
-        const double first = t_[kTrimRows];
-        t_.erase(t_.begin(), t_.begin() + cut);
-        for (auto& c : columns_) c.erase(c.begin(), c.begin() + cut);
-        for (auto& e : events_) e.erase(e.begin(), std::lower_bound(e.begin(), e.end(), first));
-    }
-}
-
-int HistoryCache::offset(std::string_view series) const {
-    for (const auto& [name, offset] : offsets_) {
-        if (name == series) return offset;
-    }
-    throw std::out_of_range("unknown history series '" + std::string(series) + "'");
-}
-
-std::span<const double> HistoryCache::follower(std::string_view series, int i, int k) const {
-    if (i < 0 || i >= followers() || k < 0 || k >= 5) throw std::out_of_range("no such follower or component");
-    return columns_.at(static_cast<std::size_t>(offset(series) + 5 * i + k));
-}
-
-std::span<const double> HistoryCache::leader(int k) const {
-    return columns_.at(static_cast<std::size_t>(offset("leader") + k));
-}
-
-std::span<const double> HistoryCache::event_times(int i) const { return events_.at(static_cast<std::size_t>(i)); }
 
 // ---- the sink panels write to -----------------------------------------------------------------
 
@@ -95,7 +34,7 @@ std::span<const double> HistoryCache::event_times(int i) const { return events_.
 // it), and carries the revision it builds on, so an edit made elsewhere meanwhile is refused
 // (409) rather than silently overwritten.
 class Console::Sink final : public Commands {
-public:
+  public:
     explicit Sink(Console& console) : c_(console) {}
 
     void submit(Command command) override {
@@ -119,14 +58,17 @@ public:
 
     std::vector<Outcome> take_outcomes() override { return c_.commands_.take_outcomes(); }
 
-private:
+  private:
     Console& c_;
 };
 
 // ---- console ----------------------------------------------------------------------------------
 
 Console::Console(Runner& runner, Commands& commands, ConsoleOptions options)
-    : runner_(runner), commands_(commands), options_(std::move(options)), sink_(std::make_unique<Sink>(*this)) {
+    : runner_(runner),
+      commands_(commands),
+      options_(std::move(options)),
+      sink_(std::make_unique<Sink>(*this)) {
     state_.mission_path = options_.mission_path;
     state_.revision = runner_.revision();
     expected_revision_ = state_.revision;
@@ -147,8 +89,11 @@ Console::~Console() = default;
 void Console::adopt(const Mission& mission) {
     state_.mission = mission;
     ++state_.mission_serial;
-    state_.bounds = calc_mission_bounds(mission);
+    state_.bounds_from_run =
+        mission.vehicles.followers.size() > static_cast<std::size_t>(kConsoleBoundsFollowers);
+    state_.bounds = state_.bounds_from_run ? Bounds{} : calc_mission_bounds(mission);
     state_.warnings = theorem_warnings(mission);
+    state_.selection.fit(static_cast<int>(mission.vehicles.followers.size()));
 }
 
 void Console::refresh() {
@@ -173,7 +118,9 @@ void Console::refresh() {
         expected_revision_ = revision;
         adopt(runner_.mission());
     }
-    state_.history.update(runner_, *snapshot_, history_reset_);
+    if (state_.bounds_from_run && snapshot_->metrics) state_.bounds = snapshot_->metrics->bounds;
+    state_.selection.fit(static_cast<int>(snapshot_->names.size()));
+    state_.history.update(runner_, *snapshot_, history_reset_, state_.selection.followers());
     if (history_reset_) state_.events.clear();
     history_reset_ = false;
 
@@ -182,9 +129,10 @@ void Console::refresh() {
         last_event_seq_ = e.seq;
     }
     const double oldest = snapshot_->t - kRecentEvents;
-    state_.events.erase(std::remove_if(state_.events.begin(), state_.events.end(),
-                                       [&](const TriggerEvent& e) { return e.t < oldest || e.t > snapshot_->t; }),
-                        state_.events.end());
+    state_.events.erase(
+        std::remove_if(state_.events.begin(), state_.events.end(),
+                       [&](const TriggerEvent& e) { return e.t < oldest || e.t > snapshot_->t; }),
+        state_.events.end());
 }
 
 // Keys, by the character they type so that both platforms agree: space start/pause, n next
@@ -213,15 +161,39 @@ void Console::shortcuts() {
                 sink_->submit(command::Reset{});
                 break;
             case '+':
-                if (s.rtf > 0.0) sink_->submit(command::Speed{std::min(kMaxRealTimeFactor, s.rtf * 2.0)});
+                if (s.rtf > 0.0)
+                    sink_->submit(command::Speed{std::min(kMaxRealTimeFactor, s.rtf * 2.0)});
                 break;
             case '-':
-                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinRealTimeFactor, s.rtf / 2.0) : kMaxRealTimeFactor});
+                sink_->submit(command::Speed{s.rtf > 0.0 ? std::max(kMinRealTimeFactor, s.rtf / 2.0)
+                                                         : kMaxRealTimeFactor});
                 break;
             default:
                 break;
         }
     }
+}
+
+// A panel that throws is drawn no further this frame: ImGui's stacks are unwound to where the
+// panel began (ui/unwind.hpp), the error shows in its place
+// and in the mission bar, and every other panel draws as usual. (ImGui's own assertions abort
+// and cannot be caught: the panels stay within ImGui's limits by construction, see
+// tests/test_console_scale.cpp.)
+void Console::draw_panel(PanelId id) {
+    const DrawMark mark = mark_draw();
+    try {
+        panels_[static_cast<int>(id)]->draw(*snapshot_, state_, *sink_);
+        return;
+    } catch (const std::exception& e) {
+        state_.panel_error = std::string(panel_info(id).title) + ": " + e.what();
+    }
+    ++state_.panel_errors;
+    unwind_draw(mark);
+    ImGui::PushStyleColor(ImGuiCol_Text, error_colour());
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextUnformatted(("this panel failed to draw: " + state_.panel_error).c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::PopStyleColor();
 }
 
 void Console::draw_window(const WindowInfo& window, const Rect& rect) {
@@ -231,20 +203,23 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
     if (window.id == WindowId::mission) title += ": " + snapshot_->mission_name;
     title += std::string("###") + window.title;
     // Without a background ImGui draws no border either; the frame lines go underneath instead.
-    ImGui::GetBackgroundDrawList()->AddRect(rect.min, rect.max, ImGui::GetColorU32(ImGuiCol_Border));
+    ImGui::GetBackgroundDrawList()->AddRect(rect.min, rect.max,
+                                            ImGui::GetColorU32(ImGuiCol_Border));
     ImGuiWindowFlags flags = kWindowFlags;
-    if (window.id == WindowId::mission) flags |= ImGuiWindowFlags_NoScrollbar;   // a bar, sized to fit
+    if (window.id == WindowId::mission)
+        flags |= ImGuiWindowFlags_NoScrollbar;  // a bar, sized to fit
     if (ImGui::Begin(title.c_str(), nullptr, flags)) {
         if (window.count == 1) {
-            panels_[static_cast<int>(window.panels[0])]->draw(*snapshot_, state_, *sink_);
+            draw_panel(window.panels[0]);
         } else if (ImGui::BeginTabBar("##tabs")) {
             for (int k = 0; k < window.count; ++k) {
                 const PanelId id = window.panels[k];
                 const bool open = ImGui::BeginTabItem(panel_info(id).title);
                 locate(std::string("tab.") + panel_info(id).name);
                 if (open) {
-                    ImGui::BeginChild(panel_info(id).name, ImVec2(0, 0), false);   // its own scroll position
-                    panels_[static_cast<int>(id)]->draw(*snapshot_, state_, *sink_);
+                    ImGui::BeginChild(panel_info(id).name, ImVec2(0, 0),
+                                      false);  // its own scroll position
+                    draw_panel(id);
                     ImGui::EndChild();
                     ImGui::EndTabItem();
                 }
@@ -257,8 +232,15 @@ void Console::draw_window(const WindowInfo& window, const Rect& rect) {
 
 void Console::frame() {
     const WidgetLocator::Frame naming(widgets_);
-    refresh();
-    shortcuts();
+    try {
+        refresh();
+        shortcuts();
+    } catch (const std::exception& e) {
+        // Drawn from the last snapshot read, with the reason in the mission bar.
+        state_.panel_error = std::string("reading the run: ") + e.what();
+        ++state_.panel_errors;
+        if (!snapshot_) throw;
+    }
     const ImVec2 display = ImGui::GetIO().DisplaySize;
     if (options_.only) {
         const PanelInfo& info = panel_info(*options_.only);
