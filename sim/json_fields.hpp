@@ -14,6 +14,7 @@
 
 #include "sim/mission_json.hpp"
 #include "sim/mission_names.hpp"
+#include "sim/number_text.hpp"  // format_number, for messages
 
 namespace shoal {
 
@@ -21,7 +22,6 @@ namespace shoal {
 inline constexpr const char* kRootPath = "(file)";
 
 [[noreturn]] void refuse(const std::string& path, const std::string& reason);
-// format_number: sim/number_text.hpp (the shortest text that reads back exactly).
 std::string child_path(const std::string& parent, std::string_view key);
 std::string index_path(const std::string& parent, std::size_t i);
 std::string describe(const nlohmann::json& v);  // "a number", "an object", ...
