@@ -47,6 +47,11 @@ file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
+# The parallel stages' thread pool (sim/parallel.cpp): OpenMP, which GCC ships (libgomp). Only
+# that file is compiled with -fopenmp, so the flag reaches no other target's compilation.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+set_source_files_properties(sim/parallel.cpp PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
+target_link_libraries(shoal_sim PUBLIC ${OpenMP_CXX_LIBRARIES})
 
 # web/: the HTTP API (cpp-httplib). Debian's libcpp-httplib-dev is a compiled library with a
 # pkg-config file and no CMake package; its Cflags (OpenSSL, zlib, Brotli switches) change the

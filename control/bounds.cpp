@@ -5,12 +5,31 @@
 
 namespace shoal {
 
+namespace {
+Bounds calc_bounds_from(const BoundInputs& in, Bounds b);
+}  // namespace
+
 Bounds calc_bounds(const BoundInputs& in, const Graph& g) {
     Bounds b;
     b.n = static_cast<int>(g.leader.size());
     b.lambda2 = lambda2_sym(g);
     b.lambda_min = lambda_min_sym(g);
     b.leader_weight_min = min_leader_weight(g);
+    return calc_bounds_from(in, b);
+}
+
+Bounds calc_bounds(const BoundInputs& in, const SparseGraph& g) {
+    if (g.n <= kDenseSpectrumFollowers) return calc_bounds(in, to_dense(g));
+    Bounds b;
+    b.n = g.n;
+    b.lambda2 = lambda2_sym(g);
+    b.lambda_min = lambda_min_sym(g);
+    b.leader_weight_min = min_leader_weight(g);
+    return calc_bounds_from(in, b);
+}
+
+namespace {
+Bounds calc_bounds_from(const BoundInputs& in, Bounds b) {
     const double a = in.fxtdo.alpha, be = in.fxtdo.beta, n = b.n;
     auto varpi = [&](double p, double k_neigh, double k_lead) {
         return std::pow(2.0, (p + 1.0) / 2.0) *
@@ -29,5 +48,6 @@ Bounds calc_bounds(const BoundInputs& in, const Graph& g) {
     b.T_s = b.T_d + b.T_e + 2.0 / (b.varpi[4] * in.omega * (1.0 - a)) + 2.0 / (b.varpi[5] * in.omega * (be - 1.0));
     return b;
 }
+}  // namespace
 
 }  // namespace shoal

@@ -29,5 +29,6 @@ struct Bounds {
 // Theorem 3: varpi_5 = 2^((a+1)/2) lambda_min kappa1, varpi_6 = 2^((b+1)/2) lambda_min kappa2,
 // T_s = T_d + T_e + 2/(varpi5 Omega (1-a)) + 2/(varpi6 Omega (b-1)).
 Bounds calc_bounds(const BoundInputs& in, const Graph& g);
+Bounds calc_bounds(const BoundInputs& in, const SparseGraph& g);
 
 }  // namespace shoal

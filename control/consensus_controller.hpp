@@ -19,10 +19,12 @@ struct ControllerGains {
     PowerShape shape;   // SCENARIO.md section 9 power cap / linear zone, controller only
 };
 
-// Neighbour links (a_ij > 0) fixed between topology edits.
+// Neighbour links (a_ij > 0) fixed between topology edits, sorted by receiver; `first` (n + 1,
+// CSR) is what the block forms below need: links [first[i], first[i + 1]) feed follower i.
 struct NeighbourLinks {
     std::vector<int> receiver;
     Eigen::ArrayXd weight;   // a_ij
+    std::vector<int> first;
 };
 
 // e_i = self_weight_i own_i - gamma sum_l weight_l received_l   (eq. 27 with SCENARIO.md section 9's gamma;
@@ -38,6 +40,22 @@ struct SurfaceTerms {
 
 // Eq. (28) and the bracket of eq. (30).
 SurfaceTerms calc_surface_terms(const ControllerGains& gains, const Mat5X& e1, const Mat5X& e2, const Mat5X& F);
+
+// Block forms, used by the world's step: they fill followers [begin, begin + count) of `out`,
+// preallocated by the caller, and allocate nothing once their scratch has grown. Every
+// follower's value depends on its own entries (and its links) only, so blocks may run on
+// different threads; for begin = 0 and count = n they give the bits of the forms above.
+void calc_consensus_error(const Eigen::VectorXd& self_weight, double gamma, const NeighbourLinks& links,
+                          const Mat5X& own, const Mat5X& received, Mat5X& e, Eigen::Index begin,
+                          Eigen::Index count);
+void calc_surface_terms(const ControllerGains& gains, const Mat5X& e1, const Mat5X& e2, const Mat5X& F,
+                        SurfaceTerms& out, Eigen::Index begin, Eigen::Index count);
+void calc_control_local(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, const Mat5X& g,
+                        const Eigen::VectorXd& self_weight, Mat5X& U, Eigen::Index begin, Eigen::Index count);
+// Follower i's row of eq. (30) with `g_view` = g as i sees it (its own current g_i, the g_j it
+// last received for the others).
+Vec5 calc_control_paper_row(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, const Mat5X& g, const Mat5X& g_view,
+                            const Eigen::MatrixXd& LR_inverse, Eigen::Index i);
 
 // Local coupling: U_i = U0 - d^_i - g_i / (c_i + a_i0).
 Mat5X calc_control_local(const Vec5& U0, const Mat5X& d_hat, const Mat5X& g, const Eigen::VectorXd& self_weight);

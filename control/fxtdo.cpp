@@ -12,6 +12,7 @@ FxtdoState make_fxtdo_state(const Eigen::Ref<const Eigen::ArrayXd>& f0) {
 }
 
 namespace {
+// Grown to the largest block seen, never shrunk: steady stepping allocates nothing.
 struct Scratch {
     Eigen::ArrayXd f_err, a, sigma;
 };
@@ -19,16 +20,28 @@ struct Scratch {
 
 void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next,
                 FxtdoState& state) {
+    fxtdo_step(gains, h, f_next, state, 0, f_next.size());
+}
+
+void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next_all,
+                FxtdoState& state, Eigen::Index begin, Eigen::Index count) {
     Scratch& w = scratch_buffers<Scratch>();
-    w.f_err = state.f_hat - state.f_prev;
-    w.a.resize(w.f_err.size());
-    w.sigma.resize(w.f_err.size());
-    sig_pair(w.f_err, gains.alpha, gains.beta, w.a, w.sigma);   // sig^alpha, sig^beta for now
-    w.a = -gains.k1 * w.a - gains.k2 * w.sigma;
-    w.sigma = ((state.f_hat + h * w.a - f_next) / (h * gains.k3)).cwiseMax(-1.0).cwiseMin(1.0);
-    state.d_hat = w.a - gains.k3 * w.sigma;
-    state.f_hat += h * state.d_hat;
-    state.f_prev = f_next;
+    if (w.f_err.size() < count) {
+        w.f_err.resize(count);
+        w.a.resize(count);
+        w.sigma.resize(count);
+    }
+    auto f_err = w.f_err.head(count), a = w.a.head(count), sigma = w.sigma.head(count);
+    auto f_hat = state.f_hat.segment(begin, count), f_prev = state.f_prev.segment(begin, count);
+    auto d_hat = state.d_hat.segment(begin, count);
+    const auto f_next = f_next_all.segment(begin, count);
+    f_err = f_hat - f_prev;
+    sig_pair(f_err, gains.alpha, gains.beta, a, sigma);   // sig^alpha, sig^beta for now
+    a = -gains.k1 * a - gains.k2 * sigma;
+    sigma = ((f_hat + h * a - f_next) / (h * gains.k3)).cwiseMax(-1.0).cwiseMin(1.0);
+    d_hat = a - gains.k3 * sigma;
+    f_hat += h * d_hat;
+    f_prev = f_next;
 }
 
 double fxtdo_settling_bound(const FxtdoGains& g) {

@@ -27,6 +27,11 @@ FxtdoState make_fxtdo_state(const Eigen::Ref<const Eigen::ArrayXd>& f0);
 //   d^_{k+1} = a - k3 sigma,   f^_{k+1} = f^_k + h d^_{k+1}
 void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next, FxtdoState& state);
 
+// The same step on the entries [begin, begin + count) only (a block of followers): every entry
+// is independent of the others, so blocks may run on different threads.
+void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next, FxtdoState& state,
+                Eigen::Index begin, Eigen::Index count);
+
 // Theorem 1: T_d = 2^((1-alpha)/2) / (k1 (1-alpha)) + 2^((1-beta)/2) / (k2 (beta-1)).
 double fxtdo_settling_bound(const FxtdoGains& gains);
 

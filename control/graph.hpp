@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 
 namespace shoal {
 
@@ -13,6 +14,28 @@ struct Graph {
     Eigen::VectorXd leader;      // n
 };
 
+// The same graph stored by receiver (CSR): follower i hears from[k] with weight[k] for k in
+// [first[i], first[i + 1]), ascending in from; memory and cost linear in followers + links.
+struct SparseGraph {
+    int n = 0;
+    std::vector<int> first{0};   // n + 1
+    std::vector<int> from;
+    std::vector<double> weight;  // a_ij > 0
+    Eigen::VectorXd leader;      // a_i0, n
+    std::size_t links() const { return from.size(); }
+};
+
+// A (to, from, weight) list, 0-based, sorted by (to, from), without duplicates or self loops
+// (the mission's `topology.edges`); from == -1 is the leader.
+struct GraphEdge {
+    int to = 0, from = 0;
+    double weight = 1.0;
+};
+SparseGraph make_sparse_graph(int n, const std::vector<GraphEdge>& sorted_edges);
+Graph to_dense(const SparseGraph& g);
+Eigen::VectorXd in_degree(const SparseGraph& g);                          // c_i
+Eigen::SparseMatrix<double> leader_laplacian(const SparseGraph& g);      // L + R
+
 Eigen::MatrixXd laplacian(const Graph& g);        // L = C - A
 Eigen::MatrixXd leader_laplacian(const Graph& g); // L + R
 Eigen::VectorXd in_degree(const Graph& g);        // c_i
@@ -20,6 +43,16 @@ Eigen::VectorXd in_degree(const Graph& g);        // c_i
 // Followers (0-based) that no chain of links connects to the leader; empty iff L + R is
 // non-singular for these non-negative weights.
 std::vector<int> unreachable_followers(const Graph& g);
+
+// Up to this many followers the spectra below are computed densely (exactly); beyond, by
+// shift-invert Lanczos on the sparse matrices (cost about linear in followers + links).
+inline constexpr int kDenseSpectrumFollowers = 400;
+double lambda2_sym(const SparseGraph& g);
+double lambda_min_sym(const SparseGraph& g);
+double min_leader_weight(const SparseGraph& g);
+// The `count` smallest eigenvalues of a sparse symmetric matrix, ascending (shift-invert
+// Lanczos with full reorthogonalisation; a sparse LDL^T factorisation of S + delta I).
+std::vector<double> smallest_eigenvalues(const Eigen::SparseMatrix<double>& S, int count);
 
 // lambda2 of the symmetric part of the follower Laplacian (Theorem 2's varpi_1..4).
 double lambda2_sym(const Graph& g);

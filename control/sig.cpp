@@ -11,7 +11,7 @@ namespace {
 double sign_of(double x) { return (x > 0.0) - (x < 0.0); }
 
 // Applies the section 9 shaping to already computed powers.
-void shape_power(const Eigen::ArrayXd& x_sign, const Eigen::ArrayXd& abs_x, double a, Eigen::Ref<Eigen::ArrayXd> out,
+void shape_power(const Eigen::Ref<const Eigen::ArrayXd>& x_sign, const Eigen::Ref<const Eigen::ArrayXd>& abs_x, double a, Eigen::Ref<Eigen::ArrayXd> out,
                  const PowerShape& shape) {
     if (a > 1.0 && std::isfinite(shape.cap)) {
         const double X = shape.cap;
@@ -26,9 +26,16 @@ void shape_power(const Eigen::ArrayXd& x_sign, const Eigen::ArrayXd& abs_x, doub
 
 // The sign is kept in its own array: Eigen has no packet sign for double, and one scalar op
 // in an expression would make the whole exp/log evaluation scalar.
+// Buffers only grow (to the largest block seen), so that steady stepping allocates nothing; each
+// call works on their first n entries, which start aligned as a whole array does.
 struct Scratch {
     Eigen::ArrayXd abs_x, log_x, sign_x, pb;
+    void reserve(Eigen::Index n) {
+        if (abs_x.size() >= n) return;
+        for (Eigen::ArrayXd* a : {&abs_x, &log_x, &sign_x, &pb}) a->resize(n);
+    }
 };
+using Head = Eigen::VectorBlock<Eigen::ArrayXd>;
 
 // b / a when it is a whole number from 2 to 8 (the defaults: 1.2 / 0.6 = 2, (7/3) / (1/3) = 7),
 // else 0: then |x|^b = (|x|^a)^k by multiplication, one exp instead of two.
@@ -39,17 +46,20 @@ int whole_ratio(double a, double b) {
 }
 
 // pa = |x|^a, pb = |x|^b from w.abs_x (sqrt for a = 1/2, where it is cheaper and exact).
-void abs_powers(Scratch& w, double a, double b, Eigen::Ref<Eigen::ArrayXd> pa, Eigen::Ref<Eigen::ArrayXd> pb) {
+void abs_powers(Scratch& w, Eigen::Index n, double a, double b, Eigen::Ref<Eigen::ArrayXd> pa,
+                Eigen::Ref<Eigen::ArrayXd> pb) {
     const bool root = a == 0.5;
     const int k = whole_ratio(a, b);
-    if (!root || k == 0) w.log_x = w.abs_x.log();
+    const Head abs_x = w.abs_x.head(n);
+    Head log_x = w.log_x.head(n);
+    if (!root || k == 0) log_x = abs_x.log();
     if (root) {
-        pa = w.abs_x.sqrt();
+        pa = abs_x.sqrt();
     } else {
-        pa = (a * w.log_x).exp();
+        pa = (a * log_x).exp();
     }
     if (k == 0) {
-        pb = (b * w.log_x).exp();
+        pb = (b * log_x).exp();
         return;
     }
     pb = pa;
@@ -70,23 +80,28 @@ double sig(double x, double a, const PowerShape& shape) {
 void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out_a,
               Eigen::Ref<Eigen::ArrayXd> out_b, const PowerShape& shape) {
     Scratch& w = scratch_buffers<Scratch>();
-    w.abs_x = x.abs();
-    w.sign_x = x.sign();
-    abs_powers(w, a, b, out_a, out_b);
-    out_a *= w.sign_x;
-    out_b *= w.sign_x;
-    shape_power(w.sign_x, w.abs_x, a, out_a, shape);
-    shape_power(w.sign_x, w.abs_x, b, out_b, shape);
+    const Eigen::Index n = x.size();
+    w.reserve(n);
+    Head abs_x = w.abs_x.head(n), sign_x = w.sign_x.head(n);
+    abs_x = x.abs();
+    sign_x = x.sign();
+    abs_powers(w, n, a, b, out_a, out_b);
+    out_a *= sign_x;
+    out_b *= sign_x;
+    shape_power(sign_x, abs_x, a, out_a, shape);
+    shape_power(sign_x, abs_x, b, out_b, shape);
 }
 
 void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out) {
     Scratch& w = scratch_buffers<Scratch>();
-    w.abs_x = x.abs();
-    w.sign_x = x.sign();
-    w.pb.resize(x.size());
-    abs_powers(w, a, b, out, w.pb);
-    out += w.pb;
-    out *= w.sign_x;
+    const Eigen::Index n = x.size();
+    w.reserve(n);
+    Head abs_x = w.abs_x.head(n), sign_x = w.sign_x.head(n), pb = w.pb.head(n);
+    abs_x = x.abs();
+    sign_x = x.sign();
+    abs_powers(w, n, a, b, out, pb);
+    out += pb;
+    out *= sign_x;
 }
 
 }  // namespace shoal

@@ -34,8 +34,7 @@ void MetricsAccumulator::add(const SampleRecord& r) {
     const bool in_steady = r.t >= m_->mission.time.end - mm.steady_window;
     for (int i = 0; i < m_->n; ++i) {
         auto& p = f_[i];
-        const Vec5 offset = Eigen::Map<const Vec5>(m_->mission.vehicles.followers[i].offset.data());
-        const Vec5 formation = r.eta.col(i) - offset - r.leader.p;
+        const Vec5 formation = formation_error(*m_, r.eta, i, r.leader.p);
         std::array<double, kQuantities> q;
         q[kDisturbance] = (r.d_hat.col(i) - r.d_true.col(i)).cwiseAbs().maxCoeff();
         q[kLeaderPosition] = (r.p_hat.col(i) - r.leader.p).cwiseAbs().maxCoeff();
@@ -55,6 +54,14 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         for (int a = 0; a < 3; ++a) p.formation_sq[a] += formation(a) * formation(a);
         ++p.count;
     }
+    const Separation here = closest_pair(r.eta, r.leader.p, r.t, grid_);
+    if (here.distance < closest_.distance) closest_ = here;
+}
+
+std::string vehicle_name(const Mission& m, int vehicle) {
+    if (vehicle == -1) return "leader";
+    if (vehicle >= 0 && vehicle < static_cast<int>(m.vehicles.followers.size())) return m.vehicles.followers[vehicle].name;
+    return "";
 }
 
 RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
@@ -95,16 +102,14 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
     }
     r.bounds = calc_mission_bounds(m_->mission);
     r.warnings = theorem_warnings(m_->mission);
+    r.min_separation = closest_;
+    r.min_separation_a = vehicle_name(m_->mission, closest_.a);
+    r.min_separation_b = vehicle_name(m_->mission, closest_.b);
     return r;
 }
 
 Bounds calc_mission_bounds(const Mission& m) {
-    const int n = static_cast<int>(m.vehicles.followers.size());
-    Graph g{Eigen::MatrixXd(n, n), Eigen::VectorXd(n)};
-    for (int i = 0; i < n; ++i) {
-        g.leader(i) = m.topology.leader[i];
-        for (int j = 0; j < n; ++j) g.adjacency(i, j) = m.topology.adjacency[i][j];
-    }
+    const SparseGraph g = make_graph(m);
     BoundInputs in;
     in.fxtdo = {m.fxtdo.k1, m.fxtdo.k2, m.fxtdo.k3, m.observers.alpha, m.observers.beta};
     in.k4 = m.fxtso.k4;
@@ -157,6 +162,14 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
     j["settling"] = quantities_json(r.settling, true);
     j["steady"] = quantities_json(r.steady, false);
     j["warnings"] = r.warnings;
+    if (r.min_separation.found()) {
+        j["min_separation"] = {{"distance", r.min_separation.distance},
+                               {"pair", {r.min_separation_a, r.min_separation_b}},
+                               {"vehicles", {r.min_separation.a, r.min_separation.b}},
+                               {"time", r.min_separation.time}};
+    } else {
+        j["min_separation"] = nullptr;   // fewer than two vehicles with finite positions
+    }
     j["followers"] = nlohmann::json::array();
     for (const auto& f : r.followers) {
         j["followers"].push_back({{"name", f.name},
@@ -173,61 +186,6 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
                                   {"steady", quantities_json(f.steady, false)}});
     }
     return j;
-}
-
-namespace {
-std::string fmt(const char* f, double x) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, x);
-    return buf;
-}
-std::string settle_text(double t) {
-    if (std::isinf(t)) return "never";
-    if (std::isnan(t)) return "-";
-    return fmt("%.1f s", t);
-}
-std::string value_text(double x, const char* f = "%.4f") { return std::isfinite(x) ? fmt(f, x) : "-"; }
-}  // namespace
-
-std::string format_report(const RunMetrics& r) {
-    std::ostringstream o;
-    o << "shoal run: " << r.mission << " - " << status_name(r.status) << " at t = " << fmt("%.2f", r.t_end) << " s\n";
-    if (!r.divergence.empty()) o << "  " << r.divergence << "\n";
-    for (const auto& w : r.warnings) o << "  warning: " << w << "\n";
-    o << "\nEvents (article Table 3: saving rates 58.5, 60.5, 60.1, 37.8, 67.9 %)\n";
-    o << "  follower   events  samples  saving   min gap  mean gap   RMSE e1_z   RMSE x/y/z (m)\n";
-    for (const auto& f : r.followers) {
-        char line[256];
-        std::snprintf(line, sizeof line, "  %-8s %8ld %8ld %6.1f %%  %8s  %8s  %10s   %s / %s / %s\n", f.name.c_str(),
-                      f.events, f.samples, 100.0 * f.saving_rate, value_text(f.min_interval, "%.2f s").c_str(),
-                      value_text(f.mean_interval, "%.2f s").c_str(), value_text(f.rmse_e1_z).c_str(),
-                      value_text(f.rmse_formation[0]).c_str(), value_text(f.rmse_formation[1]).c_str(),
-                      value_text(f.rmse_formation[2]).c_str());
-        o << line;
-    }
-    const std::array<const char*, kQuantities> label = {
-        "FxTDO  |d^ - d|inf <= tol", "FxTSO  |p^ - p0|inf <= tol", "FxTSO  |v^ - v0|inf <= tol",
-        "formation |p - o - p0|xyz", "formation |p - p0|theta,psi"};
-    const std::array<double, kQuantities> bound = {r.bounds.T_d, r.bounds.T_e, r.bounds.T_e, r.bounds.T_s,
-                                                   r.bounds.T_s};
-    const std::array<const char*, kQuantities> bound_name = {"T_d", "T_e", "T_e", "T_s", "T_s"};
-    const std::array<const char*, kQuantities> article = {"~13 s", "~10 s", "~10 s", "~60 s", "~60 s"};
-    o << "\nSettling (window [0, 400) s; worst follower) beside the theorem bounds\n";
-    for (int k = 0; k < kQuantities; ++k) {
-        char line[256];
-        std::snprintf(line, sizeof line, "  %-30s %9s   %s = %6.1f s   article: %s   per follower:", label[k],
-                      settle_text(r.settling[k]).c_str(), bound_name[k], bound[k], article[k]);
-        o << line;
-        for (const auto& f : r.followers) o << ' ' << settle_text(f.settling[k]);
-        o << '\n';
-    }
-    o << "\nSteady state (mean over the last 100 s; worst follower)\n";
-    for (int k = 0; k < kQuantities; ++k) {
-        o << "  " << kQuantityNames[k] << ": " << value_text(r.steady[k], "%.5f") << '\n';
-    }
-    o << "\nGraph: lambda2(sym L) = " << fmt("%.4f", r.bounds.lambda2)
-      << ", lambda_min(sym(L+R)) = " << fmt("%.4f", r.bounds.lambda_min) << "\n";
-    return o.str();
 }
 
 }  // namespace shoal

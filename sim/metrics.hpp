@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/bounds.hpp"
+#include "sim/separation.hpp"
 #include "sim/world.hpp"
 
 namespace shoal {
@@ -39,7 +40,14 @@ struct RunMetrics {
     std::array<double, kQuantities> steady{};     // worst follower
     Bounds bounds;
     std::vector<std::string> warnings;
+    // The closest two vehicles came (the leader included) over the run's samples, with the pair
+    // and the time (SCENARIO.md section 10). Names: the follower's, or "leader".
+    Separation min_separation;
+    std::string min_separation_a, min_separation_b;
 };
+
+// Followers beyond which the report prints fleet summaries instead of one row per follower.
+inline constexpr std::size_t kFleetReportFollowers = 20;
 
 class MetricsAccumulator {
 public:
@@ -60,12 +68,17 @@ private:
         double last_in_window = -1;
     };
     std::vector<PerFollower> f_;
+    SeparationGrid grid_;
+    Separation closest_;
 };
 
 Bounds calc_mission_bounds(const Mission& m);
 nlohmann::json metrics_to_json(const RunMetrics& r);
 std::string status_name(RunStatus s);
-// The readable report `shoal run` prints.
+// The readable report `shoal run` prints (sim/report.cpp): one row per follower, or fleet
+// summaries beyond kFleetReportFollowers.
 std::string format_report(const RunMetrics& r);
+// A vehicle's name as reports give it: the follower's, or "leader" for -1.
+std::string vehicle_name(const Mission& m, int vehicle);
 
 }  // namespace shoal

@@ -33,21 +33,6 @@ constexpr SeriesSpec kSeries[] = {
 
 int series_width(const SeriesSpec& s, int n) { return s.per_follower ? s.width * n : s.width; }
 
-// Moves each link's queue and current message across a topology edit; links that are new start
-// empty (they pull nowhere until their first message arrives).
-template <int N>
-std::vector<LinkState<N>> remap_links(const std::vector<LinkModel>& old_models, std::vector<LinkState<N>>& old_states,
-                                      const std::vector<LinkModel>& new_models) {
-    std::map<std::pair<int, int>, std::size_t> index;
-    for (std::size_t k = 0; k < old_models.size(); ++k) index[{old_models[k].from, old_models[k].to}] = k;
-    std::vector<LinkState<N>> out(new_models.size());
-    for (std::size_t k = 0; k < new_models.size(); ++k) {
-        const auto it = index.find({new_models[k].from, new_models[k].to});
-        if (it != index.end()) out[k] = std::move(old_states[it->second]);
-    }
-    return out;
-}
-
 CommandResult refused(int status, std::string path, std::string message, std::uint64_t revision) {
     return CommandResult{false, status, std::move(path), std::move(message), revision};
 }
@@ -250,9 +235,7 @@ void Runner::load(const Mission& m, bool keep_world) {
         history_names_.clear();
         for (const auto& f : m.vehicles.followers) history_names_.push_back(f.name);
     } else {
-        world_.leader_links = remap_links(model_->leader_links, world_.leader_links, model->leader_links);
-        world_.state_links = remap_links(model_->state_links, world_.state_links, model->state_links);
-        world_.event_links = remap_links(model_->event_links, world_.event_links, model->event_links);
+        rebind_world(*model_, *model, world_);
         // A switched or retuned linear observer continues from the current estimate.
         const Mission& old = model_->mission;
         const int n = model->n;

@@ -1,7 +1,8 @@
-// The world: a Model (the compiled mission; const while stepping, like MuJoCo's mjModel) and a
-// WorldState (everything that changes; copying it is a checkpoint, hashing it a determinism
-// test), advanced by `step`. Order within one step and the message fine print follow
-// SCENARIO.md sections 2, 5, 6 and 9.
+// The world: a Model (sim/model.hpp, the compiled mission; const while stepping, like MuJoCo's
+// mjModel) and a WorldState (everything that changes; copying it is a checkpoint, hashing it a
+// determinism test), advanced by `step`, a sequence of named stages over all followers
+// (sim/stages.hpp). Order within one step and the message fine print follow SCENARIO.md
+// sections 2, 5, 6 and 9.
 #pragma once
 
 #include <cstdint>
@@ -10,61 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "control/consensus_controller.hpp"
-#include "control/event_trigger.hpp"
-#include "control/fxtdo.hpp"
 #include "control/linear_observers.hpp"
-#include "control/graph.hpp"
-#include "control/leader_observer.hpp"
-#include "sim/channel.hpp"
-#include "sim/disturbance.hpp"
 #include "sim/leader.hpp"
-#include "sim/mission.hpp"
-#include "sim/vehicle.hpp"
+#include "sim/messages.hpp"
+#include "sim/model.hpp"
 
 namespace shoal {
-
-// One directed channel: follower `to` hears `from` (-1: the leader) over `delay`.
-struct LinkModel {
-    int from = -1, to = 0;
-    int delay = 0;   // index into Model::delays
-    double loss = 0;
-};
-
-struct Model {
-    Mission mission;
-    int n = 0;
-    double h = 0, T = 0;
-    long steps_per_sample = 0, total_steps = 0;
-
-    Graph graph;
-    Eigen::VectorXd self_weight;       // c_i + a_i0
-    Eigen::MatrixXd LR_inverse;        // (L + R)^-1, paper coupling only
-
-    Mat5X offsets;                     // o_i, one column per follower
-    PlantParameters nominal;
-    std::vector<PlantParameters> truth;   // per follower, nominal x (1 + delta)
-    std::optional<Vec5> thrust_limit;
-    DisturbanceProfile disturbance;
-
-    std::vector<DelayModel> delays;
-    std::vector<LinkModel> leader_links;   // message 1: leader -> i where a_i0 > 0
-    std::vector<LinkModel> state_links;    // message 2: j -> i where a_ij > 0
-    std::vector<LinkModel> event_links;    // message 3: neighbours, or every pair under paper
-    std::vector<int> neighbour_event_link; // state_links[l]'s pair as an event_links index
-
-    ObserverLinks observer_links;          // state_links then leader_links
-    NeighbourLinks neighbour_links;        // state_links with weights a_ij
-    FxtdoGains fxtdo;
-    LeaderObserverGains fxtso;
-    ControllerGains controller;
-    TriggerGains trigger;
-    double noise_std = 0;                  // measurement noise, sqrt(variance)
-};
-
-// Builds the model; the mission must already be valid (validate_mission). Throws
-// std::invalid_argument for expressions that do not compile.
-std::unique_ptr<Model> make_model(const Mission& mission);
 
 enum class RunStatus { running, finished, diverged };
 
@@ -82,6 +34,19 @@ struct SampleRecord {
     LeaderState leader;
     Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_held, U_event, e1, e2, s;   // U_event: at the last event
     std::vector<char> event;
+};
+
+// Values a step computes and uses within itself (not state: each is written before it is read
+// in every step); held here so that the stages' threads share them and a step allocates nothing.
+struct StepWork {
+    std::vector<Attitude> attitude;
+    Mat5X v_true, p_meas, v_meas, f;
+    Vec5 p0_meas, v0_meas;
+    Mat5X recv_p, recv_v, delta, eps, recv_delta, recv_eps, e1, e2, U_candidate;
+    SurfaceTerms terms;
+    Mat5X powers_p, powers_v;                 // FxTSO link terms
+    Mat5X U_s, delta_s, eps_s, g_s;           // what a sample sends and triggers on
+    Mat5X tau, noise;                         // thrust from the feedback linearisation; plant noise
 };
 
 struct WorldState {
@@ -110,8 +75,7 @@ struct WorldState {
     Vec5 sum_p0, sum_v0;
     int sum_count = 0;
 
-    std::vector<LinkState<10>> leader_links, state_links;   // (p, v)
-    std::vector<LinkState<15>> event_links;                 // (delta, eps, g)
+    Messages messages;             // messages 1-3, held once per sender
 
     std::vector<long> events;
     std::vector<double> last_event_time, min_interval, sum_interval;
@@ -124,6 +88,8 @@ struct WorldState {
     std::mt19937_64 rng;
     SampleRecord sample;           // valid when the last step was a sample
     bool sampled = false;
+
+    StepWork work;                 // not state: excluded from the hash
 };
 
 WorldState make_world(const Model& m);
@@ -134,5 +100,13 @@ void step(const Model& m, WorldState& s);
 
 // FNV-1a over every number of the state (and the RNG): same mission + seed -> same hash.
 std::uint64_t state_hash(const WorldState& s);
+
+// After a live edit replaced the model (same followers): the messages follow the new links.
+void rebind_world(const Model& old_model, const Model& new_model, WorldState& s);
+
+// The true formation error p_i - p_0 - o_i (SCENARIO.md section 7): the one definition.
+inline Vec5 formation_error(const Model& m, const Mat5X& eta, Eigen::Index i, const Vec5& p0) {
+    return eta.col(i) - m.offsets.col(i) - p0;
+}
 
 }  // namespace shoal

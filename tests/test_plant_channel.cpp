@@ -14,6 +14,8 @@
 #include <string>
 
 #include "sim/channel.hpp"
+#include "sim/messages.hpp"
+#include "sim/model.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/expression.hpp"
 #include "sim/leader.hpp"
@@ -284,14 +286,48 @@ TEST(Parameters, VariationIsSeededAndBounded) {
 // ---------------------------------------------------------------------------------------------
 // Channel (SCENARIO.md section 2 and section 6's fine print)
 
-Message<2> message(double t_send, long arrival, double value) {
-    Message<2> m;
-    m.t_send = t_send;
-    m.t_stamp = t_send;
-    m.arrival_step = arrival;
-    m.payload = {value, -value};
-    return m;
-}
+// One link, follower 0 -> follower 1 (message 2), under `delay`: the message store driven directly.
+struct OneLink {
+    Model m;
+    Messages box;
+    explicit OneLink(const std::string& delay, double loss = 0.0) {
+        DelaySpec spec;
+        spec.expression = delay;
+        m.n = 2;
+        m.h = 0.01;
+        m.delays.emplace_back(spec);
+        m.delay_uses_range = {0};
+        LinkSet& l = m.state_links;
+        l.from = {0};
+        l.to = {1};
+        l.sender = {0};
+        l.delay = {0};
+        l.loss = {loss};
+        l.first = {0, 0, 1};
+        l.out_first = {0, 1, 1};
+        l.out_links = {0};
+        l.senders = 2;
+        m.leader_links.first = m.event_links.first = {0, 0, 0};
+        m.leader_links.out_first = {0, 0};
+        m.event_links.out_first = {0, 0, 0};
+        m.event_links.senders = 2;
+        box = make_messages(m);
+        post_initial_messages(box);
+        box.state.outbox.at(0, 0).payload[0] = -1.0;   // the t = 0 message
+    }
+    // Follower 0 sends `value` at step k (its sample number: sample).
+    void send_at(long k, long sample, double value) {
+        const Mat5X eta = Mat5X::Zero(5, 2);
+        prepare_sends(m, box, sample, k, k * m.h, eta, Vec5::Zero());
+        Message<10> msg;
+        msg.t_send = msg.t_stamp = k * m.h;
+        msg.sample = sample;
+        msg.payload[0] = value;
+        send(m, m.state_links, box.records, 2, box.state, 0, msg);
+    }
+    void deliver_at(long k) { deliver(m, m.state_links, box.records, 2, box.state, k, 0, 1); }
+    const Message<10>& held() const { return box.state.outbox.at(0, box.state.links[0].current); }
+};
 
 TEST(Channel, ArrivalStep) {
     const double h = 0.01;
@@ -317,52 +353,79 @@ TEST(Channel, ArrivalStep) {
 }
 
 TEST(Channel, NewestSentWinsWhenMessagesOvertake) {
-    const double h = 0.01;
-    LinkState<2> link;
-    const long a_old = arrival_step(100, 1.0, 3.0, h), a_new = arrival_step(200, 2.0, 0.5, h);
-    ASSERT_EQ(a_old, 400);
-    ASSERT_EQ(a_new, 250);
-    link.in_flight.push_back(message(1.0, a_old, 1.0));
-    link.in_flight.push_back(message(2.0, a_new, 2.0));
+    // Sent at 1 s with a 3 s delay, then at 2 s with 0.5 s: the second overtakes the first.
+    OneLink link("t < 1.5 ? 3 : 0.5");
+    ASSERT_TRUE(link.box.state.links[0].usable);   // the t = 0 message is usable at once
+    EXPECT_EQ(link.held().t_send, 0.0);
     for (long step = 0; step <= 400; ++step) {
-        deliver(link, step);
+        if (step == 100) link.send_at(100, 1, 1.0);
+        if (step == 200) link.send_at(200, 2, 2.0);
+        link.deliver_at(step);
         if (step < 250) {
-            EXPECT_LT(link.current.t_send, 0.0) << "nothing has arrived at step " << step;
+            EXPECT_EQ(link.held().t_send, 0.0) << "nothing new has arrived at step " << step;
         } else {
-            EXPECT_EQ(link.current.t_send, 2.0) << "step " << step;
-            EXPECT_EQ(link.current.payload[0], 2.0);
-            EXPECT_EQ(link.current.payload[1], -2.0);
-        }
-        if (step == 260) {
-            EXPECT_EQ(link.in_flight.size(), 1u);
+            EXPECT_EQ(link.held().t_send, 2.0) << "step " << step;
+            EXPECT_EQ(link.held().payload[0], 2.0);
         }
     }
-    EXPECT_TRUE(link.in_flight.empty());
+    EXPECT_EQ(link.box.state.links[0].due, kNever) << "the overtaken message is discarded";
     // A message sent later that arrives after an older one replaces it.
-    link.in_flight.push_back(message(3.0, 500, 3.0));
-    deliver(link, 499);
-    EXPECT_EQ(link.current.t_send, 2.0);
-    deliver(link, 500);
-    EXPECT_EQ(link.current.t_send, 3.0);
-    EXPECT_EQ(link.current.payload[0], 3.0);
+    link.send_at(450, 3, 3.0);   // 0.5 s: due at step 500
+    link.deliver_at(499);
+    EXPECT_EQ(link.held().t_send, 2.0);
+    link.deliver_at(500);
+    EXPECT_EQ(link.held().t_send, 4.5);
+    EXPECT_EQ(link.held().payload[0], 3.0);
 }
 
 TEST(Channel, SeveralDueInOneStepKeepNewest) {
-    LinkState<2> link;
-    link.in_flight.push_back(message(0.3, 10, 3.0));
-    link.in_flight.push_back(message(0.5, 10, 5.0));
-    link.in_flight.push_back(message(0.1, 10, 1.0));
-    link.in_flight.push_back(message(0.9, 11, 9.0));
-    deliver(link, 10);
-    EXPECT_EQ(link.current.t_send, 0.5);
-    EXPECT_EQ(link.current.payload[0], 5.0);
-    ASSERT_EQ(link.in_flight.size(), 1u);
-    EXPECT_EQ(link.in_flight[0].t_send, 0.9);
-    // A late, older message delivered later still loses.
-    link.in_flight.push_back(message(0.2, 12, 2.0));
-    deliver(link, 12);
-    EXPECT_EQ(link.current.t_send, 0.9);
-    EXPECT_TRUE(link.in_flight.empty());
+    // Sent at 0.1, 0.3, 0.5 s, all due at 1.0 s; one at 0.9 s due at 1.1 s.
+    OneLink link("t < 0.6 ? 1 - t : 0.2");
+    link.send_at(10, 1, 1.0);
+    link.send_at(30, 2, 3.0);
+    link.send_at(50, 3, 5.0);
+    link.send_at(90, 4, 9.0);
+    for (long step = 0; step < 100; ++step) link.deliver_at(step);
+    EXPECT_EQ(link.held().t_send, 0.0);
+    link.deliver_at(100);
+    EXPECT_EQ(link.held().payload[0], 5.0);
+    EXPECT_EQ(link.box.state.links[0].due, 110);
+    link.deliver_at(110);
+    EXPECT_EQ(link.held().payload[0], 9.0);
+    EXPECT_EQ(link.box.state.links[0].due, kNever);
+}
+
+TEST(Channel, MessagesAreHeldOncePerSenderWithManyInFlight) {
+    // A 3 s delay and a message every 0.5 s: six or seven in flight at once, held in one ring
+    // per sender that grows to what is needed and no further.
+    OneLink link("3");
+    for (long sample = 1; sample <= 40; ++sample) {
+        for (long step = (sample - 1) * 50 + 1; step <= sample * 50; ++step) link.deliver_at(step);
+        link.send_at(sample * 50, sample, double(sample));
+    }
+    EXPECT_EQ(link.box.state.outbox.capacity, 8);
+    EXPECT_EQ(link.box.state.outbox.slots.size(), 2u * 8u);   // two senders, one ring each
+    EXPECT_LE(link.box.records.capacity, 8);
+    // The newest arrived: sent 3 s (six samples) before the last delivery step.
+    EXPECT_EQ(link.held().payload[0], 34.0);
+}
+
+TEST(Channel, LossIsPerLinkDeterministicAndAboutTheProbability) {
+    auto delivered = [](double loss) {
+        OneLink link("0.01", loss);
+        int got = 0;
+        for (long sample = 1; sample <= 2000; ++sample) {
+            link.send_at(sample * 50, sample, double(sample));
+            link.deliver_at(sample * 50 + 1);
+            if (link.held().payload[0] == double(sample)) ++got;
+        }
+        return got;
+    };
+    EXPECT_EQ(delivered(0.0), 2000);
+    const int half = delivered(0.5);
+    EXPECT_EQ(delivered(0.5), half) << "same seed, same losses";
+    EXPECT_NEAR(half, 1000, 120);   // binomial(2000, 0.5): sd 22
+    EXPECT_EQ(delivered(1.0), 0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -403,7 +403,9 @@ TEST(BeforeFirstMessage, LongDelayKeepsStateFinite) {
     WorldState s = make_world(*model);
     while (s.status == RunStatus::running) {
         step(*model, s);
-        for (const auto& l : s.leader_links) ASSERT_EQ(l.current.t_send, 0.0) << "a delayed message arrived early";
+        for (const Reception& l : s.messages.leader.links) {
+            ASSERT_EQ(s.messages.leader.outbox.at(0, l.current).t_send, 0.0) << "a delayed message arrived early";
+        }
     }
     EXPECT_EQ(s.status, RunStatus::finished) << s.divergence.describe(*model);
     expect_finite_state(s, "30 s delay");

@@ -1,0 +1,126 @@
+// Stages of motion: the leader observer and integrators, the on-board feedback linearisation,
+// the plant, and the divergence check.
+#include <cmath>
+
+#include "sim/parallel.hpp"
+#include "sim/stages.hpp"
+
+namespace shoal {
+
+namespace {
+// Sane bounds past which a run is declared diverged rather than left to overflow.
+constexpr double kMaxPitch = 85.0 * M_PI / 180.0;   // J(eta) is singular at +-90 degrees
+constexpr double kMaxPosition = 1e6;                // m
+constexpr double kMaxBodyRate = 1e4;                // m/s, rad/s
+constexpr double kMaxCommand = 1e8;                 // m/s^2
+}  // namespace
+
+void stage_leader_observer(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    StepWork& w = s.work;
+    const int n = m.n;
+    const double h = m.h;
+    const long links = long(m.observer_links.receiver.size());
+    for_blocks(m.threads, links, kLinkBlock, [&](long b, long len) {
+        calc_observer_powers(m.fxtso, m.observer_links, w.recv_p, w.recv_v, s.p_hat, s.v_hat, w.powers_p, w.powers_v,
+                             b, len);
+    });
+    const Vec5 U0 = c.leader.U;
+    const bool fxetc = m.sw.fxetc;
+    for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
+        leader_observer_update(m.observer_links, h, U0, w.powers_p, w.powers_v, s.p_hat, s.v_hat, b, len);
+        if (!fxetc) s.F.middleCols(b, len) += h * w.terms.F_dot.middleCols(b, len);
+        s.E.middleCols(b, len) += h * s.U_applied.middleCols(b, len);
+    });
+    const Eigen::Map<const Eigen::ArrayXd> U_flat(s.U_applied.data(), 5 * n);
+    if (m.sw.observer == DisturbanceObserver::linear_do) {
+        linear_do_step(m.sw.linear_do_bandwidth, h, s.d_hat, U_flat, s.linear_do);
+    } else if (m.sw.observer == DisturbanceObserver::eso) {
+        const Eigen::Map<const Eigen::ArrayXd> v_flat(w.v_meas.data(), 5 * n);
+        eso_step(m.sw.eso_bandwidth, h, v_flat, U_flat, s.eso);
+    }
+}
+
+void stage_feedback_linearisation(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    StepWork& w = s.work;
+    for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
+        for (long i = b; i < b + len; ++i) {
+            w.tau.col(i) = feedback_linearise(m.nominal, w.attitude[i], s.nu.col(i), s.U_applied.col(i), m.thrust_limit);
+        }
+    });
+}
+
+void stage_plant(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    StepWork& w = s.work;
+    const double t = c.t, h = m.h;
+    // The end of this step is the start of the next: evaluate the expressions once per time.
+    if (s.disturbance_at != t) s.disturbance_start = m.disturbance(t);
+    const Vec5 dist[3] = {s.disturbance_start, m.disturbance(t + 0.5 * h), m.disturbance(t + h)};
+    s.disturbance_start = dist[2];
+    s.disturbance_at = (s.step + 1) * h;
+    const double noise_std = m.sw.disturbance_noise_std;
+    if (noise_std > 0) {
+        std::normal_distribution<double> dist_noise(0.0, noise_std);
+        for (int i = 0; i < m.n; ++i) {
+            for (int k = 0; k < 5; ++k) w.noise(k, i) = dist_noise(s.rng);
+        }
+    }
+    const DisturbanceFrame frame = m.sw.disturbance_frame;
+    for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
+        for (long i = b; i < b + len; ++i) {
+            Vec5 eta = s.eta.col(i), nu = s.nu.col(i);
+            const Vec5 tau = w.tau.col(i), noise = w.noise.col(i);
+            const PlantParameters& p = m.truth[i];
+            Vec5 tau_dist[3];
+            for (int q = 0; q < 3; ++q) {
+                const Vec5 d = dist[q] + noise;
+                switch (frame) {
+                    case DisturbanceFrame::body_acceleration:
+                        tau_dist[q] = p.mass.cwiseProduct(d);
+                        break;
+                    case DisturbanceFrame::body_force:
+                        tau_dist[q] = d;
+                        break;
+                    case DisturbanceFrame::earth_acceleration:
+                        tau_dist[q] = p.mass.cwiseProduct(earth_to_body(w.attitude[i], d));
+                        break;
+                }
+            }
+            rk4_step(p, h, tau, tau_dist, eta, nu, &w.attitude[i]);
+            s.eta.col(i) = eta;
+            s.nu.col(i) = nu;
+        }
+    });
+}
+
+bool stage_check_divergence(const Model& m, WorldState& s) {
+    for (int i = 0; i < m.n; ++i) {
+        auto fail = [&](const char* what, double value) {
+            s.status = RunStatus::diverged;
+            s.divergence = {s.t, i, what, value};
+            return true;
+        };
+        for (int k = 0; k < 5; ++k) {
+            if (!std::isfinite(s.eta(k, i))) return fail("eta", s.eta(k, i));
+            if (!std::isfinite(s.nu(k, i)) || std::abs(s.nu(k, i)) > kMaxBodyRate) return fail("nu", s.nu(k, i));
+            if (!std::isfinite(s.U_applied(k, i)) || std::abs(s.U_applied(k, i)) > kMaxCommand)
+                return fail("U", s.U_applied(k, i));
+            if (!std::isfinite(s.p_hat(k, i)) || std::abs(s.p_hat(k, i)) > kMaxPosition)
+                return fail("p_hat", s.p_hat(k, i));
+            if (!std::isfinite(s.v_hat(k, i))) return fail("v_hat", s.v_hat(k, i));
+            if (!std::isfinite(s.d_hat(5 * i + k))) return fail("d_hat", s.d_hat(5 * i + k));
+            if (!std::isfinite(s.F(k, i))) return fail("F", s.F(k, i));
+        }
+        if (std::abs(s.eta(3, i)) > kMaxPitch) return fail("theta", s.eta(3, i));
+        if (s.eta.col(i).head<3>().cwiseAbs().maxCoeff() > kMaxPosition)
+            return fail("position", s.eta.col(i).head<3>().norm());
+    }
+    return false;
+}
+
+}  // namespace shoal
