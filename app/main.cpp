@@ -40,10 +40,12 @@ void print_progress(double fraction) {
     std::fflush(stderr);
 }
 
-int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir, bool bench) {
+int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir, bool bench,
+            int threads) {
     const shoal::Mission mission = shoal::load_mission_file(path);
     shoal::RunOptions options;
     options.t_end = t_end;
+    options.threads = threads;
     std::ofstream csv;
     if (!out_dir.empty() && !bench) {
         std::filesystem::create_directories(out_dir);
@@ -140,6 +142,9 @@ int main(int argc, char** argv) {
     run->add_option("--t-end", t_end, "stop at this simulated time, s")->check(CLI::PositiveNumber);
     run->add_option("--out", out_dir, "write metrics.json and timeseries.csv into this folder");
     run->add_flag("--bench", bench, "time the run only (no files, no report)");
+    int threads = 1;
+    const std::string threads_help = "worker threads for the simulation's parallel stages (results do not depend on it)";
+    run->add_option("--threads", threads, threads_help)->check(CLI::Range(1, shoal::kMaxThreads))->capture_default_str();
 
     auto* bounds = app.add_subcommand("bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
     bounds->add_option("mission", mission, "mission file (JSON)")->required();
@@ -161,6 +166,9 @@ int main(int argc, char** argv) {
     shoal::ServeOptions serve_options;
     auto* serve = app.add_subcommand("serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
     serve->add_option("mission", serve_options.mission, "mission file (JSON)")->required();
+    serve->add_option("--threads", serve_options.threads, threads_help)
+        ->check(CLI::Range(1, shoal::kMaxThreads))
+        ->capture_default_str();
     serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")->check(CLI::Range(0, 65535));
     serve->add_option("--listen", serve_options.listen, "address to listen on; other than loopback needs a token");
     serve->add_option("--token", serve_options.token, "bearer token every change must carry")->envname("SHOAL_TOKEN");
@@ -188,7 +196,7 @@ int main(int argc, char** argv) {
 
     CLI11_PARSE(app, argc, argv);
     try {
-        if (*run) return cmd_run(mission, t_end, out_dir, bench);
+        if (*run) return cmd_run(mission, t_end, out_dir, bench, threads);
         if (*bounds) return cmd_bounds(mission);
         if (*validate) return cmd_validate(mission);
         if (*compare) return cmd_compare(missions_dir, compare_out, jobs, t_end, !no_figures);

@@ -52,6 +52,7 @@ int cmd_serve(const ServeOptions& options) {
     runner_options.history_length = options.history;
     runner_options.rtf = options.rtf;
     runner_options.start_paused = options.paused;
+    runner_options.threads = options.threads;
     Runner runner(mission, runner_options);
 
     const bool window = options.console == ConsoleMode::window ||

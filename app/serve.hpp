@@ -14,6 +14,7 @@ struct ServeOptions {
     std::string mission;  // mission file
     std::string listen = "127.0.0.1";
     int port = 8080;    // 0: any free port (printed)
+    int threads = 1;    // the simulation's parallel stages
     std::string token;  // --token or SHOAL_TOKEN
     double rtf = 1.0;   // 0: as fast as possible
     bool paused = false;

@@ -96,6 +96,9 @@ struct Model {
 // `mission.topology`.
 SparseGraph make_graph(const Mission& mission);
 
+// Worker threads a model may use: 1 .. kMaxThreads (results are the same for every count).
+inline constexpr int kMaxThreads = 256;
+
 // Builds the model; the mission must already be valid (validate_mission). Throws
 // std::invalid_argument for expressions that do not compile. `threads` >= 1.
 std::unique_ptr<Model> make_model(const Mission& mission, int threads = 1);

@@ -7,7 +7,7 @@ namespace shoal {
 RunResult run_mission(const Mission& mission, const RunOptions& options) {
     Mission mi = mission;
     if (options.t_end) mi.time.end = *options.t_end;
-    const auto model = make_model(mi);
+    const auto model = make_model(mi, options.threads);
     WorldState state = make_world(*model);
     MetricsAccumulator metrics(*model);
     if (options.timeseries) write_timeseries_header(*options.timeseries, *model);

@@ -15,6 +15,7 @@ struct RunOptions {
     std::optional<double> t_end;                  // overrides mission.time.end
     std::ostream* timeseries = nullptr;           // CSV, one row per sample
     std::function<void(double fraction)> progress;   // called about every 1 % of the run
+    int threads = 1;                              // parallel stages (same bits for any count)
 };
 
 struct RunResult {

@@ -225,7 +225,7 @@ Mission Runner::apply_merge_patch(const Mission& base, const nlohmann::json& pat
 }
 
 void Runner::load(const Mission& m, bool keep_world) {
-    auto model = make_model(m);
+    auto model = make_model(m, options_.threads);
     if (!keep_world) {
         world_ = make_world(*model);
         metrics_ = std::make_unique<MetricsAccumulator>(*model);

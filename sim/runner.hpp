@@ -91,6 +91,7 @@ struct RunnerOptions {
     long publish_every = 10;                // steps between snapshots when running fast
     double rtf = 1.0;                       // valid_real_time_factor, else the Runner throws
     bool start_paused = true;
+    int threads = 1;                        // the world's parallel stages (same bits for any count)
 };
 
 // The result of a command: ok, or the reason (with the JSON path for mission edits).

@@ -15,6 +15,8 @@
 #include "sim/mission_json.hpp"
 #include "sim/run.hpp"
 #include "sim/world.hpp"
+#include "bench/fleet.hpp"
+#include "control/event_trigger.hpp"
 
 namespace shoal {
 namespace {
@@ -166,9 +168,7 @@ const PaperRun& paper_run() {
             acc.add(rec);
             if (rec.t < 60.0) continue;
             for (int i = 0; i < model->n; ++i) {
-                const Vec5 o = Eigen::Map<const Vec5>(mi.vehicles.followers[i].offset.data());
-                const Vec5 e = rec.eta.col(i) - o - rec.leader.p;
-                const double err = e.head<3>().cwiseAbs().maxCoeff();
+                const double err = formation_error(*model, rec.eta, i, rec.leader.p).head<3>().cwiseAbs().maxCoeff();
                 max60 = std::max(max60, err);
                 if (rec.t > 400.0) max400 = std::max(max400, err);
             }
@@ -223,12 +223,62 @@ TEST(PaperMission, EventTriggerSavesWellAboveTheArticle) {
     }
 }
 
-TEST(PaperMission, NoZenoOnSamples) {
-    const PaperRun& r = paper_run();
-    for (const auto& f : r.metrics.followers) {
-        ASSERT_GE(f.events, 2) << f.name;
-        EXPECT_GE(f.min_interval, 0.5 - 1e-9) << f.name;   // Theorem 5: at least one period T
-        EXPECT_GE(f.mean_interval, f.min_interval) << f.name;
+// The trigger of eqs. 31-34 under integrate-and-dump (SCENARIO.md section 9), recomputed here from
+// what the world applies: under `broadcast` the applied U is the candidate of every step, so the
+// interval mean the trigger compares is the mean of the applied U over (t_m - T, t_m]. Every
+// sample's event flag, every held U_event and every interval statistic must follow from it.
+TEST(PaperMission, EventsAreExactlyTheTriggerOnIntervalMeans) {
+    Mission mi = paper();
+    ASSERT_EQ(mi.trigger.holds, Holds::broadcast);
+    ASSERT_TRUE(mi.sampling.average);
+    mi.time.end = 200.0;
+    const auto model = make_model(mi);
+    WorldState s = make_world(*model);
+    const int n = model->n;
+    Mat5X sum = Mat5X::Zero(5, n), held = Mat5X::Zero(5, n);
+    int count = 0;
+    std::vector<double> last(n, -1.0), min_gap(n, std::numeric_limits<double>::infinity());
+    std::vector<long> events(n, 0);
+    long samples = 0, checked_events = 0, checked_quiet = 0;
+    const TriggerGains g{mi.trigger.kappa4, mi.trigger.kappa5};
+    while (s.status == RunStatus::running) {
+        step(*model, s);
+        if (s.step > 1) {   // the t = 0 sample is a point sample and always an event
+            sum += s.U_applied;
+            ++count;
+        }
+        if (!s.sampled) continue;
+        const SampleRecord& r = s.sample;
+        ++samples;
+        EXPECT_NEAR(r.t, (s.step - 1) * model->h, 1e-12);
+        EXPECT_NEAR(std::fmod(r.t + 1e-9, mi.sampling.period), 0.0, 1e-6) << "samples fall on the grid of T";
+        ASSERT_EQ(r.U_event, held) << "U_event before the update is the one held since the last event";
+        for (int i = 0; i < n; ++i) {
+            bool expected = true;
+            if (r.t > 0.0) {
+                const Vec5 mean = sum.col(i) * (1.0 / count);
+                expected = trigger_function(g, mean, held.col(i)) >= 0.0;
+                if (expected) held.col(i) = mean;
+            } else {
+                held.col(i) = s.U_applied.col(i);
+            }
+            ASSERT_EQ(bool(r.event[i]), expected) << "follower " << i << " at t = " << r.t;
+            (expected ? checked_events : checked_quiet) += 1;
+            if (!expected) continue;
+            if (last[i] >= 0.0) min_gap[i] = std::min(min_gap[i], r.t - last[i]);
+            last[i] = r.t;
+            ++events[i];
+        }
+        sum.setZero();
+        count = 0;
+    }
+    ASSERT_EQ(s.status, RunStatus::finished);
+    EXPECT_EQ(s.samples, samples);
+    EXPECT_GT(checked_events, 5 * n) << "the trigger fired";
+    EXPECT_GT(checked_quiet, checked_events) << "and held most of the time";
+    for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(s.events[i], events[i]) << i;
+        EXPECT_EQ(s.min_interval[i], min_gap[i]) << i;
     }
 }
 
@@ -316,10 +366,20 @@ TEST(TimeTriggered, EverySampleIsAnEvent) {
     o.t_end = 100.0;
     const RunResult r = run_mission(m, o);
     ASSERT_EQ(r.metrics.status, RunStatus::finished) << r.metrics.divergence;
-    // Samples at steps 0, 50, ..., 9950 (t = 0 .. 99.5): the run stops at step t_end / h = 10000
-    // without executing it, so t = 100 is not sampled.
-    const long expected_samples = std::lround(100.0 / m.sampling.period);
-    ASSERT_EQ(expected_samples, 200);
+    // The samples the world logged, counted as it steps: every one must be an event.
+    Mission counted = m;
+    counted.time.end = 100.0;
+    const auto model = make_model(counted);
+    WorldState s = make_world(*model);
+    long expected_samples = 0;
+    while (s.status == RunStatus::running) {
+        step(*model, s);
+        if (!s.sampled) continue;
+        ++expected_samples;
+        for (int i = 0; i < model->n; ++i) ASSERT_TRUE(s.sample.event[i]) << "t = " << s.sample.t;
+    }
+    EXPECT_EQ(s.samples, expected_samples);
+    EXPECT_GT(expected_samples, 0);
     for (const auto& f : r.metrics.followers) {
         EXPECT_EQ(f.samples, expected_samples) << f.name;
         EXPECT_EQ(f.events, expected_samples) << f.name;
@@ -409,6 +469,143 @@ TEST(BeforeFirstMessage, LongDelayKeepsStateFinite) {
     }
     EXPECT_EQ(s.status, RunStatus::finished) << s.divergence.describe(*model);
     expect_finite_state(s, "30 s delay");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Threads: the parallel stages run over fixed blocks, so any thread count gives the same bits.
+
+struct Hashes {
+    std::uint64_t state = 0, trajectory = 1469598103934665603ull;
+    long events = 0;
+};
+
+Hashes run_hashed(const Mission& mission, int threads) {
+    const auto model = make_model(mission, threads);
+    WorldState s = make_world(*model);
+    Hashes h;
+    auto fnv = [&](const void* p, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k) h.trajectory = (h.trajectory ^ static_cast<const unsigned char*>(p)[k]) * 1099511628211ull;
+    };
+    while (s.status == RunStatus::running) {
+        step(*model, s);
+        if (!s.sampled) continue;
+        for (const Mat5X* x : {&s.sample.eta, &s.sample.p_hat, &s.sample.d_hat, &s.sample.e1, &s.sample.s})
+            fnv(x->data(), sizeof(double) * std::size_t(x->size()));
+    }
+    EXPECT_EQ(s.status, RunStatus::finished) << s.divergence.describe(*model);
+    for (long e : s.events) h.events += e;
+    h.state = state_hash(s);
+    return h;
+}
+
+TEST(WorldThreads, OneTwoThreeThreadsGiveOneHash) {
+    // 300 followers: five blocks of 64 (the last one short), so two and three threads split
+    // the blocks differently; measurement noise exercises the serial RNG draws.
+    Mission fleet = make_ring_fleet(300, 10);
+    fleet.time.end = 6.0;
+    fleet.channel.measurement_noise_variance = 1e-4;
+    const Hashes one = run_hashed(fleet, 1), two = run_hashed(fleet, 2), three = run_hashed(fleet, 3);
+    EXPECT_GT(one.events, 300) << "events beyond the t = 0 ones";
+    EXPECT_EQ(one.trajectory, two.trajectory);
+    EXPECT_EQ(one.trajectory, three.trajectory);
+    EXPECT_EQ(one.state, two.state);
+    EXPECT_EQ(one.state, three.state);
+    // The paper mission fits one block: threads change nothing there either.
+    Mission mi = paper();
+    mi.time.end = 30.0;
+    EXPECT_EQ(run_hashed(mi, 1).state, run_hashed(mi, 2).state);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Minimum separation (SCENARIO.md section 10) and the fleet report.
+
+TEST(MinimumSeparation, GridAgreesWithEveryPair) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = 40 + 37 * trial;   // from below the grid's threshold to 1500 vehicles
+        const double spread = trial % 3 == 0 ? 5.0 : 200.0;   // dense clusters and wide fleets
+        Mat5X eta = Mat5X::Zero(5, n);
+        for (int i = 0; i < n; ++i) {
+            eta(0, i) = spread * u(rng);
+            eta(1, i) = spread * u(rng);
+            eta(2, i) = trial % 2 ? 0.0 : 10.0 * u(rng);   // planar and 3-D
+        }
+        const Vec5 p0 = (Vec5() << u(rng), u(rng), 0.0, 0.0, 0.0).finished();
+        SeparationGrid grid;
+        const Separation a = closest_pair(eta, p0, 1.5, grid), b = closest_pair_brute_force(eta, p0, 1.5);
+        ASSERT_TRUE(a.found());
+        EXPECT_DOUBLE_EQ(a.distance, b.distance) << "trial " << trial;
+        const Separation again = closest_pair(eta, p0, 1.5, grid);   // the hint from the last call
+        EXPECT_DOUBLE_EQ(again.distance, b.distance) << "trial " << trial;
+        EXPECT_EQ(a.time, 1.5);
+    }
+    // The leader counts: put it next to follower 3.
+    Mat5X eta = Mat5X::Zero(5, 60);
+    for (int i = 0; i < 60; ++i) eta(0, i) = 10.0 * i;
+    const Vec5 p0 = (Vec5() << 30.0, 0.25, 0.0, 0.0, 0.0).finished();
+    SeparationGrid grid;
+    const Separation s = closest_pair(eta, p0, 0.0, grid);
+    EXPECT_EQ(s.a, -1);
+    EXPECT_EQ(s.b, 3);
+    EXPECT_DOUBLE_EQ(s.distance, 0.25);
+    // A non-finite vehicle (a diverged run) is skipped, not reported at distance NaN.
+    eta(0, 10) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_DOUBLE_EQ(closest_pair(eta, p0, 0.0, grid).distance, 0.25);
+}
+
+TEST(MinimumSeparation, RunReportsTheClosestPairOverEverySample) {
+    RunOptions o;
+    o.t_end = 60.0;
+    const Mission mi = paper();
+    const RunResult r = run_mission(mi, o);
+    // Every sample by every pair, here.
+    const auto model = make_model([&] { Mission m = mi; m.time.end = 60.0; return m; }());
+    WorldState s = make_world(*model);
+    Separation best;
+    while (s.status == RunStatus::running) {
+        step(*model, s);
+        if (!s.sampled) continue;
+        const Separation here = closest_pair_brute_force(s.sample.eta, s.sample.leader.p, s.sample.t);
+        if (here.distance < best.distance) best = here;
+    }
+    const Separation& got = r.metrics.min_separation;
+    ASSERT_TRUE(got.found());
+    EXPECT_EQ(got.distance, best.distance);
+    EXPECT_EQ(got.a, best.a);
+    EXPECT_EQ(got.b, best.b);
+    EXPECT_EQ(got.time, best.time);
+    EXPECT_GT(got.distance, 1.0) << "the paper's slots are 25 m apart";
+    const nlohmann::json j = metrics_to_json(r.metrics);
+    EXPECT_EQ(j["min_separation"]["distance"].get<double>(), got.distance);
+    EXPECT_EQ(j["min_separation"]["pair"][1].get<std::string>(), mi.vehicles.followers[got.b].name);
+    EXPECT_EQ(j["min_separation"]["time"].get<double>(), got.time);
+    EXPECT_NE(format_report(r.metrics).find("Minimum separation"), std::string::npos);
+}
+
+TEST(FleetReport, SummariesInsteadOfRowsBeyondTwentyFollowers) {
+    Mission fleet = make_ring_fleet(40, 5);
+    RunOptions o;
+    o.t_end = 3.0;
+    const RunResult r = run_mission(fleet, o);
+    ASSERT_EQ(r.metrics.status, RunStatus::finished) << r.metrics.divergence;
+    const std::string text = format_report(r.metrics);
+    EXPECT_NE(text.find("Fleet of 40 followers"), std::string::npos) << text;
+    for (const char* column : {"events", "saving rate", "RMSE x (m)", "settling formation_position"}) {
+        EXPECT_NE(text.find(column), std::string::npos) << column;
+    }
+    EXPECT_NE(text.find("Worst 5 by formation error"), std::string::npos);
+    EXPECT_NE(text.find("Minimum separation"), std::string::npos);
+    EXPECT_EQ(text.find("AUV17 "), text.rfind("AUV17 ")) << "at most one line names a follower";
+    EXPECT_EQ(text.find("per follower:"), std::string::npos);
+    // metrics.json keeps every follower.
+    EXPECT_EQ(metrics_to_json(r.metrics)["followers"].size(), 40u);
+    // The article's five keep their rows.
+    RunOptions quick;
+    quick.t_end = 2.0;
+    const std::string five = format_report(run_mission(paper(), quick).metrics);
+    EXPECT_EQ(five.find("Fleet of"), std::string::npos);
+    EXPECT_NE(five.find("AUV5 "), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+// Test fleets built in C++ for the benchmarks and the engine's tests (SCENARIO.md section 10):
+// the practical mission (missions/paper.json) with n followers on a square grid of slots 10 m
+// apart, a ring both ways in slot order, the leader heard by every `leader_every`-th follower,
+// each starting within a metre of its slot.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "sim/leader.hpp"
+#include "sim/mission_json.hpp"
+
+namespace shoal {
+
+inline Mission make_ring_fleet(int n, int leader_every = 10, double spacing = 10.0) {
+    Mission m = load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json");
+    m.name = "ring-fleet-" + std::to_string(n);
+    const int side = static_cast<int>(std::ceil(std::sqrt(double(n))));
+    const LeaderState l0 = leader_state(m.leader, 0.0);
+    m.vehicles.followers.assign(std::size_t(n), FollowerSpec{});
+    for (int i = 0; i < n; ++i) {
+        FollowerSpec& f = m.vehicles.followers[std::size_t(i)];
+        f.name = "AUV" + std::to_string(i + 1);
+        const double x = spacing * (i % side - 0.5 * (side - 1)), y = spacing * (i / side + 1);
+        f.offset = {x, y, 0, 0, 0};
+        // A deterministic scatter within a metre of the slot.
+        const double a = 2.399963 * i;   // the golden angle
+        f.eta = {l0.p(0) + x + 0.7 * std::cos(a), l0.p(1) + y + 0.7 * std::sin(a), 1.0, 0.0, l0.p(4)};
+        f.nu = {0.5, 0, 0, 0, 0};
+    }
+    m.topology.adjacency.assign(std::size_t(n), std::vector<double>(std::size_t(n), 0.0));
+    m.topology.leader.assign(std::size_t(n), 0.0);
+    for (int i = 0; i < n; ++i) {
+        if (n > 1) {
+            m.topology.adjacency[std::size_t(i)][std::size_t((i + 1) % n)] = 1.0;
+            m.topology.adjacency[std::size_t((i + 1) % n)][std::size_t(i)] = 1.0;
+        }
+        if (i % leader_every == 0) m.topology.leader[std::size_t(i)] = 1.0;
+    }
+    return m;
+}
+
+}  // namespace shoal
