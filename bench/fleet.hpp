@@ -24,8 +24,9 @@ inline Mission make_ring_fleet(int n, int leader_every = 10, double spacing = 10
         const double x = spacing * (i % side - 0.5 * (side - 1)), y = spacing * (i / side + 1);
         f.offset = {x, y, 0, 0, 0};
         // A deterministic scatter within a metre of the slot.
-        const double a = 2.399963 * i;   // the golden angle
-        f.eta = {l0.p(0) + x + 0.7 * std::cos(a), l0.p(1) + y + 0.7 * std::sin(a), 1.0, 0.0, l0.p(4)};
+        const double a = 2.399963 * i;  // the golden angle
+        f.eta = {l0.p(0) + x + 0.7 * std::cos(a), l0.p(1) + y + 0.7 * std::sin(a), 1.0, 0.0,
+                 l0.p(4)};
         f.nu = {0.5, 0, 0, 0, 0};
     }
     m.topology.adjacency.assign(std::size_t(n), std::vector<double>(std::size_t(n), 0.0));

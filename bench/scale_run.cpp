@@ -14,7 +14,7 @@
 #include "sim/world.hpp"
 
 namespace {
-double peak_mib() {   // VmHWM: the resident set's high-water mark
+double peak_mib() {  // VmHWM: the resident set's high-water mark
     std::ifstream status("/proc/self/status");
     std::string key;
     while (status >> key) {
@@ -53,13 +53,14 @@ int main(int argc, char** argv) {
         shoal::step(*model, state);
         if (state.sampled) metrics.add(state.sample);
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (state.status != shoal::RunStatus::finished) {
         std::fprintf(stderr, "%s\n", state.divergence.describe(*model).c_str());
         return 2;
     }
     const double follower_steps = double(model->n) * double(state.step);
-    std::printf("%d %d %.1f %.4f %.2f %.4f %.1f\n", model->n, threads, state.t, wall, state.t / wall,
-                1e6 * wall / follower_steps, peak_mib());
+    std::printf("%d %d %.1f %.4f %.2f %.4f %.1f\n", model->n, threads, state.t, wall,
+                state.t / wall, 1e6 * wall / follower_steps, peak_mib());
     return 0;
 }

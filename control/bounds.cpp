@@ -43,9 +43,10 @@ Bounds calc_bounds_from(const BoundInputs& in, Bounds b) {
     b.varpi[4] = std::pow(2.0, (a + 1.0) / 2.0) * b.lambda_min * in.kappa1;
     b.varpi[5] = std::pow(2.0, (be + 1.0) / 2.0) * b.lambda_min * in.kappa2;
     b.T_d = fxtdo_settling_bound(in.fxtdo);
-    b.T_e = 2.0 / (b.varpi[0] * (1.0 - a)) + 2.0 / (b.varpi[1] * (be - 1.0)) + 2.0 / (b.varpi[2] * (1.0 - a)) +
-            2.0 / (b.varpi[3] * (be - 1.0));
-    b.T_s = b.T_d + b.T_e + 2.0 / (b.varpi[4] * in.omega * (1.0 - a)) + 2.0 / (b.varpi[5] * in.omega * (be - 1.0));
+    b.T_e = 2.0 / (b.varpi[0] * (1.0 - a)) + 2.0 / (b.varpi[1] * (be - 1.0)) +
+            2.0 / (b.varpi[2] * (1.0 - a)) + 2.0 / (b.varpi[3] * (be - 1.0));
+    b.T_s = b.T_d + b.T_e + 2.0 / (b.varpi[4] * in.omega * (1.0 - a)) +
+            2.0 / (b.varpi[5] * in.omega * (be - 1.0));
     return b;
 }
 }  // namespace

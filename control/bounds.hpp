@@ -8,18 +8,18 @@
 namespace shoal {
 
 struct BoundInputs {
-    FxtdoGains fxtdo;                          // k1, k2, alpha, beta
-    double k4 = 1, k5 = 1, k6 = 1, k7 = 1;     // FxTSO
-    double kappa1 = 0.1, kappa2 = 0.1;         // controller
-    double omega = 0.5;                        // Omega of Theorem 3
+    FxtdoGains fxtdo;                       // k1, k2, alpha, beta
+    double k4 = 1, k5 = 1, k6 = 1, k7 = 1;  // FxTSO
+    double kappa1 = 0.1, kappa2 = 0.1;      // controller
+    double omega = 0.5;                     // Omega of Theorem 3
 };
 
 struct Bounds {
     int n = 0;
-    double lambda2 = 0;          // of sym(L)
-    double lambda_min = 0;       // of sym(L + R)
+    double lambda2 = 0;     // of sym(L)
+    double lambda_min = 0;  // of sym(L + R)
     double leader_weight_min = 0;
-    double varpi[6] = {};        // varpi_1 .. varpi_6
+    double varpi[6] = {};  // varpi_1 .. varpi_6
     double T_d = 0, T_e = 0, T_s = 0;
 };
 

@@ -23,8 +23,9 @@ void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen:
     fxtdo_step(gains, h, f_next, state, 0, f_next.size());
 }
 
-void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next_all,
-                FxtdoState& state, Eigen::Index begin, Eigen::Index count) {
+void fxtdo_step(const FxtdoGains& gains, double h,
+                const Eigen::Ref<const Eigen::ArrayXd>& f_next_all, FxtdoState& state,
+                Eigen::Index begin, Eigen::Index count) {
     Scratch& w = scratch_buffers<Scratch>();
     if (w.f_err.size() < count) {
         w.f_err.resize(count);
@@ -36,7 +37,7 @@ void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen:
     auto d_hat = state.d_hat.segment(begin, count);
     const auto f_next = f_next_all.segment(begin, count);
     f_err = f_hat - f_prev;
-    sig_pair(f_err, gains.alpha, gains.beta, a, sigma);   // sig^alpha, sig^beta for now
+    sig_pair(f_err, gains.alpha, gains.beta, a, sigma);  // sig^alpha, sig^beta for now
     a = -gains.k1 * a - gains.k2 * sigma;
     sigma = ((f_hat + h * a - f_next) / (h * gains.k3)).cwiseMax(-1.0).cwiseMin(1.0);
     d_hat = a - gains.k3 * sigma;

@@ -1,14 +1,15 @@
 #include "control/graph.hpp"
 
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include <Eigen/SparseCholesky>
-
 namespace shoal {
 
-Eigen::VectorXd in_degree(const Graph& g) { return g.adjacency.rowwise().sum(); }
+Eigen::VectorXd in_degree(const Graph& g) {
+    return g.adjacency.rowwise().sum();
+}
 
 SparseGraph make_sparse_graph(int n, const std::vector<GraphEdge>& edges) {
     SparseGraph g;
@@ -50,7 +51,8 @@ Eigen::SparseMatrix<double> leader_laplacian(const SparseGraph& g) {
     t.reserve(g.links() + static_cast<std::size_t>(g.n));
     for (int i = 0; i < g.n; ++i) {
         t.emplace_back(i, i, c(i) + g.leader(i));
-        for (int k = g.first[i]; k < g.first[i + 1]; ++k) t.emplace_back(i, g.from[k], -g.weight[k]);
+        for (int k = g.first[i]; k < g.first[i + 1]; ++k)
+            t.emplace_back(i, g.from[k], -g.weight[k]);
     }
     Eigen::SparseMatrix<double> LR(g.n, g.n);
     LR.setFromTriplets(t.begin(), t.end());
@@ -109,7 +111,9 @@ double lambda2_sym(const Graph& g) {
     return ev.size() >= 2 ? ev(1) : 0.0;
 }
 
-double lambda_min_sym(const Graph& g) { return sym_eigenvalues(leader_laplacian(g))(0); }
+double lambda_min_sym(const Graph& g) {
+    return sym_eigenvalues(leader_laplacian(g))(0);
+}
 
 namespace {
 Eigen::SparseMatrix<double> sym_part(const Eigen::SparseMatrix<double>& M) {
@@ -131,14 +135,15 @@ std::vector<double> smallest_eigenvalues(const Eigen::SparseMatrix<double>& S, i
     const int steps = static_cast<int>(std::min<Eigen::Index>(n, 80));
     Eigen::MatrixXd Q(n, steps + 1);
     Eigen::VectorXd alpha(steps), beta(steps);
-    Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);   // deterministic, generic start
+    Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);  // deterministic, generic start
     q += Eigen::VectorXd::LinSpaced(n, 0.0, 37.0).array().sin().matrix();
     Q.col(0) = q.normalized();
     int m = 0;
     for (; m < steps; ++m) {
         Eigen::VectorXd w = ldlt.solve(Q.col(m));
         alpha(m) = Q.col(m).dot(w);
-        for (int pass = 0; pass < 2; ++pass) w -= Q.leftCols(m + 1) * (Q.leftCols(m + 1).transpose() * w);
+        for (int pass = 0; pass < 2; ++pass)
+            w -= Q.leftCols(m + 1) * (Q.leftCols(m + 1).transpose() * w);
         beta(m) = w.norm();
         if (beta(m) < 1e-12 * std::abs(alpha(m))) {
             ++m;
@@ -151,7 +156,8 @@ std::vector<double> smallest_eigenvalues(const Eigen::SparseMatrix<double>& S, i
         Tm(k, k) = alpha(k);
         if (k + 1 < m) Tm(k, k + 1) = Tm(k + 1, k) = beta(k);
     }
-    const Eigen::VectorXd theta = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Tm, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd theta =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Tm, Eigen::EigenvaluesOnly).eigenvalues();
     std::vector<double> lambda;
     for (Eigen::Index k = 0; k < theta.size(); ++k) lambda.push_back(1.0 / theta(k) - delta);
     std::sort(lambda.begin(), lambda.end());
@@ -167,7 +173,9 @@ double lambda2_sym(const SparseGraph& g) {
     return ev.size() >= 2 ? ev[1] : 0.0;
 }
 
-double lambda_min_sym(const SparseGraph& g) { return smallest_eigenvalues(sym_part(leader_laplacian(g)), 1)[0]; }
+double lambda_min_sym(const SparseGraph& g) {
+    return smallest_eigenvalues(sym_part(leader_laplacian(g)), 1)[0];
+}
 
 double min_leader_weight(const SparseGraph& g) {
     double best = std::numeric_limits<double>::infinity();

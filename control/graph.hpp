@@ -2,23 +2,22 @@
 // follower j, a_i0 = weight with which i hears the leader; L = C - A, R = diag(a_i0).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <vector>
 
 namespace shoal {
 
 struct Graph {
-    Eigen::MatrixXd adjacency;   // n x n, zero diagonal
-    Eigen::VectorXd leader;      // n
+    Eigen::MatrixXd adjacency;  // n x n, zero diagonal
+    Eigen::VectorXd leader;     // n
 };
 
 // The same graph stored by receiver (CSR): follower i hears from[k] with weight[k] for k in
 // [first[i], first[i + 1]), ascending in from; memory and cost linear in followers + links.
 struct SparseGraph {
     int n = 0;
-    std::vector<int> first{0};   // n + 1
+    std::vector<int> first{0};  // n + 1
     std::vector<int> from;
     std::vector<double> weight;  // a_ij > 0
     Eigen::VectorXd leader;      // a_i0, n
@@ -33,12 +32,12 @@ struct GraphEdge {
 };
 SparseGraph make_sparse_graph(int n, const std::vector<GraphEdge>& sorted_edges);
 Graph to_dense(const SparseGraph& g);
-Eigen::VectorXd in_degree(const SparseGraph& g);                          // c_i
-Eigen::SparseMatrix<double> leader_laplacian(const SparseGraph& g);      // L + R
+Eigen::VectorXd in_degree(const SparseGraph& g);                     // c_i
+Eigen::SparseMatrix<double> leader_laplacian(const SparseGraph& g);  // L + R
 
-Eigen::MatrixXd laplacian(const Graph& g);        // L = C - A
-Eigen::MatrixXd leader_laplacian(const Graph& g); // L + R
-Eigen::VectorXd in_degree(const Graph& g);        // c_i
+Eigen::MatrixXd laplacian(const Graph& g);         // L = C - A
+Eigen::MatrixXd leader_laplacian(const Graph& g);  // L + R
+Eigen::VectorXd in_degree(const Graph& g);         // c_i
 
 // Followers (0-based) that no chain of links connects to the leader; empty iff L + R is
 // non-singular for these non-negative weights.

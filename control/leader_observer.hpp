@@ -27,19 +27,22 @@ struct ObserverLinks {
 // received_p/v: column l is what link l's receiver currently holds for that link's source.
 // p_hat' = v_hat - sum_l gain_p [sig^a + sig^b](p_hat_i - received_p_l)
 // v_hat' = U0    - sum_l gain_v [sig^a + sig^b](v_hat_i - received_v_l)
-void leader_observer_step(const LeaderObserverGains& gains, const ObserverLinks& links, double h, const Vec5& U0,
-                          const Mat5X& received_p, const Mat5X& received_v, Mat5X& p_hat, Mat5X& v_hat);
+void leader_observer_step(const LeaderObserverGains& gains, const ObserverLinks& links, double h,
+                          const Vec5& U0, const Mat5X& received_p, const Mat5X& received_v,
+                          Mat5X& p_hat, Mat5X& v_hat);
 
 // The same step in two block stages, so that both can run over blocks on several threads and
 // give the bits of the whole step above whatever the blocks:
-// 1. for links [begin, begin + count): powers.col(l) = [sig^a + sig^b](own_i - received_l), for p and v;
-void calc_observer_powers(const LeaderObserverGains& gains, const ObserverLinks& links, const Mat5X& received_p,
-                          const Mat5X& received_v, const Mat5X& p_hat, const Mat5X& v_hat, Mat5X& powers_p,
-                          Mat5X& powers_v, Eigen::Index begin, Eigen::Index count);
+// 1. for links [begin, begin + count): powers.col(l) = [sig^a + sig^b](own_i - received_l), for p
+// and v;
+void calc_observer_powers(const LeaderObserverGains& gains, const ObserverLinks& links,
+                          const Mat5X& received_p, const Mat5X& received_v, const Mat5X& p_hat,
+                          const Mat5X& v_hat, Mat5X& powers_p, Mat5X& powers_v, Eigen::Index begin,
+                          Eigen::Index count);
 // 2. for followers [begin, begin + count): sums each follower's corrections in link order and
 //    advances its p_hat, v_hat.
-void leader_observer_update(const ObserverLinks& links, double h, const Vec5& U0, const Mat5X& powers_p,
-                            const Mat5X& powers_v, Mat5X& p_hat, Mat5X& v_hat, Eigen::Index begin,
-                            Eigen::Index count);
+void leader_observer_update(const ObserverLinks& links, double h, const Vec5& U0,
+                            const Mat5X& powers_p, const Mat5X& powers_v, Mat5X& p_hat,
+                            Mat5X& v_hat, Eigen::Index begin, Eigen::Index count);
 
 }  // namespace shoal

@@ -11,8 +11,10 @@ namespace shoal {
 struct LinearDoState {
     Eigen::ArrayXd z;
 };
-LinearDoState make_linear_do_state(double l, const Eigen::Ref<const Eigen::ArrayXd>& v0);   // d^_0 = 0
-Eigen::ArrayXd linear_do_estimate(double l, const LinearDoState& s, const Eigen::Ref<const Eigen::ArrayXd>& v);
+LinearDoState make_linear_do_state(double l,
+                                   const Eigen::Ref<const Eigen::ArrayXd>& v0);  // d^_0 = 0
+Eigen::ArrayXd linear_do_estimate(double l, const LinearDoState& s,
+                                  const Eigen::Ref<const Eigen::ArrayXd>& v);
 void linear_do_step(double l, double h, const Eigen::Ref<const Eigen::ArrayXd>& d_hat,
                     const Eigen::Ref<const Eigen::ArrayXd>& U, LinearDoState& s);
 
@@ -20,8 +22,8 @@ void linear_do_step(double l, double h, const Eigen::Ref<const Eigen::ArrayXd>& 
 struct EsoState {
     Eigen::ArrayXd z1, z2;
 };
-EsoState make_eso_state(const Eigen::Ref<const Eigen::ArrayXd>& v0);   // z1 = v0, z2 = d^ = 0
-void eso_step(double w, double h, const Eigen::Ref<const Eigen::ArrayXd>& v, const Eigen::Ref<const Eigen::ArrayXd>& U,
-              EsoState& s);
+EsoState make_eso_state(const Eigen::Ref<const Eigen::ArrayXd>& v0);  // z1 = v0, z2 = d^ = 0
+void eso_step(double w, double h, const Eigen::Ref<const Eigen::ArrayXd>& v,
+              const Eigen::Ref<const Eigen::ArrayXd>& U, EsoState& s);
 
 }  // namespace shoal

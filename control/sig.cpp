@@ -8,11 +8,14 @@ namespace shoal {
 
 namespace {
 
-double sign_of(double x) { return (x > 0.0) - (x < 0.0); }
+double sign_of(double x) {
+    return (x > 0.0) - (x < 0.0);
+}
 
 // Applies the section 9 shaping to already computed powers.
-void shape_power(const Eigen::Ref<const Eigen::ArrayXd>& x_sign, const Eigen::Ref<const Eigen::ArrayXd>& abs_x, double a, Eigen::Ref<Eigen::ArrayXd> out,
-                 const PowerShape& shape) {
+void shape_power(const Eigen::Ref<const Eigen::ArrayXd>& x_sign,
+                 const Eigen::Ref<const Eigen::ArrayXd>& abs_x, double a,
+                 Eigen::Ref<Eigen::ArrayXd> out, const PowerShape& shape) {
     if (a > 1.0 && std::isfinite(shape.cap)) {
         const double X = shape.cap;
         const double value = std::pow(X, a), slope = a * std::pow(X, a - 1.0);
@@ -71,14 +74,16 @@ void abs_powers(Scratch& w, Eigen::Index n, double a, double b, Eigen::Ref<Eigen
 double sig(double x, double a, const PowerShape& shape) {
     const double abs_x = std::abs(x);
     if (a > 1.0 && abs_x > shape.cap) {
-        return sign_of(x) * (std::pow(shape.cap, a) + a * std::pow(shape.cap, a - 1.0) * (abs_x - shape.cap));
+        return sign_of(x) *
+               (std::pow(shape.cap, a) + a * std::pow(shape.cap, a - 1.0) * (abs_x - shape.cap));
     }
     if (a < 1.0 && abs_x < shape.linear_zone) return std::pow(shape.linear_zone, a - 1.0) * x;
     return sign_of(x) * std::pow(abs_x, a);
 }
 
-void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out_a,
-              Eigen::Ref<Eigen::ArrayXd> out_b, const PowerShape& shape) {
+void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b,
+              Eigen::Ref<Eigen::ArrayXd> out_a, Eigen::Ref<Eigen::ArrayXd> out_b,
+              const PowerShape& shape) {
     Scratch& w = scratch_buffers<Scratch>();
     const Eigen::Index n = x.size();
     w.reserve(n);
@@ -92,7 +97,8 @@ void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eig
     shape_power(sign_x, abs_x, b, out_b, shape);
 }
 
-void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out) {
+void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b,
+             Eigen::Ref<Eigen::ArrayXd> out) {
     Scratch& w = scratch_buffers<Scratch>();
     const Eigen::Index n = x.size();
     w.reserve(n);

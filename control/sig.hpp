@@ -3,9 +3,8 @@
 // linearly beyond |x| > X) and a linear zone (powers a < 1 are linear inside |x| < eps).
 #pragma once
 
-#include <limits>
-
 #include <Eigen/Dense>
+#include <limits>
 
 namespace shoal {
 
@@ -19,10 +18,12 @@ double sig(double x, double a, const PowerShape& shape = {});
 
 // Batched form: out_a = sig^a(x), out_b = sig^b(x), sharing one log|x| per element
 // (exp(a log|x|) with log 0 = -inf gives exactly 0 at x = 0).
-void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out_a,
-              Eigen::Ref<Eigen::ArrayXd> out_b, const PowerShape& shape = {});
+void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b,
+              Eigen::Ref<Eigen::ArrayXd> out_a, Eigen::Ref<Eigen::ArrayXd> out_b,
+              const PowerShape& shape = {});
 
 // out = sig^a(x) + sig^b(x): the pair the FxTSO (eqs. 19-20) always adds.
-void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b, Eigen::Ref<Eigen::ArrayXd> out);
+void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b,
+             Eigen::Ref<Eigen::ArrayXd> out);
 
 }  // namespace shoal

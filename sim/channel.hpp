@@ -12,12 +12,12 @@
 namespace shoal {
 
 class DelayModel {
-public:
-    explicit DelayModel(const DelaySpec& spec);   // throws std::invalid_argument
+  public:
+    explicit DelayModel(const DelaySpec& spec);  // throws std::invalid_argument
     // Delay of a message sent at t_send between two vehicles `range` metres apart.
     double operator()(double t_send, double range) const;
 
-private:
+  private:
     DelaySpec spec_;
     std::optional<TimeExpression> expression_;
 };

@@ -29,13 +29,15 @@ bool lost(const Model& m, const LinkSet& links, int kind, std::size_t l, long se
     const double loss = links.loss[l];
     if (loss <= 0.0) return false;
     std::uint64_t x = mix(m.sw.loss_seed ^ (std::uint64_t(kind) << 56));
-    x = mix(x ^ std::uint64_t(std::uint32_t(links.from[l] + 1)) ^ (std::uint64_t(std::uint32_t(links.to[l])) << 32));
+    x = mix(x ^ std::uint64_t(std::uint32_t(links.from[l] + 1)) ^
+            (std::uint64_t(std::uint32_t(links.to[l])) << 32));
     x = mix(x ^ std::uint64_t(seq));
     return double(x >> 11) * 0x1.0p-53 < loss;
 }
 
 template <int N>
-long arrival(const Model& m, const LinkSet& links, const SendRecords& r, std::size_t l, const Message<N>& msg) {
+long arrival(const Model& m, const LinkSet& links, const SendRecords& r, std::size_t l,
+             const Message<N>& msg) {
     const long slot = r.slot(msg.sample);
     const int c = links.delay[l];
     if (!m.delay_uses_range[c]) return r.arrival[std::size_t(slot * r.classes + c)];
@@ -47,13 +49,14 @@ long arrival(const Model& m, const LinkSet& links, const SendRecords& r, std::si
 
 // The earliest arrival among the link's messages newer than the one in use.
 template <int N>
-long next_due(const Model& m, const LinkSet& links, const SendRecords& r, int kind, const Mailbox<N>& box,
-              std::size_t l) {
+long next_due(const Model& m, const LinkSet& links, const SendRecords& r, int kind,
+              const Mailbox<N>& box, std::size_t l) {
     const Reception& rc = box.links[l];
     const int sender = links.sender[l];
     long due = kNever;
     for (long q = rc.current + 1; q < box.outbox.next[sender]; ++q) {
-        if (!lost(m, links, kind, l, q)) due = std::min(due, arrival(m, links, r, l, box.outbox.at(sender, q)));
+        if (!lost(m, links, kind, l, q))
+            due = std::min(due, arrival(m, links, r, l, box.outbox.at(sender, q)));
     }
     return due;
 }
@@ -103,7 +106,8 @@ void needs(const LinkSet& links, const Mailbox<N>& box, long& capacity, long& ol
         const long next = box.outbox.next[sender];
         const long current = std::max(0L, box.links[l].current);
         capacity = std::max(capacity, next + 1 - current);
-        if (current + 1 < next) oldest_pending = std::min(oldest_pending, box.outbox.at(sender, current + 1).sample);
+        if (current + 1 < next)
+            oldest_pending = std::min(oldest_pending, box.outbox.at(sender, current + 1).sample);
     }
 }
 
@@ -119,7 +123,8 @@ void resize_records(SendRecords& r, long capacity, int n) {
 template <int N>
 void carry(const LinkSet& old_links, const LinkSet& new_links, Mailbox<N>& box) {
     std::map<std::pair<int, int>, std::size_t> index;
-    for (std::size_t l = 0; l < old_links.size(); ++l) index[{old_links.from[l], old_links.to[l]}] = l;
+    for (std::size_t l = 0; l < old_links.size(); ++l)
+        index[{old_links.from[l], old_links.to[l]}] = l;
     std::vector<Reception> links(new_links.size());
     for (std::size_t l = 0; l < new_links.size(); ++l) {
         const auto it = index.find({new_links.from[l], new_links.to[l]});
@@ -151,8 +156,8 @@ void post_initial_messages(Messages& box) {
 }
 
 template <int N>
-void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box, long step,
-             std::size_t begin, std::size_t count) {
+void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box,
+             long step, std::size_t begin, std::size_t count) {
     for (std::size_t l = begin; l < begin + count; ++l) {
         Reception& rc = box.links[l];
         if (step < rc.due) continue;
@@ -169,8 +174,8 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
     }
 }
 
-void prepare_sends(const Model& m, Messages& box, long sample, long step, double t, const Mat5X& eta,
-                   const Vec5& leader_p) {
+void prepare_sends(const Model& m, Messages& box, long sample, long step, double t,
+                   const Mat5X& eta, const Vec5& leader_p) {
     long oldest = sample;
     long leader_cap = 0, state_cap = 0, event_cap = 0;
     needs(m.leader_links, box.leader, leader_cap, oldest);
@@ -190,15 +195,18 @@ void prepare_sends(const Model& m, Messages& box, long sample, long step, double
             const long from = old.slot(q), to = r.slot(q);
             r.step[to] = old.step[from];
             r.t[to] = old.t[from];
-            for (int c = 0; c < r.classes; ++c) r.arrival[to * r.classes + c] = old.arrival[from * old.classes + c];
-            r.positions.middleCols(to * (m.n + 1), m.n + 1) = old.positions.middleCols(from * (m.n + 1), m.n + 1);
+            for (int c = 0; c < r.classes; ++c)
+                r.arrival[to * r.classes + c] = old.arrival[from * old.classes + c];
+            r.positions.middleCols(to * (m.n + 1), m.n + 1) =
+                old.positions.middleCols(from * (m.n + 1), m.n + 1);
         }
     }
     const long slot = r.slot(sample);
     r.step[slot] = step;
     r.t[slot] = t;
     for (int c = 0; c < r.classes; ++c) {
-        r.arrival[slot * r.classes + c] = m.delay_uses_range[c] ? 0 : arrival_step(step, t, m.delays[c](t, 0.0), m.h);
+        r.arrival[slot * r.classes + c] =
+            m.delay_uses_range[c] ? 0 : arrival_step(step, t, m.delays[c](t, 0.0), m.h);
     }
     auto P = r.positions.middleCols(slot * (m.n + 1), m.n + 1);
     P.leftCols(m.n) = eta.topRows<3>();
@@ -206,8 +214,8 @@ void prepare_sends(const Model& m, Messages& box, long sample, long step, double
 }
 
 template <int N>
-void send(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box, int sender,
-          const Message<N>& msg) {
+void send(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box,
+          int sender, const Message<N>& msg) {
     const long seq = box.outbox.next[sender]++;
     box.outbox.at(sender, seq) = msg;
     for (int k = links.out_first[sender]; k < links.out_first[sender + 1]; ++k) {
@@ -230,8 +238,8 @@ void carry_over(const Model& old_model, const Model& new_model, Messages& box) {
         if (r.step[slot] < 0) continue;
         for (int c = 0; c < r.classes; ++c) {
             if (!new_model.delay_uses_range[c]) {
-                r.arrival[slot * r.classes + c] =
-                    arrival_step(r.step[slot], r.t[slot], new_model.delays[c](r.t[slot], 0.0), new_model.h);
+                r.arrival[slot * r.classes + c] = arrival_step(
+                    r.step[slot], r.t[slot], new_model.delays[c](r.t[slot], 0.0), new_model.h);
             }
         }
     }
@@ -243,11 +251,13 @@ void carry_over(const Model& old_model, const Model& new_model, Messages& box) {
         box.event.links[l].due = next_due(new_model, new_model.event_links, r, 3, box.event, l);
 }
 
-template void deliver<10>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<10>&, long, std::size_t,
-                          std::size_t);
-template void deliver<15>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<15>&, long, std::size_t,
-                          std::size_t);
-template void send<10>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<10>&, int, const Message<10>&);
-template void send<15>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<15>&, int, const Message<15>&);
+template void deliver<10>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<10>&, long,
+                          std::size_t, std::size_t);
+template void deliver<15>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<15>&, long,
+                          std::size_t, std::size_t);
+template void send<10>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<10>&, int,
+                       const Message<10>&);
+template void send<15>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<15>&, int,
+                       const Message<15>&);
 
 }  // namespace shoal

@@ -28,9 +28,9 @@ inline constexpr long kNever = std::numeric_limits<long>::max();
 
 template <int N>
 struct Message {
-    double t_send = -1.0;    // when it left; orders messages (newest-sent wins)
-    double t_stamp = -1.0;   // the time its content refers to (differs under interval averaging)
-    long sample = 0;         // the sample it was sent at (its send record)
+    double t_send = -1.0;   // when it left; orders messages (newest-sent wins)
+    double t_stamp = -1.0;  // the time its content refers to (differs under interval averaging)
+    long sample = 0;        // the sample it was sent at (its send record)
     std::array<double, N> payload{};
     Vec5 part(int k) const { return Eigen::Map<const Vec5>(payload.data() + 5 * k); }
     void set_part(int k, const Vec5& v) { Eigen::Map<Vec5>(payload.data() + 5 * k) = v; }
@@ -41,9 +41,11 @@ struct Message {
 template <int N>
 struct Outbox {
     long capacity = 0;
-    std::vector<Message<N>> slots;   // sender-major
-    std::vector<long> next;          // per sender: the sequence number its next message gets
-    Message<N>& at(int sender, long seq) { return slots[std::size_t(sender * capacity + (seq & (capacity - 1)))]; }
+    std::vector<Message<N>> slots;  // sender-major
+    std::vector<long> next;         // per sender: the sequence number its next message gets
+    Message<N>& at(int sender, long seq) {
+        return slots[std::size_t(sender * capacity + (seq & (capacity - 1)))];
+    }
     const Message<N>& at(int sender, long seq) const {
         return slots[std::size_t(sender * capacity + (seq & (capacity - 1)))];
     }
@@ -60,25 +62,25 @@ struct Reception {
 // Per sample that sent messages: when, each range-free delay class's arrival step, and every
 // vehicle's position (followers 0..n-1, the leader last) for the acoustic delay.
 struct SendRecords {
-    long capacity = 0;               // samples kept, a power of two
+    long capacity = 0;  // samples kept, a power of two
     int classes = 0;
-    std::vector<long> step;          // per slot
+    std::vector<long> step;  // per slot
     std::vector<double> t;
-    std::vector<long> arrival;       // slot-major, `classes` per slot
-    Eigen::Matrix3Xd positions;      // 3 x (n + 1) per slot
+    std::vector<long> arrival;   // slot-major, `classes` per slot
+    Eigen::Matrix3Xd positions;  // 3 x (n + 1) per slot
     long slot(long sample) const { return sample & (capacity - 1); }
 };
 
 template <int N>
 struct Mailbox {
     Outbox<N> outbox;
-    std::vector<Reception> links;   // one per link of the kind's LinkSet
+    std::vector<Reception> links;  // one per link of the kind's LinkSet
 };
 
 struct Messages {
-    Mailbox<10> leader;   // message 1: (p_0, v_0)
-    Mailbox<10> state;    // message 2: (p^_j, v^_j)
-    Mailbox<15> event;    // message 3: (delta_j, eps_j, g_j)
+    Mailbox<10> leader;  // message 1: (p_0, v_0)
+    Mailbox<10> state;   // message 2: (p^_j, v^_j)
+    Mailbox<15> event;   // message 3: (delta_j, eps_j, g_j)
     SendRecords records;
 };
 
@@ -92,19 +94,19 @@ void post_initial_messages(Messages& box);
 // Moves every link whose pending message is due by `step` to the newest-sent one that arrived.
 // Links [begin, begin + count) of each kind; safe on disjoint ranges from several threads.
 template <int N>
-void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box, long step,
-             std::size_t begin, std::size_t count);
+void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box,
+             long step, std::size_t begin, std::size_t count);
 
 // Before a sample's sends: grows the outboxes and the send records where the messages still
 // in use would not fit, and writes this sample's record.
-void prepare_sends(const Model& m, Messages& box, long sample, long step, double t, const Mat5X& eta,
-                   const Vec5& leader_p);
+void prepare_sends(const Model& m, Messages& box, long sample, long step, double t,
+                   const Mat5X& eta, const Vec5& leader_p);
 
 // Sends `msg` from `sender` on every link of its kind (each link may lose it); sample is the
 // current one (prepare_sends was called for it).
 template <int N>
-void send(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box, int sender,
-          const Message<N>& msg);
+void send(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box,
+          int sender, const Message<N>& msg);
 
 // After a topology or channel edit: keeps each surviving link's reception, gives new links
 // nothing (they pull nowhere until their first message after the edit arrives), and re-times

@@ -9,8 +9,8 @@
 
 namespace shoal {
 
-const std::array<const char*, kQuantities> kQuantityNames = {"disturbance", "leader_position", "leader_velocity",
-                                                             "formation_position", "formation_angle"};
+const std::array<const char*, kQuantities> kQuantityNames = {
+    "disturbance", "leader_position", "leader_velocity", "formation_position", "formation_angle"};
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -27,9 +27,9 @@ MetricsAccumulator::MetricsAccumulator(const Model& m) : m_(&m), f_(m.n) {
 
 void MetricsAccumulator::add(const SampleRecord& r) {
     const auto& mm = m_->mission.metrics;
-    const std::array<double, kQuantities> tol = {mm.disturbance_tolerance, mm.leader_position_tolerance,
-                                                 mm.leader_velocity_tolerance, mm.formation_position_tolerance,
-                                                 mm.formation_angle_tolerance};
+    const std::array<double, kQuantities> tol = {
+        mm.disturbance_tolerance, mm.leader_position_tolerance, mm.leader_velocity_tolerance,
+        mm.formation_position_tolerance, mm.formation_angle_tolerance};
     const bool in_window = r.t < mm.window_end;
     const bool in_steady = r.t >= m_->mission.time.end - mm.steady_window;
     for (int i = 0; i < m_->n; ++i) {
@@ -42,7 +42,7 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         q[kFormationPosition] = formation.head<3>().cwiseAbs().maxCoeff();
         q[kFormationAngle] = formation.tail<2>().cwiseAbs().maxCoeff();
         for (int k = 0; k < kQuantities; ++k) {
-            if (std::isnan(q[k])) continue;   // d is undefined at t = 0
+            if (std::isnan(q[k])) continue;  // d is undefined at t = 0
             if (in_window && !(q[k] <= tol[k])) p.last_violation[k] = r.t;
             if (in_steady) {
                 p.steady_sum[k] += q[k];
@@ -60,7 +60,8 @@ void MetricsAccumulator::add(const SampleRecord& r) {
 
 std::string vehicle_name(const Mission& m, int vehicle) {
     if (vehicle == -1) return "leader";
-    if (vehicle >= 0 && vehicle < static_cast<int>(m.vehicles.followers.size())) return m.vehicles.followers[vehicle].name;
+    if (vehicle >= 0 && vehicle < static_cast<int>(m.vehicles.followers.size()))
+        return m.vehicles.followers[vehicle].name;
     return "";
 }
 
@@ -84,9 +85,11 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
         fm.min_interval = fm.events >= 2 ? s.min_interval[i] : kNaN;
         fm.mean_interval = fm.events >= 2 ? s.sum_interval[i] / double(fm.events - 1) : kNaN;
         fm.rmse_e1_z = p.count > 0 ? std::sqrt(p.e1_z_sq / p.count) : kNaN;
-        for (int a = 0; a < 3; ++a) fm.rmse_formation[a] = p.count > 0 ? std::sqrt(p.formation_sq[a] / p.count) : kNaN;
+        for (int a = 0; a < 3; ++a)
+            fm.rmse_formation[a] = p.count > 0 ? std::sqrt(p.formation_sq[a] / p.count) : kNaN;
         for (int k = 0; k < kQuantities; ++k) {
-            // Settled at the sample after the last violation, unless that was the window's last sample.
+            // Settled at the sample after the last violation, unless that was the window's last
+            // sample.
             if (s.status == RunStatus::diverged || p.last_violation[k] >= p.last_in_window) {
                 fm.settling[k] = kInf;
             } else if (p.last_violation[k] == -kInf) {
@@ -94,9 +97,13 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
             } else {
                 fm.settling[k] = p.last_violation[k] + m_->T;
             }
-            fm.steady[k] = reached_steady && p.steady_count[k] > 0 ? p.steady_sum[k] / p.steady_count[k] : kNaN;
+            fm.steady[k] = reached_steady && p.steady_count[k] > 0
+                               ? p.steady_sum[k] / p.steady_count[k]
+                               : kNaN;
             r.settling[k] = std::max(r.settling[k], fm.settling[k]);
-            r.steady[k] = std::isnan(fm.steady[k]) || std::isnan(r.steady[k]) ? kNaN : std::max(r.steady[k], fm.steady[k]);
+            r.steady[k] = std::isnan(fm.steady[k]) || std::isnan(r.steady[k])
+                              ? kNaN
+                              : std::max(r.steady[k], fm.steady[k]);
         }
         r.followers.push_back(fm);
     }
@@ -141,11 +148,14 @@ nlohmann::json time_or_never(double t) {
     if (std::isnan(t)) return nullptr;
     return t;
 }
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
 
 nlohmann::json quantities_json(const std::array<double, kQuantities>& q, bool times) {
     nlohmann::json j = nlohmann::json::object();
-    for (int k = 0; k < kQuantities; ++k) j[kQuantityNames[k]] = times ? time_or_never(q[k]) : number_or_null(q[k]);
+    for (int k = 0; k < kQuantities; ++k)
+        j[kQuantityNames[k]] = times ? time_or_never(q[k]) : number_or_null(q[k]);
     return j;
 }
 }  // namespace
@@ -156,9 +166,13 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
     j["status"] = status_name(r.status);
     j["divergence"] = r.divergence.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.divergence);
     j["t_end"] = r.t_end;
-    j["bounds"] = {{"T_d", r.bounds.T_d}, {"T_e", r.bounds.T_e}, {"T_s", r.bounds.T_s},
-                   {"lambda2", r.bounds.lambda2}, {"lambda_min", r.bounds.lambda_min},
-                   {"leader_weight_min", r.bounds.leader_weight_min}, {"n", r.bounds.n}};
+    j["bounds"] = {{"T_d", r.bounds.T_d},
+                   {"T_e", r.bounds.T_e},
+                   {"T_s", r.bounds.T_s},
+                   {"lambda2", r.bounds.lambda2},
+                   {"lambda_min", r.bounds.lambda_min},
+                   {"leader_weight_min", r.bounds.leader_weight_min},
+                   {"n", r.bounds.n}};
     j["settling"] = quantities_json(r.settling, true);
     j["steady"] = quantities_json(r.steady, false);
     j["warnings"] = r.warnings;
@@ -168,22 +182,23 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
                                {"vehicles", {r.min_separation.a, r.min_separation.b}},
                                {"time", r.min_separation.time}};
     } else {
-        j["min_separation"] = nullptr;   // fewer than two vehicles with finite positions
+        j["min_separation"] = nullptr;  // fewer than two vehicles with finite positions
     }
     j["followers"] = nlohmann::json::array();
     for (const auto& f : r.followers) {
-        j["followers"].push_back({{"name", f.name},
-                                  {"events", f.events},
-                                  {"samples", f.samples},
-                                  {"saving_rate", f.saving_rate},
-                                  {"min_interval", number_or_null(f.min_interval)},
-                                  {"mean_interval", number_or_null(f.mean_interval)},
-                                  {"rmse_e1_z", number_or_null(f.rmse_e1_z)},
-                                  {"rmse_formation", {number_or_null(f.rmse_formation[0]),
-                                                      number_or_null(f.rmse_formation[1]),
-                                                      number_or_null(f.rmse_formation[2])}},
-                                  {"settling", quantities_json(f.settling, true)},
-                                  {"steady", quantities_json(f.steady, false)}});
+        j["followers"].push_back(
+            {{"name", f.name},
+             {"events", f.events},
+             {"samples", f.samples},
+             {"saving_rate", f.saving_rate},
+             {"min_interval", number_or_null(f.min_interval)},
+             {"mean_interval", number_or_null(f.mean_interval)},
+             {"rmse_e1_z", number_or_null(f.rmse_e1_z)},
+             {"rmse_formation",
+              {number_or_null(f.rmse_formation[0]), number_or_null(f.rmse_formation[1]),
+               number_or_null(f.rmse_formation[2])}},
+             {"settling", quantities_json(f.settling, true)},
+             {"steady", quantities_json(f.steady, false)}});
     }
     return j;
 }

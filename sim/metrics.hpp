@@ -3,10 +3,9 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "control/bounds.hpp"
 #include "sim/separation.hpp"
@@ -15,29 +14,37 @@
 namespace shoal {
 
 // The five error quantities that have a tolerance, in this order everywhere.
-enum Quantity { kDisturbance, kLeaderPosition, kLeaderVelocity, kFormationPosition, kFormationAngle, kQuantities };
+enum Quantity {
+    kDisturbance,
+    kLeaderPosition,
+    kLeaderVelocity,
+    kFormationPosition,
+    kFormationAngle,
+    kQuantities
+};
 extern const std::array<const char*, kQuantities> kQuantityNames;
 
 struct FollowerMetrics {
     std::string name;
     long events = 0, samples = 0;
-    double saving_rate = 0;            // 1 - events / samples
-    double min_interval = 0, mean_interval = 0;   // between events, s; NaN with fewer than 2 events
-    double rmse_e1_z = 0;              // z component of e1 over the samples
-    std::array<double, 3> rmse_formation{};   // true p_i - p_0 - o_i, x y z
-    std::array<double, kQuantities> settling{};   // s; +inf = never settled in the window
-    std::array<double, kQuantities> steady{};     // mean over the last steady_window s; NaN if not reached
+    double saving_rate = 0;                      // 1 - events / samples
+    double min_interval = 0, mean_interval = 0;  // between events, s; NaN with fewer than 2 events
+    double rmse_e1_z = 0;                        // z component of e1 over the samples
+    std::array<double, 3> rmse_formation{};      // true p_i - p_0 - o_i, x y z
+    std::array<double, kQuantities> settling{};  // s; +inf = never settled in the window
+    std::array<double, kQuantities>
+        steady{};  // mean over the last steady_window s; NaN if not reached
 };
 
 struct RunMetrics {
     std::string mission;
     RunStatus status = RunStatus::running;
-    std::string divergence;            // describe() when diverged
-    double t_end = 0;                  // simulated time reached
-    double sampling_period = 0;        // T
+    std::string divergence;      // describe() when diverged
+    double t_end = 0;            // simulated time reached
+    double sampling_period = 0;  // T
     std::vector<FollowerMetrics> followers;
-    std::array<double, kQuantities> settling{};   // worst follower
-    std::array<double, kQuantities> steady{};     // worst follower
+    std::array<double, kQuantities> settling{};  // worst follower
+    std::array<double, kQuantities> steady{};    // worst follower
     Bounds bounds;
     std::vector<std::string> warnings;
     // The closest two vehicles came (the leader included) over the run's samples, with the pair
@@ -50,14 +57,14 @@ struct RunMetrics {
 inline constexpr std::size_t kFleetReportFollowers = 20;
 
 class MetricsAccumulator {
-public:
+  public:
     explicit MetricsAccumulator(const Model& m);
     // A live edit swaps the model (same followers); the sums so far are kept.
     void rebind(const Model& m) { m_ = &m; }
     void add(const SampleRecord& r);
     RunMetrics finish(const WorldState& s) const;
 
-private:
+  private:
     const Model* m_;
     struct PerFollower {
         std::array<double, kQuantities> last_violation, steady_sum;

@@ -8,7 +8,9 @@ namespace shoal {
 
 namespace {
 
-Vec5 to_vec5(const Vec5Array& a) { return Eigen::Map<const Vec5>(a.data()); }
+Vec5 to_vec5(const Vec5Array& a) {
+    return Eigen::Map<const Vec5>(a.data());
+}
 
 int find_override(const ChannelSpec& c, int to, int from) {
     for (std::size_t k = 0; k < c.links.size(); ++k) {
@@ -23,7 +25,7 @@ struct LinkBuilder {
     const ChannelSpec& channel;
     std::vector<DelayModel>& delays;
     std::vector<char>& uses_range;
-    std::map<int, int> override_class;   // channel.links index -> delay class
+    std::map<int, int> override_class;  // channel.links index -> delay class
 
     void add(LinkSet& set, int from, int to) {
         int delay = 0;
@@ -34,7 +36,8 @@ struct LinkBuilder {
                 auto it = override_class.find(k);
                 if (it == override_class.end()) {
                     delays.emplace_back(*channel.links[k].delay);
-                    uses_range.push_back(channel.links[k].delay->model == DelaySpec::Model::acoustic);
+                    uses_range.push_back(channel.links[k].delay->model ==
+                                         DelaySpec::Model::acoustic);
                     it = override_class.emplace(k, static_cast<int>(delays.size()) - 1).first;
                 }
                 delay = it->second;
@@ -60,7 +63,8 @@ void index_links(LinkSet& set, int n, int senders) {
     for (int s = 0; s < senders; ++s) set.out_first[s + 1] += set.out_first[s];
     set.out_links.assign(set.size(), 0);
     std::vector<int> at(set.out_first.begin(), set.out_first.end() - 1);
-    for (std::size_t l = 0; l < set.size(); ++l) set.out_links[at[set.sender[l]]++] = static_cast<int>(l);
+    for (std::size_t l = 0; l < set.size(); ++l)
+        set.out_links[at[set.sender[l]]++] = static_cast<int>(l);
 }
 
 StepSwitches compile_switches(const Mission& mi) {
@@ -96,7 +100,8 @@ SparseGraph make_graph(const Mission& mi) {
     for (int i = 0; i < n; ++i) {
         if (mi.topology.leader[i] > 0.0) edges.push_back({i, -1, mi.topology.leader[i]});
         for (int j = 0; j < n; ++j) {
-            if (mi.topology.adjacency[i][j] > 0.0) edges.push_back({i, j, mi.topology.adjacency[i][j]});
+            if (mi.topology.adjacency[i][j] > 0.0)
+                edges.push_back({i, j, mi.topology.adjacency[i][j]});
         }
     }
     return make_sparse_graph(n, edges);
@@ -124,7 +129,8 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
     for (int i = 0; i < n; ++i) m->offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
     m->nominal = nominal_parameters(mi.vehicles);
     std::mt19937_64 parameter_rng(mi.seed);
-    for (int i = 0; i < n; ++i) m->truth.push_back(vary_parameters(m->nominal, mi.vehicles.variation, parameter_rng));
+    for (int i = 0; i < n; ++i)
+        m->truth.push_back(vary_parameters(m->nominal, mi.vehicles.variation, parameter_rng));
     if (mi.vehicles.thrust_limit) m->thrust_limit = to_vec5(*mi.vehicles.thrust_limit);
 
     m->delays.emplace_back(mi.channel.delay);
@@ -150,7 +156,8 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
         }
     } else {
         m->event_links = m->state_links;
-        for (std::size_t l = 0; l < m->state_links.size(); ++l) m->neighbour_event_link.push_back(static_cast<int>(l));
+        for (std::size_t l = 0; l < m->state_links.size(); ++l)
+            m->neighbour_event_link.push_back(static_cast<int>(l));
     }
     index_links(m->leader_links, n, 1);
     index_links(m->state_links, n, n);
@@ -163,7 +170,7 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
     ol.gain_p.resize(Eigen::Index(ns + nl));
     ol.gain_v.resize(Eigen::Index(ns + nl));
     for (std::size_t l = 0; l < ns; ++l) {
-        const double a = g.weight[l];   // state links are the graph's links, in its order
+        const double a = g.weight[l];  // state links are the graph's links, in its order
         ol.receiver[l] = m->state_links.to[l];
         ol.gain_p(Eigen::Index(l)) = mi.fxtso.k4 * a;
         ol.gain_v(Eigen::Index(l)) = mi.fxtso.k6 * a;
@@ -179,7 +186,8 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
     ol.order.clear();
     ol.order.reserve(ns + nl);
     for (int i = 0; i < n; ++i) {
-        for (int l = m->state_links.first[i]; l < m->state_links.first[i + 1]; ++l) ol.order.push_back(l);
+        for (int l = m->state_links.first[i]; l < m->state_links.first[i + 1]; ++l)
+            ol.order.push_back(l);
         for (int l = m->leader_links.first[i]; l < m->leader_links.first[i + 1]; ++l) {
             ol.order.push_back(static_cast<int>(ns) + l);
         }
@@ -194,10 +202,26 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
     m->fxtdo = {mi.fxtdo.k1, mi.fxtdo.k2, mi.fxtdo.k3, ob.alpha, ob.beta};
     m->fxtso = {mi.fxtso.k4, mi.fxtso.k5, mi.fxtso.k6, mi.fxtso.k7, ob.alpha, ob.beta};
     const auto& c = mi.controller;
-    m->controller = {c.rho1,   c.rho2,   c.rho3,   c.rho4, c.beta1,  c.beta2,   c.beta3,
-                     c.beta4,  c.b1,     c.b2,     c.b3,   c.b4,     c.kappa1,  c.kappa2,
-                     c.kappa3, c.chi,    ob.alpha, ob.beta,
-                     PowerShape{c.power_cap.value_or(std::numeric_limits<double>::infinity()), c.linear_zone}};
+    m->controller = {
+        c.rho1,
+        c.rho2,
+        c.rho3,
+        c.rho4,
+        c.beta1,
+        c.beta2,
+        c.beta3,
+        c.beta4,
+        c.b1,
+        c.b2,
+        c.b3,
+        c.b4,
+        c.kappa1,
+        c.kappa2,
+        c.kappa3,
+        c.chi,
+        ob.alpha,
+        ob.beta,
+        PowerShape{c.power_cap.value_or(std::numeric_limits<double>::infinity()), c.linear_zone}};
     if (c.law == ControlLaw::fsmc) {
         // The finite-time counterpart: the same surface and reaching law without the
         // super-linear (fixed-time) terms (docs/baselines.md).

@@ -38,41 +38,41 @@ struct LinkSet {
 
 // The compiled switches of SCENARIO.md sections 2, 5 and 9 (one field per mission switch).
 struct StepSwitches {
-    LeaderSpec leader;                    // p_0(t) and its derivatives
-    bool predict = false;                 // channel.compensation = predict (messages 1, 2)
-    bool predict_events = false;          // ... and message 3 (channel.compensate_event_messages)
-    bool average = false;                 // sampling.average (integrate-and-dump)
+    LeaderSpec leader;            // p_0(t) and its derivatives
+    bool predict = false;         // channel.compensation = predict (messages 1, 2)
+    bool predict_events = false;  // ... and message 3 (channel.compensate_event_messages)
+    bool average = false;         // sampling.average (integrate-and-dump)
     DisturbanceObserver observer = DisturbanceObserver::fxtdo;
-    double input_filter_gain = 0.0;       // 1 - exp(-h / fxtdo.input_filter_tau); 0: no filter
+    double input_filter_gain = 0.0;  // 1 - exp(-h / fxtdo.input_filter_tau); 0: no filter
     double linear_do_bandwidth = 0.0;
     double eso_bandwidth = 0.0;
-    double gamma = 1.0;                   // consensus.neighbour_weight
-    bool fxetc = false;                   // controller.law = fxetc (g = F', static trigger)
-    bool paper_coupling = false;          // controller.coupling = paper ((L+R)^-1 mixing)
-    std::optional<double> accel_limit;    // controller.accel_limit
-    bool time_triggered = false;          // trigger.mode = time
-    bool hold_control = false;            // trigger.holds = control (else broadcast)
-    double static_threshold = 0.0;        // trigger.static_threshold (fxetc)
-    double disturbance_noise_std = 0.0;   // disturbance.noise_std
+    double gamma = 1.0;                  // consensus.neighbour_weight
+    bool fxetc = false;                  // controller.law = fxetc (g = F', static trigger)
+    bool paper_coupling = false;         // controller.coupling = paper ((L+R)^-1 mixing)
+    std::optional<double> accel_limit;   // controller.accel_limit
+    bool time_triggered = false;         // trigger.mode = time
+    bool hold_control = false;           // trigger.holds = control (else broadcast)
+    double static_threshold = 0.0;       // trigger.static_threshold (fxetc)
+    double disturbance_noise_std = 0.0;  // disturbance.noise_std
     DisturbanceFrame disturbance_frame = DisturbanceFrame::body_acceleration;
-    double measurement_noise_std = 0.0;   // sqrt(channel.measurement_noise_variance)
-    unsigned long long loss_seed = 0;     // seeds the per-link loss draws
+    double measurement_noise_std = 0.0;  // sqrt(channel.measurement_noise_variance)
+    unsigned long long loss_seed = 0;    // seeds the per-link loss draws
 };
 
 struct Model {
-    Mission mission;   // as given; read by reporters, never by `step`
+    Mission mission;  // as given; read by reporters, never by `step`
     int n = 0;
     double h = 0, T = 0;
     long steps_per_sample = 0, total_steps = 0;
-    int threads = 1;   // worker threads for the parallel stages (results do not depend on it)
+    int threads = 1;  // worker threads for the parallel stages (results do not depend on it)
 
     SparseGraph graph;
-    Eigen::VectorXd self_weight;   // c_i + a_i0
-    Eigen::MatrixXd LR_inverse;    // (L + R)^-1, paper coupling only (dense: every g_j mixes)
+    Eigen::VectorXd self_weight;  // c_i + a_i0
+    Eigen::MatrixXd LR_inverse;   // (L + R)^-1, paper coupling only (dense: every g_j mixes)
 
-    Mat5X offsets;                          // o_i, one column per follower
+    Mat5X offsets;  // o_i, one column per follower
     PlantParameters nominal;
-    std::vector<PlantParameters> truth;     // per follower, nominal x (1 + delta)
+    std::vector<PlantParameters> truth;  // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;
     DisturbanceProfile disturbance;
 
@@ -83,8 +83,8 @@ struct Model {
     LinkSet event_links;                    // message 3: neighbours, or every pair under paper
     std::vector<int> neighbour_event_link;  // state_links[l]'s pair as an event_links index
 
-    ObserverLinks observer_links;           // state_links then leader_links, with CSR rows
-    NeighbourLinks neighbour_links;         // state_links with weights a_ij
+    ObserverLinks observer_links;    // state_links then leader_links, with CSR rows
+    NeighbourLinks neighbour_links;  // state_links with weights a_ij
     FxtdoGains fxtdo;
     LeaderObserverGains fxtso;
     ControllerGains controller;

@@ -7,12 +7,12 @@ namespace shoal {
 
 namespace {
 
-constexpr Eigen::Index kBruteForceBelow = 48;    // vehicles; fewer: every pair beats a grid
-constexpr double kMaxCellsPerAxis = 1 << 20;     // cell coordinates fit 21 bits each
+constexpr Eigen::Index kBruteForceBelow = 48;  // vehicles; fewer: every pair beats a grid
+constexpr double kMaxCellsPerAxis = 1 << 20;   // cell coordinates fit 21 bits each
 
 struct Pair {
     double d = std::numeric_limits<double>::infinity();
-    Eigen::Index i = -1, j = -1;   // columns of the gathered positions
+    Eigen::Index i = -1, j = -1;  // columns of the gathered positions
 };
 
 void consider(const Eigen::Matrix3Xd& P, Eigen::Index i, Eigen::Index j, Pair& best) {
@@ -21,13 +21,15 @@ void consider(const Eigen::Matrix3Xd& P, Eigen::Index i, Eigen::Index j, Pair& b
 }
 
 // Followers 0..n-1, then the leader (column n); only finite positions.
-Eigen::Index gather(const Mat5X& eta, const Vec5& leader_p, Eigen::Matrix3Xd& P, std::vector<int>& column) {
+Eigen::Index gather(const Mat5X& eta, const Vec5& leader_p, Eigen::Matrix3Xd& P,
+                    std::vector<int>& column) {
     const Eigen::Index n = eta.cols();
     if (P.cols() < n + 1) P.resize(3, n + 1);
     column.clear();
     Eigen::Index count = 0;
     for (Eigen::Index i = 0; i <= n; ++i) {
-        const Eigen::Vector3d p = i < n ? Eigen::Vector3d(eta.col(i).head<3>()) : Eigen::Vector3d(leader_p.head<3>());
+        const Eigen::Vector3d p =
+            i < n ? Eigen::Vector3d(eta.col(i).head<3>()) : Eigen::Vector3d(leader_p.head<3>());
         if (!p.allFinite()) continue;
         P.col(count++) = p;
         column.push_back(int(i));
@@ -68,18 +70,24 @@ Separation closest_pair(const Mat5X& eta, const Vec5& leader_p, double t, Separa
     if (m < 2) return {};
     if (m < kBruteForceBelow) return to_separation(every_pair(g.points, m), g.column, n, t);
     const Eigen::Matrix3Xd& P = g.points;
-    const Eigen::Vector3d lo = P.leftCols(m).rowwise().minCoeff(), hi = P.leftCols(m).rowwise().maxCoeff();
+    const Eigen::Vector3d lo = P.leftCols(m).rowwise().minCoeff(),
+                          hi = P.leftCols(m).rowwise().maxCoeff();
     const double extent = (hi - lo).maxCoeff();
-    if (extent == 0.0) return to_separation(Pair{0.0, 0, 1}, g.column, n, t);   // all at one point
+    if (extent == 0.0) return to_separation(Pair{0.0, 0, 1}, g.column, n, t);  // all at one point
     // A cell about the spacing of a planar formation, or near the last sample's answer.
     const double spacing = extent / std::sqrt(double(m));
     double cell = g.cell_hint > 0.0 ? g.cell_hint : spacing;
     for (;;) {
         cell = std::max(cell, extent / (kMaxCellsPerAxis - 4.0));
-        auto coord = [&](Eigen::Index i, int axis) { return std::uint64_t((P(axis, i) - lo(axis)) / cell) + 1; };
-        auto key = [](std::uint64_t x, std::uint64_t y, std::uint64_t z) { return (x << 42) | (y << 21) | z; };
+        auto coord = [&](Eigen::Index i, int axis) {
+            return std::uint64_t((P(axis, i) - lo(axis)) / cell) + 1;
+        };
+        auto key = [](std::uint64_t x, std::uint64_t y, std::uint64_t z) {
+            return (x << 42) | (y << 21) | z;
+        };
         g.cells.clear();
-        for (Eigen::Index i = 0; i < m; ++i) g.cells.emplace_back(key(coord(i, 0), coord(i, 1), coord(i, 2)), int(i));
+        for (Eigen::Index i = 0; i < m; ++i)
+            g.cells.emplace_back(key(coord(i, 0), coord(i, 1), coord(i, 2)), int(i));
         std::sort(g.cells.begin(), g.cells.end());
         Pair best;
         for (Eigen::Index i = 0; i < m; ++i) {
@@ -89,8 +97,10 @@ Separation closest_pair(const Mat5X& eta, const Vec5& leader_p, double t, Separa
                     for (std::uint64_t cz = z - 1; cz <= z + 1; ++cz) {
                         const std::uint64_t k = key(cx, cy, cz);
                         // Each pair once: only partners of a higher column.
-                        auto it = std::lower_bound(g.cells.begin(), g.cells.end(), std::make_pair(k, int(i) + 1));
-                        for (; it != g.cells.end() && it->first == k; ++it) consider(P, i, it->second, best);
+                        auto it = std::lower_bound(g.cells.begin(), g.cells.end(),
+                                                   std::make_pair(k, int(i) + 1));
+                        for (; it != g.cells.end() && it->first == k; ++it)
+                            consider(P, i, it->second, best);
                     }
                 }
             }

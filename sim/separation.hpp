@@ -15,17 +15,17 @@ namespace shoal {
 
 struct Separation {
     double distance = std::numeric_limits<double>::infinity();
-    int a = -2, b = -2;   // the pair: -1 is the leader, else a 0-based follower; -2: none
+    int a = -2, b = -2;  // the pair: -1 is the leader, else a 0-based follower; -2: none
     double time = std::numeric_limits<double>::quiet_NaN();
     bool found() const { return a > -2; }
 };
 
 // Reused between calls (one per accumulator), so that samples allocate nothing once grown.
 struct SeparationGrid {
-    std::vector<std::pair<std::uint64_t, int>> cells;   // (cell key, vehicle), sorted
+    std::vector<std::pair<std::uint64_t, int>> cells;  // (cell key, vehicle), sorted
     Eigen::Matrix3Xd points;
     std::vector<int> column;
-    double cell_hint = 0.0;   // the last answer: the next sample's grid starts from it
+    double cell_hint = 0.0;  // the last answer: the next sample's grid starts from it
 };
 
 // The closest pair among the followers (columns of eta, rows x y z) and the leader at p0.

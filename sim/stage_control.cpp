@@ -10,11 +10,13 @@ namespace shoal {
 namespace {
 
 struct PaperView {
-    Mat5X g_view;   // g as one follower sees it (paper coupling), reused row after row
+    Mat5X g_view;  // g as one follower sees it (paper coupling), reused row after row
 };
 
 // Event links under paper coupling are every ordered pair, sorted by (to, from).
-int paper_event_link(int n, int to, int from) { return to * (n - 1) + (from < to ? from : from - 1); }
+int paper_event_link(int n, int to, int from) {
+    return to * (n - 1) + (from < to ? from : from - 1);
+}
 
 }  // namespace
 
@@ -25,7 +27,8 @@ void stage_consensus_control(StepContext& c) {
     Messages& box = s.messages;
     const int n = m.n;
     for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-        w.delta.middleCols(b, len) = w.p_meas.middleCols(b, len) - (s.p_hat.middleCols(b, len) + m.offsets.middleCols(b, len));
+        w.delta.middleCols(b, len) = w.p_meas.middleCols(b, len) -
+                                     (s.p_hat.middleCols(b, len) + m.offsets.middleCols(b, len));
         w.eps.middleCols(b, len) = w.v_meas.middleCols(b, len) - s.v_hat.middleCols(b, len);
     });
     if (c.k == 0) {
@@ -54,8 +57,10 @@ void stage_consensus_control(StepContext& c) {
     });
     const bool fxetc = m.sw.fxetc;
     for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-        calc_consensus_error(m.self_weight, m.sw.gamma, m.neighbour_links, w.delta, w.recv_delta, w.e1, b, len);
-        calc_consensus_error(m.self_weight, m.sw.gamma, m.neighbour_links, w.eps, w.recv_eps, w.e2, b, len);
+        calc_consensus_error(m.self_weight, m.sw.gamma, m.neighbour_links, w.delta, w.recv_delta,
+                             w.e1, b, len);
+        calc_consensus_error(m.self_weight, m.sw.gamma, m.neighbour_links, w.eps, w.recv_eps, w.e2,
+                             b, len);
         calc_surface_terms(m.controller, w.e1, w.e2, s.F, w.terms, b, len);
         // FxETC: the fixed-time consensus feedback itself, without the integral sliding surface
         // and its reaching law (docs/baselines.md).
@@ -76,7 +81,8 @@ void stage_consensus_control(StepContext& c) {
                     const Reception& rc = box.event.links[paper_event_link(n, int(i), j)];
                     if (rc.usable) view.col(j) = box.event.outbox.at(j, rc.current).part(2);
                 }
-                w.U_candidate.col(i) = calc_control_paper_row(U0, d_hat, w.terms.g, view, m.LR_inverse, i);
+                w.U_candidate.col(i) =
+                    calc_control_paper_row(U0, d_hat, w.terms.g, view, m.LR_inverse, i);
             }
         });
     } else {

@@ -9,10 +9,10 @@ namespace shoal {
 
 namespace {
 // Sane bounds past which a run is declared diverged rather than left to overflow.
-constexpr double kMaxPitch = 85.0 * M_PI / 180.0;   // J(eta) is singular at +-90 degrees
-constexpr double kMaxPosition = 1e6;                // m
-constexpr double kMaxBodyRate = 1e4;                // m/s, rad/s
-constexpr double kMaxCommand = 1e8;                 // m/s^2
+constexpr double kMaxPitch = 85.0 * M_PI / 180.0;  // J(eta) is singular at +-90 degrees
+constexpr double kMaxPosition = 1e6;               // m
+constexpr double kMaxBodyRate = 1e4;               // m/s, rad/s
+constexpr double kMaxCommand = 1e8;                // m/s^2
 }  // namespace
 
 void stage_leader_observer(StepContext& c) {
@@ -23,13 +23,14 @@ void stage_leader_observer(StepContext& c) {
     const double h = m.h;
     const long links = long(m.observer_links.receiver.size());
     for_blocks(m.threads, links, kLinkBlock, [&](long b, long len) {
-        calc_observer_powers(m.fxtso, m.observer_links, w.recv_p, w.recv_v, s.p_hat, s.v_hat, w.powers_p, w.powers_v,
-                             b, len);
+        calc_observer_powers(m.fxtso, m.observer_links, w.recv_p, w.recv_v, s.p_hat, s.v_hat,
+                             w.powers_p, w.powers_v, b, len);
     });
     const Vec5 U0 = c.leader.U;
     const bool fxetc = m.sw.fxetc;
     for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-        leader_observer_update(m.observer_links, h, U0, w.powers_p, w.powers_v, s.p_hat, s.v_hat, b, len);
+        leader_observer_update(m.observer_links, h, U0, w.powers_p, w.powers_v, s.p_hat, s.v_hat, b,
+                               len);
         if (!fxetc) s.F.middleCols(b, len) += h * w.terms.F_dot.middleCols(b, len);
         s.E.middleCols(b, len) += h * s.U_applied.middleCols(b, len);
     });
@@ -48,7 +49,8 @@ void stage_feedback_linearisation(StepContext& c) {
     StepWork& w = s.work;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
         for (long i = b; i < b + len; ++i) {
-            w.tau.col(i) = feedback_linearise(m.nominal, w.attitude[i], s.nu.col(i), s.U_applied.col(i), m.thrust_limit);
+            w.tau.col(i) = feedback_linearise(m.nominal, w.attitude[i], s.nu.col(i),
+                                              s.U_applied.col(i), m.thrust_limit);
         }
     });
 }
@@ -107,7 +109,8 @@ bool stage_check_divergence(const Model& m, WorldState& s) {
         };
         for (int k = 0; k < 5; ++k) {
             if (!std::isfinite(s.eta(k, i))) return fail("eta", s.eta(k, i));
-            if (!std::isfinite(s.nu(k, i)) || std::abs(s.nu(k, i)) > kMaxBodyRate) return fail("nu", s.nu(k, i));
+            if (!std::isfinite(s.nu(k, i)) || std::abs(s.nu(k, i)) > kMaxBodyRate)
+                return fail("nu", s.nu(k, i));
             if (!std::isfinite(s.U_applied(k, i)) || std::abs(s.U_applied(k, i)) > kMaxCommand)
                 return fail("U", s.U_applied(k, i));
             if (!std::isfinite(s.p_hat(k, i)) || std::abs(s.p_hat(k, i)) > kMaxPosition)

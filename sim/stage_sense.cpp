@@ -22,7 +22,8 @@ void stage_deliver(StepContext& c) {
     const Model& m = c.m;
     Messages& box = c.s.messages;
     for_blocks(m.threads, long(m.leader_links.size()), kLinkBlock, [&](long b, long len) {
-        deliver(m, m.leader_links, box.records, 1, box.leader, c.k, std::size_t(b), std::size_t(len));
+        deliver(m, m.leader_links, box.records, 1, box.leader, c.k, std::size_t(b),
+                std::size_t(len));
     });
     for_blocks(m.threads, long(m.state_links.size()), kLinkBlock, [&](long b, long len) {
         deliver(m, m.state_links, box.records, 2, box.state, c.k, std::size_t(b), std::size_t(len));
@@ -59,7 +60,8 @@ void stage_measure(StepContext& c) {
         const double h = m.h;
         for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
             s.d_true.middleCols(b, len) =
-                (w.v_true.middleCols(b, len) - s.v_prev.middleCols(b, len)) / h - s.U_prev.middleCols(b, len);
+                (w.v_true.middleCols(b, len) - s.v_prev.middleCols(b, len)) / h -
+                s.U_prev.middleCols(b, len);
         });
     }
 }
@@ -80,7 +82,8 @@ void stage_disturbance_observer(StepContext& c) {
                     const Eigen::Map<const Eigen::ArrayXd> f_flat(w.f.data(), 5 * n);
                     const double gain = m.sw.input_filter_gain;
                     if (gain > 0.0) {
-                        s.f_filtered.segment(at, count) += gain * (f_flat.segment(at, count) - s.f_filtered.segment(at, count));
+                        s.f_filtered.segment(at, count) +=
+                            gain * (f_flat.segment(at, count) - s.f_filtered.segment(at, count));
                         fxtdo_step(m.fxtdo, m.h, s.f_filtered, s.fxtdo, at, count);
                     } else {
                         fxtdo_step(m.fxtdo, m.h, f_flat, s.fxtdo, at, count);
@@ -117,7 +120,7 @@ void stage_receive(StepContext& c) {
     const Vec5 U0 = c.leader.U;
     const double t = c.t;
     auto view = [&](const Message<10>* msg, int receiver, long col) {
-        if (!msg) {   // nothing arrived yet: the link pulls nowhere
+        if (!msg) {  // nothing arrived yet: the link pulls nowhere
             w.recv_p.col(col) = s.p_hat.col(receiver);
             w.recv_v.col(col) = s.v_hat.col(receiver);
             return;
@@ -135,7 +138,8 @@ void stage_receive(StepContext& c) {
         for (long l = b; l < b + len; ++l) {
             if (l < ns) {
                 const Reception& rc = box.state.links[l];
-                const Message<10>* msg = rc.usable ? &box.state.outbox.at(m.state_links.sender[l], rc.current) : nullptr;
+                const Message<10>* msg =
+                    rc.usable ? &box.state.outbox.at(m.state_links.sender[l], rc.current) : nullptr;
                 view(msg, m.state_links.to[l], l);
             } else {
                 const Reception& rc = box.leader.links[l - ns];

@@ -12,8 +12,8 @@ namespace shoal {
 struct StepContext {
     const Model& m;
     WorldState& s;
-    long k;              // step index
-    double t;            // its time
+    long k;    // step index
+    double t;  // its time
     bool is_sample;
     LeaderState leader;  // p_0, v_0, U_0 at t
 };

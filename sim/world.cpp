@@ -10,7 +10,9 @@ namespace shoal {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-Vec5 to_vec5(const Vec5Array& a) { return Eigen::Map<const Vec5>(a.data()); }
+Vec5 to_vec5(const Vec5Array& a) {
+    return Eigen::Map<const Vec5>(a.data());
+}
 
 // The step's buffers at their final sizes, so that stepping never resizes them.
 StepWork make_work(const Model& m, const Mat5X& eta) {
@@ -20,8 +22,9 @@ StepWork make_work(const Model& m, const Mat5X& eta) {
     StepWork w;
     w.attitude.reserve(std::size_t(n));
     for (int i = 0; i < n; ++i) w.attitude.emplace_back(eta.col(i));
-    for (Mat5X* x : {&w.v_true, &w.p_meas, &w.v_meas, &w.f, &w.delta, &w.eps, &w.e1, &w.e2, &w.U_candidate,
-                     &w.terms.F_dot, &w.terms.s, &w.terms.g, &w.U_s, &w.delta_s, &w.eps_s, &w.g_s, &w.tau}) {
+    for (Mat5X* x :
+         {&w.v_true, &w.p_meas, &w.v_meas, &w.f, &w.delta, &w.eps, &w.e1, &w.e2, &w.U_candidate,
+          &w.terms.F_dot, &w.terms.s, &w.terms.g, &w.U_s, &w.delta_s, &w.eps_s, &w.g_s, &w.tau}) {
         x->setZero(5, n);
     }
     for (Mat5X* x : {&w.recv_p, &w.recv_v, &w.powers_p, &w.powers_v}) x->setZero(5, links);
@@ -37,7 +40,7 @@ WorldState make_world(const Model& m) {
     const int n = m.n;
     const auto& mi = m.mission;
     WorldState s;
-    s.rng.seed(mi.seed ^ 0x9E3779B97F4A7C15ull);   // a stream apart from the parameter draws
+    s.rng.seed(mi.seed ^ 0x9E3779B97F4A7C15ull);  // a stream apart from the parameter draws
     s.eta.resize(5, n);
     s.nu.resize(5, n);
     Mat5X v0(5, n);
@@ -74,8 +77,9 @@ WorldState make_world(const Model& m) {
     s.last_event_time.assign(n, 0.0);
     s.min_interval.assign(n, std::numeric_limits<double>::infinity());
     s.sum_interval.assign(n, 0.0);
-    for (Mat5X* x : {&s.sample.eta, &s.sample.v, &s.sample.p_hat, &s.sample.v_hat, &s.sample.d_true, &s.sample.d_hat,
-                     &s.sample.U_held, &s.sample.U_event, &s.sample.e1, &s.sample.e2, &s.sample.s}) {
+    for (Mat5X* x : {&s.sample.eta, &s.sample.v, &s.sample.p_hat, &s.sample.v_hat, &s.sample.d_true,
+                     &s.sample.d_hat, &s.sample.U_held, &s.sample.U_event, &s.sample.e1,
+                     &s.sample.e2, &s.sample.s}) {
         x->setZero(5, n);
     }
     s.sample.event.assign(std::size_t(n), 0);
@@ -94,7 +98,8 @@ std::string Divergence::describe(const Model& m) const {
 
 void step(const Model& m, WorldState& s) {
     if (s.status != RunStatus::running) return;
-    StepContext c{m, s, s.step, s.t, s.step % m.steps_per_sample == 0, leader_state(m.sw.leader, s.t)};
+    StepContext c{
+        m, s, s.step, s.t, s.step % m.steps_per_sample == 0, leader_state(m.sw.leader, s.t)};
     stage_deliver(c);
     stage_measure(c);
     stage_disturbance_observer(c);
@@ -160,8 +165,9 @@ std::uint64_t state_hash(const WorldState& s) {
     Hasher H;
     H.value(s.step);
     H.value(s.status);
-    for (const Mat5X* x : {&s.eta, &s.nu, &s.E, &s.p_hat, &s.v_hat, &s.F, &s.U_applied, &s.U_held, &s.U_event,
-                           &s.v_prev, &s.U_prev, &s.sum_U, &s.sum_delta, &s.sum_eps, &s.sum_g})
+    for (const Mat5X* x :
+         {&s.eta, &s.nu, &s.E, &s.p_hat, &s.v_hat, &s.F, &s.U_applied, &s.U_held, &s.U_event,
+          &s.v_prev, &s.U_prev, &s.sum_U, &s.sum_delta, &s.sum_eps, &s.sum_g})
         H.mat(*x);
     H.bytes(s.sum_p0.data(), sizeof(double) * 5);
     H.bytes(s.sum_v0.data(), sizeof(double) * 5);

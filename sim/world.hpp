@@ -22,8 +22,8 @@ enum class RunStatus { running, finished, diverged };
 
 struct Divergence {
     double time = 0;
-    int vehicle = -1;        // 0-based follower
-    std::string quantity;    // e.g. "theta", "U", "p_hat"
+    int vehicle = -1;      // 0-based follower
+    std::string quantity;  // e.g. "theta", "U", "p_hat"
     double value = 0;
     std::string describe(const Model& m) const;
 };
@@ -32,7 +32,8 @@ struct Divergence {
 struct SampleRecord {
     double t = 0;
     LeaderState leader;
-    Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_held, U_event, e1, e2, s;   // U_event: at the last event
+    Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_held, U_event, e1, e2,
+        s;  // U_event: at the last event
     std::vector<char> event;
 };
 
@@ -44,9 +45,9 @@ struct StepWork {
     Vec5 p0_meas, v0_meas;
     Mat5X recv_p, recv_v, delta, eps, recv_delta, recv_eps, e1, e2, U_candidate;
     SurfaceTerms terms;
-    Mat5X powers_p, powers_v;                 // FxTSO link terms
-    Mat5X U_s, delta_s, eps_s, g_s;           // what a sample sends and triggers on
-    Mat5X tau, noise;                         // thrust from the feedback linearisation; plant noise
+    Mat5X powers_p, powers_v;        // FxTSO link terms
+    Mat5X U_s, delta_s, eps_s, g_s;  // what a sample sends and triggers on
+    Mat5X tau, noise;                // thrust from the feedback linearisation; plant noise
 };
 
 struct WorldState {
@@ -55,19 +56,19 @@ struct WorldState {
     RunStatus status = RunStatus::running;
     Divergence divergence;
 
-    Mat5X eta, nu;                 // true plant
-    Mat5X E;                       // E' = U (eq. 15)
-    Eigen::ArrayXd f_filtered;     // FxTDO input low-pass state (section 9)
+    Mat5X eta, nu;              // true plant
+    Mat5X E;                    // E' = U (eq. 15)
+    Eigen::ArrayXd f_filtered;  // FxTDO input low-pass state (section 9)
     FxtdoState fxtdo;
-    LinearDoState linear_do;       // observers.disturbance = do
-    EsoState eso;                  // observers.disturbance = eso
-    Eigen::ArrayXd d_hat;          // the active disturbance observer's estimate (5 n)
-    Mat5X p_hat, v_hat;            // FxTSO
-    Mat5X F;                       // sliding-surface integrator (eq. 28)
-    Mat5X U_applied;               // acceleration command used over the current step
-    Mat5X U_held;                  // zero-order hold under trigger.holds = control
-    Mat5X U_event;                 // the (sampled) command at each follower's last event
-    Mat5X v_prev, U_prev;          // for d = p'' - U over the previous step
+    LinearDoState linear_do;  // observers.disturbance = do
+    EsoState eso;             // observers.disturbance = eso
+    Eigen::ArrayXd d_hat;     // the active disturbance observer's estimate (5 n)
+    Mat5X p_hat, v_hat;       // FxTSO
+    Mat5X F;                  // sliding-surface integrator (eq. 28)
+    Mat5X U_applied;          // acceleration command used over the current step
+    Mat5X U_held;             // zero-order hold under trigger.holds = control
+    Mat5X U_event;            // the (sampled) command at each follower's last event
+    Mat5X v_prev, U_prev;     // for d = p'' - U over the previous step
     Mat5X d_true;
 
     // integrate-and-dump sums over (t_m - T, t_m] (sampling.average)
@@ -75,7 +76,7 @@ struct WorldState {
     Vec5 sum_p0, sum_v0;
     int sum_count = 0;
 
-    Messages messages;             // messages 1-3, held once per sender
+    Messages messages;  // messages 1-3, held once per sender
 
     std::vector<long> events;
     std::vector<double> last_event_time, min_interval, sum_interval;
@@ -86,10 +87,10 @@ struct WorldState {
     Vec5 disturbance_start = Vec5::Zero();
 
     std::mt19937_64 rng;
-    SampleRecord sample;           // valid when the last step was a sample
+    SampleRecord sample;  // valid when the last step was a sample
     bool sampled = false;
 
-    StepWork work;                 // not state: excluded from the hash
+    StepWork work;  // not state: excluded from the hash
 };
 
 WorldState make_world(const Model& m);

@@ -14,12 +14,12 @@
 #include <string>
 
 #include "sim/channel.hpp"
-#include "sim/messages.hpp"
-#include "sim/model.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/expression.hpp"
 #include "sim/leader.hpp"
+#include "sim/messages.hpp"
 #include "sim/mission.hpp"
+#include "sim/model.hpp"
 #include "sim/vehicle.hpp"
 
 namespace shoal {
@@ -29,22 +29,26 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // J(eta) of SCENARIO.md section 1, written out as a matrix.
 Mat5 jacobian(const Vec5& eta) {
-    const double ct = std::cos(eta(3)), st = std::sin(eta(3)), cp = std::cos(eta(4)), sp = std::sin(eta(4));
+    const double ct = std::cos(eta(3)), st = std::sin(eta(3)), cp = std::cos(eta(4)),
+                 sp = std::sin(eta(4));
     Mat5 J;
-    J << cp * ct, -sp, cp * st, 0, 0,   //
-        sp * ct, cp, sp * st, 0, 0,     //
-        -st, 0, ct, 0, 0,               //
-        0, 0, 0, 1, 0,                  //
+    J << cp * ct, -sp, cp * st, 0, 0,  //
+        sp * ct, cp, sp * st, 0, 0,    //
+        -st, 0, ct, 0, 0,              //
+        0, 0, 0, 1, 0,                 //
         0, 0, 0, 0, 1 / ct;
     return J;
 }
 
 struct Rng {
     std::mt19937_64 gen{20250601};
-    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); }
-    Vec5 eta() {   // |theta| < 1.2, any yaw
+    double uniform(double lo, double hi) {
+        return std::uniform_real_distribution<double>(lo, hi)(gen);
+    }
+    Vec5 eta() {  // |theta| < 1.2, any yaw
         Vec5 e;
-        e << uniform(-100, 100), uniform(-100, 100), uniform(0, 50), uniform(-1.2, 1.2), uniform(-4, 4);
+        e << uniform(-100, 100), uniform(-100, 100), uniform(0, 50), uniform(-1.2, 1.2),
+            uniform(-4, 4);
         return e;
     }
     Vec5 vec(double scale) {
@@ -54,7 +58,9 @@ struct Rng {
     }
 };
 
-PlantParameters literature() { return preset_parameters("formation-literature"); }
+PlantParameters literature() {
+    return preset_parameters("formation-literature");
+}
 
 // ---------------------------------------------------------------------------------------------
 // Kinematics
@@ -64,7 +70,8 @@ TEST(Kinematics, BodyToEarthIsTheJacobian) {
     for (int trial = 0; trial < 200; ++trial) {
         const Vec5 eta = rng.eta(), nu = rng.vec(2.0);
         const Attitude a(eta);
-        EXPECT_LT((body_to_earth(a, nu) - jacobian(eta) * nu).norm(), 1e-13 * (1.0 + nu.norm() / std::cos(eta(3))));
+        EXPECT_LT((body_to_earth(a, nu) - jacobian(eta) * nu).norm(),
+                  1e-13 * (1.0 + nu.norm() / std::cos(eta(3))));
     }
 }
 
@@ -85,10 +92,12 @@ TEST(Kinematics, JacobianRateIsTheTimeDerivative) {
     for (int trial = 0; trial < 200; ++trial) {
         const Vec5 eta = rng.eta(), nu = rng.vec(1.0), x = rng.vec(2.0);
         const Vec5 eta_dot = jacobian(eta) * nu;
-        const Vec5 fd = ((jacobian(eta + dt * eta_dot) - jacobian(eta - dt * eta_dot)) * x) / (2.0 * dt);
+        const Vec5 fd =
+            ((jacobian(eta + dt * eta_dot) - jacobian(eta - dt * eta_dot)) * x) / (2.0 * dt);
         const Vec5 rate = jacobian_rate_times(Attitude(eta), nu, x);
         // Truncation ~ dt^2 |J'''|, round-off ~ eps |J x| / dt: both far below 1e-6.
-        EXPECT_LT((rate - fd).norm(), 1e-6 * (fd.norm() + x.norm() * nu.norm())) << "trial " << trial;
+        EXPECT_LT((rate - fd).norm(), 1e-6 * (fd.norm() + x.norm() * nu.norm()))
+            << "trial " << trial;
     }
 }
 
@@ -106,7 +115,8 @@ TEST(Plant, FeedbackLinearisationIsExactWithTrueModel) {
             const Vec5 nu_dot = body_acceleration(p, eta, nu, tau);
             const Vec5 Jnu_dot = body_to_earth(a, nu_dot), Jdot_nu = jacobian_rate_times(a, nu, nu);
             const Vec5 p_ddot = Jnu_dot + Jdot_nu;
-            const double scale = U.norm() + Jnu_dot.norm() + Jdot_nu.norm() + tau.cwiseQuotient(p.mass).norm();
+            const double scale =
+                U.norm() + Jnu_dot.norm() + Jdot_nu.norm() + tau.cwiseQuotient(p.mass).norm();
             EXPECT_LT((p_ddot - U).norm(), 1e-9 * scale) << preset << " trial " << trial;
         }
     }
@@ -125,7 +135,7 @@ TEST(Plant, ThrustLimitSaturatesEachDof) {
         EXPECT_LE(std::abs(tau(k)), 100.0);
         EXPECT_DOUBLE_EQ(tau(k), std::clamp(free(k), -100.0, 100.0));
     }
-    EXPECT_GT(std::abs(free(0)), 100.0);   // the test must actually saturate something
+    EXPECT_GT(std::abs(free(0)), 100.0);  // the test must actually saturate something
 }
 
 // RK4 with tau = feedback_linearise(U) held over each step: the earth-frame acceleration is U up
@@ -201,7 +211,8 @@ TEST(Plant, UnforcedEnergyDecreasesMonotonically) {
         for (int k = 0; k < 1500; ++k) {
             rk4_step(p, h, Vec5::Zero(), zero, eta, nu);
             const double E_next = energy();
-            ASSERT_LT(E_next, E) << (restoring ? "mechanical" : "kinetic") << " energy rose at step " << k;
+            ASSERT_LT(E_next, E) << (restoring ? "mechanical" : "kinetic")
+                                 << " energy rose at step " << k;
             E = E_next;
         }
         EXPECT_LT(E, 0.5 * E0);
@@ -219,7 +230,8 @@ TEST(Plant, UnforcedEnergyDecreasesMonotonically) {
 // ---------------------------------------------------------------------------------------------
 // Parameters (SCENARIO.md section 8)
 
-void expect_parameters(const PlantParameters& p, const Vec5& mass, const Vec5& damping, double restoring) {
+void expect_parameters(const PlantParameters& p, const Vec5& mass, const Vec5& damping,
+                       double restoring) {
     for (int k = 0; k < 5; ++k) {
         EXPECT_DOUBLE_EQ(p.mass(k), mass(k)) << "m" << k;
         EXPECT_DOUBLE_EQ(p.damping(k), damping(k)) << "d" << k;
@@ -228,9 +240,11 @@ void expect_parameters(const PlantParameters& p, const Vec5& mass, const Vec5& d
 }
 
 TEST(Parameters, PresetsMatchTheTable) {
-    expect_parameters(preset_parameters("formation-literature"), (Vec5() << 215, 265, 265, 80, 80).finished(),
+    expect_parameters(preset_parameters("formation-literature"),
+                      (Vec5() << 215, 265, 265, 80, 80).finished(),
                       (Vec5() << 70, 100, 100, 50, 50).finished(), 69.42);
-    expect_parameters(preset_parameters("remus100"), (Vec5() << 31.87, 60.47, 60.47, 7.47, 7.45).finished(),
+    expect_parameters(preset_parameters("remus100"),
+                      (Vec5() << 31.87, 60.47, 60.47, 7.47, 7.45).finished(),
                       (Vec5() << 1.59, 3.02, 3.02, 10.79, 7.45).finished(), 6.09);
     EXPECT_THROW(preset_parameters("nautilus"), std::invalid_argument);
     EXPECT_THROW(preset_parameters(""), std::invalid_argument);
@@ -259,7 +273,7 @@ TEST(Parameters, VariationIsSeededAndBounded) {
     int differ = 0;
     for (int k = 0; k < 5; ++k) differ += (a.mass(k) != c.mass(k)) + (a.damping(k) != c.damping(k));
     differ += a.restoring != c.restoring;
-    EXPECT_EQ(differ, 11);   // continuous draws: every parameter differs between seeds
+    EXPECT_EQ(differ, 11);  // continuous draws: every parameter differs between seeds
 
     // Within +-variation of nominal, and actually varied (over many vehicles, both signs seen).
     std::mt19937_64 rng(7);
@@ -267,7 +281,8 @@ TEST(Parameters, VariationIsSeededAndBounded) {
     for (int vehicle = 0; vehicle < 200; ++vehicle) {
         const PlantParameters p = vary_parameters(nominal, variation, rng);
         for (int k = 0; k < 5; ++k) {
-            for (const double r : {p.mass(k) / nominal.mass(k) - 1.0, p.damping(k) / nominal.damping(k) - 1.0}) {
+            for (const double r :
+                 {p.mass(k) / nominal.mass(k) - 1.0, p.damping(k) / nominal.damping(k) - 1.0}) {
                 EXPECT_LE(std::abs(r), variation + 1e-15);
                 lo = std::min(lo, r);
                 hi = std::max(hi, r);
@@ -280,7 +295,8 @@ TEST(Parameters, VariationIsSeededAndBounded) {
     EXPECT_GT(hi, 0.09);
     // Zero variation: the nominal set.
     std::mt19937_64 rng0(3);
-    expect_parameters(vary_parameters(nominal, 0.0, rng0), nominal.mass, nominal.damping, nominal.restoring);
+    expect_parameters(vary_parameters(nominal, 0.0, rng0), nominal.mass, nominal.damping,
+                      nominal.restoring);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -313,7 +329,7 @@ struct OneLink {
         m.event_links.senders = 2;
         box = make_messages(m);
         post_initial_messages(box);
-        box.state.outbox.at(0, 0).payload[0] = -1.0;   // the t = 0 message
+        box.state.outbox.at(0, 0).payload[0] = -1.0;  // the t = 0 message
     }
     // Follower 0 sends `value` at step k (its sample number: sample).
     void send_at(long k, long sample, double value) {
@@ -331,9 +347,9 @@ struct OneLink {
 
 TEST(Channel, ArrivalStep) {
     const double h = 0.01;
-    EXPECT_EQ(arrival_step(50, 0.5, 2.0, h), 250);     // due exactly on a step: that step
-    EXPECT_EQ(arrival_step(50, 0.5, 2.001, h), 251);   // just after: the next one
-    EXPECT_EQ(arrival_step(50, 0.5, 1.995, h), 250);   // 249.5 rounds up
+    EXPECT_EQ(arrival_step(50, 0.5, 2.0, h), 250);    // due exactly on a step: that step
+    EXPECT_EQ(arrival_step(50, 0.5, 2.001, h), 251);  // just after: the next one
+    EXPECT_EQ(arrival_step(50, 0.5, 1.995, h), 250);  // 249.5 rounds up
     EXPECT_EQ(arrival_step(100, 1.0, 3.0, h), 400);
     EXPECT_EQ(arrival_step(200, 2.0, 0.5, h), 250);
     // Never in the step it was sent, even with no delay at all.
@@ -355,7 +371,7 @@ TEST(Channel, ArrivalStep) {
 TEST(Channel, NewestSentWinsWhenMessagesOvertake) {
     // Sent at 1 s with a 3 s delay, then at 2 s with 0.5 s: the second overtakes the first.
     OneLink link("t < 1.5 ? 3 : 0.5");
-    ASSERT_TRUE(link.box.state.links[0].usable);   // the t = 0 message is usable at once
+    ASSERT_TRUE(link.box.state.links[0].usable);  // the t = 0 message is usable at once
     EXPECT_EQ(link.held().t_send, 0.0);
     for (long step = 0; step <= 400; ++step) {
         if (step == 100) link.send_at(100, 1, 1.0);
@@ -370,7 +386,7 @@ TEST(Channel, NewestSentWinsWhenMessagesOvertake) {
     }
     EXPECT_EQ(link.box.state.links[0].due, kNever) << "the overtaken message is discarded";
     // A message sent later that arrives after an older one replaces it.
-    link.send_at(450, 3, 3.0);   // 0.5 s: due at step 500
+    link.send_at(450, 3, 3.0);  // 0.5 s: due at step 500
     link.deliver_at(499);
     EXPECT_EQ(link.held().t_send, 2.0);
     link.deliver_at(500);
@@ -404,7 +420,7 @@ TEST(Channel, MessagesAreHeldOncePerSenderWithManyInFlight) {
         link.send_at(sample * 50, sample, double(sample));
     }
     EXPECT_EQ(link.box.state.outbox.capacity, 8);
-    EXPECT_EQ(link.box.state.outbox.slots.size(), 2u * 8u);   // two senders, one ring each
+    EXPECT_EQ(link.box.state.outbox.slots.size(), 2u * 8u);  // two senders, one ring each
     EXPECT_LE(link.box.records.capacity, 8);
     // The newest arrived: sent 3 s (six samples) before the last delivery step.
     EXPECT_EQ(link.held().payload[0], 34.0);
@@ -424,7 +440,7 @@ TEST(Channel, LossIsPerLinkDeterministicAndAboutTheProbability) {
     EXPECT_EQ(delivered(0.0), 2000);
     const int half = delivered(0.5);
     EXPECT_EQ(delivered(0.5), half) << "same seed, same losses";
-    EXPECT_NEAR(half, 1000, 120);   // binomial(2000, 0.5): sd 22
+    EXPECT_NEAR(half, 1000, 120);  // binomial(2000, 0.5): sd 22
     EXPECT_EQ(delivered(1.0), 0);
 }
 
@@ -439,7 +455,7 @@ TEST(Delay, Models) {
     EXPECT_DOUBLE_EQ(c(0.0, 10.0), 1.5);
     EXPECT_DOUBLE_EQ(c(123.4, 1000.0), 1.5);
 
-    const DelayModel e{DelaySpec{}};   // default: 2 + sin(0.1 pi t)
+    const DelayModel e{DelaySpec{}};  // default: 2 + sin(0.1 pi t)
     EXPECT_NEAR(e(5.0, 0.0), 3.0, 1e-14);
     EXPECT_NEAR(e(0.0, 0.0), 2.0, 1e-14);
     EXPECT_NEAR(e(15.0, 50.0), 1.0, 1e-14);
@@ -471,7 +487,7 @@ TEST(Expression, EvaluatesAndRejects) {
         EXPECT_NE(std::string(err.what()).find("2 + * t"), std::string::npos) << err.what();
     }
     EXPECT_THROW(TimeExpression("sin(t"), std::invalid_argument);
-    EXPECT_THROW(TimeExpression("2 * u"), std::invalid_argument);   // only t is defined
+    EXPECT_THROW(TimeExpression("2 * u"), std::invalid_argument);  // only t is defined
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -479,23 +495,24 @@ TEST(Expression, EvaluatesAndRejects) {
 
 TEST(Disturbance, SegmentsSwitchAfterTheirEnd) {
     DisturbanceSpec spec;
-    spec.dofs[0] = {{400.0, "10 - 2*cos(0.05*t) + sin(0.01*t)"}, {kInf, "20 - 2*cos(0.1*t) + sin(0.1*t)"}};
-    spec.dofs[3] = {{10.0, "1"}};   // ends at 10 s
+    spec.dofs[0] = {{400.0, "10 - 2*cos(0.05*t) + sin(0.01*t)"},
+                    {kInf, "20 - 2*cos(0.1*t) + sin(0.1*t)"}};
+    spec.dofs[3] = {{10.0, "1"}};  // ends at 10 s
     const DisturbanceProfile d(spec);
     auto first = [](double t) { return 10 - 2 * std::cos(0.05 * t) + std::sin(0.01 * t); };
     auto second = [](double t) { return 20 - 2 * std::cos(0.1 * t) + std::sin(0.1 * t); };
     EXPECT_NEAR(d(0.0)(0), first(0.0), 1e-13);
-    EXPECT_NEAR(d(400.0)(0), first(400.0), 1e-13);      // (0, 400]: 400 is still the first
-    EXPECT_NEAR(d(400.01)(0), second(400.01), 1e-13);   // the second from just after
+    EXPECT_NEAR(d(400.0)(0), first(400.0), 1e-13);     // (0, 400]: 400 is still the first
+    EXPECT_NEAR(d(400.01)(0), second(400.01), 1e-13);  // the second from just after
     EXPECT_NEAR(d(799.0)(0), second(799.0), 1e-13);
-    EXPECT_GT(std::abs(first(400.0) - second(400.0)), 1.0);   // the switch is visible
+    EXPECT_GT(std::abs(first(400.0) - second(400.0)), 1.0);  // the switch is visible
     for (double t : {0.0, 5.0, 400.0, 700.0}) {
-        EXPECT_EQ(d(t)(1), 0.0);   // no segments: 0
+        EXPECT_EQ(d(t)(1), 0.0);  // no segments: 0
         EXPECT_EQ(d(t)(2), 0.0);
         EXPECT_EQ(d(t)(4), 0.0);
     }
     EXPECT_EQ(d(10.0)(3), 1.0);
-    EXPECT_EQ(d(10.5)(3), 0.0);   // past its last segment
+    EXPECT_EQ(d(10.5)(3), 0.0);  // past its last segment
     EXPECT_EQ(DisturbanceProfile()(3.0).norm(), 0.0);
 }
 
@@ -503,9 +520,11 @@ TEST(Disturbance, PaperMissionProfile) {
     const DisturbanceProfile d(make_paper_literal_mission().disturbance);
     const double t1 = 123.0, t2 = 456.0;
     Vec5 e1, e2;
-    e1 << 10 - 2 * std::cos(0.05 * t1) + std::sin(0.01 * t1), 0, 0, 1.5 + 0.5 * std::cos(0.05 * t1) + std::sin(0.01 * t1),
+    e1 << 10 - 2 * std::cos(0.05 * t1) + std::sin(0.01 * t1), 0, 0,
+        1.5 + 0.5 * std::cos(0.05 * t1) + std::sin(0.01 * t1),
         0.5 + 0.1 * std::cos(0.05 * t1) + std::sin(0.01 * t1);
-    e2 << 20 - 2 * std::cos(0.1 * t2) + std::sin(0.1 * t2), 0, 0, 5 + 0.5 * std::cos(0.1 * t2) + std::sin(0.1 * t2),
+    e2 << 20 - 2 * std::cos(0.1 * t2) + std::sin(0.1 * t2), 0, 0,
+        5 + 0.5 * std::cos(0.1 * t2) + std::sin(0.1 * t2),
         2 + 0.1 * std::cos(0.1 * t2) + std::sin(0.1 * t2);
     EXPECT_LT((d(t1) - e1).norm(), 1e-12);
     EXPECT_LT((d(t2) - e2).norm(), 1e-12);
@@ -536,7 +555,8 @@ TEST(Leader, DerivativesAreConsistent) {
     EXPECT_NEAR(l0.p(0), 60.0, 1e-12);
     EXPECT_NEAR(l0.p(1), 0.0, 1e-12);
     EXPECT_NEAR(l0.p(2), 0.0, 1e-12);
-    // The heading points along the horizontal velocity (psi = w t + pi/2 on a counter-clockwise circle).
+    // The heading points along the horizontal velocity (psi = w t + pi/2 on a counter-clockwise
+    // circle).
     const LeaderState l = leader_state(spec, 100.0);
     EXPECT_NEAR(std::atan2(l.v(1), l.v(0)), std::remainder(l.p(4), 2 * std::numbers::pi), 1e-12);
 }
@@ -549,7 +569,7 @@ TEST(Leader, ClockwiseSpiralPitch) {
     spec.omega = -0.002 * std::numbers::pi;
     const LeaderState l = leader_state(spec, 10.0);
     EXPECT_NEAR(l.p(3), -std::atan(spec.climb / (spec.radius * spec.omega)), 1e-15);
-    EXPECT_LT(std::abs(l.p(3)), 1.4);   // the validator's pitch margin
+    EXPECT_LT(std::abs(l.p(3)), 1.4);  // the validator's pitch margin
     // The kinematics are still those of the circle.
     EXPECT_NEAR(l.v.head<2>().norm(), spec.radius * std::abs(spec.omega), 1e-13);
 }

@@ -11,12 +11,12 @@
 #include <memory>
 #include <string>
 
+#include "bench/fleet.hpp"
+#include "control/event_trigger.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/run.hpp"
 #include "sim/world.hpp"
-#include "bench/fleet.hpp"
-#include "control/event_trigger.hpp"
 
 namespace shoal {
 namespace {
@@ -25,9 +25,15 @@ Mission load(const std::string& name) {
     return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/" + name + ".json");
 }
 
-Mission paper() { return load("paper"); }
-Mission topology_b_noise() { return load("paper-topology-b-noise"); }
-Mission literal() { return load("paper-literal"); }
+Mission paper() {
+    return load("paper");
+}
+Mission topology_b_noise() {
+    return load("paper-topology-b-noise");
+}
+Mission literal() {
+    return load("paper-literal");
+}
 
 // Steps a mission to its end (or `t_end`) by hand, returning the final state's hash.
 std::uint64_t hash_after(const Mission& mission, double t_end) {
@@ -40,7 +46,9 @@ std::uint64_t hash_after(const Mission& mission, double t_end) {
     return state_hash(s);
 }
 
-bool all_finite(const Mat5X& x) { return x.allFinite(); }
+bool all_finite(const Mat5X& x) {
+    return x.allFinite();
+}
 
 // ---------------------------------------------------------------------------------------------
 // Determinism (SCENARIO.md section 6: same mission + seed -> same bits on the same build).
@@ -62,7 +70,7 @@ TEST(WorldDeterminism, NoisyMissionUsingTheRngIsReproducible) {
     RunOptions o;
     o.t_end = 60.0;
     const Mission m = topology_b_noise();
-    ASSERT_GT(m.channel.measurement_noise_variance, 0.0);   // this mission draws from the RNG
+    ASSERT_GT(m.channel.measurement_noise_variance, 0.0);  // this mission draws from the RNG
     const RunResult a = run_mission(m, o);
     const RunResult b = run_mission(m, o);
     EXPECT_EQ(a.metrics.status, RunStatus::finished);
@@ -74,13 +82,13 @@ TEST(WorldDeterminism, DifferentSeedGivesDifferentHash) {
     o.t_end = 60.0;
     Mission m = paper();
     const RunResult a = run_mission(m, o);
-    m.seed += 1;   // different parameter draws (paper.json has no noise)
+    m.seed += 1;  // different parameter draws (paper.json has no noise)
     const RunResult b = run_mission(m, o);
     EXPECT_NE(a.hash, b.hash);
 
     Mission n = topology_b_noise();
     const RunResult c = run_mission(n, o);
-    n.seed += 1;   // different parameter draws and a different noise stream
+    n.seed += 1;  // different parameter draws and a different noise stream
     const RunResult d = run_mission(n, o);
     EXPECT_NE(c.hash, d.hash);
 }
@@ -100,7 +108,7 @@ TEST(WorldDeterminism, CopiedStateIsACheckpoint) {
     WorldState a = make_world(*model);
     while (a.t < 30.0 - 1e-9) step(*model, a);
     ASSERT_EQ(a.status, RunStatus::running);
-    WorldState b = a;   // checkpoint
+    WorldState b = a;  // checkpoint
     EXPECT_EQ(state_hash(a), state_hash(b));
     long n = 0;
     while (a.status == RunStatus::running) {
@@ -129,9 +137,9 @@ TEST(WorldDeterminism, HashCoversIntegrateAndDumpSums) {
     mi.time.end = 60.0;
     const auto model = make_model(mi);
     WorldState a = make_world(*model);
-    while (a.step < 1025) step(*model, a);   // half way between the samples at steps 1000 and 1050
+    while (a.step < 1025) step(*model, a);  // half way between the samples at steps 1000 and 1050
     WorldState b = a;
-    b.sum_U(0, 0) += 100.0;                  // the interval mean of AUV1's U_x moves by 2 m/s^2
+    b.sum_U(0, 0) += 100.0;  // the interval mean of AUV1's U_x moves by 2 m/s^2
     const bool same_before = state_hash(a) == state_hash(b);
     while (a.step < 1051) {
         step(*model, a);
@@ -168,7 +176,10 @@ const PaperRun& paper_run() {
             acc.add(rec);
             if (rec.t < 60.0) continue;
             for (int i = 0; i < model->n; ++i) {
-                const double err = formation_error(*model, rec.eta, i, rec.leader.p).head<3>().cwiseAbs().maxCoeff();
+                const double err = formation_error(*model, rec.eta, i, rec.leader.p)
+                                       .head<3>()
+                                       .cwiseAbs()
+                                       .maxCoeff();
                 max60 = std::max(max60, err);
                 if (rec.t > 400.0) max400 = std::max(max400, err);
             }
@@ -208,15 +219,16 @@ TEST(PaperMission, SteadyStateErrorsUnderACentimetre) {
     const PaperRun& r = paper_run();
     ASSERT_TRUE(std::isfinite(r.metrics.steady[kFormationPosition]));
     EXPECT_LT(r.metrics.steady[kFormationPosition], 0.01);
-    for (const auto& f : r.metrics.followers) EXPECT_LT(f.steady[kFormationPosition], 0.01) << f.name;
+    for (const auto& f : r.metrics.followers)
+        EXPECT_LT(f.steady[kFormationPosition], 0.01) << f.name;
 }
 
 TEST(PaperMission, EventTriggerSavesWellAboveTheArticle) {
     const PaperRun& r = paper_run();
     for (const auto& f : r.metrics.followers) {
-        EXPECT_EQ(f.samples, 1600) << f.name;   // 800 s / 0.5 s, t = 0 included, t = 800 not run
+        EXPECT_EQ(f.samples, 1600) << f.name;  // 800 s / 0.5 s, t = 0 included, t = 800 not run
         EXPECT_GT(f.events, 0) << f.name;
-        EXPECT_LT(f.events, 800) << f.name;     // saving rate > 50 %
+        EXPECT_LT(f.events, 800) << f.name;  // saving rate > 50 %
         EXPECT_NEAR(f.saving_rate, 1.0 - double(f.events) / double(f.samples), 1e-12) << f.name;
         // "well above the article's 38-68 %" (Table 3 maximum: 67.9 %).
         EXPECT_GT(f.saving_rate, 0.679) << f.name;
@@ -243,7 +255,7 @@ TEST(PaperMission, EventsAreExactlyTheTriggerOnIntervalMeans) {
     const TriggerGains g{mi.trigger.kappa4, mi.trigger.kappa5};
     while (s.status == RunStatus::running) {
         step(*model, s);
-        if (s.step > 1) {   // the t = 0 sample is a point sample and always an event
+        if (s.step > 1) {  // the t = 0 sample is a point sample and always an event
             sum += s.U_applied;
             ++count;
         }
@@ -251,8 +263,10 @@ TEST(PaperMission, EventsAreExactlyTheTriggerOnIntervalMeans) {
         const SampleRecord& r = s.sample;
         ++samples;
         EXPECT_NEAR(r.t, (s.step - 1) * model->h, 1e-12);
-        EXPECT_NEAR(std::fmod(r.t + 1e-9, mi.sampling.period), 0.0, 1e-6) << "samples fall on the grid of T";
-        ASSERT_EQ(r.U_event, held) << "U_event before the update is the one held since the last event";
+        EXPECT_NEAR(std::fmod(r.t + 1e-9, mi.sampling.period), 0.0, 1e-6)
+            << "samples fall on the grid of T";
+        ASSERT_EQ(r.U_event, held)
+            << "U_event before the update is the one held since the last event";
         for (int i = 0; i < n; ++i) {
             bool expected = true;
             if (r.t > 0.0) {
@@ -291,11 +305,12 @@ TEST(PaperMission, FormationHoldsAcrossTheDisturbanceSwitch) {
 
 TEST(PaperMission, FxtdoSettlesBeforeItsBound) {
     const PaperRun& r = paper_run();
-    EXPECT_NEAR(r.metrics.bounds.T_d, 29.9, 0.05);   // Theorem 1 (article: ~30 s)
+    EXPECT_NEAR(r.metrics.bounds.T_d, 29.9, 0.05);  // Theorem 1 (article: ~30 s)
     const double settle = r.metrics.settling[kDisturbance];
     EXPECT_TRUE(std::isfinite(settle));
     EXPECT_LT(settle, r.metrics.bounds.T_d);
-    for (const auto& f : r.metrics.followers) EXPECT_LT(f.settling[kDisturbance], r.metrics.bounds.T_d) << f.name;
+    for (const auto& f : r.metrics.followers)
+        EXPECT_LT(f.settling[kDisturbance], r.metrics.bounds.T_d) << f.name;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -305,7 +320,7 @@ TEST(LiteralMission, DivergesWithinTheFirstSecond) {
     const Mission mi = literal();
     const auto model = make_model(mi);
     WorldState s = make_world(*model);
-    const long limit = std::lround(1.0 / model->h);   // one simulated second
+    const long limit = std::lround(1.0 / model->h);  // one simulated second
     while (s.status == RunStatus::running && s.step < limit) step(*model, s);
     ASSERT_EQ(s.status, RunStatus::diverged);
     const Divergence& d = s.divergence;
@@ -334,7 +349,8 @@ TEST(LiteralMission, RunMissionReturnsTheDivergence) {
     EXPECT_LT(r.metrics.t_end, 1.0);
     EXPECT_NE(r.metrics.divergence.find("AUV"), std::string::npos) << r.metrics.divergence;
     // A diverged run reports "never" (infinity), not a settling time.
-    for (int k = 0; k < kQuantities; ++k) EXPECT_TRUE(std::isinf(r.metrics.settling[k])) << kQuantityNames[k];
+    for (int k = 0; k < kQuantities; ++k)
+        EXPECT_TRUE(std::isinf(r.metrics.settling[k])) << kQuantityNames[k];
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -394,7 +410,7 @@ TEST(TimeTriggered, EverySampleIsAnEvent) {
 
 TEST(Compensation, NoneLeavesMetresOfFxtsoBiasPredictDoesNot) {
     RunOptions o;
-    o.t_end = 200.0;   // steady window: the last 100 s, [100, 200)
+    o.t_end = 200.0;  // steady window: the last 100 s, [100, 200)
     Mission m = paper();
     ASSERT_EQ(m.channel.compensation, Compensation::predict);
     const RunResult predict = run_mission(m, o);
@@ -438,11 +454,13 @@ TEST(BeforeFirstMessage, OneStepLeavesFiniteState) {
         ASSERT_TRUE(s.sampled) << mi.name;
         const SampleRecord& r = s.sample;
         EXPECT_EQ(r.t, 0.0);
-        EXPECT_TRUE(all_finite(r.eta) && all_finite(r.v) && all_finite(r.p_hat) && all_finite(r.v_hat)) << mi.name;
-        EXPECT_TRUE(all_finite(r.d_hat) && all_finite(r.U_held) && all_finite(r.e1) && all_finite(r.e2) &&
-                    all_finite(r.s))
+        EXPECT_TRUE(all_finite(r.eta) && all_finite(r.v) && all_finite(r.p_hat) &&
+                    all_finite(r.v_hat))
             << mi.name;
-        EXPECT_TRUE(r.U_held.isZero()) << mi.name;   // the held control is 0 before the first event
+        EXPECT_TRUE(all_finite(r.d_hat) && all_finite(r.U_held) && all_finite(r.e1) &&
+                    all_finite(r.e2) && all_finite(r.s))
+            << mi.name;
+        EXPECT_TRUE(r.U_held.isZero()) << mi.name;  // the held control is 0 before the first event
         ASSERT_EQ(r.event.size(), std::size_t(model->n));
         for (int i = 0; i < model->n; ++i) {
             EXPECT_EQ(r.event[i], 1) << mi.name << " follower " << i;
@@ -464,7 +482,8 @@ TEST(BeforeFirstMessage, LongDelayKeepsStateFinite) {
     while (s.status == RunStatus::running) {
         step(*model, s);
         for (const Reception& l : s.messages.leader.links) {
-            ASSERT_EQ(s.messages.leader.outbox.at(0, l.current).t_send, 0.0) << "a delayed message arrived early";
+            ASSERT_EQ(s.messages.leader.outbox.at(0, l.current).t_send, 0.0)
+                << "a delayed message arrived early";
         }
     }
     EXPECT_EQ(s.status, RunStatus::finished) << s.divergence.describe(*model);
@@ -484,12 +503,15 @@ Hashes run_hashed(const Mission& mission, int threads) {
     WorldState s = make_world(*model);
     Hashes h;
     auto fnv = [&](const void* p, std::size_t n) {
-        for (std::size_t k = 0; k < n; ++k) h.trajectory = (h.trajectory ^ static_cast<const unsigned char*>(p)[k]) * 1099511628211ull;
+        for (std::size_t k = 0; k < n; ++k)
+            h.trajectory =
+                (h.trajectory ^ static_cast<const unsigned char*>(p)[k]) * 1099511628211ull;
     };
     while (s.status == RunStatus::running) {
         step(*model, s);
         if (!s.sampled) continue;
-        for (const Mat5X* x : {&s.sample.eta, &s.sample.p_hat, &s.sample.d_hat, &s.sample.e1, &s.sample.s})
+        for (const Mat5X* x :
+             {&s.sample.eta, &s.sample.p_hat, &s.sample.d_hat, &s.sample.e1, &s.sample.s})
             fnv(x->data(), sizeof(double) * std::size_t(x->size()));
     }
     EXPECT_EQ(s.status, RunStatus::finished) << s.divergence.describe(*model);
@@ -504,7 +526,8 @@ TEST(WorldThreads, OneTwoThreeThreadsGiveOneHash) {
     Mission fleet = make_ring_fleet(300, 10);
     fleet.time.end = 6.0;
     fleet.channel.measurement_noise_variance = 1e-4;
-    const Hashes one = run_hashed(fleet, 1), two = run_hashed(fleet, 2), three = run_hashed(fleet, 3);
+    const Hashes one = run_hashed(fleet, 1), two = run_hashed(fleet, 2),
+                 three = run_hashed(fleet, 3);
     EXPECT_GT(one.events, 300) << "events beyond the t = 0 ones";
     EXPECT_EQ(one.trajectory, two.trajectory);
     EXPECT_EQ(one.trajectory, three.trajectory);
@@ -523,20 +546,21 @@ TEST(MinimumSeparation, GridAgreesWithEveryPair) {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int trial = 0; trial < 40; ++trial) {
-        const int n = 40 + 37 * trial;   // from below the grid's threshold to 1500 vehicles
-        const double spread = trial % 3 == 0 ? 5.0 : 200.0;   // dense clusters and wide fleets
+        const int n = 40 + 37 * trial;  // from below the grid's threshold to 1500 vehicles
+        const double spread = trial % 3 == 0 ? 5.0 : 200.0;  // dense clusters and wide fleets
         Mat5X eta = Mat5X::Zero(5, n);
         for (int i = 0; i < n; ++i) {
             eta(0, i) = spread * u(rng);
             eta(1, i) = spread * u(rng);
-            eta(2, i) = trial % 2 ? 0.0 : 10.0 * u(rng);   // planar and 3-D
+            eta(2, i) = trial % 2 ? 0.0 : 10.0 * u(rng);  // planar and 3-D
         }
         const Vec5 p0 = (Vec5() << u(rng), u(rng), 0.0, 0.0, 0.0).finished();
         SeparationGrid grid;
-        const Separation a = closest_pair(eta, p0, 1.5, grid), b = closest_pair_brute_force(eta, p0, 1.5);
+        const Separation a = closest_pair(eta, p0, 1.5, grid),
+                         b = closest_pair_brute_force(eta, p0, 1.5);
         ASSERT_TRUE(a.found());
         EXPECT_DOUBLE_EQ(a.distance, b.distance) << "trial " << trial;
-        const Separation again = closest_pair(eta, p0, 1.5, grid);   // the hint from the last call
+        const Separation again = closest_pair(eta, p0, 1.5, grid);  // the hint from the last call
         EXPECT_DOUBLE_EQ(again.distance, b.distance) << "trial " << trial;
         EXPECT_EQ(a.time, 1.5);
     }
@@ -560,13 +584,18 @@ TEST(MinimumSeparation, RunReportsTheClosestPairOverEverySample) {
     const Mission mi = paper();
     const RunResult r = run_mission(mi, o);
     // Every sample by every pair, here.
-    const auto model = make_model([&] { Mission m = mi; m.time.end = 60.0; return m; }());
+    const auto model = make_model([&] {
+        Mission m = mi;
+        m.time.end = 60.0;
+        return m;
+    }());
     WorldState s = make_world(*model);
     Separation best;
     while (s.status == RunStatus::running) {
         step(*model, s);
         if (!s.sampled) continue;
-        const Separation here = closest_pair_brute_force(s.sample.eta, s.sample.leader.p, s.sample.t);
+        const Separation here =
+            closest_pair_brute_force(s.sample.eta, s.sample.leader.p, s.sample.t);
         if (here.distance < best.distance) best = here;
     }
     const Separation& got = r.metrics.min_separation;
@@ -591,7 +620,8 @@ TEST(FleetReport, SummariesInsteadOfRowsBeyondTwentyFollowers) {
     ASSERT_EQ(r.metrics.status, RunStatus::finished) << r.metrics.divergence;
     const std::string text = format_report(r.metrics);
     EXPECT_NE(text.find("Fleet of 40 followers"), std::string::npos) << text;
-    for (const char* column : {"events", "saving rate", "RMSE x (m)", "settling formation_position"}) {
+    for (const char* column :
+         {"events", "saving rate", "RMSE x (m)", "settling formation_position"}) {
         EXPECT_NE(text.find(column), std::string::npos) << column;
     }
     EXPECT_NE(text.find("Worst 5 by formation error"), std::string::npos);

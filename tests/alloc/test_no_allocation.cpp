@@ -4,10 +4,10 @@
 // which also ends in malloc. An executable of its own, so that no other test runs with the
 // replacement.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <atomic>
 #include <cstdlib>
-#include <malloc.h>
 
 #include "bench/fleet.hpp"
 #include "sim/metrics.hpp"
@@ -25,7 +25,8 @@ namespace {
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 void count() {
-    if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+    if (counting.load(std::memory_order_relaxed))
+        allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -53,7 +54,7 @@ void* aligned_alloc(std::size_t a, std::size_t n) {
 int posix_memalign(void** out, std::size_t a, std::size_t n) {
     count();
     *out = __libc_memalign(a, n);
-    return *out ? 0 : 12;   // ENOMEM
+    return *out ? 0 : 12;  // ENOMEM
 }
 }
 
