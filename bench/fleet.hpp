@@ -4,6 +4,7 @@
 // each starting within a metre of its slot.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -29,14 +30,15 @@ inline Mission make_ring_fleet(int n, int leader_every = 10, double spacing = 10
                  l0.p(4)};
         f.nu = {0.5, 0, 0, 0, 0};
     }
-    m.topology.adjacency.assign(std::size_t(n), std::vector<double>(std::size_t(n), 0.0));
-    m.topology.leader.assign(std::size_t(n), 0.0);
+    // Edges sorted by (to, from): the leader (from = -1) first, then the ring neighbours.
+    m.topology = TopologySpec{};
     for (int i = 0; i < n; ++i) {
-        if (n > 1) {
-            m.topology.adjacency[std::size_t(i)][std::size_t((i + 1) % n)] = 1.0;
-            m.topology.adjacency[std::size_t((i + 1) % n)][std::size_t(i)] = 1.0;
-        }
-        if (i % leader_every == 0) m.topology.leader[std::size_t(i)] = 1.0;
+        if (i % leader_every == 0) m.topology.edges.push_back({i, kLeaderSender, 1.0});
+        if (n < 2) continue;
+        const int prev = (i + n - 1) % n, next = (i + 1) % n;
+        const int lo = std::min(prev, next), hi = std::max(prev, next);
+        m.topology.edges.push_back({i, lo, 1.0});
+        if (hi != lo) m.topology.edges.push_back({i, hi, 1.0});
     }
     return m;
 }

@@ -4,7 +4,10 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <span>
 #include <vector>
+
+#include "control/topology_edge.hpp"
 
 namespace shoal {
 
@@ -39,9 +42,8 @@ Eigen::MatrixXd laplacian(const Graph& g);         // L = C - A
 Eigen::MatrixXd leader_laplacian(const Graph& g);  // L + R
 Eigen::VectorXd in_degree(const Graph& g);         // c_i
 
-// Followers (0-based) that no chain of links connects to the leader; empty iff L + R is
-// non-singular for these non-negative weights.
-std::vector<int> unreachable_followers(const Graph& g);
+// The dense matrices of a topology's edges (control/topology_edge.hpp) for n followers.
+Graph graph_from_edges(int n, std::span<const TopologyEdge> edges);
 
 // Up to this many followers the spectra below are computed densely (exactly); beyond, by
 // shift-invert Lanczos on the sparse matrices (cost about linear in followers + links).

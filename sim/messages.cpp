@@ -251,6 +251,19 @@ void carry_over(const Model& old_model, const Model& new_model, Messages& box) {
         box.event.links[l].due = next_due(new_model, new_model.event_links, r, 3, box.event, l);
 }
 
+bool lost_on(const Model& m, const LinkSet& links, int kind, std::size_t l, long seq) {
+    return lost(m, links, kind, l, seq);
+}
+template <int N>
+long arrival_on(const Model& m, const LinkSet& links, const SendRecords& r, std::size_t l,
+                const Message<N>& msg) {
+    return arrival(m, links, r, l, msg);
+}
+template long arrival_on<10>(const Model&, const LinkSet&, const SendRecords&, std::size_t,
+                             const Message<10>&);
+template long arrival_on<15>(const Model&, const LinkSet&, const SendRecords&, std::size_t,
+                             const Message<15>&);
+
 template void deliver<10>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<10>&, long,
                           std::size_t, std::size_t);
 template void deliver<15>(const Model&, const LinkSet&, const SendRecords&, int, Mailbox<15>&, long,

@@ -108,6 +108,12 @@ template <int N>
 void send(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box,
           int sender, const Message<N>& msg);
 
+// Whether a link loses message `seq` of its kind (1-3), and when a message arrives on a link.
+bool lost_on(const Model& m, const LinkSet& links, int kind, std::size_t l, long seq);
+template <int N>
+long arrival_on(const Model& m, const LinkSet& links, const SendRecords& r, std::size_t l,
+                const Message<N>& msg);
+
 // After a topology or channel edit: keeps each surviving link's reception, gives new links
 // nothing (they pull nowhere until their first message after the edit arrives), and re-times
 // pending messages under the new delays.

@@ -97,13 +97,9 @@ StepSwitches compile_switches(const Mission& mi) {
 SparseGraph make_graph(const Mission& mi) {
     const int n = static_cast<int>(mi.vehicles.followers.size());
     std::vector<GraphEdge> edges;
-    for (int i = 0; i < n; ++i) {
-        if (mi.topology.leader[i] > 0.0) edges.push_back({i, -1, mi.topology.leader[i]});
-        for (int j = 0; j < n; ++j) {
-            if (mi.topology.adjacency[i][j] > 0.0)
-                edges.push_back({i, j, mi.topology.adjacency[i][j]});
-        }
-    }
+    edges.reserve(mi.topology.edges.size());
+    // The leader's edge (from = -1) sorts first in each row; make_sparse_graph keeps it apart.
+    for (const TopologyEdge& e : mi.topology.edges) edges.push_back({e.to, e.from, e.weight});
     return make_sparse_graph(n, edges);
 }
 

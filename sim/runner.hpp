@@ -22,6 +22,7 @@
 
 #include "sim/metrics.hpp"
 #include "sim/mission.hpp"
+#include "sim/run_observer.hpp"
 #include "sim/world.hpp"
 
 namespace shoal {
@@ -92,6 +93,9 @@ struct RunnerOptions {
     double rtf = 1.0;                       // valid_real_time_factor, else the Runner throws
     bool start_paused = true;
     int threads = 1;                        // the world's parallel stages (same bits for any count)
+    // Told of every mission change and step, from the simulation thread (a recorder); not owned,
+    // must outlive the Runner.
+    RunObserver* observer = nullptr;
 };
 
 // The result of a command: ok, or the reason (with the JSON path for mission edits).
@@ -174,6 +178,8 @@ private:
     void advance(long steps);
     void record_sample();
     void publish();
+    std::uint64_t set_mission(const Mission& m);   // the accepted mission, its new revision
+    void notify(MissionChange change, std::uint64_t revision);
 
     RunnerOptions options_;
     // Owned by the simulation thread (the constructor sets them up before it starts).
