@@ -59,6 +59,11 @@ file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
+# The parallel stages' thread pool (sim/parallel.cpp): OpenMP, which GCC ships (libgomp). Only
+# that file is compiled with -fopenmp, so the flag reaches no other target's compilation.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+set_source_files_properties(sim/parallel.cpp PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
+target_link_libraries(shoal_sim PUBLIC ${OpenMP_CXX_LIBRARIES})
 
 # record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
 # CRC-32), the recorder thread, replay and verify.
@@ -197,6 +202,12 @@ if(SHOAL_BUILD_TESTS)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_sanitizer_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # "No allocation per step": an executable of its own, since it replaces malloc (tests/alloc/).
+  add_executable(shoal_alloc_tests tests/alloc/test_no_allocation.cpp)
+  target_link_libraries(shoal_alloc_tests PRIVATE shoal_sim GTest::gtest GTest::gtest_main)
+  target_compile_options(shoal_alloc_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_definitions(shoal_alloc_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(shoal_alloc_tests DISCOVERY_TIMEOUT 60)
   # The recording tests alone (tests/test_record*.cpp, also in shoal_tests), for building only them.
   add_executable(shoal_record_tests EXCLUDE_FROM_ALL tests/test_record.cpp tests/test_record_mcap.cpp)
   target_link_libraries(shoal_record_tests PRIVATE shoal_record GTest::gtest GTest::gtest_main)
@@ -257,8 +268,14 @@ endif()
 if(SHOAL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB SHOAL_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  list(FILTER SHOAL_BENCH_SOURCES EXCLUDE REGEX "scale_run.cpp$")
   add_executable(shoal_bench ${SHOAL_BENCH_SOURCES})
   target_link_libraries(shoal_bench PRIVATE shoal_sim benchmark::benchmark)
   target_compile_options(shoal_bench PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_bench PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # One point of scripts/bench-scale.sh per process (its own peak memory).
+  add_executable(shoal_bench_scale bench/scale_run.cpp)
+  target_link_libraries(shoal_bench_scale PRIVATE shoal_sim)
+  target_compile_options(shoal_bench_scale PRIVATE ${SHOAL_WARNINGS})
+  target_compile_definitions(shoal_bench_scale PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -45,10 +45,11 @@ void print_progress(double fraction) {
 }
 
 int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir,
-            bool bench, const shoal::RecorderOptions& record) {
+            bool bench, const shoal::RecorderOptions& record, int threads) {
     const shoal::Mission mission = shoal::load_mission_file(path);
     shoal::RunOptions options;
     options.t_end = t_end;
+    options.threads = threads;
     std::optional<shoal::Recorder> recorder;
     if (!record.path.empty()) {
         recorder.emplace(record);
@@ -167,6 +168,9 @@ int main(int argc, char** argv) {
     run->add_option("--t-end", t_end, "stop at this simulated time, s")->check(CLI::PositiveNumber);
     run->add_option("--out", out_dir, "write metrics.json and timeseries.csv into this folder");
     run->add_flag("--bench", bench, "time the run only (no files, no report)");
+    int threads = 1;
+    const std::string threads_help = "worker threads for the simulation's parallel stages (results do not depend on it)";
+    run->add_option("--threads", threads, threads_help)->check(CLI::Range(1, shoal::kMaxThreads))->capture_default_str();
     shoal::RecorderOptions run_record;
     run_record.when_full = shoal::RecorderOptions::WhenFull::block;  // headless: lose nothing
     run->add_option("--record", run_record.path, "record the run to this MCAP file (docs/recordings.md)");
@@ -203,6 +207,9 @@ int main(int argc, char** argv) {
     auto* serve = app.add_subcommand(
         "serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
     serve->add_option("mission", serve_options.mission, "mission file (JSON)")->required();
+    serve->add_option("--threads", serve_options.threads, threads_help)
+        ->check(CLI::Range(1, shoal::kMaxThreads))
+        ->capture_default_str();
     serve->add_option("--port", serve_options.port, "TCP port; 0 picks a free one (printed)")
         ->check(CLI::Range(0, 65535));
     serve->add_option("--listen", serve_options.listen,
@@ -257,7 +264,7 @@ int main(int argc, char** argv) {
 
     CLI11_PARSE(app, argc, argv);
     try {
-        if (*run) return cmd_run(mission, t_end, out_dir, bench, run_record);
+        if (*run) return cmd_run(mission, t_end, out_dir, bench, run_record, threads);
         if (*bounds) return cmd_bounds(mission);
         if (*validate) return cmd_validate(mission);
         if (*mission_docs) {

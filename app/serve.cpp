@@ -138,6 +138,7 @@ int cmd_serve(const ServeOptions& options) {
             write_file_durably(autosave, mission_to_json(m).dump(2) + "\n");
         };
     }
+    runner_options.threads = options.threads;
     Runner runner(mission, runner_options);
 
     const bool window = options.console == ConsoleMode::window ||

@@ -19,6 +19,7 @@ struct ServeOptions {
     std::string token_file;  // --token-file: the token is its first line (kept out of ps and logs)
     std::vector<std::string> allow_hosts;  // --allow-host: Host names answered besides loopback
     double rtf = 1.0;                      // 0: as fast as possible
+    int threads = 1;  // --threads: the simulation's parallel stages (same bits for any count)
     bool paused = false;
     std::size_t history = 4000;  // samples kept for GET /history
     // The live mission, written durably at every accepted revision: empty for the default,

@@ -438,8 +438,10 @@ Layout make_layout(const Model& m) {
     Layout l;
     for (const auto& f : m.mission.vehicles.followers) l.names.push_back(f.name);
     l.offsets = m.offsets;
-    for (const auto& link : m.leader_links) l.links.emplace_back(link.from, link.to);
-    for (const auto& link : m.state_links) l.links.emplace_back(link.from, link.to);
+    for (std::size_t k = 0; k < m.leader_links.size(); ++k)
+        l.links.emplace_back(m.leader_links.from[k], m.leader_links.to[k]);
+    for (std::size_t k = 0; k < m.state_links.size(); ++k)
+        l.links.emplace_back(m.state_links.from[k], m.state_links.to[k]);
     return l;
 }
 

@@ -13,10 +13,10 @@ constexpr const char* kLogName = "shoal";
 // What a queued world holds, roughly: the samples' and the state's 5-vectors, the messages in
 // flight.
 std::size_t world_bytes(const WorldState& w) {
-    std::size_t in_flight = 0;
-    for (const auto& l : w.leader_links) in_flight += l.in_flight.size() * sizeof(l.current);
-    for (const auto& l : w.state_links) in_flight += l.in_flight.size() * sizeof(l.current);
-    for (const auto& l : w.event_links) in_flight += l.in_flight.size() * sizeof(l.current);
+    const Messages& box = w.messages;
+    const std::size_t in_flight = box.leader.outbox.slots.size() * sizeof(Message<10>) +
+                                  box.state.outbox.slots.size() * sizeof(Message<10>) +
+                                  box.event.outbox.slots.size() * sizeof(Message<15>);
     return sizeof(WorldState) + sizeof(double) * 5 * static_cast<std::size_t>(w.eta.cols()) * 40 +
            in_flight;
 }
@@ -93,38 +93,43 @@ void Recorder::on_mission(MissionChange change, const Mission& mission, std::uin
 }
 
 void Recorder::track_messages(const Model& model, const WorldState& world) {
+    const Messages& box = world.messages;
     const std::size_t links =
-        world.leader_links.size() + world.state_links.size() + world.event_links.size();
+        box.leader.links.size() + box.state.links.size() + box.event.links.size();
     const bool fresh = seen_send_.size() != links;
     if (fresh) seen_send_.assign(links, -1.0);
     MessagesItem item{world.t - model.h, session_now_, world.step - 1, {}, {}};
     const double sent_at = static_cast<double>(world.step - 1) * model.h;
     std::size_t index = 0;
-    auto scan = [&](int kind, const std::vector<LinkModel>& models, const auto& states) {
-        for (std::size_t l = 0; l < states.size(); ++l, ++index) {
-            const auto& st = states[l];
+    // Messages are held once per sender (sim/messages.hpp): a link's message is its sender's.
+    auto scan = [&](int kind, const LinkSet& models, const auto& mailbox) {
+        for (std::size_t l = 0; l < models.size(); ++l, ++index) {
+            const Reception& rc = mailbox.links[l];
+            const int sender = models.sender[l];
             auto entry = [&](const auto& m) {
                 return LinkMessage{kind,
-                                   models[l].from,
-                                   models[l].to,
+                                   models.from[l],
+                                   models.to[l],
                                    m.t_send,
                                    m.t_stamp,
-                                   m.arrival_step,
+                                   arrival_on(model, models, box.records, l, m),
                                    std::vector<double>(m.payload.begin(), m.payload.end())};
             };
-            if (!fresh && st.current.t_send != seen_send_[index] && st.current.t_send >= 0.0) {
-                item.delivered.push_back(entry(st.current));
+            const double current = rc.usable ? mailbox.outbox.at(sender, rc.current).t_send : -1.0;
+            if (!fresh && current != seen_send_[index] && current >= 0.0) {
+                item.delivered.push_back(entry(mailbox.outbox.at(sender, rc.current)));
             }
-            seen_send_[index] = st.current.t_send;
+            seen_send_[index] = current;
             if (!world.sampled) continue;
-            for (const auto& m : st.in_flight) {
-                if (m.t_send == sent_at) item.sent.push_back(entry(m));
-            }
+            const long newest = mailbox.outbox.next[sender] - 1;
+            if (newest <= rc.current || lost_on(model, models, kind + 1, l, newest)) continue;
+            const auto& m = mailbox.outbox.at(sender, newest);
+            if (m.t_send == sent_at) item.sent.push_back(entry(m));
         }
     };
-    scan(0, model.leader_links, world.leader_links);
-    scan(1, model.state_links, world.state_links);
-    scan(2, model.event_links, world.event_links);
+    scan(0, model.leader_links, box.leader);
+    scan(1, model.state_links, box.state);
+    scan(2, model.event_links, box.event);
     if (item.sent.empty() && item.delivered.empty()) return;
     const std::size_t bytes = sizeof(MessagesItem) + (item.sent.size() + item.delivered.size()) *
                                                          (sizeof(LinkMessage) + 120);

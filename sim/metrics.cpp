@@ -9,8 +9,8 @@
 
 namespace shoal {
 
-const std::array<const char*, kQuantities> kQuantityNames = {"disturbance", "leader_position", "leader_velocity",
-                                                             "formation_position", "formation_angle"};
+const std::array<const char*, kQuantities> kQuantityNames = {
+    "disturbance", "leader_position", "leader_velocity", "formation_position", "formation_angle"};
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -27,15 +27,14 @@ MetricsAccumulator::MetricsAccumulator(const Model& m) : m_(&m), f_(m.n) {
 
 void MetricsAccumulator::add(const SampleRecord& r) {
     const auto& mm = m_->mission.metrics;
-    const std::array<double, kQuantities> tol = {mm.disturbance_tolerance, mm.leader_position_tolerance,
-                                                 mm.leader_velocity_tolerance, mm.formation_position_tolerance,
-                                                 mm.formation_angle_tolerance};
+    const std::array<double, kQuantities> tol = {
+        mm.disturbance_tolerance, mm.leader_position_tolerance, mm.leader_velocity_tolerance,
+        mm.formation_position_tolerance, mm.formation_angle_tolerance};
     const bool in_window = r.t < mm.window_end;
     const bool in_steady = r.t >= m_->mission.time.end - mm.steady_window;
     for (int i = 0; i < m_->n; ++i) {
         auto& p = f_[i];
-        const Vec5 offset = Eigen::Map<const Vec5>(m_->mission.vehicles.followers[i].offset.data());
-        const Vec5 formation = r.eta.col(i) - offset - r.leader.p;
+        const Vec5 formation = formation_error(*m_, r.eta, i, r.leader.p);
         std::array<double, kQuantities> q;
         q[kDisturbance] = (r.d_hat.col(i) - r.d_true.col(i)).cwiseAbs().maxCoeff();
         q[kLeaderPosition] = (r.p_hat.col(i) - r.leader.p).cwiseAbs().maxCoeff();
@@ -43,7 +42,7 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         q[kFormationPosition] = formation.head<3>().cwiseAbs().maxCoeff();
         q[kFormationAngle] = formation.tail<2>().cwiseAbs().maxCoeff();
         for (int k = 0; k < kQuantities; ++k) {
-            if (std::isnan(q[k])) continue;   // d is undefined at t = 0
+            if (std::isnan(q[k])) continue;  // d is undefined at t = 0
             if (in_window && !(q[k] <= tol[k])) p.last_violation[k] = r.t;
             if (in_steady) {
                 p.steady_sum[k] += q[k];
@@ -55,6 +54,15 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         for (int a = 0; a < 3; ++a) p.formation_sq[a] += formation(a) * formation(a);
         ++p.count;
     }
+    const Separation here = closest_pair(r.eta, r.leader.p, r.t, grid_);
+    if (here.distance < closest_.distance) closest_ = here;
+}
+
+std::string vehicle_name(const Mission& m, int vehicle) {
+    if (vehicle == -1) return "leader";
+    if (vehicle >= 0 && vehicle < static_cast<int>(m.vehicles.followers.size()))
+        return m.vehicles.followers[vehicle].name;
+    return "";
 }
 
 RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
@@ -77,9 +85,11 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
         fm.min_interval = fm.events >= 2 ? s.min_interval[i] : kNaN;
         fm.mean_interval = fm.events >= 2 ? s.sum_interval[i] / double(fm.events - 1) : kNaN;
         fm.rmse_e1_z = p.count > 0 ? std::sqrt(p.e1_z_sq / p.count) : kNaN;
-        for (int a = 0; a < 3; ++a) fm.rmse_formation[a] = p.count > 0 ? std::sqrt(p.formation_sq[a] / p.count) : kNaN;
+        for (int a = 0; a < 3; ++a)
+            fm.rmse_formation[a] = p.count > 0 ? std::sqrt(p.formation_sq[a] / p.count) : kNaN;
         for (int k = 0; k < kQuantities; ++k) {
-            // Settled at the sample after the last violation, unless that was the window's last sample.
+            // Settled at the sample after the last violation, unless that was the window's last
+            // sample.
             if (s.status == RunStatus::diverged || p.last_violation[k] >= p.last_in_window) {
                 fm.settling[k] = kInf;
             } else if (p.last_violation[k] == -kInf) {
@@ -87,20 +97,26 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
             } else {
                 fm.settling[k] = p.last_violation[k] + m_->T;
             }
-            fm.steady[k] = reached_steady && p.steady_count[k] > 0 ? p.steady_sum[k] / p.steady_count[k] : kNaN;
+            fm.steady[k] = reached_steady && p.steady_count[k] > 0
+                               ? p.steady_sum[k] / p.steady_count[k]
+                               : kNaN;
             r.settling[k] = std::max(r.settling[k], fm.settling[k]);
-            r.steady[k] = std::isnan(fm.steady[k]) || std::isnan(r.steady[k]) ? kNaN : std::max(r.steady[k], fm.steady[k]);
+            r.steady[k] = std::isnan(fm.steady[k]) || std::isnan(r.steady[k])
+                              ? kNaN
+                              : std::max(r.steady[k], fm.steady[k]);
         }
         r.followers.push_back(fm);
     }
     r.bounds = calc_mission_bounds(m_->mission);
     r.warnings = theorem_warnings(m_->mission);
+    r.min_separation = closest_;
+    r.min_separation_a = vehicle_name(m_->mission, closest_.a);
+    r.min_separation_b = vehicle_name(m_->mission, closest_.b);
     return r;
 }
 
 Bounds calc_mission_bounds(const Mission& m) {
-    const int n = static_cast<int>(m.vehicles.followers.size());
-    const Graph g = graph_from_edges(n, m.topology.edges);
+    const SparseGraph g = make_graph(m);
     BoundInputs in;
     in.fxtdo = {m.fxtdo.k1, m.fxtdo.k2, m.fxtdo.k3, m.observers.alpha, m.observers.beta};
     in.k4 = m.fxtso.k4;
@@ -132,11 +148,14 @@ nlohmann::json time_or_never(double t) {
     if (std::isnan(t)) return nullptr;
     return t;
 }
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
 
 nlohmann::json quantities_json(const std::array<double, kQuantities>& q, bool times) {
     nlohmann::json j = nlohmann::json::object();
-    for (int k = 0; k < kQuantities; ++k) j[kQuantityNames[k]] = times ? time_or_never(q[k]) : number_or_null(q[k]);
+    for (int k = 0; k < kQuantities; ++k)
+        j[kQuantityNames[k]] = times ? time_or_never(q[k]) : number_or_null(q[k]);
     return j;
 }
 }  // namespace
@@ -147,83 +166,41 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
     j["status"] = status_name(r.status);
     j["divergence"] = r.divergence.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.divergence);
     j["t_end"] = r.t_end;
-    j["bounds"] = {{"T_d", r.bounds.T_d}, {"T_e", r.bounds.T_e}, {"T_s", r.bounds.T_s},
-                   {"lambda2", r.bounds.lambda2}, {"lambda_min", r.bounds.lambda_min},
-                   {"leader_weight_min", r.bounds.leader_weight_min}, {"n", r.bounds.n}};
+    j["bounds"] = {{"T_d", r.bounds.T_d},
+                   {"T_e", r.bounds.T_e},
+                   {"T_s", r.bounds.T_s},
+                   {"lambda2", r.bounds.lambda2},
+                   {"lambda_min", r.bounds.lambda_min},
+                   {"leader_weight_min", r.bounds.leader_weight_min},
+                   {"n", r.bounds.n}};
     j["settling"] = quantities_json(r.settling, true);
     j["steady"] = quantities_json(r.steady, false);
     j["warnings"] = r.warnings;
+    if (r.min_separation.found()) {
+        j["min_separation"] = {{"distance", r.min_separation.distance},
+                               {"pair", {r.min_separation_a, r.min_separation_b}},
+                               {"vehicles", {r.min_separation.a, r.min_separation.b}},
+                               {"time", r.min_separation.time}};
+    } else {
+        j["min_separation"] = nullptr;  // fewer than two vehicles with finite positions
+    }
     j["followers"] = nlohmann::json::array();
     for (const auto& f : r.followers) {
-        j["followers"].push_back({{"name", f.name},
-                                  {"events", f.events},
-                                  {"samples", f.samples},
-                                  {"saving_rate", f.saving_rate},
-                                  {"min_interval", number_or_null(f.min_interval)},
-                                  {"mean_interval", number_or_null(f.mean_interval)},
-                                  {"rmse_e1_z", number_or_null(f.rmse_e1_z)},
-                                  {"rmse_formation", {number_or_null(f.rmse_formation[0]),
-                                                      number_or_null(f.rmse_formation[1]),
-                                                      number_or_null(f.rmse_formation[2])}},
-                                  {"settling", quantities_json(f.settling, true)},
-                                  {"steady", quantities_json(f.steady, false)}});
+        j["followers"].push_back(
+            {{"name", f.name},
+             {"events", f.events},
+             {"samples", f.samples},
+             {"saving_rate", f.saving_rate},
+             {"min_interval", number_or_null(f.min_interval)},
+             {"mean_interval", number_or_null(f.mean_interval)},
+             {"rmse_e1_z", number_or_null(f.rmse_e1_z)},
+             {"rmse_formation",
+              {number_or_null(f.rmse_formation[0]), number_or_null(f.rmse_formation[1]),
+               number_or_null(f.rmse_formation[2])}},
+             {"settling", quantities_json(f.settling, true)},
+             {"steady", quantities_json(f.steady, false)}});
     }
     return j;
-}
-
-namespace {
-std::string fmt(const char* f, double x) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, x);
-    return buf;
-}
-std::string settle_text(double t) {
-    if (std::isinf(t)) return "never";
-    if (std::isnan(t)) return "-";
-    return fmt("%.1f s", t);
-}
-std::string value_text(double x, const char* f = "%.4f") { return std::isfinite(x) ? fmt(f, x) : "-"; }
-}  // namespace
-
-std::string format_report(const RunMetrics& r) {
-    std::ostringstream o;
-    o << "shoal run: " << r.mission << " - " << status_name(r.status) << " at t = " << fmt("%.2f", r.t_end) << " s\n";
-    if (!r.divergence.empty()) o << "  " << r.divergence << "\n";
-    for (const auto& w : r.warnings) o << "  warning: " << w << "\n";
-    o << "\nEvents (article Table 3: saving rates 58.5, 60.5, 60.1, 37.8, 67.9 %)\n";
-    o << "  follower   events  samples  saving   min gap  mean gap   RMSE e1_z   RMSE x/y/z (m)\n";
-    for (const auto& f : r.followers) {
-        char line[256];
-        std::snprintf(line, sizeof line, "  %-8s %8ld %8ld %6.1f %%  %8s  %8s  %10s   %s / %s / %s\n", f.name.c_str(),
-                      f.events, f.samples, 100.0 * f.saving_rate, value_text(f.min_interval, "%.2f s").c_str(),
-                      value_text(f.mean_interval, "%.2f s").c_str(), value_text(f.rmse_e1_z).c_str(),
-                      value_text(f.rmse_formation[0]).c_str(), value_text(f.rmse_formation[1]).c_str(),
-                      value_text(f.rmse_formation[2]).c_str());
-        o << line;
-    }
-    const std::array<const char*, kQuantities> label = {
-        "FxTDO  |d^ - d|inf <= tol", "FxTSO  |p^ - p0|inf <= tol", "FxTSO  |v^ - v0|inf <= tol",
-        "formation |p - o - p0|xyz", "formation |p - p0|theta,psi"};
-    const std::array<double, kQuantities> bound = {r.bounds.T_d, r.bounds.T_e, r.bounds.T_e, r.bounds.T_s,
-                                                   r.bounds.T_s};
-    const std::array<const char*, kQuantities> bound_name = {"T_d", "T_e", "T_e", "T_s", "T_s"};
-    const std::array<const char*, kQuantities> article = {"~13 s", "~10 s", "~10 s", "~60 s", "~60 s"};
-    o << "\nSettling (window [0, 400) s; worst follower) beside the theorem bounds\n";
-    for (int k = 0; k < kQuantities; ++k) {
-        char line[256];
-        std::snprintf(line, sizeof line, "  %-30s %9s   %s = %6.1f s   article: %s   per follower:", label[k],
-                      settle_text(r.settling[k]).c_str(), bound_name[k], bound[k], article[k]);
-        o << line;
-        for (const auto& f : r.followers) o << ' ' << settle_text(f.settling[k]);
-        o << '\n';
-    }
-    o << "\nSteady state (mean over the last 100 s; worst follower)\n";
-    for (int k = 0; k < kQuantities; ++k) {
-        o << "  " << kQuantityNames[k] << ": " << value_text(r.steady[k], "%.5f") << '\n';
-    }
-    o << "\nGraph: lambda2(sym L) = " << fmt("%.4f", r.bounds.lambda2)
-      << ", lambda_min(sym(L+R)) = " << fmt("%.4f", r.bounds.lambda_min) << "\n";
-    return o.str();
 }
 
 }  // namespace shoal

@@ -21,23 +21,6 @@ Eigen::Index block_width(const SampleSeries& s, Eigen::Index n) {
     return s.scope == SeriesScope::follower ? s.width * n : s.width;
 }
 
-// Moves each link's queue and current message across a topology edit; links that are new start
-// empty (they pull nowhere until their first message arrives).
-template <int N>
-std::vector<LinkState<N>> remap_links(const std::vector<LinkModel>& old_models,
-                                      std::vector<LinkState<N>>& old_states,
-                                      const std::vector<LinkModel>& new_models) {
-    std::map<std::pair<int, int>, std::size_t> index;
-    for (std::size_t k = 0; k < old_models.size(); ++k)
-        index[{old_models[k].from, old_models[k].to}] = k;
-    std::vector<LinkState<N>> out(new_models.size());
-    for (std::size_t k = 0; k < new_models.size(); ++k) {
-        const auto it = index.find({new_models[k].from, new_models[k].to});
-        if (it != index.end()) out[k] = std::move(old_states[it->second]);
-    }
-    return out;
-}
-
 CommandResult refused(RefusalKind kind, std::string path, std::string message,
                       std::uint64_t revision) {
     return CommandResult{kind, std::move(path), std::move(message), revision};
@@ -268,7 +251,7 @@ std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t 
 }
 
 void Runner::load(const Mission& m, bool keep_world) {
-    auto model = make_model(m);
+    auto model = make_model(m, options_.threads);
     if (!keep_world) {
         world_ = make_world(*model);
         metrics_ = std::make_unique<MetricsAccumulator>(*model);
@@ -278,12 +261,7 @@ void Runner::load(const Mission& m, bool keep_world) {
         history_names_.clear();
         for (const auto& f : m.vehicles.followers) history_names_.push_back(f.name);
     } else {
-        world_.leader_links =
-            remap_links(model_->leader_links, world_.leader_links, model->leader_links);
-        world_.state_links =
-            remap_links(model_->state_links, world_.state_links, model->state_links);
-        world_.event_links =
-            remap_links(model_->event_links, world_.event_links, model->event_links);
+        rebind_world(*model_, *model, world_);
         // A switched or retuned linear observer continues from the current estimate.
         const Mission& old = model_->mission;
         const int n = model->n;
