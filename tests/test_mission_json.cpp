@@ -319,7 +319,8 @@ TEST(MissionFile, ErrorPathsAreRelativeToTheDocument) {
 TEST(MissionJsonRefuses, NonPositiveStep) {
     json j = literal_json();
     j["time"]["step"] = 0;
-    expect_json_refused(j, "time.step", "must be positive, got 0");
+    expect_json_refused(j, "time.step", "must be positive and at most 1 s");
+    expect_json_refused(j, "time.step", "got 0");
     j["time"]["step"] = -0.01;
     expect_json_refused(j, "time.step", "must be positive");
 }
@@ -458,7 +459,7 @@ TEST(MissionJsonRefuses, DelayExpressionNegativeAtSomeSample) {
 TEST(MissionJsonRefuses, LossOutsideUnitInterval) {
     json j = literal_json();
     j["channel"]["loss"] = 1.5;
-    expect_json_refused(j, "channel.loss", "[0, 1]");
+    expect_json_refused(j, "channel.loss", "non-negative and at most 1, got 1.5");
     json k = literal_json();
     k["channel"]["links"] = json::array({{{"to", 1}, {"from", 0}, {"loss", -0.1}}});
     expect_json_refused(k, "channel.links[0].loss", "[0, 1]");
@@ -530,7 +531,8 @@ TEST(MissionJsonRefuses, NonPositiveGains) {
         SCOPED_TRACE(section + "." + key);
         json j = literal_json();
         j[section][key] = 0;
-        expect_json_refused(j, section + "." + key, "must be positive, got 0");
+        expect_json_refused(j, section + "." + key, "must be positive and at most");
+        expect_json_refused(j, section + "." + key, "got 0");
     }
 }
 
@@ -549,8 +551,8 @@ TEST(MissionJsonRefuses, PracticalSwitchRanges) {
         {"controller", "power_cap", 0.0, "positive"},
         {"controller", "linear_zone", -1e-3, "non-negative"},
         {"controller", "accel_limit", -5.0, "positive"},
-        {"consensus", "neighbour_weight", 0.0, "(0, 1]"},
-        {"consensus", "neighbour_weight", 1.5, "(0, 1]"},
+        {"consensus", "neighbour_weight", 0.0, "positive and at most 1"},
+        {"consensus", "neighbour_weight", 1.5, "positive and at most 1"},
         {"trigger", "kappa4", -0.1, "non-negative"},
         {"trigger", "kappa5", -0.2, "non-negative"},
         {"bounds", "omega", 0.0, "positive"},
@@ -571,7 +573,7 @@ TEST(MissionJsonRefuses, PracticalSwitchRanges) {
 TEST(MissionJsonRefuses, VehicleParameters) {
     json j = literal_json();
     j["vehicles"]["variation"] = 0.6;
-    expect_json_refused(j, "vehicles.variation", "[0, 0.5]");
+    expect_json_refused(j, "vehicles.variation", "non-negative and at most 0.5");
     json k = literal_json();
     k["vehicles"]["parameters"] = {{"mass", {215, 265, 0, 80, 80}}};
     expect_json_refused(k, "vehicles.parameters.mass[2]", "positive");
