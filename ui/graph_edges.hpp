@@ -5,16 +5,13 @@
 
 #include <vector>
 
+#include "control/graph.hpp"
 #include "sim/mission.hpp"
 
 namespace shoal {
 
-// A link: follower `to` hears `from` (0-based; from = -1 is the leader) with weight a_ij > 0.
-struct GraphEdge {
-    int to = 0;
-    int from = 0;
-    double weight = 0;
-};
+// A link: follower `to` hears `from` (0-based; from = -1 is the leader) with weight a_ij > 0:
+// control/graph.hpp's GraphEdge, the one (to, from, weight) triple of the code base.
 
 // Every link of the mission's topology, sorted by (to, from).
 std::vector<GraphEdge> graph_edges(const Mission& mission);
