@@ -410,7 +410,7 @@ ApiResponse delete_link(Runner& runner, const ApiRequest& req, const Params& par
         // The link's channel override goes with it (the loader refuses overrides of absent
         // links).
         std::erase_if(edited.channel.links,
-                      [&](const LinkSpec& l) { return l.to == to && l.from == from; });
+                      [to = to, from = from](const LinkSpec& l) { return l.to == to && l.from == from; });
         validate_mission(edited);
         return edited;
     });
