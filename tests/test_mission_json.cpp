@@ -623,7 +623,7 @@ TEST(MissionJsonRefuses, LeaderWithoutAPitch) {
 TEST(ValidateMission, GuardsValuesSetInCode) {
     Mission m = make_paper_literal_mission();
     m.controller.kappa2 = std::numeric_limits<double>::quiet_NaN();
-    expect_mission_refused(m, "controller.kappa2", "positive");
+    expect_mission_refused(m, "controller.kappa2", "finite");
     Mission k = make_paper_literal_mission();
     k.vehicles.followers[1].nu[2] = std::numeric_limits<double>::infinity();
     expect_mission_refused(k, "vehicles.followers[1].nu[2]", "finite");
