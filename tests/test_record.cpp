@@ -139,7 +139,8 @@ TEST(Record, ALiveSessionWithAnOffsetAndADelayEditMidRunVerifiesBitForBit) {
     EXPECT_EQ(v.samples, rec.size());
     EXPECT_EQ(v.changes, 2u);
 
-    // Without the delay edit, the re-simulation departs from the recording after it.
+    // Without the delay edit, the re-simulation departs from the recording from it on: at the
+    // edit's own sample already, since the edit re-times the messages in flight (sim/messages).
     const std::string without = temp_path("live-without-edit.mcap");
     int missions = 0;
     copy_recording(path, without, [&](std::string_view topic, std::string&) {
@@ -148,7 +149,7 @@ TEST(Record, ALiveSessionWithAnOffsetAndADelayEditMidRunVerifiesBitForBit) {
     const Recording missing(without);
     const VerifyResult w = verify_recording(missing);
     ASSERT_TRUE(w.mismatch);
-    EXPECT_GT(w.mismatch->t, rec.missions()[2].t);
+    EXPECT_GE(w.mismatch->t, rec.missions()[2].t);
     EXPECT_NE(w.mismatch->recorded, w.mismatch->replayed.value_or(0));
     std::filesystem::remove(path);
     std::filesystem::remove(without);
