@@ -695,7 +695,7 @@ TEST(ApiRoutes, EveryHistorySeriesIsDocumented) {
     std::set<std::string> described;
     const json openapi = openapi_document();
     for (const json& p : openapi.at("paths").at("/api/v1/history").at("get").at("parameters")) {
-        if (p.at("name") != "series") continue;
+        if (p.value("name", "") != "series") continue;  // a $ref parameter has no name
         const std::string text = p.at("description").get<std::string>();
         std::stringstream list(text.substr(text.find(": ") + 2));
         for (std::string name; std::getline(list >> std::ws, name, ',');) described.insert(name);

@@ -68,7 +68,7 @@ TEST(MissionRanges, RunLengthIsBounded) {
     steps["time"]["step"] = 1e-4;
     steps["sampling"]["period"] = 0.01;
     steps["time"]["end"] = 1e5;  // 1e9 steps
-    expect_json_refused(steps, "time.end", "at most 100000000 are allowed");
+    expect_json_refused(steps, "time.end", "at most 1e+08 are allowed");
     EXPECT_NO_THROW(mission_from_json(with("/time/end", kMaxRunSeconds)));
 }
 
