@@ -7,8 +7,9 @@ coupling, predict, ...) on a generated fleet, so that each file stays a few kilo
 
 Each fleet: a square grid of slots 10 m apart (the leader ahead of its first row), started 2 m
 and 0.05 rad from its slot at most (seeded), on the grid's 8-neighbour links (3 to 8 per
-follower), with a leader link to every 4th follower so that no follower is more than 4 hops
-from the leader (docs/missions.md).
+follower), with a leader link to every 2nd follower so that every follower hears the leader
+directly or through one neighbour (docs/missions.md: the FxTSO's delayed, predicted relays add a
+bias per hop, and with a link every 4th follower fleet-100 ends 0.19-0.33 m off its slots).
 """
 import copy
 import json
@@ -24,7 +25,7 @@ for count in (100, 1000, 10000):
     m["name"] = f"fleet-{count}"
     m["description"] = (
         f"{count} followers on a 10 m grid with 8-neighbour links and a leader link to every "
-        "4th follower, under the practical switches of paper.json (SCENARIO.md sections 9-10)."
+        "2nd follower, under the practical switches of paper.json (SCENARIO.md sections 9-10)."
     )
     vehicles = m["vehicles"]
     del vehicles["followers"]
@@ -40,7 +41,7 @@ for count in (100, 1000, 10000):
     m["topology"] = {
         "generator": {"pattern": "grid", "neighbours": 8, "columns": 0, "radius": 0.0,
                       "probability": 1.0, "seed": 1, "weight": 1.0},
-        "leader_links": {"every": 4, "weight": 1.0},
+        "leader_links": {"every": 2, "weight": 1.0},
         "edges": [],
     }
     out = MISSIONS / "scale" / f"fleet-{count}.json"

@@ -45,7 +45,8 @@ TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
 
     const std::vector<int> hops = leader_hops(n, m.topology.edges);
     EXPECT_EQ(std::count(hops.begin(), hops.end(), -1), 0);
-    EXPECT_LE(*std::max_element(hops.begin(), hops.end()), 4) << "leader links spread";
+    EXPECT_LE(*std::max_element(hops.begin(), hops.end()), 1)
+        << "every follower hears the leader directly or through one neighbour";
 
     // Saved, it stays compact: the recipe, no follower list and no expanded links.
     const nlohmann::json saved = mission_to_json(m);
@@ -57,15 +58,11 @@ TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
 
 INSTANTIATE_TEST_SUITE_P(Missions, ShippedFleet, ::testing::Values(100, 1000, 10000));
 
-// fleet-100 settles within the formation tolerance (0.2 m) inside 150 s and holds it there
-// (measured: worst steady error 0.106 m, so not within a few centimetres as the five-follower
-// mission is). Over the full 800 s it does not hold 0.2 m (an FxTSO bias of 0.17-0.33 m on the
-// followers farthest from a leader link): issue 10's convergence goal is not met yet.
+// fleet-100 settles within the formation tolerance (0.2 m) and holds it over the whole 800 s
+// (measured: worst follower settled at 11.5 s, worst steady error 0.042 m; with a leader link to
+// every 4th follower instead of every 2nd it never settled, 0.19-0.33 m, docs/missions.md).
 TEST(ShippedFleet100, Converges) {
-    Mission m = load_mission_file(fleet_path(100));
-    m.time.end = 150.0;
-    m.metrics.window_end = 150.0;
-    m.metrics.steady_window = 30.0;
+    const Mission m = load_mission_file(fleet_path(100));
     const auto model = make_model(m);
     WorldState s = make_world(*model);
     MetricsAccumulator acc(*model);
@@ -75,9 +72,9 @@ TEST(ShippedFleet100, Converges) {
     }
     const RunMetrics r = acc.finish(s);
     EXPECT_EQ(s.status, RunStatus::finished);
-    EXPECT_LT(r.settling[kFormationPosition], 120.0) << "worst follower's formation settling";
-    EXPECT_LT(r.steady[kFormationPosition], m.metrics.formation_position_tolerance)
-        << "worst follower's steady formation error";
+    EXPECT_LT(r.settling[kFormationPosition], 30.0) << "worst follower's formation settling";
+    EXPECT_LT(r.steady[kFormationPosition], 0.1)
+        << "worst follower's steady formation error (tolerance 0.2 m)";
 }
 
 }  // namespace
