@@ -106,6 +106,23 @@ std::vector<Column> make_columns() {
                       "steady-state error of the worst follower (mean over the steady window)"},
                      [q](const PointOutcome& o) { return number(metrics(o).steady[q]); }});
     }
+    // Where the engine found two vehicles with finite positions (sim/separation.hpp), else empty.
+    c.push_back({{"min_separation", "smallest distance between any two vehicles over the run, m"},
+                 [](const PointOutcome& o) {
+                     const Separation& s = metrics(o).min_separation;
+                     return s.found() ? number(s.distance) : "";
+                 }});
+    c.push_back({{"min_separation_pair", "the two vehicles at that distance (a b)"},
+                 [](const PointOutcome& o) {
+                     const RunMetrics& r = metrics(o);
+                     return r.min_separation.found()
+                                ? r.min_separation_a + " " + r.min_separation_b
+                                : std::string();
+                 }});
+    c.push_back({{"min_separation_t", "when, s"}, [](const PointOutcome& o) {
+                     const Separation& s = metrics(o).min_separation;
+                     return s.found() ? number(s.time) : "";
+                 }});
     c.push_back({{"rmse_e1_z_mean", "RMSE of e1's z component, mean over the followers"},
                  [](const PointOutcome& o) {
                      return number(spread(o, [](auto& f) { return f.rmse_e1_z; })[0]);

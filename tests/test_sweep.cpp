@@ -230,6 +230,14 @@ TEST(SweepRow, ARunsRowHoldsItsMetricsInShortestForm) {
     EXPECT_FALSE(cell("diverged_quantity").empty());
     EXPECT_EQ(cell("seed"), "1");
     EXPECT_EQ(std::stod(cell("t_end")), o.result.metrics.t_end);  // round-trips exactly
+    // The closest approach up to the divergence: the engine's figure, its pair and its time.
+    const RunMetrics& r = o.result.metrics;
+    ASSERT_TRUE(r.min_separation.found());
+    EXPECT_EQ(std::stod(cell("min_separation")), r.min_separation.distance);
+    EXPECT_GT(r.min_separation.distance, 0.0);
+    EXPECT_EQ(cell("min_separation_pair"), r.min_separation_a + " " + r.min_separation_b);
+    EXPECT_EQ(std::stod(cell("min_separation_t")), r.min_separation.time);
+    EXPECT_LE(r.min_separation.time, r.t_end);
 }
 
 TEST(SweepJournal, ATornLastLineIsIgnoredAndTheRunRedone) {
