@@ -18,7 +18,11 @@ namespace {
 
 struct Server {
     Runner runner{paper_mission(), RunnerOptions{}};
-    Api api{runner, ApiOptions{.token = "fuzz-token"}};
+    Api api{runner, [] {
+                ApiOptions o;
+                o.token = "fuzz-token";
+                return o;
+            }()};
 };
 
 Server& shared_server() {

@@ -80,8 +80,9 @@ std::string console_input(std::string_view data) {
         Station& station = shared_station();
         station.runner.run_command(command::ReplaceMission{paper_mission()});
         release_all(station.renderer);
-        Console console(station.runner, station.commands,
-                        ConsoleOptions{.mission_path = "fuzz.json"});
+        ConsoleOptions options;
+        options.mission_path = "fuzz.json";
+        Console console(station.runner, station.commands, options);
         std::deque<std::pair<std::uint64_t, RemoteInput>> pending;
         std::uint64_t seq = 0;
         for (RemoteInput& e : events) pending.emplace_back(++seq, std::move(e));

@@ -24,5 +24,8 @@ std::string api_input(std::string_view data);
 std::string console_input(std::string_view data);
 // Expression text (first line) compiled as a TimeExpression and evaluated at a few times.
 std::string expression_input(std::string_view data);
+// MCAP bytes opened as `shoal replay` opens a recording: the reader, its verify(), every message,
+// the mission revisions and the first samples decoded.
+std::string recording_input(std::string_view data);
 
 }  // namespace shoal::fuzz

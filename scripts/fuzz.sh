@@ -6,7 +6,7 @@
 #   scripts/fuzz.sh [-t SECONDS] [-r RUNS] [-p] [TARGET...]
 #     -t  seconds per target (default 30; FUZZ_TIME)    -r  stop each after RUNS executions
 #     -p  run the targets at the same time (the long runs), not one after the other
-#     TARGET: mission patch api console expression (default: all)
+#     TARGET: mission patch api console expression recording (default: all)
 # The corpus each run grows is kept in build-fuzz/corpus/<target>/ and seeds the next run.
 # An input that runs longer than FUZZ_TIMEOUT seconds (default 60, wall clock) is a finding;
 # raise it for runs that are niced on a busy machine.
@@ -24,7 +24,7 @@ while getopts "t:r:p" opt; do
   esac
 done
 shift $((OPTIND - 1))
-all=(mission patch api console expression)
+all=(mission patch api console expression recording)
 targets=("${@:-${all[@]}}")
 for t in "${targets[@]}"; do
   [[ " ${all[*]} " == *" $t "* ]] || { echo "scripts/fuzz.sh: unknown target '$t'; one of ${all[*]}" >&2; exit 2; }
@@ -46,10 +46,12 @@ shopt -s globstar nullglob
 "$build/fuzz/fuzz_make_dictionary" "$root"/missions/**/*.json > "$build/shoal.dict"
 rm -rf "$build/seeds"
 python3 "$root/fuzz/make_seeds.py" "$root" "$build/seeds"
+"$build/fuzz/fuzz_make_recordings" "$build/seeds/recording"
 
 # The longest input each target takes: a mission with a few hundred followers, a session of
-# requests, a batch of about a hundred events, an expression of a line.
-declare -A max_len=([mission]=16384 [patch]=8192 [api]=16384 [console]=8192 [expression]=512)
+# requests, a batch of about a hundred events, an expression of a line, a few seconds' recording.
+declare -A max_len=([mission]=16384 [patch]=8192 [api]=16384 [console]=8192 [expression]=512
+                    [recording]=65536)
 
 # Runs one target; its log and summary line go to $FUZZ_LOGS (default build-fuzz/logs).
 logs="${FUZZ_LOGS:-$build/logs}"

@@ -45,8 +45,10 @@ TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
 
     const std::vector<int> hops = leader_hops(n, m.topology.edges);
     EXPECT_EQ(std::count(hops.begin(), hops.end(), -1), 0);
-    EXPECT_LE(*std::max_element(hops.begin(), hops.end()), 1)
+    // A leader-linked follower is 1 hop from the leader; every other one 2, through a neighbour.
+    EXPECT_LE(*std::max_element(hops.begin(), hops.end()), 2)
         << "every follower hears the leader directly or through one neighbour";
+    EXPECT_GE(std::count(hops.begin(), hops.end(), 1), n / 2) << "a leader link every 2nd";
 
     // Saved, it stays compact: the recipe, no follower list and no expanded links.
     const nlohmann::json saved = mission_to_json(m);

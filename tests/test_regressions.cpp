@@ -27,6 +27,7 @@ const std::map<std::string, Target>& targets() {
         {"api", fuzz::api_input},
         {"console", fuzz::console_input},
         {"expression", fuzz::expression_input},
+        {"recording", fuzz::recording_input},
     };
     return all;
 }
@@ -65,6 +66,7 @@ TEST(FuzzRegressions, TargetsAcceptValidInput) {
     EXPECT_EQ(fuzz::patch_input(R"({"controller": {"kappa2": 3}})"), "");
     EXPECT_EQ(fuzz::api_input("GET /api/v1/state\n"), "");
     EXPECT_EQ(fuzz::expression_input("2 + sin(0.1*pi*t)"), "");
+    EXPECT_EQ(fuzz::recording_input("not an MCAP file"), "");
 }
 
 }  // namespace
