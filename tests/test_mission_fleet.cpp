@@ -15,22 +15,12 @@
 #include "sim/mission_json.hpp"
 #include "sim/topology.hpp"
 #include "sim/topology_generators.hpp"
+#include "tests/support/refusal.hpp"
 
 namespace shoal {
 namespace {
 
 using nlohmann::json;
-
-void expect_json_refused(const json& j, const std::string& path, const std::string& keyword) {
-    try {
-        mission_from_json(j);
-        ADD_FAILURE() << "accepted; expected a refusal at " << path;
-    } catch (const MissionError& e) {
-        EXPECT_EQ(e.path(), path) << e.what();
-        EXPECT_NE(e.reason().find(keyword), std::string::npos)
-            << "reason \"" << e.reason() << "\" lacks \"" << keyword << "\"";
-    }
-}
 
 // n followers on a grid of 10 m, for the generators that look at slots.
 std::vector<FollowerSpec> grid_followers(int n, int columns = 0) {
@@ -65,8 +55,17 @@ void expect_symmetric_and_sorted(const std::vector<TopologyEdge>& edges) {
         EXPECT_TRUE(links.insert({e.to, e.from}).second) << "duplicate " << e.to << " " << e.from;
     }
     for (const auto& [to, from] : links) {
-        if (from != kLeaderSender) EXPECT_TRUE(links.count({from, to})) << to << " " << from;
+        if (from != kLeaderSender) {
+            EXPECT_TRUE(links.count({from, to})) << to << " " << from;
+        }
     }
+}
+
+// A topology of these edges alone (link_weight reads a TopologySpec).
+TopologySpec spec_of(const std::vector<TopologyEdge>& edges) {
+    TopologySpec t;
+    t.edges = edges;
+    return t;
 }
 
 LinkGeneratorSpec pattern(LinkPattern p, int neighbours) {
@@ -80,8 +79,8 @@ TEST(TopologyGenerators, RingAndPathDegrees) {
     const auto ring = generate(pattern(LinkPattern::ring, 4), 12);
     expect_symmetric_and_sorted(ring);
     EXPECT_EQ(degrees(ring, 12), std::vector<int>(12, 4));
-    EXPECT_GT(link_weight({ring}, 0, 11), 0.0) << "the ring wraps";
-    EXPECT_GT(link_weight({ring}, 0, 10), 0.0);
+    EXPECT_GT(link_weight(spec_of(ring), 0, 11), 0.0) << "the ring wraps";
+    EXPECT_GT(link_weight(spec_of(ring), 0, 10), 0.0);
     const auto path = generate(pattern(LinkPattern::path, 2), 6);
     expect_symmetric_and_sorted(path);
     EXPECT_EQ(degrees(path, 6), (std::vector<int>{1, 2, 2, 2, 2, 1}));
@@ -98,7 +97,7 @@ TEST(TopologyGenerators, GridFourAndEightNeighbours) {
     expect_symmetric_and_sorted(eight);
     EXPECT_EQ(degrees(eight, 12), (std::vector<int>{3, 5, 5, 3, 5, 8, 8, 5, 3, 5, 5, 3}));
     // No link wraps around a row's end.
-    EXPECT_EQ(link_weight({eight}, 3, 4), 0.0);
+    EXPECT_EQ(link_weight(spec_of(eight), 3, 4), 0.0);
 }
 
 TEST(TopologyGenerators, NearestNeighboursOverTheSlots) {
@@ -112,9 +111,9 @@ TEST(TopologyGenerators, NearestNeighboursOverTheSlots) {
     t.generator = pattern(LinkPattern::nearest, 2);
     const auto edges = generated_edges(t, followers);
     expect_symmetric_and_sorted(edges);
-    EXPECT_EQ(link_weight({edges}, 3, 2), 1.0);
-    EXPECT_EQ(link_weight({edges}, 3, 4), 1.0);
-    EXPECT_EQ(link_weight({edges}, 3, 5), 0.0);
+    EXPECT_EQ(link_weight(spec_of(edges), 3, 2), 1.0);
+    EXPECT_EQ(link_weight(spec_of(edges), 3, 4), 1.0);
+    EXPECT_EQ(link_weight(spec_of(edges), 3, 5), 0.0);
     // On a grid every follower has at least k neighbours (more where it is someone else's).
     const auto grid = generate(pattern(LinkPattern::nearest, 6), 100);
     expect_symmetric_and_sorted(grid);
@@ -163,7 +162,7 @@ TEST(TopologyGenerators, CompleteAndLeaderRules) {
 TEST(TopologyGenerators, WrittenEdgesAreTheDifference) {
     const auto base = generate(pattern(LinkPattern::ring, 2), 5);
     std::vector<TopologyEdge> target = base;
-    TopologySpec edited{target};
+    TopologySpec edited = spec_of(target);
     set_link_weight(edited, 0, 1, 0.0);              // removed
     set_link_weight(edited, 2, 3, 0.5);              // re-weighted
     set_link_weight(edited, 4, kLeaderSender, 1.0);  // added

@@ -13,6 +13,7 @@
 
 #include "sim/mission_json.hpp"
 #include "sim/topology.hpp"
+#include "tests/support/refusal.hpp"
 
 namespace shoal {
 namespace {
@@ -22,27 +23,6 @@ namespace fs = std::filesystem;
 
 json literal_json() {
     return mission_to_json(make_paper_literal_mission());
-}
-
-// Runs `load` and checks that it refuses at `path` with `keyword` in the reason.
-void expect_refused(const std::function<void()>& load, const std::string& path,
-                    const std::string& keyword) {
-    try {
-        load();
-        ADD_FAILURE() << "accepted; expected a refusal at " << path;
-    } catch (const MissionError& e) {
-        EXPECT_EQ(e.path(), path) << e.what();
-        EXPECT_NE(e.reason().find(keyword), std::string::npos)
-            << "reason \"" << e.reason() << "\" lacks \"" << keyword << "\"";
-    }
-}
-
-void expect_json_refused(const json& j, const std::string& path, const std::string& keyword) {
-    expect_refused([&] { mission_from_json(j); }, path, keyword);
-}
-
-void expect_mission_refused(const Mission& m, const std::string& path, const std::string& keyword) {
-    expect_refused([&] { validate_mission(m); }, path, keyword);
 }
 
 // A fresh folder per test, removed afterwards.

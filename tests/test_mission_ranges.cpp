@@ -10,6 +10,7 @@
 #include "sim/mission_docs.hpp"
 #include "sim/mission_fields.hpp"
 #include "sim/mission_json.hpp"
+#include "tests/support/refusal.hpp"
 
 namespace shoal {
 namespace {
@@ -18,17 +19,6 @@ using nlohmann::json;
 
 json paper() {
     return mission_to_json(make_paper_literal_mission());
-}
-
-void expect_json_refused(const json& j, const std::string& path, const std::string& keyword) {
-    try {
-        mission_from_json(j);
-        ADD_FAILURE() << "accepted; expected a refusal at " << path;
-    } catch (const MissionError& e) {
-        EXPECT_EQ(e.path(), path) << e.what();
-        EXPECT_NE(e.reason().find(keyword), std::string::npos)
-            << "reason \"" << e.reason() << "\" lacks \"" << keyword << "\"";
-    }
 }
 
 json with(const std::string& pointer, const json& value) {

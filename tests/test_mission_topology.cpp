@@ -10,22 +10,12 @@
 #include "control/reachability.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/topology.hpp"
+#include "tests/support/refusal.hpp"
 
 namespace shoal {
 namespace {
 
 using nlohmann::json;
-
-void expect_json_refused(const json& j, const std::string& path, const std::string& keyword) {
-    try {
-        mission_from_json(j);
-        ADD_FAILURE() << "accepted; expected a refusal at " << path;
-    } catch (const MissionError& e) {
-        EXPECT_EQ(e.path(), path) << e.what();
-        EXPECT_NE(e.reason().find(keyword), std::string::npos)
-            << "reason \"" << e.reason() << "\" lacks \"" << keyword << "\"";
-    }
-}
 
 // The article's mission with its topology written as an edge list instead of the matrix.
 json literal_as_edge_list() {
