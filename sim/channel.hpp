@@ -3,7 +3,9 @@
 // was sent). The messages themselves are in sim/messages.hpp.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "sim/expression.hpp"
@@ -22,11 +24,14 @@ class DelayModel {
     std::optional<TimeExpression> expression_;
 };
 
-// First step index at or after t_send + delay, and strictly after the sending step.
+// First step index at or after t_send + delay, and strictly after the sending step. A delay
+// that is not finite or beyond any run (the engine ends the run on it, world.hpp input_fault)
+// gives the last step a long holds rather than an undefined conversion.
 inline long arrival_step(long send_step, double t_send, double delay, double h) {
     const double due = (t_send + delay) / h;
-    long k = static_cast<long>(std::ceil(due - 1e-9));
-    return k > send_step ? k : send_step + 1;
+    if (!(due < 9e18)) return std::numeric_limits<long>::max();
+    if (!(due > double(send_step))) return send_step + 1;
+    return std::max(static_cast<long>(std::ceil(due - 1e-9)), send_step + 1);
 }
 
 }  // namespace shoal

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "sim/mission_fields.hpp"
 #include "sim/model.hpp"
 
 namespace shoal {
@@ -174,8 +175,8 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
     }
 }
 
-void prepare_sends(const Model& m, Messages& box, long sample, long step, double t,
-                   const Mat5X& eta, const Vec5& leader_p) {
+bool prepare_sends(const Model& m, Messages& box, long sample, long step, double t,
+                   const Mat5X& eta, const Vec5& leader_p, double& bad_delay) {
     long oldest = sample;
     long leader_cap = 0, state_cap = 0, event_cap = 0;
     needs(m.leader_links, box.leader, leader_cap, oldest);
@@ -204,13 +205,23 @@ void prepare_sends(const Model& m, Messages& box, long sample, long step, double
     const long slot = r.slot(sample);
     r.step[slot] = step;
     r.t[slot] = t;
+    bool ok = true;
     for (int c = 0; c < r.classes; ++c) {
-        r.arrival[slot * r.classes + c] =
-            m.delay_uses_range[c] ? 0 : arrival_step(step, t, m.delays[c](t, 0.0), m.h);
+        if (m.delay_uses_range[c]) {
+            r.arrival[slot * r.classes + c] = 0;
+            continue;
+        }
+        const double delay = m.delays[c](t, 0.0);
+        if (ok && !(std::isfinite(delay) && kDelayRange.contains(delay))) {
+            ok = false;
+            bad_delay = delay;
+        }
+        r.arrival[slot * r.classes + c] = arrival_step(step, t, delay, m.h);
     }
     auto P = r.positions.middleCols(slot * (m.n + 1), m.n + 1);
     P.leftCols(m.n) = eta.topRows<3>();
     P.col(m.n) = leader_p.head<3>();
+    return ok;
 }
 
 template <int N>

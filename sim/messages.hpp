@@ -98,9 +98,10 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
              long step, std::size_t begin, std::size_t count);
 
 // Before a sample's sends: grows the outboxes and the send records where the messages still
-// in use would not fit, and writes this sample's record.
-void prepare_sends(const Model& m, Messages& box, long sample, long step, double t,
-                   const Mat5X& eta, const Vec5& leader_p);
+// in use would not fit, and writes this sample's record. Returns false, with the value in
+// `bad_delay`, when a delay evaluated for it is not finite or outside kDelayRange.
+bool prepare_sends(const Model& m, Messages& box, long sample, long step, double t,
+                   const Mat5X& eta, const Vec5& leader_p, double& bad_delay);
 
 // Sends `msg` from `sender` on every link of its kind (each link may lose it); sample is the
 // current one (prepare_sends was called for it).

@@ -62,6 +62,10 @@ inline constexpr Range any_range() {
 
 // Every link weight a_ij, a_i0, however written.
 inline constexpr Range kWeightRange = positive_up_to(1e6);
+// Every delay however given (a constant, an expression's value, the acoustic processing time), s.
+inline constexpr Range kDelayRange = non_negative_up_to(1000.0);
+// What a disturbance expression may evaluate to, in its frame's unit.
+inline constexpr Range kDisturbanceRange = within(-1e6, 1e6);
 
 struct FieldInfo {
     std::string_view name;  // the JSON key
@@ -159,11 +163,11 @@ requires Same<S, LinkGeneratorSpec>::value void visit_fields(S& s, V& v) {
 template <class S, class V>
 requires Same<S, DelaySpec>::value void visit_fields(S& s, V& v) {
     v.choice({"model", "", {}, "which of the fields below gives the delay"}, s.model, kDelayModels);
-    v.field({"value", "s", non_negative_up_to(1000.0), "constant delay"}, s.value);
+    v.field({"value", "s", kDelayRange, "constant delay"}, s.value);
     v.field({"expression", "s", {}, "muparser of t (send time); in [0, 1000] s"}, s.expression);
     v.field({"sound_speed", "m/s", within(100.0, 1e4), "acoustic: range / sound_speed"},
             s.sound_speed);
-    v.field({"processing", "s", non_negative_up_to(1000.0), "acoustic: added to range / c"},
+    v.field({"processing", "s", kDelayRange, "acoustic: added to range / c"},
             s.processing);
 }
 

@@ -19,9 +19,6 @@
 namespace shoal {
 
 namespace {
-// What an expression may evaluate to at the checked times.
-constexpr Range kDelayRange = non_negative_up_to(1000.0);  // as a constant delay, s
-constexpr Range kDisturbanceRange = within(-1e6, 1e6);     // in the frame's unit
 // The followers' and the leader's initial pitch: J(eta) is singular at pi/2.
 constexpr double kMaxInitialPitch = 1.4;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();

@@ -173,7 +173,12 @@ void stage_sample_trigger_send(StepContext& c) {
         });
         if (k > 0) {
             Messages& box = s.messages;
-            prepare_sends(m, box, s.samples, k, t, s.eta, c.leader.p);
+            double bad_delay = 0;
+            if (!prepare_sends(m, box, s.samples, k, t, s.eta, c.leader.p, bad_delay)) {
+                w.input_fault = "delay";
+                w.input_fault_value = bad_delay;
+                w.input_fault_time = t;
+            }
             const SendRecords& rec = box.records;
             for (int j = 0; j < n; ++j) {
                 if (!r.event[j]) continue;

@@ -2,6 +2,7 @@
 // the plant, and the divergence check.
 #include <cmath>
 
+#include "sim/mission_fields.hpp"
 #include "sim/parallel.hpp"
 #include "sim/stages.hpp"
 
@@ -65,6 +66,15 @@ void stage_plant(StepContext& c) {
     const Vec5 dist[3] = {s.disturbance_start, m.disturbance(t + 0.5 * h), m.disturbance(t + h)};
     s.disturbance_start = dist[2];
     s.disturbance_at = (s.step + 1) * h;
+    for (const Vec5& d : dist) {
+        for (int k = 0; k < 5; ++k) {
+            if (!(std::isfinite(d[k]) && kDisturbanceRange.contains(d[k])) && !w.input_fault) {
+                w.input_fault = "disturbance";
+                w.input_fault_value = d[k];
+                w.input_fault_time = t;
+            }
+        }
+    }
     const double noise_std = m.sw.disturbance_noise_std;
     if (noise_std > 0) {
         std::normal_distribution<double> dist_noise(0.0, noise_std);
@@ -101,6 +111,11 @@ void stage_plant(StepContext& c) {
 }
 
 bool stage_check_divergence(const Model& m, WorldState& s) {
+    if (s.work.input_fault) {
+        s.status = RunStatus::diverged;
+        s.divergence = {s.work.input_fault_time, -1, s.work.input_fault, s.work.input_fault_value};
+        return true;
+    }
     for (int i = 0; i < m.n; ++i) {
         auto fail = [&](const char* what, double value) {
             s.status = RunStatus::diverged;

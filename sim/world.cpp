@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "sim/mission_field_visitors.hpp"
 #include "sim/stages.hpp"
 
 namespace shoal {
@@ -93,6 +94,11 @@ std::string Divergence::describe(const Model& m) const {
     if (vehicle >= 0 && vehicle < m.n) o << m.mission.vehicles.followers[vehicle].name << ' ';
     o << quantity << " = " << value;
     if (quantity == "theta") o << " rad (pitch beyond +-85 deg, J(eta) singular)";
+    // An expression's value at a time validation did not check (sim/mission_fields.hpp).
+    if (quantity == "delay") o << " s; a delay must be " << describe_range(kDelayRange, "s");
+    if (quantity == "disturbance") {
+        o << "; a disturbance must be " << describe_range(kDisturbanceRange, "");
+    }
     return o.str();
 }
 

@@ -48,6 +48,11 @@ struct StepWork {
     Mat5X powers_p, powers_v;        // FxTSO link terms
     Mat5X U_s, delta_s, eps_s, g_s;  // what a sample sends and triggers on
     Mat5X tau, noise;                // thrust from the feedback linearisation; plant noise
+    // An input that left its declared range while running (a delay or disturbance expression
+    // at a time validation did not check, sim/mission_fields.hpp): the quantity, or null.
+    // stage_check_divergence ends the run on it, reported as a divergence.
+    const char* input_fault = nullptr;
+    double input_fault_value = 0, input_fault_time = 0;
 };
 
 struct WorldState {

@@ -3,6 +3,8 @@
 // expressions at a bounded number of times whatever the run's length.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -10,6 +12,8 @@
 #include "sim/mission_docs.hpp"
 #include "sim/mission_fields.hpp"
 #include "sim/mission_json.hpp"
+#include "sim/model.hpp"
+#include "sim/run.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {
@@ -82,6 +86,61 @@ TEST(MissionRanges, ExpressionsAreCheckedAtABoundedNumberOfTimes) {
     json huge = paper();
     huge["disturbance"]["dofs"]["u"][0]["expression"] = "1e12";
     expect_json_refused(huge, "disturbance.dofs.u[0].expression", "evaluates to 1e+12 at t = 0 s");
+}
+
+// Issue 12 item 3, at run time: an expression that leaves its range only between the times
+// validation checks is accepted, and the engine ends the run where it does, reported as a
+// divergence naming the input, its value and its time (not a NaN state steps later, and no
+// undefined conversion of the delay to a step count).
+TEST(MissionRanges, AnExpressionLeavingItsRangeBetweenCheckedTimesEndsTheRun) {
+    const json practical = [] {
+        std::ifstream in(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json");
+        return json::parse(in);
+    }();
+    {
+        // Validation checks sample times (10.0, 10.5); the plant's RK4 also evaluates mid-step.
+        json spike = practical;
+        spike["disturbance"]["dofs"]["u"][0]["expression"] =
+            "10 - 2*cos(0.05*t) + sin(0.01*t) + 1e7*(abs(t - 10.005) < 1e-6)";
+        const Mission m = mission_from_json(spike);
+        RunOptions o;
+        o.t_end = 20.0;
+        const RunResult r = run_mission(m, o);
+        ASSERT_EQ(r.metrics.status, RunStatus::diverged);
+        EXPECT_EQ(r.divergence.quantity, "disturbance");
+        EXPECT_NEAR(r.divergence.time, 10.0, 1e-9) << "the step whose midpoint is 10.005 s";
+        EXPECT_GT(r.divergence.value, kDisturbanceRange.max);
+        EXPECT_NE(r.divergence.describe(*make_model(m)).find("a disturbance must be"),
+                  std::string::npos);
+    }
+    {
+        // Past kExpressionChecks samples, validation spreads its checks: a sample between two
+        // checked times is not evaluated, and a delay spike there passes validation.
+        json longer = practical;
+        longer["time"]["end"] = 4000.0;
+        const Mission base = mission_from_json(longer);
+        const std::vector<double> checked = expression_check_times(base);
+        double spike_at = -1;
+        for (double t = 1500.0; t < 4000.0; t += base.sampling.period) {
+            if (!std::binary_search(checked.begin(), checked.end(), t)) {
+                spike_at = t;
+                break;
+            }
+        }
+        ASSERT_GT(spike_at, 0.0) << "every sample checked: the test needs a longer run";
+        longer["channel"]["delay"]["expression"] =
+            "2 + sin(0.1*pi*t) + 5000*(abs(t - " + std::to_string(spike_at) + ") < 0.01)";
+        const Mission m = mission_from_json(longer);
+        RunOptions o;
+        o.t_end = spike_at + 1.0;
+        const RunResult r = run_mission(m, o);
+        ASSERT_EQ(r.metrics.status, RunStatus::diverged);
+        EXPECT_EQ(r.divergence.quantity, "delay");
+        EXPECT_DOUBLE_EQ(r.divergence.time, spike_at);
+        EXPECT_GT(r.divergence.value, kDelayRange.max);
+        EXPECT_NE(r.divergence.describe(*make_model(m)).find("a delay must be"),
+                  std::string::npos);
+    }
 }
 
 // issue 11 item 1: the field table of docs/missions.md is generated (`shoal mission-docs`).
