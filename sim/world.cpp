@@ -1,5 +1,6 @@
 #include "sim/world.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -194,10 +195,13 @@ std::uint64_t state_hash(const WorldState& s) {
     H.vec(r.arrival);
     H.bytes(r.positions.data(), sizeof(double) * std::size_t(r.positions.size()));
     H.vec(s.events);
-    std::ostringstream rng;
-    rng << s.rng;
-    const std::string text = rng.str();
-    H.bytes(text.data(), text.size());
+    // The generator by what it will draw: its next state_size outputs determine its state (the
+    // tempering is invertible), and drawing them from a copy costs about a microsecond, where
+    // writing the state as text cost 200 us at every recorded sample.
+    std::mt19937_64 rng = s.rng;
+    std::array<std::uint64_t, std::mt19937_64::state_size> next;
+    for (std::uint64_t& x : next) x = rng();
+    H.bytes(next.data(), sizeof next);
     return H.h;
 }
 

@@ -100,6 +100,21 @@ TEST(WorldDeterminism, ManualSteppingMatchesRunMission) {
     EXPECT_EQ(hash_after(paper(), 60.0), r.hash);
 }
 
+// state_hash takes the generator by its next draws (not its text): a world whose generator is
+// one draw further on, everything else the same, hashes differently, and drawing for the hash
+// leaves the world's generator where it was.
+TEST(WorldDeterminism, StateHashSeesTheGeneratorAndLeavesItAlone) {
+    const auto model = make_model(topology_b_noise());
+    WorldState a = make_world(*model);
+    WorldState b = a;
+    EXPECT_EQ(state_hash(a), state_hash(b));
+    EXPECT_TRUE(a.rng == b.rng) << "hashing drew from the world's own generator";
+    b.rng.discard(1);
+    EXPECT_NE(state_hash(a), state_hash(b));
+    a.rng.discard(1);
+    EXPECT_EQ(state_hash(a), state_hash(b));
+}
+
 TEST(WorldDeterminism, CopiedStateIsACheckpoint) {
     // The noisy mission: the copy must carry the RNG and the in-flight messages too.
     Mission mi = topology_b_noise();
