@@ -95,8 +95,89 @@ long Pacer::steps_due(double sim_time, double h, Clock::time_point wall, long ma
     return due > double(max_steps) ? max_steps : static_cast<long>(due);
 }
 
-const std::vector<std::string>& Runner::series_names() {
+const std::vector<std::string>& RunSource::series_names() {
     return history_series_names();
+}
+
+HistoryRow history_row(const SampleRecord& r, const Mat5X& offsets) {
+    const Eigen::Index n = r.eta.cols();
+    HistoryRow row;
+    row.t = r.t;
+    const SeriesFrame frame = sample_frame(r, &offsets);
+    for (const SampleSeries& s : sample_series()) {
+        if (!s.history) continue;
+        const std::size_t at = row.values.size();
+        row.values.resize(at + static_cast<std::size_t>(block_width(s, n)));
+        if (s.scope == SeriesScope::leader) {
+            s.read(frame, 0, row.values.data() + at);
+            continue;
+        }
+        for (Eigen::Index i = 0; i < n; ++i)
+            s.read(frame, i, row.values.data() + at + static_cast<std::size_t>(i * s.width));
+    }
+    return row;
+}
+
+std::vector<std::string> history_columns(const std::string& series,
+                                         const std::vector<std::string>& names,
+                                         const std::vector<int>* followers) {
+    const SampleSeries* s = find_series(series);
+    if (s == nullptr || !s->history) throw std::out_of_range("unknown series '" + series + "'");
+    std::vector<std::string> cols;
+    if (s->scope == SeriesScope::leader) {
+        for (int k = 0; k < s->width; ++k)
+            cols.push_back(std::string(s->name) + "_" + kAxisNames[k]);
+        return cols;
+    }
+    const auto column_names = [&](const std::string& f) {
+        if (s->width == 1) {
+            cols.push_back(f);
+            return;
+        }
+        for (int k = 0; k < s->width; ++k) cols.push_back(f + "_" + kAxisNames[k]);
+    };
+    if (followers == nullptr) {
+        for (const auto& f : names) column_names(f);
+    } else {
+        for (const int i : *followers) {
+            if (i >= 0 && static_cast<std::size_t>(i) < names.size())
+                column_names(names[static_cast<std::size_t>(i)]);
+        }
+    }
+    return cols;
+}
+
+HistorySelection::HistorySelection(const std::vector<std::string>& series, Eigen::Index n,
+                                   const std::vector<int>* followers) {
+    for (const auto& name : series.empty() ? RunSource::series_names() : series) {
+        Eigen::Index offset = 0;
+        const SampleSeries* found = nullptr;
+        for (const SampleSeries& s : sample_series()) {
+            if (!s.history) continue;
+            if (name == s.name) {
+                found = &s;
+                break;
+            }
+            offset += block_width(s, n);
+        }
+        if (found == nullptr) throw std::out_of_range("unknown series '" + name + "'");
+        if (found->scope == SeriesScope::leader || followers == nullptr) {
+            ranges_.emplace_back(offset, block_width(*found, n));
+            continue;
+        }
+        for (const int i : *followers) {
+            if (i >= 0 && i < n) ranges_.emplace_back(offset + i * found->width, found->width);
+        }
+    }
+}
+
+HistoryRow HistorySelection::operator()(const HistoryRow& stored) const {
+    HistoryRow out{stored.t, {}};
+    for (const auto& [offset, width] : ranges_) {
+        out.values.insert(out.values.end(), stored.values.begin() + offset,
+                          stored.values.begin() + offset + width);
+    }
+    return out;
 }
 
 Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options) {
@@ -166,72 +247,22 @@ std::uint64_t Runner::revision() const {
 
 std::vector<std::string> Runner::columns(const std::string& series,
                                          const std::vector<int>* followers) const {
-    const SampleSeries* s = find_series(series);
-    if (s == nullptr || !s->history) throw std::out_of_range("unknown series '" + series + "'");
     std::vector<std::string> names;
     {
         const std::lock_guard<std::mutex> lock(history_mutex_);
         names = history_names_;
     }
-    std::vector<std::string> cols;
-    if (s->scope == SeriesScope::leader) {
-        for (int k = 0; k < s->width; ++k)
-            cols.push_back(std::string(s->name) + "_" + kAxisNames[k]);
-        return cols;
-    }
-    const auto column_names = [&](const std::string& f) {
-        if (s->width == 1) {
-            cols.push_back(f);
-            return;
-        }
-        for (int k = 0; k < s->width; ++k) cols.push_back(f + "_" + kAxisNames[k]);
-    };
-    if (followers == nullptr) {
-        for (const auto& f : names) column_names(f);
-    } else {
-        for (const int i : *followers) {
-            if (i >= 0 && static_cast<std::size_t>(i) < names.size())
-                column_names(names[static_cast<std::size_t>(i)]);
-        }
-    }
-    return cols;
+    return history_columns(series, names, followers);
 }
 
 std::vector<HistoryRow> Runner::history(const std::vector<std::string>& series, double since,
                                         const std::vector<int>* followers) const {
     const std::lock_guard<std::mutex> lock(history_mutex_);
-    const auto n = static_cast<Eigen::Index>(history_names_.size());
-    // Column ranges of the requested series (and followers) within a stored row.
-    std::vector<std::pair<Eigen::Index, Eigen::Index>> ranges;
-    for (const auto& name : series.empty() ? series_names() : series) {
-        Eigen::Index offset = 0;
-        const SampleSeries* found = nullptr;
-        for (const SampleSeries& s : sample_series()) {
-            if (!s.history) continue;
-            if (name == s.name) {
-                found = &s;
-                break;
-            }
-            offset += block_width(s, n);
-        }
-        if (found == nullptr) throw std::out_of_range("unknown series '" + name + "'");
-        if (found->scope == SeriesScope::leader || followers == nullptr) {
-            ranges.emplace_back(offset, block_width(*found, n));
-            continue;
-        }
-        for (const int i : *followers) {
-            if (i >= 0 && i < n) ranges.emplace_back(offset + i * found->width, found->width);
-        }
-    }
+    const HistorySelection select(series, static_cast<Eigen::Index>(history_names_.size()),
+                                  followers);
     std::vector<HistoryRow> rows;
     for (const auto& row : history_) {
-        if (!(row.t > since)) continue;
-        HistoryRow out{row.t, {}};
-        for (const auto& [offset, width] : ranges) {
-            out.values.insert(out.values.end(), row.values.begin() + offset,
-                              row.values.begin() + offset + width);
-        }
-        rows.push_back(std::move(out));
+        if (row.t > since) rows.push_back(select(row));
     }
     return rows;
 }
@@ -418,20 +449,7 @@ void Runner::record_sample() {
     const SampleRecord& r = world_.sample;
     metrics_->add(r);
     const int n = model_->n;
-    HistoryRow row;
-    row.t = r.t;
-    const SeriesFrame frame = sample_frame(r, &model_->offsets);
-    for (const SampleSeries& s : sample_series()) {
-        if (!s.history) continue;
-        const std::size_t at = row.values.size();
-        row.values.resize(at + static_cast<std::size_t>(block_width(s, n)));
-        if (s.scope == SeriesScope::leader) {
-            s.read(frame, 0, row.values.data() + at);
-            continue;
-        }
-        for (int i = 0; i < n; ++i)
-            s.read(frame, i, row.values.data() + at + static_cast<std::size_t>(i * s.width));
-    }
+    HistoryRow row = history_row(r, model_->offsets);
 
     const std::lock_guard<std::mutex> lock(history_mutex_);
     // The memory budget bounds the rows of a big fleet (10 000 followers: about 5 MB a row).

@@ -161,42 +161,85 @@ struct EditMission {  // live edit: validated, applied between two steps, world 
 using Command = std::variant<command::Start, command::Pause, command::Step, command::Reset,
                              command::Speed, command::ReplaceMission, command::EditMission>;
 
-class Runner {
+// The history row of a sample: every history series of sim/sample_series.hpp, in table order,
+// read with the offsets in force. The one layout of HistoryRow::values as stored.
+HistoryRow history_row(const SampleRecord& r, const Mat5X& offsets);
+// The column names of one history series in a row of followers `names` (all, or only those of
+// `followers`, 0-based, in that order); throws std::out_of_range for an unknown series.
+std::vector<std::string> history_columns(const std::string& series,
+                                         const std::vector<std::string>& names,
+                                         const std::vector<int>* followers);
+// The values of a stored row (history_row, n followers) that a request wants: the named series
+// (all when empty) and followers (all when null). Throws std::out_of_range for an unknown series.
+class HistorySelection {
   public:
-    // Throws MissionError for an invalid mission, std::invalid_argument for an invalid rtf.
-    Runner(const Mission& mission, RunnerOptions options = {});
-    ~Runner();
-    Runner(const Runner&) = delete;
-    Runner& operator=(const Runner&) = delete;
+    HistorySelection(const std::vector<std::string>& series, Eigen::Index n,
+                     const std::vector<int>* followers);
+    HistoryRow operator()(const HistoryRow& stored) const;
 
-    // Applied by the simulation thread between two steps; the future resolves then.
-    std::future<CommandResult> submit(Command c);
+  private:
+    std::vector<std::pair<Eigen::Index, Eigen::Index>> ranges_;  // (offset, width) in a row
+};
+
+// A run as its readers see it: snapshots, the mission, the history, trigger events, and
+// commands. The live Runner is one; a recording played back (record/playback.hpp) is another,
+// so the console and the HTTP API show either without knowing which.
+class RunSource {
+  public:
+    virtual ~RunSource() = default;
+
+    // Applied between two steps (or two samples played); the future resolves then.
+    virtual std::future<CommandResult> submit(Command c) = 0;
     CommandResult run_command(Command c) { return submit(std::move(c)).get(); }
 
-    std::shared_ptr<const Snapshot> snapshot() const;
-    Mission mission() const;
-    std::uint64_t revision() const;
+    virtual std::shared_ptr<const Snapshot> snapshot() const = 0;
+    virtual Mission mission() const = 0;
+    virtual std::uint64_t revision() const = 0;
 
     // The history's series (sim/sample_series.hpp) and their column layout in HistoryRow::values,
     // for every follower or only those of `followers` (0-based, in that order).
     static const std::vector<std::string>& series_names();  // e.g. "formation_error", "d_hat"
-    std::vector<std::string> columns(
+    virtual std::vector<std::string> columns(
         const std::string& series,
-        const std::vector<int>* followers = nullptr) const;  // "AUV1_x", ...
+        const std::vector<int>* followers = nullptr) const = 0;  // "AUV1_x", ...
     // Rows with t > since for the named series (all when empty) and followers (all when null);
     // throws std::out_of_range for an unknown series name.
-    std::vector<HistoryRow> history(const std::vector<std::string>& series, double since,
-                                    const std::vector<int>* followers = nullptr) const;
+    virtual std::vector<HistoryRow> history(const std::vector<std::string>& series, double since,
+                                            const std::vector<int>* followers = nullptr) const = 0;
 
     // Trigger events with seq > after (at most `limit`), oldest first.
-    std::vector<TriggerEvent> events_since(std::uint64_t after, std::size_t limit = 10000) const;
+    virtual std::vector<TriggerEvent> events_since(std::uint64_t after,
+                                                   std::size_t limit = 10000) const = 0;
     // The seq of the newest trigger event so far (0 before the first); it keeps growing across
     // resets, so "events after this" never repeats an old one.
-    std::uint64_t newest_event_seq() const;
+    virtual std::uint64_t newest_event_seq() const = 0;
 
     // Blocks until a snapshot newer than `sequence` is published or the timeout passes.
+    virtual std::shared_ptr<const Snapshot> wait_snapshot(
+        std::uint64_t sequence, std::chrono::milliseconds timeout) const = 0;
+};
+
+class Runner final : public RunSource {
+  public:
+    // Throws MissionError for an invalid mission, std::invalid_argument for an invalid rtf.
+    Runner(const Mission& mission, RunnerOptions options = {});
+    ~Runner() override;
+    Runner(const Runner&) = delete;
+    Runner& operator=(const Runner&) = delete;
+
+    std::future<CommandResult> submit(Command c) override;
+    std::shared_ptr<const Snapshot> snapshot() const override;
+    Mission mission() const override;
+    std::uint64_t revision() const override;
+    std::vector<std::string> columns(const std::string& series,
+                                     const std::vector<int>* followers = nullptr) const override;
+    std::vector<HistoryRow> history(const std::vector<std::string>& series, double since,
+                                    const std::vector<int>* followers = nullptr) const override;
+    std::vector<TriggerEvent> events_since(std::uint64_t after,
+                                           std::size_t limit = 10000) const override;
+    std::uint64_t newest_event_seq() const override;
     std::shared_ptr<const Snapshot> wait_snapshot(std::uint64_t sequence,
-                                                  std::chrono::milliseconds timeout) const;
+                                                  std::chrono::milliseconds timeout) const override;
 
   private:
     struct Pending {
