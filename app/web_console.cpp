@@ -12,7 +12,7 @@ WebConsole::~WebConsole() {
     stop();
 }
 
-void WebConsole::start(Runner& runner, RemoteConsoleOptions options) {
+void WebConsole::start(RunSource& runner, RemoteConsoleOptions options) {
     auto console = std::make_shared<RemoteConsole>(runner, std::move(options));
     const std::lock_guard lock(mutex_);
     console_ = std::move(console);

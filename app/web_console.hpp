@@ -18,7 +18,7 @@ public:
     explicit WebConsole(std::string reason);
     ~WebConsole() override;
 
-    void start(Runner& runner, RemoteConsoleOptions options);
+    void start(RunSource& runner, RemoteConsoleOptions options);
     void stop();   // joins the render thread; requests get `reason` again
 
     std::string unavailable_reason() const override;

@@ -30,13 +30,13 @@ class Commands {
 // The app's sink.
 class RunnerCommands final : public Commands {
   public:
-    explicit RunnerCommands(Runner& runner) : runner_(runner) {}
+    explicit RunnerCommands(RunSource& runner) : runner_(runner) {}
     void submit(Command command) override;
     void save_mission(const Mission& mission, const std::string& path) override;
     std::vector<Outcome> take_outcomes() override;
 
   private:
-    Runner& runner_;
+    RunSource& runner_;
     std::vector<std::pair<std::string, std::future<CommandResult>>> pending_;
     std::vector<Outcome> done_;
 };

@@ -11,6 +11,7 @@
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
+#include "ui/timeline_bar.hpp"
 #include "ui/unwind.hpp"
 
 namespace shoal {
@@ -64,7 +65,7 @@ class Console::Sink final : public Commands {
 
 // ---- console ----------------------------------------------------------------------------------
 
-Console::Console(Runner& runner, Commands& commands, ConsoleOptions options)
+Console::Console(RunSource& runner, Commands& commands, ConsoleOptions options)
     : runner_(runner),
       commands_(commands),
       options_(std::move(options)),
@@ -241,7 +242,12 @@ void Console::frame() {
         ++state_.panel_errors;
         if (!snapshot_) throw;
     }
-    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImVec2 display = ImGui::GetIO().DisplaySize;
+    if (options_.timeline != nullptr) {
+        display.y -= kTimelineHeight;
+        draw_timeline_bar(*options_.timeline, *snapshot_, *sink_,
+                          Rect{{0, display.y}, {display.x, display.y + kTimelineHeight}});
+    }
     if (options_.only) {
         const PanelInfo& info = panel_info(*options_.only);
         const WindowInfo solo{window_of(info.id), info.title, {info.id}, 1};

@@ -16,6 +16,7 @@
 #include "control/bounds.hpp"
 #include "sim/mission.hpp"
 #include "sim/runner.hpp"
+#include "sim/timeline.hpp"
 #include "ui/commands.hpp"
 #include "ui/history.hpp"
 #include "ui/layout.hpp"
@@ -63,11 +64,14 @@ class Panel {
 struct ConsoleOptions {
     std::string mission_path;     // shown and used by the mission panel's open/save
     std::optional<PanelId> only;  // draw this panel alone over the whole display
+    // A recording played back: its timeline bar along the bottom (ui/timeline_bar.hpp). Not
+    // owned; outlives the console.
+    Timeline* timeline = nullptr;
 };
 
 class Console {
   public:
-    Console(Runner& runner, Commands& commands, ConsoleOptions options = {});
+    Console(RunSource& runner, Commands& commands, ConsoleOptions options = {});
     ~Console();
     Console(const Console&) = delete;
     Console& operator=(const Console&) = delete;
@@ -86,7 +90,7 @@ class Console {
     void draw_window(const WindowInfo& window, const Rect& rect);
     void draw_panel(PanelId id);
 
-    Runner& runner_;
+    RunSource& runner_;
     Commands& commands_;
     ConsoleOptions options_;
     ConsoleState state_;

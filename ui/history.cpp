@@ -47,7 +47,7 @@ void HistoryCache::clear(const Snapshot& snapshot, std::vector<int> held) {
     triggered_.clear();
 }
 
-void HistoryCache::update(const Runner& runner, const Snapshot& snapshot, bool reset,
+void HistoryCache::update(const RunSource& runner, const Snapshot& snapshot, bool reset,
                           const std::vector<int>& selection) {
     const int n = static_cast<int>(snapshot.names.size());
     std::vector<int> held;

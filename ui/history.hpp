@@ -29,7 +29,7 @@ class HistoryCache {
 
     // Appends the rows newer than the newest held; starts over after a reset, a new fleet, or
     // when `selection` asks for followers it does not hold (their past is pulled whole then).
-    void update(const Runner& runner, const Snapshot& snapshot, bool reset,
+    void update(const RunSource& runner, const Snapshot& snapshot, bool reset,
                 const std::vector<int>& selection);
 
     std::span<const double> t() const { return t_; }

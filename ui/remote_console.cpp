@@ -304,7 +304,7 @@ std::vector<RemoteInput> parse_remote_input(const json& batch) {
     return out;
 }
 
-RemoteConsole::RemoteConsole(Runner& runner, RemoteConsoleOptions options)
+RemoteConsole::RemoteConsole(RunSource& runner, RemoteConsoleOptions options)
     : runner_(runner), options_(std::move(options)) {
     if (options_.width < kMinConsoleWidth || options_.width > kMaxConsoleWidth ||
         options_.height < kMinConsoleHeight || options_.height > kMaxConsoleHeight) {
@@ -406,6 +406,7 @@ void RemoteConsole::render_loop() {
     RunnerCommands commands(runner_);
     ConsoleOptions console_options;
     console_options.mission_path = options_.mission_path;
+    console_options.timeline = options_.timeline;
     std::unique_ptr<Console> made;
     try {
         made = std::make_unique<Console>(runner_, commands, console_options);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sim/runner.hpp"
+#include "sim/timeline.hpp"
 #include "ui/layout.hpp"
 
 namespace shoal {
@@ -75,6 +76,7 @@ struct RemoteFrame {
 
 struct RemoteConsoleOptions {
     std::string mission_path;  // for the mission panel's open/save
+    Timeline* timeline = nullptr;  // a recording played back (ConsoleOptions::timeline)
     int width = 1600, height = 900;
     double max_fps = 30;
     // A viewer who has not asked for a frame for this long has gone: nothing is drawn for it.
@@ -99,7 +101,7 @@ class RemoteConsole {
   public:
     // Starts the render thread; it makes its OSMesa context there (GL contexts belong to one
     // thread) and waits for a viewer.
-    RemoteConsole(Runner& runner, RemoteConsoleOptions options);
+    RemoteConsole(RunSource& runner, RemoteConsoleOptions options);
     ~RemoteConsole();  // stops and joins the render thread
     RemoteConsole(const RemoteConsole&) = delete;
     RemoteConsole& operator=(const RemoteConsole&) = delete;
@@ -122,7 +124,7 @@ class RemoteConsole {
     void render_loop();
     bool watched(std::chrono::steady_clock::time_point now);  // prunes gone viewers; needs mutex_
 
-    Runner& runner_;
+    RunSource& runner_;
     RemoteConsoleOptions options_;
     mutable std::mutex mutex_;
     std::condition_variable wake_render_, frame_ready_;

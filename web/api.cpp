@@ -28,6 +28,7 @@ struct Route {
     Body body;
     Access access;
     Handler handler;
+    bool edits = false;  // changes the mission: refused as a whole when the API is read-only
 };
 
 ApiResponse get_openapi(const ApiContext&, const ApiRequest&, const Params&) {
@@ -37,6 +38,7 @@ ApiResponse get_openapi(const ApiContext&, const ApiRequest&, const Params&) {
 // The page and the API's description are public: they say nothing about the run. Everything
 // else shows or changes the run, so a server with a token wants it for reads too.
 constexpr Access kOpen = Access::open, kToken = Access::token;
+constexpr bool kEdits = true;
 const std::array kRoutes = {
     Route{"GET", "/", Body::none, kOpen, get_page},
     Route{"GET", "/console", Body::none, kOpen, get_page},
@@ -46,16 +48,18 @@ const std::array kRoutes = {
     Route{"POST", "/api/v1/console/input", Body::json, kToken, post_console_input},
     Route{"GET", "/api/v1/console/widgets", Body::none, kToken, get_console_widgets},
     Route{"GET", "/api/v1/mission", Body::none, kToken, get_mission},
-    Route{"PUT", "/api/v1/mission", Body::json, kToken, put_mission},
-    Route{"PATCH", "/api/v1/mission", Body::merge_patch, kToken, patch_mission},
-    Route{"PUT", "/api/v1/topology/links/{to}/{from}", Body::optional_json, kToken, put_link},
-    Route{"DELETE", "/api/v1/topology/links/{to}/{from}", Body::none, kToken, delete_link},
-    Route{"PUT", "/api/v1/followers/{name}/offset", Body::json, kToken, put_offset},
-    Route{"PUT", "/api/v1/channel/delay", Body::json, kToken, put_channel_delay},
-    Route{"PUT", "/api/v1/channel/links/{to}/{from}", Body::json, kToken, put_channel_link},
-    Route{"DELETE", "/api/v1/channel/links/{to}/{from}", Body::none, kToken, delete_channel_link},
-    Route{"PUT", "/api/v1/disturbance", Body::json, kToken, put_disturbance},
-    Route{"PATCH", "/api/v1/gains", Body::merge_patch, kToken, patch_gains},
+    Route{"PUT", "/api/v1/mission", Body::json, kToken, put_mission, kEdits},
+    Route{"PATCH", "/api/v1/mission", Body::merge_patch, kToken, patch_mission, kEdits},
+    Route{"PUT", "/api/v1/topology/links/{to}/{from}", Body::optional_json, kToken, put_link,
+          kEdits},
+    Route{"DELETE", "/api/v1/topology/links/{to}/{from}", Body::none, kToken, delete_link, kEdits},
+    Route{"PUT", "/api/v1/followers/{name}/offset", Body::json, kToken, put_offset, kEdits},
+    Route{"PUT", "/api/v1/channel/delay", Body::json, kToken, put_channel_delay, kEdits},
+    Route{"PUT", "/api/v1/channel/links/{to}/{from}", Body::json, kToken, put_channel_link, kEdits},
+    Route{"DELETE", "/api/v1/channel/links/{to}/{from}", Body::none, kToken, delete_channel_link,
+          kEdits},
+    Route{"PUT", "/api/v1/disturbance", Body::json, kToken, put_disturbance, kEdits},
+    Route{"PATCH", "/api/v1/gains", Body::merge_patch, kToken, patch_gains, kEdits},
     Route{"GET", "/api/v1/state", Body::none, kToken, get_state},
     Route{"GET", "/api/v1/metrics", Body::none, kToken, get_metrics},
     Route{"GET", "/api/v1/bounds", Body::none, kToken, get_bounds},
@@ -188,7 +192,7 @@ bool host_allowed(std::string_view host, const std::vector<std::string>& allowed
                        [&](const std::string& a) { return a == "*" || lower(a) == name; });
 }
 
-VersionedMission current_mission(const Runner& runner) {
+VersionedMission current_mission(const RunSource& runner) {
     for (;;) {
         const std::uint64_t before = runner.revision();
         Mission m = runner.mission();
@@ -196,7 +200,7 @@ VersionedMission current_mission(const Runner& runner) {
     }
 }
 
-CommandResult run_command(Runner& runner, Command c) {
+CommandResult run_command(RunSource& runner, Command c) {
     auto done = runner.submit(std::move(c));
     if (done.wait_for(limits::kCommandTimeout) != std::future_status::ready) {
         throw ApiError(503, "runner_busy",
@@ -224,7 +228,7 @@ void check(const CommandResult& r, const char* invalid_type) {
     throw ApiError(500, "internal", r.message, r.path);
 }
 
-Api::Api(Runner& runner, ApiOptions options) : runner_(runner), options_(std::move(options)) {}
+Api::Api(RunSource& runner, ApiOptions options) : runner_(runner), options_(std::move(options)) {}
 
 std::vector<RouteInfo> Api::routes() {
     std::vector<RouteInfo> out;
@@ -295,6 +299,9 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
         throw ApiError(413, "payload_too_large",
                        "the body is " + std::to_string(request.body.size()) + " bytes; at most " +
                            std::to_string(kMaxBodyBytes) + " are accepted");
+    }
+    if (route->edits && !options_.read_only.empty()) {
+        throw ApiError(409, "read_only", options_.read_only);
     }
     check_content_type(route->body, request);
     const ApiContext ctx{runner_, options_.console};

@@ -29,6 +29,9 @@ struct ApiOptions {
     // Host names accepted besides loopback ones (localhost, 127.0.0.0/8, ::1): the --listen
     // address and each --allow-host. "*" accepts any Host (no DNS-rebinding defence).
     std::vector<std::string> allowed_hosts;
+    // Non-empty: every route that edits the mission answers 409 with this message (a recording
+    // played back: "replay is read-only"); reads and the playback's controls still work.
+    std::string read_only;
 };
 
 // Who may call a route when the server has a token.
@@ -46,7 +49,7 @@ bool host_allowed(std::string_view host, const std::vector<std::string>& allowed
 
 class Api {
   public:
-    explicit Api(Runner& runner, ApiOptions options = {});
+    explicit Api(RunSource& runner, ApiOptions options = {});
     // Never throws: every failure becomes an error response.
     ApiResponse handle(const ApiRequest& request);
     // Every served route, in table order (the OpenAPI test walks it).
@@ -55,7 +58,7 @@ class Api {
   private:
     ApiResponse dispatch(const ApiRequest& request);
 
-    Runner& runner_;
+    RunSource& runner_;
     ApiOptions options_;
 };
 

@@ -36,7 +36,7 @@ ApiResponse edit_response(const CommandResult& r, const std::vector<std::string>
 
 // A live edit: `change` maps the current mission to the edited one (throwing ApiError or
 // MissionError to refuse); the result goes to the runner as one EditMission.
-ApiResponse apply_edit(Runner& runner, const ApiRequest& req,
+ApiResponse apply_edit(RunSource& runner, const ApiRequest& req,
                        const std::function<Mission(const Mission&)>& change) {
     const std::optional<std::uint64_t> wanted = if_match(req);
     for (int attempt = 1;; ++attempt) {
@@ -56,7 +56,7 @@ ApiResponse apply_edit(Runner& runner, const ApiRequest& req,
 }
 
 // A live edit through the mission's JSON document.
-ApiResponse apply_json_edit(Runner& runner, const ApiRequest& req,
+ApiResponse apply_json_edit(RunSource& runner, const ApiRequest& req,
                             const std::function<void(const Mission&, json&)>& edit) {
     return apply_edit(runner, req, [&](const Mission& base) {
         return edit_mission_json(base, [&](json& doc) { edit(base, doc); });

@@ -25,7 +25,7 @@ std::string trigger_text(const TriggerEvent& e, const Snapshot& s) {
 
 }  // namespace
 
-EventStream::EventStream(const Runner& runner, double rate_hz, std::uint64_t after_seq,
+EventStream::EventStream(const RunSource& runner, double rate_hz, std::uint64_t after_seq,
                          StateSelection selection)
     : runner_(runner),
       period_(std::chrono::duration_cast<Clock::duration>(

@@ -15,13 +15,13 @@ namespace shoal {
 
 class EventStream {
   public:
-    EventStream(const Runner& runner, double rate_hz, std::uint64_t after_seq,
+    EventStream(const RunSource& runner, double rate_hz, std::uint64_t after_seq,
                 StateSelection selection = {});
     // Waits until the next state is due and returns the text to send; empty once `stop` is set.
     std::string next(const std::atomic<bool>& stop);
 
   private:
-    const Runner& runner_;
+    const RunSource& runner_;
     std::chrono::steady_clock::duration period_;
     std::chrono::steady_clock::time_point due_;
     std::uint64_t last_seq_;

@@ -15,7 +15,7 @@ namespace shoal {
 
 // What a handler may use: the run, and the web console when the server has one (else null).
 struct ApiContext {
-    Runner& runner;
+    RunSource& runner;
     ConsoleService* console;
 };
 
@@ -29,10 +29,10 @@ struct VersionedMission {
     Mission mission;
     std::uint64_t revision = 0;
 };
-VersionedMission current_mission(const Runner& runner);
+VersionedMission current_mission(const RunSource& runner);
 
 // Submits and waits up to limits::kCommandTimeout (else 503 runner_busy).
-CommandResult run_command(Runner& runner, Command c);
+CommandResult run_command(RunSource& runner, Command c);
 // Throws the ApiError of a refusal: stale 409, conflict 409, stopped 503, invalid 422 with
 // `invalid_type` (invalid_mission for edits, invalid_body for controls).
 void check(const CommandResult& r, const char* invalid_type = "invalid_mission");

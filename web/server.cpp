@@ -186,11 +186,11 @@ std::string transport_error_type(int status) {
 }  // namespace
 
 struct HttpServer::Impl {
-    Impl(Runner& runner, ServerOptions o)
+    Impl(RunSource& runner, ServerOptions o)
         : options(std::move(o)), api(runner, api_options(options)) {}
 
     static ApiOptions api_options(const ServerOptions& o) {
-        ApiOptions a{o.token, o.console, o.allow_hosts};
+        ApiOptions a{o.token, o.console, o.allow_hosts, o.read_only};
         // The address it listens on is a name clients use, unless it is a wildcard (a page
         // could reach 0.0.0.0 as a name for this machine).
         if (o.host != "0.0.0.0" && o.host != "::") a.allowed_hosts.push_back(o.host);
@@ -248,7 +248,7 @@ void HttpServer::Impl::serve(const httplib::Request& req, std::string body,
         [this](bool) { streams.fetch_sub(1); });
 }
 
-HttpServer::HttpServer(Runner& runner, ServerOptions options)
+HttpServer::HttpServer(RunSource& runner, ServerOptions options)
     : impl_(std::make_unique<Impl>(runner, std::move(options))) {
     Impl& s = *impl_;
     const ServerOptions& o = s.options;

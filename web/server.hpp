@@ -22,13 +22,14 @@ struct ServerOptions {
     int threads =
         16;  // worker threads; each open event stream and each waiting frame request holds one
     ConsoleService* console = nullptr;  // the web console (web/console_service.hpp), if any
+    std::string read_only;              // ApiOptions::read_only
 };
 
 class HttpServer {
   public:
     // Binds and starts serving before returning. Throws std::runtime_error when the address
     // cannot be bound or is not loopback and no token is set.
-    HttpServer(Runner& runner, ServerOptions options);
+    HttpServer(RunSource& runner, ServerOptions options);
     ~HttpServer();  // stop()
     HttpServer(const HttpServer&) = delete;
     HttpServer& operator=(const HttpServer&) = delete;
