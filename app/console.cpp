@@ -1,7 +1,9 @@
 #include "app/console.hpp"
 
+#include <imgui.h>
 #include <sys/resource.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,13 +11,11 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <imgui.h>
-
 #include "app/size.hpp"
-#include "record/verify.hpp"
+#include "record/playback.hpp"
 #include "sim/metrics.hpp"
 #include "sim/mission_json.hpp"
+#include "sim/number_text.hpp"
 #include "sim/runner.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -77,8 +77,13 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
     for (const PanelInfo& p : panels()) names.emplace_back(p.name);
 
     o.snapshot = app.add_subcommand("snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
-    o.snapshot->add_option("mission", o.mission, "mission file (JSON), or a recording (.mcap): drawn at session time --at")->required();
-    o.snapshot->add_option("--at", o.at, "simulated time to run to, s")->check(CLI::NonNegativeNumber);
+    o.snapshot
+        ->add_option(
+            "mission", o.mission,
+            "mission file (JSON), or a recording (.mcap): its console at session time --at")
+        ->required();
+    o.snapshot->add_option("--at", o.at, "simulated time to run to (a recording: session time), s")
+        ->check(CLI::NonNegativeNumber);
     o.snapshot->add_option("--out", o.out, "PNG to write")->capture_default_str();
     o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
     o.snapshot->add_option("--panel", o.panel, "draw this panel alone")->check(CLI::IsMember(names));
@@ -102,20 +107,32 @@ std::optional<int> ConsoleCommandLine::run() const {
 }
 
 int ConsoleCommandLine::Options::snapshot_command() const {
-    // A recording (.mcap) is drawn at session time --at from its re-simulation (docs/recordings.md).
+    // A recording (.mcap) is drawn as `shoal replay` shows it, its cursor at session time --at.
     const bool recording = mission.ends_with(".mcap");
-    const Mission m = recording ? Mission{} : load_mission_file(mission);
     const Size s = parse_size(size);
-    RunnerOptions runner_options;
-    runner_options.start_paused = true;
-    const std::unique_ptr<Runner> owned = recording ? resimulate_to(Recording(mission), at, runner_options)
-                                                    : std::make_unique<Runner>(m, runner_options);
-    Runner& runner = *owned;
-    if (!recording) run_to(runner, m, at);
+    std::unique_ptr<Runner> runner_owned;
+    std::unique_ptr<Playback> playback;
+    if (recording) {
+        playback = std::make_unique<Playback>(mission);
+        if (at > playback->end()) {
+            throw std::runtime_error("--at " + format_number(at) +
+                                     " s is beyond the recording's end, t = " +
+                                     format_number(playback->end()) + " s (" + mission + ")");
+        }
+        playback->seek(at);
+    } else {
+        const Mission m = load_mission_file(mission);
+        RunnerOptions runner_options;
+        runner_options.start_paused = true;
+        runner_owned = std::make_unique<Runner>(m, runner_options);
+        run_to(*runner_owned, m, at);
+    }
+    RunSource& runner = recording ? static_cast<RunSource&>(*playback) : *runner_owned;
     RunnerCommands commands(runner);
     ConsoleOptions console_options;
     console_options.mission_path = recording ? "" : mission;
     console_options.only = find_panel(panel);
+    console_options.timeline = playback.get();
     Console console(runner, commands, console_options);
 
     if (!bench) {

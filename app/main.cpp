@@ -233,17 +233,8 @@ int main(int argc, char** argv) {
                       "state folder beside a copy of the mission; off: none)");
     serve->add_flag("--resume", serve_options.resume,
                     "start from the autosaved mission of a previous serve");
-    const std::map<std::string, shoal::ConsoleMode> console_modes = {
-        {"auto", shoal::ConsoleMode::automatic},
-        {"headless", shoal::ConsoleMode::headless},
-        {"window", shoal::ConsoleMode::window},
-        {"none", shoal::ConsoleMode::none}};
-    serve
-        ->add_option("--console", serve_options.console,
-                     "where the console is drawn: auto (a window if there is a display, else "
-                     "headless), headless "
-                     "(off-screen, served to browsers at the printed URL), window, none")
-        ->transform(CLI::CheckedTransformer(console_modes, CLI::ignore_case));
+    serve->add_option("--console", serve_options.console, shoal::kConsoleModeHelp)
+        ->transform(CLI::CheckedTransformer(shoal::console_mode_names(), CLI::ignore_case));
     serve->add_flag_callback(
         "--headless", [&] { serve_options.console = shoal::ConsoleMode::headless; },
         "same as --console headless: no window, the console is served to browsers");

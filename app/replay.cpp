@@ -11,8 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "app/present.hpp"
+#include "app/size.hpp"
+#include "record/playback.hpp"
 #include "record/recording.hpp"
 #include "record/verify.hpp"
+#include "ui/remote_console.hpp"
 
 namespace shoal {
 
@@ -55,36 +59,58 @@ void describe(const Recording& rec) {
     }
 }
 
-// Seeks to `count` random session times, each from a cold cache (its chunk decompressed and
-// the sample decoded), and prints the distribution: what the timeline pays for a drag.
+// Moves the replay console's cursor to `count` random session times, each from a cold cache
+// (its chunk decompressed, the sample decoded, the snapshot published), and prints the
+// distribution: what the timeline pays for a drag.
 int bench_seek(const std::string& path, int count) {
     const auto open_start = std::chrono::steady_clock::now();
-    const Recording rec(path);
+    Playback playback(path);
     const double open_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - open_start)
             .count();
-    if (rec.size() == 0) throw std::runtime_error(path + " holds no samples");
+    const Recording& rec = playback.recording();
     std::mt19937_64 rng(1);
-    std::uniform_int_distribution<std::uint64_t> when(rec.start_time(), rec.end_time());
+    std::uniform_real_distribution<double> when(playback.start(), playback.end());
     std::vector<double> ms;
     double checksum = 0;
     for (int k = 0; k < count; ++k) {
         rec.drop_cache();
         const auto start = std::chrono::steady_clock::now();
-        const recording::Sample s = rec.sample(rec.sample_index_at(when(rng)));
+        playback.seek(when(rng));
+        checksum += playback.snapshot()->t;
         ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count());
-        checksum += s.record.t;
     }
     std::sort(ms.begin(), ms.end());
     std::printf(
-        "%s: %zu samples, %zu chunks; open %.1f ms; seek (cold, %d random times): median %.2f ms, "
-        "p95 %.2f "
-        "ms, max %.2f ms (checksum %g)\n",
+        "%s: %zu samples, %zu chunks; open %.1f ms (indexes, and the history, events and metrics "
+        "of every sample); seek (cold, %d random times): median %.2f ms, p95 %.2f ms, max %.2f ms "
+        "(checksum %g)\n",
         path.c_str(), rec.size(), rec.file().chunks().size(), open_ms, count, ms[ms.size() / 2],
         ms[static_cast<std::size_t>(0.95 * static_cast<double>(ms.size() - 1))], ms.back(),
         checksum);
+    return kExitOk;
+}
+
+// The recording in the console (a window or browsers) and behind the read-only HTTP API.
+int play(const std::string& path, PresentOptions present_options) {
+    const sigset_t signals = block_stop_signals();
+    Playback playback(path);
+    const Recording& rec = playback.recording();
+    present_options.command = "shoal replay";
+    present_options.timeline = &playback;
+    present_options.read_only = kReplayReadOnly;
+    present_options.window_title = "shoal replay: " + path;
+    present_options.started = [&](const char* where) {
+        std::fprintf(stderr,
+                     "shoal replay: %s, %zu samples over %.1f s, %zu mission revisions, paused at "
+                     "the first sample; console %s\n",
+                     path.c_str(), rec.size(), playback.end() - playback.start(),
+                     rec.missions().size(), where);
+    };
+    const std::string stopped = present(playback, present_options, signals);
+    std::fprintf(stderr, "shoal replay: %s, stopping\n", stopped.c_str());
     return kExitOk;
 }
 
@@ -95,14 +121,21 @@ struct ReplayCommandLine::Options {
     std::string file;
     bool verify = false;
     int bench_seek = 0;
+    PresentOptions present;
+    std::string size = "1600x900";
+    bool serve() const {
+        return replay->count("--console") + replay->count("--headless") + replay->count("--port") >
+               0;
+    }
 };
 
 ReplayCommandLine::ReplayCommandLine(CLI::App& app) : options_(std::make_unique<Options>()) {
     Options& o = *options_;
     o.replay = app.add_subcommand(
         "replay",
-        "read a recording (.mcap): what it holds, and with --verify, re-simulate it "
-        "and compare the state hash at every sample");
+        "read a recording (.mcap): what it holds; with --verify, re-simulate it and compare the "
+        "state hash at every sample; with --headless or --console, play it in the console "
+        "behind the read-only HTTP API");
     o.replay->add_option("file", o.file, "recording written by run or serve --record")->required();
     o.replay->add_flag(
         "--verify", o.verify,
@@ -110,6 +143,25 @@ ReplayCommandLine::ReplayCommandLine(CLI::App& app) : options_(std::make_unique<
         "identical, 4 naming the first that differs");
     o.replay->add_option("--bench-seek", o.bench_seek, "time N seeks to random times (cold cache) and exit")
         ->check(CLI::PositiveNumber);
+    o.replay->add_option("--console", o.present.console, kConsoleModeHelp)
+        ->transform(CLI::CheckedTransformer(console_mode_names(), CLI::ignore_case));
+    o.replay->add_flag_callback(
+        "--headless", [&o] { o.present.console = ConsoleMode::headless; },
+        "same as --console headless: the console is served to browsers");
+    o.replay
+        ->add_option("--port", o.present.port,
+                     "TCP port of the read-only API; 0 picks a free one (printed)")
+        ->check(CLI::Range(0, 65535));
+    o.replay->add_option("--listen", o.present.listen,
+                         "address to listen on; other than loopback needs a token");
+    o.replay->add_option("--token", o.present.token, "bearer token every API route needs")
+        ->envname("SHOAL_TOKEN");
+    o.replay
+        ->add_option("--size", o.size,
+                     "the console's size WIDTHxHEIGHT until a browser or window sets it")
+        ->check(size_validator({kMinConsoleWidth, kMinConsoleHeight},
+                               {kMaxConsoleWidth, kMaxConsoleHeight}))
+        ->capture_default_str();
 }
 
 ReplayCommandLine::~ReplayCommandLine() = default;
@@ -118,6 +170,14 @@ std::optional<int> ReplayCommandLine::run() const {
     const Options& o = *options_;
     if (!*o.replay) return std::nullopt;
     if (o.bench_seek > 0) return bench_seek(o.file, o.bench_seek);
+    if (o.serve()) {
+        if (o.verify)
+            throw std::runtime_error(
+                "--verify re-simulates and exits; it does not go with a console");
+        PresentOptions present = o.present;
+        present.size = parse_size(o.size);
+        return play(o.file, present);
+    }
     const Recording rec(o.file);
     describe(rec);
     if (!o.verify) return kExitOk;

@@ -5,7 +5,6 @@
 
 #include <signal.h>
 
-#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -14,31 +13,18 @@
 #include <functional>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
+#include "app/present.hpp"
 #include "app/size.hpp"
-#include "app/web_console.hpp"
-#include "sim/durable_file.hpp"
 #include "record/recorder.hpp"
+#include "sim/durable_file.hpp"
 #include "sim/mission_json.hpp"
 #include "sim/runner.hpp"
-#include "ui/commands.hpp"
-#include "ui/console.hpp"
-#include "ui/platform/window.hpp"
 #include "web/limits.hpp"
-#include "web/server.hpp"
 
 namespace shoal {
 
 namespace {
-
-bool has_display() {
-    for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY"}) {
-        const char* value = std::getenv(name);
-        if (value != nullptr && *value != '\0') return true;
-    }
-    return false;
-}
 
 // The bearer token: --token (or SHOAL_TOKEN), or the first line of --token-file. Never printed.
 std::string read_token(const ServeOptions& o) {
@@ -76,6 +62,13 @@ std::string prepare_autosave(const ServeOptions& o) {
 
 }  // namespace
 
+std::map<std::string, ConsoleMode> console_mode_names() {
+    return {{"auto", ConsoleMode::automatic},
+            {"headless", ConsoleMode::headless},
+            {"window", ConsoleMode::window},
+            {"none", ConsoleMode::none}};
+}
+
 std::string state_folder(const std::string& mission_path) {
     std::filesystem::path base;
     if (const char* dir = std::getenv("SHOAL_STATE_DIR"); dir != nullptr && *dir != '\0') {
@@ -110,14 +103,8 @@ int cmd_serve(const ServeOptions& options) {
     const Size size = parse_size(options.size);
 
     // Blocked before any thread starts, so every thread inherits the mask and the signals wait
-    // for sigwait below instead of killing the process mid-step.
-    sigset_t signals;
-    sigemptyset(&signals);
-    sigaddset(&signals, SIGINT);
-    sigaddset(&signals, SIGTERM);
-    if (pthread_sigmask(SIG_BLOCK, &signals, nullptr) != 0) {
-        throw std::runtime_error("cannot block SIGINT/SIGTERM");
-    }
+    // for present() instead of killing the process mid-step.
+    const sigset_t signals = block_stop_signals();
 
     // Declared before the runner, so that it outlives the runner's thread, which calls it.
     std::optional<Recorder> recorder;
@@ -141,84 +128,31 @@ int cmd_serve(const ServeOptions& options) {
     runner_options.threads = options.threads;
     Runner runner(mission, runner_options);
 
-    const bool window = options.console == ConsoleMode::window ||
-                        (options.console == ConsoleMode::automatic && has_display());
-    WebConsole web_console(
-        options.console == ConsoleMode::none
-            ? "this server was started with --console none"
-            : "the console is in a desktop window on the server; start shoal serve with "
-              "--headless to use it from a browser");
-    RemoteConsoleOptions remote;
-    remote.mission_path = options.mission;
-    remote.width = size.width;
-    remote.height = size.height;
-    const bool headless = options.console == ConsoleMode::headless ||
-                          (options.console == ConsoleMode::automatic && !window);
-    if (headless) web_console.start(runner, remote);
-
-    ServerOptions server_options;
-    server_options.host = options.listen;
-    server_options.port = options.port;
-    server_options.token = token;
-    server_options.allow_hosts = options.allow_hosts;
-    server_options.console = &web_console;
-    HttpServer server(runner, server_options);
-
-    std::fprintf(stderr, "shoal serve: mission '%s' (%zu followers), %s, rtf %g%s; console %s\n",
-                 mission.name.c_str(), mission.vehicles.followers.size(),
-                 options.paused ? "paused" : "running", options.rtf,
-                 token.empty() ? "" : ", bearer token required for every API route",
-                 window     ? "in a window"
-                 : headless ? "in the browser at the URL below"
-                            : "off");
-    if (resumed)
-        std::fprintf(stderr, "shoal serve: resumed the mission autosaved in %s\n",
-                     autosave.c_str());
-    if (!autosave.empty())
-        std::fprintf(stderr, "shoal serve: every accepted edit is saved to %s\n", autosave.c_str());
-    std::printf("listening on %s\n", server.url().c_str());
-    std::fflush(stdout);
-
-    int received = 0;
-    bool window_closed = false;
-    if (window) {
-        // GLFW wants the main thread; the signals are waited for beside it and close the window.
-        std::atomic<bool> close{false};
-        std::thread waiter([&] {
-            sigwait(&signals, &received);
-            close = true;
-        });
-        RunnerCommands commands(runner);
-        ConsoleOptions console_options;
-        console_options.mission_path = options.mission;
-        Console console(runner, commands, console_options);
-        WindowOptions window_options;
-        window_options.title = "shoal console: " + mission.name;
-        window_options.width = size.width;
-        window_options.height = size.height;
-        window_options.close = &close;
-        try {
-            run_window(console, window_options);
-            if (!close) {  // closed by hand: stop too
-                window_closed = true;
-                pthread_kill(waiter.native_handle(), SIGTERM);
-            }
-        } catch (const NoDisplay& e) {
-            std::fprintf(stderr,
-                         "shoal serve: no window (%s); serving the console to browsers instead\n",
-                         e.what());
-            web_console.start(runner, remote);
-        }
-        waiter.join();
-    } else {
-        sigwait(&signals, &received);
-    }
-    std::fprintf(stderr, "shoal serve: %s, stopping\n",
-                 window_closed        ? "window closed"
-                 : received == SIGINT ? "SIGINT"
-                                      : "SIGTERM");
-    server.stop();
-    web_console.stop();
+    PresentOptions present_options;
+    present_options.command = "shoal serve";
+    present_options.console = options.console;
+    present_options.listen = options.listen;
+    present_options.port = options.port;
+    present_options.token = token;
+    present_options.allow_hosts = options.allow_hosts;
+    present_options.size = size;
+    present_options.mission_path = options.mission;
+    present_options.window_title = "shoal console: " + mission.name;
+    present_options.started = [&](const char* where) {
+        std::fprintf(stderr,
+                     "shoal serve: mission '%s' (%zu followers), %s, rtf %g%s; console %s\n",
+                     mission.name.c_str(), mission.vehicles.followers.size(),
+                     options.paused ? "paused" : "running", options.rtf,
+                     token.empty() ? "" : ", bearer token required for every API route", where);
+        if (resumed)
+            std::fprintf(stderr, "shoal serve: resumed the mission autosaved in %s\n",
+                         autosave.c_str());
+        if (!autosave.empty())
+            std::fprintf(stderr, "shoal serve: every accepted edit is saved to %s\n",
+                         autosave.c_str());
+    };
+    const std::string stopped = present(runner, present_options, signals);
+    std::fprintf(stderr, "shoal serve: %s, stopping\n", stopped.c_str());
     if (recorder) {
         const RecorderStats r = recorder->finish();
         if (!r.error.empty()) std::fprintf(stderr, "shoal serve: recording %s stopped early: %s\n", options.record.c_str(), r.error.c_str());

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,11 @@ namespace shoal {
 // Where the console is drawn. `automatic`: in a desktop window when there is a display
 // ($DISPLAY or $WAYLAND_DISPLAY), else off-screen for browsers, as `headless`.
 enum class ConsoleMode { automatic, headless, window, none };
+// --console's names for them (serve and replay): auto, headless, window, none.
+std::map<std::string, ConsoleMode> console_mode_names();
+inline constexpr const char* kConsoleModeHelp =
+    "where the console is drawn: auto (a window if there is a display, else headless), headless "
+    "(off-screen, served to browsers at the printed URL), window, none";
 
 struct ServeOptions {
     std::string mission;  // mission file

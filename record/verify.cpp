@@ -74,28 +74,6 @@ std::string step_to(Runner& runner, long& step, long target) {
 
 }  // namespace
 
-std::unique_ptr<Runner> resimulate_to(const Recording& rec, double session_seconds,
-                                      RunnerOptions options) {
-    const auto& missions = rec.missions();
-    options.start_paused = true;
-    auto runner = std::make_unique<Runner>(missions.front().mission, options);
-    if (rec.size() == 0) return runner;
-    const std::size_t k = rec.sample_index_at(recording::to_log_time(session_seconds));
-    const std::uint64_t until = rec.samples()[k].log_time;
-    long step = 0;
-    for (std::size_t m = 1; m < missions.size() && missions[m].log_time <= until; ++m) {
-        std::string problem = step_to(*runner, step, missions[m].step);
-        const CommandResult r =
-            problem.empty() ? apply_change(*runner, missions[m]) : CommandResult{};
-        if (problem.empty() && !r.ok()) problem = refused(missions[m], r);
-        if (!problem.empty()) throw std::runtime_error(rec.path() + ": " + problem);
-        if (missions[m].change != MissionChange::edit) step = 0;
-    }
-    const std::string problem = step_to(*runner, step, rec.sample(k).step);
-    if (!problem.empty()) throw std::runtime_error(rec.path() + ": " + problem);
-    return runner;
-}
-
 VerifyResult verify_recording(const Recording& rec, const std::function<void(double)>& progress) {
     VerifyResult result;
     const auto& missions = rec.missions();

@@ -6,7 +6,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <optional>
 #include <string>
 
@@ -35,12 +34,5 @@ struct VerifyResult {
 // that is no longer valid (MissionError).
 VerifyResult verify_recording(const Recording& rec,
                               const std::function<void(double)>& progress = {});
-
-// A paused Runner re-simulated from the recording to its sample at (or just before) session time
-// `session_seconds`, every recorded change before it applied at its step: the state the console
-// draws for a recording (`shoal snapshot FILE.mcap --at S`), bit for bit the recorded one where
-// verify_recording passes. Throws std::runtime_error when a recorded change is refused.
-std::unique_ptr<Runner> resimulate_to(const Recording& rec, double session_seconds,
-                                      RunnerOptions options = {});
 
 }  // namespace shoal
