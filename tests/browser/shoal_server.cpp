@@ -15,11 +15,14 @@ ShoalServer::ShoalServer(ServeOptions options) : directory_("shoal-serve") {
     // the tree is checked out: the golden screenshot has it.
     child.working_directory = SHOAL_SOURCE_DIR;
     child.argv = {SHOAL_BINARY, "serve", "missions/paper.json", "--port", "0"};
+    if (!options.replay.empty())
+        child.argv = {SHOAL_BINARY, "replay", options.replay, "--port", "0"};
     if (options.console == "headless")
         child.argv.push_back("--headless");
     else
         child.argv.insert(child.argv.end(), {"--console", options.console});
-    if (options.paused) child.argv.push_back("--paused");
+    if (options.paused && options.replay.empty()) child.argv.push_back("--paused");
+    if (!options.record.empty()) child.argv.insert(child.argv.end(), {"--record", options.record});
     if (!options.token.empty()) child.argv.insert(child.argv.end(), {"--token", options.token});
     child.stdout_path = directory_.path() / "stdout";
     child.stderr_path = directory_.path() / "stderr";

@@ -18,6 +18,8 @@ struct ServeOptions {
     bool paused = true;
     std::string token;                 // --token, when not empty
     std::string console = "headless";  // --headless, or --console MODE for any other
+    std::string record;                // --record FILE, when not empty
+    std::string replay;  // not empty: `shoal replay FILE` (a recording) instead of serve
 };
 
 class ShoalServer {

@@ -11,11 +11,14 @@
 //
 // The measurement (frames per second in the page, input-to-frame latency) is a disabled test:
 // scripts/bench-web-console.sh builds and runs it.
+#include <httplib.h>
 #include <turbojpeg.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -23,8 +26,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <httplib.h>
 
 #include "tests/browser/browser_test.hpp"
 #include "tests/browser/shoal_server.hpp"
@@ -383,6 +384,83 @@ TEST_F(WebConsole, DISABLED_MeasureFrameRateAndInputLatency) {
     RecordProperty("fps", std::to_string(fps));
     RecordProperty("latency_median_ms", std::to_string(median));
     RecordProperty("latency_p95_ms", std::to_string(p95));
+}
+
+// The replay console (`shoal replay FILE --headless`) as a person scrubs it: a session recorded
+// by `shoal serve --record` (150 samples, a live offset edit at t = 75 s, 250 more), its page
+// opened, the timeline's slider grabbed at the start and dragged to the middle. While the button is
+// still down the cursor is there, the page shows it, and the API serves that sample; the screenshot
+// then is docs/images/replay-scrub.png (written as replay-scrub.png in the working directory).
+TEST_F(WebConsole, ReplayScrubbedToTheMiddleServesTheSampleThere) {
+    const std::string file = (std::filesystem::temp_directory_path() /
+                              ("shoal-browser-replay-" + std::to_string(::getpid()) + ".mcap"))
+                                 .string();
+    {
+        ServeOptions record = kPaused;
+        record.record = file;
+        ShoalServer live(record);
+        const auto c = live.client();
+        const auto step = [&](int samples) {
+            return c
+                ->Post("/api/v1/control",
+                       R"({"action": "step", "unit": "sample", "count": )" +
+                           std::to_string(samples) + "}",
+                       "application/json")
+                ->status;
+        };
+        ASSERT_EQ(step(150), 200);
+        ASSERT_EQ(c->Put("/api/v1/followers/AUV1/offset", R"({"offset": [0, 35, 0, 0, 0]})",
+                         "application/json")
+                      ->status,
+                  200);
+        ASSERT_EQ(step(250), 200);
+    }  // SIGTERM: the recording is closed
+    ServeOptions replay = kPaused;
+    replay.replay = file;
+    server_ = std::make_unique<ShoalServer>(replay);
+    browser_ = std::make_unique<Chromium>();
+    browser_->navigate(server_->url() + "/");
+    ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
+    ASSERT_EQ(get("/api/v1/state")["t"], 0.0) << "a replay opens at its first sample";
+
+    const json widgets = get("/api/v1/console/widgets");
+    ASSERT_TRUE(widgets["widgets"].contains("timeline.slider")) << widgets.dump();
+    ASSERT_TRUE(widgets["widgets"].contains("timeline.mark[0]")) << "the edit is marked";
+    const json slider = widgets["widgets"]["timeline.slider"];
+    const double y = slider["y"].get<double>() + slider["h"].get<double>() / 2;
+    const double x0 = slider["x"].get<double>() + 4;
+    const double middle = slider["x"].get<double>() + slider["w"].get<double>() / 2;
+    const auto mouse = [&](const char* type, double x, int buttons) {
+        browser_->call("Input.dispatchMouseEvent", {{"type", type},
+                                                    {"x", x},
+                                                    {"y", y},
+                                                    {"button", "left"},
+                                                    {"buttons", buttons},
+                                                    {"clickCount", 1}});
+    };
+    mouse("mouseMoved", x0, 0);
+    mouse("mousePressed", x0, 1);
+    for (int k = 1; k <= 10; ++k) {
+        mouse("mouseMoved", x0 + (middle - x0) * k / 10.0, 1);
+        std::this_thread::sleep_for(50ms);
+    }
+    // 400 samples over 200 s: the middle of the slider is t = 100 s, give or take its grab.
+    EXPECT_TRUE(wait_for_state(
+        [](const json& s) { return std::abs(s["t"].get<double>() - 100.0) <= 3.0; }, 10s))
+        << get("/api/v1/state")["t"];
+    ASSERT_TRUE(wait_for_still_picture()) << "status: " << status();
+    const Image shot = browser_->screenshot();
+    write_png(shot, "replay-scrub.png");
+    mouse("mouseReleased", middle, 0);
+    const json state = get("/api/v1/state");
+    EXPECT_EQ(state["revision"], 2) << "past the edit";
+    EXPECT_EQ(state["paused"], true);
+    const auto refused = server_->client()->Put(
+        "/api/v1/followers/AUV1/offset", R"({"offset": [0, 0, 0, 0, 0]})", "application/json");
+    ASSERT_TRUE(refused);
+    EXPECT_EQ(refused->status, 409);
+    EXPECT_EQ(json::parse(refused->body)["error"]["message"], "replay is read-only");
+    std::filesystem::remove(file);
 }
 
 }  // namespace
