@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -124,11 +125,20 @@ void rebind_world(const Model& old_model, const Model& new_model, WorldState& s)
 }
 
 namespace {
+// FNV-1a over 8-byte words (the tail byte by byte): a recorder hashes every sample, and a
+// multiply per word instead of per byte makes that an eighth of the work.
 struct Hasher {
     std::uint64_t h = 1469598103934665603ull;
     void bytes(const void* p, std::size_t n) {
         const auto* c = static_cast<const unsigned char*>(p);
-        for (std::size_t k = 0; k < n; ++k) {
+        std::size_t k = 0;
+        for (; k + 8 <= n; k += 8) {
+            std::uint64_t word;
+            std::memcpy(&word, c + k, 8);
+            h ^= word;
+            h *= 1099511628211ull;
+        }
+        for (; k < n; ++k) {
             h ^= c[k];
             h *= 1099511628211ull;
         }

@@ -130,7 +130,7 @@ TEST(PaperPins, PracticalMission) {
     expect_settling(p.metrics, {11.5, 0, 0, 22, 15.5});
     expect_steady(p.metrics, {0.0081176308079170499, 0.0088737185500839463, 0.00043382373717118175,
                               0.0089504058297704466, 0.00045336923841457515});
-    expect_hashes(p, 15713640760918148918ull, 15470477662193395388ull);
+    expect_hashes(p, 8346141169600062650ull, 15470477662193395388ull);
 }
 
 TEST(PaperPins, TopologyBWithNoise) {
@@ -142,7 +142,7 @@ TEST(PaperPins, TopologyBWithNoise) {
     expect_settling(p.metrics, {never, 37.5, 0, 20, never});
     expect_steady(p.metrics, {1.3612249998825312, 0.040154715465209101, 0.0028929303565299251,
                               0.030267730484786592, 0.027882465186478068});
-    expect_hashes(p, 10652856364498164942ull, 18421612345898278923ull);
+    expect_hashes(p, 1190786214773696625ull, 18421612345898278923ull);
 }
 
 // SCENARIO.md section 9: the literal scheme leaves the rails at t = 0.02 s.
@@ -153,7 +153,7 @@ TEST(PaperPins, LiteralMissionDiverges) {
         p.metrics.divergence,
         "diverged at t = 0.02 s: AUV1 theta = 2.2661 rad (pitch beyond +-85 deg, J(eta) singular)");
     for (const auto& f : p.metrics.followers) EXPECT_EQ(f.events, 1) << f.name;  // the t = 0 event
-    expect_hashes(p, 5605392727129757201ull, 8380824994648534165ull);
+    expect_hashes(p, 13482493677920850370ull, 8380824994648534165ull);
 }
 
 }  // namespace
