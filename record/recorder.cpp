@@ -10,15 +10,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr const char* kLogName = "shoal";
 
-// What a queued world holds, roughly: the samples' and the state's 5-vectors, the messages in
-// flight.
-std::size_t world_bytes(const WorldState& w) {
-    const Messages& box = w.messages;
-    const std::size_t in_flight = box.leader.outbox.slots.size() * sizeof(Message<10>) +
-                                  box.state.outbox.slots.size() * sizeof(Message<10>) +
-                                  box.event.outbox.slots.size() * sizeof(Message<15>);
-    return sizeof(WorldState) + sizeof(double) * 5 * static_cast<std::size_t>(w.eta.cols()) * 40 +
-           in_flight;
+// What a queued sample holds, roughly: its 5-vectors and trigger flags.
+std::size_t sample_bytes(const SampleRecord& r) {
+    const auto n = static_cast<std::size_t>(r.eta.cols());
+    return sizeof(SampleRecord) + sizeof(double) * 5 * n * recording::kSampleFields.size() + n;
 }
 
 std::string fmt(double x) {
@@ -146,8 +141,9 @@ void Recorder::on_step(const Model& model, const WorldState& world) {
     }
     if (options_.messages) track_messages(model, world);
     if (world.sampled) {
-        const std::size_t bytes = world_bytes(world);
-        push(SampleItem{world, segment_base_ + world.sample.t}, bytes, true);
+        push(SampleItem{world.sample, world.step, state_hash(world), world.status,
+                        segment_base_ + world.sample.t},
+             sample_bytes(world.sample), true);
     }
     if (world.status != RunStatus::running && !ended_) {
         ended_ = true;
@@ -183,9 +179,9 @@ void Recorder::write(Item& item) {
                 writer_->write(ch_scene_, at, json_.text());
             } else if constexpr (std::is_same_v<T, SampleItem>) {
                 json_.clear();
-                const SampleRecord& record = it.world.sample;
-                recording::encode_sample(json_, layout_.names, record, it.world.step,
-                                         state_hash(it.world), it.world.status);
+                const SampleRecord& record = it.record;
+                recording::encode_sample(json_, layout_.names, record, it.step, it.hash,
+                                         it.status);
                 writer_->write(ch_sample_, at, json_.text());
                 json_.clear();
                 recording::encode_transforms(json_, it.session, layout_, record);

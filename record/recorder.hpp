@@ -72,10 +72,13 @@ class Recorder final : public RunObserver {
         recording::Layout layout;
         double session;
     };
-    // The whole world, copied (a few tens of microseconds at n = 5): its state_hash, ten
-    // times dearer than the copy, is taken on the writer thread, not the simulation's.
+    // The sample and its state_hash, taken on the simulation thread (a few microseconds at
+    // n = 5: cheaper than copying the whole world for the writer to hash).
     struct SampleItem {
-        WorldState world;
+        SampleRecord record;
+        long step;
+        std::uint64_t hash;
+        RunStatus status;
         double session;
     };
     struct EndItem {  // the run finished or diverged
