@@ -33,7 +33,10 @@ struct WriterOptions {
     std::string profile;  // empty: no well-known profile
     std::string library = "shoal";
     std::size_t chunk_size = 1u << 20;  // uncompressed bytes after which a chunk closes
-    int zstd_level = 3;
+    // 1, not zstd's default 3: on shoal's sample JSON level 1 compresses twice as fast and
+    // smaller (the 800 s paper chunks, `zstd -b1 -B1M`: x4.00 at 225 MB/s; level 3: x3.61 at
+    // 117 MB/s), and compression was the recorder's largest cost.
+    int zstd_level = 1;
 };
 
 class Writer {
