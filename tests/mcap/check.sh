@@ -38,9 +38,10 @@ server=""
 
 node "$here/check.js" "$work/run.mcap" "$work/live.mcap"
 "$shoal" replay "$work/live.mcap" --verify
-# The console drawn from the recording at session time 40 s (its re-simulation).
-"$shoal" snapshot "$work/live.mcap" --at 40 --out "$work/live-t40.png" --size 800x600
-[ "$(head -c 8 "$work/live-t40.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || { echo "no PNG"; exit 1; }
+# The replay console drawn at session time 20 s (the recorded sample there; the session is about
+# 60 s long at rtf 20, and a time beyond its end is refused).
+"$shoal" snapshot "$work/live.mcap" --at 20 --out "$work/live-t20.png" --size 800x600
+[ "$(head -c 8 "$work/live-t20.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || { echo "no PNG"; exit 1; }
 
 # Damage must be caught: one byte flipped in the middle of the file (inside a chunk) ...
 cp "$work/run.mcap" "$work/flipped.mcap"
