@@ -180,8 +180,7 @@ void Recorder::write(Item& item) {
             } else if constexpr (std::is_same_v<T, SampleItem>) {
                 json_.clear();
                 const SampleRecord& record = it.record;
-                recording::encode_sample(json_, layout_.names, record, it.step, it.hash,
-                                         it.status);
+                recording::encode_sample(json_, layout_.names, record, it.step, it.hash, it.status);
                 writer_->write(ch_sample_, at, json_.text());
                 json_.clear();
                 recording::encode_transforms(json_, it.session, layout_, record);
