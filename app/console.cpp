@@ -82,8 +82,22 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
             "mission", o.mission,
             "mission file (JSON), or a recording (.mcap): its console at session time --at")
         ->required();
+    // Said as a time: CLI::NonNegativeNumber's message quotes its range up to DBL_MAX.
+    const CLI::Validator time_check(
+        [](const std::string& text) {
+            double t = 0;
+            std::size_t used = 0;
+            try {
+                t = std::stod(text, &used);
+            } catch (const std::exception&) {
+            }
+            return used == text.size() && std::isfinite(t) && t >= 0
+                       ? std::string()
+                       : "must be a time in s, 0 or more, got " + text;
+        },
+        "SECONDS");
     o.snapshot->add_option("--at", o.at, "simulated time to run to (a recording: session time), s")
-        ->check(CLI::NonNegativeNumber);
+        ->check(time_check);
     o.snapshot->add_option("--out", o.out, "PNG to write")->capture_default_str();
     o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
     o.snapshot->add_option("--panel", o.panel, "draw this panel alone")->check(CLI::IsMember(names));

@@ -252,16 +252,22 @@ int shoal(const std::string& args, std::string& err) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-TEST(ReplayCommand, SnapshotRefusesATimeBeyondTheRecordingAndAFileThatIsNone) {
+TEST(ReplayCommand, SnapshotAndReplayRefuseBadTimesAndFilesNamingWhatIsWrong) {
     std::string err;
     const std::string png = recording_path() + ".png";
     EXPECT_EQ(shoal("snapshot " + recording_path() + " --at 60 --out " + png, err), 1);
     EXPECT_NE(err.find("--at 60 s is beyond the recording's end, t = 59.5 s"), std::string::npos)
         << err;
+    EXPECT_NE(shoal("snapshot " + recording_path() + " --at -1 --out " + png, err), 0);
+    EXPECT_NE(err.find("--at: must be a time in s, 0 or more, got -1"), std::string::npos) << err;
     EXPECT_EQ(shoal("snapshot " + recording_path() + " --at 30 --out " + png, err), 0) << err;
     EXPECT_TRUE(std::filesystem::exists(png));
     EXPECT_EQ(shoal("replay /nonexistent.mcap --headless --port 0", err), 1);
     EXPECT_NE(err.find("/nonexistent.mcap"), std::string::npos) << err;
+    const std::string junk = recording_path() + ".junk.mcap";
+    std::ofstream(junk) << "not a recording";
+    EXPECT_EQ(shoal("replay " + junk + " --headless --port 0", err), 1);
+    EXPECT_NE(err.find(junk + " is not an MCAP file"), std::string::npos) << err;
     EXPECT_EQ(shoal("snapshot " + std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json.mcap", err),
               1);
 }
