@@ -1,6 +1,8 @@
 #include "sim/world.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -129,11 +131,20 @@ void rebind_world(const Model& old_model, const Model& new_model, WorldState& s)
 }
 
 namespace {
+// FNV-1a over 8-byte words (the tail byte by byte): a recorder hashes every sample, and a
+// multiply per word instead of per byte makes that an eighth of the work.
 struct Hasher {
     std::uint64_t h = 1469598103934665603ull;
     void bytes(const void* p, std::size_t n) {
         const auto* c = static_cast<const unsigned char*>(p);
-        for (std::size_t k = 0; k < n; ++k) {
+        std::size_t k = 0;
+        for (; k + 8 <= n; k += 8) {
+            std::uint64_t word;
+            std::memcpy(&word, c + k, 8);
+            h ^= word;
+            h *= 1099511628211ull;
+        }
+        for (; k < n; ++k) {
             h ^= c[k];
             h *= 1099511628211ull;
         }
@@ -200,10 +211,13 @@ std::uint64_t state_hash(const WorldState& s) {
     H.vec(r.arrival);
     H.bytes(r.positions.data(), sizeof(double) * std::size_t(r.positions.size()));
     H.vec(s.events);
-    std::ostringstream rng;
-    rng << s.rng;
-    const std::string text = rng.str();
-    H.bytes(text.data(), text.size());
+    // The generator by what it will draw: its next state_size outputs determine its state (the
+    // tempering is invertible), and drawing them from a copy costs about a microsecond, where
+    // writing the state as text cost 200 us at every recorded sample.
+    std::mt19937_64 rng = s.rng;
+    std::array<std::uint64_t, std::mt19937_64::state_size> next;
+    for (std::uint64_t& x : next) x = rng();
+    H.bytes(next.data(), sizeof next);
     return H.h;
 }
 
