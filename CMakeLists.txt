@@ -59,11 +59,6 @@ file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
-# The parallel stages' thread pool (sim/parallel.cpp): OpenMP, which GCC ships (libgomp). Only
-# that file is compiled with -fopenmp, so the flag reaches no other target's compilation.
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-set_source_files_properties(sim/parallel.cpp PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
-target_link_libraries(shoal_sim PUBLIC ${OpenMP_CXX_LIBRARIES})
 
 # record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
 # CRC-32), the recorder thread, replay and verify.
@@ -157,6 +152,7 @@ else()
 endif()
 target_compile_definitions(shoal PRIVATE SHOAL_VERSION="${PROJECT_VERSION}" SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_source_files_properties(app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS SHOAL_COMMIT="${SHOAL_COMMIT}")
+# The runner's thread and the parallel stages' pool (sim/parallel.cpp) are std::thread.
 find_package(Threads REQUIRED)
 target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 

@@ -12,7 +12,7 @@ SHOAL_PACKAGES=(
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
   chromium libturbojpeg0-dev
   libopenmpi-dev openmpi-bin libzstd-dev zlib1g-dev parallel
-  clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev
   "$@"
 )
 

@@ -1,10 +1,164 @@
+// The parallel stages' thread pool. A fork-join region per stage (OpenMP's, the first version)
+// waits at every stage, a dozen times a step, for the last thread to arrive; on the shared
+// 2-core machine that thread is often descheduled, and libgomp's spin-waiting took the core
+// from it: two threads ran fleet-1000 about ten times slower than one. Here the caller publishes
+// a call, takes blocks itself, and waits only for blocks already taken; workers spin briefly
+// between calls (the next stage follows within microseconds), then sleep.
 #include "sim/parallel.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <thread>
+#include <vector>
 
 namespace shoal {
 
+namespace {
+
+// A call's ticket: (generation << 40) | (blocks << 20) | next block to claim, so that a claim
+// checks the call, its block count and takes a block in one compare-and-swap.
+constexpr int kGenerationShift = 40, kBlocksShift = 20;
+constexpr std::uint64_t kField = (std::uint64_t{1} << kBlocksShift) - 1;
+constexpr std::uint64_t kGenerations = std::uint64_t{1} << (64 - kGenerationShift);
+// Pauses a worker spins for the next call before it sleeps, and the caller for the blocks in
+// flight before it yields its core to the worker holding them (about 0.1 ms each).
+constexpr int kSpins = 4000;
+
+void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+}
+
+std::uint64_t generation_of(std::uint64_t ticket) {
+    return ticket >> kGenerationShift;
+}
+
+class BlockPool {
+  public:
+    explicit BlockPool(int threads) {
+        for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { work(); });
+    }
+    ~BlockPool() {
+        stop_.store(true);
+        ticket_.store(((generation_ + 1) % kGenerations) << kGenerationShift);
+        ticket_.notify_all();
+        for (std::thread& t : workers_) t.join();
+    }
+    BlockPool(const BlockPool&) = delete;
+    BlockPool& operator=(const BlockPool&) = delete;
+
+    int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+    void run(long blocks, void (*fn)(void*, long), void* ctx) {
+        for (long first = 0; first < blocks; first += long(kField)) {
+            const long count = std::min(blocks - first, long(kField));
+            // No block of the last call is claimable any more: the workers read these only
+            // after claiming one of this call's.
+            fn_ = fn;
+            ctx_ = ctx;
+            base_ = first;
+            done_.store(0, std::memory_order_relaxed);
+            generation_ = (generation_ + 1) % kGenerations;
+            const std::uint64_t t =
+                (generation_ << kGenerationShift) | (std::uint64_t(count) << kBlocksShift);
+            ticket_.store(t);
+            if (sleepers_.load() > 0) ticket_.notify_all();
+            long block = 0;
+            while (claim(t, block)) {
+                fn(ctx, first + block);
+                done_.fetch_add(1, std::memory_order_release);
+            }
+            for (int spins = 0; done_.load(std::memory_order_acquire) < count;) {
+                if (++spins < kSpins) {
+                    relax();
+                } else {
+                    std::this_thread::yield();
+                }
+            }
+        }
+    }
+
+  private:
+    // Claims the next block of the call `ticket` published; false once none is left.
+    bool claim(std::uint64_t ticket, long& block) {
+        const std::uint64_t generation = generation_of(ticket);
+        std::uint64_t t = ticket_.load(std::memory_order_acquire);
+        while (generation_of(t) == generation) {
+            const std::uint64_t blocks = (t >> kBlocksShift) & kField, next = t & kField;
+            if (next >= blocks) return false;
+            if (ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel,
+                                              std::memory_order_acquire)) {
+                block = static_cast<long>(next);
+                return true;
+            }
+        }
+        return false;
+    }
+
+    void work() {
+        std::uint64_t seen = 0;  // the generation of the last call this worker looked at
+        for (;;) {
+            std::uint64_t t = ticket_.load(std::memory_order_acquire);
+            for (int spins = 0;
+                 generation_of(t) == seen && !stop_.load(std::memory_order_relaxed);) {
+                if (++spins < kSpins) {
+                    relax();
+                } else {
+                    // Both sequentially consistent, as in run(): either the caller sees this
+                    // sleeper and notifies, or wait() sees the new ticket and returns.
+                    sleepers_.fetch_add(1);
+                    ticket_.wait(t);
+                    sleepers_.fetch_sub(1);
+                    spins = 0;
+                }
+                t = ticket_.load(std::memory_order_acquire);
+            }
+            if (stop_.load()) return;
+            seen = generation_of(t);
+            long block = 0;
+            while (claim(t, block)) {
+                fn_(ctx_, base_ + block);
+                done_.fetch_add(1, std::memory_order_release);
+            }
+        }
+    }
+
+    std::atomic<std::uint64_t> ticket_{0};
+    std::atomic<long> done_{0};
+    std::atomic<int> sleepers_{0};
+    std::atomic<bool> stop_{false};
+    void (*fn_)(void*, long) = nullptr;
+    void* ctx_ = nullptr;
+    long base_ = 0;
+    std::uint64_t generation_ = 0;  // the caller's own
+    std::vector<std::thread> workers_;
+};
+
+// One pool per calling thread (a runner's, a test's, a sweep's worker), made at its first
+// parallel call with that many threads: runs on different threads never share workers, and a
+// model carries no threads.
+BlockPool& pool_for(int threads) {
+    thread_local std::unique_ptr<BlockPool> pool;
+    if (!pool || pool->threads() != threads) {
+        pool.reset();
+        pool = std::make_unique<BlockPool>(threads);
+    }
+    return *pool;
+}
+
+}  // namespace
+
 void run_blocks(int threads, long blocks, void (*fn)(void*, long), void* ctx) {
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (long b = 0; b < blocks; ++b) fn(ctx, b);
+    if (threads <= 1) {
+        for (long b = 0; b < blocks; ++b) fn(ctx, b);
+        return;
+    }
+    pool_for(threads).run(blocks, fn, ctx);
 }
 
 }  // namespace shoal

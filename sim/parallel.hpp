@@ -11,8 +11,11 @@ namespace shoal {
 inline constexpr long kFollowerBlock = 64;
 inline constexpr long kLinkBlock = 256;
 
-// Calls fn(ctx, b) for every block b in [0, blocks), on up to `threads` threads (OpenMP, static
-// schedule: one fork and join per call, the pool kept between calls).
+// Calls fn(ctx, b) for every block b in [0, blocks), on up to `threads` threads: the calling
+// thread and the workers of its pool (sim/parallel.cpp), which take blocks as they come. It
+// returns once every block is done, not once every worker has woken, so that on a loaded
+// machine a descheduled worker costs nothing: the caller takes its blocks. fn must not call
+// run_blocks itself.
 void run_blocks(int threads, long blocks, void (*fn)(void*, long), void* ctx);
 
 // for_blocks(threads, count, block, f): f(begin, length) over [0, count) in blocks of `block`.
