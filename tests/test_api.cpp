@@ -591,6 +591,28 @@ Mission fleet(int n) {
 }
 
 // Issue 10: vehicle and field selections on /state, /history and /events; the fleet summary.
+// The fleet summary is made once per snapshot, and made again for the next one: a request
+// after a step does not see the old fleet.
+TEST(ApiFleet, FleetSummaryIsMadeOncePerSnapshot) {
+    Runner runner(fleet(60), RunnerOptions{});
+    ASSERT_TRUE(runner.run_command(command::Step{true, 3}).ok());
+    FleetJsonCache cache;
+    const auto first = runner.snapshot();
+    const auto a = cache.get(first), b = cache.get(runner.snapshot());
+    EXPECT_EQ(a, b) << "the same snapshot's summary is made twice";
+    EXPECT_EQ(*a, fleet_json(*first));
+    ASSERT_TRUE(runner.run_command(command::Step{true, 50}).ok());
+    const auto later = runner.snapshot();
+    ASSERT_NE(later, first);
+    const auto c = cache.get(later);
+    EXPECT_NE(c, a);
+    EXPECT_EQ(*c, fleet_json(*later));
+    EXPECT_NE(*c, *a) << "50 steps on, the fleet's errors have moved";
+    Api api(runner);
+    const json state = body_of(api.handle(request("GET", "/api/v1/state")));
+    EXPECT_EQ(state.at("fleet"), fleet_json(*later));
+}
+
 TEST(ApiFleet, StateHistoryAndEventsTakeVehicleAndFieldSelections) {
     Runner runner(fleet(60), RunnerOptions{});
     Api api(runner);

@@ -297,7 +297,7 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
                            std::to_string(kMaxBodyBytes) + " are accepted");
     }
     check_content_type(route->body, request);
-    const ApiContext ctx{runner_, options_.console};
+    const ApiContext ctx{runner_, options_.console, fleet_};
     return route->handler(ctx, request, params);
 }
 

@@ -57,6 +57,7 @@ class Api {
 
     Runner& runner_;
     ApiOptions options_;
+    FleetJsonCache fleet_;
 };
 
 // The OpenAPI 3.0 description of every route in the table (web/openapi.cpp).

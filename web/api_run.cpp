@@ -21,7 +21,8 @@ ApiResponse get_state(const ApiContext& ctx, const ApiRequest& req, const Params
     StateSelection selection;
     selection.vehicles = vehicles_query(req, snapshot->names);
     selection.fields = fields_query(req);
-    ApiResponse r = json_response(state_json(*snapshot, selection));
+    const auto fleet = ctx.fleet.get(snapshot);
+    ApiResponse r = json_response(state_json(*snapshot, selection, fleet.get()));
     r.headers["X-Revision"] = std::to_string(snapshot->revision);
     return r;
 }

@@ -10,13 +10,16 @@
 #include "sim/runner.hpp"
 #include "web/console_service.hpp"
 #include "web/http_message.hpp"
+#include "web/state_json.hpp"
 
 namespace shoal {
 
-// What a handler may use: the run, and the web console when the server has one (else null).
+// What a handler may use: the run, the web console when the server has one (else null), and
+// the fleet summary of the newest snapshot, shared by the requests that read it.
 struct ApiContext {
     Runner& runner;
     ConsoleService* console;
+    FleetJsonCache& fleet;
 };
 
 using Params = std::map<std::string, std::string>;  // the route pattern's {name} segments

@@ -33,7 +33,7 @@ double position_gap(const Mat5X& a, const Vec5& b, Index i) {
 
 }  // namespace
 
-json state_json(const Snapshot& s, const StateSelection& selection) {
+json state_json(const Snapshot& s, const StateSelection& selection, const json* fleet) {
     const SeriesFrame frame = snapshot_frame(s);
     const auto n = static_cast<Index>(s.names.size());
     json vehicles = json::array();
@@ -72,7 +72,7 @@ json state_json(const Snapshot& s, const StateSelection& selection) {
             {"measured_rtf", s.measured_rtf},
             {"leader", {{"p", vec5_json(s.leader.p)}, {"v", vec5_json(s.leader.v)}}},
             {"followers", n},
-            {"fleet", fleet_json(s)},
+            {"fleet", fleet != nullptr ? *fleet : fleet_json(s)},
             {"vehicles", std::move(vehicles)}};
 }
 
@@ -115,6 +115,16 @@ json fleet_json(const Snapshot& s) {
             {"disturbance_estimate_error", summary_json(summarize(std::move(disturbance)))},
             {"events", summary_json(summarize(std::move(events)))},
             {"worst", std::move(worst)}};
+}
+
+std::shared_ptr<const json> FleetJsonCache::get(const std::shared_ptr<const Snapshot>& snapshot) {
+    const std::lock_guard lock(mutex_);
+    const bool same = !snapshot_.owner_before(snapshot) && !snapshot.owner_before(snapshot_);
+    if (!same || !json_) {
+        json_ = std::make_shared<const json>(fleet_json(*snapshot));
+        snapshot_ = snapshot;
+    }
+    return json_;
 }
 
 }  // namespace shoal
