@@ -15,6 +15,21 @@ double quantile_sorted(const std::vector<double>& sorted, double q) {
     return sorted[lo] + w * (sorted[hi] - sorted[lo]);
 }
 
+namespace {
+// quantile_sorted's interpolation between the order statistics at floor(pos) and the next, found
+// by nth_element (which reorders `values`) and the least of what lies above it.
+double quantile_selected(std::vector<double>& values, double q) {
+    const double pos = q * double(values.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const auto at = values.begin() + static_cast<std::ptrdiff_t>(lo);
+    std::nth_element(values.begin(), at, values.end());
+    const double low = *at;
+    const double high = lo + 1 < values.size() ? *std::min_element(at + 1, values.end()) : low;
+    const double w = pos - double(lo);
+    return low + w * (high - low);
+}
+}  // namespace
+
 FleetSummary summarize(std::vector<double> values) {
     values.erase(
         std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
@@ -26,12 +41,13 @@ FleetSummary summarize(std::vector<double> values) {
         s.min = s.median = s.p95 = s.max = nan;
         return s;
     }
-    // Fleets of 10 000: a full sort is 10^5 comparisons, well under a millisecond.
-    std::sort(values.begin(), values.end());
-    s.min = values.front();
-    s.max = values.back();
-    s.median = quantile_sorted(values, 0.5);
-    s.p95 = quantile_sorted(values, 0.95);
+    // The order statistics by selection, O(n), not a sort: the API's /state of 10 000 followers
+    // makes five summaries (docs/performance.md). The same values as quantile_sorted's.
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    s.min = *lo;
+    s.max = *hi;
+    s.median = quantile_selected(values, 0.5);
+    s.p95 = quantile_selected(values, 0.95);
     return s;
 }
 

@@ -1,8 +1,10 @@
 // Fleet summaries: the order statistics SCENARIO.md section 10 reports for a fleet.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "sim/fleet_summary.hpp"
 
@@ -35,6 +37,22 @@ TEST(FleetSummary, SingleFollowerIsItsOwnSummary) {
     EXPECT_DOUBLE_EQ(s.min, 0.25);
     EXPECT_DOUBLE_EQ(s.p95, 0.25);
     EXPECT_DOUBLE_EQ(s.max, 0.25);
+}
+
+TEST(FleetSummary, SelectionGivesTheSortedOrderStatistics) {
+    // Ties and sizes whose 0.5 and 0.95 positions fall on and between order statistics.
+    std::mt19937_64 rng(3);
+    std::uniform_int_distribution<int> value(0, 40);
+    for (const std::size_t n : {2u, 3u, 20u, 21u, 1000u, 10001u}) {
+        std::vector<double> v(n);
+        for (double& x : v) x = 0.25 * value(rng);
+        const FleetSummary s = summarize(v);
+        std::sort(v.begin(), v.end());
+        EXPECT_EQ(s.min, v.front()) << n;
+        EXPECT_EQ(s.max, v.back()) << n;
+        EXPECT_EQ(s.median, quantile_sorted(v, 0.5)) << n;
+        EXPECT_EQ(s.p95, quantile_sorted(v, 0.95)) << n;
+    }
 }
 
 }  // namespace
