@@ -266,7 +266,7 @@ if(SHOAL_BUILD_BENCH)
   file(GLOB SHOAL_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
   list(FILTER SHOAL_BENCH_SOURCES EXCLUDE REGEX "scale_run.cpp$")
   add_executable(shoal_bench ${SHOAL_BENCH_SOURCES})
-  target_link_libraries(shoal_bench PRIVATE shoal_sim benchmark::benchmark)
+  target_link_libraries(shoal_bench PRIVATE shoal_web benchmark::benchmark)
   target_compile_options(shoal_bench PRIVATE ${SHOAL_WARNINGS})
   target_compile_definitions(shoal_bench PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # One point of scripts/bench-scale.sh per process (its own peak memory).
