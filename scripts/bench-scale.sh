@@ -1,29 +1,34 @@
 #!/usr/bin/env bash
 # The scale benchmark (issue 10): N in {10, 100, 1000, 10000} x threads in {1, 2}, with the paper
 # mission in the same run so that ratios hold on a noisy machine. Each point is its own process
-# (build/shoal_bench_scale, bench/scale_run.cpp), which prints its own peak memory.
-#   bash scripts/bench-scale.sh [build dir]        (SECONDS_SCALE=0.5 halves every run)
+# (build/shoal_bench_scale, bench/scale_run.cpp), which prints its own peak memory; each is run
+# REPEATS times (default 3) and the fastest kept, the usual estimate on a shared machine (the
+# other runs were slowed by someone else's work, not by less of ours).
+#   bash scripts/bench-scale.sh [build dir]     (SECONDS_SCALE=0.5 halves every fleet's run)
 # Fleets: missions/scale/fleet-N.json where shipped, else the C++ ring fleet (bench/fleet.hpp).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
 bin="$build/shoal_bench_scale"
-[ -x "$bin" ] || cmake --build "$build" --target shoal_bench_scale -j "$(nproc)" >/dev/null
+[ -x "$bin" ] || cmake --build "$build" --target shoal_bench_scale -j 2 >/dev/null
 scale="${SECONDS_SCALE:-1}"
+repeats="${REPEATS:-3}"
 seconds() { awk -v s="$1" -v k="$scale" 'BEGIN { printf "%g", s * k }'; }
 
-point() {   # what threads seconds
-    local what="$1" threads="$2" secs
-    secs="$(seconds "$3")"
-    "$bin" "$what" "$threads" "$secs"
+best() {   # what threads seconds: the fastest of $repeats runs (its whole output line)
+    for _ in $(seq "$repeats"); do "$bin" "$1" "$2" "$3"; done | sort -g -k4 | head -1
 }
 
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load $(cut -d' ' -f1-3 /proc/loadavg)"
-paper=$(point paper 1 800)
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg); best of $repeats runs per point"
+paper=$(best paper 1 800)
 paper_wall=$(echo "$paper" | awk '{print $4}')
-echo "paper mission (800 s, 1 thread): $(echo "$paper" | awk '{printf "%.3f s wall, RTF %.0f, %.3f us per follower-step, %.0f MiB", $4, $5, $6, $7}')"
-printf '\n| followers | threads | simulated s | wall s | RTF | us per follower-step | peak MiB | wall / paper |\n'
-printf '|---|---|---|---|---|---|---|---|\n'
+echo "paper mission (800 s, 1 thread): $(echo "$paper" |
+    awk '{printf "%.3f s wall (%.3f s CPU), RTF %.0f, %.3f us per follower-step, %.0f MiB", $4, $8, $5, $6, $7}')"
+# CPU s: all threads' user + system time; with one thread, CPU below wall is time spent waiting
+# for a core (someone else's build had it).
+printf '\n| followers | threads | simulated s | wall s | CPU s | RTF | us per follower-step | peak MiB | wall / paper |\n'
+printf '|---|---|---|---|---|---|---|---|---|\n'
 for n in 10 100 1000 10000; do
     case $n in
         10) secs=200 ;;
@@ -34,7 +39,9 @@ for n in 10 100 1000 10000; do
     what=$n
     [ -f "$root/missions/scale/fleet-$n.json" ] && what="$root/missions/scale/fleet-$n.json"
     for threads in 1 2; do
-        point "$what" "$threads" "$secs" | awk -v p="$paper_wall" \
-            '{printf "| %d | %d | %.0f | %.3f | %.1f | %.3f | %.0f | %.2f |\n", $1, $2, $3, $4, $5, $6, $7, $4 / p}'
+        best "$what" "$threads" "$(seconds "$secs")" | awk -v p="$paper_wall" \
+            '{printf "| %d | %d | %g | %.3f | %.3f | %.1f | %.3f | %.0f | %.2f |\n", $1, $2, $3, $4, $8, $5, $6, $7, $4 / p}'
     done
 done
+echo
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
