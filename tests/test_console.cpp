@@ -169,6 +169,19 @@ TEST(ConsoleSnapshot, PaperAtThirtySeconds) {
     expect_matches_golden(image, "console-paper-t30");
 }
 
+// A fleet of a thousand (issue 10) ten seconds in: the fleet band in the plots, points in the
+// formation view, the clipped tables, as an operator of a big fleet sees them.
+TEST(ConsoleSnapshot, Fleet1000AtTenSeconds) {
+    const Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/scale/fleet-1000.json");
+    auto runner = runner_at(m, 10.0);
+    RecordingCommands sink;
+    Console console(*runner, sink, {"missions/scale/fleet-1000.json", std::nullopt});
+    const Image image = render(console);
+    expect_layout(image);
+    expect_matches_golden(image, "console-fleet-1000-t10");
+    EXPECT_TRUE(sink.commands.empty()) << "drawing alone sends nothing";
+}
+
 TEST(ConsoleSnapshot, EveryPanelAlone) {
     const Mission m = paper();
     auto runner = runner_at(m, 30.0);
