@@ -55,7 +55,9 @@ void stage_consensus_control(StepContext& c) {
             if (m.sw.predict_events) w.recv_delta.col(l) += (t - msg.t_stamp) * w.recv_eps.col(l);
         }
     });
-    const bool fxetc = m.sw.fxetc;
+    const bool fxetc = m.sw.fxetc, local = !m.sw.paper_coupling;
+    const Eigen::Map<const Mat5X> d_hat(s.d_hat.data(), 5, n);
+    const Vec5 U0 = c.leader.U;
     for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
         calc_consensus_error(m.self_weight, m.sw.gamma, m.neighbour_links, w.delta, w.recv_delta,
                              w.e1, b, len);
@@ -65,13 +67,14 @@ void stage_consensus_control(StepContext& c) {
         // FxETC: the fixed-time consensus feedback itself, without the integral sliding surface
         // and its reaching law (docs/baselines.md).
         if (fxetc) w.terms.g.middleCols(b, len) = w.terms.F_dot.middleCols(b, len);
+        // Local coupling reads the block's own g only: the same pass (paper coupling mixes every
+        // g_j, so it waits for the whole fleet's below).
+        if (local) calc_control_local(U0, d_hat, w.terms.g, m.self_weight, w.U_candidate, b, len);
     });
     if (c.k == 0) {
         for (int j = 0; j < n; ++j) box.event.outbox.at(j, 0).set_part(2, w.terms.g.col(j));
     }
-    const Eigen::Map<const Mat5X> d_hat(s.d_hat.data(), 5, n);
-    const Vec5 U0 = c.leader.U;
-    if (m.sw.paper_coupling) {
+    if (!local) {
         for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
             Mat5X& view = scratch_buffers<PaperView>().g_view;
             for (long i = b; i < b + len; ++i) {
@@ -84,10 +87,6 @@ void stage_consensus_control(StepContext& c) {
                 w.U_candidate.col(i) =
                     calc_control_paper_row(U0, d_hat, w.terms.g, view, m.LR_inverse, i);
             }
-        });
-    } else {
-        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-            calc_control_local(U0, d_hat, w.terms.g, m.self_weight, w.U_candidate, b, len);
         });
     }
     if (m.sw.accel_limit) {
@@ -104,12 +103,18 @@ void stage_sample_trigger_send(StepContext& c) {
     const long k = c.k;
     const double t = c.t, h = m.h;
     const bool average = m.sw.average;
+    // The command applied over the step: the held one or the candidate.
+    const auto apply = [&](long b, long len) {
+        s.U_applied.middleCols(b, len) =
+            m.sw.hold_control ? s.U_held.middleCols(b, len) : w.U_candidate.middleCols(b, len);
+    };
     if (average) {
         for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
             s.sum_U.middleCols(b, len) += w.U_candidate.middleCols(b, len);
             s.sum_delta.middleCols(b, len) += w.delta.middleCols(b, len);
             s.sum_eps.middleCols(b, len) += w.eps.middleCols(b, len);
             s.sum_g.middleCols(b, len) += w.terms.g.middleCols(b, len);
+            if (!c.is_sample) apply(b, len);  // between samples nothing else moves U_held
         });
         s.sum_p0 += w.p0_meas;
         s.sum_v0 += w.v0_meas;
@@ -213,10 +218,9 @@ void stage_sample_trigger_send(StepContext& c) {
         ++s.samples;
     }
 
-    for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-        s.U_applied.middleCols(b, len) =
-            m.sw.hold_control ? s.U_held.middleCols(b, len) : w.U_candidate.middleCols(b, len);
-    });
+    if (c.is_sample || !average) {
+        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) { apply(b, len); });
+    }
 }
 
 }  // namespace shoal

@@ -1,5 +1,5 @@
-// Stages of motion: the leader observer and integrators, the on-board feedback linearisation,
-// the plant, and the divergence check.
+// Stages of motion: the leader observer and integrators, the on-board feedback linearisation
+// with the plant, and the divergence check.
 #include <cmath>
 
 #include "sim/parallel.hpp"
@@ -43,18 +43,6 @@ void stage_leader_observer(StepContext& c) {
     }
 }
 
-void stage_feedback_linearisation(StepContext& c) {
-    const Model& m = c.m;
-    WorldState& s = c.s;
-    StepWork& w = s.work;
-    for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
-        for (long i = b; i < b + len; ++i) {
-            w.tau.col(i) = feedback_linearise(m.nominal, w.attitude[i], s.nu.col(i),
-                                              s.U_applied.col(i), m.thrust_limit);
-        }
-    });
-}
-
 void stage_plant(StepContext& c) {
     const Model& m = c.m;
     WorldState& s = c.s;
@@ -75,6 +63,8 @@ void stage_plant(StepContext& c) {
     const DisturbanceFrame frame = m.sw.disturbance_frame;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
         for (long i = b; i < b + len; ++i) {
+            w.tau.col(i) = feedback_linearise(m.nominal, w.attitude[i], s.nu.col(i),
+                                              s.U_applied.col(i), m.thrust_limit);
             Vec5 eta = s.eta.col(i), nu = s.nu.col(i);
             const Vec5 tau = w.tau.col(i), noise = w.noise.col(i);
             const PlantParameters& p = m.truth[i];

@@ -1,4 +1,5 @@
 // Stages of sensing: delivery, measurement, the disturbance observer, received messages 1-2.
+#include <algorithm>
 #include <cmath>
 
 #include "sim/parallel.hpp"
@@ -21,15 +22,23 @@ void add_noise(Mat5X& x, double std_dev, std::mt19937_64& rng) {
 void stage_deliver(StepContext& c) {
     const Model& m = c.m;
     Messages& box = c.s.messages;
-    for_blocks(m.threads, long(m.leader_links.size()), kLinkBlock, [&](long b, long len) {
-        deliver(m, m.leader_links, box.records, 1, box.leader, c.k, std::size_t(b),
-                std::size_t(len));
-    });
-    for_blocks(m.threads, long(m.state_links.size()), kLinkBlock, [&](long b, long len) {
-        deliver(m, m.state_links, box.records, 2, box.state, c.k, std::size_t(b), std::size_t(len));
-    });
-    for_blocks(m.threads, long(m.event_links.size()), kLinkBlock, [&](long b, long len) {
-        deliver(m, m.event_links, box.records, 3, box.event, c.k, std::size_t(b), std::size_t(len));
+    // The three kinds' links one after another in one pass: one wait for the threads, not three.
+    const long nl = long(m.leader_links.size()), ns = long(m.state_links.size()),
+               ne = long(m.event_links.size());
+    for_blocks(m.threads, nl + ns + ne, kLinkBlock, [&](long b, long len) {
+        const auto range = [&](long first, long size, auto&& deliver_range) {
+            const long lo = std::max(b, first), hi = std::min(b + len, first + size);
+            if (lo < hi) deliver_range(std::size_t(lo - first), std::size_t(hi - lo));
+        };
+        range(0, nl, [&](std::size_t at, std::size_t count) {
+            deliver(m, m.leader_links, box.records, 1, box.leader, c.k, at, count);
+        });
+        range(nl, ns, [&](std::size_t at, std::size_t count) {
+            deliver(m, m.state_links, box.records, 2, box.state, c.k, at, count);
+        });
+        range(nl + ns, ne, [&](std::size_t at, std::size_t count) {
+            deliver(m, m.event_links, box.records, 3, box.event, c.k, at, count);
+        });
     });
 }
 
@@ -37,10 +46,17 @@ void stage_measure(StepContext& c) {
     const Model& m = c.m;
     WorldState& s = c.s;
     StepWork& w = s.work;
+    const double h = m.h;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
         for (long i = b; i < b + len; ++i) {
             w.attitude[i] = Attitude(s.eta.col(i));
             w.v_true.col(i) = body_to_earth(w.attitude[i], s.nu.col(i));
+        }
+        // The true lumped disturbance over the previous step: p'' - U with U held over it.
+        if (c.k > 0) {
+            s.d_true.middleCols(b, len) =
+                (w.v_true.middleCols(b, len) - s.v_prev.middleCols(b, len)) / h -
+                s.U_prev.middleCols(b, len);
         }
     });
     w.p_meas = s.eta;
@@ -54,15 +70,6 @@ void stage_measure(StepContext& c) {
         std::normal_distribution<double> noise(0.0, noise_std);
         for (int k = 0; k < 5; ++k) w.p0_meas(k) += noise(s.rng);
         for (int k = 0; k < 5; ++k) w.v0_meas(k) += noise(s.rng);
-    }
-    // The true lumped disturbance over the previous step: p'' - U with U held over it.
-    if (c.k > 0) {
-        const double h = m.h;
-        for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
-            s.d_true.middleCols(b, len) =
-                (w.v_true.middleCols(b, len) - s.v_prev.middleCols(b, len)) / h -
-                s.U_prev.middleCols(b, len);
-        });
     }
 }
 

@@ -32,9 +32,8 @@ void stage_consensus_control(StepContext& c);
 void stage_sample_trigger_send(StepContext& c);
 // FxTSO (eqs. 19-20), the F and E integrators, the linear baselines.
 void stage_leader_observer(StepContext& c);
-// tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^ on board, per follower.
-void stage_feedback_linearisation(StepContext& c);
-// RK4 over h with tau and the disturbance held per stage.
+// Per follower in one pass: tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^ on board, then RK4
+// over h with tau and the disturbance held per stage.
 void stage_plant(StepContext& c);
 // Leaves status diverged, with the first offending follower and quantity.
 bool stage_check_divergence(const Model& m, WorldState& s);

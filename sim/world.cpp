@@ -107,7 +107,6 @@ void step(const Model& m, WorldState& s) {
     stage_consensus_control(c);
     stage_sample_trigger_send(c);
     stage_leader_observer(c);
-    stage_feedback_linearisation(c);
     stage_plant(c);
     s.v_prev = s.work.v_true;
     s.U_prev = s.U_applied;
