@@ -17,12 +17,19 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(const Model& m) : m_(&m), f_(m.n) {
+MetricsAccumulator::MetricsAccumulator(const Model& m) : f_(m.n) {
+    rebind(m);
     for (auto& p : f_) {
         p.last_violation.fill(-kInf);
         p.steady_sum.fill(0.0);
         p.steady_count.fill(0);
     }
+}
+
+void MetricsAccumulator::rebind(const Model& m) {
+    m_ = &m;
+    bounds_ = calc_mission_bounds(m.mission);
+    warnings_ = theorem_warnings(m.mission);
 }
 
 void MetricsAccumulator::add(const SampleRecord& r) {
@@ -107,8 +114,8 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
         }
         r.followers.push_back(fm);
     }
-    r.bounds = calc_mission_bounds(m_->mission);
-    r.warnings = theorem_warnings(m_->mission);
+    r.bounds = bounds_;
+    r.warnings = warnings_;
     r.min_separation = closest_;
     r.min_separation_a = vehicle_name(m_->mission, closest_.a);
     r.min_separation_b = vehicle_name(m_->mission, closest_.b);

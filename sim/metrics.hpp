@@ -60,12 +60,17 @@ class MetricsAccumulator {
   public:
     explicit MetricsAccumulator(const Model& m);
     // A live edit swaps the model (same followers); the sums so far are kept.
-    void rebind(const Model& m) { m_ = &m; }
+    void rebind(const Model& m);
     void add(const SampleRecord& r);
     RunMetrics finish(const WorldState& s) const;
 
   private:
     const Model* m_;
+    // The model's theorem bounds and warnings, made once per model: they depend on the mission
+    // alone, and at 10 000 followers the Lanczos bounds take about a second, which the runner's
+    // once-a-second finish() paid every time.
+    Bounds bounds_;
+    std::vector<std::string> warnings_;
     struct PerFollower {
         std::array<double, kQuantities> last_violation, steady_sum;
         std::array<long, kQuantities> steady_count;

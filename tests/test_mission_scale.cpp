@@ -77,5 +77,28 @@ TEST(ShippedFleet100, Converges) {
         << "worst follower's steady formation error (tolerance 0.2 m)";
 }
 
+// The report's theorem bounds are the model's, made once per model: a rebind to a model with
+// other gains reports that model's bounds, not the first one's.
+TEST(FleetMetrics, BoundsAreTheBoundModels) {
+    const Mission a = load_mission_file(fleet_path(100));
+    Mission b = a;
+    b.fxtdo.k1 *= 4.0;           // Theorem 1's T_d
+    b.controller.kappa1 *= 4.0;  // Theorem 3's T_s
+    const auto model_a = make_model(a), model_b = make_model(b);
+    WorldState s = make_world(*model_a);
+    MetricsAccumulator acc(*model_a);
+    step(*model_a, s);
+    acc.add(s.sample);
+    const Bounds first = acc.finish(s).bounds, expected_a = calc_mission_bounds(a);
+    EXPECT_EQ(first.T_d, expected_a.T_d);
+    EXPECT_EQ(first.T_s, expected_a.T_s);
+    EXPECT_EQ(first.lambda_min, expected_a.lambda_min);
+    acc.rebind(*model_b);
+    const Bounds second = acc.finish(s).bounds, expected_b = calc_mission_bounds(b);
+    EXPECT_NE(expected_b.T_d, expected_a.T_d) << "the edit should move T_d";
+    EXPECT_EQ(second.T_d, expected_b.T_d);
+    EXPECT_EQ(second.T_s, expected_b.T_s);
+}
+
 }  // namespace
 }  // namespace shoal
