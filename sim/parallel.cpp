@@ -1,9 +1,10 @@
 // The parallel stages' thread pool. A fork-join region per stage (OpenMP's, the first version)
-// waits at every stage, a dozen times a step, for the last thread to arrive; on the shared
+// waits at every parallel loop, 18 times a step, for the last thread to arrive; on the shared
 // 2-core machine that thread is often descheduled, and libgomp's spin-waiting took the core
-// from it: two threads ran fleet-1000 about ten times slower than one. Here the caller publishes
-// a call, takes blocks itself, and waits only for blocks already taken; workers spin briefly
-// between calls (the next stage follows within microseconds), then sleep.
+// from it: two threads ran 4 to 28 times slower than one (10 000 to 100 followers,
+// docs/performance.md). Here the caller publishes a call, takes blocks itself, and waits only
+// for blocks already taken; workers spin briefly between calls (the next stage follows within
+// microseconds), then sleep.
 #include "sim/parallel.hpp"
 
 #include <algorithm>
