@@ -1,5 +1,7 @@
 #include "control/consensus_controller.hpp"
 
+#include <algorithm>
+
 #include "control/scratch.hpp"
 
 namespace shoal {
@@ -31,9 +33,12 @@ struct SurfaceScratch {
     Mat5X e2_low, e2_high, e1_low, e1_high, s_alpha, s_beta;
     void reserve(Eigen::Index n) {
         if (e2_low.cols() >= n) return;
-        for (Mat5X* m : {&e2_low, &e2_high, &e1_low, &e1_high, &s_alpha, &s_beta}) m->resize(5, n);
+        for (Mat5X* m : {&e2_low, &e2_high, &e1_low, &e1_high, &s_alpha, &s_beta})
+            m->resize(5, std::max(n, Eigen::Index(kScratchDoubles / 5)));
     }
 };
+[[maybe_unused]] const bool kWarmed =
+    register_scratch_warmer([] { scratch_buffers<SurfaceScratch>().reserve(1); });
 using Flat = Eigen::Map<Eigen::ArrayXd>;
 using ConstFlat = Eigen::Map<const Eigen::ArrayXd>;
 }  // namespace

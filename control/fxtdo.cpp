@@ -1,5 +1,6 @@
 #include "control/fxtdo.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/scratch.hpp"
@@ -15,7 +16,14 @@ namespace {
 // Grown to the largest block seen, never shrunk: steady stepping allocates nothing.
 struct Scratch {
     Eigen::ArrayXd f_err, a, sigma;
+    void reserve(Eigen::Index n) {
+        if (f_err.size() >= n) return;
+        for (Eigen::ArrayXd* x : {&f_err, &a, &sigma})
+            x->resize(std::max(n, Eigen::Index(kScratchDoubles)));
+    }
 };
+[[maybe_unused]] const bool kWarmed =
+    register_scratch_warmer([] { scratch_buffers<Scratch>().reserve(1); });
 }  // namespace
 
 void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next,
@@ -27,11 +35,7 @@ void fxtdo_step(const FxtdoGains& gains, double h,
                 const Eigen::Ref<const Eigen::ArrayXd>& f_next_all, FxtdoState& state,
                 Eigen::Index begin, Eigen::Index count) {
     Scratch& w = scratch_buffers<Scratch>();
-    if (w.f_err.size() < count) {
-        w.f_err.resize(count);
-        w.a.resize(count);
-        w.sigma.resize(count);
-    }
+    w.reserve(count);
     auto f_err = w.f_err.head(count), a = w.a.head(count), sigma = w.sigma.head(count);
     auto f_hat = state.f_hat.segment(begin, count), f_prev = state.f_prev.segment(begin, count);
     auto d_hat = state.d_hat.segment(begin, count);

@@ -1,5 +1,7 @@
 #include "control/leader_observer.hpp"
 
+#include <algorithm>
+
 #include "control/scratch.hpp"
 #include "control/sig.hpp"
 
@@ -12,8 +14,12 @@ struct Scratch {
 };
 
 void reserve(Mat5X& m, Eigen::Index cols) {
-    if (m.cols() < cols) m.resize(5, cols);
+    if (m.cols() < cols) m.resize(5, std::max(cols, Eigen::Index(kScratchDoubles / 5)));
 }
+[[maybe_unused]] const bool kWarmed = register_scratch_warmer([] {
+    Scratch& w = scratch_buffers<Scratch>();
+    for (Mat5X* m : {&w.diff, &w.powers, &w.corr_p, &w.corr_v}) reserve(*m, 1);
+});
 
 // out.col(l - begin) = [sig^a + sig^b](own.col(receiver[l]) - received.col(l)), l in the block
 void calc_powers(const LeaderObserverGains& g, const ObserverLinks& links, const Mat5X& own,

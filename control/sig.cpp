@@ -1,5 +1,6 @@
 #include "control/sig.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/scratch.hpp"
@@ -35,10 +36,13 @@ struct Scratch {
     Eigen::ArrayXd abs_x, log_x, sign_x, pb;
     void reserve(Eigen::Index n) {
         if (abs_x.size() >= n) return;
-        for (Eigen::ArrayXd* a : {&abs_x, &log_x, &sign_x, &pb}) a->resize(n);
+        for (Eigen::ArrayXd* a : {&abs_x, &log_x, &sign_x, &pb})
+            a->resize(std::max(n, Eigen::Index(kScratchDoubles)));
     }
 };
 using Head = Eigen::VectorBlock<Eigen::ArrayXd>;
+[[maybe_unused]] const bool kWarmed =
+    register_scratch_warmer([] { scratch_buffers<Scratch>().reserve(kScratchDoubles); });
 
 // b / a when it is a whole number from 2 to 8 (the defaults: 1.2 / 0.6 = 2, (7/3) / (1/3) = 7),
 // else 0: then |x|^b = (|x|^a)^k by multiplication, one exp instead of two.

@@ -41,8 +41,19 @@ std::uint64_t generation_of(std::uint64_t ticket) {
 
 class BlockPool {
   public:
+    // Every thread's scratch buffers are warmed before the first call (control/scratch.hpp):
+    // which blocks a thread gets, and when, is not fixed, and a step must not allocate.
     explicit BlockPool(int threads) {
-        for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { work(); });
+        warm_scratch();
+        std::atomic<int> warmed{0};
+        for (int k = 1; k < threads; ++k) {
+            workers_.emplace_back([this, &warmed] {
+                warm_scratch();
+                warmed.fetch_add(1);
+                work();
+            });
+        }
+        while (warmed.load() < threads - 1) std::this_thread::yield();
     }
     ~BlockPool() {
         stop_.store(true);

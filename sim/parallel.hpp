@@ -6,10 +6,14 @@
 // log differ in the last bit from the scalar ones, so where the tail falls matters).
 #pragma once
 
+#include "control/scratch.hpp"
+
 namespace shoal {
 
 inline constexpr long kFollowerBlock = 64;
 inline constexpr long kLinkBlock = 256;
+static_assert(5 * kLinkBlock <= kScratchDoubles && 5 * kFollowerBlock <= kScratchDoubles,
+              "a block's scratch must fit the first allocation (control/scratch.hpp)");
 
 // Calls fn(ctx, b) for every block b in [0, blocks), on up to `threads` threads: the calling
 // thread and the workers of its pool (sim/parallel.cpp), which take blocks as they come. It
