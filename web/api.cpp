@@ -304,7 +304,7 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
         throw ApiError(409, "read_only", options_.read_only);
     }
     check_content_type(route->body, request);
-    const ApiContext ctx{runner_, options_.console};
+    const ApiContext ctx{runner_, options_.console, fleet_};
     return route->handler(ctx, request, params);
 }
 
