@@ -18,6 +18,9 @@ namespace {
 
 constexpr std::uint64_t kRecordHead = 9;  // opcode + length
 constexpr std::uint64_t kFooterRecord = 9 + 20;
+// The largest chunk a reader inflates (shoal writes 1 MiB ones): a damaged header cannot ask for
+// more memory than this.
+constexpr std::uint64_t kMaxChunkBytes = std::uint64_t(1) << 30;
 
 std::string at_text(std::uint64_t at) {
     return " at byte " + std::to_string(at);
@@ -325,11 +328,19 @@ std::string Reader::chunk_records(const ChunkInfo& chunk) const {
     const std::uint32_t crc = r.u32();
     const std::string compression = r.str();
     const std::string_view records = r.raw(r.u64());
-    if (uncompressed > (std::uint64_t(1) << 40)) r.fail("implausible uncompressed size");
+    // The sizes are the file's word: check them before allocating what they ask for.
+    if (uncompressed > kMaxChunkBytes) r.fail("implausible uncompressed size");
     std::string out;
     if (compression.empty()) {
         out.assign(records);
     } else if (compression == "zstd") {
+        const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
+        if (framed == ZSTD_CONTENTSIZE_ERROR) bad("chunk" + at_text(chunk.offset) + ": not zstd");
+        if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != uncompressed) {
+            bad("chunk" + at_text(chunk.offset) + ": its zstd frame holds " +
+                std::to_string(framed) + " bytes, its header says " +
+                std::to_string(uncompressed));
+        }
         out.resize(uncompressed);
         const std::size_t n =
             ZSTD_decompress(out.data(), out.size(), records.data(), records.size());

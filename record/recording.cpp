@@ -12,6 +12,12 @@ constexpr std::size_t kCachedChunks = 4;
 // A message index record's entries: (log time, offset in the decompressed chunk).
 std::vector<std::pair<std::uint64_t, std::uint64_t>> index_entries(std::string_view file,
                                                                    std::uint64_t at) {
+    // The offset comes from the file's chunk index: damage may point it anywhere.
+    if (at > file.size()) {
+        throw mcap::FormatError("message index at byte " + std::to_string(at) +
+                                " lies past the end of the file (" + std::to_string(file.size()) +
+                                " bytes)");
+    }
     mcap::ByteReader head(file.substr(at, 9), "message index", at);
     if (static_cast<mcap::Op>(head.u8()) != mcap::Op::message_index)
         head.fail("not a message index record");
@@ -30,6 +36,11 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> index_entries(std::string_v
 }
 
 mcap::MessageView message_at(const std::string& records, std::uint64_t offset) {
+    // The offset comes from the file's message index: damage may point it anywhere.
+    if (offset > records.size()) {
+        throw mcap::FormatError("the message index points to byte " + std::to_string(offset) +
+                                " of a chunk of " + std::to_string(records.size()) + " bytes");
+    }
     mcap::ByteReader r(std::string_view(records).substr(offset), "message", offset);
     if (static_cast<mcap::Op>(r.u8()) != mcap::Op::message)
         r.fail("the message index points to no message");

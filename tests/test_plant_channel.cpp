@@ -334,7 +334,8 @@ struct OneLink {
     // Follower 0 sends `value` at step k (its sample number: sample).
     void send_at(long k, long sample, double value) {
         const Mat5X eta = Mat5X::Zero(5, 2);
-        prepare_sends(m, box, sample, k, k * m.h, eta, Vec5::Zero());
+        double bad_delay = 0;
+        EXPECT_TRUE(prepare_sends(m, box, sample, k, k * m.h, eta, Vec5::Zero(), bad_delay));
         Message<10> msg;
         msg.t_send = msg.t_stamp = k * m.h;
         msg.sample = sample;
