@@ -56,6 +56,7 @@ void Recorder::push(Item item, std::size_t bytes, bool droppable) {
             ++stats_.dropped;
             return;
         }
+        wake_writer_.notify_one();  // a full queue is the writer's to drain, batch or not
         room_.wait(lock, [&] {
             return stopping_ || queue_.empty() || queued_bytes_ + bytes <= options_.queue_bytes;
         });
@@ -63,8 +64,13 @@ void Recorder::push(Item item, std::size_t bytes, bool droppable) {
     }
     queued_bytes_ += bytes;
     queue_.emplace_back(std::move(item), bytes);
+    // Waking the writer costs the simulation thread a system call and a context switch: at 1600
+    // samples a run that was most of recording's cost to it. Samples wake it a batch at a
+    // time (or its flush timeout does); what is never dropped wakes it at once.
+    urgent_ = urgent_ || !droppable;
+    const bool wake = urgent_ || queue_.size() >= kWakeBatch;
     lock.unlock();
-    wake_writer_.notify_one();
+    if (wake) wake_writer_.notify_one();
 }
 
 void Recorder::on_mission(MissionChange change, const Mission& mission, std::uint64_t revision,
@@ -257,9 +263,13 @@ void Recorder::writer_loop() {
         {
             std::unique_lock<std::mutex> lock(mutex_);
             wake_writer_.wait_for(lock, std::chrono::duration_cast<std::chrono::milliseconds>(idle),
-                                  [&] { return stopping_ || !queue_.empty(); });
+                                  [&] {
+                                      return stopping_ || urgent_ || queue_.size() >= kWakeBatch ||
+                                             queued_bytes_ >= options_.queue_bytes / 2;
+                                  });
             batch.swap(queue_);
             queued_bytes_ = 0;
+            urgent_ = false;
             stopping = stopping_;
             dropped = stats_.dropped;
         }

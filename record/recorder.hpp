@@ -132,6 +132,9 @@ class Recorder final : public RunObserver {
     mutable std::mutex mutex_;
     std::condition_variable wake_writer_, room_;
     std::deque<std::pair<Item, std::size_t>> queue_;
+    bool urgent_ = false;  // a mission change, layout or end waits in the queue
+    // Samples queued before the writer is woken (else its flush timeout takes them).
+    static constexpr std::size_t kWakeBatch = 64;
     std::size_t queued_bytes_ = 0;
     bool stopping_ = false, finished_ = false;
     RecorderStats stats_;
