@@ -114,7 +114,10 @@ TEST(Record, ALiveSessionWithAnOffsetAndADelayEditMidRunVerifiesBitForBit) {
         delay.channel.delay.model = DelaySpec::Model::constant;
         delay.channel.delay.value = 3.5;
         ASSERT_TRUE(runner.run_command(command::EditMission{delay, std::nullopt}).ok());
-        for (int k = 0; k < 600 && runner.snapshot()->status == RunStatus::running; ++k) {
+        // Bounded by time, not by snapshots: at rtf 0 they come faster than the run ends.
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+        while (runner.snapshot()->status == RunStatus::running &&
+               std::chrono::steady_clock::now() < deadline) {
             runner.wait_snapshot(runner.snapshot()->sequence, std::chrono::milliseconds(100));
         }
         ASSERT_EQ(runner.snapshot()->status, RunStatus::finished);
