@@ -48,7 +48,9 @@ void run_to(Runner& runner, const Mission& mission, double seconds) {
     while (steps > 0 && runner.snapshot()->status == RunStatus::running) {
         const long chunk = std::min(steps, kMaxStepsPerCommand);
         const CommandResult r = runner.run_command(command::Step{false, chunk});
-        if (!r.ok()) throw std::runtime_error("stepping to t = " + std::to_string(seconds) + " s: " + r.message);
+        if (!r.ok())
+            throw std::runtime_error("stepping to t = " + std::to_string(seconds) +
+                                     " s: " + r.message);
         steps -= chunk;
     }
 }
@@ -76,7 +78,8 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
     std::vector<std::string> names;
     for (const PanelInfo& p : panels()) names.emplace_back(p.name);
 
-    o.snapshot = app.add_subcommand("snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
+    o.snapshot = app.add_subcommand(
+        "snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
     o.snapshot
         ->add_option(
             "mission", o.mission,
@@ -99,17 +102,26 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
     o.snapshot->add_option("--at", o.at, "simulated time to run to (a recording: session time), s")
         ->check(time_check);
     o.snapshot->add_option("--out", o.out, "PNG to write")->capture_default_str();
-    o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
-    o.snapshot->add_option("--panel", o.panel, "draw this panel alone")->check(CLI::IsMember(names));
-    o.snapshot->add_flag("--bench", o.bench, "time off-screen frames with the mission running (real time) instead");
-    o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")->check(CLI::PositiveNumber);
+    o.snapshot->add_option("--size", o.size, "image size WIDTHxHEIGHT")
+        ->check(size_validator({200, 150}, {8192, 8192}))
+        ->capture_default_str();
+    o.snapshot->add_option("--panel", o.panel, "draw this panel alone")
+        ->check(CLI::IsMember(names));
+    o.snapshot->add_flag("--bench", o.bench,
+                         "time off-screen frames with the mission running (real time) instead");
+    o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")
+        ->check(CLI::PositiveNumber);
 
     o.console = app.add_subcommand("console", "open the mission console in a window (GLFW)");
     o.console->add_option("mission", o.mission, "mission file (JSON)")->required();
-    o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")->check(size_validator({200, 150}, {8192, 8192}))->capture_default_str();
-    o.console->add_option("--frames", o.frames, "close after this many frames and print the frame times")
+    o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")
+        ->check(size_validator({200, 150}, {8192, 8192}))
+        ->capture_default_str();
+    o.console
+        ->add_option("--frames", o.frames, "close after this many frames and print the frame times")
         ->check(CLI::PositiveNumber);
-    o.console->add_flag("--start", o.start, "start the run at once (otherwise it waits, paused, for Start)");
+    o.console->add_flag("--start", o.start,
+                        "start the run at once (otherwise it waits, paused, for Start)");
 }
 
 ConsoleCommandLine::~ConsoleCommandLine() = default;
@@ -152,14 +164,15 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     if (!bench) {
         write_png(render_offscreen(console, s.width, s.height), out);
         const auto snap = runner.snapshot();
-        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", out.c_str(), snap->t, status_name(snap->status).c_str(),
-                    s.width, s.height, panel.empty() ? "" : ", panel ", panel.c_str());
+        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", out.c_str(), snap->t,
+                    status_name(snap->status).c_str(), s.width, s.height,
+                    panel.empty() ? "" : ", panel ", panel.c_str());
         return kExitOk;
     }
 
     // The console as an operator sees it: the mission running in real time while frames are drawn.
     OffscreenRenderer renderer(s.width, s.height);
-    for (int k = 0; k < 5; ++k) renderer.frame(console);   // fonts, layout, first history pull
+    for (int k = 0; k < 5; ++k) renderer.frame(console);  // fonts, layout, first history pull
     runner.run_command(command::Start{});
     const long count = frames > 0 ? frames : 200;
     std::vector<double> draw_ms, total_ms;
@@ -168,7 +181,7 @@ int ConsoleCommandLine::Options::snapshot_command() const {
         const auto t0 = std::chrono::steady_clock::now();
         renderer.frame(console);
         const auto t1 = std::chrono::steady_clock::now();
-        renderer.read();   // reading the image back is part of what a frame costs
+        renderer.read();  // reading the image back is part of what a frame costs
         const auto t2 = std::chrono::steady_clock::now();
         draw_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
@@ -177,14 +190,18 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     const auto snap = runner.snapshot();
     double mean = 0;
     for (const double t : total_ms) mean += t / static_cast<double>(total_ms.size());
-    std::printf("off-screen %dx%d, %ld frames, t = %.1f -> %.1f s simulated\n", s.width, s.height, count, at, snap->t);
-    std::printf("  frame (draw + rasterise + read back): mean %.2f ms, median %.2f ms, p95 %.2f ms\n", mean,
-                percentile(total_ms, 0.5), percentile(total_ms, 0.95));
-    std::printf("  of which up to the read-back:         median %.2f ms, p95 %.2f ms\n", percentile(draw_ms, 0.5),
-                percentile(draw_ms, 0.95));
-    std::printf("  CPU time per frame, all threads:      %.2f ms (a busy machine inflates the wall time, not this)\n",
-                cpu_ms);
-    const ImGuiIO& io = ImGui::GetIO();   // the renderer's context, current after its frames
+    std::printf("off-screen %dx%d, %ld frames, t = %.1f -> %.1f s simulated\n", s.width, s.height,
+                count, at, snap->t);
+    std::printf(
+        "  frame (draw + rasterise + read back): mean %.2f ms, median %.2f ms, p95 %.2f ms\n", mean,
+        percentile(total_ms, 0.5), percentile(total_ms, 0.95));
+    std::printf("  of which up to the read-back:         median %.2f ms, p95 %.2f ms\n",
+                percentile(draw_ms, 0.5), percentile(draw_ms, 0.95));
+    std::printf(
+        "  CPU time per frame, all threads:      %.2f ms (a busy machine inflates the wall time, "
+        "not this)\n",
+        cpu_ms);
+    const ImGuiIO& io = ImGui::GetIO();  // the renderer's context, current after its frames
     std::printf("  last frame: %d vertices, %d indices, %d windows\n", io.MetricsRenderVertices,
                 io.MetricsRenderIndices, io.MetricsRenderWindows);
     return kExitOk;
@@ -205,17 +222,19 @@ int ConsoleCommandLine::Options::console_command() const {
     window.width = s.width;
     window.height = s.height;
     window.max_frames = frames;
-    window.vsync = frames == 0;   // timed runs measure the frame, not the display's refresh
+    window.vsync = frames == 0;  // timed runs measure the frame, not the display's refresh
     try {
         const WindowStats stats = run_window(console, window);
         if (frames > 0) {
-            std::printf("window %dx%d, %ld frames: mean %.2f ms, median %.2f ms, p95 %.2f ms per frame\n", s.width,
-                        s.height, stats.frames, stats.mean_ms, stats.p50_ms, stats.p95_ms);
+            std::printf(
+                "window %dx%d, %ld frames: mean %.2f ms, median %.2f ms, p95 %.2f ms per frame\n",
+                s.width, s.height, stats.frames, stats.mean_ms, stats.p50_ms, stats.p95_ms);
         }
     } catch (const NoDisplay& e) {
         std::fprintf(stderr,
                      "shoal console: there is no display to open a window on (%s).\n"
-                     "Without one, `shoal snapshot %s --at SECONDS --out console.png` draws the console to a PNG.\n",
+                     "Without one, `shoal snapshot %s --at SECONDS --out console.png` draws the "
+                     "console to a PNG.\n",
                      e.what(), mission.c_str());
         return kExitError;
     }

@@ -13,14 +13,14 @@ class App;
 namespace shoal {
 
 class ConsoleCommandLine {
-public:
+  public:
     explicit ConsoleCommandLine(CLI::App& app);
     ~ConsoleCommandLine();
     // The exit code when `snapshot` or `console` was given; nothing otherwise. Lets MissionError
     // through (main turns it into exit code 2).
     std::optional<int> run() const;
 
-private:
+  private:
     struct Options;
     std::unique_ptr<Options> options_;
 };

@@ -169,12 +169,17 @@ int main(int argc, char** argv) {
     run->add_option("--out", out_dir, "write metrics.json and timeseries.csv into this folder");
     run->add_flag("--bench", bench, "time the run only (no files, no report)");
     int threads = 1;
-    const std::string threads_help = "worker threads for the simulation's parallel stages (results do not depend on it)";
-    run->add_option("--threads", threads, threads_help)->check(CLI::Range(1, shoal::kMaxThreads))->capture_default_str();
+    const std::string threads_help =
+        "worker threads for the simulation's parallel stages (results do not depend on it)";
+    run->add_option("--threads", threads, threads_help)
+        ->check(CLI::Range(1, shoal::kMaxThreads))
+        ->capture_default_str();
     shoal::RecorderOptions run_record;
     run_record.when_full = shoal::RecorderOptions::WhenFull::block;  // headless: lose nothing
-    run->add_option("--record", run_record.path, "record the run to this MCAP file (docs/recordings.md)");
-    run->add_flag("--record-messages", run_record.messages, "also record every message sent and delivered");
+    run->add_option("--record", run_record.path,
+                    "record the run to this MCAP file (docs/recordings.md)");
+    run->add_flag("--record-messages", run_record.messages,
+                  "also record every message sent and delivered");
 
     auto* bounds = app.add_subcommand(
         "bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
@@ -185,8 +190,10 @@ int main(int argc, char** argv) {
 
     std::string docs_file;
     auto* mission_docs = app.add_subcommand(
-        "mission-docs", "print the mission field table of docs/missions.md (from sim/mission_fields.hpp)");
-    mission_docs->add_option("--write", docs_file, "replace the table in this markdown file instead");
+        "mission-docs",
+        "print the mission field table of docs/missions.md (from sim/mission_fields.hpp)");
+    mission_docs->add_option("--write", docs_file,
+                             "replace the table in this markdown file instead");
 
     std::string missions_dir = SHOAL_SOURCE_DIR "/missions";
     std::string compare_out = "out/compare";
@@ -214,13 +221,15 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 65535));
     serve->add_option("--listen", serve_options.listen,
                       "address to listen on; other than loopback needs a token");
-    serve->add_option("--token", serve_options.token,
-                      "bearer token every API route needs (docs/security.md)")
+    serve
+        ->add_option("--token", serve_options.token,
+                     "bearer token every API route needs (docs/security.md)")
         ->envname("SHOAL_TOKEN");
     serve->add_option("--token-file", serve_options.token_file,
                       "file whose first line is the token (not in ps)");
-    serve->add_option("--allow-host", serve_options.allow_hosts,
-                      "a Host name to answer besides loopback and --listen (repeatable; * for any)");
+    serve->add_option(
+        "--allow-host", serve_options.allow_hosts,
+        "a Host name to answer besides loopback and --listen (repeatable; * for any)");
     // The range is the Runner's to check (it throws, naming rtf and the range: exit 1).
     serve->add_option("--rtf", serve_options.rtf,
                       "real-time factor: " + shoal::real_time_factor_range());
@@ -238,8 +247,9 @@ int main(int argc, char** argv) {
     serve->add_flag_callback(
         "--headless", [&] { serve_options.console = shoal::ConsoleMode::headless; },
         "same as --console headless: no window, the console is served to browsers");
-    serve->add_option("--record", serve_options.record,
-                      "record the session to this MCAP file: missions, edits, samples (docs/recordings.md)");
+    serve->add_option(
+        "--record", serve_options.record,
+        "record the session to this MCAP file: missions, edits, samples (docs/recordings.md)");
     serve->add_flag("--record-messages", serve_options.record_messages,
                     "also record every message sent and delivered");
     serve

@@ -141,7 +141,9 @@ ReplayCommandLine::ReplayCommandLine(CLI::App& app) : options_(std::make_unique<
         "--verify", o.verify,
         "re-simulate from the recorded mission and edits; exit 0 when every sample's state hash is "
         "identical, 4 naming the first that differs");
-    o.replay->add_option("--bench-seek", o.bench_seek, "time N seeks to random times (cold cache) and exit")
+    o.replay
+        ->add_option("--bench-seek", o.bench_seek,
+                     "time N seeks to random times (cold cache) and exit")
         ->check(CLI::PositiveNumber);
     o.replay->add_option("--console", o.present.console, kConsoleModeHelp)
         ->transform(CLI::CheckedTransformer(console_mode_names(), CLI::ignore_case));

@@ -112,7 +112,7 @@ int cmd_serve(const ServeOptions& options) {
         RecorderOptions record;
         record.path = options.record;
         record.messages = options.record_messages;
-        record.when_full = RecorderOptions::WhenFull::drop;   // never block the simulation
+        record.when_full = RecorderOptions::WhenFull::drop;  // never block the simulation
         recorder.emplace(record);
     }
     RunnerOptions runner_options;
@@ -155,10 +155,14 @@ int cmd_serve(const ServeOptions& options) {
     std::fprintf(stderr, "shoal serve: %s, stopping\n", stopped.c_str());
     if (recorder) {
         const RecorderStats r = recorder->finish();
-        if (!r.error.empty()) std::fprintf(stderr, "shoal serve: recording %s stopped early: %s\n", options.record.c_str(), r.error.c_str());
-        std::fprintf(stderr, "shoal serve: recorded %ld samples, %ld mission changes to %s (%.2f MB)%s\n", r.samples,
-                     r.mission_changes, options.record.c_str(), static_cast<double>(r.bytes) / 1e6,
-                     r.dropped > 0 ? (", " + std::to_string(r.dropped) + " samples dropped").c_str() : "");
+        if (!r.error.empty())
+            std::fprintf(stderr, "shoal serve: recording %s stopped early: %s\n",
+                         options.record.c_str(), r.error.c_str());
+        std::fprintf(
+            stderr, "shoal serve: recorded %ld samples, %ld mission changes to %s (%.2f MB)%s\n",
+            r.samples, r.mission_changes, options.record.c_str(),
+            static_cast<double>(r.bytes) / 1e6,
+            r.dropped > 0 ? (", " + std::to_string(r.dropped) + " samples dropped").c_str() : "");
     }
     return 0;
 }

@@ -33,8 +33,8 @@ struct ServeOptions {
     std::string autosave;
     bool resume = false;  // start from the autosaved mission when there is one
     ConsoleMode console = ConsoleMode::automatic;
-    std::string size = "1600x900";   // the console's first size (the browser's window then sets it)
-    std::string record;              // --record FILE: the session to MCAP (record/recorder.hpp)
+    std::string size = "1600x900";  // the console's first size (the browser's window then sets it)
+    std::string record;             // --record FILE: the session to MCAP (record/recorder.hpp)
     bool record_messages = false;
 };
 

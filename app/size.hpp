@@ -1,10 +1,9 @@
 // WIDTHxHEIGHT options of the console commands (--size of snapshot, console and serve).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace shoal {
 
@@ -18,11 +17,12 @@ inline CLI::Validator size_validator(Size min, Size max) {
         [min, max](const std::string& text) {
             int w = 0, h = 0;
             char tail = 0;
-            const bool ok = std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) == 2 && w >= min.width &&
-                            h >= min.height && w <= max.width && h <= max.height;
+            const bool ok = std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) == 2 &&
+                            w >= min.width && h >= min.height && w <= max.width && h <= max.height;
             return ok ? std::string()
-                      : "must be WIDTHxHEIGHT between " + std::to_string(min.width) + "x" + std::to_string(min.height) +
-                            " and " + std::to_string(max.width) + "x" + std::to_string(max.height) + ", got " + text;
+                      : "must be WIDTHxHEIGHT between " + std::to_string(min.width) + "x" +
+                            std::to_string(min.height) + " and " + std::to_string(max.width) + "x" +
+                            std::to_string(max.height) + ", got " + text;
         },
         "WxH");
 }

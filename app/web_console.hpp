@@ -13,22 +13,23 @@
 namespace shoal {
 
 class WebConsole final : public ConsoleService {
-public:
+  public:
     // No console yet: every request is told `reason` (503) until start().
     explicit WebConsole(std::string reason);
     ~WebConsole() override;
 
     void start(RunSource& runner, RemoteConsoleOptions options);
-    void stop();   // joins the render thread; requests get `reason` again
+    void stop();  // joins the render thread; requests get `reason` again
 
     std::string unavailable_reason() const override;
-    std::shared_ptr<const ConsoleFrame> wait_frame(std::uint64_t after, std::chrono::milliseconds timeout,
+    std::shared_ptr<const ConsoleFrame> wait_frame(std::uint64_t after,
+                                                   std::chrono::milliseconds timeout,
                                                    const std::string& viewer) override;
     std::uint64_t push_input(const nlohmann::json& batch) override;
     nlohmann::json widgets() const override;
     nlohmann::json status() const override;
 
-private:
+  private:
     std::shared_ptr<RemoteConsole> console() const;
 
     mutable std::mutex mutex_;

@@ -9,7 +9,8 @@
 namespace {
 
 const shoal::Mission& paper_mission() {
-    static const shoal::Mission m = shoal::load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
+    static const shoal::Mission m =
+        shoal::load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
     return m;
 }
 
@@ -17,7 +18,8 @@ void BM_PaperMission800s(benchmark::State& state) {
     for (auto _ : state) {
         const shoal::RunResult r = shoal::run_mission(paper_mission());
         benchmark::DoNotOptimize(r.hash);
-        if (r.metrics.status != shoal::RunStatus::finished) state.SkipWithError("paper mission did not finish");
+        if (r.metrics.status != shoal::RunStatus::finished)
+            state.SkipWithError("paper mission did not finish");
     }
     state.counters["steps"] = 80000;
 }
@@ -43,7 +45,7 @@ void BM_SigPair(benchmark::State& state) {
         benchmark::DoNotOptimize(a.data());
         benchmark::DoNotOptimize(b.data());
     }
-    state.SetItemsProcessed(state.iterations() * n * 2);   // powers evaluated
+    state.SetItemsProcessed(state.iterations() * n * 2);  // powers evaluated
 }
 BENCHMARK(BM_SigPair)->Arg(25)->Arg(300);
 

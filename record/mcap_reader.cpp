@@ -338,8 +338,7 @@ std::string Reader::chunk_records(const ChunkInfo& chunk) const {
         if (framed == ZSTD_CONTENTSIZE_ERROR) bad("chunk" + at_text(chunk.offset) + ": not zstd");
         if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != uncompressed) {
             bad("chunk" + at_text(chunk.offset) + ": its zstd frame holds " +
-                std::to_string(framed) + " bytes, its header says " +
-                std::to_string(uncompressed));
+                std::to_string(framed) + " bytes, its header says " + std::to_string(uncompressed));
         }
         out.resize(uncompressed);
         const std::size_t n =

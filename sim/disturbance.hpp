@@ -12,13 +12,13 @@
 namespace shoal {
 
 class DisturbanceProfile {
-public:
-    DisturbanceProfile() = default;   // no disturbance
-    explicit DisturbanceProfile(const DisturbanceSpec& spec);   // throws std::invalid_argument
+  public:
+    DisturbanceProfile() = default;                            // no disturbance
+    explicit DisturbanceProfile(const DisturbanceSpec& spec);  // throws std::invalid_argument
     // The noise-free 5-vector at time t; a DOF past its last segment is 0.
     Vec5 operator()(double t) const;
 
-private:
+  private:
     struct Segment {
         double until;
         TimeExpression expression;

@@ -1,8 +1,8 @@
 #include "sim/expression.hpp"
 
-#include <cmath>
-
 #include <muParser.h>
+
+#include <cmath>
 
 namespace shoal {
 
@@ -12,7 +12,7 @@ TimeExpression::TimeExpression(const std::string& text)
         parser_->DefineVar("t", t_.get());
         parser_->DefineConst("pi", M_PI);
         parser_->SetExpr(text);
-        parser_->Eval();   // parses now, so that errors surface where the text is given
+        parser_->Eval();  // parses now, so that errors surface where the text is given
     } catch (const mu::Parser::exception_type& e) {
         throw std::invalid_argument("cannot parse \"" + text + "\": " + e.GetMsg());
     }

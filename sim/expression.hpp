@@ -12,19 +12,19 @@ class Parser;
 namespace shoal {
 
 class TimeExpression {
-public:
+  public:
     // Throws std::invalid_argument with muparser's message when the text does not parse.
     explicit TimeExpression(const std::string& text);
     TimeExpression(TimeExpression&&) noexcept;
     TimeExpression& operator=(TimeExpression&&) noexcept;
     ~TimeExpression();
 
-    double operator()(double t) const;   // throws std::runtime_error if muparser fails
+    double operator()(double t) const;  // throws std::runtime_error if muparser fails
     const std::string& text() const { return text_; }
 
-private:
+  private:
     std::string text_;
-    std::unique_ptr<double> t_;      // muparser binds the variable by address
+    std::unique_ptr<double> t_;  // muparser binds the variable by address
     std::unique_ptr<mu::Parser> parser_;
 };
 

@@ -1,11 +1,11 @@
 #include "sim/json_fields.hpp"
 
-#include "sim/number_text.hpp"
-
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
+
+#include "sim/number_text.hpp"
 
 namespace shoal {
 

@@ -167,8 +167,7 @@ requires Same<S, DelaySpec>::value void visit_fields(S& s, V& v) {
     v.field({"expression", "s", {}, "muparser of t (send time); in [0, 1000] s"}, s.expression);
     v.field({"sound_speed", "m/s", within(100.0, 1e4), "acoustic: range / sound_speed"},
             s.sound_speed);
-    v.field({"processing", "s", kDelayRange, "acoustic: added to range / c"},
-            s.processing);
+    v.field({"processing", "s", kDelayRange, "acoustic: added to range / c"}, s.processing);
 }
 
 template <class S, class V>

@@ -1,4 +1,6 @@
 // The article's theorem conditions a mission breaks: accepted, and reported as warnings.
+#include "sim/mission_theorems.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -6,7 +8,6 @@
 
 #include "sim/json_fields.hpp"
 #include "sim/mission_json.hpp"
-#include "sim/mission_theorems.hpp"
 
 namespace shoal {
 

@@ -254,8 +254,8 @@ void validate_topology(const Mission& m) {
             refuse(path, "a follower does not receive from itself: " + followers[e.to].name);
         }
         if (!std::isfinite(e.weight) || !kWeightRange.contains(e.weight)) {
-            refuse(path, "a link's weight must be " + describe_range(kWeightRange, "") +
-                             ", got " + format_number(e.weight));
+            refuse(path, "a link's weight must be " + describe_range(kWeightRange, "") + ", got " +
+                             format_number(e.weight));
         }
         if (k > 0 && !edge_before(t.edges[k - 1], e)) {
             refuse(path, "links must be sorted by (to, from) without duplicates");

@@ -17,7 +17,7 @@ struct RunOptions {
     std::ostream* timeseries = nullptr;             // CSV, one row per sample
     std::function<void(double fraction)> progress;  // called about every 1 % of the run
     int threads = 1;                                // parallel stages (same bits for any count)
-    RunObserver* observer = nullptr;                // told of the mission (revision 1) and every step
+    RunObserver* observer = nullptr;  // told of the mission (revision 1) and every step
 };
 
 struct RunResult {

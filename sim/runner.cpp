@@ -376,7 +376,8 @@ CommandResult Runner::apply(Command& c) {
                     return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
                 }
                 paused_ = true;
-                return accept_mission(cmd.mission, MissionChange::replace, "mission replaced; the world is reset");
+                return accept_mission(cmd.mission, MissionChange::replace,
+                                      "mission replaced; the world is reset");
             } else if constexpr (std::is_same_v<T, command::EditMission>) {
                 if (cmd.if_revision && *cmd.if_revision != rev)
                     return stale_revision(*cmd.if_revision, rev);
@@ -408,7 +409,8 @@ CommandResult Runner::apply(Command& c) {
                 } catch (const MissionError& e) {
                     return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
                 }
-                return accept_mission(cmd.mission, MissionChange::edit, "applied between two steps");
+                return accept_mission(cmd.mission, MissionChange::edit,
+                                      "applied between two steps");
             }
             return accepted("", rev);
         },

@@ -109,7 +109,7 @@ struct RunnerOptions {
     // told about is already on disk (app/serve.cpp's autosave). A throw does not refuse the
     // edit (the run has it); its message is added to the answer's.
     std::function<void(const Mission&, std::uint64_t revision)> persist;
-    int threads = 1;                        // the world's parallel stages (same bits for any count)
+    int threads = 1;  // the world's parallel stages (same bits for any count)
     // Told of every mission change and step, from the simulation thread (a recorder); not owned,
     // must outlive the Runner.
     RunObserver* observer = nullptr;

@@ -7,7 +7,8 @@ namespace shoal {
 
 PlantParameters preset_parameters(const std::string& preset) {
     if (preset == "formation-literature") {
-        return {(Vec5() << 215, 265, 265, 80, 80).finished(), (Vec5() << 70, 100, 100, 50, 50).finished(), 69.42};
+        return {(Vec5() << 215, 265, 265, 80, 80).finished(),
+                (Vec5() << 70, 100, 100, 50, 50).finished(), 69.42};
     }
     if (preset == "remus100") {
         return {(Vec5() << 31.87, 60.47, 60.47, 7.47, 7.45).finished(),
@@ -27,7 +28,8 @@ PlantParameters nominal_parameters(const VehiclesSpec& spec) {
     return p;
 }
 
-PlantParameters vary_parameters(const PlantParameters& nominal, double variation, std::mt19937_64& rng) {
+PlantParameters vary_parameters(const PlantParameters& nominal, double variation,
+                                std::mt19937_64& rng) {
     std::uniform_real_distribution<double> delta(-variation, variation);
     PlantParameters p = nominal;
     for (int k = 0; k < 5; ++k) p.mass(k) *= 1.0 + delta(rng);
@@ -37,7 +39,10 @@ PlantParameters vary_parameters(const PlantParameters& nominal, double variation
 }
 
 Attitude::Attitude(const Vec5& eta)
-    : c_theta(std::cos(eta(3))), s_theta(std::sin(eta(3))), c_psi(std::cos(eta(4))), s_psi(std::sin(eta(4))) {}
+    : c_theta(std::cos(eta(3))),
+      s_theta(std::sin(eta(3))),
+      c_psi(std::cos(eta(4))),
+      s_psi(std::sin(eta(4))) {}
 
 namespace {
 // cos and sin of a small angle d by their Taylor series, exact to round-off for |d| < 0.01
@@ -120,13 +125,13 @@ Vec5 restoring_force(const PlantParameters& p, const Attitude& a) {
     return g;
 }
 
-Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu, const Vec5& U,
-                        const std::optional<Vec5>& thrust_limit) {
+Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu,
+                        const Vec5& U, const std::optional<Vec5>& thrust_limit) {
     return feedback_linearise(nominal, Attitude(eta), nu, U, thrust_limit);
 }
 
-Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const Vec5& nu, const Vec5& U,
-                        const std::optional<Vec5>& thrust_limit) {
+Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const Vec5& nu,
+                        const Vec5& U, const std::optional<Vec5>& thrust_limit) {
     const Vec5 nu_dot_cmd = earth_to_body(a, U - jacobian_rate_times(a, nu, nu));
     Vec5 tau = nominal.mass.cwiseProduct(nu_dot_cmd) + coriolis_times(nominal, nu) +
                nominal.damping.cwiseProduct(nu) + restoring_force(nominal, a);
@@ -134,14 +139,15 @@ Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const
     return tau;
 }
 
-Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu, const Vec5& tau_force) {
+Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu,
+                       const Vec5& tau_force) {
     const Attitude a(eta);
     return (tau_force - coriolis_times(p, nu) - p.damping.cwiseProduct(nu) - restoring_force(p, a))
         .cwiseQuotient(p.mass);
 }
 
-void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu,
-              const Attitude* start) {
+void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3],
+              Vec5& eta, Vec5& nu, const Attitude* start) {
     auto deriv_at = [&](const Attitude& a, const Vec5& n, const Vec5& dist, Vec5& de, Vec5& dn) {
         de = body_to_earth(a, n);
         dn = (tau + dist - coriolis_times(p, n) - p.damping.cwiseProduct(n) - restoring_force(p, a))
@@ -150,8 +156,10 @@ void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 ta
     const Attitude a1 = start ? *start : Attitude(eta);
     Vec5 k1e, k1n, k2e, k2n, k3e, k3n, k4e, k4n;
     deriv_at(a1, nu, tau_dist[0], k1e, k1n);
-    deriv_at(a1.turned(0.5 * h * k1e(3), 0.5 * h * k1e(4)), nu + 0.5 * h * k1n, tau_dist[1], k2e, k2n);
-    deriv_at(a1.turned(0.5 * h * k2e(3), 0.5 * h * k2e(4)), nu + 0.5 * h * k2n, tau_dist[1], k3e, k3n);
+    deriv_at(a1.turned(0.5 * h * k1e(3), 0.5 * h * k1e(4)), nu + 0.5 * h * k1n, tau_dist[1], k2e,
+             k2n);
+    deriv_at(a1.turned(0.5 * h * k2e(3), 0.5 * h * k2e(4)), nu + 0.5 * h * k2n, tau_dist[1], k3e,
+             k3n);
     deriv_at(a1.turned(h * k3e(3), h * k3e(4)), nu + h * k3n, tau_dist[2], k4e, k4n);
     eta += h / 6.0 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e);
     nu += h / 6.0 * (k1n + 2.0 * k2n + 2.0 * k3n + k4n);

@@ -115,9 +115,8 @@ std::vector<Column> make_columns() {
     c.push_back({{"min_separation_pair", "the two vehicles at that distance (a b)"},
                  [](const PointOutcome& o) {
                      const RunMetrics& r = metrics(o);
-                     return r.min_separation.found()
-                                ? r.min_separation_a + " " + r.min_separation_b
-                                : std::string();
+                     return r.min_separation.found() ? r.min_separation_a + " " + r.min_separation_b
+                                                     : std::string();
                  }});
     c.push_back({{"min_separation_t", "when, s"}, [](const PointOutcome& o) {
                      const Separation& s = metrics(o).min_separation;

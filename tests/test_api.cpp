@@ -584,7 +584,7 @@ Mission fleet(int n) {
         f.eta[1] += f.offset[1];
         m.vehicles.followers.push_back(f);
     }
-    m.topology = TopologySpec{};   // every follower hears the leader, and no one else
+    m.topology = TopologySpec{};  // every follower hears the leader, and no one else
     for (int i = 0; i < n; ++i) m.topology.edges.push_back({i, kLeaderSender, 1.0});
     m.channel.links.clear();
     return m;

@@ -8,12 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -48,8 +47,9 @@ class TempDir {
   public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() / (std::string("shoal-cli-") + info->test_suite_name() + "-" +
-                                             info->name() + "-" + std::to_string(std::random_device{}()));
+        path_ = fs::temp_directory_path() /
+                (std::string("shoal-cli-") + info->test_suite_name() + "-" + info->name() + "-" +
+                 std::to_string(std::random_device{}()));
         fs::remove_all(path_);
         fs::create_directories(path_);
     }
@@ -74,9 +74,10 @@ struct Result {
 // timeout, killed after that many seconds (exit 124).
 Result shoal(const TempDir& dir, const std::string& args, int timeout_seconds = 0) {
     const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
-    const std::string limit = timeout_seconds > 0 ? "timeout " + std::to_string(timeout_seconds) + " " : "";
-    const std::string cmd = limit + quote(SHOAL_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
-                            quote(err.string()) + " </dev/null";
+    const std::string limit =
+        timeout_seconds > 0 ? "timeout " + std::to_string(timeout_seconds) + " " : "";
+    const std::string cmd = limit + quote(SHOAL_BINARY) + " " + args + " >" + quote(out.string()) +
+                            " 2>" + quote(err.string()) + " </dev/null";
     const int status = std::system(cmd.c_str());
     Result r;
     if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
@@ -85,7 +86,9 @@ Result shoal(const TempDir& dir, const std::string& args, int timeout_seconds = 
     return r;
 }
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+bool contains(const std::string& text, const std::string& what) {
+    return text.find(what) != std::string::npos;
+}
 
 std::vector<std::string> split(const std::string& line, char sep) {
     std::vector<std::string> fields;
@@ -126,17 +129,19 @@ TEST(Cli, LiteralMissionExitsDivergedQuickly) {
     TempDir dir;
     const auto start = std::chrono::steady_clock::now();
     const Result r = shoal(dir, "run " + quote(mission_path("paper-literal")));
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_EQ(r.exit_code, 3) << r.out << r.err;   // diverged: distinct from 0, 1 and 2
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.exit_code, 3) << r.out << r.err;  // diverged: distinct from 0, 1 and 2
     EXPECT_TRUE(contains(r.out, "diverged")) << r.out;
-    EXPECT_TRUE(contains(r.out, "AUV")) << r.out;   // names the vehicle
+    EXPECT_TRUE(contains(r.out, "AUV")) << r.out;  // names the vehicle
     EXPECT_LT(wall, 30.0);                         // it stops at the divergence, it does not run on
 }
 
 TEST(Cli, RunWritesMetricsAndTimeseries) {
     TempDir dir;
     const fs::path out = dir.path() / "out";
-    const Result r = shoal(dir, "run " + quote(mission_path("paper")) + " --t-end 20 --out " + quote(out.string()));
+    const Result r = shoal(
+        dir, "run " + quote(mission_path("paper")) + " --t-end 20 --out " + quote(out.string()));
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_TRUE(contains(r.out, "finished")) << r.out;
 
@@ -172,12 +177,13 @@ TEST(Cli, RunWritesMetricsAndTimeseries) {
         }
         return -1L;
     };
-    for (const char* name : {"p0_x", "v0_psi", "AUV1_eta_x", "AUV1_d_hat_x", "AUV1_p_hat_z", "AUV1_U_theta",
-                             "AUV3_e1_z", "AUV5_s_psi", "AUV5_event"}) {
+    for (const char* name : {"p0_x", "v0_psi", "AUV1_eta_x", "AUV1_d_hat_x", "AUV1_p_hat_z",
+                             "AUV1_U_theta", "AUV3_e1_z", "AUV5_s_psi", "AUV5_event"}) {
         EXPECT_GE(column(name), 0) << "no column " << name << " in: " << line;
     }
     // t, leader p0 and v0 (5 each), per follower 10 blocks of 5 plus the event flag.
-    EXPECT_EQ(header.size(), 1u + 10u + 5u * (11u * 5u + 1u));   // t, leader p0 v0, 11 blocks + event flag
+    EXPECT_EQ(header.size(),
+              1u + 10u + 5u * (11u * 5u + 1u));  // t, leader p0 v0, 11 blocks + event flag
 
     std::vector<long> event_sum(5, 0);
     long rows = 0;
@@ -210,8 +216,10 @@ TEST(Cli, BoundsPrintsTheoremOneBound) {
 
 TEST(Cli, ServeRefusesARealTimeFactorOutOfRange) {
     TempDir dir;
-    // Under `timeout`: a server that took the value would run until killed (exit 124), not hang the test.
-    const Result r = shoal(dir, "serve " + quote(mission_path("paper")) + " --port 0 --rtf 5000", 10);
+    // Under `timeout`: a server that took the value would run until killed (exit 124), not hang the
+    // test.
+    const Result r =
+        shoal(dir, "serve " + quote(mission_path("paper")) + " --port 0 --rtf 5000", 10);
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
     EXPECT_TRUE(contains(r.err, "rtf")) << r.err;
     EXPECT_TRUE(contains(r.err, "[0.1, 1000]")) << r.err;

@@ -253,7 +253,8 @@ TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
     ASSERT_NE(link, nullptr) << "a checkbox click must send a live edit";
     Mission expected = original;
     set_link_weight(expected.topology, 0, 2, 0.0);
-    EXPECT_EQ(mission_to_json(link->mission), mission_to_json(expected)) << "the edit differs in that link only";
+    EXPECT_EQ(mission_to_json(link->mission), mission_to_json(expected))
+        << "the edit differs in that link only";
     EXPECT_EQ(link->if_revision, runner_->revision()) << "the edit names the revision it builds on";
 
     click(centre("tab.offsets"));
@@ -312,9 +313,11 @@ TEST_F(ConsoleInput, DraggingASlotMovesThatOffset) {
 TEST_F(ConsoleInput, UnreachableTopologyIsRefusedInPlaceAndNotSent) {
     click(centre("topology.leader[0]"));  // AUV2 still hears the leader: fine
     ASSERT_EQ(sink_.commands.size(), 1u);
-    click(centre("topology.leader[1]"));   // now nobody hears the leader
-    EXPECT_EQ(sink_.commands.size(), 1u) << "an edit leaving followers unreachable must not be sent";
-    EXPECT_TRUE(console_->widgets().find("topology.refusal").has_value()) << "the reason is shown in place";
+    click(centre("topology.leader[1]"));  // now nobody hears the leader
+    EXPECT_EQ(sink_.commands.size(), 1u)
+        << "an edit leaving followers unreachable must not be sent";
+    EXPECT_TRUE(console_->widgets().find("topology.refusal").has_value())
+        << "the reason is shown in place";
     EXPECT_EQ(link_weight(console_->state().mission.topology, 1, kLeaderSender), 1.0)
         << "the refused link stays as it was";
 }

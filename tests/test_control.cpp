@@ -32,7 +32,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 std::vector<double> log_grid(double lo_exp, double hi_exp, int per_decade) {
     std::vector<double> g;
     const int count = static_cast<int>((hi_exp - lo_exp) * per_decade);
-    for (int k = 0; k <= count; ++k) g.push_back(std::pow(10.0, lo_exp + static_cast<double>(k) / per_decade));
+    for (int k = 0; k <= count; ++k)
+        g.push_back(std::pow(10.0, lo_exp + static_cast<double>(k) / per_decade));
     return g;
 }
 
@@ -51,7 +52,8 @@ double rel_err(double a, double b) {
 }
 
 // Directed graph from 1-based undirected edges (both ways) and 1-based leader receivers.
-Graph make_graph(int n, const std::vector<std::pair<int, int>>& both_ways, const std::vector<int>& hears_leader) {
+Graph make_graph(int n, const std::vector<std::pair<int, int>>& both_ways,
+                 const std::vector<int>& hears_leader) {
     Graph g;
     g.adjacency = Eigen::MatrixXd::Zero(n, n);
     g.leader = Eigen::VectorXd::Zero(n);
@@ -77,9 +79,13 @@ std::vector<int> unreachable_followers(const Graph& g) {
 }
 
 // SCENARIO.md section 2, topology A: ring 1-2-4-5-3-1 both ways, leader to 1 and 2.
-Graph topology_a() { return make_graph(5, {{1, 2}, {2, 4}, {4, 5}, {5, 3}, {3, 1}}, {1, 2}); }
+Graph topology_a() {
+    return make_graph(5, {{1, 2}, {2, 4}, {4, 5}, {5, 3}, {3, 1}}, {1, 2});
+}
 // Topology B: path 1-2-3-4-5 both ways, leader to 3.
-Graph topology_b() { return make_graph(5, {{1, 2}, {2, 3}, {3, 4}, {4, 5}}, {3}); }
+Graph topology_b() {
+    return make_graph(5, {{1, 2}, {2, 3}, {3, 4}, {4, 5}}, {3});
+}
 
 // Cyclic Jacobi eigenvalue iteration for a small symmetric matrix: an algorithm independent of
 // Eigen's tridiagonal QR, so that the graph eigenvalues are checked against a second method.
@@ -94,14 +100,15 @@ std::vector<double> jacobi_eigenvalues(Eigen::MatrixXd S) {
             for (Eigen::Index q = p + 1; q < n; ++q) {
                 if (std::abs(S(p, q)) < 1e-300) continue;
                 const double theta = (S(q, q) - S(p, p)) / (2.0 * S(p, q));
-                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+                const double t =
+                    (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
                 const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
-                for (Eigen::Index k = 0; k < n; ++k) {   // S := S G (columns p, q)
+                for (Eigen::Index k = 0; k < n; ++k) {  // S := S G (columns p, q)
                     const double skp = S(k, p), skq = S(k, q);
                     S(k, p) = c * skp - s * skq;
                     S(k, q) = s * skp + c * skq;
                 }
-                for (Eigen::Index k = 0; k < n; ++k) {   // S := G^T S (rows p, q)
+                for (Eigen::Index k = 0; k < n; ++k) {  // S := G^T S (rows p, q)
                     const double spk = S(p, k), sqk = S(q, k);
                     S(p, k) = c * spk - s * sqk;
                     S(q, k) = s * spk + c * sqk;
@@ -138,7 +145,9 @@ Eigen::MatrixXd gauss_jordan_inverse(Eigen::MatrixXd A) {
     return inv;
 }
 
-Eigen::MatrixXd sym(const Eigen::MatrixXd& M) { return 0.5 * (M + M.transpose()); }
+Eigen::MatrixXd sym(const Eigen::MatrixXd& M) {
+    return 0.5 * (M + M.transpose());
+}
 
 // ---------------------------------------------------------------------------------------------
 // sig^a(x) = |x|^a sign(x)
@@ -176,14 +185,17 @@ TEST(Sig, BatchedFormsEqualScalar) {
     const Eigen::Index m = static_cast<Eigen::Index>(xs.size());
     const Eigen::ArrayXd x = Eigen::Map<const Eigen::ArrayXd>(xs.data(), m);
     const std::pair<double, double> pairs[] = {{0.6, 1.2}, {0.5, 1.4}, {1.0 / 3.0, 7.0 / 3.0}};
-    const PowerShape shapes[] = {PowerShape{}, PowerShape{0.1, 0.0}, PowerShape{kInf, 0.01}, PowerShape{0.1, 0.01}};
+    const PowerShape shapes[] = {PowerShape{}, PowerShape{0.1, 0.0}, PowerShape{kInf, 0.01},
+                                 PowerShape{0.1, 0.01}};
     for (const auto& [a, b] : pairs) {
         for (const PowerShape& shape : shapes) {
             Eigen::ArrayXd out_a(m), out_b(m);
             sig_pair(x, a, b, out_a, out_b, shape);
             for (Eigen::Index k = 0; k < m; ++k) {
-                EXPECT_LE(rel_err(out_a(k), sig(x(k), a, shape)), 1e-13) << "a=" << a << " x=" << x(k);
-                EXPECT_LE(rel_err(out_b(k), sig(x(k), b, shape)), 1e-13) << "b=" << b << " x=" << x(k);
+                EXPECT_LE(rel_err(out_a(k), sig(x(k), a, shape)), 1e-13)
+                    << "a=" << a << " x=" << x(k);
+                EXPECT_LE(rel_err(out_b(k), sig(x(k), b, shape)), 1e-13)
+                    << "b=" << b << " x=" << x(k);
             }
         }
         Eigen::ArrayXd sum(m);
@@ -217,7 +229,8 @@ TEST(Sig, MonotoneIncreasing) {
     for (const PowerShape& shape : {PowerShape{}, PowerShape{0.1, 0.01}}) {
         for (double a : kPowers) {
             for (std::size_t k = 1; k < xs.size(); ++k) {
-                EXPECT_LT(sig(xs[k - 1], a, shape), sig(xs[k], a, shape)) << "a=" << a << " x=" << xs[k];
+                EXPECT_LT(sig(xs[k - 1], a, shape), sig(xs[k], a, shape))
+                    << "a=" << a << " x=" << xs[k];
             }
         }
     }
@@ -230,11 +243,13 @@ TEST(Sig, PowerCapContinuesLinearly) {
         const double value = std::pow(X, a), slope = a * std::pow(X, a - 1.0);
         // Beyond the cap: the tangent line at X.
         for (double x : {0.1000001, 0.2, 1.0, 25.0, 1e4}) {
-            EXPECT_LE(rel_err(sig(x, a, shape), value + slope * (x - X)), 1e-14) << "a=" << a << " x=" << x;
+            EXPECT_LE(rel_err(sig(x, a, shape), value + slope * (x - X)), 1e-14)
+                << "a=" << a << " x=" << x;
             EXPECT_LE(rel_err(sig(-x, a, shape), -(value + slope * (x - X))), 1e-14) << "a=" << a;
         }
         // Inside the cap: the plain power.
-        for (double x : {1e-6, 0.05, 0.099}) EXPECT_LE(rel_err(sig(x, a, shape), std::pow(x, a)), 1e-15);
+        for (double x : {1e-6, 0.05, 0.099})
+            EXPECT_LE(rel_err(sig(x, a, shape), std::pow(x, a)), 1e-15);
         // Continuous at X: both one-sided limits agree with X^a.
         const double d = 1e-13;
         EXPECT_NEAR(sig(X - d, a, shape), value, 1e-12);
@@ -277,7 +292,8 @@ TEST(Sig, LinearZoneForFractionalPowers) {
 // FxTDO (SCENARIO.md section 3, Theorem 1)
 
 TEST(Fxtdo, SettlingBoundClosedForm) {
-    const double closed = std::pow(2.0, (1.0 - 0.6) / 2.0) / (0.2 * 0.4) + std::pow(2.0, (1.0 - 1.2) / 2.0) / (0.3 * 0.2);
+    const double closed = std::pow(2.0, (1.0 - 0.6) / 2.0) / (0.2 * 0.4) +
+                          std::pow(2.0, (1.0 - 1.2) / 2.0) / (0.3 * 0.2);
     EXPECT_NEAR(closed, 29.9, 0.05);
     EXPECT_NEAR(fxtdo_settling_bound(FxtdoGains{}), closed, 1e-12);
     FxtdoGains faster;
@@ -306,7 +322,8 @@ TEST(Fxtdo, FixedTimeConvergenceFromAnyInitialError) {
     for (Eigen::Index c = 0; c < m; ++c) st.f_hat(c) += e0[static_cast<std::size_t>(c)];
 
     const double tol = 0.02;
-    std::vector<double> entry(static_cast<std::size_t>(m), kInf);   // last time outside the tolerance
+    std::vector<double> entry(static_cast<std::size_t>(m),
+                              kInf);  // last time outside the tolerance
     std::vector<double> worst_after_Td(static_cast<std::size_t>(m), 0.0);
     double worst_sliding = 0.0;
     const long steps = static_cast<long>(std::ceil(2.0 * T_d / h));
@@ -320,8 +337,10 @@ TEST(Fxtdo, FixedTimeConvergenceFromAnyInitialError) {
             const auto cc = static_cast<std::size_t>(c);
             const double err = std::abs(st.d_hat(c) - d(t));
             if (err > tol || std::isinf(entry[cc])) {
-                if (err > tol) entry[cc] = kInf;
-                else entry[cc] = t_next;
+                if (err > tol)
+                    entry[cc] = kInf;
+                else
+                    entry[cc] = t_next;
             }
             if (t_next >= T_d) {
                 worst_after_Td[cc] = std::max(worst_after_Td[cc], err);
@@ -343,12 +362,13 @@ TEST(Fxtdo, FixedTimeConvergenceFromAnyInitialError) {
     // and an Euler step, which uses the rate at its start (the largest on the step), is no
     // slower. T(infinity) is finite: that is the fixed-time property, and T(1e6) < T_d.
     const double d_sup = 5.0;
-    auto reach_bound = [&](double e) {   // Simpson in u = log f; the part below 1e-9 is < 1e-9 / 8
+    auto reach_bound = [&](double e) {  // Simpson in u = log f; the part below 1e-9 is < 1e-9 / 8
         const int N = 4000;
         const double u0 = std::log(1e-9), u1 = std::log(e), du = (u1 - u0) / N;
         auto w = [&](double u) {
             const double x = std::exp(u);
-            return x / (gains.k1 * std::pow(x, gains.alpha) + gains.k2 * std::pow(x, gains.beta) + gains.k3 - d_sup);
+            return x / (gains.k1 * std::pow(x, gains.alpha) + gains.k2 * std::pow(x, gains.beta) +
+                        gains.k3 - d_sup);
         };
         double sum = w(u0) + w(u1);
         for (int k = 1; k < N; ++k) sum += (k % 2 ? 4.0 : 2.0) * w(u0 + k * du);
@@ -358,8 +378,8 @@ TEST(Fxtdo, FixedTimeConvergenceFromAnyInitialError) {
         EXPECT_LE(entry[c], reach_bound(std::abs(e0[c])) + 2.0 * h) << "e0=" << e0[c];
     }
     EXPECT_LT(reach_bound(1e6), T_d);
-    EXPECT_LE(std::max(entry[0], entry[1]), 2.0 * h);   // |e0| = 1e-3 is inside the band h k3
-    EXPECT_LT(std::max(entry[12], entry[13]), T_d);      // |e0| = 1e3
+    EXPECT_LE(std::max(entry[0], entry[1]), 2.0 * h);  // |e0| = 1e-3 is inside the band h k3
+    EXPECT_LT(std::max(entry[12], entry[13]), T_d);    // |e0| = 1e3
 }
 
 TEST(Fxtdo, SlidingStepIsExactDifference) {
@@ -391,7 +411,7 @@ TEST(Graph, LaplacianOfTopologyA) {
     const Eigen::MatrixXd L = laplacian(g);
     const Eigen::VectorXd c = in_degree(g);
     for (int i = 0; i < 5; ++i) {
-        EXPECT_DOUBLE_EQ(c(i), 2.0);   // a ring: every follower hears two neighbours
+        EXPECT_DOUBLE_EQ(c(i), 2.0);  // a ring: every follower hears two neighbours
         EXPECT_NEAR(L.row(i).sum(), 0.0, 1e-15);
         for (int j = 0; j < 5; ++j) {
             EXPECT_DOUBLE_EQ(L(i, j), (i == j ? c(i) : 0.0) - g.adjacency(i, j));
@@ -399,7 +419,7 @@ TEST(Graph, LaplacianOfTopologyA) {
     }
     EXPECT_DOUBLE_EQ(L(0, 1), -1.0);
     EXPECT_DOUBLE_EQ(L(0, 2), -1.0);
-    EXPECT_DOUBLE_EQ(L(0, 3), 0.0);   // 1 and 4 are not neighbours on 1-2-4-5-3-1
+    EXPECT_DOUBLE_EQ(L(0, 3), 0.0);  // 1 and 4 are not neighbours on 1-2-4-5-3-1
     const Eigen::MatrixXd LR = leader_laplacian(g);
     Eigen::MatrixXd expected = L;
     expected(0, 0) += 1.0;
@@ -411,10 +431,10 @@ TEST(Graph, TopologyBPath) {
     const Graph g = topology_b();
     const Eigen::MatrixXd LR = leader_laplacian(g);
     Eigen::MatrixXd expected(5, 5);
-    expected << 1, -1, 0, 0, 0,   //
-        -1, 2, -1, 0, 0,          //
-        0, -1, 3, -1, 0,          // follower 3 also hears the leader
-        0, 0, -1, 2, -1,          //
+    expected << 1, -1, 0, 0, 0,  //
+        -1, 2, -1, 0, 0,         //
+        0, -1, 3, -1, 0,         // follower 3 also hears the leader
+        0, 0, -1, 2, -1,         //
         0, 0, 0, -1, 1;
     EXPECT_EQ(max_abs(LR - expected), 0.0);
     EXPECT_TRUE(unreachable_followers(g).empty());
@@ -437,7 +457,7 @@ TEST(Graph, UnreachableFollowersAndDirection) {
     EXPECT_EQ(unreachable_followers(lost), (std::vector<int>{0, 1, 2, 3, 4}));
     // A leader heard only by a follower that nobody listens to.
     Graph one_way = make_graph(3, {}, {1});
-    one_way.adjacency(0, 1) = 1.0;   // 1 hears 2, but 2 and 3 hear nobody
+    one_way.adjacency(0, 1) = 1.0;  // 1 hears 2, but 2 and 3 hear nobody
     EXPECT_EQ(unreachable_followers(one_way), (std::vector<int>{1, 2}));
 }
 
@@ -445,7 +465,7 @@ TEST(Graph, Eigenvalues) {
     const double ring = 2.0 - 2.0 * std::cos(2.0 * std::numbers::pi / 5.0);
     const Graph plain_ring = make_graph(5, {{1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 1}}, {1});
     EXPECT_NEAR(lambda2_sym(plain_ring), ring, 1e-12);
-    EXPECT_NEAR(lambda2_sym(topology_a()), ring, 1e-12);   // A is a relabelled 5-ring
+    EXPECT_NEAR(lambda2_sym(topology_a()), ring, 1e-12);  // A is a relabelled 5-ring
     // A path of 5: lambda2 = 2 - 2 cos(pi / 5).
     EXPECT_NEAR(lambda2_sym(topology_b()), 2.0 - 2.0 * std::cos(std::numbers::pi / 5.0), 1e-12);
 
@@ -456,7 +476,7 @@ TEST(Graph, Eigenvalues) {
     }
     // Directed graph: the symmetric part is what counts. 1 hears the leader, 2 hears 1 only.
     Graph chain = make_graph(2, {}, {1});
-    chain.adjacency(1, 0) = 1.0;   // L + R = [[1, 0], [-1, 1]], sym = [[1, -1/2], [-1/2, 1]]
+    chain.adjacency(1, 0) = 1.0;  // L + R = [[1, 0], [-1, 1]], sym = [[1, -1/2], [-1/2, 1]]
     EXPECT_NEAR(lambda_min_sym(chain), 0.5, 1e-14);
 }
 
@@ -473,10 +493,12 @@ TEST(Graph, MinLeaderWeight) {
 // Bounds (Theorems 1-3)
 
 // Theorem 2's T_e, written out from SCENARIO.md section 4 and the article.
-double theorem2_Te(double a, double b, double k4, double k5, double k6, double k7, double lambda2, double amin, double n) {
+double theorem2_Te(double a, double b, double k4, double k5, double k6, double k7, double lambda2,
+                   double amin, double n) {
     auto varpi = [&](double p, double kn, double kl) {
         return std::pow(2.0, (p + 1.0) / 2.0) *
-               std::min(kn * std::pow(2.0 * lambda2, (p + 1.0) / 2.0), kl * amin * std::pow(n, (1.0 - p) / 2.0));
+               std::min(kn * std::pow(2.0 * lambda2, (p + 1.0) / 2.0),
+                        kl * amin * std::pow(n, (1.0 - p) / 2.0));
     };
     return 2.0 / (varpi(a, k6, k7) * (1.0 - a)) + 2.0 / (varpi(b, k6, k7) * (b - 1.0)) +
            2.0 / (varpi(a, k4, k5) * (1.0 - a)) + 2.0 / (varpi(b, k4, k5) * (b - 1.0));
@@ -488,7 +510,7 @@ TEST(Bounds, TopologyA) {
     const Bounds b = calc_bounds(in, g);
     const double lambda2 = 2.0 - 2.0 * std::cos(2.0 * std::numbers::pi / 5.0);
     const double T_e = theorem2_Te(0.6, 1.2, 1, 1, 1, 1, lambda2, 1.0, 5.0);
-    EXPECT_NEAR(T_e, 15.0, 0.5);   // the article: about 15 s
+    EXPECT_NEAR(T_e, 15.0, 0.5);  // the article: about 15 s
     EXPECT_NEAR(b.T_e, T_e, 1e-9);
     EXPECT_EQ(b.n, 5);
     EXPECT_NEAR(b.lambda2, lambda2, 1e-12);
@@ -501,7 +523,8 @@ TEST(Bounds, TopologyA) {
     const double varpi6 = std::pow(2.0, (be + 1.0) / 2.0) * lmin * 0.1;
     const double T_d = std::pow(2.0, 0.2) / (0.2 * 0.4) + std::pow(2.0, -0.1) / (0.3 * 0.2);
     EXPECT_NEAR(b.T_d, T_d, 1e-12);
-    const double T_s = T_d + T_e + 2.0 / (varpi5 * omega * (1.0 - a)) + 2.0 / (varpi6 * omega * (be - 1.0));
+    const double T_s =
+        T_d + T_e + 2.0 / (varpi5 * omega * (1.0 - a)) + 2.0 / (varpi6 * omega * (be - 1.0));
     EXPECT_NEAR(b.T_s, T_s, 1e-9 * T_s);
     EXPECT_GT(b.T_s, b.T_d + b.T_e);
 
@@ -531,7 +554,7 @@ TEST(LeaderObserver, ConvergesWithinTheorem2Bound) {
     const int n = 5;
     const LeaderObserverGains gains;
     ObserverLinks links;
-    std::vector<int> source;   // follower index, or -1 for the leader
+    std::vector<int> source;  // follower index, or -1 for the leader
     std::vector<double> gp, gv;
     for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) {
@@ -559,7 +582,7 @@ TEST(LeaderObserver, ConvergesWithinTheorem2Bound) {
     ASSERT_NEAR(T_e, 15.0, 0.5);
     Mat5X p_hat = Mat5X::Zero(5, n), v_hat = Mat5X::Zero(5, n);
     Mat5X rp(5, m), rv(5, m);
-    ASSERT_GT(leader_state(spec, 0.0).p.norm(), 50.0);   // starts ~60 m from the estimates
+    ASSERT_GT(leader_state(spec, 0.0).p.norm(), 50.0);  // starts ~60 m from the estimates
 
     const double tol = 1e-3;
     double last_outside = 0.0, worst_late = 0.0;
@@ -574,7 +597,8 @@ TEST(LeaderObserver, ConvergesWithinTheorem2Bound) {
         leader_observer_step(gains, links, h, l.U, rp, rv, p_hat, v_hat);
         const double t = (k + 1) * h;
         const LeaderState l1 = leader_state(spec, t);
-        const double err = std::max(max_abs(p_hat.colwise() - l1.p), max_abs(v_hat.colwise() - l1.v));
+        const double err =
+            std::max(max_abs(p_hat.colwise() - l1.p), max_abs(v_hat.colwise() - l1.v));
         ASSERT_TRUE(std::isfinite(err)) << "t=" << t;
         if (err > tol) last_outside = t;
         if (t >= T_e) worst_late = std::max(worst_late, err);
@@ -595,24 +619,25 @@ TEST(LeaderObserver, ExactLeaderIsAFixedPoint) {
     v << 0.5, -0.25, 0.03, 0, 0.01;
     U << 0.01, 0.02, 0, 0, 0;
     Mat5X p_hat = p.replicate(1, 2), v_hat = v.replicate(1, 2);
-    leader_observer_step(LeaderObserverGains{}, links, 0.01, U, p.replicate(1, 3), v.replicate(1, 3), p_hat, v_hat);
+    leader_observer_step(LeaderObserverGains{}, links, 0.01, U, p.replicate(1, 3),
+                         v.replicate(1, 3), p_hat, v_hat);
     for (int i = 0; i < 2; ++i) {
         EXPECT_LT((p_hat.col(i) - (p + 0.01 * v)).norm(), 1e-15);
         EXPECT_LT((v_hat.col(i) - (v + 0.01 * U)).norm(), 1e-15);
     }
     // A leader ahead pulls the estimate forward: sign of the correction.
     Mat5X rp = p.replicate(1, 3);
-    rp(0, 0) += 1.0;   // link 0 (receiver 0) reports x one metre larger
+    rp(0, 0) += 1.0;  // link 0 (receiver 0) reports x one metre larger
     Mat5X ph = p.replicate(1, 2), vh = v.replicate(1, 2);
     leader_observer_step(LeaderObserverGains{}, links, 0.01, U, rp, v.replicate(1, 3), ph, vh);
-    EXPECT_NEAR(ph(0, 0) - (p(0) + 0.01 * v(0)), 0.01 * 2.0, 1e-14);   // h (sig^a(1) + sig^b(1))
+    EXPECT_NEAR(ph(0, 0) - (p(0) + 0.01 * v(0)), 0.01 * 2.0, 1e-14);  // h (sig^a(1) + sig^b(1))
     EXPECT_NEAR(ph(0, 1), p(0) + 0.01 * v(0), 1e-14);
     // Position corrections use gain_p, velocity corrections gain_v (k4/k5 vs k6/k7).
     ObserverLinks weighted = links;
     weighted.gain_p << 2.0, 1.0, 1.0;
     weighted.gain_v << 5.0, 1.0, 1.0;
     Mat5X rv = v.replicate(1, 3);
-    rv(1, 0) -= 1.0;   // link 0 reports v_y one m/s smaller
+    rv(1, 0) -= 1.0;  // link 0 reports v_y one m/s smaller
     Mat5X pw = p.replicate(1, 2), vw = v.replicate(1, 2);
     leader_observer_step(LeaderObserverGains{}, weighted, 0.01, U, rp, rv, pw, vw);
     EXPECT_NEAR(pw(0, 0) - (p(0) + 0.01 * v(0)), 0.01 * 2.0 * 2.0, 1e-14);
@@ -623,7 +648,8 @@ TEST(LeaderObserver, ExactLeaderIsAFixedPoint) {
     rp4(2, 0) += 4.0;
     Mat5X p4 = p.replicate(1, 2), v4 = v.replicate(1, 2);
     leader_observer_step(LeaderObserverGains{}, links, 0.01, U, rp4, v.replicate(1, 3), p4, v4);
-    EXPECT_NEAR(p4(2, 0) - (p(2) + 0.01 * v(2)), 0.01 * (std::pow(4.0, 0.6) + std::pow(4.0, 1.2)), 1e-13);
+    EXPECT_NEAR(p4(2, 0) - (p(2) + 0.01 * v(2)), 0.01 * (std::pow(4.0, 0.6) + std::pow(4.0, 1.2)),
+                1e-13);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -656,7 +682,7 @@ TEST(EventTrigger, ThresholdIsInclusive) {
     held(0) = 30.0;
     ASSERT_EQ(std::tanh(30.0), 1.0);
     Vec5 cand = held;
-    cand(1) = 0.375;   // orthogonal jump of kappa4 * 1 + kappa5
+    cand(1) = 0.375;  // orthogonal jump of kappa4 * 1 + kappa5
     EXPECT_EQ(trigger_function(binary, cand, held), 0.0);
     EXPECT_TRUE(is_event(binary, cand, held));
     cand(1) = 0.375 - 1e-12;
@@ -692,11 +718,14 @@ TEST(Consensus, ZeroErrorsGiveZeroSurface) {
 
 // g for scalar e1, e2, F, written out from SCENARIO.md section 5.
 double expected_g(const ControllerGains& k, double e1, double e2, double F) {
-    auto sg = [](double x, double a) { return x == 0 ? 0.0 : std::copysign(std::pow(std::abs(x), a), x); };
+    auto sg = [](double x, double a) {
+        return x == 0 ? 0.0 : std::copysign(std::pow(std::abs(x), a), x);
+    };
     const double F_dot = k.b1 * sg(e2, k.rho2 / k.rho1) + k.b2 * sg(e2, k.beta2 / k.beta1) +
                          k.b3 * sg(e1, k.rho4 / k.rho3) + k.b4 * sg(e1, k.beta4 / k.beta3);
     const double s = e2 + F;
-    return F_dot + k.kappa1 * sg(s, k.alpha) + k.kappa2 * sg(s, k.beta) + k.kappa3 * std::tanh(k.kappa3 * s / k.chi);
+    return F_dot + k.kappa1 * sg(s, k.alpha) + k.kappa2 * sg(s, k.beta) +
+           k.kappa3 * std::tanh(k.kappa3 * s / k.chi);
 }
 
 TEST(Consensus, SurfaceTermsMatchFormulaAndSign) {
@@ -706,12 +735,12 @@ TEST(Consensus, SurfaceTermsMatchFormulaAndSign) {
     Mat5X e1 = Mat5X::Zero(5, n), e2 = Mat5X::Zero(5, n), F = Mat5X::Zero(5, n);
     for (Eigen::Index c = 0; c < n; ++c) {
         const double x = values[c];
-        e2(0, c) = x;          // row 0: only e2
-        e2(1, c) = -x;         // row 1: only -e2 (odd)
-        e1(2, c) = x;          // row 2: only e1
-        e2(3, c) = x;          // row 3: e2 with an integral part
+        e2(0, c) = x;   // row 0: only e2
+        e2(1, c) = -x;  // row 1: only -e2 (odd)
+        e1(2, c) = x;   // row 2: only e1
+        e2(3, c) = x;   // row 3: e2 with an integral part
         F(3, c) = -0.5 * x;
-        e1(4, c) = -0.2 * x;   // row 4: mixed
+        e1(4, c) = -0.2 * x;  // row 4: mixed
         e2(4, c) = x;
         F(4, c) = 0.1;
     }
@@ -719,7 +748,8 @@ TEST(Consensus, SurfaceTermsMatchFormulaAndSign) {
     for (Eigen::Index c = 0; c < n; ++c) {
         for (int r = 0; r < 5; ++r) {
             const double ref = expected_g(k, e1(r, c), e2(r, c), F(r, c));
-            EXPECT_NEAR(t.g(r, c), ref, 1e-13 * std::abs(ref) + 1e-14) << "row " << r << " x=" << values[c];
+            EXPECT_NEAR(t.g(r, c), ref, 1e-13 * std::abs(ref) + 1e-14)
+                << "row " << r << " x=" << values[c];
             EXPECT_NEAR(t.s(r, c), e2(r, c) + F(r, c), 1e-15 * std::abs(e2(r, c)) + 1e-16);
         }
         // Sign convention: positive consensus error -> positive g (U = ... - g pushes back).
@@ -735,7 +765,8 @@ TEST(Consensus, SurfaceTermsMatchFormulaAndSign) {
     big(0, 1) = -1e3;
     const SurfaceTerms tb = calc_surface_terms(k, zero, zero, big);
     EXPECT_TRUE(tb.g.allFinite());
-    const double expect_big = k.kappa1 * std::pow(1e3, k.alpha) + k.kappa2 * std::pow(1e3, k.beta) + k.kappa3;
+    const double expect_big =
+        k.kappa1 * std::pow(1e3, k.alpha) + k.kappa2 * std::pow(1e3, k.beta) + k.kappa3;
     EXPECT_NEAR(tb.g(0, 0), expect_big, 1e-12 * expect_big);
     EXPECT_NEAR(tb.g(0, 1), -expect_big, 1e-12 * expect_big);
 }
@@ -753,7 +784,8 @@ TEST(Consensus, LocalControlWithZeroG) {
     Mat5X g2(5, 3);
     g2.setRandom();
     const Mat5X U2 = calc_control_local(U0, d_hat, g2, w);
-    for (int i = 0; i < 3; ++i) EXPECT_LT((U2.col(i) - (U0 - d_hat.col(i) - g2.col(i) / w(i))).norm(), 1e-15);
+    for (int i = 0; i < 3; ++i)
+        EXPECT_LT((U2.col(i) - (U0 - d_hat.col(i) - g2.col(i) / w(i))).norm(), 1e-15);
 }
 
 TEST(Consensus, PaperControlEqualsKroneckerInverse) {
@@ -770,12 +802,14 @@ TEST(Consensus, PaperControlEqualsKroneckerInverse) {
     // (LR^-1 kron I5) stacked g, built explicitly.
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(5 * n, 5 * n);
     for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) K.block(5 * i, 5 * j, 5, 5) = LRinv(i, j) * Eigen::MatrixXd::Identity(5, 5);
+        for (int j = 0; j < n; ++j)
+            K.block(5 * i, 5 * j, 5, 5) = LRinv(i, j) * Eigen::MatrixXd::Identity(5, 5);
     const Eigen::VectorXd mix = K * Eigen::Map<const Eigen::VectorXd>(g.data(), 5 * n);
     const Mat5X U = calc_control_paper(U0, d_hat, g, g_seen, LRinv);
     for (int i = 0; i < n; ++i) {
         const Vec5 expected = U0 - d_hat.col(i) - mix.segment<5>(5 * i);
-        EXPECT_LT((U.col(i) - expected).norm(), 1e-13 * (1.0 + expected.norm())) << "follower " << i;
+        EXPECT_LT((U.col(i) - expected).norm(), 1e-13 * (1.0 + expected.norm()))
+            << "follower " << i;
     }
     // Follower i uses its own current g_i, whatever it once received about itself.
     for (int i = 0; i < n; ++i) g_seen[static_cast<std::size_t>(i)].col(i).setConstant(1e3);
@@ -809,11 +843,13 @@ TEST(Consensus, ConsensusErrorIsKroneckerLaplacian) {
         Mat5X own(5, n);
         own.setRandom();
         Mat5X received(5, m);
-        for (Eigen::Index l = 0; l < m; ++l) received.col(l) = own.col(source[static_cast<std::size_t>(l)]);
+        for (Eigen::Index l = 0; l < m; ++l)
+            received.col(l) = own.col(source[static_cast<std::size_t>(l)]);
 
         Eigen::MatrixXd K = Eigen::MatrixXd::Zero(5 * n, 5 * n);
         for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j) K.block(5 * i, 5 * j, 5, 5) = LR(i, j) * Eigen::MatrixXd::Identity(5, 5);
+            for (int j = 0; j < n; ++j)
+                K.block(5 * i, 5 * j, 5, 5) = LR(i, j) * Eigen::MatrixXd::Identity(5, 5);
         const Eigen::VectorXd expected = K * Eigen::Map<const Eigen::VectorXd>(own.data(), 5 * n);
         const Mat5X e = calc_consensus_error(self_weight, 1.0, links, own, received);
         EXPECT_LT(max_abs(Eigen::Map<const Eigen::VectorXd>(e.data(), 5 * n) - expected), 1e-14);

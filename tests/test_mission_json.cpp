@@ -669,8 +669,9 @@ TEST(TheoremWarnings, Theorem4RatioWhenRho4Changes) {
     m.controller.rho4 = 5;
     const auto warnings = theorem_warnings(m);
     ASSERT_EQ(warnings.size(), 2u);
-    EXPECT_EQ(warnings[1],
-              "Theorem 4: rho4/rho3 = 0.5555555555555556 != rho2/(2 rho1 - rho2) = 0.3333333333333333");
+    EXPECT_EQ(
+        warnings[1],
+        "Theorem 4: rho4/rho3 = 0.5555555555555556 != rho2/(2 rho1 - rho2) = 0.3333333333333333");
 }
 
 TEST(TheoremWarnings, OrderingsAndTheorem3) {

@@ -138,8 +138,7 @@ TEST(MissionRanges, AnExpressionLeavingItsRangeBetweenCheckedTimesEndsTheRun) {
         EXPECT_EQ(r.divergence.quantity, "delay");
         EXPECT_DOUBLE_EQ(r.divergence.time, spike_at);
         EXPECT_GT(r.divergence.value, kDelayRange.max);
-        EXPECT_NE(r.divergence.describe(*make_model(m)).find("a delay must be"),
-                  std::string::npos);
+        EXPECT_NE(r.divergence.describe(*make_model(m)).find("a delay must be"), std::string::npos);
     }
 }
 

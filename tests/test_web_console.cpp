@@ -27,7 +27,9 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-Mission paper() { return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json"); }
+Mission paper() {
+    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json");
+}
 
 struct Decoded {
     int width = 0, height = 0;
@@ -39,9 +41,12 @@ Decoded decode_jpeg(const std::string& jpeg) {
     tjhandle h = tjInitDecompress();
     int subsampling = 0, colourspace = 0;
     const auto* data = reinterpret_cast<const unsigned char*>(jpeg.data());
-    if (tjDecompressHeader3(h, data, jpeg.size(), &d.width, &d.height, &subsampling, &colourspace) == 0) {
+    if (tjDecompressHeader3(h, data, jpeg.size(), &d.width, &d.height, &subsampling,
+                            &colourspace) == 0) {
         d.rgb.resize(static_cast<std::size_t>(d.width) * d.height * 3);
-        if (tjDecompress2(h, data, jpeg.size(), d.rgb.data(), d.width, 0, d.height, TJPF_RGB, 0) != 0) d = {};
+        if (tjDecompress2(h, data, jpeg.size(), d.rgb.data(), d.width, 0, d.height, TJPF_RGB, 0) !=
+            0)
+            d = {};
     }
     tjDestroy(h);
     return d;
@@ -82,23 +87,29 @@ TEST(RemoteInputParse, RefusesWithThePath) {
     expect_refused(json::array(), "", "object");
     expect_refused({{"events", 3}}, "events", "array");
     expect_refused({{"events", json::array()}, {"extra", 1}}, "extra", "unknown field");
-    expect_refused({{"events", {{{"type", "jump"}}}}}, "events[0].type", "unknown event type 'jump'");
+    expect_refused({{"events", {{{"type", "jump"}}}}}, "events[0].type",
+                   "unknown event type 'jump'");
     expect_refused({{"events", {{{"x", 1}}}}}, "events[0].type", "missing type");
     expect_refused({{"events", {{{"type", "mouse_move"}, {"x", 1}}}}}, "events[0].y", "missing y");
-    expect_refused({{"events", {{{"type", "leave"}}, {{"type", "mouse_down"}, {"x", 1}, {"y", 1}, {"button", 7}}}}},
-                   "events[1].button", "button must be");
-    expect_refused({{"events", {{{"type", "resize"}, {"width", 100}, {"height", 600}}}}}, "events[0].width",
-                   "[320, 3840]");
-    expect_refused({{"events", {{{"type", "wheel"}, {"dx", 0}, {"dy", "up"}}}}}, "events[0].dy", "number");
-    expect_refused({{"events", {{{"type", "key_down"}, {"key", "a"}, {"ctrl", 1}}}}}, "events[0].ctrl", "true or false");
-    expect_refused({{"events", {{{"type", "text"}, {"text", std::string(300, 'a')}}}}}, "events[0].text", "256");
+    expect_refused(
+        {{"events",
+          {{{"type", "leave"}}, {{"type", "mouse_down"}, {"x", 1}, {"y", 1}, {"button", 7}}}}},
+        "events[1].button", "button must be");
+    expect_refused({{"events", {{{"type", "resize"}, {"width", 100}, {"height", 600}}}}},
+                   "events[0].width", "[320, 3840]");
+    expect_refused({{"events", {{{"type", "wheel"}, {"dx", 0}, {"dy", "up"}}}}}, "events[0].dy",
+                   "number");
+    expect_refused({{"events", {{{"type", "key_down"}, {"key", "a"}, {"ctrl", 1}}}}},
+                   "events[0].ctrl", "true or false");
+    expect_refused({{"events", {{{"type", "text"}, {"text", std::string(300, 'a')}}}}},
+                   "events[0].text", "256");
     expect_refused({{"events", {{{"type", "leave"}, {"x", 1}}}}}, "events[0].x", "unknown field");
 }
 
 // ---- the console, drawn for a viewer ----------------------------------------------------------
 
 class RemoteConsoleTest : public ::testing::Test {
-protected:
+  protected:
     RemoteConsoleTest() : runner_(paper(), paused()) {}
 
     static RunnerOptions paused() {
@@ -115,7 +126,8 @@ protected:
 
     // Asks, as a page does, until a frame passes `ok` or `limit` is over.
     template <class Ok>
-    std::shared_ptr<const RemoteFrame> frame_where(RemoteConsole& console, Ok ok, std::chrono::seconds limit = 10s) {
+    std::shared_ptr<const RemoteFrame> frame_where(RemoteConsole& console, Ok ok,
+                                                   std::chrono::seconds limit = 10s) {
         std::uint64_t after = 0;
         const auto end = Clock::now() + limit;
         while (Clock::now() < end) {
@@ -152,14 +164,16 @@ TEST_F(RemoteConsoleTest, DrawsNothingUntilAViewerAsks) {
 }
 
 TEST_F(RemoteConsoleTest, DrawsOnlyWhileSomeoneWaitsForAFrame) {
-    runner_.run_command(command::Start{});   // a running console changes every frame
+    runner_.run_command(command::Start{});  // a running console changes every frame
     RemoteConsole console(runner_, small());
     ASSERT_NE(console.wait_frame(0, 10s, "test"), nullptr);
-    std::this_thread::sleep_for(100ms);   // the frame being drawn as the wait ended
+    std::this_thread::sleep_for(100ms);  // the frame being drawn as the wait ended
     const std::uint64_t drawn = console.status().frames_drawn;
     std::this_thread::sleep_for(400ms);
-    EXPECT_EQ(console.status().frames_drawn, drawn) << "a viewer busy decoding its frame gets no frames made for nobody";
-    ASSERT_NE(console.wait_frame(console.newest_frame()->seq, 5s, "test"), nullptr) << "asking again draws again";
+    EXPECT_EQ(console.status().frames_drawn, drawn)
+        << "a viewer busy decoding its frame gets no frames made for nobody";
+    ASSERT_NE(console.wait_frame(console.newest_frame()->seq, 5s, "test"), nullptr)
+        << "asking again draws again";
 }
 
 TEST_F(RemoteConsoleTest, AStillPictureIsNotSentAgain) {
@@ -170,13 +184,16 @@ TEST_F(RemoteConsoleTest, AStillPictureIsNotSentAgain) {
         if (const auto f = console.wait_frame(newest, 600ms, "test")) newest = f->seq;
     }
     ASSERT_GT(newest, 0u);
-    EXPECT_EQ(console.wait_frame(newest, 800ms, "test"), nullptr) << "nothing changed, so no new frame";
-    EXPECT_GT(console.status().frames_drawn, newest) << "it kept drawing (slowly) to notice a change";
+    EXPECT_EQ(console.wait_frame(newest, 800ms, "test"), nullptr)
+        << "nothing changed, so no new frame";
+    EXPECT_GT(console.status().frames_drawn, newest)
+        << "it kept drawing (slowly) to notice a change";
 }
 
 TEST_F(RemoteConsoleTest, AClickOnStartStartsTheRun) {
     RemoteConsole console(runner_, small());
-    const auto first = frame_where(console, [](const RemoteFrame& f) { return f.widgets.contains("mission.start"); });
+    const auto first = frame_where(
+        console, [](const RemoteFrame& f) { return f.widgets.contains("mission.start"); });
     ASSERT_NE(first, nullptr);
     const Rect r = first->widgets.at("mission.start");
     const float x = (r.min.x + r.max.x) / 2, y = (r.min.y + r.max.y) / 2;
@@ -188,12 +205,15 @@ TEST_F(RemoteConsoleTest, AClickOnStartStartsTheRun) {
     // A press and its release in one batch: the console spreads them over frames.
     const std::uint64_t seq = console.push_input({down, up});
     EXPECT_EQ(seq, 2u);
-    const auto after = frame_where(console, [&](const RemoteFrame& f) { return f.input_seq >= seq; });
+    const auto after =
+        frame_where(console, [&](const RemoteFrame& f) { return f.input_seq >= seq; });
     ASSERT_NE(after, nullptr) << "a frame shows the click";
     const auto end = Clock::now() + 5s;
     while (runner_.snapshot()->paused && Clock::now() < end) std::this_thread::sleep_for(20ms);
     EXPECT_FALSE(runner_.snapshot()->paused) << "the click reached the Start button";
-    EXPECT_NE(frame_where(console, [](const RemoteFrame& f) { return f.widgets.contains("mission.pause"); }), nullptr)
+    EXPECT_NE(frame_where(console,
+                          [](const RemoteFrame& f) { return f.widgets.contains("mission.pause"); }),
+              nullptr)
         << "the running console offers Pause";
 }
 
@@ -222,7 +242,7 @@ TEST(RemoteConsoleOptionsCheck, RefusesASizeOutOfRange) {
 // ---- the routes over HTTP, against a stand-in console -----------------------------------------
 
 class FakeConsole final : public ConsoleService {
-public:
+  public:
     std::string unavailable_reason() const override { return reason; }
     std::shared_ptr<const ConsoleFrame> wait_frame(std::uint64_t after, std::chrono::milliseconds,
                                                    const std::string& viewer) override {
@@ -234,20 +254,23 @@ public:
         batches.push_back(batch);
         return 41 + batch.at("events").size();
     }
-    json widgets() const override { return {{"frame_seq", 7}, {"widgets", {{"mission.start", {{"x", 1}}}}}}; }
+    json widgets() const override {
+        return {{"frame_seq", 7}, {"widgets", {{"mission.start", {{"x", 1}}}}}};
+    }
     json status() const override { return {{"available", true}, {"viewers", 1}}; }
 
     std::string reason;
-    std::shared_ptr<const ConsoleFrame> frame =
-        std::make_shared<const ConsoleFrame>(ConsoleFrame{7, 3, 640, 480, std::make_shared<const std::string>("\xff\xd8 jpeg bytes", 13)});
+    std::shared_ptr<const ConsoleFrame> frame = std::make_shared<const ConsoleFrame>(ConsoleFrame{
+        7, 3, 640, 480, std::make_shared<const std::string>("\xff\xd8 jpeg bytes", 13)});
     std::vector<std::string> viewers;
     std::vector<json> batches;
 };
 
 class ConsoleRoutes : public ::testing::Test {
-protected:
+  protected:
     explicit ConsoleRoutes(std::string token = "", bool with_console = true)
-        : runner_(paper(), RunnerOptions{}), server_(runner_, options(token, with_console)),
+        : runner_(paper(), RunnerOptions{}),
+          server_(runner_, options(token, with_console)),
           client_("127.0.0.1", server_.bound_port()) {
         client_.set_read_timeout(5, 0);
     }
@@ -271,8 +294,9 @@ TEST_F(ConsoleRoutes, PageFramesInputWidgetsAndStatus) {
     ASSERT_TRUE(page);
     EXPECT_EQ(page->status, 200);
     EXPECT_EQ(page->get_header_value("Content-Type"), "text/html; charset=utf-8");
-    for (const char* part : {"<canvas id=\"console\"", "id=\"status\"", "/api/v1/openapi.json", "/api/v1/console/frame",
-                             "/api/v1/console/input", "id=\"token-form\""}) {
+    for (const char* part :
+         {"<canvas id=\"console\"", "id=\"status\"", "/api/v1/openapi.json",
+          "/api/v1/console/frame", "/api/v1/console/input", "id=\"token-form\""}) {
         EXPECT_NE(page->body.find(part), std::string::npos) << part;
     }
     EXPECT_EQ(client_.Get("/console")->body, page->body);
@@ -293,7 +317,8 @@ TEST_F(ConsoleRoutes, PageFramesInputWidgetsAndStatus) {
     ASSERT_TRUE(none);
     EXPECT_EQ(none->status, 204) << "nothing newer than the frame the page has";
 
-    const auto input = client_.Post("/api/v1/console/input", R"({"events":[{"type":"leave"}]})", "application/json");
+    const auto input = client_.Post("/api/v1/console/input", R"({"events":[{"type":"leave"}]})",
+                                    "application/json");
     ASSERT_TRUE(input);
     EXPECT_EQ(input->status, 200) << input->body;
     EXPECT_EQ(json::parse(input->body).at("input_seq"), 42);
@@ -333,38 +358,46 @@ TEST_F(ConsoleRoutes, RefusalsSayWhatAndWhere) {
 }
 
 class ConsoleRoutesWithToken : public ConsoleRoutes {
-protected:
+  protected:
     ConsoleRoutesWithToken() : ConsoleRoutes("s3cret") {}
 };
 
 TEST_F(ConsoleRoutesWithToken, EveryConsoleRouteNeedsTheTokenButThePage) {
     EXPECT_EQ(client_.Get("/")->status, 200) << "the page itself asks for the token";
-    for (const char* path : {"/api/v1/console", "/api/v1/console/frame", "/api/v1/console/widgets"}) {
+    for (const char* path :
+         {"/api/v1/console", "/api/v1/console/frame", "/api/v1/console/widgets"}) {
         const auto r = client_.Get(path);
         EXPECT_EQ(r->status, 401) << path;
         EXPECT_EQ(error_of(r).at("path"), "Authorization") << path;
     }
-    EXPECT_EQ(client_.Post("/api/v1/console/input", R"({"events":[{"type":"leave"}]})", "application/json")->status,
-              401);
-    EXPECT_TRUE(console_.viewers.empty() && console_.batches.empty()) << "nothing unauthorised reached the console";
+    EXPECT_EQ(
+        client_
+            .Post("/api/v1/console/input", R"({"events":[{"type":"leave"}]})", "application/json")
+            ->status,
+        401);
+    EXPECT_TRUE(console_.viewers.empty() && console_.batches.empty())
+        << "nothing unauthorised reached the console";
 
     const httplib::Headers bearer = {{"Authorization", "Bearer s3cret"}};
     EXPECT_EQ(client_.Get("/api/v1/console/frame", bearer)->status, 200);
-    EXPECT_EQ(client_.Post("/api/v1/console/input", bearer, R"({"events":[{"type":"leave"}]})", "application/json")
+    EXPECT_EQ(client_
+                  .Post("/api/v1/console/input", bearer, R"({"events":[{"type":"leave"}]})",
+                        "application/json")
                   ->status,
               200);
 }
 
 class ConsoleRoutesWithoutConsole : public ConsoleRoutes {
-protected:
+  protected:
     ConsoleRoutesWithoutConsole() : ConsoleRoutes("", false) {}
 };
 
 TEST_F(ConsoleRoutesWithoutConsole, SayThereIsNone) {
     EXPECT_EQ(client_.Get("/")->status, 200) << "the page still loads, and says so itself";
     EXPECT_EQ(json::parse(client_.Get("/api/v1/console")->body).at("available"), false);
-    for (const auto& r : {client_.Get("/api/v1/console/frame"), client_.Get("/api/v1/console/widgets"),
-                          client_.Post("/api/v1/console/input", R"({"events":[]})", "application/json")}) {
+    for (const auto& r :
+         {client_.Get("/api/v1/console/frame"), client_.Get("/api/v1/console/widgets"),
+          client_.Post("/api/v1/console/input", R"({"events":[]})", "application/json")}) {
         ASSERT_TRUE(r);
         EXPECT_EQ(r->status, 503);
         EXPECT_EQ(error_of(r).at("type"), "console_unavailable");

@@ -84,9 +84,10 @@ bool flag(const json& event, const std::string& at, const char* name) {
     return it->get<bool>();
 }
 
-void only_keys(const json& event, const std::string& at, std::initializer_list<const char*> allowed) {
+void only_keys(const json& event, const std::string& at,
+               std::initializer_list<const char*> allowed) {
     for (const auto& item : event.items()) {
-        const std::string& key = item.key();   // clang 14 cannot capture a structured binding
+        const std::string& key = item.key();  // clang 14 cannot capture a structured binding
         if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
             throw RemoteInputError(at + "." + key,
                                    "unknown field '" + key + "' for this event type");
@@ -192,8 +193,8 @@ void set_modifiers(ImGuiIO& io, const RemoteInput& e) {
 // each button and key changes at most once a frame, and the rest waits for the next. A press
 // away from the pointer moves it first, so the widget under it is hovered when the press lands.
 // A resize happens only at the start of a frame. Returns the seq of the last event applied.
-std::uint64_t apply_remote_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending, OffscreenRenderer& renderer,
-                                 std::uint64_t applied) {
+std::uint64_t apply_remote_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending,
+                                 OffscreenRenderer& renderer, std::uint64_t applied) {
     ImGuiIO& io = ImGui::GetIO();
     bool button_changed[5] = {};
     std::set<int> keys_changed;

@@ -75,7 +75,7 @@ struct RemoteFrame {
 };
 
 struct RemoteConsoleOptions {
-    std::string mission_path;  // for the mission panel's open/save
+    std::string mission_path;      // for the mission panel's open/save
     Timeline* timeline = nullptr;  // a recording played back (ConsoleOptions::timeline)
     int width = 1600, height = 900;
     double max_fps = 30;

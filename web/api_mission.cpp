@@ -181,8 +181,9 @@ ApiResponse delete_link(const ApiContext& ctx, const ApiRequest& req, const Para
         set_link_weight(edited.topology, to - 1, from - 1, 0.0);
         // The link's channel override goes with it (the loader refuses overrides of absent
         // links).
-        std::erase_if(edited.channel.links,
-                      [to = to, from = from](const LinkSpec& l) { return l.to == to && l.from == from; });
+        std::erase_if(edited.channel.links, [to = to, from = from](const LinkSpec& l) {
+            return l.to == to && l.from == from;
+        });
         validate_mission(edited);
         return edited;
     });

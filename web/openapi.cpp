@@ -2,10 +2,9 @@
 // route of Api::routes() appears here with its method, so the two cannot drift apart silently.
 #include <cctype>
 
+#include "sim/mission_docs.hpp"
 #include "sim/sample_series.hpp"
 #include "web/api.hpp"
-
-#include "sim/mission_docs.hpp"
 
 namespace shoal {
 

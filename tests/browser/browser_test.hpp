@@ -14,13 +14,15 @@
 namespace shoal::browser {
 
 class BrowserTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         const std::string path = chromium_path();
         if (::access(path.c_str(), X_OK) == 0) return;
         const char* skip = std::getenv("SHOAL_SKIP_BROWSER_TESTS");
-        if (skip && std::string(skip) == "1") GTEST_SKIP() << "no Chromium at " << path << " (SHOAL_SKIP_BROWSER_TESTS=1)";
-        FAIL() << "no Chromium at " << path << ": install Debian's chromium (scripts/deps.sh), point SHOAL_CHROMIUM at "
+        if (skip && std::string(skip) == "1")
+            GTEST_SKIP() << "no Chromium at " << path << " (SHOAL_SKIP_BROWSER_TESTS=1)";
+        FAIL() << "no Chromium at " << path
+               << ": install Debian's chromium (scripts/deps.sh), point SHOAL_CHROMIUM at "
                << "one, or set SHOAL_SKIP_BROWSER_TESTS=1 to skip the browser tests";
     }
 };

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <stb_image.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -10,8 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <vector>
-
-#include <stb_image.h>
 
 namespace shoal::browser {
 
@@ -34,12 +33,18 @@ std::vector<unsigned char> decode_base64(const std::string& text) {
     int bits = 0;
     for (const char c : text) {
         int digit;
-        if (c >= 'A' && c <= 'Z') digit = c - 'A';
-        else if (c >= 'a' && c <= 'z') digit = c - 'a' + 26;
-        else if (c >= '0' && c <= '9') digit = c - '0' + 52;
-        else if (c == '+') digit = 62;
-        else if (c == '/') digit = 63;
-        else continue;   // '=' padding, line breaks
+        if (c >= 'A' && c <= 'Z')
+            digit = c - 'A';
+        else if (c >= 'a' && c <= 'z')
+            digit = c - 'a' + 26;
+        else if (c >= '0' && c <= '9')
+            digit = c - '0' + 52;
+        else if (c == '+')
+            digit = 62;
+        else if (c == '/')
+            digit = 63;
+        else
+            continue;  // '=' padding, line breaks
         value = (value << 6) | static_cast<unsigned>(digit);
         bits += 6;
         if (bits >= 8) {
@@ -62,8 +67,10 @@ std::string describe_arguments(const json& args) {
     std::string line;
     for (const json& a : args) {
         if (!line.empty()) line += ' ';
-        if (a.contains("value")) line += a["value"].is_string() ? a["value"].get<std::string>() : a["value"].dump();
-        else line += a.value("description", a.value("type", std::string("?")));
+        if (a.contains("value"))
+            line += a["value"].is_string() ? a["value"].get<std::string>() : a["value"].dump();
+        else
+            line += a.value("description", a.value("type", std::string("?")));
     }
     return line;
 }
@@ -72,16 +79,21 @@ struct KeyCode {
     std::string code;
     int virtual_key;
     std::string text;
-    int modifiers;   // CDP's bit field: 8 is Shift
+    int modifiers;  // CDP's bit field: 8 is Shift
 };
 
 KeyCode key_code(const std::string& key) {
     static const std::map<std::string, KeyCode> named = {
-        {"Enter", {"Enter", 13, "\r", 0}},       {"Tab", {"Tab", 9, "", 0}},
-        {"Backspace", {"Backspace", 8, "", 0}},  {"Escape", {"Escape", 27, "", 0}},
-        {"Delete", {"Delete", 46, "", 0}},       {"Home", {"Home", 36, "", 0}},
-        {"End", {"End", 35, "", 0}},             {"ArrowLeft", {"ArrowLeft", 37, "", 0}},
-        {"ArrowUp", {"ArrowUp", 38, "", 0}},     {"ArrowRight", {"ArrowRight", 39, "", 0}},
+        {"Enter", {"Enter", 13, "\r", 0}},
+        {"Tab", {"Tab", 9, "", 0}},
+        {"Backspace", {"Backspace", 8, "", 0}},
+        {"Escape", {"Escape", 27, "", 0}},
+        {"Delete", {"Delete", 46, "", 0}},
+        {"Home", {"Home", 36, "", 0}},
+        {"End", {"End", 35, "", 0}},
+        {"ArrowLeft", {"ArrowLeft", 37, "", 0}},
+        {"ArrowUp", {"ArrowUp", 38, "", 0}},
+        {"ArrowRight", {"ArrowRight", 39, "", 0}},
         {"ArrowDown", {"ArrowDown", 40, "", 0}},
     };
     if (const auto it = named.find(key); it != named.end()) return it->second;
@@ -91,15 +103,18 @@ KeyCode key_code(const std::string& key) {
     const char c = key[0];
     if (std::isalpha(static_cast<unsigned char>(c))) {
         const char upper = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-        return {std::string("Key") + upper, upper, key, std::isupper(static_cast<unsigned char>(c)) ? 8 : 0};
+        return {std::string("Key") + upper, upper, key,
+                std::isupper(static_cast<unsigned char>(c)) ? 8 : 0};
     }
     if (std::isdigit(static_cast<unsigned char>(c))) return {std::string("Digit") + c, c, key, 0};
     static const std::map<char, std::pair<std::string, int>> punctuation = {
-        {' ', {"Space", 32}}, {'.', {"Period", 190}}, {',', {"Comma", 188}}, {'-', {"Minus", 189}},
-        {'/', {"Slash", 191}}, {';', {"Semicolon", 186}}, {'=', {"Equal", 187}},
+        {' ', {"Space", 32}},  {'.', {"Period", 190}}, {',', {"Comma", 188}},
+        {'-', {"Minus", 189}}, {'/', {"Slash", 191}},  {';', {"Semicolon", 186}},
+        {'=', {"Equal", 187}},
     };
-    if (const auto it = punctuation.find(c); it != punctuation.end()) return {it->second.first, it->second.second, key, 0};
-    return {"", 0, key, 0};   // typed text without a key of its own on a US layout
+    if (const auto it = punctuation.find(c); it != punctuation.end())
+        return {it->second.first, it->second.second, key, 0};
+    return {"", 0, key, 0};  // typed text without a key of its own on a US layout
 }
 
 }  // namespace
@@ -120,7 +135,7 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
     child.argv = {
         chromium_path(),
         "--headless",
-        "--no-sandbox",   // CI runs as root, where Chromium's sandbox refuses to start
+        "--no-sandbox",  // CI runs as root, where Chromium's sandbox refuses to start
         "--disable-gpu",
         "--remote-debugging-pipe",
         "--user-data-dir=" + (directory_.path() / "profile").string(),
@@ -139,7 +154,7 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
         "--no-first-run",
         "--no-default-browser-check",
         "--password-store=basic",   // the token form is a password field: no keyring over D-Bus
-        "--disable-dev-shm-usage",   // containers' /dev/shm is often too small for a renderer
+        "--disable-dev-shm-usage",  // containers' /dev/shm is often too small for a renderer
         // A headless page counts as hidden; frames and timers must run as in a visible tab.
         "--disable-background-timer-throttling",
         "--disable-backgrounding-occluded-windows",
@@ -154,7 +169,9 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
     // into the temporary directory too, not into the home of whoever runs the tests.
     const std::string home = (directory_.path() / "home").string();
     std::filesystem::create_directory(home);
-    child.environment = {{"HOME", home}, {"XDG_CONFIG_HOME", home + "/.config"}, {"XDG_CACHE_HOME", home + "/.cache"}};
+    child.environment = {{"HOME", home},
+                         {"XDG_CONFIG_HOME", home + "/.config"},
+                         {"XDG_CACHE_HOME", home + "/.cache"}};
     try {
         process_ = std::make_unique<ChildProcess>(child);
     } catch (const std::exception& e) {
@@ -170,7 +187,8 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
         const auto deadline = Clock::now() + std::chrono::seconds(30);
         std::string target;
         while (target.empty()) {
-            const json targets = send(std::nullopt, "Target.getTargets", json::object(), std::chrono::seconds(30));
+            const json targets =
+                send(std::nullopt, "Target.getTargets", json::object(), std::chrono::seconds(30));
             for (const json& t : targets["targetInfos"]) {
                 if (t.value("type", "") == "page") target = t["targetId"];
             }
@@ -179,14 +197,16 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
                 std::this_thread::sleep_for(std::chrono::milliseconds(50));
             }
         }
-        const json attached =
-            send(std::nullopt, "Target.attachToTarget", {{"targetId", target}, {"flatten", true}}, kCommandTimeout);
+        const json attached = send(std::nullopt, "Target.attachToTarget",
+                                   {{"targetId", target}, {"flatten", true}}, kCommandTimeout);
         session_ = attached["sessionId"];
         call("Page.enable");
         call("Runtime.enable");
         call("Log.enable");
-        call("Emulation.setDeviceMetricsOverride",
-             {{"width", options_.width}, {"height", options_.height}, {"deviceScaleFactor", 1}, {"mobile", false}});
+        call("Emulation.setDeviceMetricsOverride", {{"width", options_.width},
+                                                    {"height", options_.height},
+                                                    {"deviceScaleFactor", 1},
+                                                    {"mobile", false}});
         // Headless windows never have the focus; the page must act as a focused tab does.
         call("Emulation.setFocusEmulationEnabled", {{"enabled", true}});
     } catch (...) {
@@ -195,7 +215,9 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
     }
 }
 
-Chromium::~Chromium() { shut_down(); }
+Chromium::~Chromium() {
+    shut_down();
+}
 
 void Chromium::shut_down() {
     stopping_ = true;
@@ -219,9 +241,11 @@ void Chromium::read_messages() {
         if (got <= 0) break;
         buffer.append(chunk, static_cast<std::size_t>(got));
         std::size_t start = 0;
-        for (std::size_t end; (end = buffer.find('\0', start)) != std::string::npos; start = end + 1) {
-            json message = json::parse(buffer.begin() + static_cast<std::ptrdiff_t>(start),
-                                       buffer.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+        for (std::size_t end; (end = buffer.find('\0', start)) != std::string::npos;
+             start = end + 1) {
+            json message =
+                json::parse(buffer.begin() + static_cast<std::ptrdiff_t>(start),
+                            buffer.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
             if (!message.is_discarded()) dispatch(message);
         }
         buffer.erase(0, start);
@@ -241,15 +265,18 @@ void Chromium::dispatch(const json& message) {
         const json& params = message.contains("params") ? message["params"] : json::object();
         std::string line;
         if (method == "Runtime.consoleAPICalled") {
-            line = "console." + params.value("type", std::string("log")) + ": " + describe_arguments(params["args"]);
+            line = "console." + params.value("type", std::string("log")) + ": " +
+                   describe_arguments(params["args"]);
         } else if (method == "Runtime.exceptionThrown") {
             const json& details = params["exceptionDetails"];
             line = "exception: " + details.value("text", std::string()) + " " +
-                   (details.contains("exception") ? details["exception"].value("description", std::string()) : "");
+                   (details.contains("exception")
+                        ? details["exception"].value("description", std::string())
+                        : "");
         } else if (method == "Log.entryAdded") {
             const json& entry = params["entry"];
-            line = "log." + entry.value("level", std::string()) + ": " + entry.value("text", std::string()) + " " +
-                   entry.value("url", std::string());
+            line = "log." + entry.value("level", std::string()) + ": " +
+                   entry.value("text", std::string()) + " " + entry.value("url", std::string());
         }
         if (!line.empty()) {
             page_log_.push_back(line);
@@ -259,8 +286,8 @@ void Chromium::dispatch(const json& message) {
     changed_.notify_all();
 }
 
-json Chromium::send(const std::optional<std::string>& session, const std::string& method, const json& params,
-                    Milliseconds timeout) {
+json Chromium::send(const std::optional<std::string>& session, const std::string& method,
+                    const json& params, Milliseconds timeout) {
     int id;
     bool closed;
     {
@@ -276,7 +303,9 @@ json Chromium::send(const std::optional<std::string>& session, const std::string
     for (std::size_t written = 0; written < bytes.size();) {
         const ssize_t n = ::write(to_browser_, bytes.data() + written, bytes.size() - written);
         if (n < 0 && errno == EINTR) continue;
-        if (n < 0) throw CdpError(method + ": cannot write to the browser: " + std::strerror(errno) + "\n" + diagnostics());
+        if (n < 0)
+            throw CdpError(method + ": cannot write to the browser: " + std::strerror(errno) +
+                           "\n" + diagnostics());
         written += static_cast<std::size_t>(n);
     }
     std::unique_lock lock(mutex_);
@@ -301,8 +330,9 @@ json Chromium::call(const std::string& method, const json& params, Milliseconds 
 
 bool Chromium::wait_event(const std::string& method, std::size_t seen, Milliseconds timeout) {
     std::unique_lock lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return closed_ || page_event_counts_[method] > seen; }) &&
-           page_event_counts_[method] > seen;
+    return changed_.wait_for(lock, timeout, [&] {
+        return closed_ || page_event_counts_[method] > seen;
+    }) && page_event_counts_[method] > seen;
 }
 
 void Chromium::navigate(const std::string& url, Milliseconds timeout) {
@@ -312,18 +342,22 @@ void Chromium::navigate(const std::string& url, Milliseconds timeout) {
         loads = page_event_counts_["Page.loadEventFired"];
     }
     const json result = call("Page.navigate", {{"url", url}}, timeout);
-    if (result.contains("errorText")) throw CdpError("cannot load " + url + ": " + result["errorText"].get<std::string>());
+    if (result.contains("errorText"))
+        throw CdpError("cannot load " + url + ": " + result["errorText"].get<std::string>());
     if (!wait_event("Page.loadEventFired", loads, timeout)) throw CdpError(url + ": no load event");
 }
 
 json Chromium::evaluate(const std::string& expression) {
     const json result =
-        call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}, {"awaitPromise", true}});
+        call("Runtime.evaluate",
+             {{"expression", expression}, {"returnByValue", true}, {"awaitPromise", true}});
     if (result.contains("exceptionDetails")) {
         const json& details = result["exceptionDetails"];
         const std::string description =
-            details.contains("exception") ? details["exception"].value("description", std::string()) : std::string();
-        throw CdpError("`" + expression + "` threw: " + (description.empty() ? details.value("text", "") : description));
+            details.contains("exception") ? details["exception"].value("description", std::string())
+                                          : std::string();
+        throw CdpError("`" + expression + "` threw: " +
+                       (description.empty() ? details.value("text", "") : description));
     }
     return result["result"].value("value", json());
 }
@@ -352,7 +386,9 @@ void Chromium::mouse(const std::string& type, double x, double y, int click_coun
                                       {"clickCount", click_count}});
 }
 
-void Chromium::move_mouse(double x, double y) { mouse("mouseMoved", x, y, 0); }
+void Chromium::move_mouse(double x, double y) {
+    mouse("mouseMoved", x, y, 0);
+}
 
 void Chromium::click(double x, double y) {
     move_mouse(x, y);
@@ -393,9 +429,11 @@ Image Chromium::screenshot() {
     const std::vector<unsigned char> png = decode_base64(shot.value("data", ""));
     int width = 0, height = 0, channels = 0;
     const std::unique_ptr<unsigned char, decltype(&stbi_image_free)> pixels(
-        stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &width, &height, &channels, 4),
+        stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &width, &height, &channels,
+                              4),
         &stbi_image_free);
-    if (!pixels) throw CdpError(std::string("the screenshot is not a PNG: ") + stbi_failure_reason());
+    if (!pixels)
+        throw CdpError(std::string("the screenshot is not a PNG: ") + stbi_failure_reason());
     Image image{width, height, {}};
     image.rgba.assign(pixels.get(), pixels.get() + static_cast<std::size_t>(width) * height * 4);
     return image;
@@ -407,7 +445,8 @@ std::string Chromium::diagnostics() const {
         const std::lock_guard lock(mutex_);
         for (const std::string& line : page_log_) text += "  " + line + "\n";
     }
-    text += "chromium stderr (end):\n" + tail(read_text_file(directory_.path() / "chromium.stderr"), 3000);
+    text += "chromium stderr (end):\n" +
+            tail(read_text_file(directory_.path() / "chromium.stderr"), 3000);
     return text;
 }
 

@@ -35,22 +35,23 @@ struct CdpError : std::runtime_error {
 std::string chromium_path();
 
 struct ChromiumOptions {
-    int width = 1600, height = 924;   // the page's viewport, CSS px = device px
+    int width = 1600, height = 924;  // the page's viewport, CSS px = device px
 };
 
 class Chromium {
-public:
+  public:
     using Milliseconds = std::chrono::milliseconds;
     static constexpr Milliseconds kCommandTimeout{15000};
 
     // Starts the browser and attaches to its page; throws CdpError when either fails.
     explicit Chromium(ChromiumOptions options = {});
-    ~Chromium();   // kills the browser and every process it started
+    ~Chromium();  // kills the browser and every process it started
     Chromium(const Chromium&) = delete;
     Chromium& operator=(const Chromium&) = delete;
 
     // A command to the page's session; its "result". Throws CdpError.
-    nlohmann::json call(const std::string& method, const nlohmann::json& params = nlohmann::json::object(),
+    nlohmann::json call(const std::string& method,
+                        const nlohmann::json& params = nlohmann::json::object(),
                         Milliseconds timeout = kCommandTimeout);
 
     // Navigates and waits for the load event.
@@ -81,7 +82,7 @@ public:
     // The page's console messages and exceptions so far, and the browser's stderr: for failures.
     std::string diagnostics() const;
 
-private:
+  private:
     nlohmann::json send(const std::optional<std::string>& session, const std::string& method,
                         const nlohmann::json& params, Milliseconds timeout);
     void read_messages();
@@ -103,9 +104,9 @@ private:
     std::condition_variable changed_;
     int next_id_ = 1;
     std::map<int, nlohmann::json> answers_;
-    std::map<std::string, std::size_t> page_event_counts_;   // by method, ever received
-    std::deque<std::string> page_log_;                        // the newest console lines
-    bool closed_ = false;                    // the browser's end of the pipe is gone
+    std::map<std::string, std::size_t> page_event_counts_;  // by method, ever received
+    std::deque<std::string> page_log_;                      // the newest console lines
+    bool closed_ = false;                                   // the browser's end of the pipe is gone
 };
 
 }  // namespace shoal::browser

@@ -19,7 +19,8 @@ namespace shoal::browser {
 
 TemporaryDirectory::TemporaryDirectory(const std::string& prefix) {
     std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp " + pattern + ": " + std::strerror(errno));
+    if (!mkdtemp(pattern.data()))
+        throw std::runtime_error("mkdtemp " + pattern + ": " + std::strerror(errno));
     path_ = pattern;
 }
 
@@ -37,19 +38,20 @@ std::string read_text_file(const std::filesystem::path& path) {
 
 namespace {
 
-constexpr std::size_t kMaxDescriptors = 16;   // the child's, standard output and error included
+constexpr std::size_t kMaxDescriptors = 16;  // the child's, standard output and error included
 
 int open_for_writing(const std::filesystem::path& path) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+    if (fd < 0)
+        throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
     return fd;
 }
 
 // Between fork and exec only async-signal-safe calls: every failure reports errno through
 // `report` (close-on-exec, so the parent reads EOF when exec succeeds) and exits.
 [[noreturn]] void exec_child(char* const* argv, char* const* environment,
-                             const std::vector<std::pair<int, int>>& descriptors, const char* working_directory,
-                             int report, pid_t parent) {
+                             const std::vector<std::pair<int, int>>& descriptors,
+                             const char* working_directory, int report, pid_t parent) {
     const auto fail = [report] {
         const int error = errno;
         [[maybe_unused]] const ssize_t written = ::write(report, &error, sizeof error);
@@ -57,7 +59,7 @@ int open_for_writing(const std::filesystem::path& path) {
     };
     ::setpgid(0, 0);
     if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0) fail();
-    if (::getppid() != parent) _exit(127);   // the test process died before prctl took effect
+    if (::getppid() != parent) _exit(127);  // the test process died before prctl took effect
     // Every source goes above any target number first, so that no dup2 overwrites a source.
     constexpr int kHigh = 100;
     int moved[kMaxDescriptors];
@@ -81,7 +83,8 @@ int open_for_writing(const std::filesystem::path& path) {
 
 ChildProcess::ChildProcess(const ChildOptions& options) {
     if (options.argv.empty()) throw std::invalid_argument("ChildProcess: no argv");
-    if (options.descriptors.size() + 2 > kMaxDescriptors) throw std::invalid_argument("ChildProcess: too many descriptors");
+    if (options.descriptors.size() + 2 > kMaxDescriptors)
+        throw std::invalid_argument("ChildProcess: too many descriptors");
     std::vector<char*> argv;
     for (const std::string& a : options.argv) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -113,7 +116,8 @@ ChildProcess::ChildProcess(const ChildOptions& options) {
     pid_ = ::fork();
     if (pid_ == 0) {
         ::close(report[0]);
-        exec_child(argv.data(), environment.data(), descriptors, options.working_directory.c_str(), report[1], parent);
+        exec_child(argv.data(), environment.data(), descriptors, options.working_directory.c_str(),
+                   report[1], parent);
     }
     const int fork_error = errno;
     ::close(report[1]), ::close(out), ::close(err);
@@ -121,7 +125,7 @@ ChildProcess::ChildProcess(const ChildOptions& options) {
         ::close(report[0]);
         throw std::runtime_error(std::string("fork: ") + std::strerror(fork_error));
     }
-    ::setpgid(pid_, pid_);   // also here: the child may not have run yet when we signal its group
+    ::setpgid(pid_, pid_);  // also here: the child may not have run yet when we signal its group
     int exec_error = 0;
     ssize_t got;
     do {
@@ -130,11 +134,14 @@ ChildProcess::ChildProcess(const ChildOptions& options) {
     ::close(report[0]);
     if (got > 0) {
         reap(std::chrono::seconds(5));
-        throw std::runtime_error("cannot run " + options.argv[0] + ": " + std::strerror(exec_error));
+        throw std::runtime_error("cannot run " + options.argv[0] + ": " +
+                                 std::strerror(exec_error));
     }
 }
 
-ChildProcess::~ChildProcess() { kill(); }
+ChildProcess::~ChildProcess() {
+    kill();
+}
 
 bool ChildProcess::reap(std::chrono::milliseconds timeout) {
     if (reaped_) return true;
@@ -150,14 +157,16 @@ bool ChildProcess::reap(std::chrono::milliseconds timeout) {
     }
 }
 
-bool ChildProcess::running() { return !reap(std::chrono::milliseconds(0)); }
+bool ChildProcess::running() {
+    return !reap(std::chrono::milliseconds(0));
+}
 
 int ChildProcess::terminate(std::chrono::milliseconds grace) {
     if (!reaped_) {
         ::kill(pid_, SIGTERM);
         reap(grace);
     }
-    kill();   // after the grace, or whatever it started and left behind
+    kill();  // after the grace, or whatever it started and left behind
     return status_;
 }
 

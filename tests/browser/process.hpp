@@ -15,7 +15,7 @@ namespace shoal::browser {
 
 // mkdtemp under the system's temporary directory; removed with everything in it.
 class TemporaryDirectory {
-public:
+  public:
     explicit TemporaryDirectory(const std::string& prefix);
     ~TemporaryDirectory();
     TemporaryDirectory(const TemporaryDirectory&) = delete;
@@ -23,7 +23,7 @@ public:
 
     const std::filesystem::path& path() const { return path_; }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 
@@ -31,9 +31,9 @@ private:
 std::string read_text_file(const std::filesystem::path& path);
 
 struct ChildOptions {
-    std::vector<std::string> argv;   // argv[0] is the executable's path
+    std::vector<std::string> argv;  // argv[0] is the executable's path
     std::filesystem::path stdout_path, stderr_path;
-    std::filesystem::path working_directory;   // empty: the test's
+    std::filesystem::path working_directory;  // empty: the test's
     // Variables set or replaced in the child's copy of the test's environment.
     std::vector<std::pair<std::string, std::string>> environment;
     // Descriptors the child gets beside its standard ones: {descriptor here, number in the child}.
@@ -41,10 +41,10 @@ struct ChildOptions {
 };
 
 class ChildProcess {
-public:
+  public:
     // Throws std::runtime_error when the executable cannot be run.
     explicit ChildProcess(const ChildOptions& options);
-    ~ChildProcess();   // kills the process group and reaps the child
+    ~ChildProcess();  // kills the process group and reaps the child
     ChildProcess(const ChildProcess&) = delete;
     ChildProcess& operator=(const ChildProcess&) = delete;
 
@@ -55,7 +55,7 @@ public:
     // SIGKILL to the whole group (once), then reaps.
     void kill();
 
-private:
+  private:
     bool reap(std::chrono::milliseconds timeout);
 
     pid_t pid_ = -1;

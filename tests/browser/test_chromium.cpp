@@ -71,7 +71,8 @@ int live_processes(pid_t group, const std::string& text) {
         rest >> state >> parent >> pgrp;
         if (state == "Z") continue;
         std::ifstream cmdline_file(dir + "/cmdline");
-        const std::string cmdline((std::istreambuf_iterator<char>(cmdline_file)), std::istreambuf_iterator<char>());
+        const std::string cmdline((std::istreambuf_iterator<char>(cmdline_file)),
+                                  std::istreambuf_iterator<char>());
         if (pgrp == group || cmdline.find(text) != std::string::npos) ++count;
     }
     closedir(proc);
@@ -105,13 +106,14 @@ TEST_F(ChromiumClient, MouseAndKeysArriveAsTrustedEvents) {
     browser.double_click(150, 60);
     const json seen = browser.evaluate("seen");
     const json expected = {
-        {"mousedown", 20, 30, 1, true}, {"mouseup", 20, 30, 1, true},   {"mousedown", 150, 60, 1, true},
-        {"mouseup", 150, 60, 1, true},  {"mousedown", 150, 60, 2, true}, {"mouseup", 150, 60, 2, true},
+        {"mousedown", 20, 30, 1, true},  {"mouseup", 20, 30, 1, true},
+        {"mousedown", 150, 60, 1, true}, {"mouseup", 150, 60, 1, true},
+        {"mousedown", 150, 60, 2, true}, {"mouseup", 150, 60, 2, true},
         {"dblclick", 150, 60, 2, true},
     };
     EXPECT_EQ(seen, expected);
 
-    browser.click(400, 25);   // into the text field
+    browser.click(400, 25);  // into the text field
     browser.evaluate("seen.length = 0");
     browser.type("31.5");
     browser.press_key("Enter");
@@ -133,7 +135,8 @@ TEST_F(ChromiumClient, PageExceptionsAndTimeoutsAreReported) {
     EXPECT_THROW(browser.call("No.suchMethod"), CdpError);
     // The console event comes down the pipe before the answer to the evaluation that logged it.
     browser.evaluate("console.log('hello from the page')");
-    EXPECT_NE(browser.diagnostics().find("hello from the page"), std::string::npos) << browser.diagnostics();
+    EXPECT_NE(browser.diagnostics().find("hello from the page"), std::string::npos)
+        << browser.diagnostics();
 }
 
 TEST_F(ChromiumClient, LeavesNoProcessBehind) {
@@ -144,7 +147,8 @@ TEST_F(ChromiumClient, LeavesNoProcessBehind) {
         browser.navigate(data_url(kPage));
         pid = browser.pid();
         directory = browser.directory().string();
-        EXPECT_GE(live_processes(pid, directory), 3) << "the browser, its renderer, its crash handler";
+        EXPECT_GE(live_processes(pid, directory), 3)
+            << "the browser, its renderer, its crash handler";
     }
     EXPECT_EQ(::kill(pid, 0), -1);
     EXPECT_EQ(errno, ESRCH);

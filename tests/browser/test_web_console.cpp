@@ -72,7 +72,7 @@ struct Point {
 };
 
 class WebConsole : public BrowserTest {
-protected:
+  protected:
     void TearDown() override {
         if (!HasFailure()) return;
         if (browser_) std::cerr << browser_->diagnostics() << "\n";
@@ -87,9 +87,12 @@ protected:
     }
 
     std::string status() { return browser_->evaluate(kStatus).get<std::string>(); }
-    long frames() { return browser_->evaluate("window.shoal ? window.shoal.stats.frames : -1").get<long>(); }
+    long frames() {
+        return browser_->evaluate("window.shoal ? window.shoal.stats.frames : -1").get<long>();
+    }
     bool wait_for_frames(long count, Chromium::Milliseconds timeout = 30s) {
-        return browser_->wait_until("window.shoal && window.shoal.stats.frames >= " + std::to_string(count), timeout);
+        return browser_->wait_until(
+            "window.shoal && window.shoal.stats.frames >= " + std::to_string(count), timeout);
     }
     // The picture has settled: the page has drawn a frame, and then neither it nor the server
     // had a newer one for a whole long poll. A picture that did not change is not sent again,
@@ -101,7 +104,8 @@ protected:
             const json widgets = get("/api/v1/console/widgets");
             if (!widgets.is_object()) return false;
             const long drawn = frames();
-            const auto newer = server_->client()->Get("/api/v1/console/frame?after=" + widgets["frame_seq"].dump());
+            const auto newer = server_->client()->Get("/api/v1/console/frame?after=" +
+                                                      widgets["frame_seq"].dump());
             if (newer && newer->status == 204 && frames() == drawn) return true;
         }
         return false;
@@ -159,7 +163,8 @@ protected:
         })())");
         const double x = rect["x"].get<double>() + rect["w"].get<double>() / 2;
         const double y = rect["y"].get<double>() + rect["h"].get<double>() / 2;
-        return {canvas[0].get<double>() + x * canvas[2].get<double>(), canvas[1].get<double>() + y * canvas[3].get<double>()};
+        return {canvas[0].get<double>() + x * canvas[2].get<double>(),
+                canvas[1].get<double>() + y * canvas[3].get<double>()};
     }
 
     void click_widget(const std::string& name) {
@@ -167,13 +172,14 @@ protected:
         browser_->click(p.x, p.y);
     }
 
-    std::unique_ptr<ShoalServer> server_;   // declared first: the browser goes before its server
+    std::unique_ptr<ShoalServer> server_;  // declared first: the browser goes before its server
     std::unique_ptr<Chromium> browser_;
 };
 
 TEST_F(WebConsole, PausedConsoleMatchesGolden) {
     open(kPaused);
-    ASSERT_TRUE(wait_for_still_picture()) << "frames drawn: " << frames() << "; status: " << status();
+    ASSERT_TRUE(wait_for_still_picture())
+        << "frames drawn: " << frames() << "; status: " << status();
     EXPECT_TRUE(status().starts_with("connected")) << status();
 
     const json canvas = browser_->evaluate(R"((() => {
@@ -182,25 +188,30 @@ TEST_F(WebConsole, PausedConsoleMatchesGolden) {
     })())");
     EXPECT_EQ(canvas, json({0, 0, kViewportWidth, kCanvasHeight, kViewportWidth, kCanvasHeight}))
         << "the canvas fills the window above the status bar, one frame pixel per CSS px";
-    EXPECT_EQ(browser_->evaluate("document.getElementById('api-link').getAttribute('href')"), "/api/v1/openapi.json");
+    EXPECT_EQ(browser_->evaluate("document.getElementById('api-link').getAttribute('href')"),
+              "/api/v1/openapi.json");
 
     const Image shot = browser_->screenshot();
     ASSERT_EQ(shot.width, kViewportWidth);
     ASSERT_EQ(shot.height, kViewportHeight);
-    EXPECT_GT(luminance_variance(shot, 0, 0, kViewportWidth, kViewportHeight), 100.0) << "the page is uniform";
-    EXPECT_GT(luminance_variance(shot, 0, 0, kViewportWidth, kCanvasHeight), 100.0) << "the canvas is blank";
+    EXPECT_GT(luminance_variance(shot, 0, 0, kViewportWidth, kViewportHeight), 100.0)
+        << "the page is uniform";
+    EXPECT_GT(luminance_variance(shot, 0, 0, kViewportWidth, kCanvasHeight), 100.0)
+        << "the canvas is blank";
     expect_matches_golden(shot, "web-console-paused-t0");
 
     // The canvas is the console itself: the picture tests/test_console.cpp gets in-process, by
     // the same rules, JPEG and all.
     Image canvas_area{kViewportWidth, kCanvasHeight, {}};
-    canvas_area.rgba.assign(shot.rgba.begin(), shot.rgba.begin() + std::ptrdiff_t{kViewportWidth} * kCanvasHeight * 4);
+    canvas_area.rgba.assign(shot.rgba.begin(),
+                            shot.rgba.begin() + std::ptrdiff_t{kViewportWidth} * kCanvasHeight * 4);
     const Image snapshot = read_png(SHOAL_SOURCE_DIR "/tests/golden/console-paper-t0.png");
     ASSERT_EQ(snapshot.width, canvas_area.width);
     ASSERT_EQ(snapshot.height, canvas_area.height);
     const TileDifference d = compare_tiles(canvas_area, snapshot, kGoldenTile);
-    EXPECT_LE(d.worst, kGoldenTolerance) << "the canvas differs from tests/golden/console-paper-t0.png by " << d.worst
-                                         << " in the tile at (" << d.x << ", " << d.y << ")";
+    EXPECT_LE(d.worst, kGoldenTolerance)
+        << "the canvas differs from tests/golden/console-paper-t0.png by " << d.worst
+        << " in the tile at (" << d.x << ", " << d.y << ")";
 }
 
 TEST_F(WebConsole, StartAndPauseButtonsDriveTheRun) {
@@ -213,7 +224,8 @@ TEST_F(WebConsole, StartAndPauseButtonsDriveTheRun) {
     click_widget("mission.start");
     EXPECT_TRUE(wait_for_state([](const json& s) { return s["paused"] == false; }, 10s))
         << "a click on Start in the page must start the run";
-    EXPECT_TRUE(wait_for_state([](const json& s) { return s["t"].get<double>() > 0.0; }, 10s)) << "and time runs";
+    EXPECT_TRUE(wait_for_state([](const json& s) { return s["t"].get<double>() > 0.0; }, 10s))
+        << "and time runs";
     EXPECT_EQ(get("/api/v1/state")["status"], "running");
 
     click_widget("mission.pause");
@@ -226,11 +238,12 @@ TEST_F(WebConsole, OffsetTypedIntoThePageReachesTheMission) {
     ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
     const json original = get("/api/v1/mission");
     ASSERT_TRUE(original.is_object());
-    ASSERT_EQ(original["vehicles"]["followers"][1]["offset"][0], 25.0) << "the test expects AUV2 at x = 25 m in paper.json";
+    ASSERT_EQ(original["vehicles"]["followers"][1]["offset"][0], 25.0)
+        << "the test expects AUV2 at x = 25 m in paper.json";
 
     click_widget("tab.offsets");
-    const Point field = widget_centre("offsets.o[1][0]");   // AUV2, x
-    browser_->double_click(field.x, field.y);               // the drag field becomes a text field
+    const Point field = widget_centre("offsets.o[1][0]");  // AUV2, x
+    browser_->double_click(field.x, field.y);              // the drag field becomes a text field
     browser_->type("31.5");
     browser_->press_key("Enter");
 
@@ -239,9 +252,11 @@ TEST_F(WebConsole, OffsetTypedIntoThePageReachesTheMission) {
     do {
         std::this_thread::sleep_for(50ms);
         mission = get("/api/v1/mission");
-    } while (mission.is_object() && mission["vehicles"]["followers"][1]["offset"][0] != 31.5 && Clock::now() < deadline);
+    } while (mission.is_object() && mission["vehicles"]["followers"][1]["offset"][0] != 31.5 &&
+             Clock::now() < deadline);
     ASSERT_TRUE(mission.is_object());
-    EXPECT_EQ(mission["vehicles"]["followers"][1]["offset"][0], 31.5) << mission["vehicles"]["followers"][1].dump();
+    EXPECT_EQ(mission["vehicles"]["followers"][1]["offset"][0], 31.5)
+        << mission["vehicles"]["followers"][1].dump();
     json expected = original;
     expected["vehicles"]["followers"][1]["offset"][0] = 31.5;
     EXPECT_EQ(mission, expected) << "only that offset changes";
@@ -254,11 +269,14 @@ TEST_F(WebConsole, CanvasFollowsTheWindowsSize) {
     // and the server draws it so.
     browser_->call("Emulation.setDeviceMetricsOverride",
                    {{"width", 1200}, {"height", 724}, {"deviceScaleFactor", 1}, {"mobile", false}});
-    EXPECT_TRUE(browser_->wait_until(
-        "document.getElementById('console').width === 1200 && document.getElementById('console').height === 700",
-        20s))
-        << "canvas " << browser_->evaluate("document.getElementById('console').width + 'x' + "
-                                           "document.getElementById('console').height");
+    EXPECT_TRUE(
+        browser_->wait_until("document.getElementById('console').width === 1200 && "
+                             "document.getElementById('console').height === 700",
+                             20s))
+        << "canvas "
+        << browser_->evaluate(
+               "document.getElementById('console').width + 'x' + "
+               "document.getElementById('console').height");
     const json console = get("/api/v1/console");
     EXPECT_EQ(console["width"], 1200) << console.dump();
     EXPECT_EQ(console["height"], 700) << console.dump();
@@ -266,7 +284,8 @@ TEST_F(WebConsole, CanvasFollowsTheWindowsSize) {
     EXPECT_EQ(widgets["width"], 1200);
     const json start = widgets["widgets"]["mission.start"];
     ASSERT_TRUE(start.is_object()) << widgets.dump();
-    EXPECT_LT(start["x"].get<double>() + start["w"].get<double>(), 1200.0) << "the layout fits the new size";
+    EXPECT_LT(start["x"].get<double>() + start["w"].get<double>(), 1200.0)
+        << "the layout fits the new size";
 }
 
 TEST_F(WebConsole, TokenIsAskedForAndThenUnlocksFrames) {
@@ -286,8 +305,9 @@ TEST_F(WebConsole, TokenIsAskedForAndThenUnlocksFrames) {
     {
         const std::unique_ptr<void, decltype(&tjDestroy)> jpeg(tjInitDecompress(), &tjDestroy);
         int width = 0, height = 0, subsampling = 0, colourspace = 0;
-        ASSERT_EQ(tjDecompressHeader3(jpeg.get(), reinterpret_cast<const unsigned char*>(frame->body.data()),
-                                      frame->body.size(), &width, &height, &subsampling, &colourspace),
+        ASSERT_EQ(tjDecompressHeader3(
+                      jpeg.get(), reinterpret_cast<const unsigned char*>(frame->body.data()),
+                      frame->body.size(), &width, &height, &subsampling, &colourspace),
                   0)
             << "the frame is not a JPEG: " << tjGetErrorStr2(jpeg.get());
         EXPECT_EQ(std::to_string(width), frame->get_header_value("X-Frame-Width"));
@@ -307,7 +327,9 @@ TEST_F(WebConsole, TokenIsAskedForAndThenUnlocksFrames) {
     ASSERT_TRUE(wait_for_frames(1)) << "no frame once the token was typed; status: " << status();
     EXPECT_TRUE(status().starts_with("connected")) << status();
     EXPECT_EQ(browser_->evaluate("window.shoal.token"), "secret");
-    EXPECT_EQ(browser_->evaluate("Object.keys(sessionStorage).some(k => sessionStorage.getItem(k) === 'secret')"), true)
+    EXPECT_EQ(browser_->evaluate(
+                  "Object.keys(sessionStorage).some(k => sessionStorage.getItem(k) === 'secret')"),
+              true)
         << "the token is kept in sessionStorage";
 }
 
@@ -329,7 +351,8 @@ TEST_F(WebConsole, StatusSaysNoConsoleWhenTheServerHasNone) {
     const auto frame = server_->client()->Get("/api/v1/console/frame?after=0");
     ASSERT_TRUE(frame) << httplib::to_string(frame.error());
     EXPECT_EQ(frame->status, 503);
-    EXPECT_EQ(json::parse(frame->body, nullptr, false)["error"]["type"], "console_unavailable") << frame->body;
+    EXPECT_EQ(json::parse(frame->body, nullptr, false)["error"]["type"], "console_unavailable")
+        << frame->body;
     EXPECT_TRUE(get("/api/v1/state").is_object()) << "the REST API still answers";
 }
 
@@ -362,22 +385,27 @@ TEST_F(WebConsole, DISABLED_MeasureFrameRateAndInputLatency) {
     const std::vector<double> decodes = stats["decode_ms"].get<std::vector<double>>();
     const json state = get("/api/v1/state"), console_after = get("/api/v1/console");
     ASSERT_TRUE(console_after.is_object());
-    ASSERT_FALSE(latencies.empty()) << "no input-to-frame latency was recorded for " << moves << " mouse moves";
+    ASSERT_FALSE(latencies.empty())
+        << "no input-to-frame latency was recorded for " << moves << " mouse moves";
 
     const double fps = static_cast<double>(drawn) / elapsed;
     const double median = percentile(latencies, 0.5), p95 = percentile(latencies, 0.95);
     std::ostringstream report;
     report << std::fixed << std::setprecision(1) << "web console, paper mission at real time, "
            << kViewportWidth << "x" << kCanvasHeight << " canvas, " << elapsed << " s:\n"
-           << "  frames drawn in the page: " << drawn << " = " << fps << " fps (the page's own figure: "
-           << stats["fps"].get<double>() << " fps)\n"
-           << "  input-to-frame latency over " << latencies.size() << " of " << moves << " mouse moves: median "
-           << median << " ms, p95 " << p95 << " ms, max " << percentile(latencies, 1.0) << " ms\n"
+           << "  frames drawn in the page: " << drawn << " = " << fps
+           << " fps (the page's own figure: " << stats["fps"].get<double>() << " fps)\n"
+           << "  input-to-frame latency over " << latencies.size() << " of " << moves
+           << " mouse moves: median " << median << " ms, p95 " << p95 << " ms, max "
+           << percentile(latencies, 1.0) << " ms\n"
            << "  in the page, from a frame's headers to its picture drawn: median "
            << (decodes.empty() ? 0.0 : percentile(decodes, 0.5)) << " ms\n"
-           << "  server: " << console_after["frames_drawn"].get<long>() - console_before["frames_drawn"].get<long>()
-           << " frames drawn, " << console_after["frames_sent"].get<long>() - console_before["frames_sent"].get<long>()
-           << " sent; last frame " << console_after["render_ms"].get<double>() << " ms to draw, read back and encode\n"
+           << "  server: "
+           << console_after["frames_drawn"].get<long>() - console_before["frames_drawn"].get<long>()
+           << " frames drawn, "
+           << console_after["frames_sent"].get<long>() - console_before["frames_sent"].get<long>()
+           << " sent; last frame " << console_after["render_ms"].get<double>()
+           << " ms to draw, read back and encode\n"
            << "  simulation: t = " << state["t"].get<double>() << " s, measured rtf "
            << state["measured_rtf"].get<double>() << "\n";
     std::cout << report.str();

@@ -17,7 +17,8 @@ TileDifference compare_tiles(const Image& a, const Image& b, int tile) {
             int count = 0;
             for (int y = ty; y < std::min(ty + tile, a.height); ++y) {
                 for (int x = tx; x < std::min(tx + tile, a.width); ++x) {
-                    for (int c = 0; c < 3; ++c) sum_a[c] += a.pixel(x, y)[c], sum_b[c] += b.pixel(x, y)[c];
+                    for (int c = 0; c < 3; ++c)
+                        sum_a[c] += a.pixel(x, y)[c], sum_b[c] += b.pixel(x, y)[c];
                     ++count;
                 }
             }
@@ -41,7 +42,8 @@ void expect_matches_golden(const Image& image, const std::string& name) {
         write_png(image, path);
         GTEST_SKIP() << "golden image written: " << path;
     }
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing; SHOAL_UPDATE_GOLDEN=1 writes it";
+    ASSERT_TRUE(std::filesystem::exists(path))
+        << path << " is missing; SHOAL_UPDATE_GOLDEN=1 writes it";
     const Image golden = read_png(path);
     ASSERT_EQ(golden.width, image.width);
     ASSERT_EQ(golden.height, image.height);
@@ -49,8 +51,9 @@ void expect_matches_golden(const Image& image, const std::string& name) {
     if (d.worst > kGoldenTolerance) {
         const std::string actual = std::filesystem::absolute(name + "-actual.png").string();
         write_png(image, actual);
-        ADD_FAILURE() << name << ": the " << kGoldenTile << " px tile at (" << d.x << ", " << d.y << ") differs by "
-                      << d.worst << " > " << kGoldenTolerance << " from the golden image; got " << actual;
+        ADD_FAILURE() << name << ": the " << kGoldenTile << " px tile at (" << d.x << ", " << d.y
+                      << ") differs by " << d.worst << " > " << kGoldenTolerance
+                      << " from the golden image; got " << actual;
     }
 }
 

@@ -13,13 +13,13 @@ namespace shoal {
 // changes a tile's mean, a missing panel or an empty plot changes it by far more.
 struct TileDifference {
     double worst = 0;
-    int x = 0, y = 0;   // the worst tile's top-left pixel
+    int x = 0, y = 0;  // the worst tile's top-left pixel
 };
 
 TileDifference compare_tiles(const Image& a, const Image& b, int tile);
 
-inline constexpr int kGoldenTile = 20;                // px
-inline constexpr double kGoldenTolerance = 10.0;      // of 255, in one tile's mean of one channel
+inline constexpr int kGoldenTile = 20;            // px
+inline constexpr double kGoldenTolerance = 10.0;  // of 255, in one tile's mean of one channel
 
 // True when SHOAL_UPDATE_GOLDEN=1: golden images are written, not compared.
 bool update_golden();

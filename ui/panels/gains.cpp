@@ -1,6 +1,6 @@
 // Gains: every parameter of the article's Table 1 and kappa4, kappa5, chi, with the switches of
-// SCENARIO.md section 9, each theorem condition shown held or broken (broken_theorem_conditions), and the
-// bounds T_d, T_e, T_s of the mission as it stands.
+// SCENARIO.md section 9, each theorem condition shown held or broken (broken_theorem_conditions),
+// and the bounds T_d, T_e, T_s of the mission as it stands.
 #include <imgui.h>
 
 #include <algorithm>
@@ -28,14 +28,18 @@ struct Condition {
 const std::vector<Condition>& conditions() {
     using C = TheoremCondition;
     static const std::vector<Condition> list = {
-        {"Thm 4: \u03C1\u2081..\u03C1\u2084, \u03B2\u2081..\u03B2\u2084 positive odd integers", C::odd_powers},
+        {"Thm 4: \u03C1\u2081..\u03C1\u2084, \u03B2\u2081..\u03B2\u2084 positive odd integers",
+         C::odd_powers},
         {"Thm 4: \u03C1\u2082 < \u03C1\u2081", C::rho2_below_rho1},
         {"Thm 4: \u03C1\u2084 < \u03C1\u2083", C::rho4_below_rho3},
         {"Thm 4: \u03B2\u2082 > \u03B2\u2081", C::beta2_above_beta1},
         {"Thm 4: \u03B2\u2084 > \u03B2\u2083", C::beta4_above_beta3},
-        {"Thm 4: \u03C1\u2084/\u03C1\u2083 = \u03C1\u2082/(2\u03C1\u2081 - \u03C1\u2082)", C::rho_ratio},
-        {"Thm 4: \u03B2\u2084/\u03B2\u2083 = \u03B2\u2082/(2\u03B2\u2081 - \u03B2\u2082)", C::beta_ratio},
-        {"Thm 3: \u03BA\u2083 > \u03BA\u2084 + \u03BA\u2085 (trigger below the robust gain)", C::trigger_below_robust_gain},
+        {"Thm 4: \u03C1\u2084/\u03C1\u2083 = \u03C1\u2082/(2\u03C1\u2081 - \u03C1\u2082)",
+         C::rho_ratio},
+        {"Thm 4: \u03B2\u2084/\u03B2\u2083 = \u03B2\u2082/(2\u03B2\u2081 - \u03B2\u2082)",
+         C::beta_ratio},
+        {"Thm 3: \u03BA\u2083 > \u03BA\u2084 + \u03BA\u2085 (trigger below the robust gain)",
+         C::trigger_below_robust_gain},
     };
     return list;
 }
@@ -186,8 +190,9 @@ class GainsPanel final : public Panel {
         const std::vector<TheoremWarning> broken = broken_theorem_conditions(state.mission);
         ImGui::TextUnformatted("Theorem conditions");
         for (const Condition& c : conditions()) {
-            const auto breach = std::find_if(broken.begin(), broken.end(),
-                                             [&](const TheoremWarning& w) { return w.condition == c.id; });
+            const auto breach =
+                std::find_if(broken.begin(), broken.end(),
+                             [&](const TheoremWarning& w) { return w.condition == c.id; });
             if (breach != broken.end()) {
                 ImGui::TextColored(as_vec4(error_colour()), "\u2717 broken  %s", c.text);
                 if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", breach->text.c_str());

@@ -10,9 +10,11 @@ namespace shoal {
 
 struct Image {
     int width = 0, height = 0;
-    std::vector<std::uint8_t> rgba;   // width x height x 4, top row first
+    std::vector<std::uint8_t> rgba;  // width x height x 4, top row first
 
-    const std::uint8_t* pixel(int x, int y) const { return &rgba[(static_cast<std::size_t>(y) * width + x) * 4]; }
+    const std::uint8_t* pixel(int x, int y) const {
+        return &rgba[(static_cast<std::size_t>(y) * width + x) * 4];
+    }
 };
 
 // Writes atomically (temporary file beside it, then rename), so a reader never sees half a PNG.

@@ -17,7 +17,7 @@ namespace shoal {
 class Console;
 
 class OffscreenRenderer {
-public:
+  public:
     // Throws std::runtime_error when libOSMesa.so.8 is missing or refuses a 3.3 core context.
     OffscreenRenderer(int width, int height);
     ~OffscreenRenderer();
@@ -28,8 +28,8 @@ public:
     // context current, so a caller (a test) may set that context's input before calling.
     void frame(const std::function<void()>& draw);
     void frame(Console& console);
-    Image read() const;   // the last frame
-    void read_into(Image& image) const;   // the same into `image`, reusing its buffer
+    Image read() const;                  // the last frame
+    void read_into(Image& image) const;  // the same into `image`, reusing its buffer
     // The next frames are width x height (the web console follows its viewer's window).
     void resize(int width, int height);
 
@@ -37,12 +37,12 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
 
-private:
+  private:
     void make_current() const;
 
     int width_, height_;
-    std::vector<unsigned char> buffer_;   // OSMesa draws here
-    void* osmesa_ = nullptr;              // OSMesaContext
+    std::vector<unsigned char> buffer_;  // OSMesa draws here
+    void* osmesa_ = nullptr;             // OSMesaContext
     ImGuiContext* imgui_ = nullptr;
 };
 

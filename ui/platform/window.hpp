@@ -13,14 +13,15 @@ class Console;
 struct WindowOptions {
     std::string title = "shoal";
     int width = 1600, height = 900;
-    long max_frames = 0;      // > 0: close after this many frames (tests, timing)
+    long max_frames = 0;  // > 0: close after this many frames (tests, timing)
     bool vsync = true;
-    const std::atomic<bool>* close = nullptr;   // set from any thread: the window closes (shoal serve's signals)
+    const std::atomic<bool>* close =
+        nullptr;  // set from any thread: the window closes (shoal serve's signals)
 };
 
 struct WindowStats {
     long frames = 0;
-    double mean_ms = 0, p50_ms = 0, p95_ms = 0;   // from polling events to the buffer swap
+    double mean_ms = 0, p50_ms = 0, p95_ms = 0;  // from polling events to the buffer swap
 };
 
 // Runs until the window is closed (or max_frames). Throws NoDisplay when there is no display
