@@ -32,6 +32,16 @@ std::string json_text(const json& v) {
     return v.dump();
 }
 
+// A table cell: a '|' in the text (|tau|, |theta|) would end the cell, so it is escaped.
+std::string cell(std::string_view text) {
+    std::string out;
+    for (const char c : text) {
+        if (c == '|') out += '\\';
+        out += c;
+    }
+    return out;
+}
+
 // One table row per field of a section, its default taken from a default-built section.
 class TableRows {
   public:
@@ -58,8 +68,8 @@ class TableRows {
                std::is_same_v<T, std::optional<Vec5Array>>;
     }
     void row(const FieldInfo& i, const std::string& value, const std::string& allowed) {
-        out_ += "| `" + child_path(path_, i.name) + "` | " + value + " | " + std::string(i.unit) +
-                " | " + allowed + " | " + std::string(i.doc) + " |\n";
+        out_ += "| `" + child_path(path_, i.name) + "` | " + cell(value) + " | " + cell(i.unit) +
+                " | " + cell(allowed) + " | " + cell(i.doc) + " |\n";
     }
     std::string path_;
     std::string& out_;
