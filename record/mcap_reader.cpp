@@ -158,7 +158,19 @@ Reader::Reader(const std::string& path) : path_(path) {
         data_ = static_cast<const char*>(p);
     }
     ::close(fd);
+    try {
+        read_structure();
+    } catch (...) {
+        // No destructor runs for a constructor that throws: without this, every refused file
+        // kept its mapping (a fuzz run ran out of mappings after 361 623 inputs).
+        if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+        data_ = nullptr;
+        throw;
+    }
+}
 
+void Reader::read_structure() {
+    const std::string& path = path_;
     if (size_ < sizeof kMagic || std::memcmp(data_, kMagic, sizeof kMagic) != 0) {
         throw FormatError(path + " is not an MCAP file (no MCAP magic at its start)");
     }

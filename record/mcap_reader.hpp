@@ -90,6 +90,7 @@ class Reader {
     std::uint64_t verify() const;
 
   private:
+    void read_structure();  // the header, then the summary or a scan of the data section
     void read_summary();
     void scan_data_section(std::string reason);
     void add_schema(Schema s);

@@ -78,6 +78,22 @@ TEST(Mcap, WrittenFileReadsBackAndVerifies) {
     std::filesystem::remove(path);
 }
 
+// A refused file releases its mapping: more refusals than the kernel allows mappings
+// (vm.max_map_count, 65 530 by default) must all be FormatErrors, never "cannot map" (the
+// recording fuzz target's second finding).
+TEST(Mcap, ARefusedFileLeavesNoMappingBehind) {
+    const std::string path = temp_path("not-mcap.bin");
+    std::ofstream(path, std::ios::binary) << "not an MCAP file, but long enough to be mapped";
+    for (int k = 0; k < 70000; ++k) {
+        try {
+            mcap::Reader reader(path);
+            FAIL() << "accepted";
+        } catch (const mcap::FormatError&) {
+        }
+    }
+    std::filesystem::remove(path);
+}
+
 TEST(Mcap, StartsAndEndsWithTheMagic) {
     const std::string path = temp_path("magic.mcap");
     write_file(path, 3);
