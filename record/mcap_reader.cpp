@@ -47,17 +47,6 @@ std::optional<Record> next_record(std::string_view data, std::uint64_t pos,
                   base + pos + kRecordHead + length};
 }
 
-MessageView parse_message(std::string_view content, std::uint64_t at) {
-    ByteReader r(content, "message", at);
-    MessageView m;
-    m.channel = r.u16();
-    m.sequence = r.u32();
-    m.log_time = r.u64();
-    m.publish_time = r.u64();
-    m.data = r.rest();
-    return m;
-}
-
 Statistics parse_statistics(std::string_view content, std::uint64_t at) {
     ByteReader r(content, "statistics", at);
     Statistics s;
@@ -101,6 +90,17 @@ bool same(const Channel& a, const Channel& b) {
 }
 
 }  // namespace
+
+MessageView parse_message(std::string_view content, std::uint64_t at) {
+    ByteReader r(content, "message", at);
+    MessageView m;
+    m.channel = r.u16();
+    m.sequence = r.u32();
+    m.log_time = r.u64();
+    m.publish_time = r.u64();
+    m.data = r.rest();
+    return m;
+}
 
 Schema parse_schema(std::string_view content, std::uint64_t at) {
     ByteReader r(content, "schema", at);

@@ -113,6 +113,7 @@ class Reader {
 
 // Record parsers shared by the reader's summary and data-section paths.
 Schema parse_schema(std::string_view content, std::uint64_t at);
+MessageView parse_message(std::string_view content, std::uint64_t at);
 Channel parse_channel(std::string_view content, std::uint64_t at);
 ChunkInfo parse_chunk_header(std::string_view content, std::uint64_t at,
                              std::uint64_t record_length);

@@ -45,14 +45,7 @@ mcap::MessageView message_at(const std::string& records, std::uint64_t offset) {
     if (static_cast<mcap::Op>(r.u8()) != mcap::Op::message)
         r.fail("the message index points to no message");
     const std::uint64_t length = r.u64();
-    mcap::ByteReader m(r.raw(length), "message", offset + 9);
-    mcap::MessageView v;
-    v.channel = m.u16();
-    v.sequence = m.u32();
-    v.log_time = m.u64();
-    v.publish_time = m.u64();
-    v.data = m.rest();
-    return v;
+    return mcap::parse_message(r.raw(length), offset + 9);
 }
 
 }  // namespace
