@@ -17,14 +17,21 @@ option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(SHOAL_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 
 # fuzz/ (scripts/fuzz.sh): libFuzzer targets under ASan and UBSan. Everything is compiled with
-# coverage instrumentation (fuzzer-no-link); only the fuzz executables link libFuzzer's main.
+# coverage instrumentation (fuzzer-no-link) but the step's numeric kernels
+# (fuzz/coverage-ignorelist.txt); only the fuzz executables link libFuzzer's main.
 option(SHOAL_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 if(SHOAL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SHOAL_FUZZ needs clang (scripts/fuzz.sh uses clang++-14)")
   endif()
+  # The ignorelist's hash is on every compile line, so that a change of its content rebuilds
+  # (Ninja and ccache see the command, not the files it names).
+  set(SHOAL_COVERAGE_IGNORELIST ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/coverage-ignorelist.txt)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SHOAL_COVERAGE_IGNORELIST})
+  file(SHA1 ${SHOAL_COVERAGE_IGNORELIST} SHOAL_COVERAGE_IGNORELIST_SHA1)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
+                      -fno-omit-frame-pointer -fsanitize-coverage-ignorelist=${SHOAL_COVERAGE_IGNORELIST}
+                      -DSHOAL_COVERAGE_IGNORELIST_SHA1=${SHOAL_COVERAGE_IGNORELIST_SHA1})
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -35,6 +42,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
 set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
+# Test code (the GoogleTest suites, their support library and the fuzz targets they replay) is
+# checks and set-up, not hot loops: at -O1 it compiles in about half the time of -O3
+# (tests/test_api.cpp: 30 s to 14 s; the tests were half of a clean build's compile time), and
+# the code under test keeps the libraries' Release flags. Release only: the sanitizer and fuzz
+# builds choose their own levels.
+set(SHOAL_TEST_OPTIONS ${SHOAL_WARNINGS} $<$<CONFIG:Release>:-O1>)
+# Eigen (with -march=native) and nlohmann/json take about 4 s each to parse, and nearly every
+# source includes them through its headers: each target parses them once, into its precompiled
+# header, instead of once per file (docs/performance.md, "Build time").
+function(shoal_precompile target)
+  target_precompile_headers(${target} PRIVATE <Eigen/Dense> ${ARGN})
+endfunction()
 if(SHOAL_NATIVE)
   add_compile_options(-march=native)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -53,12 +72,14 @@ add_library(shoal_control STATIC ${SHOAL_CONTROL_SOURCES})
 target_include_directories(shoal_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shoal_control PUBLIC Eigen3::Eigen)
 target_compile_options(shoal_control PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_control)
 
 # sim/: plant, channel, disturbances, world, metrics, missions.
 file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_sim <nlohmann/json.hpp>)
 
 # record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
 # CRC-32), the recorder thread, replay and verify.
@@ -68,6 +89,7 @@ file(GLOB SHOAL_RECORD_SOURCES CONFIGURE_DEPENDS record/*.cpp)
 add_library(shoal_record STATIC ${SHOAL_RECORD_SOURCES})
 target_link_libraries(shoal_record PUBLIC shoal_sim PkgConfig::ZSTD ZLIB::ZLIB)
 target_compile_options(shoal_record PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_record <nlohmann/json.hpp>)
 
 # study/: studies over many runs (`shoal compare`, `shoal sweep`) and their reports; sim holds
 # no report text.
@@ -75,6 +97,7 @@ file(GLOB SHOAL_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
 add_library(shoal_study STATIC ${SHOAL_STUDY_SOURCES})
 target_link_libraries(shoal_study PUBLIC shoal_sim)
 target_compile_options(shoal_study PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_study <nlohmann/json.hpp>)
 # `shoal sweep --mpi` (OpenMPI from Debian), on by default where CMake finds it.
 # (The project is C++ only, so the CXX component: its target carries the C API shoal calls.)
 find_package(MPI COMPONENTS CXX QUIET)
@@ -120,6 +143,7 @@ file(GLOB SHOAL_WEB_SOURCES CONFIGURE_DEPENDS web/*.cpp)
 add_library(shoal_web STATIC ${SHOAL_WEB_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/console_page.cpp)
 target_link_libraries(shoal_web PUBLIC shoal_sim ${SHOAL_HTTPLIB})
 target_compile_options(shoal_web PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_web <nlohmann/json.hpp>)
 
 # ui/: the ImGui console and its GLFW window / OSMesa off-screen platforms (ui/CMakeLists.txt).
 add_subdirectory(ui)
@@ -134,6 +158,7 @@ target_link_libraries(shoal PRIVATE shoal_web shoal_study CLI11::CLI11)
 target_link_libraries(shoal PRIVATE shoal_ui)
 target_link_libraries(shoal PRIVATE shoal_record)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal <nlohmann/json.hpp>)
 # The commit a sweep's sweep.json names: read at configure time, and configure re-runs when
 # the checked-out commit moves.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
@@ -163,14 +188,16 @@ if(SHOAL_BUILD_TESTS)
   # tests/support/: what both test executables share (the golden-image comparison).
   add_library(shoal_test_support STATIC tests/support/golden.cpp tests/support/fleet.cpp)
   target_link_libraries(shoal_test_support PUBLIC shoal_ui GTest::gtest)
-  target_compile_options(shoal_test_support PRIVATE ${SHOAL_WARNINGS})
+  target_compile_options(shoal_test_support PRIVATE ${SHOAL_TEST_OPTIONS})
+  shoal_precompile(shoal_test_support <nlohmann/json.hpp> <gtest/gtest.h>)
   target_compile_definitions(shoal_test_support PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
   target_link_libraries(shoal_tests PRIVATE shoal_web shoal_study GTest::gtest GTest::gtest_main)
   target_link_libraries(shoal_tests PRIVATE shoal_ui shoal_test_support)
   target_link_libraries(shoal_tests PRIVATE shoal_record)
   target_link_libraries(shoal_tests PRIVATE shoal_fuzz_console)
-  target_compile_options(shoal_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_options(shoal_tests PRIVATE ${SHOAL_TEST_OPTIONS})
+  shoal_precompile(shoal_tests <nlohmann/json.hpp> <gtest/gtest.h>)
   target_compile_definitions(shoal_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SHOAL_BINARY="$<TARGET_FILE:shoal>")
@@ -196,18 +223,19 @@ if(SHOAL_BUILD_TESTS)
                  tests/test_runner.cpp tests/test_api.cpp tests/test_http.cpp tests/test_mission_json.cpp
                  tests/test_pins.cpp)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
-  target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_TEST_OPTIONS})
+  shoal_precompile(shoal_sanitizer_tests <nlohmann/json.hpp> <gtest/gtest.h>)
   target_compile_definitions(shoal_sanitizer_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # "No allocation per step": an executable of its own, since it replaces malloc (tests/alloc/).
   add_executable(shoal_alloc_tests tests/alloc/test_no_allocation.cpp)
   target_link_libraries(shoal_alloc_tests PRIVATE shoal_sim GTest::gtest GTest::gtest_main)
-  target_compile_options(shoal_alloc_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_options(shoal_alloc_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   target_compile_definitions(shoal_alloc_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(shoal_alloc_tests DISCOVERY_TIMEOUT 60)
   # The recording tests alone (tests/test_record*.cpp, also in shoal_tests), for building only them.
   add_executable(shoal_record_tests EXCLUDE_FROM_ALL tests/test_record.cpp tests/test_record_mcap.cpp)
   target_link_libraries(shoal_record_tests PRIVATE shoal_record GTest::gtest GTest::gtest_main)
-  target_compile_options(shoal_record_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_options(shoal_record_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   target_compile_definitions(shoal_record_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                         SHOAL_BINARY="$<TARGET_FILE:shoal>")
   # A real GLFW window under a virtual X server: opens, draws 30 frames, closes cleanly.
@@ -252,7 +280,8 @@ if(SHOAL_BUILD_TESTS)
   add_executable(shoal_browser_tests ${SHOAL_BROWSER_TEST_SOURCES})
   target_link_libraries(shoal_browser_tests PRIVATE shoal_test_support nlohmann_json::nlohmann_json
                         ${SHOAL_HTTPLIB} PkgConfig::TURBOJPEG GTest::gtest_main Threads::Threads)
-  target_compile_options(shoal_browser_tests PRIVATE ${SHOAL_WARNINGS})
+  target_compile_options(shoal_browser_tests PRIVATE ${SHOAL_TEST_OPTIONS})
+  shoal_precompile(shoal_browser_tests <nlohmann/json.hpp> <gtest/gtest.h>)
   target_compile_definitions(shoal_browser_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SHOAL_BINARY="$<TARGET_FILE:shoal>")
@@ -268,6 +297,7 @@ if(SHOAL_BUILD_BENCH)
   add_executable(shoal_bench ${SHOAL_BENCH_SOURCES})
   target_link_libraries(shoal_bench PRIVATE shoal_web benchmark::benchmark)
   target_compile_options(shoal_bench PRIVATE ${SHOAL_WARNINGS})
+  shoal_precompile(shoal_bench <nlohmann/json.hpp>)
   target_compile_definitions(shoal_bench PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # One point of scripts/bench-scale.sh per process (its own peak memory).
   add_executable(shoal_bench_scale bench/scale_run.cpp)

@@ -59,7 +59,10 @@ mkdir -p "$logs"
 fuzz_target() {
   local t="$1" corpus="$build/corpus/$1" findings="$build/findings/$1" log="$logs/fuzz-$1.log"
   mkdir -p "$corpus" "$findings"
+  # -entropic_scale_per_exec_time: inputs that take long (a 10 000-follower mission) are picked
+  # for mutation less often, so that the fast ones get most of the time.
   local args=(-dict="$build/shoal.dict" -max_len="${max_len[$t]}" -timeout="${FUZZ_TIMEOUT:-60}" -rss_limit_mb=4096
+              -entropic_scale_per_exec_time=1
               -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/")
   [ -n "$runs" ] && args+=(-runs="$runs")
   echo "fuzz $t: ${seconds} s" >&2

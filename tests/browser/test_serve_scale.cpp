@@ -43,13 +43,18 @@ void expect_alive_with_frames(ShoalServer& server, int followers) {
         EXPECT_EQ(frame->get_header_value("Content-Type"), "image/jpeg");
         after = std::stoull(frame->get_header_value("X-Frame-Seq"));
         ++frames;
-        // Input makes the next frame differ (the mouse over a table row, a hovered button).
+        // The next frame differs: the run one sample further (a paused console's still picture
+        // is not sent again, and a mouse move alone may change no pixel), under input.
+        const auto step = client->Post(
+            "/api/v1/control", R"({"action":"step","unit":"sample","count":1})", "application/json");
+        ASSERT_TRUE(step) << server.log();
+        ASSERT_EQ(step->status, 200) << step->body;
         client->Post("/api/v1/console/input",
                      R"({"events":[{"type":"mouse_move","x":)" + std::to_string(300 + 40 * k) +
                          R"(,"y":300}]})",
                      "application/json");
     }
-    EXPECT_GE(frames, 1) << "no frame came";
+    EXPECT_EQ(frames, 3) << "fewer frames than asked for came";
     const auto status = client->Get("/api/v1/console");
     ASSERT_TRUE(status) << server.log();
     const json s = json::parse(status->body);
