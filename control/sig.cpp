@@ -1,77 +1,171 @@
 #include "control/sig.hpp"
 
-#include <algorithm>
+#include <array>
 #include <cmath>
-
-#include "control/scratch.hpp"
 
 namespace shoal {
 
 namespace {
 
+namespace ei = Eigen::internal;
+// The widest packet of doubles the build enables (2 lanes with SSE2, 8 with AVX-512). GCC
+// warns, wherever the packet is a template argument (its traits, std::array), that the vector
+// type's alignment attribute is dropped there; std::array aligns its elements by their type.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+using Packet = ei::packet_traits<double>::type;
+constexpr Eigen::Index kLanes = ei::unpacket_traits<Packet>::size;
+
 double sign_of(double x) {
     return (x > 0.0) - (x < 0.0);
 }
 
-// Applies the section 9 shaping to already computed powers.
-void shape_power(const Eigen::Ref<const Eigen::ArrayXd>& x_sign,
-                 const Eigen::Ref<const Eigen::ArrayXd>& abs_x, double a,
-                 Eigen::Ref<Eigen::ArrayXd> out, const PowerShape& shape) {
-    if (a > 1.0 && std::isfinite(shape.cap)) {
-        const double X = shape.cap;
-        const double value = std::pow(X, a), slope = a * std::pow(X, a - 1.0);
-        out = (abs_x > X).select(x_sign * (value + slope * (abs_x - X)), out);
-    } else if (a < 1.0 && shape.linear_zone > 0.0) {
-        const double eps = shape.linear_zone;
-        const double slope = std::pow(eps, a - 1.0);
-        out = (abs_x < eps).select(slope * x_sign * abs_x, out);
-    }
-}
-
-// The sign is kept in its own array: Eigen has no packet sign for double, and one scalar op
-// in an expression would make the whole exp/log evaluation scalar.
-// Buffers only grow (to the largest block seen), so that steady stepping allocates nothing; each
-// call works on their first n entries, which start aligned as a whole array does.
-struct Scratch {
-    Eigen::ArrayXd abs_x, log_x, sign_x, pb;
-    void reserve(Eigen::Index n) {
-        if (abs_x.size() >= n) return;
-        for (Eigen::ArrayXd* a : {&abs_x, &log_x, &sign_x, &pb})
-            a->resize(std::max(n, Eigen::Index(kScratchDoubles)));
-    }
+// How |x|^a and |x|^b are made from |x|, decided once per call.
+struct PowerPlan {
+    double a = 0.0, b = 0.0;
+    bool root = false;      // a = 1/2: |x|^a is a square root, cheaper than exp and log
+    int k = 0;              // b / a when it is a whole number from 2 to 8, else 0
+    bool need_log = false;  // log|x| is needed by one of the two powers
 };
-using Head = Eigen::VectorBlock<Eigen::ArrayXd>;
-[[maybe_unused]] const bool kWarmed =
-    register_scratch_warmer([] { scratch_buffers<Scratch>().reserve(kScratchDoubles); });
 
-// b / a when it is a whole number from 2 to 8 (the defaults: 1.2 / 0.6 = 2, (7/3) / (1/3) = 7),
-// else 0: then |x|^b = (|x|^a)^k by multiplication, one exp instead of two.
-int whole_ratio(double a, double b) {
-    const double k = b / a;
-    const double r = std::round(k);
-    return (r >= 2.0 && r <= 8.0 && std::abs(k - r) < 1e-12) ? static_cast<int>(r) : 0;
+// b / a whole (the defaults: 1.2 / 0.6 = 2, (7/3) / (1/3) = 7): then |x|^b = (|x|^a)^k by
+// multiplication, one exp instead of two.
+PowerPlan plan_powers(double a, double b) {
+    PowerPlan p{a, b};
+    p.root = a == 0.5;
+    const double ratio = b / a, r = std::round(ratio);
+    p.k = (r >= 2.0 && r <= 8.0 && std::abs(ratio - r) < 1e-12) ? static_cast<int>(r) : 0;
+    p.need_log = !p.root || p.k == 0;
+    return p;
 }
 
-// pa = |x|^a, pb = |x|^b from w.abs_x (sqrt for a = 1/2, where it is cheaper and exact).
-void abs_powers(Scratch& w, Eigen::Index n, double a, double b, Eigen::Ref<Eigen::ArrayXd> pa,
-                Eigen::Ref<Eigen::ArrayXd> pb) {
-    const bool root = a == 0.5;
-    const int k = whole_ratio(a, b);
-    const Head abs_x = w.abs_x.head(n);
-    Head log_x = w.log_x.head(n);
-    if (!root || k == 0) log_x = abs_x.log();
-    if (root) {
-        pa = abs_x.sqrt();
-    } else {
-        pa = (a * log_x).exp();
-    }
-    if (k == 0) {
-        pb = (b * log_x).exp();
-        return;
-    }
-    pb = pa;
-    for (int m = 1; m < k; ++m) pb *= pa;
+// The section 9 shaping of one power, its constants computed once per call: beyond the cap
+// X a power a > 1 continues along its tangent; inside the linear zone eps a power a < 1 is
+// the chord eps^(a-1) |x|.
+struct ShapePlan {
+    enum Kind { kNone, kCap, kZone } kind = kNone;
+    double edge = 0.0, value = 0.0, slope = 0.0;
+};
+
+ShapePlan make_shape_plan(double a, const PowerShape& shape) {
+    if (a > 1.0 && std::isfinite(shape.cap))
+        return {ShapePlan::kCap, shape.cap, std::pow(shape.cap, a),
+                a * std::pow(shape.cap, a - 1.0)};
+    if (a < 1.0 && shape.linear_zone > 0.0)
+        return {ShapePlan::kZone, shape.linear_zone, 0.0, std::pow(shape.linear_zone, a - 1.0)};
+    return {};
 }
+
+// The plans of the last few (a, shape) asked for on this thread: a run asks for the same ones
+// every step, and two std::pow per shaped power per call were several per cent of the paper
+// mission's step. Only a cache: the plan is the same whether it is made or found.
+ShapePlan plan_shape(double a, const PowerShape& shape) {
+    struct Entry {
+        double a, cap, zone;
+        ShapePlan plan;
+    };
+    thread_local std::array<Entry, 8> entries{};
+    thread_local std::size_t used = 0, next = 0;
+    for (std::size_t k = 0; k < used; ++k) {
+        const Entry& e = entries[k];
+        if (e.a == a && e.cap == shape.cap && e.zone == shape.linear_zone) return e.plan;
+    }
+    const Entry e{a, shape.cap, shape.linear_zone, make_shape_plan(a, shape)};
+    entries[next] = e;
+    next = (next + 1) % entries.size();
+    used = std::max(used, next == 0 ? entries.size() : next);
+    return e.plan;
+}
+
+Packet shaped(const ShapePlan& s, const Packet& abs_x, const Packet& power) {
+    switch (s.kind) {
+        case ShapePlan::kCap: {
+            const Packet edge = ei::pset1<Packet>(s.edge);
+            const Packet line =
+                ei::padd(ei::pset1<Packet>(s.value),
+                         ei::pmul(ei::pset1<Packet>(s.slope), ei::psub(abs_x, edge)));
+            return ei::pselect(ei::pcmp_lt(edge, abs_x), line, power);
+        }
+        case ShapePlan::kZone:
+            return ei::pselect(ei::pcmp_lt(abs_x, ei::pset1<Packet>(s.edge)),
+                               ei::pmul(ei::pset1<Packet>(s.slope), abs_x), power);
+        case ShapePlan::kNone:
+            break;
+    }
+    return power;
+}
+
+// Packets taken together: the powers of one packet are a long chain (log, then exp, then the
+// products), so kUnroll independent chains side by side keep the pipelines full. What is left
+// of a batch is one padded group (the paper mission's 25 controller errors: one group of 32).
+constexpr std::size_t kUnroll = 4;
+template <std::size_t U>
+using Group = std::array<Packet, U>;
+
+// |x|^a and |x|^b of a group. Eigen's packet exp(-inf) (from log 0) is a subnormal, not 0, so
+// x = 0 is set to exactly 0 by its mask (a NaN stays NaN and is caught downstream).
+template <std::size_t U>
+EIGEN_ALWAYS_INLINE void abs_powers(const PowerPlan& p, const Group<U>& abs_x, Group<U>& pa,
+                                    Group<U>& pb) {
+    Group<U> log_x;
+    for (std::size_t u = 0; u < U; ++u) log_x[u] = p.need_log ? ei::plog(abs_x[u]) : abs_x[u];
+    const Packet a = ei::pset1<Packet>(p.a), b = ei::pset1<Packet>(p.b);
+    for (std::size_t u = 0; u < U; ++u)
+        pa[u] = p.root ? ei::psqrt(abs_x[u]) : ei::pexp(ei::pmul(a, log_x[u]));
+    for (std::size_t u = 0; u < U; ++u) {
+        if (p.k == 0) {
+            pb[u] = ei::pexp(ei::pmul(b, log_x[u]));
+        } else {
+            pb[u] = pa[u];
+            for (int m = 1; m < p.k; ++m) pb[u] = ei::pmul(pb[u], pa[u]);
+        }
+    }
+    for (std::size_t u = 0; u < U; ++u) {
+        const Packet zero = ei::pcmp_eq(abs_x[u], ei::pzero(abs_x[u]));
+        pa[u] = ei::pandnot(pa[u], zero);
+        pb[u] = ei::pandnot(pb[u], zero);
+    }
+}
+
+// Calls kernel(x, out_a, out_b) on groups of packets over the n entries; the last partial
+// group goes through the same kernel from a padded copy. So every entry, wherever it sits in
+// the batch, is made by the same packet code: a value's power does not depend on the batch it
+// is in or its position (no scalar peel or tail with libm's exp and log), which keeps the bits
+// of a parallel partition, and of one CPU against another in the portable build, the same.
+// The whole power is one pass in registers: |x|, its sign bit, the powers, the shaping and
+// the sign put back with an OR (the powers are never negative).
+template <std::size_t U, class Kernel>
+Eigen::Index run_groups(const double* x, Eigen::Index i, Eigen::Index n, double* out_a,
+                        double* out_b, const Kernel& kernel) {
+    constexpr Eigen::Index kSpan = kLanes * U;
+    Group<U> in, ra, rb;
+    for (; i + kSpan <= n; i += kSpan) {
+        for (std::size_t u = 0; u < U; ++u) in[u] = ei::ploadu<Packet>(x + i + u * kLanes);
+        kernel(in, ra, rb);
+        for (std::size_t u = 0; u < U; ++u) {
+            ei::pstoreu(out_a + i + u * kLanes, ra[u]);
+            if (out_b) ei::pstoreu(out_b + i + u * kLanes, rb[u]);
+        }
+    }
+    return i;
+}
+
+template <class Kernel>
+void for_each_group(const double* x, Eigen::Index n, double* out_a, double* out_b,
+                    const Kernel& kernel) {
+    constexpr Eigen::Index kSpan = kLanes * kUnroll;
+    const Eigen::Index i = run_groups<kUnroll>(x, 0, n, out_a, out_b, kernel);
+    if (i == n) return;
+    alignas(64) double pad[kSpan], res_a[kSpan], res_b[kSpan];
+    for (Eigen::Index j = 0; j < kSpan; ++j) pad[j] = i + j < n ? x[i + j] : 1.0;
+    run_groups<kUnroll>(pad, 0, kSpan, res_a, res_b, kernel);
+    for (Eigen::Index j = 0; i + j < n; ++j) {
+        out_a[i + j] = res_a[j];
+        if (out_b) out_b[i + j] = res_b[j];
+    }
+}
+
+#pragma GCC diagnostic pop
 
 }  // namespace
 
@@ -88,30 +182,34 @@ double sig(double x, double a, const PowerShape& shape) {
 void sig_pair(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b,
               Eigen::Ref<Eigen::ArrayXd> out_a, Eigen::Ref<Eigen::ArrayXd> out_b,
               const PowerShape& shape) {
-    Scratch& w = scratch_buffers<Scratch>();
-    const Eigen::Index n = x.size();
-    w.reserve(n);
-    Head abs_x = w.abs_x.head(n), sign_x = w.sign_x.head(n);
-    abs_x = x.abs();
-    sign_x = x.sign();
-    abs_powers(w, n, a, b, out_a, out_b);
-    out_a *= sign_x;
-    out_b *= sign_x;
-    shape_power(sign_x, abs_x, a, out_a, shape);
-    shape_power(sign_x, abs_x, b, out_b, shape);
+    const PowerPlan plan = plan_powers(a, b);
+    const ShapePlan shape_a = plan_shape(a, shape), shape_b = plan_shape(b, shape);
+    const Packet sign = ei::pset1<Packet>(-0.0);  // the sign bit alone
+    for_each_group(x.data(), x.size(), out_a.data(), out_b.data(),
+                   [&](const auto& v, auto& ra, auto& rb) {
+                       auto abs_x = v;
+                       for (Packet& p : abs_x) p = ei::pabs(p);
+                       abs_powers(plan, abs_x, ra, rb);
+                       for (std::size_t u = 0; u < v.size(); ++u) {
+                           const Packet s = ei::pand(v[u], sign);
+                           ra[u] = ei::por(shaped(shape_a, abs_x[u], ra[u]), s);
+                           rb[u] = ei::por(shaped(shape_b, abs_x[u], rb[u]), s);
+                       }
+                   });
 }
 
 void sig_sum(const Eigen::Ref<const Eigen::ArrayXd>& x, double a, double b,
              Eigen::Ref<Eigen::ArrayXd> out) {
-    Scratch& w = scratch_buffers<Scratch>();
-    const Eigen::Index n = x.size();
-    w.reserve(n);
-    Head abs_x = w.abs_x.head(n), sign_x = w.sign_x.head(n), pb = w.pb.head(n);
-    abs_x = x.abs();
-    sign_x = x.sign();
-    abs_powers(w, n, a, b, out, pb);
-    out += pb;
-    out *= sign_x;
+    const PowerPlan plan = plan_powers(a, b);
+    const Packet sign = ei::pset1<Packet>(-0.0);  // the sign bit alone
+    for_each_group(x.data(), x.size(), out.data(), nullptr,
+                   [&](const auto& v, auto& sum, auto& pb) {
+                       auto abs_x = v;
+                       for (Packet& p : abs_x) p = ei::pabs(p);
+                       abs_powers(plan, abs_x, sum, pb);
+                       for (std::size_t u = 0; u < v.size(); ++u)
+                           sum[u] = ei::por(ei::padd(sum[u], pb[u]), ei::pand(v[u], sign));
+                   });
 }
 
 }  // namespace shoal

@@ -206,6 +206,29 @@ TEST(Sig, BatchedFormsEqualScalar) {
     }
 }
 
+// Every entry of a batch is made by the same packet code whatever its position and the batch's
+// length (no scalar peel or tail through libm), so a value's power is the same bits in a
+// batch of 1 as in a batch of 1000, at any offset: what keeps a parallel partition's bits.
+TEST(Sig, BatchedPowerDoesNotDependOnPositionOrLength) {
+    const Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(101, -3.0, 3.0) * 0.37;
+    const PowerShape shape{0.1, 0.0};
+    Eigen::ArrayXd whole_a(101), whole_b(101), whole_sum(101);
+    sig_pair(x, 0.5, 1.4, whole_a, whole_b, shape);
+    sig_sum(x, 0.6, 1.2, whole_sum);
+    for (Eigen::Index begin : {0, 1, 3, 7, 50}) {
+        for (Eigen::Index n = 1; begin + n <= 101; n += 7) {
+            Eigen::ArrayXd a(n), b(n), sum(n);
+            sig_pair(x.segment(begin, n), 0.5, 1.4, a, b, shape);
+            sig_sum(x.segment(begin, n), 0.6, 1.2, sum);
+            for (Eigen::Index k = 0; k < n; ++k) {
+                ASSERT_EQ(a(k), whole_a(begin + k)) << begin << "+" << k << " of " << n;
+                ASSERT_EQ(b(k), whole_b(begin + k)) << begin << "+" << k << " of " << n;
+                ASSERT_EQ(sum(k), whole_sum(begin + k)) << begin << "+" << k << " of " << n;
+            }
+        }
+    }
+}
+
 TEST(Sig, BatchedExactZeroAtZero) {
     const Eigen::ArrayXd x = Eigen::ArrayXd::Zero(7);
     for (const PowerShape& shape : {PowerShape{}, PowerShape{0.1, 0.01}}) {

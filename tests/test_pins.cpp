@@ -128,9 +128,9 @@ TEST(PaperPins, PracticalMission) {
     ASSERT_EQ(p.metrics.status, RunStatus::finished) << p.metrics.divergence;
     expect_events(p.metrics, {369, 390, 386, 396, 403});
     expect_settling(p.metrics, {11.5, 0, 0, 22, 15.5});
-    expect_steady(p.metrics, {0.0081176308079170499, 0.0088737185500839463, 0.00043382373717118175,
-                              0.0089504058297704466, 0.00045336923841457515});
-    expect_hashes(p, 8346141169600062650ull, 15470477662193395388ull);
+    expect_steady(p.metrics, {0.0081176350829035206, 0.0088737185500839463, 0.00043382373717118175,
+                              0.0089504057536597733, 0.00045337181356547014});
+    expect_hashes(p, 13839096469553303428ull, 11933364410957178950ull);
 }
 
 TEST(PaperPins, TopologyBWithNoise) {
@@ -140,9 +140,9 @@ TEST(PaperPins, TopologyBWithNoise) {
     const double never = std::numeric_limits<double>::infinity();
     expect_events(p.metrics, {921, 888, 733, 876, 997});
     expect_settling(p.metrics, {never, 37.5, 0, 20, never});
-    expect_steady(p.metrics, {1.3612249998825312, 0.040154715465209101, 0.0028929303565299251,
-                              0.030267730484786592, 0.027882465186478068});
-    expect_hashes(p, 1190786214773696625ull, 18421612345898278923ull);
+    expect_steady(p.metrics, {1.3612249998829049, 0.040154715465209101, 0.0028929303565299251,
+                              0.030267730484802025, 0.027882465186477995});
+    expect_hashes(p, 8153035838599626366ull, 6847700391621219388ull);
 }
 
 // SCENARIO.md section 9: the literal scheme leaves the rails at t = 0.02 s.
