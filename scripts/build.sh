@@ -3,8 +3,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/deps.sh"
-# ccache, where installed, keeps rebuilds of unchanged sources cheap (nothing relies on it).
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# No ccache (an empty launcher, also over one left in an older build folder's cache): with the
+# precompiled headers of CMakeLists.txt it hashes a 180 MB header for every file, and a cold build
+# took longer with it than without.
+launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
 cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" >/dev/null
 cmake --build "$root/build" -j "$(nproc)"

@@ -32,8 +32,8 @@ done
 
 bash "$root/scripts/deps.sh"
 build="$root/build-fuzz"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# No ccache, as in scripts/build.sh.
+launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
 # Debug keeps assertions (Eigen's bounds checks) on; -O2 for speed, -g1 for the reports' stacks.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" "${launcher[@]}" -DSHOAL_FUZZ=ON -DSHOAL_NATIVE=OFF \

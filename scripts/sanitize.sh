@@ -18,8 +18,8 @@ esac
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/deps.sh"
 build="$root/build-$kind"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# No ccache, as in scripts/build.sh.
+launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
 # -O1 as the sanitizers' manuals advise; -g1 (line tables) is all a report's stack needs and
 # halves the compile time of -g. Debug keeps assertions (Eigen's bounds checks among them) on.
 # -fno-sanitize-recover: a UBSan report fails the run instead of being printed and passed.

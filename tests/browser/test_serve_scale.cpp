@@ -45,8 +45,9 @@ void expect_alive_with_frames(ShoalServer& server, int followers) {
         ++frames;
         // The next frame differs: the run one sample further (a paused console's still picture
         // is not sent again, and a mouse move alone may change no pixel), under input.
-        const auto step = client->Post(
-            "/api/v1/control", R"({"action":"step","unit":"sample","count":1})", "application/json");
+        const auto step =
+            client->Post("/api/v1/control", R"({"action":"step","unit":"sample","count":1})",
+                         "application/json");
         ASSERT_TRUE(step) << server.log();
         ASSERT_EQ(step->status, 200) << step->body;
         client->Post("/api/v1/console/input",
