@@ -5,7 +5,8 @@
 # build-fuzz/findings/<target>/ and the script fails. docs/reliability.md has the figures.
 #   scripts/fuzz.sh [-t SECONDS] [-r RUNS] [-p] [TARGET...]
 #     -t  seconds per target (default 30; FUZZ_TIME)    -r  stop each after RUNS executions
-#     -p  run the targets at the same time (the long runs), not one after the other
+#     -p  run all the targets at the same time (the long runs); without it, as many at once as
+#         there are cores (each target has a core to itself for its time, as one after the other)
 #     TARGET: mission patch api console expression recording (default: all)
 # The corpus each run grows is kept in build-fuzz/corpus/<target>/ and seeds the next run.
 # An input that runs longer than FUZZ_TIMEOUT seconds (default 60, wall clock) is a finding;
@@ -85,12 +86,20 @@ fuzz_target() {
 }
 
 status=0
-if [ "$parallel" -eq 1 ]; then
-  pids=()
-  for t in "${targets[@]}"; do fuzz_target "$t" & pids+=($!); done
-  for p in "${pids[@]}"; do wait "$p" || status=1; done
-else
-  for t in "${targets[@]}"; do fuzz_target "$t" || status=1; done
-fi
+at_once=$(nproc)
+[ "$parallel" -eq 1 ] && at_once=${#targets[@]}
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$at_once" ]; then
+    wait -n || status=1
+    running=$((running - 1))
+  fi
+  fuzz_target "$t" &
+  running=$((running + 1))
+done
+while [ "$running" -gt 0 ]; do
+  wait -n || status=1
+  running=$((running - 1))
+done
 for t in "${targets[@]}"; do cat "$logs/fuzz-$t.summary"; done
 exit "$status"
