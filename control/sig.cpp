@@ -73,7 +73,7 @@ ShapePlan plan_shape(double a, const PowerShape& shape) {
     const Entry e{a, shape.cap, shape.linear_zone, make_shape_plan(a, shape)};
     entries[next] = e;
     next = (next + 1) % entries.size();
-    used = std::max(used, next == 0 ? entries.size() : next);
+    used = std::min(used + 1, entries.size());
     return e.plan;
 }
 
