@@ -38,10 +38,12 @@ TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
     for (const auto& e : m.topology.edges) {
         if (e.from != kLeaderSender) ++degree[e.to];
     }
+    // About four neighbours (issue 10: four to eight): a 4-neighbour grid, 4 inside and 2 or 3 on
+    // its border (3.6 on average at 100 followers, 3.96 at 10 000).
     const double mean = std::accumulate(degree.begin(), degree.end(), 0.0) / n;
-    EXPECT_GE(mean, 4.0);
+    EXPECT_GE(mean, 3.5);
     EXPECT_LE(mean, 8.0);
-    EXPECT_LE(*std::max_element(degree.begin(), degree.end()), 8);
+    EXPECT_EQ(*std::max_element(degree.begin(), degree.end()), 4);
 
     const std::vector<int> hops = leader_hops(n, m.topology.edges);
     EXPECT_EQ(std::count(hops.begin(), hops.end(), -1), 0);
@@ -61,8 +63,9 @@ TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
 INSTANTIATE_TEST_SUITE_P(Missions, ShippedFleet, ::testing::Values(100, 1000, 10000));
 
 // fleet-100 settles within the formation tolerance (0.2 m) and holds it over the whole 800 s
-// (measured: worst follower settled at 11.5 s, worst steady error 0.042 m; with a leader link to
-// every 4th follower instead of every 2nd it never settled, 0.19-0.33 m, docs/missions.md).
+// (measured: worst follower settled at 11.5 s, worst steady error 0.027 m; on 8 neighbours and
+// a leader link to every 4th follower instead of every 2nd it never settled, 0.19-0.33 m,
+// docs/missions.md).
 TEST(ShippedFleet100, Converges) {
     const Mission m = load_mission_file(fleet_path(100));
     const auto model = make_model(m);
