@@ -102,16 +102,23 @@ constexpr std::size_t kUnroll = 4;
 template <std::size_t U>
 using Group = std::array<Packet, U>;
 
-// |x|^a and |x|^b of a group. Eigen's packet exp(-inf) (from log 0) is a subnormal, not 0, so
-// x = 0 is set to exactly 0 by its mask (a NaN stays NaN and is caught downstream).
+// |x|^a and |x|^b of a group. x = 0 goes through the powers as 1 and is set to exactly 0 by its
+// mask afterwards: through log 0 = -inf, Eigen's packet exp lands on subnormals, not 0, and the
+// subnormal arithmetic made a batch with a fifth of its entries 0 (the FxTSO's pitch
+// differences) 1.8 times slower. A NaN stays NaN and is caught downstream.
 template <std::size_t U>
 EIGEN_ALWAYS_INLINE void abs_powers(const PowerPlan& p, const Group<U>& abs_x, Group<U>& pa,
                                     Group<U>& pb) {
-    Group<U> log_x;
-    for (std::size_t u = 0; u < U; ++u) log_x[u] = p.need_log ? ei::plog(abs_x[u]) : abs_x[u];
+    Group<U> zero, safe_x, log_x;
+    const Packet one = ei::pset1<Packet>(1.0);
+    for (std::size_t u = 0; u < U; ++u) {
+        zero[u] = ei::pcmp_eq(abs_x[u], ei::pzero(abs_x[u]));
+        safe_x[u] = ei::pselect(zero[u], one, abs_x[u]);
+    }
+    for (std::size_t u = 0; u < U; ++u) log_x[u] = p.need_log ? ei::plog(safe_x[u]) : safe_x[u];
     const Packet a = ei::pset1<Packet>(p.a), b = ei::pset1<Packet>(p.b);
     for (std::size_t u = 0; u < U; ++u)
-        pa[u] = p.root ? ei::psqrt(abs_x[u]) : ei::pexp(ei::pmul(a, log_x[u]));
+        pa[u] = p.root ? ei::psqrt(safe_x[u]) : ei::pexp(ei::pmul(a, log_x[u]));
     for (std::size_t u = 0; u < U; ++u) {
         if (p.k == 0) {
             pb[u] = ei::pexp(ei::pmul(b, log_x[u]));
@@ -121,9 +128,8 @@ EIGEN_ALWAYS_INLINE void abs_powers(const PowerPlan& p, const Group<U>& abs_x, G
         }
     }
     for (std::size_t u = 0; u < U; ++u) {
-        const Packet zero = ei::pcmp_eq(abs_x[u], ei::pzero(abs_x[u]));
-        pa[u] = ei::pandnot(pa[u], zero);
-        pb[u] = ei::pandnot(pb[u], zero);
+        pa[u] = ei::pandnot(pa[u], zero[u]);
+        pb[u] = ei::pandnot(pb[u], zero[u]);
     }
 }
 
