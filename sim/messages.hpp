@@ -37,18 +37,21 @@ struct Message {
 };
 
 // Every sender's messages of one kind: a ring of `capacity` slots per sender (a power of two,
-// grown when more are still needed: the oldest any link still uses up to the newest).
+// grown when more are still needed: the oldest any link still uses up to the newest). Slot-major:
+// the senders' messages of one sequence number lie side by side, because receivers read their
+// neighbours' messages of about the same age. Sender-major, a 10 000-follower fleet's reads
+// jumped a sender's whole ring apart and missed the cache on almost every link (most of
+// stage_receive's time there); slot-major, the layer in use is a few hundred kilobytes.
 template <int N>
 struct Outbox {
     long capacity = 0;
-    std::vector<Message<N>> slots;  // sender-major
+    std::vector<Message<N>> slots;  // slot-major: slot (seq mod capacity), then sender
     std::vector<long> next;         // per sender: the sequence number its next message gets
-    Message<N>& at(int sender, long seq) {
-        return slots[std::size_t(sender * capacity + (seq & (capacity - 1)))];
+    std::size_t index(int sender, long seq) const {
+        return std::size_t(seq & (capacity - 1)) * next.size() + std::size_t(sender);
     }
-    const Message<N>& at(int sender, long seq) const {
-        return slots[std::size_t(sender * capacity + (seq & (capacity - 1)))];
-    }
+    Message<N>& at(int sender, long seq) { return slots[index(sender, seq)]; }
+    const Message<N>& at(int sender, long seq) const { return slots[index(sender, seq)]; }
 };
 
 // What one link's receiver holds: the message in use (`usable` once one has arrived) and when

@@ -162,11 +162,16 @@ struct Hasher {
     void mailbox(const Mailbox<N>& box) {
         value(box.outbox.capacity);
         vec(box.outbox.next);
-        for (const auto& msg : box.outbox.slots) {
-            value(msg.t_send);
-            value(msg.t_stamp);
-            value(msg.sample);
-            bytes(msg.payload.data(), sizeof(double) * N);
+        // Sender by sender, each ring in slot order, whatever the storage order (the pinned
+        // hashes were made sender-major).
+        for (std::size_t sender = 0; sender < box.outbox.next.size(); ++sender) {
+            for (long slot = 0; slot < box.outbox.capacity; ++slot) {
+                const auto& msg = box.outbox.at(int(sender), slot);
+                value(msg.t_send);
+                value(msg.t_stamp);
+                value(msg.sample);
+                bytes(msg.payload.data(), sizeof(double) * N);
+            }
         }
         for (const Reception& r : box.links) {
             value(r.current);
