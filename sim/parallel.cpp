@@ -18,10 +18,16 @@ namespace shoal {
 
 namespace {
 
-// A call's ticket: (generation << 40) | (blocks << 20) | next block to claim, so that a claim
-// checks the call, its block count and takes a block in one compare-and-swap.
-constexpr int kGenerationShift = 40, kBlocksShift = 20;
-constexpr std::uint64_t kField = (std::uint64_t{1} << kBlocksShift) - 1;
+// A call's ticket: (generation << 40) | (front << 20) | back, the blocks [front, back) still
+// unclaimed, so that a claim checks the call and takes a block in one compare-and-swap. The
+// caller claims from the front and the workers from the back: each thread then gets about the
+// same part of the fleet in every pass (links are sorted by receiver, so a link pass's front is
+// the follower pass's front too), and the data one pass writes is in the cache of the core that
+// reads it next. Claimed from one end, the blocks went to either thread by chance in every pass
+// and most of them crossed between the cores' caches: two threads were only 1.2 to 1.3 times as
+// fast as one at 1 000 and 10 000 followers, with the blocks split evenly between them.
+constexpr int kGenerationShift = 40, kFrontShift = 20;
+constexpr std::uint64_t kField = (std::uint64_t{1} << kFrontShift) - 1;
 constexpr std::uint64_t kGenerations = std::uint64_t{1} << (64 - kGenerationShift);
 // Pauses a worker spins for the next call before it sleeps, and the caller for the blocks in
 // flight before it yields its core to the worker holding them (about 0.1 ms each).
@@ -76,12 +82,11 @@ class BlockPool {
             base_ = first;
             done_.store(0, std::memory_order_relaxed);
             generation_ = (generation_ + 1) % kGenerations;
-            const std::uint64_t t =
-                (generation_ << kGenerationShift) | (std::uint64_t(count) << kBlocksShift);
+            const std::uint64_t t = (generation_ << kGenerationShift) | std::uint64_t(count);
             ticket_.store(t);
             if (sleepers_.load() > 0) ticket_.notify_all();
             long block = 0;
-            while (claim(t, block)) {
+            while (claim(t, true, block)) {
                 fn(ctx, first + block);
                 done_.fetch_add(1, std::memory_order_release);
             }
@@ -96,16 +101,18 @@ class BlockPool {
     }
 
   private:
-    // Claims the next block of the call `ticket` published; false once none is left.
-    bool claim(std::uint64_t ticket, long& block) {
+    // Claims the first (`front`) or the last unclaimed block of the call `ticket` published;
+    // false once none is left.
+    bool claim(std::uint64_t ticket, bool front, long& block) {
         const std::uint64_t generation = generation_of(ticket);
         std::uint64_t t = ticket_.load(std::memory_order_acquire);
         while (generation_of(t) == generation) {
-            const std::uint64_t blocks = (t >> kBlocksShift) & kField, next = t & kField;
-            if (next >= blocks) return false;
-            if (ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel,
+            const std::uint64_t first = (t >> kFrontShift) & kField, end = t & kField;
+            if (first >= end) return false;
+            const std::uint64_t claimed = front ? t + (std::uint64_t{1} << kFrontShift) : t - 1;
+            if (ticket_.compare_exchange_weak(t, claimed, std::memory_order_acq_rel,
                                               std::memory_order_acquire)) {
-                block = static_cast<long>(next);
+                block = static_cast<long>(front ? first : end - 1);
                 return true;
             }
         }
@@ -133,7 +140,7 @@ class BlockPool {
             if (stop_.load()) return;
             seen = generation_of(t);
             long block = 0;
-            while (claim(t, block)) {
+            while (claim(t, false, block)) {
                 fn_(ctx_, base_ + block);
                 done_.fetch_add(1, std::memory_order_release);
             }
