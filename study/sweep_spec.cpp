@@ -376,7 +376,8 @@ SweepSpec load_sweep_spec(const std::string& file) {
     json j;
     try {
         j = json::parse(in);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // parse_error for syntax, out_of_range for numbers such as 1e400.
         throw SweepError(file + ": not JSON: " + e.what());
     }
     try {

@@ -131,6 +131,12 @@ TEST_F(ApiTest, PatchMissionIsAMergePatchWithIfMatch) {
 
 TEST_F(ApiTest, MalformedJsonIs400) {
     expect_error(call("PATCH", "/api/v1/mission", "{\"controller\": "), 400, "malformed_json", "");
+    // A number beyond a double (the parser's out_of_range, not a parse_error) is the same 400,
+    // and the mission is untouched (the api fuzz target found it answered 500).
+    const std::uint64_t revision = runner_.revision();
+    expect_error(call("PUT", "/api/v1/mission", R"({"name": "x", "seed": 1e400})"), 400,
+                 "malformed_json", "");
+    EXPECT_EQ(runner_.revision(), revision);
     expect_error(call("POST", "/api/v1/control", "", ""), 415, "unsupported_media_type",
                  "Content-Type");
     ApiRequest empty = request("POST", "/api/v1/control");

@@ -87,6 +87,11 @@ json parse_body(const ApiRequest& r) {
         return json::parse(r.body);
     } catch (const json::parse_error& e) {
         throw ApiError(400, "malformed_json", std::string("malformed JSON: ") + e.what());
+    } catch (const json::out_of_range& e) {
+        // The parser's other refusal: a number beyond a double's range, such as 1e400 (found by
+        // the api fuzz target: it answered 500).
+        throw ApiError(400, "malformed_json",
+                       std::string("a number in the JSON body is out of range: ") + e.what());
     }
 }
 
