@@ -263,8 +263,6 @@ class Runner final : public RunSource {
     std::unique_ptr<MetricsAccumulator> metrics_;
     Pacer pacer_;
     bool paused_ = true;
-    long step_budget_ = 0;  // single-stepping: steps still to take
-    bool step_to_sample_ = false;
     double measured_rtf_ = 0;
     std::chrono::steady_clock::time_point rate_wall_{};
     double rate_sim_ = 0;
