@@ -74,6 +74,17 @@ void calc_control_local(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, co
     Ub.colwise() += U0;
 }
 
+void calc_control_paper_broadcast(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat,
+                                  const Mat5X& g, const Mat5X& g_seen, const Mat5X& mixed,
+                                  const Eigen::VectorXd& inverse_diagonal, Mat5X& U,
+                                  Eigen::Index begin, Eigen::Index count) {
+    auto Ub = U.middleCols(begin, count);
+    Ub = -d_hat.middleCols(begin, count) - mixed.middleCols(begin, count) -
+         (g.middleCols(begin, count) - g_seen.middleCols(begin, count)) *
+             inverse_diagonal.segment(begin, count).asDiagonal();  // own g_i is current
+    Ub.colwise() += U0;
+}
+
 Vec5 calc_control_paper_row(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, const Mat5X& g,
                             const Mat5X& g_view, const Eigen::MatrixXd& LR_inverse,
                             Eigen::Index i) {

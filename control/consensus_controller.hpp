@@ -61,6 +61,15 @@ void calc_control_local(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, co
 Vec5 calc_control_paper_row(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, const Mat5X& g,
                             const Mat5X& g_view, const Eigen::MatrixXd& LR_inverse, Eigen::Index i);
 
+// Eq. (30) when message 3 is broadcast (SparseCoupling): every follower sees the same g_seen
+// (the g_j last received; docs/modelling.md), so the fleet's mix is one product,
+// mixed = (L+R)^-1 g_seen by column, and follower i swaps in its own current g_i:
+// U_i = U0 - d^_i - mixed_i - [(L+R)^-1]_ii (g_i - g_seen_i). Block form, as above.
+void calc_control_paper_broadcast(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat,
+                                  const Mat5X& g, const Mat5X& g_seen, const Mat5X& mixed,
+                                  const Eigen::VectorXd& inverse_diagonal, Mat5X& U,
+                                  Eigen::Index begin, Eigen::Index count);
+
 // Local coupling: U_i = U0 - d^_i - g_i / (c_i + a_i0).
 Mat5X calc_control_local(const Vec5& U0, const Mat5X& d_hat, const Mat5X& g,
                          const Eigen::VectorXd& self_weight);

@@ -189,13 +189,6 @@ void validate_vehicles(const Mission& m) {
     if (v.fleet) validate_fleet(*v.fleet);
     const std::size_t n = v.followers.size();
     check_fleet_size(n);
-    // Checked here, before the n x n topology, because it depends on the fleet size alone.
-    if (m.controller.coupling == Coupling::paper &&
-        n > static_cast<std::size_t>(kMaxDenseFollowers)) {
-        refuse("controller.coupling", "the dense (L+R)^-1 of \"paper\" coupling is limited to " +
-                                          std::to_string(kMaxDenseFollowers) + " followers, got " +
-                                          std::to_string(n) + "; use \"local\"");
-    }
 
     std::unordered_map<std::string, std::size_t> first_with_name;
     for (std::size_t i = 0; i < n; ++i) {
@@ -313,6 +306,49 @@ void validate_channel(const Mission& m) {
     }
 }
 
+// Beyond kMaxDenseFollowers, `paper` coupling broadcasts message 3 and factors L+R (sim/model.hpp):
+// exact only when every follower hears a broadcast at the same step, so the channel's delay must
+// be the same on every link and lossless, and L+R must be symmetric for its LDL^T.
+void validate_paper_broadcast(const Mission& m) {
+    const int n = static_cast<int>(m.vehicles.followers.size());
+    if (m.controller.coupling != Coupling::paper || n <= kMaxDenseFollowers) return;
+    const std::string why = "beyond " + std::to_string(kMaxDenseFollowers) +
+                            " followers \"paper\" coupling broadcasts message 3 to every "
+                            "follower at once (docs/modelling.md), so ";
+    const ChannelSpec& c = m.channel;
+    if (c.delay.model == DelaySpec::Model::acoustic) {
+        refuse("channel.delay.model", why +
+                                          "the delay must be the same on every link; an acoustic "
+                                          "delay depends on each link's range (use \"constant\" "
+                                          "or \"expression\", or coupling \"local\")");
+    }
+    if (c.loss > 0.0) {
+        refuse("channel.loss", why + "no link may lose messages, got " + format_number(c.loss));
+    }
+    for (std::size_t k = 0; k < c.links.size(); ++k) {
+        if (c.links[k].delay || c.links[k].loss) {
+            refuse(index_path("channel.links", k),
+                   why + "no link may have a delay or loss of its own");
+        }
+    }
+    const auto& edges = m.topology.edges;
+    const auto& followers = m.vehicles.followers;
+    for (const TopologyEdge& e : edges) {
+        if (e.from == kLeaderSender) continue;
+        const TopologyEdge back{e.from, e.to, e.weight};
+        const auto it = std::lower_bound(edges.begin(), edges.end(), back, edge_before);
+        const bool found = it != edges.end() && it->to == back.to && it->from == back.from;
+        if (found && it->weight == e.weight) continue;
+        refuse("topology", why + "L+R must be symmetric (every link both ways, with one weight): " +
+                               followers[e.to].name + " hears " + followers[e.from].name +
+                               " with weight " + format_number(e.weight) + ", but " +
+                               followers[e.from].name +
+                               (found ? " hears " + followers[e.to].name + " with weight " +
+                                            format_number(it->weight)
+                                      : " does not hear " + followers[e.to].name));
+    }
+}
+
 void validate_disturbance(const Mission& m) {
     const DisturbanceSpec& d = m.disturbance;
     check_ranges(d, "disturbance");
@@ -371,6 +407,7 @@ void validate_mission(const Mission& m) {
     validate_leader(m.leader);
     validate_topology(m);
     validate_channel(m);
+    validate_paper_broadcast(m);
     validate_disturbance(m);
     validate_gains(m);
 }

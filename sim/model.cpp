@@ -3,6 +3,8 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace shoal {
 
@@ -103,7 +105,7 @@ SparseGraph make_graph(const Mission& mi) {
     return make_sparse_graph(n, edges);
 }
 
-std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
+std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coupling_limit) {
     auto m = std::make_unique<Model>();
     m->mission = mi;
     m->threads = std::max(1, threads);
@@ -119,7 +121,14 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
     m->graph = make_graph(mi);
     const SparseGraph& g = m->graph;
     m->self_weight = in_degree(g) + g.leader;
-    if (m->sw.paper_coupling) m->LR_inverse = leader_laplacian(to_dense(g)).inverse();
+    const bool broadcast = m->sw.paper_coupling && n > dense_coupling_limit;
+    if (broadcast) {
+        std::string why;
+        m->LR_sparse = SparseCoupling::factor(leader_laplacian(g), why);
+        if (!m->LR_sparse) throw std::invalid_argument("topology: " + why);
+    } else if (m->sw.paper_coupling) {
+        m->LR_inverse = leader_laplacian(to_dense(g)).inverse();
+    }
 
     m->offsets.resize(5, n);
     for (int i = 0; i < n; ++i) m->offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
@@ -138,7 +147,13 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads) {
     for (int i = 0; i < n; ++i) {
         for (int k = g.first[i]; k < g.first[i + 1]; ++k) links.add(m->state_links, g.from[k], i);
     }
-    if (m->sw.paper_coupling) {
+    if (broadcast) {
+        // One broadcast per sender: validate_mission made the channel's delay the same on every
+        // link and lossless, so every follower hears it at the step the pairs would have.
+        for (int j = 0; j < n; ++j) links.add(m->event_links, j, j);
+        for (std::size_t l = 0; l < m->state_links.size(); ++l)
+            m->neighbour_event_link.push_back(m->state_links.from[l]);
+    } else if (m->sw.paper_coupling) {
         // Every follower needs every g_j (the inverse is dense): message 3 reaches all
         // (kMaxDenseFollowers bounds this all-to-all set; docs/modelling.md).
         for (int i = 0; i < n; ++i) {

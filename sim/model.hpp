@@ -14,6 +14,7 @@
 #include "control/fxtdo.hpp"
 #include "control/graph.hpp"
 #include "control/leader_observer.hpp"
+#include "control/sparse_coupling.hpp"
 #include "sim/channel.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/mission.hpp"
@@ -68,7 +69,10 @@ struct Model {
 
     SparseGraph graph;
     Eigen::VectorXd self_weight;  // c_i + a_i0
-    Eigen::MatrixXd LR_inverse;   // (L + R)^-1, paper coupling only (dense: every g_j mixes)
+    Eigen::MatrixXd LR_inverse;   // (L + R)^-1, paper coupling up to the dense limit
+    // Paper coupling beyond the dense limit: L + R factored, and message 3 broadcast (one event
+    // link per sender, from j to j, heard by every follower at once; docs/modelling.md).
+    std::optional<SparseCoupling> LR_sparse;
 
     Mat5X offsets;  // o_i, one column per follower
     PlantParameters nominal;
@@ -80,7 +84,7 @@ struct Model {
     std::vector<char> delay_uses_range;     // acoustic: depends on the range, not only on t_send
     LinkSet leader_links;                   // message 1: leader -> i where a_i0 > 0
     LinkSet state_links;                    // message 2: j -> i where a_ij > 0
-    LinkSet event_links;                    // message 3: neighbours, or every pair under paper
+    LinkSet event_links;                    // message 3: neighbours, all pairs, or broadcasts
     std::vector<int> neighbour_event_link;  // state_links[l]'s pair as an event_links index
 
     ObserverLinks observer_links;    // state_links then leader_links, with CSR rows
@@ -100,7 +104,11 @@ SparseGraph make_graph(const Mission& mission);
 inline constexpr int kMaxThreads = 256;
 
 // Builds the model; the mission must already be valid (validate_mission). Throws
-// std::invalid_argument for expressions that do not compile. `threads` >= 1.
-std::unique_ptr<Model> make_model(const Mission& mission, int threads = 1);
+// std::invalid_argument for expressions that do not compile. `threads` >= 1. Paper coupling
+// with more than `dense_coupling_limit` followers takes the sparse, broadcast form (its
+// mission must meet validate_mission's conditions for it; tests lower the limit to compare the
+// two forms on one mission).
+std::unique_ptr<Model> make_model(const Mission& mission, int threads = 1,
+                                  int dense_coupling_limit = kMaxDenseFollowers);
 
 }  // namespace shoal

@@ -74,7 +74,24 @@ void stage_consensus_control(StepContext& c) {
     if (c.k == 0) {
         for (int j = 0; j < n; ++j) box.event.outbox.at(j, 0).set_part(2, w.terms.g.col(j));
     }
-    if (!local) {
+    if (m.LR_sparse) {
+        // Broadcast paper coupling: one g_seen for the fleet, mixed once per arrival.
+        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
+            for (long j = b; j < b + len; ++j) {
+                const Reception& rc = box.event.links[std::size_t(j)];
+                w.g_seen.col(j) = rc.usable ? box.event.outbox.at(int(j), rc.current).part(2)
+                                            : Vec5(w.terms.g.col(j));
+            }
+        });
+        if ((w.g_seen.array() != w.g_mixed_from.array()).any()) {
+            m.LR_sparse->mix(w.g_seen, w.g_mixed, w.mix_work);
+            w.g_mixed_from = w.g_seen;
+        }
+        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
+            calc_control_paper_broadcast(U0, d_hat, w.terms.g, w.g_seen, w.g_mixed,
+                                         m.LR_sparse->inverse_diagonal(), w.U_candidate, b, len);
+        });
+    } else if (!local) {
         for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
             Mat5X& view = scratch_buffers<PaperView>().g_view;
             for (long i = b; i < b + len; ++i) {

@@ -33,6 +33,10 @@ StepWork make_work(const Model& m, const Mat5X& eta) {
     for (Mat5X* x : {&w.recv_p, &w.recv_v, &w.powers_p, &w.powers_v}) x->setZero(5, links);
     for (Mat5X* x : {&w.recv_delta, &w.recv_eps}) x->setZero(5, ns);
     w.noise.setZero(5, n);
+    if (m.LR_sparse) {
+        for (Mat5X* x : {&w.g_seen, &w.g_mixed, &w.mix_work}) x->setZero(5, n);
+        w.g_mixed_from.setConstant(5, n, kNaN);
+    }
     w.p0_meas.setZero();
     w.v0_meas.setZero();
     return w;

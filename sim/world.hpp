@@ -48,6 +48,10 @@ struct StepWork {
     Mat5X powers_p, powers_v;        // FxTSO link terms
     Mat5X U_s, delta_s, eps_s, g_s;  // what a sample sends and triggers on
     Mat5X tau, noise;                // thrust from the feedback linearisation; plant noise
+    // Broadcast paper coupling (Model::LR_sparse): g as every follower sees it, its mix through
+    // (L+R)^-1, the g_seen that mix was made from (NaN at first: mix again only when it
+    // changes, at an arrival), and the solve's scratch. Empty otherwise.
+    Mat5X g_seen, g_mixed, g_mixed_from, mix_work;
     // An input that left its declared range while running (a delay or disturbance expression
     // at a time validation did not check, sim/mission_fields.hpp): the quantity, or null.
     // stage_check_divergence ends the run on it, reported as a divergence.

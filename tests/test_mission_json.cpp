@@ -341,15 +341,6 @@ TEST(MissionJsonRefuses, TooManyFollowers) {
     expect_json_refused(j, "vehicles.followers", "at most 10000 followers");
 }
 
-TEST(MissionJsonRefuses, DenseCouplingForALargeFleet) {
-    Mission m = make_paper_literal_mission();
-    m.vehicles.followers.resize(kMaxDenseFollowers + 1);
-    for (std::size_t i = 0; i < m.vehicles.followers.size(); ++i) {
-        m.vehicles.followers[i].name = "AUV" + std::to_string(i + 1);
-    }
-    expect_mission_refused(m, "controller.coupling", "use \"local\"");
-}
-
 TEST(MissionJsonRefuses, TopologyShape) {
     json j = literal_json();
     j["topology"]["adjacency"].erase(4);

@@ -67,8 +67,9 @@ Mission load(const std::string& name) {
 
 // Steps `warm` steps (rings and scratch grow to what the run needs), then counts the
 // allocations of the next thousand steps.
-long allocations_per_thousand_steps(const Mission& mission, int threads, long warm) {
-    const auto model = make_model(mission, threads);
+long allocations_per_thousand_steps(const Mission& mission, int threads, long warm,
+                                    int dense_coupling_limit = kMaxDenseFollowers) {
+    const auto model = make_model(mission, threads, dense_coupling_limit);
     WorldState s = make_world(*model);
     while (s.step < warm && s.status == RunStatus::running) step(*model, s);
     EXPECT_EQ(s.status, RunStatus::running) << s.divergence.describe(*model);
@@ -102,6 +103,8 @@ TEST(NoAllocation, PaperCouplingStepsAllocateNothing) {
     m.channel.delay.model = DelaySpec::Model::constant;
     m.channel.delay.value = 0.0;
     EXPECT_EQ(allocations_per_thousand_steps(m, 1, 200), 0);
+    // The broadcast form (a fleet beyond kMaxDenseFollowers): its solve works in place.
+    EXPECT_EQ(allocations_per_thousand_steps(m, 1, 200, 0), 0);
 }
 
 TEST(NoAllocation, FleetOnTwoThreadsAllocatesNothing) {
