@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the fuzzers' seed corpora from the repository's own examples (scripts/fuzz.sh):
 
-  mission/     every mission of missions/ as it is
+  mission/     every mission of missions/ as it is, and fleet-10000 cut to 2100 followers with
+               `paper` coupling (its broadcast form, past the dense limit of 2000)
   patch/       the merge patch (RFC 7396) from missions/paper.json to every other mission, and
                every JSON body of the PATCH/PUT examples in docs/api.md
   api/         every curl command of docs/api.md and examples/live-edit.sh as a request
@@ -110,6 +111,11 @@ def main():
                 for v in j:
                     collect(v)
         collect(doc)
+    broadcast = json.loads((root / "missions" / "scale" / "fleet-10000.json").read_text())
+    broadcast["vehicles"]["fleet"]["count"] = 2100
+    broadcast["controller"]["coupling"] = "paper"
+    write("mission", "fleet-2100-paper.json", json.dumps(broadcast))
+    write("patch", "fleet-2100-paper.json", json.dumps(merge_patch(paper, broadcast)))
     docs = (root / "docs" / "missions.md").read_text()
     expressions.update(e for e in re.findall(r"`([^`]*\bt\b[^`]*)`", docs)
                        if len(e) < 80 and re.search(r"[()*+]", e))
