@@ -36,7 +36,8 @@ std::optional<SparseCoupling> SparseCoupling::factor(const Eigen::SparseMatrix<d
     c.position_.assign(p.data(), p.data() + n);
 
     // Takahashi's recurrence for Z = (F D F^T)^-1 on F's pattern, last column first:
-    //   Z_rj = -sum_{k in col j} F_kj Z_rk  (r in col j),  Z_jj = 1/D_j - sum_{k in col j} F_kj Z_kj.
+    //   Z_rj = -sum_{k in col j} F_kj Z_rk  (r in col j),
+    //   Z_jj = 1/D_j - sum_{k in col j} F_kj Z_kj.
     // Every Z_rk it reads lies on F's pattern (the pattern of a Cholesky factor is closed under
     // this recurrence) in a column after j, so already known.
     std::vector<double> z(c.value_.size(), 0.0);

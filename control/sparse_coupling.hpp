@@ -17,7 +17,7 @@
 namespace shoal {
 
 class SparseCoupling {
-public:
+  public:
     // Factors L+R (n x n, symmetric); nullopt with the reason in `why` when it is not symmetric
     // or not positive definite.
     static std::optional<SparseCoupling> factor(const Eigen::SparseMatrix<double>& LR,
@@ -30,10 +30,7 @@ public:
     // [(L+R)^-1]_ii, one per follower.
     const Eigen::VectorXd& inverse_diagonal() const { return inverse_diagonal_; }
 
-    // Entries of the factor L (strictly lower), the measure of a solve's cost.
-    long factor_entries() const { return static_cast<long>(row_.size()); }
-
-private:
+  private:
     // P (L+R) P^T = F D F^T with F unit lower, kept as plain arrays (Eigen's solver objects
     // cannot be copied, and their solve allocates): F's strictly lower part by column (CSC,
     // rows ascending), D, and the position of each follower in the factor's order.

@@ -179,8 +179,9 @@ TEST(PaperCoupling, BeyondTheDenseLimitRefusesWhatBroadcastCannotModel) {
                                  [](const TopologyEdge& e) { return e.to == 1 && e.from == 0; });
     ASSERT_NE(it, edges.end());
     edges.erase(it);
-    expect_mission_refused(directed, "topology", "AUV1 hears AUV2 with weight 1, but AUV2 does not "
-                                                 "hear AUV1");
+    expect_mission_refused(directed, "topology",
+                           "AUV1 hears AUV2 with weight 1, but AUV2 does not "
+                           "hear AUV1");
     Mission weighted = fleet;
     for (TopologyEdge& e : weighted.topology.edges) {
         if (e.to == 1 && e.from == 0) e.weight = 2.0;
