@@ -150,6 +150,14 @@ TEST_F(ApiTest, MalformedJsonIs400) {
 TEST_F(ApiTest, UnknownRouteAndUnknownFollowerAre404) {
     expect_error(call("GET", "/api/v1/nothing"), 404, "unknown_route", "");
     expect_error(call("GET", "/api/v2/state"), 404, "unknown_route", "");
+    // A route matches segment for segment: one more, one fewer, or an empty one is another path.
+    for (const char* path : {"/api/v1/state/", "/api/v1//state", "/api/v1", "api/v1/state",
+                             "/api/v1/followers//offset", "/api/v1/topology/links/1/0/2"}) {
+        expect_error(call("GET", path), 404, "unknown_route", "");
+    }
+    std::string deep = "/api/v1/state";
+    for (int k = 0; k < 4000; ++k) deep += "/x";
+    expect_error(call("GET", deep), 404, "unknown_route", "");
     expect_error(call("PUT", "/api/v1/followers/AUV9/offset", "[0, 0, 0, 0, 0]"), 404,
                  "unknown_follower", "name");
     expect_error(call("PUT", "/api/v1/topology/links/6/0"), 404, "unknown_follower", "to");

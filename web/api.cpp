@@ -68,18 +68,25 @@ const std::array kRoutes = {
     Route{"GET", "/api/v1/events", Body::none, kToken, get_events},
 };
 
+// Segment by segment, stopping at the first that differs: every request is matched against
+// every route, and splitting a long path into a vector for each of them was most of the cost of
+// a request with a path of thousands of segments (the api fuzz target's inputs).
 bool match(std::string_view pattern, std::string_view path, Params& params) {
-    const auto want = split(pattern, '/'), got = split(path, '/');
-    if (want.size() != got.size()) return false;
-    for (std::size_t k = 0; k < want.size(); ++k) {
-        if (want[k].starts_with('{') && want[k].ends_with('}')) {
-            if (got[k].empty()) return false;
-            params[std::string(want[k].substr(1, want[k].size() - 2))] = std::string(got[k]);
-        } else if (want[k] != got[k]) {
+    constexpr auto npos = std::string_view::npos;
+    for (;;) {
+        const std::size_t want_end = pattern.find('/'), got_end = path.find('/');
+        const std::string_view want = pattern.substr(0, want_end), got = path.substr(0, got_end);
+        if (want.starts_with('{') && want.ends_with('}')) {
+            if (got.empty()) return false;
+            params[std::string(want.substr(1, want.size() - 2))] = std::string(got);
+        } else if (want != got) {
             return false;
         }
+        if ((want_end == npos) != (got_end == npos)) return false;  // more segments on one side
+        if (want_end == npos) return true;
+        pattern.remove_prefix(want_end + 1);
+        path.remove_prefix(got_end + 1);
     }
-    return true;
 }
 
 bool mutating(const std::string& method) {
