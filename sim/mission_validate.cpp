@@ -335,17 +335,15 @@ void validate_paper_broadcast(const Mission& m) {
     const auto& followers = m.vehicles.followers;
     for (const TopologyEdge& e : edges) {
         if (e.from == kLeaderSender) continue;
-        const TopologyEdge back{e.from, e.to, e.weight};
-        const auto it = std::lower_bound(edges.begin(), edges.end(), back, edge_before);
-        const bool found = it != edges.end() && it->to == back.to && it->from == back.from;
-        if (found && it->weight == e.weight) continue;
-        refuse("topology", why + "L+R must be symmetric (every link both ways, with one weight): " +
-                               followers[e.to].name + " hears " + followers[e.from].name +
-                               " with weight " + format_number(e.weight) + ", but " +
-                               followers[e.from].name +
-                               (found ? " hears " + followers[e.to].name + " with weight " +
-                                            format_number(it->weight)
-                                      : " does not hear " + followers[e.to].name));
+        const double back = link_weight(m.topology, e.from, e.to);  // 0: no link back
+        if (back == e.weight) continue;
+        refuse("topology",
+               why + "L+R must be symmetric (every link both ways, with one weight): " +
+                   followers[e.to].name + " hears " + followers[e.from].name + " with weight " +
+                   format_number(e.weight) + ", but " + followers[e.from].name +
+                   (back > 0.0
+                        ? " hears " + followers[e.to].name + " with weight " + format_number(back)
+                        : " does not hear " + followers[e.to].name));
     }
 }
 
