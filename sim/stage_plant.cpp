@@ -1,5 +1,6 @@
 // Stages of motion: the leader observer and integrators, the on-board feedback linearisation
 // with the plant, and the divergence check.
+#include <algorithm>
 #include <cmath>
 
 #include "sim/mission_fields.hpp"
@@ -72,30 +73,54 @@ void stage_plant(StepContext& c) {
     }
     const DisturbanceFrame frame = m.sw.disturbance_frame;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
-        for (long i = b; i < b + len; ++i) {
-            w.tau.col(i) = feedback_linearise(m.nominal, w.attitude[i], s.nu.col(i),
-                                              s.U_applied.col(i), m.thrust_limit);
-            Vec5 eta = s.eta.col(i), nu = s.nu.col(i);
-            const Vec5 tau = w.tau.col(i), noise = w.noise.col(i);
-            const PlantParameters& p = m.truth[i];
-            Vec5 tau_dist[3];
-            for (int q = 0; q < 3; ++q) {
-                const Vec5 d = dist[q] + noise;
-                switch (frame) {
-                    case DisturbanceFrame::body_acceleration:
-                        tau_dist[q] = p.mass.cwiseProduct(d);
-                        break;
-                    case DisturbanceFrame::body_force:
-                        tau_dist[q] = d;
-                        break;
-                    case DisturbanceFrame::earth_acceleration:
-                        tau_dist[q] = p.mass.cwiseProduct(earth_to_body(w.attitude[i], d));
-                        break;
+        // The block in groups of kPlantLanes followers; the lanes past the block's end repeat
+        // its last follower and are not written back.
+        PlantLanes x;
+        for (long g = b; g < b + len; g += kPlantLanes) {
+            const int used = int(std::min<long>(kPlantLanes, b + len - g));
+            for (int l = 0; l < kPlantLanes; ++l) {
+                const long i = g + std::min(l, used - 1);
+                const Attitude& a = w.attitude[i];
+                const PlantParameters& p = m.truth[i];
+                const Vec5 noise = w.noise.col(i);
+                for (int q = 0; q < 3; ++q) {
+                    const Vec5 d = dist[q] + noise;
+                    Vec5 force;
+                    switch (frame) {
+                        case DisturbanceFrame::body_acceleration:
+                            force = p.mass.cwiseProduct(d);
+                            break;
+                        case DisturbanceFrame::body_force:
+                            force = d;
+                            break;
+                        case DisturbanceFrame::earth_acceleration:
+                            force = p.mass.cwiseProduct(earth_to_body(a, d));
+                            break;
+                    }
+                    for (int k = 0; k < 5; ++k) x.tau_dist[q][k][l] = force[k];
+                }
+                for (int k = 0; k < 5; ++k) {
+                    x.mass[k][l] = p.mass[k];
+                    x.damping[k][l] = p.damping[k];
+                    x.U[k][l] = s.U_applied(k, i);
+                    x.eta[k][l] = s.eta(k, i);
+                    x.nu[k][l] = s.nu(k, i);
+                }
+                x.restoring[l] = p.restoring;
+                x.c_theta[l] = a.c_theta;
+                x.s_theta[l] = a.s_theta;
+                x.c_psi[l] = a.c_psi;
+                x.s_psi[l] = a.s_psi;
+            }
+            feedback_linearise(m.nominal, m.thrust_limit, x);
+            rk4_step(h, x);
+            for (int l = 0; l < used; ++l) {
+                for (int k = 0; k < 5; ++k) {
+                    w.tau(k, g + l) = x.tau[k][l];
+                    s.eta(k, g + l) = x.eta[k][l];
+                    s.nu(k, g + l) = x.nu[k][l];
                 }
             }
-            rk4_step(p, h, tau, tau_dist, eta, nu, &w.attitude[i]);
-            s.eta.col(i) = eta;
-            s.nu.col(i) = nu;
         }
     });
 }

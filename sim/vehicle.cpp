@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace shoal {
 
@@ -45,6 +46,28 @@ Attitude::Attitude(const Vec5& eta)
       s_psi(std::sin(eta(4))) {}
 
 namespace {
+
+// The model's formulas, written once over the number type T: double for one follower, PlantLane
+// for kPlantLanes of them side by side. Each lane of a PlantLane expression does exactly the
+// operations, in the same order, that the double one does, so both forms give the same bits.
+template <class T>
+T filled(double v) {
+    if constexpr (std::is_same_v<T, double>) {
+        return v;
+    } else {
+        return T::Constant(v);
+    }
+}
+
+template <class T>
+struct Turn {
+    T c_theta, s_theta, c_psi, s_psi;
+};
+
+Turn<double> turn_of(const Attitude& a) {
+    return {a.c_theta, a.s_theta, a.c_psi, a.s_psi};
+}
+
 // cos and sin of a small angle d by their Taylor series, exact to round-off for |d| < 0.01
 // (the first omitted terms are d^8/8! and d^7/7!, below 1e-20); larger turns use libm.
 void small_sincos(double d, double& c, double& s) {
@@ -57,65 +80,166 @@ void small_sincos(double d, double& c, double& s) {
     c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
     s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
 }
-}  // namespace
 
-Attitude Attitude::turned(double d_theta, double d_psi) const {
-    double ct, st, cp, sp;
-    small_sincos(d_theta, ct, st);
-    small_sincos(d_psi, cp, sp);
-    Attitude a;
-    a.c_theta = c_theta * ct - s_theta * st;
-    a.s_theta = s_theta * ct + c_theta * st;
-    a.c_psi = c_psi * cp - s_psi * sp;
-    a.s_psi = s_psi * cp + c_psi * sp;
-    return a;
+// The same, lane by lane: the series in every lane, then libm in the (rare) lanes that turn by
+// 0.01 rad or more.
+void small_sincos(const PlantLane& d, PlantLane& c, PlantLane& s) {
+    const PlantLane d2 = d * d;
+    c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    if ((d.abs() < 0.01).all()) return;
+    for (int l = 0; l < kPlantLanes; ++l) {
+        if (std::abs(d[l]) < 0.01) continue;
+        c[l] = std::cos(d[l]);
+        s[l] = std::sin(d[l]);
+    }
 }
 
+// The attitude after turning by (d_theta, d_psi), by angle addition.
+template <class T>
+Turn<T> turned(const Turn<T>& a, const T& d_theta, const T& d_psi) {
+    T ct, st, cp, sp;
+    small_sincos(d_theta, ct, st);
+    small_sincos(d_psi, cp, sp);
+    return {a.c_theta * ct - a.s_theta * st, a.s_theta * ct + a.c_theta * st,
+            a.c_psi * cp - a.s_psi * sp, a.s_psi * cp + a.c_psi * sp};
+}
+
+// J(eta) nu.
+template <class T>
+void body_to_earth(const Turn<T>& a, const T* nu, T* x) {
+    const T &u = nu[0], &v = nu[1], &w = nu[2];
+    x[0] = a.c_psi * a.c_theta * u - a.s_psi * v + a.c_psi * a.s_theta * w;
+    x[1] = a.s_psi * a.c_theta * u + a.c_psi * v + a.s_psi * a.s_theta * w;
+    x[2] = -a.s_theta * u + a.c_theta * w;
+    x[3] = nu[3];
+    x[4] = nu[4] / a.c_theta;
+}
+
+// C(nu) nu, from the masses m11, m22, m33 (the follower's own, or the nominal model's for all).
+template <class M, class T>
+void coriolis_times(const M* mass, const T* nu, T* c) {
+    const M &m11 = mass[0], &m22 = mass[1], &m33 = mass[2];
+    const T &u = nu[0], &v = nu[1], &w = nu[2], &q = nu[3], &r = nu[4];
+    c[0] = m33 * w * q - m22 * v * r;
+    c[1] = m11 * u * r;
+    c[2] = -m11 * u * q;
+    c[3] = -m33 * w * u + m11 * u * w;
+    c[4] = m22 * v * u - m11 * u * v;
+}
+
+// J(eta)^-1 x. The translational block is a rotation Rz(psi) Ry(theta): its inverse is its
+// transpose.
+template <class T>
+void earth_to_body(const Turn<T>& a, const T* x, T* nu) {
+    nu[0] = a.c_psi * a.c_theta * x[0] + a.s_psi * a.c_theta * x[1] - a.s_theta * x[2];
+    nu[1] = -a.s_psi * x[0] + a.c_psi * x[1];
+    nu[2] = a.c_psi * a.s_theta * x[0] + a.s_psi * a.s_theta * x[1] + a.c_theta * x[2];
+    nu[3] = x[3];
+    nu[4] = a.c_theta * x[4];
+}
+
+// J'(eta, nu) x.
+template <class T>
+void jacobian_rate_times(const Turn<T>& a, const T* nu, const T* x, T* y) {
+    const T &theta_dot = nu[3], psi_dot = nu[4] / a.c_theta;
+    const T &ct = a.c_theta, &st = a.s_theta, &cp = a.c_psi, &sp = a.s_psi;
+    y[0] = (-sp * psi_dot * ct - cp * st * theta_dot) * x[0] - cp * psi_dot * x[1] +
+           (-sp * psi_dot * st + cp * ct * theta_dot) * x[2];
+    y[1] = (cp * psi_dot * ct - sp * st * theta_dot) * x[0] - sp * psi_dot * x[1] +
+           (cp * psi_dot * st + sp * ct * theta_dot) * x[2];
+    y[2] = -ct * theta_dot * x[0] - st * theta_dot * x[2];
+    y[3] = filled<T>(0.0);
+    y[4] = st / (ct * ct) * theta_dot * x[4];
+}
+
+// x limited to [-limit, limit]; a NaN stays NaN (and is caught as a divergence).
+double clamp_to(double x, double limit) {
+    return std::min(std::max(x, -limit), limit);
+}
+PlantLane clamp_to(const PlantLane& x, double limit) {
+    const PlantLane low = (x < -limit).select(PlantLane::Constant(-limit), x);
+    return (limit < low).select(PlantLane::Constant(limit), low);
+}
+
+// tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^ with the nominal model, optionally saturated.
+template <class T>
+void feedback_linearise(const PlantParameters& nominal, const Turn<T>& a, const T* nu, const T* U,
+                        const std::optional<Vec5>& thrust_limit, T* tau) {
+    T rate[5], cmd[5], nu_dot_cmd[5], c[5];
+    jacobian_rate_times(a, nu, nu, rate);
+    for (int k = 0; k < 5; ++k) cmd[k] = U[k] - rate[k];
+    earth_to_body(a, cmd, nu_dot_cmd);
+    coriolis_times(nominal.mass.data(), nu, c);
+    for (int k = 0; k < 5; ++k) {
+        // g^ is zero but for pitch; adding the zero keeps the sign of a zero sum as before.
+        const T g = k == 3 ? T(nominal.restoring * a.s_theta) : filled<T>(0.0);
+        tau[k] = nominal.mass[k] * nu_dot_cmd[k] + c[k] + nominal.damping[k] * nu[k] + g;
+        if (thrust_limit) tau[k] = clamp_to(tau[k], (*thrust_limit)[k]);
+    }
+}
+
+// The plant's parameters and its inputs over one step, for either number type.
+template <class T>
+struct StepInputs {
+    const T *mass, *damping, &restoring, *tau;
+    const T* dist[3];
+};
+
+// eta' = J(eta) nu and nu' = M^-1 (tau + tau_dist - C(nu) nu - D nu - g(eta)); g has only its
+// pitch entry W_GML sin(theta).
+template <class T>
+void derivative(const StepInputs<T>& in, const Turn<T>& a, const T* nu, const T* dist, T* de,
+                T* dn) {
+    body_to_earth(a, nu, de);
+    T c[5];
+    coriolis_times(in.mass, nu, c);
+    for (int k = 0; k < 5; ++k) {
+        T f = in.tau[k] + dist[k] - c[k] - in.damping[k] * nu[k];
+        if (k == 3) f = f - in.restoring * a.s_theta;
+        dn[k] = f / in.mass[k];
+    }
+}
+
+template <class T>
+void rk4(const StepInputs<T>& in, double h, const Turn<T>& a1, T* eta, T* nu) {
+    T k1e[5], k1n[5], k2e[5], k2n[5], k3e[5], k3n[5], k4e[5], k4n[5], n[5];
+    derivative(in, a1, nu, in.dist[0], k1e, k1n);
+    for (int k = 0; k < 5; ++k) n[k] = nu[k] + 0.5 * h * k1n[k];
+    derivative(in, turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), n, in.dist[1], k2e, k2n);
+    for (int k = 0; k < 5; ++k) n[k] = nu[k] + 0.5 * h * k2n[k];
+    derivative(in, turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), n, in.dist[1], k3e, k3n);
+    for (int k = 0; k < 5; ++k) n[k] = nu[k] + h * k3n[k];
+    derivative(in, turned<T>(a1, h * k3e[3], h * k3e[4]), n, in.dist[2], k4e, k4n);
+    for (int k = 0; k < 5; ++k) {
+        eta[k] += h / 6.0 * (k1e[k] + 2.0 * k2e[k] + 2.0 * k3e[k] + k4e[k]);
+        nu[k] += h / 6.0 * (k1n[k] + 2.0 * k2n[k] + 2.0 * k3n[k] + k4n[k]);
+    }
+}
+
+}  // namespace
+
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu) {
-    const double u = nu(0), v = nu(1), w = nu(2);
     Vec5 x;
-    x(0) = a.c_psi * a.c_theta * u - a.s_psi * v + a.c_psi * a.s_theta * w;
-    x(1) = a.s_psi * a.c_theta * u + a.c_psi * v + a.s_psi * a.s_theta * w;
-    x(2) = -a.s_theta * u + a.c_theta * w;
-    x(3) = nu(3);
-    x(4) = nu(4) / a.c_theta;
+    body_to_earth(turn_of(a), nu.data(), x.data());
     return x;
 }
 
 Vec5 earth_to_body(const Attitude& a, const Vec5& x) {
-    // The translational block is a rotation Rz(psi) Ry(theta): its inverse is its transpose.
     Vec5 nu;
-    nu(0) = a.c_psi * a.c_theta * x(0) + a.s_psi * a.c_theta * x(1) - a.s_theta * x(2);
-    nu(1) = -a.s_psi * x(0) + a.c_psi * x(1);
-    nu(2) = a.c_psi * a.s_theta * x(0) + a.s_psi * a.s_theta * x(1) + a.c_theta * x(2);
-    nu(3) = x(3);
-    nu(4) = a.c_theta * x(4);
+    earth_to_body(turn_of(a), x.data(), nu.data());
     return nu;
 }
 
 Vec5 jacobian_rate_times(const Attitude& a, const Vec5& nu, const Vec5& x) {
-    const double theta_dot = nu(3), psi_dot = nu(4) / a.c_theta;
-    const double ct = a.c_theta, st = a.s_theta, cp = a.c_psi, sp = a.s_psi;
     Vec5 y;
-    y(0) = (-sp * psi_dot * ct - cp * st * theta_dot) * x(0) - cp * psi_dot * x(1) +
-           (-sp * psi_dot * st + cp * ct * theta_dot) * x(2);
-    y(1) = (cp * psi_dot * ct - sp * st * theta_dot) * x(0) - sp * psi_dot * x(1) +
-           (cp * psi_dot * st + sp * ct * theta_dot) * x(2);
-    y(2) = -ct * theta_dot * x(0) - st * theta_dot * x(2);
-    y(3) = 0.0;
-    y(4) = st / (ct * ct) * theta_dot * x(4);
+    jacobian_rate_times(turn_of(a), nu.data(), x.data(), y.data());
     return y;
 }
 
 Vec5 coriolis_times(const PlantParameters& p, const Vec5& nu) {
-    const double m11 = p.mass(0), m22 = p.mass(1), m33 = p.mass(2);
-    const double u = nu(0), v = nu(1), w = nu(2), q = nu(3), r = nu(4);
     Vec5 c;
-    c(0) = m33 * w * q - m22 * v * r;
-    c(1) = m11 * u * r;
-    c(2) = -m11 * u * q;
-    c(3) = -m33 * w * u + m11 * u * w;
-    c(4) = m22 * v * u - m11 * u * v;
+    coriolis_times(p.mass.data(), nu.data(), c.data());
     return c;
 }
 
@@ -132,10 +256,8 @@ Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const V
 
 Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const Vec5& nu,
                         const Vec5& U, const std::optional<Vec5>& thrust_limit) {
-    const Vec5 nu_dot_cmd = earth_to_body(a, U - jacobian_rate_times(a, nu, nu));
-    Vec5 tau = nominal.mass.cwiseProduct(nu_dot_cmd) + coriolis_times(nominal, nu) +
-               nominal.damping.cwiseProduct(nu) + restoring_force(nominal, a);
-    if (thrust_limit) tau = tau.cwiseMax(-*thrust_limit).cwiseMin(*thrust_limit);
+    Vec5 tau;
+    feedback_linearise(nominal, turn_of(a), nu.data(), U.data(), thrust_limit, tau.data());
     return tau;
 }
 
@@ -148,21 +270,24 @@ Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu
 
 void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3],
               Vec5& eta, Vec5& nu, const Attitude* start) {
-    auto deriv_at = [&](const Attitude& a, const Vec5& n, const Vec5& dist, Vec5& de, Vec5& dn) {
-        de = body_to_earth(a, n);
-        dn = (tau + dist - coriolis_times(p, n) - p.damping.cwiseProduct(n) - restoring_force(p, a))
-                 .cwiseQuotient(p.mass);
-    };
-    const Attitude a1 = start ? *start : Attitude(eta);
-    Vec5 k1e, k1n, k2e, k2n, k3e, k3n, k4e, k4n;
-    deriv_at(a1, nu, tau_dist[0], k1e, k1n);
-    deriv_at(a1.turned(0.5 * h * k1e(3), 0.5 * h * k1e(4)), nu + 0.5 * h * k1n, tau_dist[1], k2e,
-             k2n);
-    deriv_at(a1.turned(0.5 * h * k2e(3), 0.5 * h * k2e(4)), nu + 0.5 * h * k2n, tau_dist[1], k3e,
-             k3n);
-    deriv_at(a1.turned(h * k3e(3), h * k3e(4)), nu + h * k3n, tau_dist[2], k4e, k4n);
-    eta += h / 6.0 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e);
-    nu += h / 6.0 * (k1n + 2.0 * k2n + 2.0 * k3n + k4n);
+    const StepInputs<double> in{p.mass.data(),
+                                p.damping.data(),
+                                p.restoring,
+                                tau.data(),
+                                {tau_dist[0].data(), tau_dist[1].data(), tau_dist[2].data()}};
+    rk4(in, h, turn_of(start ? *start : Attitude(eta)), eta.data(), nu.data());
+}
+
+void feedback_linearise(const PlantParameters& nominal, const std::optional<Vec5>& thrust_limit,
+                        PlantLanes& x) {
+    feedback_linearise(nominal, Turn<PlantLane>{x.c_theta, x.s_theta, x.c_psi, x.s_psi}, x.nu, x.U,
+                       thrust_limit, x.tau);
+}
+
+void rk4_step(double h, PlantLanes& x) {
+    const StepInputs<PlantLane> in{
+        x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
+    rk4(in, h, Turn<PlantLane>{x.c_theta, x.s_theta, x.c_psi, x.s_psi}, x.eta, x.nu);
 }
 
 double kinetic_energy(const PlantParameters& p, const Vec5& nu) {

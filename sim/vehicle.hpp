@@ -25,12 +25,6 @@ PlantParameters vary_parameters(const PlantParameters& nominal, double variation
 struct Attitude {
     double c_theta, s_theta, c_psi, s_psi;
     explicit Attitude(const Vec5& eta);
-    // The attitude after turning by (d_theta, d_psi), by angle addition: an RK4 stage moves the
-    // angles by h/2 or h times their rates, so this replaces two sincos with a few multiplies.
-    Attitude turned(double d_theta, double d_psi) const;
-
-  private:
-    Attitude() = default;
 };
 
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu);                       // J(eta) nu
@@ -51,8 +45,29 @@ Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu
 
 // Classical RK4 over h with tau held; the disturbance force is given at t, t + h/2, t + h.
 // `start`, when given, is Attitude(eta) already computed by the caller (it saves two sincos).
+// An RK4 stage's attitude is the start's turned by h/2 or h times the angle rates, by angle
+// addition (a few multiplies instead of two sincos).
 void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3],
               Vec5& eta, Vec5& nu, const Attitude* start = nullptr);
+
+// kPlantLanes followers side by side, struct of arrays: the plant stage's form of rk4_step. Each
+// lane goes through exactly the arithmetic of rk4_step (one definition, vehicle.cpp), so a
+// follower's bits do not depend on the lane or the group it is in; the lanes run in vector
+// registers.
+inline constexpr int kPlantLanes = 8;
+using PlantLane = Eigen::Array<double, kPlantLanes, 1>;
+struct PlantLanes {
+    PlantLane mass[5], damping[5], restoring;  // each lane's true parameters
+    PlantLane c_theta, s_theta, c_psi, s_psi;  // Attitude(eta) at the step's start
+    PlantLane U[5];                            // the commanded earth-frame acceleration
+    PlantLane tau[5];                          // thrust, held over the step
+    PlantLane tau_dist[3][5];                  // disturbance force at t, t + h/2, t + h
+    PlantLane eta[5], nu[5];                   // the state, advanced in place
+};
+// x.tau from x.U, x.nu and the attitude, as feedback_linearise does for one follower.
+void feedback_linearise(const PlantParameters& nominal, const std::optional<Vec5>& thrust_limit,
+                        PlantLanes& x);
+void rk4_step(double h, PlantLanes& x);
 
 // Kinetic energy 1/2 nu' M nu, and the restoring potential W_GML (1 - cos theta).
 double kinetic_energy(const PlantParameters& p, const Vec5& nu);

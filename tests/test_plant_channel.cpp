@@ -169,6 +169,67 @@ TEST(Plant, HeldFeedbackLinearisationTracksConstantAcceleration) {
     EXPECT_GT(((body_to_earth(Attitude(eta0), nu0) - v0) / h - U).cwiseAbs().maxCoeff(), 0.05);
 }
 
+// The plant stage steps kPlantLanes followers side by side (sim/stage_plant.cpp). Each lane must
+// give exactly what the one-follower feedback_linearise and rk4_step give for that follower, with
+// its own parameters, whichever lane it is in: in the portable build bit for bit (the pins and the
+// thread-count hash depend on it), with -march=native up to FMA contraction. Lane 5 pitches at
+// 3 rad/s, so its RK4 turns reach 0.015 rad and take libm's sincos instead of the series; lanes 2
+// and 6 saturate on the thrust limit.
+TEST(Plant, LanesGiveEachFollowerItsOwnStep) {
+#ifdef SHOAL_PORTABLE
+    const double tolerance = 0.0;
+#else
+    const double tolerance = 1e-12;
+#endif
+    Rng rng;
+    std::mt19937_64 gen(7);
+    const PlantParameters nominal = literature();
+    Vec5 limit;
+    limit << 400, 400, 400, 200, 200;
+    const double h = 0.01;
+    PlantParameters truth[kPlantLanes];
+    Vec5 eta[kPlantLanes], nu[kPlantLanes], U[kPlantLanes], dist[kPlantLanes][3];
+    PlantLanes x;
+    for (int l = 0; l < kPlantLanes; ++l) {
+        truth[l] = vary_parameters(nominal, 0.2, gen);
+        eta[l] = rng.eta();
+        nu[l] = rng.vec(0.5);
+        U[l] = rng.vec(l == 2 || l == 6 ? 5.0 : 0.2);
+        if (l == 5) nu[l](3) = 3.0;
+        for (auto& d : dist[l]) d = rng.vec(50.0);
+        const Attitude a(eta[l]);
+        for (int k = 0; k < 5; ++k) {
+            x.mass[k][l] = truth[l].mass[k];
+            x.damping[k][l] = truth[l].damping[k];
+            x.U[k][l] = U[l][k];
+            x.eta[k][l] = eta[l][k];
+            x.nu[k][l] = nu[l][k];
+            for (int q = 0; q < 3; ++q) x.tau_dist[q][k][l] = dist[l][q][k];
+        }
+        x.restoring[l] = truth[l].restoring;
+        x.c_theta[l] = a.c_theta;
+        x.s_theta[l] = a.s_theta;
+        x.c_psi[l] = a.c_psi;
+        x.s_psi[l] = a.s_psi;
+    }
+    feedback_linearise(nominal, limit, x);
+    rk4_step(h, x);
+    int saturated = 0;
+    for (int l = 0; l < kPlantLanes; ++l) {
+        const Vec5 tau = feedback_linearise(nominal, eta[l], nu[l], U[l], limit);
+        saturated += (tau.cwiseAbs() - limit).maxCoeff() == 0.0;
+        Vec5 e = eta[l], n = nu[l];
+        rk4_step(truth[l], h, tau, dist[l], e, n);
+        for (int k = 0; k < 5; ++k) {
+            EXPECT_NEAR(x.tau[k][l], tau[k], tolerance * std::abs(tau[k])) << "lane " << l;
+            EXPECT_NEAR(x.eta[k][l], e[k], tolerance * std::abs(e[k])) << "lane " << l;
+            EXPECT_NEAR(x.nu[k][l], n[k], tolerance * std::abs(n[k])) << "lane " << l;
+        }
+        EXPECT_NE(e, eta[l]);
+    }
+    EXPECT_EQ(saturated, 2);
+}
+
 TEST(Plant, Rk4MatchesExactLinearSolution) {
     // Surge alone, no rates: m u' = tau - d u, exact u(t) = tau/d + (u0 - tau/d) e^(-d t / m).
     const PlantParameters p = literature();
