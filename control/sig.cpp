@@ -1,7 +1,10 @@
 #include "control/sig.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace shoal {
 
@@ -95,6 +98,87 @@ Packet shaped(const ShapePlan& s, const Packet& abs_x, const Packet& power) {
     return power;
 }
 
+// log and exp of the powers, written for the packet as a GCC/Clang vector: the same code for
+// every width (two lanes in the portable SSE2 build, eight with AVX-512). Eigen's plog and pexp
+// were most of a power's time: a division each, a frexp and an ldexp that handle subnormals,
+// and their special-value selects; here the arguments are known to be positive and finite (zero,
+// infinity and NaN are set aside by abs_powers), so the exponent is read and written in the bits
+// directly and exp needs no division.
+typedef std::int64_t Bits __attribute__((vector_size(sizeof(Packet))));
+
+Packet from_bits(const Bits& b) {
+    return std::bit_cast<Packet>(b);
+}
+Bits to_bits(const Packet& x) {
+    return std::bit_cast<Bits>(x);
+}
+Packet splat(double v) {
+    return ei::pset1<Packet>(v);
+}
+Packet select(const Bits& mask, const Packet& yes, const Packet& no) {
+    return from_bits((to_bits(yes) & mask) | (to_bits(no) & ~mask));
+}
+
+// c[0] x^(N-1) + c[1] x^(N-2) + ... + c[N-1], by Horner's rule.
+template <std::size_t N>
+Packet horner(const Packet& x, const double (&c)[N]) {
+    Packet p = splat(c[0]);
+    for (std::size_t k = 1; k < N; ++k) p = p * x + c[k];
+    return p;
+}
+
+// The number whose bits are 2^52 + k, for 0 <= k < 2^52: adding it rounds to a whole number
+// (to nearest, even on a tie) and leaves that number in the low bits.
+constexpr double kShifter = 0x1.8p52;
+
+// ln x for positive finite x: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m = ln(1 + f) by
+// Cephes' rational approximation f - f^2/2 + f^3 P(f)/Q(f) (the one Eigen's plog uses).
+// Subnormal x is taken as the smallest normal, as plog does.
+Packet log_of(Packet x) {
+    const Bits normal = x >= std::numeric_limits<double>::min();
+    x = select(normal, x, splat(std::numeric_limits<double>::min()));
+    const Bits b = to_bits(x);
+    // m in [1, 2): the mantissa under the exponent of 1; then halved, and e raised, above sqrt 2.
+    Packet m = from_bits((b & 0x000FFFFFFFFFFFFF) | 0x3FF0000000000000);
+    Packet e = from_bits((b >> 52) | 0x4330000000000000) - (0x1p52 + 1023.0);
+    const Bits high = m > 1.41421356237309504880;
+    m = select(high, m * 0.5, m);
+    e = select(high, e + 1.0, e);
+    const Packet f = m - 1.0, f2 = f * f, f3 = f2 * f;
+    const Packet p =
+        horner(f, {1.01875663804580931796e-4, 4.97494994976747001425e-1, 4.70579119878881725854e0,
+                   1.44989225341610930846e1, 1.79368678507819816313e1, 7.70838733755885391666e0});
+    const Packet q =
+        horner(f, {1.0, 1.12873587189167450590e1, 4.52279145837532221105e1,
+                   8.29875266912776603211e1, 7.11544750618563894466e1, 2.31251620126765340583e1});
+    const Packet y = f - 0.5 * f2 + f3 * p / q;
+    // e ln 2 in two parts, as in exp_of: the first times any e is exact.
+    return e * 0.693145751953125 + (y + e * 1.42860682030941723212e-6);
+}
+
+// e^y: y = n ln 2 + r with n whole and |r| <= ln(2)/2 (ln 2 in Cody and Waite's two parts, the
+// first exact for n up to 2^10), e^r by its Taylor polynomial to r^13 (the next term is below
+// 5e-18 of it), and 2^n put into the exponent bits; at the two ends of the range (n = 1024,
+// n = -1021 or -1022) one factor 2 of it is a multiplication, so that the bits never leave the
+// exponent field. Below 2^-1022 it gives 0, from 2^1024 infinity.
+Packet exp_of(const Packet& y) {
+    Packet t = y * 1.44269504088896340736;
+    const Bits under = t < -1022.0, over = t >= 1024.0;
+    t = select(under | over, splat(0.0), t);
+    const Packet shifted = t + kShifter;
+    const Packet n = shifted - kShifter;
+    const Packet r = (y - n * 0.693145751953125) - n * 1.42860682030941723212e-6;
+    const Packet p = horner(r, {1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0,
+                                1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0, 1.0 / 5040.0,
+                                1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0, 1.0 / 6.0, 0.5, 1.0, 1.0});
+    const Bits k = to_bits(shifted) - to_bits(splat(kShifter));
+    const Bits high = k > 1023, low = k < -1020;  // -1 (all bits) where true
+    const Packet factor = select(high, splat(2.0), select(low, splat(0.5), splat(1.0)));
+    const Packet power = from_bits(to_bits(p) + ((k + high - low) << 52)) * factor;
+    return select(under, splat(0.0),
+                  select(over, splat(std::numeric_limits<double>::infinity()), power));
+}
+
 // Packets taken together: the powers of one packet are a long chain (log, then exp, then the
 // products), so kUnroll independent chains side by side keep the pipelines full. What is left
 // of a batch is one padded group (the paper mission's 25 controller errors: one group of 32).
@@ -103,33 +187,38 @@ template <std::size_t U>
 using Group = std::array<Packet, U>;
 
 // |x|^a and |x|^b of a group. x = 0 goes through the powers as 1 and is set to exactly 0 by its
-// mask afterwards: through log 0 = -inf, Eigen's packet exp lands on subnormals, not 0, and the
-// subnormal arithmetic made a batch with a fifth of its entries 0 (the FxTSO's pitch
-// differences) 1.8 times slower. A NaN stays NaN and is caught downstream.
+// mask afterwards (through log 0 = -inf, exp would end on subnormals, and subnormal arithmetic
+// made a batch with a fifth of its entries 0, the FxTSO's pitch differences, 1.8 times slower).
+// Infinity and NaN go through as 1 too and come out as themselves: |inf|^a = inf, and a NaN
+// stays NaN, to be caught downstream.
 template <std::size_t U>
 EIGEN_ALWAYS_INLINE void abs_powers(const PowerPlan& p, const Group<U>& abs_x, Group<U>& pa,
                                     Group<U>& pb) {
-    Group<U> zero, safe_x, log_x;
+    Group<U> zero, special, safe_x, log_x;
     const Packet one = ei::pset1<Packet>(1.0);
     for (std::size_t u = 0; u < U; ++u) {
         zero[u] = ei::pcmp_eq(abs_x[u], ei::pzero(abs_x[u]));
-        safe_x[u] = ei::pselect(zero[u], one, abs_x[u]);
+        // Not (0 < |x| <= max): zero, infinity or NaN.
+        special[u] =
+            from_bits(~((abs_x[u] <= std::numeric_limits<double>::max()) & (abs_x[u] > 0.0)));
+        safe_x[u] = ei::pselect(special[u], one, abs_x[u]);
     }
-    for (std::size_t u = 0; u < U; ++u) log_x[u] = p.need_log ? ei::plog(safe_x[u]) : safe_x[u];
-    const Packet a = ei::pset1<Packet>(p.a), b = ei::pset1<Packet>(p.b);
+    for (std::size_t u = 0; u < U; ++u) log_x[u] = p.need_log ? log_of(safe_x[u]) : safe_x[u];
     for (std::size_t u = 0; u < U; ++u)
-        pa[u] = p.root ? ei::psqrt(safe_x[u]) : ei::pexp(ei::pmul(a, log_x[u]));
+        pa[u] = p.root ? ei::psqrt(safe_x[u]) : exp_of(p.a * log_x[u]);
     for (std::size_t u = 0; u < U; ++u) {
         if (p.k == 0) {
-            pb[u] = ei::pexp(ei::pmul(b, log_x[u]));
+            pb[u] = exp_of(p.b * log_x[u]);
         } else {
             pb[u] = pa[u];
             for (int m = 1; m < p.k; ++m) pb[u] = ei::pmul(pb[u], pa[u]);
         }
     }
     for (std::size_t u = 0; u < U; ++u) {
-        pa[u] = ei::pandnot(pa[u], zero[u]);
-        pb[u] = ei::pandnot(pb[u], zero[u]);
+        // 0 where x = 0, |x| where it is infinite or NaN.
+        const Packet keep = ei::pandnot(special[u], zero[u]);
+        pa[u] = ei::pselect(special[u], ei::pand(abs_x[u], keep), pa[u]);
+        pb[u] = ei::pselect(special[u], ei::pand(abs_x[u], keep), pb[u]);
     }
 }
 

@@ -229,6 +229,61 @@ TEST(Sig, BatchedPowerDoesNotDependOnPositionOrLength) {
     }
 }
 
+// The batched powers (control/sig.cpp's own log and exp) against libm's pow over the whole
+// double range, at 0.2 decades: within 3e-13 where pow's result is a normal number (the error
+// of exp(a ln|x|) grows with |a ln|x||, 1600 at most here; within 2e-14 for |x| in 1e-12..1e6),
+// below the normal range below it too, and infinity above it; infinity and NaN come out as
+// themselves.
+TEST(Sig, BatchedPowersFollowPowOverTheWholeRange) {
+    std::vector<double> xs;
+    for (double x : log_grid(-307, 308, 5)) {
+        xs.push_back(x);
+        xs.push_back(-x);
+    }
+    const Eigen::Index m = static_cast<Eigen::Index>(xs.size());
+    const Eigen::ArrayXd x = Eigen::Map<const Eigen::ArrayXd>(xs.data(), m);
+    const std::pair<double, double> pairs[] = {
+        {0.6, 1.2}, {0.5, 1.4}, {1.0 / 3.0, 7.0 / 3.0}, {0.7, 1.3}, {2.5, 0.3}};
+    int underflows = 0, overflows = 0;
+    for (const auto& [a, b] : pairs) {
+        Eigen::ArrayXd out_a(m), out_b(m);
+        sig_pair(x, a, b, out_a, out_b);
+        for (Eigen::Index k = 0; k < m; ++k) {
+            for (const auto& [power, got] : {std::pair{a, out_a(k)}, std::pair{b, out_b(k)}}) {
+                const double expected = std::copysign(std::pow(std::abs(x(k)), power), x(k));
+                const double mag = std::abs(expected);
+                if (mag < std::numeric_limits<double>::min()) {
+                    // 0 from exp; a subnormal where the power is a product of powers.
+                    EXPECT_LT(std::abs(got), std::numeric_limits<double>::min())
+                        << "a=" << power << " x=" << x(k);
+                    underflows += 1;
+                } else if (mag > std::numeric_limits<double>::max()) {
+                    EXPECT_EQ(got, expected) << "a=" << power << " x=" << x(k);
+                    overflows += 1;
+                } else {
+                    EXPECT_LE(rel_err(got, expected), 3e-13) << "a=" << power << " x=" << x(k);
+                    if (std::abs(x(k)) >= 1e-12 && std::abs(x(k)) <= 1e6)
+                        EXPECT_LE(rel_err(got, expected), 2e-14) << "a=" << power << " x=" << x(k);
+                }
+            }
+        }
+    }
+    EXPECT_GT(underflows, 0);
+    EXPECT_GT(overflows, 0);
+    const double specials[] = {kInf, -kInf, std::numeric_limits<double>::quiet_NaN(), 1e-310};
+    const Eigen::Map<const Eigen::ArrayXd> s(specials, 4);
+    Eigen::ArrayXd out_a(4), out_b(4), sum(4);
+    sig_pair(s, 0.6, 1.2, out_a, out_b);
+    sig_sum(s, 0.6, 1.2, sum);
+    EXPECT_EQ(out_a(0), kInf);
+    EXPECT_EQ(out_b(1), -kInf);
+    EXPECT_EQ(sum(1), -kInf);
+    EXPECT_TRUE(std::isnan(out_a(2)) && std::isnan(out_b(2)) && std::isnan(sum(2)));
+    // A subnormal is taken as the smallest normal, as Eigen's plog did: a tiny positive power.
+    EXPECT_GT(out_a(3), 0.0);
+    EXPECT_LT(out_a(3), 1e-180);
+}
+
 TEST(Sig, BatchedExactZeroAtZero) {
     const Eigen::ArrayXd x = Eigen::ArrayXd::Zero(7);
     for (const PowerShape& shape : {PowerShape{}, PowerShape{0.1, 0.01}}) {
