@@ -2,6 +2,7 @@
 // with the plant, and the divergence check.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/mission_fields.hpp"
 #include "sim/parallel.hpp"
@@ -125,12 +126,43 @@ void stage_plant(StepContext& c) {
     });
 }
 
+namespace {
+
+// Every |x| <= limit (false on a NaN), without branches so that it vectorises.
+bool all_within(const double* x, long count, double limit) {
+    long outside = 0;
+    for (long j = 0; j < count; ++j) outside |= !(std::abs(x[j]) <= limit);
+    return outside == 0;
+}
+
+// The bounds of the check below, all at once: true when no follower is past any of them, the
+// case of every step of a run that does not diverge.
+bool all_in_bounds(const Model& m, const WorldState& s) {
+    constexpr double kFinite = std::numeric_limits<double>::max();
+    const long n5 = 5L * m.n;
+    long outside = 0;
+    for (int i = 0; i < m.n; ++i) {
+        for (int k = 0; k < 3; ++k) outside |= !(std::abs(s.eta(k, i)) <= kMaxPosition);
+        outside |= !(std::abs(s.eta(3, i)) <= kMaxPitch);
+        outside |= !(std::abs(s.eta(4, i)) <= kFinite);
+    }
+    return outside == 0 && all_within(s.nu.data(), n5, kMaxBodyRate) &&
+           all_within(s.U_applied.data(), n5, kMaxCommand) &&
+           all_within(s.p_hat.data(), n5, kMaxPosition) &&
+           all_within(s.v_hat.data(), n5, kFinite) && all_within(s.d_hat.data(), n5, kFinite) &&
+           all_within(s.F.data(), n5, kFinite);
+}
+
+}  // namespace
+
 bool stage_check_divergence(const Model& m, WorldState& s) {
     if (s.work.input_fault) {
         s.status = RunStatus::diverged;
         s.divergence = {s.work.input_fault_time, -1, s.work.input_fault, s.work.input_fault_value};
         return true;
     }
+    if (all_in_bounds(m, s)) return false;
+    // Something is out: the first follower and quantity, in this order, is the one reported.
     for (int i = 0; i < m.n; ++i) {
         auto fail = [&](const char* what, double value) {
             s.status = RunStatus::diverged;
