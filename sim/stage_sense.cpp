@@ -48,10 +48,17 @@ void stage_measure(StepContext& c) {
     StepWork& w = s.work;
     const double h = m.h;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
-        for (long i = b; i < b + len; ++i) {
-            w.attitude[i] = Attitude(s.eta.col(i));
-            w.v_true.col(i) = body_to_earth(w.attitude[i], s.nu.col(i));
+        for (long g = b; g < b + len; g += kPlantLanes) {
+            const int count = int(std::min<long>(kPlantLanes, b + len - g));
+            double theta[kPlantLanes], psi[kPlantLanes];
+            for (int l = 0; l < count; ++l) {
+                theta[l] = s.eta(3, g + l);
+                psi[l] = s.eta(4, g + l);
+            }
+            attitudes(theta, psi, count, &w.attitude[g]);
         }
+        for (long i = b; i < b + len; ++i)
+            w.v_true.col(i) = body_to_earth(w.attitude[i], s.nu.col(i));
         // The true lumped disturbance over the previous step: p'' - U with U held over it.
         if (c.k > 0) {
             s.d_true.middleCols(b, len) =

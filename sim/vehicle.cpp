@@ -39,11 +39,73 @@ PlantParameters vary_parameters(const PlantParameters& nominal, double variation
     return p;
 }
 
-Attitude::Attitude(const Vec5& eta)
-    : c_theta(std::cos(eta(3))),
-      s_theta(std::sin(eta(3))),
-      c_psi(std::cos(eta(4))),
-      s_psi(std::sin(eta(4))) {}
+namespace {
+
+// c[0] z^(N-1) + ... + c[N-1], by Horner's rule.
+template <std::size_t N>
+PlantLane horner(const PlantLane& z, const double (&c)[N]) {
+    PlantLane p = PlantLane::Constant(c[0]);
+    for (std::size_t k = 1; k < N; ++k) p = p * z + c[k];
+    return p;
+}
+
+// cos and sin of kPlantLanes angles, within about an ulp of libm's: x = j pi/2 + r with pi/2 in
+// Cody and Waite's three parts (the first times any j below 2^29 exact), Cephes' polynomials for
+// sin r and cos r on [-pi/4, pi/4], and the quadrant's swap and signs by select. An angle beyond
+// 1e5 rad, or not finite, goes to libm.
+void lane_sincos(const PlantLane& x, PlantLane& c, PlantLane& s) {
+    constexpr double kPio2[] = {1.57079625129699707031e0, 7.54978941586159635336e-8,
+                                5.39030285815811905290e-15};
+    const PlantLane j = (x * (2.0 / M_PI)).round();
+    const PlantLane r = ((x - j * kPio2[0]) - j * kPio2[1]) - j * kPio2[2];
+    const PlantLane z = r * r;
+    const PlantLane sin_r =
+        r + r * z *
+                horner(z, {1.58962301576546568060e-10, -2.50507477628578072866e-8,
+                           2.75573136213857245213e-6, -1.98412698295895385996e-4,
+                           8.33333333332211858878e-3, -1.66666666666666307295e-1});
+    const PlantLane cos_r = 1.0 - 0.5 * z +
+                            z * z *
+                                horner(z, {-1.13585365213876817300e-11, 2.08757008419747316778e-9,
+                                           -2.75573141792967388112e-7, 2.48015872888517045348e-5,
+                                           -1.38888888888730564116e-3, 4.16666666666665929218e-2});
+    // The quadrant j mod 4: (cos, sin) = (cos r, sin r), (-sin r, cos r), (-cos r, -sin r),
+    // (sin r, -cos r).
+    const PlantLane q = j - 4.0 * (0.25 * j).floor();
+    const auto swap = (q == 1.0) || (q == 3.0);
+    c = swap.select(sin_r, cos_r);
+    s = swap.select(cos_r, sin_r);
+    c = ((q == 1.0) || (q == 2.0)).select(-c, c);
+    s = ((q == 2.0) || (q == 3.0)).select(-s, s);
+    s = (x == 0.0).select(x, s);  // sin(-0) = -0, as libm's
+    if ((x.abs() <= 1e5).all()) return;
+    for (int l = 0; l < kPlantLanes; ++l) {
+        if (std::abs(x[l]) <= 1e5) continue;
+        c[l] = std::cos(x[l]);
+        s[l] = std::sin(x[l]);
+    }
+}
+
+}  // namespace
+
+Attitude::Attitude(const Vec5& eta) {
+    Attitude a[kPlantLanes];
+    const double theta[kPlantLanes] = {eta(3)}, psi[kPlantLanes] = {eta(4)};
+    attitudes(theta, psi, 1, a);
+    *this = a[0];
+}
+
+void attitudes(const double* theta, const double* psi, int count, Attitude* out) {
+    PlantLane t = PlantLane::Zero(), p = PlantLane::Zero();
+    for (int l = 0; l < count; ++l) {
+        t[l] = theta[l];
+        p[l] = psi[l];
+    }
+    PlantLane ct, st, cp, sp;
+    lane_sincos(t, ct, st);
+    lane_sincos(p, cp, sp);
+    for (int l = 0; l < count; ++l) out[l] = Attitude(ct[l], st[l], cp[l], sp[l]);
+}
 
 namespace {
 

@@ -22,10 +22,20 @@ PlantParameters nominal_parameters(const VehiclesSpec& spec);
 PlantParameters vary_parameters(const PlantParameters& nominal, double variation,
                                 std::mt19937_64& rng);
 
+// cos and sin of the pitch theta and the yaw psi, which J(eta) needs. Made by attitudes(), so
+// that a follower's attitude is the same bits whether it is made alone or with others.
 struct Attitude {
     double c_theta, s_theta, c_psi, s_psi;
     explicit Attitude(const Vec5& eta);
+    Attitude(double c_theta_, double s_theta_, double c_psi_, double s_psi_)
+        : c_theta(c_theta_), s_theta(s_theta_), c_psi(c_psi_), s_psi(s_psi_) {}
+    Attitude() = default;
 };
+
+inline constexpr int kPlantLanes = 8;
+
+// The attitudes of `count` (at most kPlantLanes) vehicles at once, in vector registers.
+void attitudes(const double* theta, const double* psi, int count, Attitude* out);
 
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu);                       // J(eta) nu
 Vec5 earth_to_body(const Attitude& a, const Vec5& x);                        // J(eta)^-1 x
@@ -54,7 +64,6 @@ void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 ta
 // lane goes through exactly the arithmetic of rk4_step (one definition, vehicle.cpp), so a
 // follower's bits do not depend on the lane or the group it is in; the lanes run in vector
 // registers.
-inline constexpr int kPlantLanes = 8;
 using PlantLane = Eigen::Array<double, kPlantLanes, 1>;
 struct PlantLanes {
     PlantLane mass[5], damping[5], restoring;  // each lane's true parameters

@@ -126,10 +126,13 @@ TEST(PaperCoupling, BroadcastFormFollowsTheAllPairsForm) {
     EXPECT_EQ(b.status, RunStatus::finished) << b.divergence.describe(*broadcast);
     std::printf("largest difference: eta %.3g, U %.3g (of |U| up to %.3g)\n", worst_eta, worst_U,
                 largest_U);
-    EXPECT_LT(worst_eta, 1e-8);
     // U holds fractional powers of errors near zero (infinite gain there): a rounding of 1e-16
-    // in g comes out about 1e-7 in U. A message a step late, or a wrong own term, is O(0.1).
-    EXPECT_LT(worst_U, 1e-5 * largest_U);
+    // in g comes out about 1e-7 in U, and where the errors pass near zero together the two runs
+    // draw apart for a few tenths of a second (measured: U from 4e-8 to 2e-4 between t = 17.2 and
+    // 17.5 s, eta to 1e-8) before they settle. A message a step late, or a wrong own term, is
+    // O(0.1) in U.
+    EXPECT_LT(worst_eta, 1e-7);
+    EXPECT_LT(worst_U, 1e-4 * largest_U);
     EXPECT_GT(worst_U, 0.0) << "the sums run in another order, so some bits differ";
     EXPECT_EQ(a.events, b.events);
 }

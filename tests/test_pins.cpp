@@ -128,9 +128,9 @@ TEST(PaperPins, PracticalMission) {
     ASSERT_EQ(p.metrics.status, RunStatus::finished) << p.metrics.divergence;
     expect_events(p.metrics, {369, 390, 386, 396, 403});
     expect_settling(p.metrics, {11.5, 0, 0, 22, 15.5});
-    expect_steady(p.metrics, {0.0081176337965032114, 0.0088737185500839463, 0.00043382373717118175,
-                              0.0089504057576853275, 0.00045337021842307306});
-    expect_hashes(p, 15531152577816714337ull, 16179973630496462684ull);
+    expect_steady(p.metrics, {0.0081176314713426491, 0.0088737185500839463, 0.00043382373717118175,
+                              0.0089504057442957793, 0.00045337132335291594});
+    expect_hashes(p, 6321149379859229974ull, 14252709466037947221ull);
 }
 
 TEST(PaperPins, TopologyBWithNoise) {
@@ -140,9 +140,9 @@ TEST(PaperPins, TopologyBWithNoise) {
     const double never = std::numeric_limits<double>::infinity();
     expect_events(p.metrics, {921, 888, 733, 876, 997});
     expect_settling(p.metrics, {never, 37.5, 0, 20, never});
-    expect_steady(p.metrics, {1.3612249998829993, 0.040154715465209101, 0.0028929303565299251,
-                              0.030267730484792556, 0.027882465186475868});
-    expect_hashes(p, 10920558121879423398ull, 4779569703186966453ull);
+    expect_steady(p.metrics, {1.3612249998820913, 0.040154715465209101, 0.0028929303565299251,
+                              0.03026773048479937, 0.027882465186480885});
+    expect_hashes(p, 3119600791607565047ull, 2254400261354203548ull);
 }
 
 // SCENARIO.md section 9: the literal scheme leaves the rails at t = 0.02 s.
@@ -153,7 +153,7 @@ TEST(PaperPins, LiteralMissionDiverges) {
         p.metrics.divergence,
         "diverged at t = 0.02 s: AUV1 theta = 2.2661 rad (pitch beyond +-85 deg, J(eta) singular)");
     for (const auto& f : p.metrics.followers) EXPECT_EQ(f.events, 1) << f.name;  // the t = 0 event
-    expect_hashes(p, 17393856536186230442ull, 8380824994648534165ull);
+    expect_hashes(p, 14524899213613564062ull, 8380824994648534165ull);
 }
 
 }  // namespace

@@ -65,6 +65,51 @@ PlantParameters literature() {
 // ---------------------------------------------------------------------------------------------
 // Kinematics
 
+// The attitudes are made by shoal's own vector sincos (sim/vehicle.cpp): within an ulp or so of
+// libm's at any angle (libm itself beyond 1e5 rad), and the same bits for a vehicle whether its
+// attitude is made alone (Attitude(eta)) or in a group of eight (the measurement stage).
+TEST(Kinematics, AttitudeFollowsLibmAndDoesNotDependOnItsGroup) {
+    std::mt19937_64 gen(11);
+    double worst = 0.0;
+    for (double range : {1e-6, 0.1, 1.6, 100.0, 1e5, 1e8}) {
+        std::uniform_real_distribution<double> angle(-range, range);
+        for (int trial = 0; trial < 2000; ++trial) {
+            double theta[kPlantLanes], psi[kPlantLanes];
+            for (int l = 0; l < kPlantLanes; ++l) {
+                theta[l] = angle(gen);
+                psi[l] = angle(gen);
+            }
+            Attitude group[kPlantLanes];
+            attitudes(theta, psi, kPlantLanes, group);
+            for (int l = 0; l < kPlantLanes; ++l) {
+                Vec5 eta = Vec5::Zero();
+                eta(3) = theta[l];
+                eta(4) = psi[l];
+                const Attitude alone(eta);
+                ASSERT_EQ(alone.c_theta, group[l].c_theta);
+                ASSERT_EQ(alone.s_theta, group[l].s_theta);
+                ASSERT_EQ(alone.c_psi, group[l].c_psi);
+                ASSERT_EQ(alone.s_psi, group[l].s_psi);
+                worst = std::max({worst, std::abs(alone.c_theta - std::cos(theta[l])),
+                                  std::abs(alone.s_theta - std::sin(theta[l])),
+                                  std::abs(alone.c_psi - std::cos(psi[l])),
+                                  std::abs(alone.s_psi - std::sin(psi[l]))});
+                if (std::abs(theta[l]) < 1e-3)
+                    EXPECT_LE(std::abs(alone.s_theta - std::sin(theta[l])),
+                              3e-16 * std::abs(std::sin(theta[l])));
+            }
+        }
+    }
+    EXPECT_LE(worst, 3e-16);
+    const double special[kPlantLanes] = {0.0, -0.0, kInf, std::numeric_limits<double>::quiet_NaN()};
+    Attitude a[kPlantLanes];
+    attitudes(special, special, 4, a);
+    EXPECT_EQ(a[0].c_theta, 1.0);
+    EXPECT_EQ(a[0].s_theta, 0.0);
+    EXPECT_TRUE(std::signbit(a[1].s_theta));
+    EXPECT_TRUE(std::isnan(a[2].c_theta) && std::isnan(a[3].s_psi));
+}
+
 TEST(Kinematics, BodyToEarthIsTheJacobian) {
     Rng rng;
     for (int trial = 0; trial < 200; ++trial) {
