@@ -94,14 +94,13 @@ Separation closest_pair(const Mat5X& eta, const Vec5& leader_p, double t, Separa
             const std::uint64_t x = coord(i, 0), y = coord(i, 1), z = coord(i, 2);
             for (std::uint64_t cx = x - 1; cx <= x + 1; ++cx) {
                 for (std::uint64_t cy = y - 1; cy <= y + 1; ++cy) {
-                    for (std::uint64_t cz = z - 1; cz <= z + 1; ++cz) {
-                        const std::uint64_t k = key(cx, cy, cz);
-                        // Each pair once: only partners of a higher column.
-                        auto it = std::lower_bound(g.cells.begin(), g.cells.end(),
-                                                   std::make_pair(k, int(i) + 1));
-                        for (; it != g.cells.end() && it->first == k; ++it)
-                            consider(P, i, it->second, best);
-                    }
+                    // The cells z - 1, z, z + 1 of this column are consecutive keys: one search
+                    // and one scan. Each pair once: only partners of a higher column.
+                    const std::uint64_t first = key(cx, cy, z - 1), last = key(cx, cy, z + 1);
+                    auto it = std::lower_bound(g.cells.begin(), g.cells.end(),
+                                               std::make_pair(first, int(i) + 1));
+                    for (; it != g.cells.end() && it->first <= last; ++it)
+                        if (it->second > int(i)) consider(P, i, it->second, best);
                 }
             }
         }
