@@ -299,18 +299,6 @@ Vec5 jacobian_rate_times(const Attitude& a, const Vec5& nu, const Vec5& x) {
     return y;
 }
 
-Vec5 coriolis_times(const PlantParameters& p, const Vec5& nu) {
-    Vec5 c;
-    coriolis_times(p.mass.data(), nu.data(), c.data());
-    return c;
-}
-
-Vec5 restoring_force(const PlantParameters& p, const Attitude& a) {
-    Vec5 g = Vec5::Zero();
-    g(3) = p.restoring * a.s_theta;
-    return g;
-}
-
 Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu,
                         const Vec5& U, const std::optional<Vec5>& thrust_limit) {
     return feedback_linearise(nominal, Attitude(eta), nu, U, thrust_limit);
@@ -325,9 +313,15 @@ Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const
 
 Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu,
                        const Vec5& tau_force) {
-    const Attitude a(eta);
-    return (tau_force - coriolis_times(p, nu) - p.damping.cwiseProduct(nu) - restoring_force(p, a))
-        .cwiseQuotient(p.mass);
+    const Vec5 none = Vec5::Zero();
+    const StepInputs<double> in{p.mass.data(),
+                                p.damping.data(),
+                                p.restoring,
+                                tau_force.data(),
+                                {none.data(), none.data(), none.data()}};
+    Vec5 eta_dot, nu_dot;
+    derivative(in, turn_of(Attitude(eta)), nu.data(), none.data(), eta_dot.data(), nu_dot.data());
+    return nu_dot;
 }
 
 void rk4_step(const PlantParameters& p, double h, const Vec5& tau, const Vec5 tau_dist[3],

@@ -40,8 +40,6 @@ void attitudes(const double* theta, const double* psi, int count, Attitude* out)
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu);                       // J(eta) nu
 Vec5 earth_to_body(const Attitude& a, const Vec5& x);                        // J(eta)^-1 x
 Vec5 jacobian_rate_times(const Attitude& a, const Vec5& nu, const Vec5& x);  // J'(eta, nu) x
-Vec5 coriolis_times(const PlantParameters& p, const Vec5& nu);               // C(nu) nu
-Vec5 restoring_force(const PlantParameters& p, const Attitude& a);           // g(eta)
 
 // tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^, optionally saturated per DOF.
 Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu,
@@ -49,7 +47,8 @@ Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const V
 Vec5 feedback_linearise(const PlantParameters& nominal, const Attitude& a, const Vec5& nu,
                         const Vec5& U, const std::optional<Vec5>& thrust_limit);
 
-// nu' for the true plant under thrust tau and disturbance force tau_dist.
+// nu' for the true plant under the body force tau_force (thrust and disturbance): the derivative
+// rk4_step integrates.
 Vec5 body_acceleration(const PlantParameters& p, const Vec5& eta, const Vec5& nu,
                        const Vec5& tau_force);
 
