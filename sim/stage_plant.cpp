@@ -1,6 +1,7 @@
 // Stages of motion: the leader observer and integrators, the on-board feedback linearisation
 // with the plant, and the divergence check.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -128,6 +129,38 @@ void stage_plant(StepContext& c) {
 
 namespace {
 
+// The bounds past which a follower has diverged, written once for the fast check and for the
+// report. The per-DOF ones: 5 n values each, follower by follower; "finite" is |x| <= max.
+struct Bound {
+    const char* what;
+    const double* x;
+    double limit;
+};
+
+std::array<Bound, 7> dof_bounds(const WorldState& s) {
+    constexpr double kFinite = std::numeric_limits<double>::max();
+    return {{{"eta", s.eta.data(), kFinite},
+             {"nu", s.nu.data(), kMaxBodyRate},
+             {"U", s.U_applied.data(), kMaxCommand},
+             {"p_hat", s.p_hat.data(), kMaxPosition},
+             {"v_hat", s.v_hat.data(), kFinite},
+             {"d_hat", s.d_hat.data(), kFinite},
+             {"F", s.F.data(), kFinite}}};
+}
+
+struct Fault {
+    const char* what = nullptr;  // nullptr: within bounds
+    double value = 0.0;
+};
+
+// Follower i's pitch and position, once its eta is known to be finite.
+Fault pose_fault(const WorldState& s, int i) {
+    if (std::abs(s.eta(3, i)) > kMaxPitch) return {"theta", s.eta(3, i)};
+    if (s.eta.col(i).head<3>().cwiseAbs().maxCoeff() > kMaxPosition)
+        return {"position", s.eta.col(i).head<3>().norm()};
+    return {};
+}
+
 // Every |x| <= limit (false on a NaN), without branches so that it vectorises.
 bool all_within(const double* x, long count, double limit) {
     long outside = 0;
@@ -135,22 +168,14 @@ bool all_within(const double* x, long count, double limit) {
     return outside == 0;
 }
 
-// The bounds of the check below, all at once: true when no follower is past any of them, the
-// case of every step of a run that does not diverge.
+// All the bounds at once: true when no follower is past any of them, the case of every step of
+// a run that does not diverge.
 bool all_in_bounds(const Model& m, const WorldState& s) {
-    constexpr double kFinite = std::numeric_limits<double>::max();
-    const long n5 = 5L * m.n;
-    long outside = 0;
-    for (int i = 0; i < m.n; ++i) {
-        for (int k = 0; k < 3; ++k) outside |= !(std::abs(s.eta(k, i)) <= kMaxPosition);
-        outside |= !(std::abs(s.eta(3, i)) <= kMaxPitch);
-        outside |= !(std::abs(s.eta(4, i)) <= kFinite);
-    }
-    return outside == 0 && all_within(s.nu.data(), n5, kMaxBodyRate) &&
-           all_within(s.U_applied.data(), n5, kMaxCommand) &&
-           all_within(s.p_hat.data(), n5, kMaxPosition) &&
-           all_within(s.v_hat.data(), n5, kFinite) && all_within(s.d_hat.data(), n5, kFinite) &&
-           all_within(s.F.data(), n5, kFinite);
+    for (const Bound& b : dof_bounds(s))
+        if (!all_within(b.x, 5L * m.n, b.limit)) return false;
+    for (int i = 0; i < m.n; ++i)
+        if (pose_fault(s, i).what) return false;
+    return true;
 }
 
 }  // namespace
@@ -163,6 +188,7 @@ bool stage_check_divergence(const Model& m, WorldState& s) {
     }
     if (all_in_bounds(m, s)) return false;
     // Something is out: the first follower and quantity, in this order, is the one reported.
+    const std::array<Bound, 7> bounds = dof_bounds(s);
     for (int i = 0; i < m.n; ++i) {
         auto fail = [&](const char* what, double value) {
             s.status = RunStatus::diverged;
@@ -170,20 +196,12 @@ bool stage_check_divergence(const Model& m, WorldState& s) {
             return true;
         };
         for (int k = 0; k < 5; ++k) {
-            if (!std::isfinite(s.eta(k, i))) return fail("eta", s.eta(k, i));
-            if (!std::isfinite(s.nu(k, i)) || std::abs(s.nu(k, i)) > kMaxBodyRate)
-                return fail("nu", s.nu(k, i));
-            if (!std::isfinite(s.U_applied(k, i)) || std::abs(s.U_applied(k, i)) > kMaxCommand)
-                return fail("U", s.U_applied(k, i));
-            if (!std::isfinite(s.p_hat(k, i)) || std::abs(s.p_hat(k, i)) > kMaxPosition)
-                return fail("p_hat", s.p_hat(k, i));
-            if (!std::isfinite(s.v_hat(k, i))) return fail("v_hat", s.v_hat(k, i));
-            if (!std::isfinite(s.d_hat(5 * i + k))) return fail("d_hat", s.d_hat(5 * i + k));
-            if (!std::isfinite(s.F(k, i))) return fail("F", s.F(k, i));
+            for (const Bound& b : bounds) {
+                const double x = b.x[5 * i + k];
+                if (!(std::abs(x) <= b.limit)) return fail(b.what, x);
+            }
         }
-        if (std::abs(s.eta(3, i)) > kMaxPitch) return fail("theta", s.eta(3, i));
-        if (s.eta.col(i).head<3>().cwiseAbs().maxCoeff() > kMaxPosition)
-            return fail("position", s.eta.col(i).head<3>().norm());
+        if (const Fault f = pose_fault(s, i); f.what) return fail(f.what, f.value);
     }
     return false;
 }
