@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "control/horner.hpp"
+
 namespace shoal {
 
 namespace {
@@ -117,14 +119,6 @@ Packet splat(double v) {
 }
 Packet select(const Bits& mask, const Packet& yes, const Packet& no) {
     return from_bits((to_bits(yes) & mask) | (to_bits(no) & ~mask));
-}
-
-// c[0] x^(N-1) + c[1] x^(N-2) + ... + c[N-1], by Horner's rule.
-template <std::size_t N>
-Packet horner(const Packet& x, const double (&c)[N]) {
-    Packet p = splat(c[0]);
-    for (std::size_t k = 1; k < N; ++k) p = p * x + c[k];
-    return p;
 }
 
 // The number whose bits are 2^52 + k, for 0 <= k < 2^52: adding it rounds to a whole number

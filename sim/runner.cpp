@@ -296,9 +296,7 @@ void Runner::load(const Mission& m, bool keep_world) {
         // A switched or retuned linear observer continues from the current estimate.
         const Mission& old = model_->mission;
         const int n = model->n;
-        Mat5X v(5, n);
-        for (int i = 0; i < n; ++i)
-            v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
+        const Mat5X v = earth_velocities(world_.eta, world_.nu);
         const Eigen::Map<const Eigen::ArrayXd> v_flat(v.data(), 5 * n);
         if (m.observers.disturbance != old.observers.disturbance ||
             m.linear_do.bandwidth != old.linear_do.bandwidth) {
@@ -496,9 +494,7 @@ void Runner::publish() {
     for (const auto& f : model_->mission.vehicles.followers) s->names.push_back(f.name);
     s->leader = leader_state(model_->mission.leader, world_.t);
     s->eta = world_.eta;
-    s->v.resize(5, n);
-    for (int i = 0; i < n; ++i)
-        s->v.col(i) = body_to_earth(Attitude(world_.eta.col(i)), world_.nu.col(i));
+    s->v = earth_velocities(world_.eta, world_.nu);
     s->p_hat = world_.p_hat;
     s->v_hat = world_.v_hat;
     s->d_hat = Eigen::Map<const Mat5X>(world_.d_hat.data(), 5, n);

@@ -17,6 +17,55 @@ constexpr double kMaxPitch = 85.0 * M_PI / 180.0;  // J(eta) is singular at +-90
 constexpr double kMaxPosition = 1e6;               // m
 constexpr double kMaxBodyRate = 1e4;               // m/s, rad/s
 constexpr double kMaxCommand = 1e8;                // m/s^2
+
+// The bounds past which a follower has diverged, written once for the fast check and for the
+// report. The per-DOF ones: 5 n values each, follower by follower; "finite" is |x| <= max.
+struct Bound {
+    const char* what;
+    const double* x;
+    double limit;
+};
+
+std::array<Bound, 7> dof_bounds(const WorldState& s) {
+    constexpr double kFinite = std::numeric_limits<double>::max();
+    return {{{"eta", s.eta.data(), kFinite},
+             {"nu", s.nu.data(), kMaxBodyRate},
+             {"U", s.U_applied.data(), kMaxCommand},
+             {"p_hat", s.p_hat.data(), kMaxPosition},
+             {"v_hat", s.v_hat.data(), kFinite},
+             {"d_hat", s.d_hat.data(), kFinite},
+             {"F", s.F.data(), kFinite}}};
+}
+
+struct Fault {
+    const char* what = nullptr;  // nullptr: within bounds
+    double value = 0.0;
+};
+
+// Follower i's pitch and position, once its eta is known to be finite.
+Fault pose_fault(const WorldState& s, int i) {
+    if (std::abs(s.eta(3, i)) > kMaxPitch) return {"theta", s.eta(3, i)};
+    if (s.eta.col(i).head<3>().cwiseAbs().maxCoeff() > kMaxPosition)
+        return {"position", s.eta.col(i).head<3>().norm()};
+    return {};
+}
+
+// Every |x| <= limit (false on a NaN), without branches so that it vectorises.
+bool all_within(const double* x, long count, double limit) {
+    long outside = 0;
+    for (long j = 0; j < count; ++j) outside |= !(std::abs(x[j]) <= limit);
+    return outside == 0;
+}
+
+// Every bound over the followers [b, b + len) at once: true when none is past any of them, the
+// case of every step of a run that does not diverge.
+bool in_bounds(const WorldState& s, long b, long len) {
+    for (const Bound& bound : dof_bounds(s))
+        if (!all_within(bound.x + 5 * b, 5 * len, bound.limit)) return false;
+    for (long i = b; i < b + len; ++i)
+        if (pose_fault(s, int(i)).what) return false;
+    return true;
+}
 }  // namespace
 
 void stage_leader_observer(StepContext& c) {
@@ -78,6 +127,10 @@ void stage_plant(StepContext& c) {
         // The block in groups of kPlantLanes followers; the lanes past the block's end repeat
         // its last follower and are not written back.
         PlantLanes x;
+        // The previous step's velocity and command for the next step's d = p'' - U, copied
+        // block by block for the same reason as the measurements (stage_measure).
+        s.v_prev.middleCols(b, len) = w.v_true.middleCols(b, len);
+        s.U_prev.middleCols(b, len) = s.U_applied.middleCols(b, len);
         for (long g = b; g < b + len; g += kPlantLanes) {
             const int used = int(std::min<long>(kPlantLanes, b + len - g));
             for (int l = 0; l < kPlantLanes; ++l) {
@@ -124,61 +177,10 @@ void stage_plant(StepContext& c) {
                 }
             }
         }
+        // Every value the check reads is final for this step once the block's motion is.
+        w.out_of_bounds[std::size_t(b / kFollowerBlock)] = !in_bounds(s, b, len);
     });
 }
-
-namespace {
-
-// The bounds past which a follower has diverged, written once for the fast check and for the
-// report. The per-DOF ones: 5 n values each, follower by follower; "finite" is |x| <= max.
-struct Bound {
-    const char* what;
-    const double* x;
-    double limit;
-};
-
-std::array<Bound, 7> dof_bounds(const WorldState& s) {
-    constexpr double kFinite = std::numeric_limits<double>::max();
-    return {{{"eta", s.eta.data(), kFinite},
-             {"nu", s.nu.data(), kMaxBodyRate},
-             {"U", s.U_applied.data(), kMaxCommand},
-             {"p_hat", s.p_hat.data(), kMaxPosition},
-             {"v_hat", s.v_hat.data(), kFinite},
-             {"d_hat", s.d_hat.data(), kFinite},
-             {"F", s.F.data(), kFinite}}};
-}
-
-struct Fault {
-    const char* what = nullptr;  // nullptr: within bounds
-    double value = 0.0;
-};
-
-// Follower i's pitch and position, once its eta is known to be finite.
-Fault pose_fault(const WorldState& s, int i) {
-    if (std::abs(s.eta(3, i)) > kMaxPitch) return {"theta", s.eta(3, i)};
-    if (s.eta.col(i).head<3>().cwiseAbs().maxCoeff() > kMaxPosition)
-        return {"position", s.eta.col(i).head<3>().norm()};
-    return {};
-}
-
-// Every |x| <= limit (false on a NaN), without branches so that it vectorises.
-bool all_within(const double* x, long count, double limit) {
-    long outside = 0;
-    for (long j = 0; j < count; ++j) outside |= !(std::abs(x[j]) <= limit);
-    return outside == 0;
-}
-
-// All the bounds at once: true when no follower is past any of them, the case of every step of
-// a run that does not diverge.
-bool all_in_bounds(const Model& m, const WorldState& s) {
-    for (const Bound& b : dof_bounds(s))
-        if (!all_within(b.x, 5L * m.n, b.limit)) return false;
-    for (int i = 0; i < m.n; ++i)
-        if (pose_fault(s, i).what) return false;
-    return true;
-}
-
-}  // namespace
 
 bool stage_check_divergence(const Model& m, WorldState& s) {
     if (s.work.input_fault) {
@@ -186,7 +188,10 @@ bool stage_check_divergence(const Model& m, WorldState& s) {
         s.divergence = {s.work.input_fault_time, -1, s.work.input_fault, s.work.input_fault_value};
         return true;
     }
-    if (all_in_bounds(m, s)) return false;
+    if (std::none_of(s.work.out_of_bounds.begin(), s.work.out_of_bounds.end(),
+                     [](char out) { return out != 0; })) {
+        return false;
+    }
     // Something is out: the first follower and quantity, in this order, is the one reported.
     const std::array<Bound, 7> bounds = dof_bounds(s);
     for (int i = 0; i < m.n; ++i) {

@@ -48,26 +48,18 @@ void stage_measure(StepContext& c) {
     StepWork& w = s.work;
     const double h = m.h;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
-        for (long g = b; g < b + len; g += kPlantLanes) {
-            const int count = int(std::min<long>(kPlantLanes, b + len - g));
-            double theta[kPlantLanes], psi[kPlantLanes];
-            for (int l = 0; l < count; ++l) {
-                theta[l] = s.eta(3, g + l);
-                psi[l] = s.eta(4, g + l);
-            }
-            attitudes(theta, psi, count, &w.attitude[g]);
-        }
-        for (long i = b; i < b + len; ++i)
-            w.v_true.col(i) = body_to_earth(w.attitude[i], s.nu.col(i));
+        earth_velocities(s.eta, s.nu, b, len, w.v_true, w.attitude.data());
         // The true lumped disturbance over the previous step: p'' - U with U held over it.
         if (c.k > 0) {
             s.d_true.middleCols(b, len) =
                 (w.v_true.middleCols(b, len) - s.v_prev.middleCols(b, len)) / h -
                 s.U_prev.middleCols(b, len);
         }
+        // Copied here, block by block, rather than whole after the pass: a serial copy would
+        // read the other threads' blocks across the cores' caches in every step.
+        w.p_meas.middleCols(b, len) = s.eta.middleCols(b, len);
+        w.v_meas.middleCols(b, len) = w.v_true.middleCols(b, len);
     });
-    w.p_meas = s.eta;
-    w.v_meas = w.v_true;
     const double noise_std = m.sw.measurement_noise_std;
     add_noise(w.p_meas, noise_std, s.rng);
     add_noise(w.v_meas, noise_std, s.rng);

@@ -1,8 +1,11 @@
 #include "sim/vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
+
+#include "control/horner.hpp"
 
 namespace shoal {
 
@@ -40,14 +43,6 @@ PlantParameters vary_parameters(const PlantParameters& nominal, double variation
 }
 
 namespace {
-
-// c[0] z^(N-1) + ... + c[N-1], by Horner's rule.
-template <std::size_t N>
-PlantLane horner(const PlantLane& z, const double (&c)[N]) {
-    PlantLane p = PlantLane::Constant(c[0]);
-    for (std::size_t k = 1; k < N; ++k) p = p * z + c[k];
-    return p;
-}
 
 // cos and sin of kPlantLanes angles, within about an ulp of libm's: x = j pi/2 + r with pi/2 in
 // Cody and Waite's three parts (the first times any j below 2^29 exact), Cephes' polynomials for
@@ -105,6 +100,28 @@ void attitudes(const double* theta, const double* psi, int count, Attitude* out)
     lane_sincos(t, ct, st);
     lane_sincos(p, cp, sp);
     for (int l = 0; l < count; ++l) out[l] = Attitude(ct[l], st[l], cp[l], sp[l]);
+}
+
+void earth_velocities(const Mat5X& eta, const Mat5X& nu, long begin, long count, Mat5X& v,
+                      Attitude* attitude) {
+    for (long g = begin; g < begin + count; g += kPlantLanes) {
+        const int lanes = int(std::min<long>(kPlantLanes, begin + count - g));
+        double theta[kPlantLanes], psi[kPlantLanes];
+        for (int l = 0; l < lanes; ++l) {
+            theta[l] = eta(3, g + l);
+            psi[l] = eta(4, g + l);
+        }
+        Attitude group[kPlantLanes];
+        Attitude* a = attitude ? attitude + g : group;
+        attitudes(theta, psi, lanes, a);
+        for (int l = 0; l < lanes; ++l) v.col(g + l) = body_to_earth(a[l], nu.col(g + l));
+    }
+}
+
+Mat5X earth_velocities(const Mat5X& eta, const Mat5X& nu) {
+    Mat5X v(5, eta.cols());
+    earth_velocities(eta, nu, 0, eta.cols(), v);
+    return v;
 }
 
 namespace {

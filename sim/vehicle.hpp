@@ -41,6 +41,13 @@ Vec5 body_to_earth(const Attitude& a, const Vec5& nu);                       // 
 Vec5 earth_to_body(const Attitude& a, const Vec5& x);                        // J(eta)^-1 x
 Vec5 jacobian_rate_times(const Attitude& a, const Vec5& nu, const Vec5& x);  // J'(eta, nu) x
 
+// v = J(eta) nu for the fleet's followers [begin, begin + count), their attitudes made eight at a
+// time; `attitude`, indexed by follower, keeps them when given (the plant's RK4 starts from them).
+void earth_velocities(const Mat5X& eta, const Mat5X& nu, long begin, long count, Mat5X& v,
+                      Attitude* attitude = nullptr);
+// The same over the whole fleet.
+Mat5X earth_velocities(const Mat5X& eta, const Mat5X& nu);
+
 // tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^, optionally saturated per DOF.
 Vec5 feedback_linearise(const PlantParameters& nominal, const Vec5& eta, const Vec5& nu,
                         const Vec5& U, const std::optional<Vec5>& thrust_limit);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/mission_field_visitors.hpp"
+#include "sim/parallel.hpp"
 #include "sim/stages.hpp"
 
 namespace shoal {
@@ -33,6 +34,7 @@ StepWork make_work(const Model& m, const Mat5X& eta) {
     for (Mat5X* x : {&w.recv_p, &w.recv_v, &w.powers_p, &w.powers_v}) x->setZero(5, links);
     for (Mat5X* x : {&w.recv_delta, &w.recv_eps}) x->setZero(5, ns);
     w.noise.setZero(5, n);
+    w.out_of_bounds.assign(std::size_t((n + kFollowerBlock - 1) / kFollowerBlock), 0);
     if (m.LR_sparse) {
         for (Mat5X* x : {&w.g_seen, &w.g_mixed, &w.mix_work}) x->setZero(5, n);
         w.g_mixed_from.setConstant(5, n, kNaN);
@@ -50,12 +52,11 @@ WorldState make_world(const Model& m) {
     s.rng.seed(mi.seed ^ 0x9E3779B97F4A7C15ull);  // a stream apart from the parameter draws
     s.eta.resize(5, n);
     s.nu.resize(5, n);
-    Mat5X v0(5, n);
     for (int i = 0; i < n; ++i) {
         s.eta.col(i) = to_vec5(mi.vehicles.followers[i].eta);
         s.nu.col(i) = to_vec5(mi.vehicles.followers[i].nu);
-        v0.col(i) = body_to_earth(Attitude(s.eta.col(i)), s.nu.col(i));
     }
+    const Mat5X v0 = earth_velocities(s.eta, s.nu);
     const Mat5X zero = Mat5X::Zero(5, n);
     s.E = zero;
     const Eigen::Map<const Eigen::ArrayXd> f0(v0.data(), 5 * n);
@@ -120,8 +121,6 @@ void step(const Model& m, WorldState& s) {
     stage_sample_trigger_send(c);
     stage_leader_observer(c);
     stage_plant(c);
-    s.v_prev = s.work.v_true;
-    s.U_prev = s.U_applied;
     ++s.step;
     s.t = s.step * m.h;
     if (stage_check_divergence(m, s)) return;

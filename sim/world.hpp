@@ -48,6 +48,10 @@ struct StepWork {
     Mat5X powers_p, powers_v;        // FxTSO link terms
     Mat5X U_s, delta_s, eps_s, g_s;  // what a sample sends and triggers on
     Mat5X tau, noise;                // thrust from the feedback linearisation; plant noise
+    // Per follower block (sim/parallel.hpp): the plant's pass found a follower of the block past
+    // a divergence bound, checked where the block's values are still in its thread's cache;
+    // stage_check_divergence then names the first one.
+    std::vector<char> out_of_bounds;
     // Broadcast paper coupling (Model::LR_sparse): g as every follower sees it, its mix through
     // (L+R)^-1, the g_seen that mix was made from (NaN at first: mix again only when it
     // changes, at an arrival), and the solve's scratch. Empty otherwise.

@@ -51,7 +51,9 @@ std::unique_ptr<Runner> runner_for(const Mission& m, double seconds) {
     o.history_length = 64;  // a few samples are all these tests read
     auto r = std::make_unique<Runner>(m, o);
     const long steps = std::lround(seconds / m.time.step);
-    if (steps > 0) EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok());
+    if (steps > 0) {
+        EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok());
+    }
     return r;
 }
 

@@ -94,9 +94,10 @@ TEST(Kinematics, AttitudeFollowsLibmAndDoesNotDependOnItsGroup) {
                                   std::abs(alone.s_theta - std::sin(theta[l])),
                                   std::abs(alone.c_psi - std::cos(psi[l])),
                                   std::abs(alone.s_psi - std::sin(psi[l]))});
-                if (std::abs(theta[l]) < 1e-3)
+                if (std::abs(theta[l]) < 1e-3) {
                     EXPECT_LE(std::abs(alone.s_theta - std::sin(theta[l])),
                               3e-16 * std::abs(std::sin(theta[l])));
+                }
             }
         }
     }
@@ -117,6 +118,34 @@ TEST(Kinematics, BodyToEarthIsTheJacobian) {
         const Attitude a(eta);
         EXPECT_LT((body_to_earth(a, nu) - jacobian(eta) * nu).norm(),
                   1e-13 * (1.0 + nu.norm() / std::cos(eta(3))));
+    }
+}
+
+// The fleet's v = J(eta) nu (measurement, world start, snapshots) is each follower's own
+// body_to_earth to the bit, wherever a follower falls in the groups of eight and the blocks;
+// the attitudes it keeps are the followers' own.
+TEST(Kinematics, FleetVelocitiesAreEachFollowersOwn) {
+    Rng rng;
+    const int n = 21;  // two whole groups and a tail of five
+    Mat5X eta(5, n), nu(5, n);
+    for (int i = 0; i < n; ++i) {
+        eta.col(i) = rng.eta();
+        nu.col(i) = rng.vec(2.0);
+    }
+    const Mat5X v = earth_velocities(eta, nu);
+    Mat5X part = Mat5X::Zero(5, n);
+    std::vector<Attitude> kept(static_cast<std::size_t>(n));
+    earth_velocities(eta, nu, 3, 13, part, kept.data());
+    for (int i = 0; i < n; ++i) {
+        const Attitude a{Vec5(eta.col(i))};
+        const Vec5 own = body_to_earth(a, nu.col(i));
+        for (int k = 0; k < 5; ++k) ASSERT_EQ(v(k, i), own(k)) << "follower " << i;
+        const bool inside = i >= 3 && i < 16;
+        for (int k = 0; k < 5; ++k) ASSERT_EQ(part(k, i), inside ? own(k) : 0.0) << i;
+        if (inside) {
+            EXPECT_EQ(kept[i].c_theta, a.c_theta);
+            EXPECT_EQ(kept[i].s_psi, a.s_psi);
+        }
     }
 }
 

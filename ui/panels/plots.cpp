@@ -108,7 +108,7 @@ class PlotsPanel final : public Panel {
         for (std::size_t k = 0; k < shown_.size(); ++k) {
             const int i = shown_[k];
             const auto times = h.event_times(i);
-            rows.push_back({name(s, i), colour(i), times});
+            rows.push_back({name(s, i), colour(i), times, {}});
             intervals_t_[k].assign(times.begin() + (times.empty() ? 0 : 1), times.end());
             intervals_[k].clear();
             for (std::size_t e = 1; e < times.size(); ++e)

@@ -73,7 +73,7 @@ class TopologyPanel final : public Panel {
                 matrix(m, n, out);
                 ImGui::EndGroup();
                 ImGui::SameLine(0.0f, 12.0f);
-                graph(m, n, ImVec2(graph_w, std::max(150.0f, 22.0f * static_cast<float>(n + 1))));
+                graph(n, ImVec2(graph_w, std::max(150.0f, 22.0f * static_cast<float>(n + 1))));
                 break;
             }
             case View::links:
@@ -201,7 +201,7 @@ class TopologyPanel final : public Panel {
     }
 
     // Followers on a circle, the leader in the middle; an arrow from sender to receiver.
-    void graph(const Mission& m, int n, ImVec2 size) const {
+    void graph(int n, ImVec2 size) const {
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::Dummy(size);
         if (n == 0 || n > kGraphFollowers) return;
