@@ -554,6 +554,31 @@ TEST(WorldThreads, OneTwoThreeThreadsGiveOneHash) {
     EXPECT_EQ(run_hashed(mi, 1).state, run_hashed(mi, 2).state);
 }
 
+// The divergence bounds are checked block by block in the plant's pass, on whichever thread has
+// the block; the report still names the first follower past a bound, whatever the thread count.
+TEST(WorldThreads, DivergenceNamesTheFirstFollowerOnAnyThreads) {
+    Mission fleet = make_ring_fleet(300, 10);
+    for (int threads : {1, 2, 3}) {
+        const auto model = make_model(fleet, threads);
+        WorldState s = make_world(*model);
+        s.eta(3, 260) = -1.55;  // pitched past 85 degrees in the fifth block of 64 ...
+        s.eta(3, 130) = 1.5;    // ... and in the third: this one is first
+        step(*model, s);
+        ASSERT_EQ(s.status, RunStatus::diverged) << threads << " threads";
+        EXPECT_EQ(s.divergence.vehicle, 130) << threads << " threads";
+        EXPECT_EQ(s.divergence.quantity, "theta");
+        EXPECT_DOUBLE_EQ(s.divergence.time, model->h);
+    }
+    // One follower in the last, short block alone.
+    const auto model = make_model(fleet, 2);
+    WorldState s = make_world(*model);
+    s.nu(0, 299) = 2e4;  // past the body-rate bound
+    step(*model, s);
+    ASSERT_EQ(s.status, RunStatus::diverged);
+    EXPECT_EQ(s.divergence.vehicle, 299);
+    EXPECT_EQ(s.divergence.quantity, "nu");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Minimum separation (SCENARIO.md section 10) and the fleet report.
 
