@@ -4,7 +4,11 @@
 // from it: two threads ran 4 to 28 times slower than one (10 000 to 100 followers,
 // docs/performance.md). Here the caller publishes a call, takes blocks itself, and waits only
 // for blocks already taken; workers spin briefly between calls (the next stage follows within
-// microseconds), then sleep.
+// microseconds), then sleep. Each claim takes a share of what is left (guided scheduling): the
+// first about 1/threads of the call, then less and less, so that a pass of 16 blocks costs 4 to
+// 6 claims instead of 16. Every claim moves the ticket's cache line between the cores; on this
+// host, in the minutes when that costs most, a pass of 16 trivial blocks took 2.8 us on two
+// threads against 1.3 us on one, and 2.0 us with the shares (docs/performance.md).
 #include "sim/parallel.hpp"
 
 #include <algorithm>
@@ -49,7 +53,7 @@ class BlockPool {
   public:
     // Every thread's scratch buffers are warmed before the first call (control/scratch.hpp):
     // which blocks a thread gets, and when, is not fixed, and a step must not allocate.
-    explicit BlockPool(int threads) {
+    explicit BlockPool(int threads) : threads_(std::uint64_t(threads)) {
         warm_scratch();
         std::atomic<int> warmed{0};
         for (int k = 1; k < threads; ++k) {
@@ -70,7 +74,7 @@ class BlockPool {
     BlockPool(const BlockPool&) = delete;
     BlockPool& operator=(const BlockPool&) = delete;
 
-    int threads() const { return static_cast<int>(workers_.size()) + 1; }
+    int threads() const { return static_cast<int>(threads_); }
 
     void run(long blocks, void (*fn)(void*, long), void* ctx) {
         for (long first = 0; first < blocks; first += long(kField)) {
@@ -85,10 +89,10 @@ class BlockPool {
             const std::uint64_t t = (generation_ << kGenerationShift) | std::uint64_t(count);
             ticket_.store(t);
             if (sleepers_.load() > 0) ticket_.notify_all();
-            long block = 0;
-            while (claim(t, true, block)) {
-                fn(ctx, first + block);
-                done_.fetch_add(1, std::memory_order_release);
+            long block = 0, taken = 0;
+            while (claim(t, true, block, taken)) {
+                for (long b = block; b < block + taken; ++b) fn(ctx, first + b);
+                done_.fetch_add(taken, std::memory_order_release);
             }
             for (int spins = 0; done_.load(std::memory_order_acquire) < count;) {
                 if (++spins < kSpins) {
@@ -101,18 +105,21 @@ class BlockPool {
     }
 
   private:
-    // Claims the first (`front`) or the last unclaimed block of the call `ticket` published;
-    // false once none is left.
-    bool claim(std::uint64_t ticket, bool front, long& block) {
+    // Claims the first (`front`) or the last unclaimed blocks of the call `ticket` published:
+    // [block, block + taken), a 1/threads share of those left (at least one); false once none
+    // is left.
+    bool claim(std::uint64_t ticket, bool front, long& block, long& taken) {
         const std::uint64_t generation = generation_of(ticket);
         std::uint64_t t = ticket_.load(std::memory_order_acquire);
         while (generation_of(t) == generation) {
             const std::uint64_t first = (t >> kFrontShift) & kField, end = t & kField;
             if (first >= end) return false;
-            const std::uint64_t claimed = front ? t + (std::uint64_t{1} << kFrontShift) : t - 1;
+            const std::uint64_t share = (end - first + threads_ - 1) / threads_;
+            const std::uint64_t claimed = front ? t + (share << kFrontShift) : t - share;
             if (ticket_.compare_exchange_weak(t, claimed, std::memory_order_acq_rel,
                                               std::memory_order_acquire)) {
-                block = static_cast<long>(front ? first : end - 1);
+                block = static_cast<long>(front ? first : end - share);
+                taken = static_cast<long>(share);
                 return true;
             }
         }
@@ -139,22 +146,26 @@ class BlockPool {
             }
             if (stop_.load()) return;
             seen = generation_of(t);
-            long block = 0;
-            while (claim(t, false, block)) {
-                fn_(ctx_, base_ + block);
-                done_.fetch_add(1, std::memory_order_release);
+            long block = 0, taken = 0;
+            while (claim(t, false, block, taken)) {
+                for (long b = block; b < block + taken; ++b) fn_(ctx_, base_ + b);
+                done_.fetch_add(taken, std::memory_order_release);
             }
         }
     }
 
-    std::atomic<std::uint64_t> ticket_{0};
-    std::atomic<long> done_{0};
-    std::atomic<int> sleepers_{0};
-    std::atomic<bool> stop_{false};
-    void (*fn_)(void*, long) = nullptr;
+    // One cache line each for what every claim writes (the ticket), what every finished share
+    // writes (done), what the caller writes once a call (the call itself), and what is written
+    // only on sleeping and stopping, so that none of them moves between the cores with another.
+    alignas(64) std::atomic<std::uint64_t> ticket_{0};
+    alignas(64) std::atomic<long> done_{0};
+    alignas(64) void (*fn_)(void*, long) = nullptr;
     void* ctx_ = nullptr;
     long base_ = 0;
+    alignas(64) std::atomic<int> sleepers_{0};
+    std::atomic<bool> stop_{false};
     std::uint64_t generation_ = 0;  // the caller's own
+    const std::uint64_t threads_;   // the caller and the workers
     std::vector<std::thread> workers_;
 };
 
