@@ -6,9 +6,10 @@
 // for blocks already taken; workers spin briefly between calls (the next stage follows within
 // microseconds), then sleep. Each claim takes a share of what is left (guided scheduling): the
 // first about 1/threads of the call, then less and less, so that a pass of 16 blocks costs 4 to
-// 6 claims instead of 16. Every claim moves the ticket's cache line between the cores; on this
-// host, in the minutes when that costs most, a pass of 16 trivial blocks took 2.8 us on two
-// threads against 1.3 us on one, and 2.0 us with the shares (docs/performance.md).
+// 6 claims instead of 16. Every claim moves the ticket's cache line between the cores, which
+// this host makes dear for minutes at a time: then a pass of 16 trivial blocks (a scalar -O2
+// build) took 2.8 us on two threads against 1.3 us on one, and 2.0 us with the shares
+// (docs/performance.md; BM_ForBlocksPass in bench/bench_parallel.cpp times one pass).
 #include "sim/parallel.hpp"
 
 #include <algorithm>
