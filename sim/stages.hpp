@@ -33,9 +33,11 @@ void stage_sample_trigger_send(StepContext& c);
 // FxTSO (eqs. 19-20), the F and E integrators, the linear baselines.
 void stage_leader_observer(StepContext& c);
 // Per follower in one pass: tau = M^ J^-1 (U - J' nu) + C^ nu + D^ nu + g^ on board, then RK4
-// over h with tau and the disturbance held per stage.
+// over h with tau and the disturbance held per stage. The same pass keeps this step's v and U
+// for the next step's d, and checks each block's divergence bounds once its motion is done.
 void stage_plant(StepContext& c);
-// Leaves status diverged, with the first offending follower and quantity.
+// Leaves status diverged, with the first offending follower and quantity. It reads the block
+// checks of stage_plant, so it runs after it, before anything else changes the state.
 bool stage_check_divergence(const Model& m, WorldState& s);
 
 }  // namespace shoal
