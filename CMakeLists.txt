@@ -75,7 +75,7 @@ target_compile_options(shoal_control PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal_control)
 
 # sim/: plant, channel, disturbances, world, metrics, missions.
-file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*/*.cpp)
 add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
@@ -177,7 +177,7 @@ else()
 endif()
 target_compile_definitions(shoal PRIVATE SHOAL_VERSION="${PROJECT_VERSION}" SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_source_files_properties(app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS SHOAL_COMMIT="${SHOAL_COMMIT}")
-# The runner's thread and the parallel stages' pool (sim/parallel.cpp) are std::thread.
+# The runner's thread and the parallel stages' pool (sim/engine/parallel.cpp) are std::thread.
 find_package(Threads REQUIRED)
 target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 
@@ -238,6 +238,9 @@ if(SHOAL_BUILD_TESTS)
   target_compile_options(shoal_record_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   target_compile_definitions(shoal_record_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                         SHOAL_BINARY="$<TARGET_FILE:shoal>")
+  # The floors of docs/architecture.md: no include runs up a floor, and the engine (sim/engine/)
+  # includes nothing of the mission's format, the live run or the reports.
+  add_test(NAME include_floors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/include-floors.sh)
   # A real GLFW window under a virtual X server: opens, draws 30 frames, closes cleanly.
   add_test(NAME console_window_xvfb
            COMMAND xvfb-run -a $<TARGET_FILE:shoal> console ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json --frames 30)

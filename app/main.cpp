@@ -20,11 +20,11 @@
 #include "app/size.hpp"
 #include "app/sweep.hpp"
 #include "record/recorder.hpp"
-#include "sim/metrics.hpp"
-#include "sim/mission_docs.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/run.hpp"
-#include "sim/runner.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_docs.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/run.hpp"
+#include "sim/live/runner.hpp"
 #include "study/compare.hpp"
 #include "study/process.hpp"
 #include "ui/remote_console.hpp"
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
     std::string docs_file;
     auto* mission_docs = app.add_subcommand(
         "mission-docs",
-        "print the mission field table of docs/missions.md (from sim/mission_fields.hpp)");
+        "print the mission field table of docs/missions.md (from sim/mission/mission_fields.hpp)");
     mission_docs->add_option("--write", docs_file,
                              "replace the table in this markdown file instead");
 

@@ -11,8 +11,8 @@
 
 #include "app/serve.hpp"
 #include "app/size.hpp"
-#include "sim/runner.hpp"
-#include "sim/timeline.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/live/timeline.hpp"
 
 namespace shoal {
 

@@ -17,9 +17,9 @@
 #include "app/present.hpp"
 #include "app/size.hpp"
 #include "record/recorder.hpp"
-#include "sim/durable_file.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
+#include "sim/live/durable_file.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
 #include "web/limits.hpp"
 
 namespace shoal {

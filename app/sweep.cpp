@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "sim/metrics.hpp"
+#include "sim/report/metrics.hpp"
 #include "study/sweep_run.hpp"
 
 namespace shoal {

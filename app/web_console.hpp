@@ -6,7 +6,7 @@
 #include <mutex>
 #include <string>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "ui/remote_console.hpp"
 #include "web/console_service.hpp"
 

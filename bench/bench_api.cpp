@@ -7,8 +7,8 @@
 
 #include <memory>
 
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
 #include "web/api.hpp"
 
 namespace {

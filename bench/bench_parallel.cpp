@@ -1,4 +1,4 @@
-// The cost of one parallel pass itself (sim/parallel.hpp): 1000 followers in 16 blocks of 64,
+// The cost of one parallel pass itself (sim/engine/parallel.hpp): 1000 followers in 16 blocks of 64,
 // each follower's five values incremented, on one and on two threads. A step of fleet-1000 makes
 // about a dozen such passes; on two threads, what a pass costs beyond half the one-thread time is
 // the hand-off between the cores (the ticket's claims, the finished count), which is what this
@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "sim/parallel.hpp"
+#include "sim/engine/parallel.hpp"
 
 namespace {
 

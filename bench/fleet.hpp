@@ -8,8 +8,8 @@
 #include <cmath>
 #include <string>
 
-#include "sim/leader.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/engine/leader.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal {
 

@@ -14,8 +14,8 @@
 #include <string>
 
 #include "bench/fleet.hpp"
-#include "sim/metrics.hpp"
-#include "sim/world.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/engine/world.hpp"
 
 namespace {
 double peak_mib() {  // VmHWM: the resident set's high-water mark

@@ -13,7 +13,7 @@
 #include "fuzz/request_text.hpp"
 #include "fuzz/support.hpp"
 #include "fuzz/targets.hpp"
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "web/api.hpp"
 
 namespace shoal::fuzz {

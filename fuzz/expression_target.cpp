@@ -3,7 +3,7 @@
 // evaluation) are its refusals; a crash inside muparser shows as a sanitizer report.
 #include "fuzz/support.hpp"
 #include "fuzz/targets.hpp"
-#include "sim/expression.hpp"
+#include "sim/engine/expression.hpp"
 
 namespace shoal::fuzz {
 

@@ -11,8 +11,8 @@
 #include <set>
 #include <string>
 
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
 #include "web/api.hpp"
 
 namespace {
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
         tokens.insert(p.at("name").get<std::string>() + ": ");
     }
     for (const auto& series : shoal::Runner::series_names()) tokens.insert(series);
-    mu::Parser parser;  // as sim/expression.cpp sets it up: t and pi besides the built-ins
+    mu::Parser parser;  // as sim/engine/expression.cpp sets it up: t and pi besides the built-ins
     parser.DefineConst("pi", 3.14159);
     for (const auto& [name, callback] : parser.GetFunDef()) tokens.insert(name + "(");
     for (const auto& [name, value] : parser.GetConst()) tokens.insert(name);

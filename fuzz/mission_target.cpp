@@ -6,7 +6,7 @@
 
 #include "fuzz/support.hpp"
 #include "fuzz/targets.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal::fuzz {
 

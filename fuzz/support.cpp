@@ -1,6 +1,6 @@
 #include "fuzz/support.hpp"
 
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal::fuzz {
 

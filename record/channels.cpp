@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal::recording {
 

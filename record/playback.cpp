@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "sim/metrics.hpp"
-#include "sim/sample_series.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/live/sample_series.hpp"
 
 namespace shoal {
 
@@ -95,7 +95,7 @@ void Playback::derive() {
         d.mission = mission;
         d.segment_start = segment_start;
         d.row = history_row(s.record, model.offsets);
-        // The trigger's bookkeeping as the sampling stage keeps it (sim/stage_control.cpp).
+        // The trigger's bookkeeping as the sampling stage keeps it (sim/engine/stage_control.cpp).
         for (int i = 0; i < model.n; ++i) {
             if (!s.record.event[static_cast<std::size_t>(i)]) continue;
             d.fired.push_back(i);

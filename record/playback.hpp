@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "record/recording.hpp"
-#include "sim/runner.hpp"
-#include "sim/timeline.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/live/timeline.hpp"
 
 namespace shoal {
 

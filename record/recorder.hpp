@@ -22,7 +22,7 @@
 
 #include "record/channels.hpp"
 #include "record/mcap_writer.hpp"
-#include "sim/run_observer.hpp"
+#include "sim/live/run_observer.hpp"
 
 namespace shoal {
 

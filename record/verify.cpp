@@ -5,7 +5,7 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 
 namespace shoal {
 

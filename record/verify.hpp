@@ -10,7 +10,7 @@
 #include <string>
 
 #include "record/recording.hpp"
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 
 namespace shoal {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/metrics.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 

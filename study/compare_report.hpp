@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/metrics.hpp"
+#include "sim/report/metrics.hpp"
 #include "study/compare.hpp"
 
 namespace shoal::compare {

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <thread>
 
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "study/process.hpp"
 #include "study/sweep_journal.hpp"
 #include "study/sweep_progress.hpp"

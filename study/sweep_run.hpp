@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/run.hpp"
+#include "sim/live/run.hpp"
 #include "study/sweep_cluster.hpp"
 #include "study/sweep_spec.hpp"
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <set>
 
-#include "sim/leader.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/engine/leader.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "study/sweep_rng.hpp"
 #include "study/sweep_row.hpp"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/mission.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal {
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/mission_json.hpp"
-#include "sim/number_text.hpp"
-#include "sim/runner.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/number_text.hpp"
+#include "sim/live/runner.hpp"
 #include "web/api.hpp"
 
 namespace shoal {

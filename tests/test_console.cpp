@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
-#include "sim/topology.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/mission/topology.hpp"
 #include "tests/support/golden.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
 #include "tests/support/fleet.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"

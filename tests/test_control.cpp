@@ -18,7 +18,7 @@
 #include "control/leader_observer.hpp"
 #include "control/reachability.hpp"
 #include "control/sig.hpp"
-#include "sim/leader.hpp"
+#include "sim/engine/leader.hpp"
 
 namespace shoal {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "sim/fleet_summary.hpp"
+#include "sim/report/fleet_summary.hpp"
 
 namespace shoal {
 namespace {

@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
-#include "sim/topology.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/mission/topology.hpp"
 #include "web/api.hpp"
 #include "web/server.hpp"
 

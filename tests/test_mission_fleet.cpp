@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "control/reachability.hpp"
-#include "sim/formation.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/topology.hpp"
-#include "sim/topology_generators.hpp"
+#include "sim/mission/formation.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/topology.hpp"
+#include "sim/mission/topology_generators.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/mission_json.hpp"
-#include "sim/topology.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/topology.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {

@@ -1,4 +1,4 @@
-// Every number of a mission has a physical range (sim/mission_fields.hpp, docs/missions.md) and
+// Every number of a mission has a physical range (sim/mission/mission_fields.hpp, docs/missions.md) and
 // is refused outside it at its path; the run length is bounded, and validation evaluates the
 // expressions at a bounded number of times whatever the run's length.
 #include <gtest/gtest.h>
@@ -9,11 +9,11 @@
 #include <sstream>
 #include <string>
 
-#include "sim/mission_docs.hpp"
-#include "sim/mission_fields.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/model.hpp"
-#include "sim/run.hpp"
+#include "sim/mission/mission_docs.hpp"
+#include "sim/mission/mission_fields.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/engine/model.hpp"
+#include "sim/live/run.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "control/reachability.hpp"
-#include "sim/metrics.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/world.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/engine/world.hpp"
 
 namespace shoal {
 namespace {

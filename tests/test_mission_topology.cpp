@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "control/reachability.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/topology.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/topology.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {

@@ -9,7 +9,7 @@
 #include "bench/fleet.hpp"
 #include "control/consensus_controller.hpp"
 #include "control/sparse_coupling.hpp"
-#include "sim/world.hpp"
+#include "sim/engine/world.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {

@@ -15,9 +15,9 @@
 #include <limits>
 #include <string>
 
-#include "sim/metrics.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/world.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/engine/world.hpp"
 
 namespace shoal {
 namespace {

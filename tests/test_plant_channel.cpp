@@ -13,14 +13,14 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/channel.hpp"
-#include "sim/disturbance.hpp"
-#include "sim/expression.hpp"
-#include "sim/leader.hpp"
-#include "sim/messages.hpp"
-#include "sim/mission.hpp"
-#include "sim/model.hpp"
-#include "sim/vehicle.hpp"
+#include "sim/engine/channel.hpp"
+#include "sim/engine/disturbance.hpp"
+#include "sim/engine/expression.hpp"
+#include "sim/engine/leader.hpp"
+#include "sim/engine/messages.hpp"
+#include "sim/mission/mission.hpp"
+#include "sim/engine/model.hpp"
+#include "sim/engine/vehicle.hpp"
 
 namespace shoal {
 namespace {
@@ -65,7 +65,7 @@ PlantParameters literature() {
 // ---------------------------------------------------------------------------------------------
 // Kinematics
 
-// The attitudes are made by shoal's own vector sincos (sim/vehicle.cpp): within an ulp or so of
+// The attitudes are made by shoal's own vector sincos (sim/engine/vehicle.cpp): within an ulp or so of
 // libm's at any angle (libm itself beyond 1e5 rad), and the same bits for a vehicle whether its
 // attitude is made alone (Attitude(eta)) or in a group of eight (the measurement stage).
 TEST(Kinematics, AttitudeFollowsLibmAndDoesNotDependOnItsGroup) {
@@ -243,7 +243,7 @@ TEST(Plant, HeldFeedbackLinearisationTracksConstantAcceleration) {
     EXPECT_GT(((body_to_earth(Attitude(eta0), nu0) - v0) / h - U).cwiseAbs().maxCoeff(), 0.05);
 }
 
-// The plant stage steps kPlantLanes followers side by side (sim/stage_plant.cpp). Each lane must
+// The plant stage steps kPlantLanes followers side by side (sim/engine/stage_plant.cpp). Each lane must
 // give exactly what the one-follower feedback_linearise and rk4_step give for that follower, with
 // its own parameters, whichever lane it is in: in the portable build bit for bit (the pins and the
 // thread-count hash depend on it), with -march=native up to FMA contraction. Lane 5 pitches at

@@ -15,9 +15,9 @@
 #include "record/recorder.hpp"
 #include "record/recording.hpp"
 #include "record/verify.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/run.hpp"
-#include "sim/runner.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/run.hpp"
+#include "sim/live/runner.hpp"
 
 namespace shoal {
 namespace {

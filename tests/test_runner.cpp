@@ -9,10 +9,10 @@
 #include <thread>
 #include <vector>
 
-#include "sim/live_edit.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
-#include "sim/topology.hpp"
+#include "sim/live/live_edit.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/mission/topology.hpp"
 
 using namespace shoal;
 using namespace std::chrono_literals;

@@ -13,7 +13,7 @@
 #include <set>
 #include <string>
 
-#include "sim/leader.hpp"
+#include "sim/engine/leader.hpp"
 #include "study/sweep_journal.hpp"
 #include "study/sweep_progress.hpp"
 #include "study/sweep_row.hpp"

@@ -11,8 +11,8 @@
 #include <thread>
 #include <vector>
 
-#include "sim/mission_json.hpp"
-#include "sim/runner.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/runner.hpp"
 #include "ui/remote_console.hpp"
 #include "web/api.hpp"
 #include "web/server.hpp"

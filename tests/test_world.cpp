@@ -13,10 +13,10 @@
 
 #include "bench/fleet.hpp"
 #include "control/event_trigger.hpp"
-#include "sim/metrics.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/run.hpp"
-#include "sim/world.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/live/run.hpp"
+#include "sim/engine/world.hpp"
 
 namespace shoal {
 namespace {

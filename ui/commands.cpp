@@ -4,7 +4,7 @@
 #include <exception>
 #include <iterator>
 
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal {
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 
 namespace shoal {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "sim/metrics.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"

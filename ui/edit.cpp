@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
-#include "sim/expression.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/engine/expression.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "ui/locate.hpp"
 #include "ui/theme.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "sim/topology.hpp"
+#include "sim/mission/topology.hpp"
 
 namespace shoal {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "control/graph.hpp"
-#include "sim/mission.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "sim/fleet_summary.hpp"
+#include "sim/report/fleet_summary.hpp"
 
 namespace shoal {
 

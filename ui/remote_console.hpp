@@ -19,8 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "sim/runner.hpp"
-#include "sim/timeline.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/live/timeline.hpp"
 #include "ui/layout.hpp"
 
 namespace shoal {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "ui/selection.hpp"
 
 namespace shoal {

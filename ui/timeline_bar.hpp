@@ -1,11 +1,11 @@
-// The timeline bar of a recording played back (sim/timeline.hpp): play or pause, the speed, a
+// The timeline bar of a recording played back (sim/live/timeline.hpp): play or pause, the speed, a
 // step back or forward by one sample, and a slider over the whole recording to drag to any time,
 // with the mission revisions (live edits, replaced missions, resets) marked on it. Drawn by the
 // console along the bottom of its display when it has a timeline.
 #pragma once
 
-#include "sim/runner.hpp"
-#include "sim/timeline.hpp"
+#include "sim/live/runner.hpp"
+#include "sim/live/timeline.hpp"
 #include "ui/commands.hpp"
 #include "ui/layout.hpp"
 

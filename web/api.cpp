@@ -10,7 +10,7 @@
 #include <cctype>
 #include <future>
 
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "web/handlers.hpp"
 
 namespace shoal {

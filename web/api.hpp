@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "web/console_service.hpp"
 #include "web/event_stream.hpp"
 #include "web/http_message.hpp"

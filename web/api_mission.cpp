@@ -1,6 +1,6 @@
 // The mission and its live edits (docs/api.md, "Mission" and "Live edits by resource"). Every
 // live edit is a copy of the current mission changed through its JSON document
-// (sim/live_edit.hpp), so it is validated exactly as a mission file is, then sent to the runner
+// (sim/live/live_edit.hpp), so it is validated exactly as a mission file is, then sent to the runner
 // as one EditMission command.
 #include <algorithm>
 #include <array>
@@ -8,9 +8,9 @@
 #include <functional>
 #include <string_view>
 
-#include "sim/live_edit.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/topology.hpp"
+#include "sim/live/live_edit.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/topology.hpp"
 #include "web/handlers.hpp"
 #include "web/limits.hpp"
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "web/state_json.hpp"
 
 namespace shoal {

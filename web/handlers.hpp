@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "web/console_service.hpp"
 #include "web/http_message.hpp"
 #include "web/state_json.hpp"

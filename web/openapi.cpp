@@ -2,8 +2,8 @@
 // route of Api::routes() appears here with its method, so the two cannot drift apart silently.
 #include <cctype>
 
-#include "sim/mission_docs.hpp"
-#include "sim/sample_series.hpp"
+#include "sim/mission/mission_docs.hpp"
+#include "sim/live/sample_series.hpp"
 #include "web/api.hpp"
 
 namespace shoal {
@@ -74,7 +74,7 @@ constexpr const char* kDocument = R"json(
       "Summary": {"type": "object", "properties": {"min": {"type": "number", "nullable": true}, "median": {"type": "number", "nullable": true}, "p95": {"type": "number", "nullable": true}, "max": {"type": "number", "nullable": true}, "count": {"type": "integer"}}},
       "Fleet": {
         "type": "object",
-        "description": "per-follower quantities summarised over the fleet (sim/fleet_summary.hpp)",
+        "description": "per-follower quantities summarised over the fleet (sim/report/fleet_summary.hpp)",
         "properties": {
           "followers": {"type": "integer"},
           "formation_error": {"$ref": "#/components/schemas/Summary"},
@@ -296,7 +296,7 @@ constexpr const char* kDocument = R"json(
       "get": {
         "summary": "the recent samples of the plotted series",
         "parameters": [
-          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "written from sim/sample_series.hpp"},
+          {"name": "series", "in": "query", "required": false, "schema": {"type": "string"}, "description": "written from sim/live/sample_series.hpp"},
           {"$ref": "#/components/parameters/Vehicles"},
           {"name": "since", "in": "query", "required": false, "schema": {"type": "number"}, "description": "only samples with t > since"}
         ],

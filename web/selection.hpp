@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/sample_series.hpp"
+#include "sim/live/sample_series.hpp"
 #include "web/http_message.hpp"
 
 namespace shoal {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "web/api.hpp"
 #include "web/console_service.hpp"
 

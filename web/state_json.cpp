@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "sim/fleet_summary.hpp"
-#include "sim/metrics.hpp"
+#include "sim/report/fleet_summary.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 

@@ -1,6 +1,6 @@
 // The /state document of one snapshot, also the data of the event stream's `state` events: the
 // run's status, the leader, a fleet summary, and the selected vehicles with the selected fields
-// (web/selection.hpp), each field read through the sample-series table (sim/sample_series.hpp).
+// (web/selection.hpp), each field read through the sample-series table (sim/live/sample_series.hpp).
 #pragma once
 
 #include <memory>
@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "sim/runner.hpp"
+#include "sim/live/runner.hpp"
 #include "web/selection.hpp"
 
 namespace shoal {
@@ -27,7 +27,7 @@ inline constexpr std::size_t kFleetSummaryAbove = 20;
 nlohmann::json state_json(const Snapshot& s, const StateSelection& selection = {},
                           const nlohmann::json* fleet = nullptr);
 
-// {"followers", per quantity {min, median, p95, max} (sim/fleet_summary.hpp), "worst"}: the
+// {"followers", per quantity {min, median, p95, max} (sim/report/fleet_summary.hpp), "worst"}: the
 // formation error (position part, m), velocity error, leader-estimate error, disturbance-estimate
 // error and events; `worst` the five followers farthest from their slots.
 nlohmann::json fleet_json(const Snapshot& s);

@@ -10,9 +10,9 @@
 #include <cstdlib>
 
 #include "bench/fleet.hpp"
-#include "sim/metrics.hpp"
-#include "sim/mission_json.hpp"
-#include "sim/world.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/engine/world.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t);

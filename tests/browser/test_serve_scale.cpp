@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "tests/browser/shoal_server.hpp"
 #include "tests/support/fleet.hpp"
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "sim/mission_json.hpp"
-#include "sim/topology.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/topology.hpp"
 
 namespace shoal {
 

@@ -4,7 +4,7 @@
 // console's and the server's large-N tests.
 #pragma once
 
-#include "sim/mission.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal {
 

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim/mission.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/mission/mission.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal {
 

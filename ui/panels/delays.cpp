@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/channel.hpp"
+#include "sim/engine/channel.hpp"
 #include "ui/edit.hpp"
 #include "ui/graph_edges.hpp"
 #include "ui/panels.hpp"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/disturbance.hpp"
+#include "sim/engine/disturbance.hpp"
 #include "ui/edit.hpp"
 #include "ui/panels.hpp"
 #include "ui/plot.hpp"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/mission_json.hpp"
-#include "sim/mission_theorems.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/mission_theorems.hpp"
 #include "ui/edit.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
@@ -19,7 +19,7 @@ namespace shoal {
 
 namespace {
 
-// A condition the article's theorems need (sim/mission_json.hpp), as the panel names it.
+// A condition the article's theorems need (sim/mission/mission_json.hpp), as the panel names it.
 struct Condition {
     const char* text;
     TheoremCondition id;

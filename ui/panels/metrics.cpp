@@ -2,7 +2,7 @@
 // rates per follower (the article's Table 3), RMSEs, and each settling time beside the bound
 // of its theorem, "never" shown as such. The followers' table holds any fleet: clipped,
 // sortable, the worst first.
-#include "sim/metrics.hpp"
+#include "sim/report/metrics.hpp"
 
 #include <imgui.h>
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/fleet_summary.hpp"
+#include "sim/report/fleet_summary.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
 

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "sim/metrics.hpp"
-#include "sim/mission_json.hpp"
+#include "sim/report/metrics.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "ui/edit.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/metrics.hpp"
+#include "sim/report/metrics.hpp"
 #include "ui/edit.hpp"
 #include "ui/graph_edges.hpp"
 #include "ui/locate.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/mission.hpp"
+#include "sim/mission/mission.hpp"
 #include "ui/console.hpp"
 #include "ui/edit.hpp"
 #include "ui/graph_edges.hpp"

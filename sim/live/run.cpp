@@ -1,0 +1,30 @@
+#include "sim/live/run.hpp"
+
+#include "sim/report/timeseries.hpp"
+
+namespace shoal {
+
+RunResult run_mission(const Mission& mission, const RunOptions& options) {
+    Mission mi = mission;
+    if (options.t_end) mi.time.end = *options.t_end;
+    const auto model = make_model(mi, options.threads);
+    WorldState state = make_world(*model);
+    MetricsAccumulator metrics(*model);
+    if (options.timeseries) write_timeseries_header(*options.timeseries, *model);
+    if (options.observer) options.observer->on_mission(MissionChange::start, mi, 1, state);
+    const long report_every = std::max(1L, model->total_steps / 100);
+    while (state.status == RunStatus::running) {
+        step(*model, state);
+        if (options.observer) options.observer->on_step(*model, state);
+        if (state.sampled) {
+            metrics.add(state.sample);
+            if (options.timeseries) write_timeseries_row(*options.timeseries, state.sample);
+        }
+        if (options.progress && state.step % report_every == 0) {
+            options.progress(double(state.step) / double(model->total_steps));
+        }
+    }
+    return RunResult{metrics.finish(state), state_hash(state), state.divergence};
+}
+
+}  // namespace shoal

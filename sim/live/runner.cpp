@@ -1,0 +1,564 @@
+#include "sim/live/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/number_text.hpp"
+#include "sim/live/sample_series.hpp"
+
+namespace shoal {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr auto kMetricsEvery = std::chrono::milliseconds(250);
+// The width of a history series' block in a row of n followers.
+Eigen::Index block_width(const SampleSeries& s, Eigen::Index n) {
+    return s.scope == SeriesScope::follower ? s.width * n : s.width;
+}
+
+CommandResult refused(RefusalKind kind, std::string path, std::string message,
+                      std::uint64_t revision) {
+    return CommandResult{kind, std::move(path), std::move(message), revision};
+}
+
+CommandResult accepted(std::string message, std::uint64_t revision) {
+    return CommandResult{RefusalKind::none, "", std::move(message), revision};
+}
+
+CommandResult stale_revision(std::uint64_t wanted, std::uint64_t current) {
+    return refused(
+        RefusalKind::stale, "",
+        "the mission is at revision " + std::to_string(current) + ", not " + std::to_string(wanted),
+        current);
+}
+
+// Integration steps a Step command asks for, or nullopt when that is more than
+// kMaxStepsPerCommand (computed without overflow, whatever the count).
+std::optional<long> steps_wanted(const command::Step& cmd, long step, long steps_per_sample) {
+    if (!cmd.sample)
+        return cmd.count <= kMaxStepsPerCommand ? std::optional<long>(cmd.count) : std::nullopt;
+    const long first = steps_per_sample - step % steps_per_sample;  // to the next sample
+    if (first > kMaxStepsPerCommand ||
+        cmd.count - 1 > (kMaxStepsPerCommand - first) / steps_per_sample) {
+        return std::nullopt;
+    }
+    return first + (cmd.count - 1) * steps_per_sample;
+}
+
+}  // namespace
+
+SeriesFrame snapshot_frame(const Snapshot& s) {
+    SeriesFrame f;
+    f.leader = &s.leader;
+    f.offsets = &s.offsets;
+    f.eta = &s.eta;
+    f.v = &s.v;
+    f.p_hat = &s.p_hat;
+    f.v_hat = &s.v_hat;
+    f.d = &s.d_true;
+    f.d_hat = &s.d_hat;
+    f.U = &s.U;
+    f.U_event = &s.U_event;
+    return f;
+}
+
+bool valid_real_time_factor(double rtf) {
+    return rtf == 0.0 || (rtf >= kMinRealTimeFactor && rtf <= kMaxRealTimeFactor);
+}
+
+std::string real_time_factor_range() {
+    return "0 (as fast as possible) or in [" + format_number(kMinRealTimeFactor) + ", " +
+           format_number(kMaxRealTimeFactor) + "]";
+}
+
+void Pacer::reset(double sim_time, Clock::time_point wall) {
+    sim_origin_ = sim_time;
+    wall_origin_ = wall;
+}
+
+void Pacer::set_rtf(double rtf, double sim_time, Clock::time_point wall) {
+    rtf_ = rtf;
+    reset(sim_time, wall);
+}
+
+long Pacer::steps_due(double sim_time, double h, Clock::time_point wall, long max_steps) const {
+    if (rtf_ <= 0.0) return max_steps;
+    const double elapsed = std::chrono::duration<double>(wall - wall_origin_).count();
+    const double target = sim_origin_ + rtf_ * elapsed;
+    const double due = std::floor((target - sim_time) / h + 1e-9);
+    if (due <= 0.0) return 0;
+    return due > double(max_steps) ? max_steps : static_cast<long>(due);
+}
+
+const std::vector<std::string>& RunSource::series_names() {
+    return history_series_names();
+}
+
+HistoryRow history_row(const SampleRecord& r, const Mat5X& offsets) {
+    const Eigen::Index n = r.eta.cols();
+    HistoryRow row;
+    row.t = r.t;
+    const SeriesFrame frame = sample_frame(r, &offsets);
+    for (const SampleSeries& s : sample_series()) {
+        if (!s.history) continue;
+        const std::size_t at = row.values.size();
+        row.values.resize(at + static_cast<std::size_t>(block_width(s, n)));
+        if (s.scope == SeriesScope::leader) {
+            s.read(frame, 0, row.values.data() + at);
+            continue;
+        }
+        for (Eigen::Index i = 0; i < n; ++i)
+            s.read(frame, i, row.values.data() + at + static_cast<std::size_t>(i * s.width));
+    }
+    return row;
+}
+
+std::vector<std::string> history_columns(const std::string& series,
+                                         const std::vector<std::string>& names,
+                                         const std::vector<int>* followers) {
+    const SampleSeries* s = find_series(series);
+    if (s == nullptr || !s->history) throw std::out_of_range("unknown series '" + series + "'");
+    std::vector<std::string> cols;
+    if (s->scope == SeriesScope::leader) {
+        for (int k = 0; k < s->width; ++k)
+            cols.push_back(std::string(s->name) + "_" + kAxisNames[k]);
+        return cols;
+    }
+    const auto column_names = [&](const std::string& f) {
+        if (s->width == 1) {
+            cols.push_back(f);
+            return;
+        }
+        for (int k = 0; k < s->width; ++k) cols.push_back(f + "_" + kAxisNames[k]);
+    };
+    if (followers == nullptr) {
+        for (const auto& f : names) column_names(f);
+    } else {
+        for (const int i : *followers) {
+            if (i >= 0 && static_cast<std::size_t>(i) < names.size())
+                column_names(names[static_cast<std::size_t>(i)]);
+        }
+    }
+    return cols;
+}
+
+HistorySelection::HistorySelection(const std::vector<std::string>& series, Eigen::Index n,
+                                   const std::vector<int>* followers) {
+    for (const auto& name : series.empty() ? RunSource::series_names() : series) {
+        Eigen::Index offset = 0;
+        const SampleSeries* found = nullptr;
+        for (const SampleSeries& s : sample_series()) {
+            if (!s.history) continue;
+            if (name == s.name) {
+                found = &s;
+                break;
+            }
+            offset += block_width(s, n);
+        }
+        if (found == nullptr) throw std::out_of_range("unknown series '" + name + "'");
+        if (found->scope == SeriesScope::leader || followers == nullptr) {
+            ranges_.emplace_back(offset, block_width(*found, n));
+            continue;
+        }
+        for (const int i : *followers) {
+            if (i >= 0 && i < n) ranges_.emplace_back(offset + i * found->width, found->width);
+        }
+    }
+}
+
+HistoryRow HistorySelection::operator()(const HistoryRow& stored) const {
+    HistoryRow out{stored.t, {}};
+    for (const auto& [offset, width] : ranges_) {
+        out.values.insert(out.values.end(), stored.values.begin() + offset,
+                          stored.values.begin() + offset + width);
+    }
+    return out;
+}
+
+Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options) {
+    if (!valid_real_time_factor(options.rtf)) {
+        throw std::invalid_argument("rtf must be " + real_time_factor_range() + ", got " +
+                                    format_number(options.rtf));
+    }
+    validate_mission(mission);
+    mission_ = mission;
+    paused_ = options.start_paused;
+    pacer_.set_rtf(options.rtf, 0.0, Clock::now());
+    load(mission, false);
+    if (options_.persist) options_.persist(mission_, revision_);
+    notify(MissionChange::start, revision_);
+    publish();
+    thread_ = std::thread([this] { loop(); });
+}
+
+Runner::~Runner() {
+    {
+        const std::lock_guard<std::mutex> lock(queue_mutex_);
+        stop_ = true;
+    }
+    queue_cv_.notify_all();
+    thread_.join();
+    // Commands still queued are answered, so no caller waits forever.
+    for (auto& p : queue_)
+        p.done.set_value(refused(RefusalKind::stopped, "", "the runner stopped", revision_));
+}
+
+std::future<CommandResult> Runner::submit(Command c) {
+    Pending p{std::move(c), {}};
+    auto future = p.done.get_future();
+    {
+        const std::lock_guard<std::mutex> lock(queue_mutex_);
+        if (stop_) {
+            p.done.set_value(refused(RefusalKind::stopped, "", "the runner stopped", revision()));
+            return future;
+        }
+        queue_.push_back(std::move(p));
+    }
+    queue_cv_.notify_all();
+    return future;
+}
+
+std::shared_ptr<const Snapshot> Runner::snapshot() const {
+    const std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    return snapshot_;
+}
+
+std::shared_ptr<const Snapshot> Runner::wait_snapshot(std::uint64_t sequence,
+                                                      std::chrono::milliseconds timeout) const {
+    std::unique_lock<std::mutex> lock(snapshot_mutex_);
+    snapshot_cv_.wait_for(lock, timeout, [&] { return snapshot_->sequence > sequence; });
+    return snapshot_;
+}
+
+Mission Runner::mission() const {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    return mission_;
+}
+
+std::uint64_t Runner::revision() const {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    return revision_;
+}
+
+std::vector<std::string> Runner::columns(const std::string& series,
+                                         const std::vector<int>* followers) const {
+    std::vector<std::string> names;
+    {
+        const std::lock_guard<std::mutex> lock(history_mutex_);
+        names = history_names_;
+    }
+    return history_columns(series, names, followers);
+}
+
+std::vector<HistoryRow> Runner::history(const std::vector<std::string>& series, double since,
+                                        const std::vector<int>* followers) const {
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    const HistorySelection select(series, static_cast<Eigen::Index>(history_names_.size()),
+                                  followers);
+    std::vector<HistoryRow> rows;
+    for (const auto& row : history_) {
+        if (row.t > since) rows.push_back(select(row));
+    }
+    return rows;
+}
+
+std::uint64_t Runner::newest_event_seq() const {
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    return event_seq_;
+}
+
+std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t limit) const {
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    std::vector<TriggerEvent> out;
+    for (const auto& e : events_) {
+        if (e.seq > after && out.size() < limit) out.push_back(e);
+    }
+    return out;
+}
+
+void Runner::load(const Mission& m, bool keep_world) {
+    auto model = make_model(m, options_.threads);
+    if (!keep_world) {
+        world_ = make_world(*model);
+        metrics_ = std::make_unique<MetricsAccumulator>(*model);
+        const std::lock_guard<std::mutex> lock(history_mutex_);
+        history_.clear();
+        events_.clear();
+        history_names_.clear();
+        for (const auto& f : m.vehicles.followers) history_names_.push_back(f.name);
+    } else {
+        rebind_world(*model_, *model, world_);
+        // A switched or retuned linear observer continues from the current estimate.
+        const Mission& old = model_->mission;
+        const int n = model->n;
+        const Mat5X v = earth_velocities(world_.eta, world_.nu);
+        const Eigen::Map<const Eigen::ArrayXd> v_flat(v.data(), 5 * n);
+        if (m.observers.disturbance != old.observers.disturbance ||
+            m.linear_do.bandwidth != old.linear_do.bandwidth) {
+            world_.linear_do.z = world_.d_hat - m.linear_do.bandwidth * v_flat;
+        }
+        if (m.observers.disturbance != old.observers.disturbance) {
+            world_.eso.z1 = v_flat;
+            world_.eso.z2 = world_.d_hat;
+            Mat5X f = v - world_.E;
+            const Eigen::Map<const Eigen::ArrayXd> f_flat(f.data(), 5 * n);
+            world_.fxtdo.f_hat = f_flat;
+            world_.fxtdo.f_prev = f_flat;
+            world_.f_filtered = f_flat;
+            world_.fxtdo.d_hat = world_.d_hat;
+        }
+        if (world_.status == RunStatus::finished && world_.step < model->total_steps)
+            world_.status = RunStatus::running;
+        if (world_.status == RunStatus::running && world_.step >= model->total_steps)
+            world_.status = RunStatus::finished;
+        metrics_->rebind(*model);
+    }
+    model_ = std::move(model);
+    metrics_snapshot_.reset();
+}
+
+CommandResult Runner::apply(Command& c) {
+    const std::uint64_t rev = revision();
+    return std::visit(
+        [&](auto& cmd) -> CommandResult {
+            using T = std::decay_t<decltype(cmd)>;
+            if constexpr (std::is_same_v<T, command::Start>) {
+                paused_ = false;
+                pacer_.reset(world_.t, Clock::now());
+                rate_wall_ = Clock::now();
+                rate_sim_ = world_.t;
+            } else if constexpr (std::is_same_v<T, command::Pause>) {
+                paused_ = true;
+            } else if constexpr (std::is_same_v<T, command::Step>) {
+                if (world_.status != RunStatus::running) {
+                    return refused(RefusalKind::conflict, "",
+                                   "the run has " + status_name(world_.status) + "; reset it first",
+                                   rev);
+                }
+                if (cmd.count < 1)
+                    return refused(RefusalKind::invalid, "count", "must be at least 1", rev);
+                const std::optional<long> steps =
+                    steps_wanted(cmd, world_.step, model_->steps_per_sample);
+                if (!steps) {
+                    return refused(RefusalKind::invalid, "count",
+                                   std::to_string(cmd.count) +
+                                       (cmd.sample ? " samples" : " steps") + " is more than " +
+                                       std::to_string(kMaxStepsPerCommand) +
+                                       " integration steps at once",
+                                   rev);
+                }
+                paused_ = true;
+                advance(*steps);
+            } else if constexpr (std::is_same_v<T, command::Reset>) {
+                paused_ = true;
+                load(model_->mission, false);
+                notify(MissionChange::reset, rev);
+            } else if constexpr (std::is_same_v<T, command::Speed>) {
+                if (!valid_real_time_factor(cmd.rtf)) {
+                    return refused(RefusalKind::invalid, "rtf",
+                                   "real-time factor must be " + real_time_factor_range(), rev);
+                }
+                pacer_.set_rtf(cmd.rtf, world_.t, Clock::now());
+            } else if constexpr (std::is_same_v<T, command::ReplaceMission>) {
+                if (cmd.if_revision && *cmd.if_revision != rev)
+                    return stale_revision(*cmd.if_revision, rev);
+                try {
+                    validate_mission(cmd.mission);
+                    load(cmd.mission, false);
+                } catch (const MissionError& e) {
+                    return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
+                }
+                paused_ = true;
+                return accept_mission(cmd.mission, MissionChange::replace,
+                                      "mission replaced; the world is reset");
+            } else if constexpr (std::is_same_v<T, command::EditMission>) {
+                if (cmd.if_revision && *cmd.if_revision != rev)
+                    return stale_revision(*cmd.if_revision, rev);
+                const Mission& old = model_->mission;
+                if (cmd.mission.vehicles.followers.size() != old.vehicles.followers.size()) {
+                    return refused(RefusalKind::invalid, "vehicles.followers",
+                                   "a live edit keeps the followers; replacing the mission changes "
+                                   "their number",
+                                   rev);
+                }
+                for (std::size_t i = 0; i < old.vehicles.followers.size(); ++i) {
+                    if (cmd.mission.vehicles.followers[i].name != old.vehicles.followers[i].name) {
+                        return refused(RefusalKind::invalid,
+                                       "vehicles.followers[" + std::to_string(i) + "].name",
+                                       "a live edit keeps the followers' names", rev);
+                    }
+                }
+                if (cmd.mission.time.step != old.time.step) {
+                    return refused(RefusalKind::invalid, "time.step",
+                                   "the integration step changes only with a new mission", rev);
+                }
+                if (cmd.mission.sampling.period != old.sampling.period) {
+                    return refused(RefusalKind::invalid, "sampling.period",
+                                   "the sampling period changes only with a new mission", rev);
+                }
+                try {
+                    validate_mission(cmd.mission);
+                    load(cmd.mission, true);
+                } catch (const MissionError& e) {
+                    return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
+                }
+                return accept_mission(cmd.mission, MissionChange::edit,
+                                      "applied between two steps");
+            }
+            return accepted("", rev);
+        },
+        c);
+}
+
+CommandResult Runner::accept_mission(const Mission& m, MissionChange change, std::string message) {
+    std::uint64_t revision = 0;
+    {
+        const std::lock_guard<std::mutex> lock(mission_mutex_);
+        mission_ = m;
+        revision = ++revision_;
+    }
+    if (options_.persist) {
+        try {
+            options_.persist(m, revision);
+        } catch (const std::exception& e) {
+            message += std::string("; not saved: ") + e.what();
+        }
+    }
+    notify(change, revision);
+    return accepted(std::move(message), revision);
+}
+
+void Runner::notify(MissionChange change, std::uint64_t revision) {
+    if (options_.observer) options_.observer->on_mission(change, model_->mission, revision, world_);
+}
+
+void Runner::advance(long steps) {
+    for (long k = 0; k < steps && world_.status == RunStatus::running; ++k) {
+        step(*model_, world_);
+        if (options_.observer) options_.observer->on_step(*model_, world_);
+        if (world_.sampled) record_sample();
+    }
+}
+
+void Runner::record_sample() {
+    const SampleRecord& r = world_.sample;
+    metrics_->add(r);
+    const int n = model_->n;
+    HistoryRow row = history_row(r, model_->offsets);
+
+    const std::lock_guard<std::mutex> lock(history_mutex_);
+    // The memory budget bounds the rows of a big fleet (10 000 followers: about 5 MB a row).
+    const std::size_t row_bytes = std::max<std::size_t>(1, row.values.size() * sizeof(double));
+    const std::size_t kept = std::clamp<std::size_t>(
+        kMaxHistoryBytes / row_bytes, 2, std::max<std::size_t>(2, options_.history_length));
+    history_.push_back(std::move(row));
+    while (history_.size() > kept) history_.pop_front();
+    for (int i = 0; i < n; ++i) {
+        if (!r.event[i]) continue;
+        events_.push_back({++event_seq_, r.t, i});
+        if (events_.size() > kMaxEventsKept) events_.pop_front();
+    }
+}
+
+void Runner::publish() {
+    const auto now = Clock::now();
+    if (!metrics_snapshot_ || paused_ || world_.status != RunStatus::running ||
+        now - last_metrics_ >= kMetricsEvery) {
+        metrics_snapshot_ = std::make_shared<const RunMetrics>(metrics_->finish(world_));
+        last_metrics_ = now;
+    }
+    const double wall = std::chrono::duration<double>(now - rate_wall_).count();
+    if (paused_ || world_.status != RunStatus::running) {
+        measured_rtf_ = 0.0;
+    } else if (wall >= 1.0) {
+        measured_rtf_ = (world_.t - rate_sim_) / wall;
+        rate_wall_ = now;
+        rate_sim_ = world_.t;
+    }
+    auto s = std::make_shared<Snapshot>();
+    const int n = model_->n;
+    s->revision = revision();
+    s->mission_name = model_->mission.name;
+    s->t = world_.t;
+    s->step = world_.step;
+    s->status = world_.status;
+    if (world_.status == RunStatus::diverged) s->divergence = world_.divergence.describe(*model_);
+    s->paused = paused_;
+    s->rtf = pacer_.rtf();
+    s->measured_rtf = measured_rtf_;
+    for (const auto& f : model_->mission.vehicles.followers) s->names.push_back(f.name);
+    s->leader = leader_state(model_->mission.leader, world_.t);
+    s->eta = world_.eta;
+    s->v = earth_velocities(world_.eta, world_.nu);
+    s->p_hat = world_.p_hat;
+    s->v_hat = world_.v_hat;
+    s->d_hat = Eigen::Map<const Mat5X>(world_.d_hat.data(), 5, n);
+    s->d_true = world_.d_true;
+    s->U = world_.U_applied;
+    s->U_event = world_.U_event;
+    s->offsets = model_->offsets;
+    s->formation_error.resize(5, n);
+    for (int i = 0; i < n; ++i)
+        s->formation_error.col(i) = formation_error(world_.eta, model_->offsets, s->leader.p, i);
+    s->events = world_.events;
+    s->samples = world_.samples;
+    s->metrics = metrics_snapshot_;
+    {
+        const std::lock_guard<std::mutex> lock(snapshot_mutex_);
+        s->sequence = ++sequence_;
+        snapshot_ = std::move(s);
+    }
+    snapshot_cv_.notify_all();
+}
+
+void Runner::loop() {
+    for (;;) {
+        std::deque<Pending> batch;
+        {
+            std::unique_lock<std::mutex> lock(queue_mutex_);
+            const bool running = !paused_ && world_.status == RunStatus::running;
+            if (!running) {
+                queue_cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+            } else if (queue_.empty() && pacer_.rtf() > 0.0 &&
+                       pacer_.steps_due(world_.t, model_->h, Clock::now(), 1) == 0) {
+                // Paced and ahead of the wall clock: sleep until the next step is due, or a
+                // command.
+                const auto wait = std::chrono::duration<double>(model_->h / pacer_.rtf());
+                queue_cv_.wait_for(lock,
+                                   std::chrono::duration_cast<std::chrono::microseconds>(wait));
+            }
+            if (stop_) return;
+            batch.swap(queue_);
+        }
+        // Results go out after the snapshot that shows them, so a caller's next read sees its edit.
+        std::vector<CommandResult> results;
+        for (auto& p : batch) results.push_back(apply(p.command));
+        if (!batch.empty()) publish();
+        for (std::size_t k = 0; k < batch.size(); ++k)
+            batch[k].done.set_value(std::move(results[k]));
+
+        if (paused_ || world_.status != RunStatus::running) continue;
+        const long chunk = std::max(1L, options_.publish_every);
+        const auto now = Clock::now();
+        long due = pacer_.steps_due(world_.t, model_->h, now, 100 * chunk);
+        if (pacer_.rtf() > 0.0 && due == 100 * chunk) {
+            pacer_.reset(world_.t, now);  // fell far behind (a loaded machine): drop the backlog
+        }
+        if (due == 0) continue;
+        while (due > 0 && world_.status == RunStatus::running) {
+            const long n = std::min(due, chunk);
+            advance(n);
+            due -= n;
+            publish();
+            const std::lock_guard<std::mutex> lock(queue_mutex_);
+            if (!queue_.empty() || stop_) break;  // commands go between two steps, promptly
+        }
+    }
+}
+
+}  // namespace shoal

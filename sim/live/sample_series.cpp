@@ -1,0 +1,125 @@
+#include "sim/live/sample_series.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "sim/engine/world.hpp"
+
+namespace shoal {
+
+namespace {
+
+using Index = Eigen::Index;
+
+void copy5(const Vec5& x, double* out) {
+    std::copy(x.data(), x.data() + 5, out);
+}
+
+// A follower's column of one frame matrix.
+template <const Mat5X* SeriesFrame::*M>
+void column(const SeriesFrame& f, Index i, double* out) {
+    copy5((f.*M)->col(i), out);
+}
+
+const std::array kSeries = {
+    SampleSeries{"eta", "eta", "eta", true, SeriesScope::follower, 5,
+                 "true pose (earth frame, absolute: a trail drawn from it stays put when an offset "
+                 "is edited)",
+                 column<&SeriesFrame::eta>},
+    SampleSeries{"v", "v", "v", false, SeriesScope::follower, 5, "true earth-frame velocity",
+                 column<&SeriesFrame::v>},
+    SampleSeries{"p_hat", "p_hat", "p_hat", true, SeriesScope::follower, 5,
+                 "the FxTSO's estimate of the leader's position", column<&SeriesFrame::p_hat>},
+    SampleSeries{"v_hat", "v_hat", "v_hat", false, SeriesScope::follower, 5,
+                 "the FxTSO's estimate of the leader's velocity", column<&SeriesFrame::v_hat>},
+    SampleSeries{"d", "d", "d_true", true, SeriesScope::follower, 5,
+                 "the true lumped disturbance over the previous step (null until two steps)",
+                 column<&SeriesFrame::d>},
+    SampleSeries{"d_hat", "d_hat", "d_hat", true, SeriesScope::follower, 5,
+                 "the disturbance observer's estimate", column<&SeriesFrame::d_hat>},
+    SampleSeries{"U", "U", "U", true, SeriesScope::follower, 5, "the applied (held) control input",
+                 column<&SeriesFrame::U>},
+    SampleSeries{"U_event", "U_event", "U_event", true, SeriesScope::follower, 5,
+                 "the control input at the follower's last event", column<&SeriesFrame::U_event>},
+    SampleSeries{"e1", "e1", nullptr, true, SeriesScope::follower, 5,
+                 "the consensus position error", column<&SeriesFrame::e1>},
+    SampleSeries{"e2", "e2", nullptr, false, SeriesScope::follower, 5,
+                 "the consensus velocity error", column<&SeriesFrame::e2>},
+    SampleSeries{"s", "s", nullptr, true, SeriesScope::follower, 5, "the sliding surface",
+                 column<&SeriesFrame::s>},
+    SampleSeries{"events", "event", nullptr, true, SeriesScope::follower, 1,
+                 "1 at a sample where the follower's trigger fired",
+                 [](const SeriesFrame& f, Index i, double* out) {
+                     *out = (*f.fired)[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
+                 }},
+    SampleSeries{"formation_error", nullptr, "formation_error", true, SeriesScope::follower, 5,
+                 "eta - p0 - offset, against the offsets of its time",
+                 [](const SeriesFrame& f, Index i, double* out) {
+                     copy5(formation_error(*f.eta, *f.offsets, f.leader->p, i), out);
+                 }},
+    SampleSeries{
+        "velocity_error", nullptr, nullptr, true, SeriesScope::follower, 5,
+        "v - v0: the follower's velocity against the leader's",
+        [](const SeriesFrame& f, Index i, double* out) { copy5(f.v->col(i) - f.leader->v, out); }},
+    SampleSeries{"p_hat_error", nullptr, nullptr, true, SeriesScope::follower, 5,
+                 "p_hat - p0: the FxTSO's position estimation error",
+                 [](const SeriesFrame& f, Index i, double* out) {
+                     copy5(f.p_hat->col(i) - f.leader->p, out);
+                 }},
+    SampleSeries{"v_hat_error", nullptr, nullptr, true, SeriesScope::follower, 5,
+                 "v_hat - v0: the FxTSO's velocity estimation error",
+                 [](const SeriesFrame& f, Index i, double* out) {
+                     copy5(f.v_hat->col(i) - f.leader->v, out);
+                 }},
+    SampleSeries{"leader", "p0", nullptr, true, SeriesScope::leader, 5,
+                 "the leader's pose p0 (columns leader_x ... leader_psi)",
+                 [](const SeriesFrame& f, Index, double* out) { copy5(f.leader->p, out); }},
+    SampleSeries{"leader_v", "v0", nullptr, false, SeriesScope::leader, 5,
+                 "the leader's velocity v0",
+                 [](const SeriesFrame& f, Index, double* out) { copy5(f.leader->v, out); }},
+};
+
+}  // namespace
+
+SeriesFrame sample_frame(const SampleRecord& r, const Mat5X* offsets) {
+    SeriesFrame f;
+    f.leader = &r.leader;
+    f.offsets = offsets;
+    f.eta = &r.eta;
+    f.v = &r.v;
+    f.p_hat = &r.p_hat;
+    f.v_hat = &r.v_hat;
+    f.d = &r.d_true;
+    f.d_hat = &r.d_hat;
+    f.U = &r.U_held;
+    f.U_event = &r.U_event;
+    f.e1 = &r.e1;
+    f.e2 = &r.e2;
+    f.s = &r.s;
+    f.fired = &r.event;
+    return f;
+}
+
+std::span<const SampleSeries> sample_series() {
+    return kSeries;
+}
+
+const SampleSeries* find_series(std::string_view name) {
+    for (const SampleSeries& s : kSeries) {
+        if (name == s.name) return &s;
+    }
+    return nullptr;
+}
+
+const std::vector<std::string>& history_series_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> v;
+        for (const SampleSeries& s : kSeries) {
+            if (s.history) v.emplace_back(s.name);
+        }
+        return v;
+    }();
+    return names;
+}
+
+}  // namespace shoal

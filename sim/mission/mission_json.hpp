@@ -1,0 +1,54 @@
+// Missions as JSON files: strict loading (every refusal names the JSON path and the reason),
+// canonical saving (load then save gives the same mission).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/mission/mission.hpp"
+
+namespace shoal {
+
+// A refused mission: `path` is a JSON pointer-like path such as "controller.kappa1" or
+// "topology.adjacency[2][3]"; `reason` says what is wrong with the value there.
+class MissionError : public std::runtime_error {
+  public:
+    MissionError(std::string path, std::string reason)
+        : std::runtime_error(path + ": " + reason),
+          path_(std::move(path)),
+          reason_(std::move(reason)) {}
+    const std::string& path() const { return path_; }
+    const std::string& reason() const { return reason_; }
+
+  private:
+    std::string path_;
+    std::string reason_;
+};
+
+// Parses and validates; throws MissionError. Keys absent from the JSON take the defaults of
+// `Mission` (the article as written); unknown keys are refused.
+Mission mission_from_json(const nlohmann::json& j);
+Mission load_mission_file(const std::string& path);  // also MissionError for I/O and syntax
+
+// One follower's fields edited as JSON (any of name, eta, nu, offset, e.g. {"offset": [...]}),
+// read as the loader reads them (refusals at vehicles.followers[i].KEY), then validated. Works
+// the same for a listed and a generated fleet (whose file then records the follower as an
+// override). Throws MissionError; std::out_of_range for an index past the fleet.
+Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::json& fields);
+
+// Every field, in a fixed order.
+nlohmann::json mission_to_json(const Mission& m);
+// Writes atomically (temporary file in the same folder, then rename).
+void save_mission_file(const Mission& m, const std::string& path);
+
+// Whole-mission checks that do not depend on JSON (topology reachable, T/h whole, ...);
+// mission_from_json calls it. Throws MissionError with the path of the offending field.
+void validate_mission(const Mission& m);
+
+// Conditions of the article's theorems that the mission breaks (accepted, but reported):
+// e.g. "Theorem 4: rho4/rho3 = 0.333 != rho2/(2 rho1 - rho2) = 0.333".
+std::vector<std::string> theorem_warnings(const Mission& m);
+
+}  // namespace shoal

@@ -1,0 +1,101 @@
+// The names of the mission's enumerations in JSON, one table per enumeration: the reader, the
+// writer and the documentation all read these (internal to sim/).
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+
+#include "sim/mission/mission.hpp"
+
+namespace shoal {
+
+template <class E>
+struct Named {
+    E value;
+    std::string_view name;
+};
+
+inline constexpr std::array<Named<DelaySpec::Model>, 3> kDelayModels{{
+    {DelaySpec::Model::constant, "constant"},
+    {DelaySpec::Model::expression, "expression"},
+    {DelaySpec::Model::acoustic, "acoustic"},
+}};
+inline constexpr std::array<Named<Compensation>, 2> kCompensations{{
+    {Compensation::none, "none"},
+    {Compensation::predict, "predict"},
+}};
+inline constexpr std::array<Named<DisturbanceFrame>, 3> kFrames{{
+    {DisturbanceFrame::body_acceleration, "body-acceleration"},
+    {DisturbanceFrame::body_force, "body-force"},
+    {DisturbanceFrame::earth_acceleration, "earth-acceleration"},
+}};
+inline constexpr std::array<Named<InitialEstimate>, 2> kInitialEstimates{{
+    {InitialEstimate::zero, "zero"},
+    {InitialEstimate::leader_plan, "leader-plan"},
+}};
+inline constexpr std::array<Named<Coupling>, 2> kCouplings{{
+    {Coupling::paper, "paper"},
+    {Coupling::local, "local"},
+}};
+inline constexpr std::array<Named<Holds>, 2> kHolds{{
+    {Holds::control, "control"},
+    {Holds::broadcast, "broadcast"},
+}};
+inline constexpr std::array<Named<TriggerMode>, 2> kTriggerModes{{
+    {TriggerMode::event, "event"},
+    {TriggerMode::time, "time"},
+}};
+inline constexpr std::array<Named<DisturbanceObserver>, 3> kDisturbanceObservers{{
+    {DisturbanceObserver::fxtdo, "fxtdo"},
+    {DisturbanceObserver::linear_do, "do"},
+    {DisturbanceObserver::eso, "eso"},
+}};
+inline constexpr std::array<Named<ControlLaw>, 3> kControlLaws{{
+    {ControlLaw::et_fxsmc, "et-fxsmc"},
+    {ControlLaw::fsmc, "fsmc"},
+    {ControlLaw::fxetc, "fxetc"},
+}};
+inline constexpr std::array<std::string_view, 2> kPresets{"formation-literature", "remus100"};
+
+inline constexpr std::array<Named<FormationPattern>, 4> kFormationPatterns{{
+    {FormationPattern::grid, "grid"},
+    {FormationPattern::wedge, "wedge"},
+    {FormationPattern::circle, "circle"},
+    {FormationPattern::line, "line"},
+}};
+inline constexpr std::array<Named<LinkPattern>, 6> kLinkPatterns{{
+    {LinkPattern::ring, "ring"},
+    {LinkPattern::path, "path"},
+    {LinkPattern::grid, "grid"},
+    {LinkPattern::nearest, "nearest"},
+    {LinkPattern::geometric, "geometric"},
+    {LinkPattern::complete, "complete"},
+}};
+inline constexpr std::array<Named<LeaderRule>, 2> kLeaderRules{{
+    {LeaderRule::nearest, "nearest"},
+    {LeaderRule::every, "every"},
+}};
+
+// DOF keys of disturbance.dofs, in the order of Mission::disturbance.dofs.
+inline constexpr std::array<std::string_view, 5> kDofNames{"u", "v", "w", "q", "r"};
+
+template <class E, std::size_t N>
+inline std::string name_of(const std::array<Named<E>, N>& table, E value) {
+    for (const auto& entry : table) {
+        if (entry.value == value) return std::string(entry.name);
+    }
+    return "";  // every enumerator is in its table; unreachable for valid values
+}
+
+template <class Range>
+std::string quoted_list(const Range& names) {
+    std::string out;
+    for (const auto& name : names) {
+        if (!out.empty()) out += ", ";
+        out += "\"" + std::string(name) + "\"";
+    }
+    return out;
+}
+
+}  // namespace shoal

@@ -1,0 +1,167 @@
+// Mission files read strictly: every key known, every value of its type, every refusal naming
+// its JSON path; then validate_mission (sim/mission/mission_validate.cpp).
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/mission/json_fields.hpp"
+#include "sim/mission/mission_field_visitors.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/mission_sections.hpp"
+
+namespace shoal {
+
+namespace {
+
+using nlohmann::json;
+
+void read_follower(const json& j, const std::string& path, FollowerSpec& spec) {
+    read_plain(j, path, spec);
+}
+
+// The followers are either listed or generated (vehicles.fleet); a fleet's initial states
+// default to the leader's planned start, so the leader is read first.
+void read_vehicles(const json& j, const std::string& path, const LeaderSpec& leader,
+                   VehiclesSpec& v) {
+    const Fields f = section_object(j, path, v, {"parameters", "fleet", "followers"});
+    read_section(f, v);
+    if (const json* p = f.find("parameters")) {
+        if (p->is_null()) {
+            v.parameters.reset();
+        } else {
+            VehicleParameters params;
+            read_plain(*p, f.path("parameters"), params);
+            v.parameters = params;
+        }
+    }
+    const json* fleet = f.find("fleet");
+    if (fleet != nullptr && fleet->is_null()) fleet = nullptr;
+    const json* list = f.find("followers");
+    if (fleet != nullptr && list != nullptr) {
+        refuse(f.path("followers"),
+               "the followers are either listed (followers) or generated (fleet), not both; "
+               "a generated fleet's differences go in fleet.overrides");
+    }
+    if (fleet != nullptr) {
+        read_fleet(*fleet, f.path("fleet"), leader, v);
+    } else if (list != nullptr) {
+        v.fleet.reset();
+        const std::string list_path = f.path("followers");
+        read_array(*list, list_path);
+        v.followers.clear();
+        v.followers.reserve(list->size());
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            FollowerSpec spec;
+            read_follower((*list)[i], index_path(list_path, i), spec);
+            v.followers.push_back(std::move(spec));
+        }
+    }
+}
+void read_channel(const json& j, const std::string& path, ChannelSpec& c) {
+    const Fields f = section_object(j, path, c, {"delay", "links"});
+    read_section(f, c);
+    if (const json* d = f.find("delay")) read_plain(*d, f.path("delay"), c.delay);
+    if (const json* list = f.find("links")) {
+        const std::string list_path = f.path("links");
+        read_array(*list, list_path);
+        c.links.clear();
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            LinkSpec link;
+            const Fields lf((*list)[i], index_path(list_path, i), {"to", "from", "delay", "loss"});
+            if (const json* v = lf.find("to")) link.to = read_int(*v, lf.path("to"));
+            if (const json* v = lf.find("from")) link.from = read_int(*v, lf.path("from"));
+            if (const json* d = lf.find("delay"); d != nullptr && !d->is_null()) {
+                DelaySpec delay;
+                read_plain(*d, lf.path("delay"), delay);
+                link.delay = delay;
+            }
+            lf.optional_number("loss", link.loss);
+            c.links.push_back(std::move(link));
+        }
+    }
+}
+
+void read_disturbance(const json& j, const std::string& path, DisturbanceSpec& d) {
+    const Fields f = section_object(j, path, d, {"dofs"});
+    read_section(f, d);
+    if (const json* dofs = f.find("dofs")) {
+        const Fields df(*dofs, f.path("dofs"), {"u", "v", "w", "q", "r"});
+        for (std::size_t k = 0; k < kDofNames.size(); ++k) {
+            const json* list = df.find(kDofNames[k]);
+            if (list == nullptr) continue;
+            const std::string list_path = df.path(kDofNames[k]);
+            read_array(*list, list_path);
+            auto& segments = d.dofs[k];
+            segments.clear();
+            for (std::size_t s = 0; s < list->size(); ++s) {
+                DisturbanceSegment segment;
+                const Fields sf((*list)[s], index_path(list_path, s), {"until", "expression"});
+                if (const json* until = sf.find("until")) {
+                    // null is "forever": JSON has no infinity.
+                    segment.until = until->is_null() ? std::numeric_limits<double>::infinity()
+                                                     : read_number(*until, sf.path("until"));
+                }
+                sf.string("expression", segment.expression);
+                segments.push_back(std::move(segment));
+            }
+        }
+    }
+}
+
+}  // namespace
+
+Mission mission_from_json(const nlohmann::json& j) {
+    Mission m;
+    std::vector<std::string_view> keys = {"name",     "description", "seed",       "vehicles",
+                                          "topology", "channel",     "disturbance"};
+    visit_plain_sections(m, [&](const char* key, const auto&) { keys.push_back(key); });
+    const Fields f(j, "", keys);
+    f.string("name", m.name);
+    f.string("description", m.description);
+    if (const json* seed = f.find("seed")) m.seed = read_seed(*seed, "seed");
+    visit_plain_sections(m, [&](const char* key, auto& section) {
+        if (const json* v = f.find(key)) read_plain(*v, key, section);
+    });
+    // The leader is read above: a generated fleet starts on its planned start.
+    if (const json* v = f.find("vehicles")) read_vehicles(*v, "vehicles", m.leader, m.vehicles);
+    // The topology's shape depends on the fleet's size, so that is checked first.
+    check_fleet_size(m.vehicles.followers.size());
+    if (const json* v = f.find("topology")) {
+        read_topology(*v, "topology", m.vehicles.followers, m.topology);
+    }
+    if (const json* v = f.find("channel")) read_channel(*v, "channel", m.channel);
+    if (const json* v = f.find("disturbance")) read_disturbance(*v, "disturbance", m.disturbance);
+    validate_mission(m);
+    return m;
+}
+
+Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::json& fields) {
+    Mission m = base;
+    read_follower(fields, index_path("vehicles.followers", index), m.vehicles.followers.at(index));
+    validate_mission(m);
+    return m;
+}
+
+Mission load_mission_file(const std::string& path) {
+    if (std::filesystem::is_directory(path)) refuse(path, "cannot open: it is a directory");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) refuse(path, std::string("cannot open: ") + std::strerror(errno));
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) refuse(path, std::string("cannot read: ") + std::strerror(errno));
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::exception& e) {
+        // parse_error for syntax, out_of_range for numbers such as 1e400.
+        refuse(path, std::string("not valid JSON: ") + e.what());
+    }
+    return mission_from_json(doc);
+}
+
+}  // namespace shoal

@@ -1,0 +1,35 @@
+// What the mission's JSON reader, writer and validator share across their files (internal to
+// sim/; the public interface is sim/mission/mission_json.hpp).
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/mission/mission.hpp"
+
+namespace shoal {
+
+// sim/mission/topology_json.cpp: the topology in the form it was written (docs/missions.md). Reading
+// needs the followers: the matrix's shape and the generators' slots come from them.
+void read_topology(const nlohmann::json& j, const std::string& path,
+                   const std::vector<FollowerSpec>& followers, TopologySpec& t);
+template <class Json>
+Json topology_json(const Mission& m);
+
+// sim/mission/fleet_json.cpp: vehicles.fleet read into v.fleet (the recipe) and v.followers (expanded,
+// overrides applied); written back as the recipe plus the followers that differ from it.
+void read_fleet(const nlohmann::json& j, const std::string& path, const LeaderSpec& leader,
+                VehiclesSpec& v);
+template <class Json>
+Json fleet_json(const VehiclesSpec& v, const LeaderSpec& leader);
+
+// sim/mission/mission_validate.cpp: 1 to kMaxFollowers followers, refused at vehicles.followers.
+void check_fleet_size(std::size_t n);
+// A recipe's parameters, checked before it is expanded (a ring of 10^9 neighbours must be
+// refused, not run).
+void validate_generator(const LinkGeneratorSpec& g, int n);
+void validate_leader_links(const LeaderLinksSpec& l);
+
+}  // namespace shoal

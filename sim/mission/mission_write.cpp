@@ -1,0 +1,107 @@
+// Missions written back: every field, in the order of Mission's members; each compact part
+// (a generated fleet, a sparse topology) in the form it was written.
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "sim/mission/json_fields.hpp"
+#include "sim/mission/mission_field_visitors.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/mission/mission_sections.hpp"
+
+namespace shoal {
+
+namespace {
+
+using nlohmann::json;
+
+// Built for both json (sorted keys, the declared return type) and ordered_json (the file
+// keeps the declarations' order, which reads better).
+template <class Json>
+Json mission_json(const Mission& m) {
+    Json j;
+    j["name"] = m.name;
+    j["description"] = m.description;
+    j["seed"] = m.seed;
+    visit_plain_sections(
+        m, [&](const char* key, const auto& section) { write_section(j[key], section); });
+
+    Json& vehicles = j["vehicles"];
+    write_section(vehicles, m.vehicles);
+    vehicles["parameters"] = nullptr;
+    if (m.vehicles.parameters) write_section(vehicles["parameters"], *m.vehicles.parameters);
+    if (m.vehicles.fleet) {
+        vehicles["fleet"] = fleet_json<Json>(m.vehicles, m.leader);
+    } else {
+        vehicles["followers"] = Json::array();
+        for (const auto& f : m.vehicles.followers) {
+            Json follower;
+            write_section(follower, f);
+            vehicles["followers"].push_back(std::move(follower));
+        }
+    }
+
+    j["topology"] = topology_json<Json>(m);
+
+    Json& channel = j["channel"];
+    write_section(channel, m.channel);
+    write_section(channel["delay"], m.channel.delay);
+    channel["links"] = Json::array();
+    for (const auto& link : m.channel.links) {
+        Json l;
+        l["to"] = link.to;
+        l["from"] = link.from;
+        l["delay"] = nullptr;
+        if (link.delay) write_section(l["delay"], *link.delay);
+        l["loss"] = link.loss ? Json(*link.loss) : Json(nullptr);
+        channel["links"].push_back(std::move(l));
+    }
+
+    Json& disturbance = j["disturbance"];
+    write_section(disturbance, m.disturbance);
+    for (std::size_t k = 0; k < kDofNames.size(); ++k) {
+        Json segments = Json::array();
+        for (const auto& s : m.disturbance.dofs[k]) {
+            Json segment;
+            // null is "forever": JSON has no infinity.
+            segment["until"] = std::isinf(s.until) && s.until > 0 ? Json(nullptr) : Json(s.until);
+            segment["expression"] = s.expression;
+            segments.push_back(std::move(segment));
+        }
+        disturbance["dofs"][std::string(kDofNames[k])] = std::move(segments);
+    }
+    return j;
+}
+
+}  // namespace
+
+nlohmann::json mission_to_json(const Mission& m) {
+    return mission_json<json>(m);
+}
+
+void save_mission_file(const Mission& m, const std::string& path) {
+    // Same folder as the target so that the rename cannot cross file systems.
+    const std::string temp = path + ".tmp";
+    const auto fail = [&](const std::string& reason) {
+        std::error_code ignored;
+        std::filesystem::remove(temp, ignored);
+        refuse(path, reason);
+    };
+    {
+        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+        if (!out) fail("cannot write " + temp + ": " + std::strerror(errno));
+        out << mission_json<nlohmann::ordered_json>(m).dump(2) << '\n';
+        out.flush();
+        if (!out) fail("cannot write " + temp + ": " + std::strerror(errno));
+        out.close();
+        if (!out) fail("cannot close " + temp + ": " + std::strerror(errno));
+    }
+    std::error_code error;
+    std::filesystem::rename(temp, path, error);
+    if (error) fail("cannot replace the file: " + error.message());
+}
+
+}  // namespace shoal
