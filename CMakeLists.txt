@@ -251,7 +251,7 @@ if(SHOAL_BUILD_TESTS)
                    $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
   set_tests_properties(serve_console_modes PROPERTIES TIMEOUT 60)
   # `shoal sweep`: the smoke sweep byte for byte over --jobs, shards (GNU parallel) merged, MPI
-  # ranks and kill -9 + --resume; the report script's statistics (issue 13).
+  # ranks and kill -9 + --resume; the report script's statistics.
   add_test(NAME sweep_determinism
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/sweep-determinism.sh $<TARGET_FILE:shoal>
                    ${CMAKE_CURRENT_SOURCE_DIR}/missions/sweeps/smoke.json)
@@ -263,7 +263,7 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
-  # Issue 12 item 9: kill -9 in a burst of edits leaves a whole mission at an accepted revision.
+  # --autosave: kill -9 in a burst of edits leaves a whole mission at an accepted revision.
   add_test(NAME autosave_kill
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/autosave-kill.py
                    $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)

@@ -8,15 +8,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "app/size.hpp"
 #include "record/playback.hpp"
-#include "sim/report/metrics.hpp"
+#include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
-#include "sim/live/runner.hpp"
+#include "sim/report/metrics.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/platform/offscreen.hpp"
@@ -156,7 +157,10 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     RunSource& runner = recording ? static_cast<RunSource&>(*playback) : *runner_owned;
     RunnerCommands commands(runner);
     ConsoleOptions console_options;
-    console_options.mission_path = recording ? "" : mission;
+    // The file's name alone: the same mission gives the same pixels however its path is spelled,
+    // and the picture is the served console's, which shows names in its missions folder.
+    console_options.mission_path =
+        recording ? "" : std::filesystem::path(mission).filename().string();
     console_options.only = find_panel(panel);
     console_options.timeline = playback.get();
     Console console(runner, commands, console_options);

@@ -20,11 +20,11 @@
 #include "app/size.hpp"
 #include "app/sweep.hpp"
 #include "record/recorder.hpp"
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission_docs.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/run.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_docs.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/report/metrics.hpp"
 #include "study/compare.hpp"
 #include "study/process.hpp"
 #include "ui/remote_console.hpp"
@@ -123,7 +123,8 @@ int cmd_compare(const std::string& missions, const std::string& out, int jobs,
     shoal::CompareResult result = shoal::run_compare(options);
     if (figures) {
         // The figures are drawn by matplotlib (Debian's python3-matplotlib) from the runs' CSV.
-        // No shell between us and the script: --out may hold any character (issue 12 item 8).
+        // No shell between us and the script: --out may hold any character (a quote or a
+        // command substitution in it stays part of a folder name).
         shoal::run_process_checked(
             {"/usr/bin/python3", SHOAL_SOURCE_DIR "/scripts/figures.py", out, missions},
             "drawing the figures");
@@ -237,6 +238,11 @@ int main(int argc, char** argv) {
                     "start paused (POST /api/v1/control {\"action\":\"start\"})");
     serve->add_option("--history", serve_options.history, "samples kept for GET /api/v1/history")
         ->check(CLI::PositiveNumber);
+    serve
+        ->add_option("--missions-dir", serve_options.missions_dir,
+                     "the one folder a served console opens and saves mission files in, by name "
+                     "(default: the mission's folder)")
+        ->check(CLI::ExistingDirectory);
     serve->add_option("--autosave", serve_options.autosave,
                       "file the live mission is saved to at every accepted edit (default: in the "
                       "state folder beside a copy of the mission; off: none)");

@@ -45,6 +45,7 @@ std::string present(RunSource& run, const PresentOptions& o, const sigset_t& sig
                                : "the console is in a desktop window on the server; start " +
                                      o.command + " with --headless to use it from a browser");
     RemoteConsoleOptions remote;
+    remote.missions_dir = o.missions_dir;
     remote.mission_path = o.mission_path;
     remote.width = o.size.width;
     remote.height = o.size.height;
@@ -63,7 +64,11 @@ std::string present(RunSource& run, const PresentOptions& o, const sigset_t& sig
     HttpServer server(run, server_options);
 
     if (o.started)
-        o.started(window ? "in a window" : headless ? "in the browser at the URL below" : "off");
+        // The URL itself, not "below": this line goes to stderr and the URL's to stdout, which
+        // a terminal or a log may show in either order.
+        o.started(window     ? "in a window"
+                  : headless ? ("in the browser at " + server.url()).c_str()
+                             : "off");
     std::printf("listening on %s\n", server.url().c_str());
     std::fflush(stdout);
 

@@ -29,6 +29,9 @@ struct PresentOptions {
     std::vector<std::string> allow_hosts;
     Size size;
     std::string mission_path;  // the console's mission panel opens and saves here
+    // A served console opens and saves only names in this folder (sim/io/missions_folder.hpp);
+    // its mission panel shows mission_path's name when the file is in it. The window keeps paths.
+    std::string missions_dir;
     std::string window_title;
     Timeline* timeline = nullptr;  // a recording played back: its timeline bar
     std::string read_only;         // ServerOptions::read_only

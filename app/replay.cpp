@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -101,6 +102,7 @@ int play(const std::string& path, PresentOptions present_options) {
     present_options.command = "shoal replay";
     present_options.timeline = &playback;
     present_options.read_only = kReplayReadOnly;
+    present_options.missions_dir = std::filesystem::absolute(path).parent_path().string();
     present_options.window_title = "shoal replay: " + path;
     present_options.started = [&](const char* where) {
         std::fprintf(stderr,

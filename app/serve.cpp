@@ -17,9 +17,10 @@
 #include "app/present.hpp"
 #include "app/size.hpp"
 #include "record/recorder.hpp"
-#include "sim/live/durable_file.hpp"
-#include "sim/mission/mission_json.hpp"
+#include "sim/io/durable_file.hpp"
+#include "sim/io/file_rules.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "web/limits.hpp"
 
 namespace shoal {
@@ -46,18 +47,40 @@ std::string read_token(const ServeOptions& o) {
 // lies beside it (the default folder only). Empty when autosave is off.
 std::string prepare_autosave(const ServeOptions& o) {
     if (o.autosave == "off") return "";
-    if (!o.autosave.empty()) {
-        const std::filesystem::path parent = std::filesystem::path(o.autosave).parent_path();
+    std::string autosave = o.autosave;
+    if (!autosave.empty()) {
+        const std::filesystem::path parent = std::filesystem::path(autosave).parent_path();
         if (!parent.empty()) std::filesystem::create_directories(parent);
-        return o.autosave;
+    } else {
+        const std::filesystem::path folder = state_folder(o.mission);
+        std::filesystem::create_directories(folder);
+        if (!o.resume) {
+            write_file_durably((folder / "mission.json").string(),
+                               read_regular_file(o.mission, kMaxMissionFileBytes, "mission"));
+        }
+        autosave = (folder / "autosave.json").string();
     }
-    const std::filesystem::path folder = state_folder(o.mission);
-    std::filesystem::create_directories(folder);
-    if (!o.resume) {
-        std::filesystem::copy_file(o.mission, folder / "mission.json",
-                                   std::filesystem::copy_options::overwrite_existing);
+    check_write_target(autosave);
+    if (const int removed = remove_leftover_temporaries(autosave); removed > 0) {
+        std::fprintf(stderr,
+                     "shoal serve: removed %d temporary file(s) beside %s left by a killed serve\n",
+                     removed, autosave.c_str());
     }
-    return (folder / "autosave.json").string();
+    return autosave;
+}
+
+// The mission to start from: the autosave when resuming, else the mission file. An autosave
+// that does not load is named as such, with the way to start from the mission instead.
+Mission starting_mission(const ServeOptions& o, const std::string& autosave, bool resumed) {
+    if (!resumed) return load_mission_file(o.mission);
+    try {
+        return load_mission_file(autosave);
+    } catch (const MissionError& e) {
+        throw MissionError(e.path(), e.reason() + "\n  in the autosave " + autosave +
+                                         " that --resume reads; to start from " + o.mission +
+                                         " instead, serve it without --resume (the next accepted "
+                                         "edit then replaces the autosave)");
+    }
 }
 
 }  // namespace
@@ -89,7 +112,7 @@ std::string state_folder(const std::string& mission_path) {
 int cmd_serve(const ServeOptions& options) {
     const std::string autosave = prepare_autosave(options);
     const bool resumed = options.resume && !autosave.empty() && std::filesystem::exists(autosave);
-    const Mission mission = load_mission_file(resumed ? autosave : options.mission);
+    const Mission mission = starting_mission(options, autosave, resumed);
     if (options.resume && !resumed) {
         std::fprintf(stderr, "shoal serve: nothing to resume (%s), starting from %s\n",
                      autosave.empty() ? "autosave is off" : ("no " + autosave).c_str(),
@@ -137,6 +160,10 @@ int cmd_serve(const ServeOptions& options) {
     present_options.allow_hosts = options.allow_hosts;
     present_options.size = size;
     present_options.mission_path = options.mission;
+    present_options.missions_dir =
+        options.missions_dir.empty()
+            ? std::filesystem::absolute(options.mission).parent_path().string()
+            : options.missions_dir;
     present_options.window_title = "shoal console: " + mission.name;
     present_options.started = [&](const char* where) {
         std::fprintf(stderr,

@@ -32,6 +32,9 @@ struct ServeOptions {
     // state_folder(mission)/autosave.json (beside a copy of the mission as started); "off": none.
     std::string autosave;
     bool resume = false;  // start from the autosaved mission when there is one
+    // --missions-dir: where a served console opens and saves (names only); empty: the mission's
+    // own folder.
+    std::string missions_dir;
     ConsoleMode console = ConsoleMode::automatic;
     std::string size = "1600x900";  // the console's first size (the browser's window then sets it)
     std::string record;             // --record FILE: the session to MCAP (record/recorder.hpp)

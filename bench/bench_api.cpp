@@ -1,4 +1,4 @@
-// Benchmark: GET /api/v1/state?vehicles=1-50 on fleet-10000 (issue 10, goal: under 5 ms), the
+// Benchmark: GET /api/v1/state?vehicles=1-50 on fleet-10000 (goal: under 5 ms), the
 // whole API path short of the socket (routing, the selection, the JSON and its text), on a
 // paused runner a few samples in, as a client polling a big fleet's first vehicles sees it:
 // `repeat` the requests after the first on one snapshot (the fleet summary made once), `first`
@@ -7,8 +7,8 @@
 
 #include <memory>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "web/api.hpp"
 
 namespace {

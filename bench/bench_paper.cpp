@@ -3,8 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include "control/sig.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/run.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
-// The cost of one parallel pass itself (sim/engine/parallel.hpp): 1000 followers in 16 blocks of 64,
-// each follower's five values incremented, on one and on two threads. A step of fleet-1000 makes
-// about a dozen such passes; on two threads, what a pass costs beyond half the one-thread time is
-// the hand-off between the cores (the ticket's claims, the finished count), which is what this
-// measures (docs/performance.md).
+// The cost of one parallel pass itself (sim/engine/parallel.hpp): 1000 followers in 16 blocks of
+// 64, each follower's five values incremented, on one and on two threads. A step of fleet-1000
+// makes about a dozen such passes; on two threads, what a pass costs beyond half the one-thread
+// time is the hand-off between the cores (the ticket's claims, the finished count), which is what
+// this measures (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include <vector>

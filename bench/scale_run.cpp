@@ -14,8 +14,8 @@
 #include <string>
 
 #include "bench/fleet.hpp"
-#include "sim/report/metrics.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace {
 double peak_mib() {  // VmHWM: the resident set's high-water mark

@@ -16,7 +16,7 @@ struct ControllerGains {
     double b1 = 1, b2 = 1, b3 = 0.9, b4 = 0.9;
     double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
     double alpha = 0.6, beta = 1.2;
-    PowerShape shape;  // SCENARIO.md section 9 power cap / linear zone, controller only
+    PowerShape shape;  // docs/scenario.md section 9 power cap / linear zone, controller only
 };
 
 // Neighbour links (a_ij > 0) fixed between topology edits, sorted by receiver; `first` (n + 1,
@@ -27,9 +27,9 @@ struct NeighbourLinks {
     std::vector<int> first;
 };
 
-// e_i = self_weight_i own_i - gamma sum_l weight_l received_l   (eq. 27 with SCENARIO.md section
-// 9's gamma; gamma = 1 is the article's sum_j a_ij (x_i - x_j) + a_i0 x_i, self_weight_i = c_i +
-// a_i0).
+// e_i = self_weight_i own_i - gamma sum_l weight_l received_l   (eq. 27 with the gamma of
+// docs/scenario.md section 9; gamma = 1 is the article's sum_j a_ij (x_i - x_j) + a_i0 x_i,
+// self_weight_i = c_i + a_i0).
 Mat5X calc_consensus_error(const Eigen::VectorXd& self_weight, double gamma,
                            const NeighbourLinks& links, const Mat5X& own, const Mat5X& received);
 

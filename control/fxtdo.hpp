@@ -1,5 +1,5 @@
 // Fixed-time disturbance observer (article eq. 16, Theorem 1), discretised with the implicit
-// sign step of SCENARIO.md section 3. One instance covers every component of every follower:
+// sign step of docs/scenario.md section 3. One instance covers every component of every follower:
 // the state arrays hold 5 n entries, column-major as the 5 x n follower blocks.
 #pragma once
 

@@ -1,6 +1,7 @@
 // A polynomial by Horner's rule, for any number type with T * double and T + double: one double,
 // or a vector of them (the powers' packets in control/sig.cpp, the plant's lanes in
-// sim/engine/vehicle.cpp), each lane getting the same operations in the same order as one double would.
+// sim/engine/vehicle.cpp), each lane getting the same operations in the same order as one double
+// would.
 #pragma once
 
 #include <cstddef>

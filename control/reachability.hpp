@@ -1,7 +1,7 @@
 // Which followers the leader's information reaches, and in how many hops (information flows
 // from `from` to `to` along each edge). L + R is non-singular exactly when every follower is
 // reached (for non-negative weights), and a follower k hops out gets the leader's state k
-// delays late (SCENARIO.md section 10).
+// delays late (docs/scenario.md section 10).
 #pragma once
 
 #include <span>

@@ -6,10 +6,10 @@
 namespace shoal {
 
 // Doubles a buffer is first made to hold at least: the most a parallel block hands it (256
-// links x 5 components, sim/engine/parallel.hpp checks). Threads take blocks as they come, so a thread
-// may meet a short block of a kind before a full one, or its first block of a kind long after
-// the others: each kind of buffer registers a warmer (at static initialisation) that makes this
-// thread's buffers of the kind this large, and the stages' thread pool runs them all on every
+// links x 5 components, sim/engine/parallel.hpp checks). Threads take blocks as they come, so a
+// thread may meet a short block of a kind before a full one, or its first block of a kind long
+// after the others: each kind of buffer registers a warmer (at static initialisation) that makes
+// this thread's buffers of the kind this large, and the stages' thread pool runs them all on every
 // thread it starts (the no-allocation test).
 inline constexpr long kScratchDoubles = 5 * 256;
 

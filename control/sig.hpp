@@ -1,5 +1,5 @@
 // sig^a(x) = |x|^a sign(x), componentwise and safe at 0 (the article's eq. notation, Section 2),
-// with the optional shaping of SCENARIO.md section 9: a power cap (powers a > 1 continue
+// with the optional shaping of docs/scenario.md section 9: a power cap (powers a > 1 continue
 // linearly beyond |x| > X) and a linear zone (powers a < 1 are linear inside |x| < eps).
 #pragma once
 

@@ -22,13 +22,17 @@ namespace shoal::fuzz {
 
 namespace {
 
-// Commands applied at once (so an input's effects all happen within it); no file is written.
+// Commands applied at once (so an input's effects all happen within it); no file is read or
+// written.
 class DirectCommands final : public Commands {
   public:
     explicit DirectCommands(Runner& runner) : runner_(runner) {}
     void submit(Command command) override {
         const std::string what = command_name(command);
         outcomes_.push_back({what, runner_.run_command(std::move(command))});
+    }
+    Mission load_mission(const std::string& file) override {
+        throw FileRefused("mission " + file + ": the fuzz target opens no file");
     }
     void save_mission(const Mission&, const std::string& path) override {
         outcomes_.push_back({"save " + path, CommandResult{}});

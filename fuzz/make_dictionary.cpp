@@ -11,8 +11,8 @@
 #include <set>
 #include <string>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "web/api.hpp"
 
 namespace {

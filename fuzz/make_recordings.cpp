@@ -10,8 +10,8 @@
 #include <string>
 
 #include "record/recorder.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/run.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace {
 

@@ -1,12 +1,12 @@
 // A live edit as PATCH /api/v1/mission makes it: a JSON Merge Patch on the current mission,
-// validated (apply_merge_patch, sim/live/live_edit.hpp), then applied by the Runner between two steps of
-// a world that has already run. One Runner serves every input; each starts from the paper mission
-// reset.
+// validated (apply_merge_patch, sim/live/live_edit.hpp), then applied by the Runner between two
+// steps of a world that has already run. One Runner serves every input; each starts from the paper
+// mission reset.
 #include "fuzz/support.hpp"
 #include "fuzz/targets.hpp"
 #include "sim/live/live_edit.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal::fuzz {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-#include "sim/mission/mission.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal::fuzz {
 

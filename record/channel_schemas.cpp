@@ -75,7 +75,7 @@ std::string sample_schema() {
     for (const auto& f : kSampleFields) follower[f.name] = vec5(f.description);
     json s = object(
         "shoal.Sample",
-        "One sample of every vehicle (SCENARIO.md section 6), before its control update",
+        "One sample of every vehicle (docs/scenario.md section 6), before its control update",
         {{"t", number("simulated time of the sample, s")},
          {"step",
           integer("integration steps taken after this sample's step; where hash was taken")},

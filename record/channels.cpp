@@ -43,7 +43,7 @@ void point(JsonOut& out, double x, double y, double z) {
     out.begin_object().key("x").fixed(x, 3).key("y").fixed(y, 3).key("z").fixed(z, 3).end_object();
 }
 
-// Roll is 0 (SCENARIO.md section 1): the body frame is yaw psi then pitch theta, in NED.
+// Roll is 0 (docs/scenario.md section 1): the body frame is yaw psi then pitch theta, in NED.
 void attitude(JsonOut& out, double theta, double psi) {
     const double ct = std::cos(theta / 2), st = std::sin(theta / 2), cp = std::cos(psi / 2),
                  sp = std::sin(psi / 2);

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "record/json_out.hpp"
-#include "sim/live/run_observer.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/live/run_observer.hpp"
 
 namespace shoal::recording {
 

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "sim/report/metrics.hpp"
 #include "sim/live/sample_series.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 

@@ -102,7 +102,8 @@ void Recorder::track_messages(const Model& model, const WorldState& world) {
     MessagesItem item{world.t - model.h, session_now_, world.step - 1, {}, {}};
     const double sent_at = static_cast<double>(world.step - 1) * model.h;
     std::size_t index = 0;
-    // Messages are held once per sender (sim/engine/messages.hpp): a link's message is its sender's.
+    // Messages are held once per sender (sim/engine/messages.hpp): a link's message is its
+    // sender's.
     auto scan = [&](int kind, const LinkSet& models, const auto& mailbox) {
         for (std::size_t l = 0; l < models.size(); ++l, ++index) {
             const Reception& rc = mailbox.links[l];

@@ -89,7 +89,7 @@ class Recorder final : public RunObserver {
         long step;
     };
     struct LinkMessage {
-        int kind;      // 0 leader, 1 state, 2 event (SCENARIO.md section 2's messages 1-3)
+        int kind;      // 0 leader, 1 state, 2 event (docs/scenario.md section 2's messages 1-3)
         int from, to;  // from == -1: the leader
         double t_send, t_stamp;
         long arrival_step;

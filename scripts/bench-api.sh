@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# GET /api/v1/state under load (issue 4): `shoal serve` runs the paper mission at real time, wrk
+# GET /api/v1/state under load: `shoal serve` runs the paper mission at real time, wrk
 # reads /state from a second process on loopback, and /state read before and after tells whether
 # the runner kept its pace meanwhile (simulated seconds per wall second, first idle, then under
 # the load). Prints the figures; asserts no speed.
 # Usage: scripts/bench-api.sh [build dir, default build]
 #   DURATION=10 THREADS=2 CONNECTIONS=16: wrk's -d (s), -t and -c
 #   MISSION=missions/scale/fleet-10000.json QUERY='vehicles=1-50': another mission, and the query
-#   of GET /state (issue 10: /state?vehicles=1-50 on fleet-10000 under 5 ms)
+#   of GET /state (the fleet goal: /state?vehicles=1-50 on fleet-10000 under 5 ms)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The scale benchmark (issue 10): N in {10, 100, 1000, 10000} x threads in {1, 2}, with the paper
+# The scale benchmark: N in {10, 100, 1000, 10000} x threads in {1, 2}, with the paper
 # mission in the same run so that ratios hold on a noisy machine. Each point is its own process
 # (build/shoal_bench_scale, bench/scale_run.cpp), which prints its own peak memory; each is run
 # REPEATS times (default 3) and the fastest kept, the usual estimate on a shared machine (the

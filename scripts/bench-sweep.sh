@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sweep's performance figures (issue 13; docs/sweeps.md "Performance"):
+# The sweep's performance figures (docs/sweeps.md "Performance"):
 #   1. the robustness sweep (200 x 800 s) with --jobs 2: wall time and CPU time;
 #   2. per-run overhead of `shoal sweep` over `shoal run`: CPU time of a 20-point sweep against
 #      the CPU time of `shoal run` on the same 20 point missions, one process each;

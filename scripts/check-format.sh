@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks that every C++ file git tracks is formatted as .clang-format asks (issue 11 item 9):
+# Checks that every C++ file git tracks is formatted as .clang-format asks:
 # clang-format-14 --dry-run -Werror names each file and line that differs and fails.
 #   scripts/check-format.sh          check (CI: scripts/test.sh)
 #   scripts/check-format.sh --fix    rewrite the files in place

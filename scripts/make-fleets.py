@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the shipped fleet missions missions/scale/fleet-{10,100,1000,10000}.json (issue 10):
-the practical configuration of missions/paper.json (SCENARIO.md sections 9 and 10: local
+"""Writes the shipped fleet missions missions/scale/fleet-{10,100,1000,10000}.json:
+the practical configuration of missions/paper.json (docs/scenario.md sections 9 and 10: local
 coupling, predict, ...) on a generated fleet, so that each file stays a few kilobytes at any N.
 
     python3 scripts/make-fleets.py
@@ -29,7 +29,8 @@ for count in (10, 100, 1000, 10000):
     m["name"] = f"fleet-{count}"
     m["description"] = (
         f"{count} followers on a 10 m grid with 4-neighbour links and a leader link to every "
-        "2nd follower, under the practical switches of paper.json (SCENARIO.md sections 9-10)."
+        "2nd follower, under the practical switches of paper.json "
+        "(docs/scenario.md sections 9-10)."
     )
     vehicles = m["vehicles"]
     del vehicles["followers"]

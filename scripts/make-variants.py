@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the shipped mission variants (issue 3) from missions/paper.json and
+"""Writes the shipped mission variants from missions/paper.json and
 missions/paper-topology-b-noise.json, each differing from its base only in the fields named
 here, so that every comparison of the article's Section 4 is a file anyone can rerun.
 

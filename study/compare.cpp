@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/run.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "study/compare_report.hpp"
 
 namespace shoal {

@@ -200,19 +200,20 @@ void tradeoff(const Suite& s, Report& r) {
 void literal(const Suite& s, Report& r) {
     const RunMetrics* l = s.get("paper-literal");
     if (!l) return;
-    r.sections.push_back({"literal", "The article's scheme exactly as written",
-                          "`paper-literal` (SCENARIO.md sections 1-8): " + outcome(*l) +
-                              ".\n\nWhy, per SCENARIO.md section 9, each enough on its own (the "
-                              "ablation rows show each one):\n\n"
-                              "1. the Table 2 start puts the followers 25-110 m from their slots, "
-                              "and `b4 sig^(7/3)(e1)` asks for "
-                              "about 10^4 m/s^2 (`ablation/paper-no-power-cap`);\n"
-                              "2. holding U for 0.5 s between events turns the fractional powers' "
-                              "infinite gain at zero into a "
-                              "growing oscillation (`ablation/paper-holds-control`);\n"
-                              "3. mixing 2-3 s old g_j through the dense (L+R)^-1 is unstable even "
-                              "with updates every step "
-                              "(`ablation/paper-coupling-paper`).\n"});
+    r.sections.push_back(
+        {"literal", "The article's scheme exactly as written",
+         "`paper-literal` (docs/scenario.md sections 1-8): " + outcome(*l) +
+             ".\n\nWhy, per docs/scenario.md section 9, each enough on its own (the "
+             "ablation rows show each one):\n\n"
+             "1. the Table 2 start puts the followers 25-110 m from their slots, "
+             "and `b4 sig^(7/3)(e1)` asks for "
+             "about 10^4 m/s^2 (`ablation/paper-no-power-cap`);\n"
+             "2. holding U for 0.5 s between events turns the fractional powers' "
+             "infinite gain at zero into a "
+             "growing oscillation (`ablation/paper-holds-control`);\n"
+             "3. mixing 2-3 s old g_j through the dense (L+R)^-1 is unstable even "
+             "with updates every step "
+             "(`ablation/paper-coupling-paper`).\n"});
     r.claims.push_back(
         {"The scheme as printed (eq. 30 with a zero-order hold, (L+R)^-1 coupling, no prediction) "
          "drives the formation",
@@ -220,7 +221,7 @@ void literal(const Suite& s, Report& r) {
          l->status == RunStatus::diverged
              ? l->divergence +
                    ". Sampled at T = 0.5 s the fractional powers, the super-linear initial "
-                   "commands and the delayed dense coupling each destabilise it (SCENARIO.md "
+                   "commands and the delayed dense coupling each destabilise it (docs/scenario.md "
                    "section 9); the ablation table shows which switch does what."
              : "it finished."});
 }

@@ -1,5 +1,5 @@
 // The comparisons among shoal's own variants: disturbance and leader observers, formation
-// settling against FSMC, delay compensation, and the ablation of SCENARIO.md section 9.
+// settling against FSMC, delay compensation, and the ablation of docs/scenario.md section 9.
 #include <algorithm>
 #include <cmath>
 
@@ -241,7 +241,7 @@ void ablation(const Suite& s, Report& r) {
     }
     r.sections.push_back(
         {"ablation",
-         "Ablation: each practical switch of SCENARIO.md section 9 turned back, one at a time",
+         "Ablation: each practical switch of docs/scenario.md section 9 turned back, one at a time",
          "Base runs: `paper` (topology A, no noise) and `paper-topology-b-noise`. Steady values "
          "are means over the "
          "last 100 s (worst follower); `-` where the run diverged.\n\n" +

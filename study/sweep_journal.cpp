@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/io/file_rules.hpp"
+
 namespace shoal {
 
 namespace fs = std::filesystem;
@@ -82,7 +84,8 @@ std::map<long, JournalEntry> read_journals(const fs::path& dir) {
     if (!fs::is_directory(dir / "journal")) return entries;
     for (const auto& file : fs::directory_iterator(dir / "journal")) {
         if (file.path().extension() != ".log") continue;
-        const std::string text = read_file(file.path());
+        const std::string text =
+            read_regular_file(file.path().string(), kMaxTableFileBytes, "sweep journal");
         std::size_t start = 0;
         for (std::size_t end; (end = text.find('\n', start)) != std::string::npos;
              start = end + 1) {
@@ -105,35 +108,6 @@ std::map<long, JournalEntry> read_journals(const fs::path& dir) {
         }
     }
     return entries;
-}
-
-void write_file_atomic(const fs::path& path, const std::string& text) {
-    const std::string tmp = path.string() + ".tmp." + std::to_string(::getpid());
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) io_error("create", tmp);
-    try {
-        write_all(fd, text, tmp);
-    } catch (...) {
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        throw;
-    }
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
-        ::unlink(tmp.c_str());
-        io_error("write", tmp);
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        ::unlink(tmp.c_str());
-        io_error("rename to", path.string());
-    }
-}
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read " + path.string());
-    std::ostringstream o;
-    o << in.rdbuf();
-    return o.str();
 }
 
 }  // namespace shoal

@@ -41,8 +41,4 @@ std::map<long, JournalEntry> read_journals(const std::filesystem::path& dir);
 std::uint64_t fnv1a(const std::string& text);
 std::string hex64(std::uint64_t x);
 
-// Writes text to path atomically: a temporary file beside it, fsync, rename.
-void write_file_atomic(const std::filesystem::path& path, const std::string& text);
-std::string read_file(const std::filesystem::path& path);
-
 }  // namespace shoal

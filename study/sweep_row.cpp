@@ -106,7 +106,8 @@ std::vector<Column> make_columns() {
                       "steady-state error of the worst follower (mean over the steady window)"},
                      [q](const PointOutcome& o) { return number(metrics(o).steady[q]); }});
     }
-    // Where the engine found two vehicles with finite positions (sim/engine/separation.hpp), else empty.
+    // Where the engine found two vehicles with finite positions (sim/engine/separation.hpp), else
+    // empty.
     c.push_back({{"min_separation", "smallest distance between any two vehicles over the run, m"},
                  [](const PointOutcome& o) {
                      const Separation& s = metrics(o).min_separation;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/mission/mission.hpp"
 #include "sim/live/run.hpp"
+#include "sim/mission/mission.hpp"
 #include "study/sweep_spec.hpp"
 
 namespace shoal {

@@ -1,6 +1,7 @@
 #include "study/sweep_run.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -11,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include "sim/io/durable_file.hpp"
+#include "sim/io/file_rules.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "study/process.hpp"
 #include "study/sweep_journal.hpp"
@@ -23,6 +26,47 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+// A sweep's manifest: a truncated or hand-edited one is named, with what to do.
+json read_manifest(const fs::path& path) {
+    const std::string text = read_regular_file(path.string(), kMaxTableFileBytes, "sweep manifest");
+    try {
+        return json::parse(text);
+    } catch (const json::exception& e) {
+        throw SweepError(path.string() + ": not a whole sweep manifest (" + e.what() +
+                         "); the sweep in that folder cannot be resumed or merged: run it again "
+                         "into a new folder");
+    }
+}
+
+std::string read_table(const fs::path& path) {
+    return read_regular_file(path.string(), kMaxTableFileBytes, "sweep table");
+}
+
+// The run index that begins a row of runs.csv or timing.csv ("17,..."). Refuses anything else,
+// naming the file and the line.
+long row_index(const std::string& line, const fs::path& file, long line_number) {
+    long index = -1;
+    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), index);
+    if (ec != std::errc() || index < 0 || end == line.data() + line.size() || *end != ',') {
+        throw SweepError(file.string() + " line " + std::to_string(line_number) +
+                         ": not a row of this sweep (a run index and its values), got \"" +
+                         line.substr(0, 60) + (line.size() > 60 ? "...\"" : "\""));
+    }
+    return index;
+}
+
+double row_wall_seconds(const std::string& line, const fs::path& file, long line_number) {
+    const std::size_t comma = line.find(',');
+    double wall = 0;
+    const char* begin = line.data() + comma + 1;
+    const auto [end, ec] = std::from_chars(begin, line.data() + line.size(), wall);
+    if (ec != std::errc() || end != line.data() + line.size() || !(wall >= 0))
+        throw SweepError(file.string() + " line " + std::to_string(line_number) +
+                         ": a run's wall time must be a non-negative number, got \"" +
+                         line.substr(comma + 1, 60) + "\"");
+    return wall;
+}
 
 const char* kind_name(AxisKind k) {
     switch (k) {
@@ -150,8 +194,8 @@ void write_tables(const fs::path& dir, const std::string& header,
         std::snprintf(wall, sizeof wall, "%.6f", e.wall_seconds);
         timing += std::to_string(index) + "," + wall + "\n";
     }
-    write_file_atomic(dir / "runs.csv", runs);
-    write_file_atomic(dir / "timing.csv", timing);
+    write_file_durably((dir / "runs.csv").string(), runs);
+    write_file_durably((dir / "timing.csv").string(), timing);
     out.files.push_back("runs.csv");
     out.files.push_back("timing.csv");
 }
@@ -233,7 +277,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& o, SweepCluste
     if (o.resume) {
         if (!fs::exists(dir / "sweep.json"))
             throw SweepError(o.out_dir + ": --resume, but no sweep.json here to resume");
-        const json old = json::parse(read_file(dir / "sweep.json"));
+        const json old = read_manifest(dir / "sweep.json");
         if (old.value("fingerprint", "") != manifest["fingerprint"] ||
             old.value("shard", json()) != manifest["shard"]) {
             throw SweepError(o.out_dir + ": holds another sweep (or another shard) than " +
@@ -251,7 +295,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& o, SweepCluste
     cluster.barrier();  // every rank has read the same journals before anyone writes
     if (cluster.rank() == 0) {
         fs::create_directories(dir);
-        write_file_atomic(dir / "sweep.json", manifest.dump(2) + "\n");
+        write_file_durably((dir / "sweep.json").string(), manifest.dump(2) + "\n");
     }
     cluster.barrier();
 
@@ -331,7 +375,7 @@ SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const SweepOptio
             throw SweepError(
                 d + ": no sweep.json and runs.csv (an unfinished shard? --resume it first)");
         }
-        const json m = json::parse(read_file(dir / "sweep.json"));
+        const json m = read_manifest(dir / "sweep.json");
         if (first.is_null()) {
             first = m;
             header = m.at("columns").get<std::string>();
@@ -344,22 +388,29 @@ SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const SweepOptio
             throw SweepError(d + ": made by another shoal build (" + m.at("shoal").dump() + " vs " +
                              first.at("shoal").dump() + ")");
         }
-        const std::string runs = read_file(dir / "runs.csv");
+        const std::string runs = read_table(dir / "runs.csv");
         std::map<long, double> wall;
         const std::string timing =
-            fs::exists(dir / "timing.csv") ? read_file(dir / "timing.csv") : "";
+            fs::exists(dir / "timing.csv") ? read_table(dir / "timing.csv") : "";
+        long line_number = 1;
         for (std::size_t s = timing.find('\n') + 1, e;
              s < timing.size() && (e = timing.find('\n', s)) != std::string::npos; s = e + 1) {
             const std::string line = timing.substr(s, e - s);
-            wall[std::stol(line)] = std::stod(line.substr(line.find(',') + 1));
+            ++line_number;
+            if (line.empty()) continue;
+            const long index = row_index(line, dir / "timing.csv", line_number);
+            wall[index] = row_wall_seconds(line, dir / "timing.csv", line_number);
         }
         if (runs.compare(0, header.size() + 1, header + "\n") != 0)
             throw SweepError(d + "/runs.csv: not this sweep's header");
+        line_number = 1;
         for (std::size_t s = header.size() + 1, e;
              s < runs.size() && (e = runs.find('\n', s)) != std::string::npos; s = e + 1) {
             JournalEntry entry;
             entry.row = runs.substr(s, e - s);
-            entry.index = std::stol(entry.row);
+            ++line_number;
+            if (entry.row.empty()) continue;
+            entry.index = row_index(entry.row, dir / "runs.csv", line_number);
             entry.wall_seconds = wall.count(entry.index) ? wall[entry.index] : 0.0;
             const auto [it, added] = rows.emplace(entry.index, entry);
             if (!added && it->second.row != entry.row) {
@@ -381,7 +432,7 @@ SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const SweepOptio
     fs::create_directories(dir);
     first["shard"] = nullptr;
     first["merged_from"] = dirs;
-    write_file_atomic(dir / "sweep.json", first.dump(2) + "\n");
+    write_file_durably((dir / "sweep.json").string(), first.dump(2) + "\n");
     SweepOutcome out;
     out.points = points;
     out.whole = true;
@@ -410,10 +461,11 @@ OnlyRun run_only(const SweepSpec& spec, long index, const std::string& out_dir) 
         if (!spec.record_invalid) throw;
         outcome.invalid_reason = e.what();
         r.row = format_row(spec, p, outcome);
-        write_file_atomic(fs::path(r.dir) / "row.csv", r.header + "\n" + r.row + "\n");
+        write_file_durably((fs::path(r.dir) / "row.csv").string(), r.header + "\n" + r.row + "\n");
         return r;
     }
     save_mission_file(r.mission, (fs::path(r.dir) / "mission.json").string());
+    check_write_target((fs::path(r.dir) / "timeseries.csv").string());
     std::ofstream csv(fs::path(r.dir) / "timeseries.csv");
     RunOptions ro;
     ro.timeseries = &csv;
@@ -423,9 +475,9 @@ OnlyRun run_only(const SweepSpec& spec, long index, const std::string& out_dir) 
     outcome.mission = &r.mission;
     outcome.result = r.result;
     r.row = format_row(spec, p, outcome);
-    write_file_atomic(fs::path(r.dir) / "metrics.json",
-                      metrics_to_json(r.result.metrics).dump(2) + "\n");
-    write_file_atomic(fs::path(r.dir) / "row.csv", r.header + "\n" + r.row + "\n");
+    write_file_durably((fs::path(r.dir) / "metrics.json").string(),
+                       metrics_to_json(r.result.metrics).dump(2) + "\n");
+    write_file_durably((fs::path(r.dir) / "row.csv").string(), r.header + "\n" + r.row + "\n");
     return r;
 }
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
-#include "sim/live/runner.hpp"
 #include "web/api.hpp"
 
 namespace shoal {
@@ -213,7 +213,7 @@ TEST_F(ApiTest, InvalidMissionIs422WithItsPath) {
     EXPECT_EQ(runner_.revision(), 2u);
 }
 
-// Issue 12 item 6: with a token every /api/v1 route needs it, reads included (a network peer
+// With a token every /api/v1 route needs it, reads included (a network peer
 // must not see the mission); the page and the API's description stay public.
 TEST(ApiToken, EveryApiRouteNeedsTheBearerTokenButThePageAndOpenApi) {
     Runner runner(paper(), RunnerOptions{});
@@ -258,7 +258,7 @@ TEST(ApiToken, EveryApiRouteNeedsTheBearerTokenButThePageAndOpenApi) {
     EXPECT_EQ(api.handle(state).status, 200);
 }
 
-// Issue 12 item 5: DNS rebinding shows as a foreign Host; a cross-site page as a foreign Origin.
+// DNS rebinding shows as a foreign Host; a cross-site page as a foreign Origin.
 TEST(ApiHosts, OnlyLoopbackListenedAndAllowedHostsAreAnswered) {
     Runner runner(paper(), RunnerOptions{});
     ApiOptions options;
@@ -498,7 +498,7 @@ TEST_F(ApiTest, ControlActions) {
     expect_error(control({{"action", "start"}, {"rtf", 2}}), 422, "invalid_body", "rtf");
 }
 
-// Issue 12 item 2: (count - 1) * steps_per_sample overflowed, and the run took 8 steps.
+// (count - 1) * steps_per_sample once overflowed here, and the run took 8 steps.
 TEST_F(ApiTest, AStepCountThatWouldOverflowIsRefused) {
     const long before = runner_.snapshot()->step;
     for (const json& count : {json(9223372036854775807LL), json(9223372036854775807LL / 2),
@@ -604,7 +604,7 @@ Mission fleet(int n) {
     return m;
 }
 
-// Issue 10: vehicle and field selections on /state, /history and /events; the fleet summary.
+// Vehicle and field selections on /state, /history and /events; the fleet summary.
 // The fleet summary is made once per snapshot, and made again for the next one: a request
 // after a step does not see the old fleet.
 TEST(ApiFleet, FleetSummaryIsMadeOncePerSnapshot) {

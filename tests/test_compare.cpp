@@ -1,6 +1,6 @@
 // `shoal compare` end to end: the real binary runs every shipped variant and draws the figures;
 // the test checks the report holds every file it promises and that the runs show the physics
-// the comparisons rest on (issue 3).
+// the comparisons rest on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -180,8 +180,9 @@ TEST_F(CompareReport, TimeTriggeredHasOneEventPerSample) {
     }
 }
 
-// SCENARIO.md section 9: each practical switch turned back shows its own failure: a divergence,
-// or a clearly worse error or saving; the last three switches matter on topology B with noise.
+// docs/scenario.md section 9: each practical switch turned back shows its own failure (a
+// divergence, or a clearly worse error or saving); the last three switches matter on topology B
+// with noise.
 TEST_F(CompareReport, AblationShowsWhatEverySwitchIsFor) {
     auto worse = [](const json& m, const json& base) {
         if (m.at("status") == "diverged") return true;
@@ -207,7 +208,7 @@ TEST_F(CompareReport, AblationShowsWhatEverySwitchIsFor) {
     for (const char* s : {"gamma-1", "no-input-filter", "no-average"}) {
         EXPECT_TRUE(worse(run(std::string("ablation/b-noise-") + s), b)) << s;
     }
-    // The first three of section 9's failure modes diverge outright, as SCENARIO.md predicts.
+    // The first three of section 9's failure modes diverge outright, as docs/scenario.md predicts.
     for (const char* s : {"holds-control", "coupling-paper", "no-power-cap"}) {
         EXPECT_EQ(run(std::string("ablation/paper-") + s).at("status"), "diverged") << s;
     }
@@ -283,7 +284,7 @@ TEST(ShippedVariants, DifferFromTheirBaseInTheirOwnFieldsOnly) {
                  "consensus.neighbour_weight", "fxtdo.input_filter_tau", "sampling.average"}));
 }
 
-// Issue 12 item 8: the figure script is spawned with an argument vector, never through a shell,
+// The figure script is spawned with an argument vector, never through a shell,
 // so an --out path holding a quote and a command substitution is just a folder name. Through
 // `sh -c` with the path in single quotes, the quote ends the quoting and `$(touch ...)` runs.
 TEST(CompareCommand, OutPathWithAQuoteIsAFolderNotAShellCommand) {

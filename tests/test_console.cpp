@@ -1,4 +1,4 @@
-// The console (issue 5): golden snapshots of the paper mission rendered off-screen through
+// The console: golden snapshots of the paper mission rendered off-screen through
 // OSMesa, simple facts about where each panel is, input driven through the real ImGui widgets
 // turned into exactly the commands expected, and the history the plots read.
 //
@@ -20,8 +20,8 @@
 #include <thread>
 #include <vector>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "tests/support/golden.hpp"
 #include "ui/commands.hpp"
@@ -45,6 +45,7 @@ Mission paper() {
 class RecordingCommands final : public Commands {
   public:
     void submit(Command c) override { commands.push_back(std::move(c)); }
+    Mission load_mission(const std::string& file) override { return load_mission_file(file); }
     void save_mission(const Mission& m, const std::string& path) override {
         saved.emplace_back(m, path);
     }
@@ -138,7 +139,7 @@ TEST(ConsoleSnapshot, PaperAtStart) {
     const Mission m = paper();
     auto runner = runner_at(m, 0.0);
     RecordingCommands sink;
-    Console console(*runner, sink, {"missions/paper.json", std::nullopt});
+    Console console(*runner, sink, {"paper.json", std::nullopt});
     const Image image = render(console);
     ASSERT_EQ(image.width, kWidth);
     EXPECT_GT(stats(image, Rect{{0, 0}, {kWidth, kHeight}}).variance, 100.0)
@@ -169,7 +170,7 @@ TEST(ConsoleSnapshot, PaperAtThirtySeconds) {
     expect_matches_golden(image, "console-paper-t30");
 }
 
-// A fleet of a thousand (issue 10) ten seconds in: the fleet band in the plots, points in the
+// A fleet of a thousand ten seconds in: the fleet band in the plots, points in the
 // formation view, the clipped tables, as an operator of a big fleet sees them.
 TEST(ConsoleSnapshot, Fleet1000AtTenSeconds) {
     const Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/scale/fleet-1000.json");

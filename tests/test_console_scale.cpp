@@ -1,4 +1,4 @@
-// The console at any fleet size (issue 10): every panel drawn for N = 1, 63, 64, 65 (ImGui's
+// The console at any fleet size: every panel drawn for N = 1, 63, 64, 65 (ImGui's
 // tables stop at 64 columns), 1000 and 10 000 followers without an abort, each showing what it
 // should at that size: the fleet band and the selection in the plots, points in the formation
 // view, a clipped, sorted table, the edge list and the heat map of the topology. And a panel that
@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "tests/support/fleet.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -28,6 +28,7 @@ namespace {
 class NoCommands final : public Commands {
   public:
     void submit(Command c) override { commands.push_back(std::move(c)); }
+    Mission load_mission(const std::string& file) override { return load_mission_file(file); }
     void save_mission(const Mission&, const std::string&) override {}
     std::vector<Outcome> take_outcomes() override { return {}; }
     std::vector<Command> commands;

@@ -1,6 +1,6 @@
 // The article's algorithms (control/): fractional powers, FxTDO, FxTSO, graph tools, the
 // fixed-time bounds, the event trigger and the consensus controller. Every expected value is
-// derived here from the mathematics of SCENARIO.md sections 2-5, not from the code's output.
+// derived here from the mathematics of docs/scenario.md sections 2-5, not from the code's output.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -78,7 +78,7 @@ std::vector<int> unreachable_followers(const Graph& g) {
     return unreachable_followers(n, edges);
 }
 
-// SCENARIO.md section 2, topology A: ring 1-2-4-5-3-1 both ways, leader to 1 and 2.
+// docs/scenario.md section 2, topology A: ring 1-2-4-5-3-1 both ways, leader to 1 and 2.
 Graph topology_a() {
     return make_graph(5, {{1, 2}, {2, 4}, {4, 5}, {5, 3}, {3, 1}}, {1, 2});
 }
@@ -367,7 +367,7 @@ TEST(Sig, LinearZoneForFractionalPowers) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// FxTDO (SCENARIO.md section 3, Theorem 1)
+// FxTDO (docs/scenario.md section 3, Theorem 1)
 
 TEST(Fxtdo, SettlingBoundClosedForm) {
     const double closed = std::pow(2.0, (1.0 - 0.6) / 2.0) / (0.2 * 0.4) +
@@ -482,7 +482,7 @@ TEST(Fxtdo, SlidingStepIsExactDifference) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Graph tools (SCENARIO.md section 2)
+// Graph tools (docs/scenario.md section 2)
 
 TEST(Graph, LaplacianOfTopologyA) {
     const Graph g = topology_a();
@@ -570,7 +570,7 @@ TEST(Graph, MinLeaderWeight) {
 // ---------------------------------------------------------------------------------------------
 // Bounds (Theorems 1-3)
 
-// Theorem 2's T_e, written out from SCENARIO.md section 4 and the article.
+// Theorem 2's T_e, written out from docs/scenario.md section 4 and the article.
 double theorem2_Te(double a, double b, double k4, double k5, double k6, double k7, double lambda2,
                    double amin, double n) {
     auto varpi = [&](double p, double kn, double kl) {
@@ -625,7 +625,7 @@ TEST(Bounds, TopologyBUsesItsOwnGraphQuantities) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// FxTSO (SCENARIO.md section 4, Theorem 2) on topology A, undelayed messages
+// FxTSO (docs/scenario.md section 4, Theorem 2) on topology A, undelayed messages
 
 TEST(LeaderObserver, ConvergesWithinTheorem2Bound) {
     const Graph g = topology_a();
@@ -794,7 +794,7 @@ TEST(Consensus, ZeroErrorsGiveZeroSurface) {
     }
 }
 
-// g for scalar e1, e2, F, written out from SCENARIO.md section 5.
+// g for scalar e1, e2, F, written out from docs/scenario.md section 5.
 double expected_g(const ControllerGains& k, double e1, double e2, double F) {
     auto sg = [](double x, double a) {
         return x == 0 ? 0.0 : std::copysign(std::pow(std::abs(x), a), x);

@@ -1,4 +1,4 @@
-// Fleet summaries: the order statistics SCENARIO.md section 10 reports for a fleet.
+// Fleet summaries: the order statistics docs/scenario.md section 10 reports for a fleet.
 #include <gtest/gtest.h>
 
 #include <algorithm>

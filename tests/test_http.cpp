@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "web/api.hpp"
 #include "web/server.hpp"
@@ -345,7 +345,7 @@ TEST_F(HttpTest, PutWithoutContentLengthHasAnEmptyBody) {
     EXPECT_EQ(link_weight(runner_.mission().topology, 2, kLeaderSender), 1.0);
 }
 
-// Issue 12 item 5 over real HTTP: a page on evil.example whose name resolves to 127.0.0.1 (DNS
+// Over real HTTP: a page on evil.example whose name resolves to 127.0.0.1 (DNS
 // rebinding) sends Host: evil.example; a cross-site page sends its Origin.
 TEST_F(HttpTest, ForeignHostAndCrossSiteChangesAre403) {
     const std::string rebound = raw_exchange(
@@ -366,7 +366,7 @@ TEST_F(HttpTest, ForeignHostAndCrossSiteChangesAre403) {
                 200, "the server's own page");
 }
 
-// Issue 12 item 6 over real HTTP: every /api/v1 read needs the token too.
+// Over real HTTP: with a token, every /api/v1 read needs it too.
 TEST(HttpSecurity, ATokenGuardsReads) {
     Runner runner(load_mission_file(mission_file()), RunnerOptions{});
     HttpServer server(runner, loopback("kelp"));
@@ -382,7 +382,7 @@ TEST(HttpSecurity, ATokenGuardsReads) {
     expect_json(c.Get("/api/v1/state", {{"Authorization", "Bearer kelp"}}), 200, "with the token");
 }
 
-// Issue 12 item 7: connections that send half a request, or nothing, wait in the gate and hold
+// Connections that send half a request, or nothing, wait in the gate and hold
 // no worker, so a normal request is answered at once. The limits here are generous (a loaded
 // machine must not fail it); before the gate, each of the 16 workers sat out a 5 s read
 // timeout per slow connection and the answer came after about a minute.

@@ -12,6 +12,7 @@
 
 #include "control/reachability.hpp"
 #include "sim/mission/formation.hpp"
+#include "sim/mission/limits.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "sim/mission/topology_generators.hpp"
@@ -138,6 +139,42 @@ TEST(TopologyGenerators, GeometricIsSeededAndWithinTheRadius) {
     EXPECT_GT(half.size(), all.size() / 4);
     g.seed = 8;
     EXPECT_NE(generate(g, 100), half) << "another seed, other links";
+}
+
+// Every pair within the radius is drawn for, however many there are: 10^4 followers with a
+// radius over the whole fleet hold 49 995 000 pairs, of which a probability of 0.005 keeps
+// 249 975 on average (sd 499). Collecting the candidates stopped at 500 000 pairs once, and
+// most of the links vanished.
+TEST(TopologyGenerators, GeometricDrawsEveryPairOfALargeFleet) {
+    LinkGeneratorSpec g = pattern(LinkPattern::geometric, 2);
+    g.radius = 1e5;
+    g.probability = 0.005;
+    const auto edges = generate(g, 10000);
+    const double pairs = 10000.0 * 9999.0 / 2.0, mean = pairs * 0.005;
+    const double sd = std::sqrt(pairs * 0.005 * 0.995);
+    const double kept = static_cast<double>(edges.size()) / 2.0;
+    EXPECT_NEAR(kept, mean, 5 * sd) << "links kept: " << edges.size();
+    std::set<int> heard;
+    for (const auto& e : edges) heard.insert(e.to);
+    EXPECT_EQ(heard.size(), 10000u) << "every follower hears about 50 others";
+}
+
+// Small documents that would expand without bound are refused where they are written: a long
+// fleet prefix (10^4 names of it), any string past kMaxStringBytes, a long follower name.
+TEST(MissionLimits, StringsAndNamesAreBounded) {
+    json fleet = json::parse(R"({"vehicles": {"fleet": {"count": 10000, "name_prefix": "AUV"}},
+                                 "topology": {"generator": {"pattern": "ring", "neighbours": 2},
+                                              "leader_links": {"every": 1}}})");
+    fleet["vehicles"]["fleet"]["name_prefix"] = std::string(100000, 'x');
+    expect_json_refused(fleet, "vehicles.fleet.name_prefix", "a string is at most 4096 bytes");
+    fleet["vehicles"]["fleet"]["name_prefix"] = std::string(60, 'x');
+    expect_json_refused(fleet, "vehicles.fleet.name_prefix", "a name prefix is at most 59 bytes");
+    json described = json::object();
+    described["description"] = std::string(kMaxStringBytes + 1, 'd');
+    expect_json_refused(described, "description", "at most 4096 bytes");
+    Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
+    m.vehicles.followers[2].name = std::string(kMaxNameBytes + 1, 'n');
+    expect_mission_refused(m, "vehicles.followers[2].name", "a name is at most 64 bytes");
 }
 
 TEST(TopologyGenerators, CompleteAndLeaderRules) {

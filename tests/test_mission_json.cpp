@@ -608,7 +608,7 @@ TEST(MissionFile, SaveIntoMissingFolderThrowsAndLeavesNoTemporary) {
     expect_refused([&] { save_mission_file(make_paper_literal_mission(), target); }, target,
                    "cannot write");
     EXPECT_FALSE(fs::exists(target));
-    EXPECT_FALSE(fs::exists(target + ".tmp"));
+    EXPECT_TRUE(fs::is_empty(dir.path())) << "no temporary file is left";
 }
 
 TEST(MissionFile, SaveReplacesAnExistingFile) {
@@ -619,7 +619,8 @@ TEST(MissionFile, SaveReplacesAnExistingFile) {
     changed.name = "changed";
     changed.controller.kappa3 = 2.5;
     save_mission_file(changed, target);
-    EXPECT_FALSE(fs::exists(target + ".tmp"));
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1)
+        << "the target alone: no temporary file is left";
     const Mission back = load_mission_file(target);
     EXPECT_EQ(back.name, "changed");
     EXPECT_EQ(back.controller.kappa3, 2.5);

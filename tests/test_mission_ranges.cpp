@@ -1,5 +1,5 @@
-// Every number of a mission has a physical range (sim/mission/mission_fields.hpp, docs/missions.md) and
-// is refused outside it at its path; the run length is bounded, and validation evaluates the
+// Every number of a mission has a physical range (sim/mission/mission_fields.hpp, docs/missions.md)
+// and is refused outside it at its path; the run length is bounded, and validation evaluates the
 // expressions at a bounded number of times whatever the run's length.
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <sstream>
 #include <string>
 
+#include "sim/engine/model.hpp"
+#include "sim/live/run.hpp"
 #include "sim/mission/mission_docs.hpp"
 #include "sim/mission/mission_fields.hpp"
 #include "sim/mission/mission_json.hpp"
-#include "sim/engine/model.hpp"
-#include "sim/live/run.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {
@@ -31,7 +31,7 @@ json with(const std::string& pointer, const json& value) {
     return j;
 }
 
-// Issue 12 item 4: absurd but finite numbers.
+// Absurd but finite numbers are refused too.
 TEST(MissionRanges, AbsurdButFiniteNumbersAreRefused) {
     json delay = paper();
     delay["channel"]["delay"] = {{"model", "constant"}, {"value", 1e12}};
@@ -54,7 +54,7 @@ TEST(MissionRanges, AbsurdButFiniteNumbersAreRefused) {
     expect_json_refused(weight, "topology.edges[1]", "at most 1000000");
 }
 
-// Issue 12 item 3: the run length is bounded.
+// The run length is bounded.
 TEST(MissionRanges, RunLengthIsBounded) {
     expect_json_refused(with("/time/end", 1e308), "time.end", "at most 1000000 s");
     expect_json_refused(with("/time/end", 8e7), "time.end", "at most 1000000 s");
@@ -66,7 +66,7 @@ TEST(MissionRanges, RunLengthIsBounded) {
     EXPECT_NO_THROW(mission_from_json(with("/time/end", kMaxRunSeconds)));
 }
 
-// Issue 12 item 3: validation evaluates the expressions at a bounded number of times, so that
+// Validation evaluates the expressions at a bounded number of times, so that
 // the longest allowed run validates as fast as a short one; a value refused at a checked time is
 // named with its time.
 TEST(MissionRanges, ExpressionsAreCheckedAtABoundedNumberOfTimes) {
@@ -88,7 +88,7 @@ TEST(MissionRanges, ExpressionsAreCheckedAtABoundedNumberOfTimes) {
     expect_json_refused(huge, "disturbance.dofs.u[0].expression", "evaluates to 1e+12 at t = 0 s");
 }
 
-// Issue 12 item 3, at run time: an expression that leaves its range only between the times
+// The same bound at run time: an expression that leaves its range only between the times
 // validation checks is accepted, and the engine ends the run where it does, reported as a
 // divergence naming the input, its value and its time (not a NaN state steps later, and no
 // undefined conversion of the delay to a step count).
@@ -142,7 +142,7 @@ TEST(MissionRanges, AnExpressionLeavingItsRangeBetweenCheckedTimesEndsTheRun) {
     }
 }
 
-// issue 11 item 1: the field table of docs/missions.md is generated (`shoal mission-docs`).
+// The field table of docs/missions.md is generated (`shoal mission-docs`).
 TEST(MissionDocs, CheckedInFieldTableIsTheGeneratedOne) {
     std::ifstream in(std::string(SHOAL_SOURCE_DIR) + "/docs/missions.md");
     std::stringstream text;

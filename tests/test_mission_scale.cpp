@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "control/reachability.hpp"
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 namespace {
@@ -28,7 +28,7 @@ class ShippedFleet : public ::testing::TestWithParam<int> {};
 TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
     const int n = GetParam();
     const std::string path = fleet_path(n);
-    EXPECT_LE(fs::file_size(path), 64u * 1024u) << "issue 10: at most 64 KiB";
+    EXPECT_LE(fs::file_size(path), 64u * 1024u) << "a fleet mission file is at most 64 KiB";
     const Mission m = load_mission_file(path);
     ASSERT_EQ(static_cast<int>(m.vehicles.followers.size()), n);
     EXPECT_EQ(m.controller.coupling, Coupling::local);
@@ -38,7 +38,7 @@ TEST_P(ShippedFleet, IsSmallSparseAndNearTheLeader) {
     for (const auto& e : m.topology.edges) {
         if (e.from != kLeaderSender) ++degree[e.to];
     }
-    // About four neighbours (issue 10: four to eight): a 4-neighbour grid, 4 inside and 2 or 3 on
+    // About four neighbours (the goal: four to eight): a 4-neighbour grid, 4 inside and 2 or 3 on
     // its border (3.6 on average at 100 followers, 3.96 at 10 000).
     const double mean = std::accumulate(degree.begin(), degree.end(), 0.0) / n;
     EXPECT_GE(mean, 3.5);

@@ -92,7 +92,7 @@ TEST(SparseCoupling, BroadcastRowEqualsTheDenseRow) {
 }
 
 // The practical mission on a ring fleet, with paper coupling and a delay short enough for the
-// delayed (L+R)^-1 mixing to stay stable (SCENARIO.md section 9).
+// delayed (L+R)^-1 mixing to stay stable (docs/scenario.md section 9).
 Mission paper_coupled_fleet(int n) {
     Mission m = make_ring_fleet(n, 1);
     m.controller.coupling = Coupling::paper;

@@ -15,9 +15,9 @@
 #include <limits>
 #include <string>
 
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 namespace {
@@ -145,7 +145,7 @@ TEST(PaperPins, TopologyBWithNoise) {
     expect_hashes(p, 3119600791607565047ull, 2254400261354203548ull);
 }
 
-// SCENARIO.md section 9: the literal scheme leaves the rails at t = 0.02 s.
+// docs/scenario.md section 9: the literal scheme leaves the rails at t = 0.02 s.
 TEST(PaperPins, LiteralMissionDiverges) {
     const Pinned p = run_pinned(load("paper-literal"));
     ASSERT_EQ(p.metrics.status, RunStatus::diverged);

@@ -1,6 +1,6 @@
 // The simulated world's physics and plumbing (sim/): the 5-DOF AUV plant and its feedback
 // linearisation, parameter presets and variation, the acoustic channel, delay models,
-// disturbance profiles and the leader's spiral. Expected values come from SCENARIO.md
+// disturbance profiles and the leader's spiral. Expected values come from docs/scenario.md
 // sections 1, 2, 6 and 8 and from the equations of motion, not from the code's output.
 #include <gtest/gtest.h>
 
@@ -18,16 +18,16 @@
 #include "sim/engine/expression.hpp"
 #include "sim/engine/leader.hpp"
 #include "sim/engine/messages.hpp"
-#include "sim/mission/mission.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/engine/vehicle.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// J(eta) of SCENARIO.md section 1, written out as a matrix.
+// J(eta) of docs/scenario.md section 1, written out as a matrix.
 Mat5 jacobian(const Vec5& eta) {
     const double ct = std::cos(eta(3)), st = std::sin(eta(3)), cp = std::cos(eta(4)),
                  sp = std::sin(eta(4));
@@ -65,8 +65,8 @@ PlantParameters literature() {
 // ---------------------------------------------------------------------------------------------
 // Kinematics
 
-// The attitudes are made by shoal's own vector sincos (sim/engine/vehicle.cpp): within an ulp or so of
-// libm's at any angle (libm itself beyond 1e5 rad), and the same bits for a vehicle whether its
+// The attitudes are made by shoal's own vector sincos (sim/engine/vehicle.cpp): within an ulp or so
+// of libm's at any angle (libm itself beyond 1e5 rad), and the same bits for a vehicle whether its
 // attitude is made alone (Attitude(eta)) or in a group of eight (the measurement stage).
 TEST(Kinematics, AttitudeFollowsLibmAndDoesNotDependOnItsGroup) {
     std::mt19937_64 gen(11);
@@ -243,10 +243,10 @@ TEST(Plant, HeldFeedbackLinearisationTracksConstantAcceleration) {
     EXPECT_GT(((body_to_earth(Attitude(eta0), nu0) - v0) / h - U).cwiseAbs().maxCoeff(), 0.05);
 }
 
-// The plant stage steps kPlantLanes followers side by side (sim/engine/stage_plant.cpp). Each lane must
-// give exactly what the one-follower feedback_linearise and rk4_step give for that follower, with
-// its own parameters, whichever lane it is in: in the portable build bit for bit (the pins and the
-// thread-count hash depend on it), with -march=native up to FMA contraction. Lane 5 pitches at
+// The plant stage steps kPlantLanes followers side by side (sim/engine/stage_plant.cpp). Each lane
+// must give exactly what the one-follower feedback_linearise and rk4_step give for that follower,
+// with its own parameters, whichever lane it is in: in the portable build bit for bit (the pins and
+// the thread-count hash depend on it), with -march=native up to FMA contraction. Lane 5 pitches at
 // 3 rad/s, so its RK4 turns reach 0.015 rad and take libm's sincos instead of the series; lanes 2
 // and 6 saturate on the thrust limit.
 TEST(Plant, LanesGiveEachFollowerItsOwnStep) {
@@ -363,7 +363,7 @@ TEST(Plant, UnforcedEnergyDecreasesMonotonically) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Parameters (SCENARIO.md section 8)
+// Parameters (docs/scenario.md section 8)
 
 void expect_parameters(const PlantParameters& p, const Vec5& mass, const Vec5& damping,
                        double restoring) {
@@ -435,7 +435,7 @@ TEST(Parameters, VariationIsSeededAndBounded) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Channel (SCENARIO.md section 2 and section 6's fine print)
+// Channel (docs/scenario.md section 2 and section 6's fine print)
 
 // One link, follower 0 -> follower 1 (message 2), under `delay`: the message store driven directly.
 struct OneLink {
@@ -627,7 +627,7 @@ TEST(Expression, EvaluatesAndRejects) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Disturbance profiles (article eq. 7, SCENARIO.md section 1)
+// Disturbance profiles (article eq. 7, docs/scenario.md section 1)
 
 TEST(Disturbance, SegmentsSwitchAfterTheirEnd) {
     DisturbanceSpec spec;
@@ -670,7 +670,7 @@ TEST(Disturbance, PaperMissionProfile) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Leader (SCENARIO.md section 1)
+// Leader (docs/scenario.md section 1)
 
 TEST(Leader, DerivativesAreConsistent) {
     const LeaderSpec spec;
@@ -697,7 +697,7 @@ TEST(Leader, DerivativesAreConsistent) {
     EXPECT_NEAR(std::atan2(l.v(1), l.v(0)), std::remainder(l.p(4), 2 * std::numbers::pi), 1e-12);
 }
 
-// SCENARIO.md section 1: theta0 = -atan(c / (R w)); the mission validator accepts any R w != 0
+// docs/scenario.md section 1: theta0 = -atan(c / (R w)); the mission validator accepts any R w != 0
 // with |atan(c / (R w))| < 1.4, so a clockwise spiral (w < 0) is a valid mission. (Regression:
 // -atan2(c, R w) gave about -3.06 rad here.)
 TEST(Leader, ClockwiseSpiralPitch) {

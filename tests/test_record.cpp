@@ -15,9 +15,9 @@
 #include "record/recorder.hpp"
 #include "record/recording.hpp"
 #include "record/verify.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/run.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 
 namespace shoal {
 namespace {

@@ -16,8 +16,8 @@
 
 #include "record/playback.hpp"
 #include "record/recorder.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "tests/support/golden.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"

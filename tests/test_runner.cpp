@@ -1,5 +1,5 @@
 // The live runner: pause/step/reset/speed semantics, edits applied between two steps (or not at
-// all), live topology edits, divergence, history and events, and the pacer (issue 4).
+// all), live topology edits, divergence, history and events, and the pacer.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "sim/live/live_edit.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 
 using namespace shoal;

@@ -1,5 +1,5 @@
 // Sweep specs: expansion (grid order, samplers reproducible and stratified), merge patches, rows,
-// and refusals that name the axis, the point and the JSON path (issue 13). The byte-for-byte
+// and refusals that name the axis, the point and the JSON path. The byte-for-byte
 // determinism over jobs, shards and MPI ranks and the resume after kill -9 run the real binary
 // (tests/scripts/sweep-determinism.sh, CTest sweep_determinism).
 #include <gtest/gtest.h>
@@ -214,7 +214,7 @@ TEST(SweepRow, ARunsRowHoldsItsMetricsInShortestForm) {
     o.mission = &m;
     o.result = run_mission(m);
     ASSERT_EQ(o.result.metrics.status,
-              RunStatus::diverged);  // the article's hold (SCENARIO.md section 9)
+              RunStatus::diverged);  // the article's hold (docs/scenario.md section 9)
     const auto names = split_csv_row(row_header(s));
     const auto cells = split_csv_row(format_row(s, points[0], o));
     ASSERT_EQ(cells.size(), names.size());

@@ -1,4 +1,4 @@
-// The web console's server side (issue 6): RemoteConsole draws the real console off-screen only
+// The web console's server side: RemoteConsole draws the real console off-screen only
 // while a viewer asks, sends a picture only when it changed, applies browser input to the real
 // widgets (a click on Start starts the run) and follows a resize; its input parser refuses bad
 // events with their JSON path; the /console routes over real HTTP, with their errors and the
@@ -11,8 +11,8 @@
 #include <thread>
 #include <vector>
 
-#include "sim/mission/mission_json.hpp"
 #include "sim/live/runner.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "ui/remote_console.hpp"
 #include "web/api.hpp"
 #include "web/server.hpp"

@@ -1,7 +1,7 @@
-// The world end to end: determinism and checkpoints, and the behaviour SCENARIO.md section 9
+// The world end to end: determinism and checkpoints, and the behaviour docs/scenario.md section 9
 // expects of the shipped missions (practical converges, literal diverges visibly, topology B with
 // noise holds, time-triggered saves nothing, `none` leaves an FxTSO bias). Thresholds come from
-// SCENARIO.md's stated expectations, not from printed output.
+// docs/scenario.md's stated expectations, not from printed output.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,10 +13,10 @@
 
 #include "bench/fleet.hpp"
 #include "control/event_trigger.hpp"
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission_json.hpp"
-#include "sim/live/run.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/live/run.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 namespace {
@@ -51,7 +51,7 @@ bool all_finite(const Mat5X& x) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Determinism (SCENARIO.md section 6: same mission + seed -> same bits on the same build).
+// Determinism (docs/scenario.md section 6: same mission + seed -> same bits on the same build).
 
 TEST(WorldDeterminism, SameMissionAndSeedGiveSameHash) {
     RunOptions o;
@@ -220,7 +220,7 @@ TEST(PaperMission, FinishesWithoutDivergence) {
 
 TEST(PaperMission, FormationSettlesWithinAFewTensOfSeconds) {
     const PaperRun& r = paper_run();
-    // SCENARIO.md section 9: below the 0.2 m tolerance "within a few tens of seconds".
+    // docs/scenario.md section 9: below the 0.2 m tolerance "within a few tens of seconds".
     const double settle = r.metrics.settling[kFormationPosition];
     EXPECT_TRUE(std::isfinite(settle));
     EXPECT_LT(settle, 100.0);
@@ -250,9 +250,9 @@ TEST(PaperMission, EventTriggerSavesWellAboveTheArticle) {
     }
 }
 
-// The trigger of eqs. 31-34 under integrate-and-dump (SCENARIO.md section 9), recomputed here from
-// what the world applies: under `broadcast` the applied U is the candidate of every step, so the
-// interval mean the trigger compares is the mean of the applied U over (t_m - T, t_m]. Every
+// The trigger of eqs. 31-34 under integrate-and-dump (docs/scenario.md section 9), recomputed here
+// from what the world applies: under `broadcast` the applied U is the candidate of every step, so
+// the interval mean the trigger compares is the mean of the applied U over (t_m - T, t_m]. Every
 // sample's event flag, every held U_event and every interval statistic must follow from it.
 TEST(PaperMission, EventsAreExactlyTheTriggerOnIntervalMeans) {
     Mission mi = paper();
@@ -580,7 +580,7 @@ TEST(WorldThreads, DivergenceNamesTheFirstFollowerOnAnyThreads) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Minimum separation (SCENARIO.md section 10) and the fleet report.
+// Minimum separation (docs/scenario.md section 10) and the fleet report.
 
 TEST(MinimumSeparation, GridAgreesWithEveryPair) {
     std::mt19937_64 rng(7);

@@ -20,14 +20,24 @@ void RunnerCommands::submit(Command command) {
     pending_.emplace_back(std::move(what), runner_.submit(std::move(command)));
 }
 
-void RunnerCommands::save_mission(const Mission& mission, const std::string& path) {
-    CommandResult result{RefusalKind::none, "", "saved " + path, runner_.revision()};
+Mission RunnerCommands::load_mission(const std::string& file) {
+    return folder_ ? mission_from_text(folder_->read(file), file) : load_mission_file(file);
+}
+
+void RunnerCommands::save_mission(const Mission& mission, const std::string& file) {
+    const std::string what = "save " + file;
     try {
-        save_mission_file(mission, path);
+        if (folder_) {
+            folder_->write(file, mission_file_text(mission));
+        } else {
+            save_mission_file(mission, file);
+        }
+        done_.push_back(
+            {what, CommandResult{RefusalKind::none, "", "saved " + file, runner_.revision()}});
     } catch (const std::exception& e) {
-        result = CommandResult{RefusalKind::failed, "", e.what(), runner_.revision()};
+        done_.push_back(
+            {what, CommandResult{RefusalKind::failed, "", e.what(), runner_.revision()}});
     }
-    done_.push_back({"save " + path, std::move(result)});
 }
 
 std::vector<Outcome> RunnerCommands::take_outcomes() {

@@ -3,10 +3,12 @@
 #pragma once
 
 #include <future>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "sim/io/missions_folder.hpp"
 #include "sim/live/runner.hpp"
 
 namespace shoal {
@@ -21,22 +23,29 @@ class Commands {
   public:
     virtual ~Commands() = default;
     virtual void submit(Command command) = 0;
-    // Saves atomically (save_mission_file): a crash mid-save leaves the old file whole.
-    virtual void save_mission(const Mission& mission, const std::string& path) = 0;
+    // The named mission file, read as this sink allows. Throws MissionError (its content) or
+    // FileRefused (sim/io/file_rules.hpp: a name or file it may not read).
+    virtual Mission load_mission(const std::string& file) = 0;
+    // Saves durably (write_file_durably): a crash mid-save leaves the old file whole.
+    virtual void save_mission(const Mission& mission, const std::string& file) = 0;
     // Outcomes that completed since the last call, oldest first.
     virtual std::vector<Outcome> take_outcomes() = 0;
 };
 
-// The app's sink.
+// The app's sink. Without a folder, Open and Save take any path (the desktop window: the local
+// user's own files); with one, only names inside it (a served console, sim/io/missions_folder.hpp).
 class RunnerCommands final : public Commands {
   public:
-    explicit RunnerCommands(RunSource& runner) : runner_(runner) {}
+    explicit RunnerCommands(RunSource& runner, std::optional<MissionsFolder> folder = std::nullopt)
+        : runner_(runner), folder_(std::move(folder)) {}
     void submit(Command command) override;
-    void save_mission(const Mission& mission, const std::string& path) override;
+    Mission load_mission(const std::string& file) override;
+    void save_mission(const Mission& mission, const std::string& file) override;
     std::vector<Outcome> take_outcomes() override;
 
   private:
     RunSource& runner_;
+    std::optional<MissionsFolder> folder_;
     std::vector<std::pair<std::string, std::future<CommandResult>>> pending_;
     std::vector<Outcome> done_;
 };

@@ -6,8 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "sim/report/metrics.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "sim/report/metrics.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
@@ -51,6 +51,10 @@ class Console::Sink final : public Commands {
             c_.history_reset_ = true;
         }
         c_.commands_.submit(std::move(command));
+    }
+
+    Mission load_mission(const std::string& file) override {
+        return c_.commands_.load_mission(file);
     }
 
     void save_mission(const Mission& mission, const std::string& path) override {

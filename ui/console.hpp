@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "control/bounds.hpp"
-#include "sim/mission/mission.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/live/timeline.hpp"
+#include "sim/mission/mission.hpp"
 #include "ui/commands.hpp"
 #include "ui/history.hpp"
 #include "ui/layout.hpp"

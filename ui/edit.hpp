@@ -33,9 +33,9 @@ class FieldDrafts {
     // A drag field (double-click or Ctrl+click types a value); the new value once the user lets go.
     std::optional<double> drag(const char* label, double value, float speed, double lo = -DBL_MAX,
                                double hi = DBL_MAX, const char* format = "%.4g");
-    // An expression of t (muparser, sim/engine/expression.hpp): the parse error shows under the field as
-    // you type; the text is returned when the field is left with a text that parses. `name`
-    // names the field for ui/locate.hpp.
+    // An expression of t (muparser, sim/engine/expression.hpp): the parse error shows under the
+    // field as you type; the text is returned when the field is left with a text that parses.
+    // `name` names the field for ui/locate.hpp.
     std::optional<std::string> expression(const char* label, const std::string& value,
                                           std::string_view name = {});
 

@@ -1,8 +1,9 @@
 // The plotted history, pulled from Runner::history a frame at a time and held as columns (one
 // contiguous vector per column, as plots want them). A fleet of any size is held in bounded
-// memory: every sample's fleet band (min, median, max over the followers, sim/report/fleet_summary.hpp)
-// of each plotted quantity, every follower's trigger times, and the full series only of the
-// followers drawn one by one: all of a small fleet, the selection of a large one.
+// memory: every sample's fleet band (min, median, max over the followers,
+// sim/report/fleet_summary.hpp) of each plotted quantity, every follower's trigger times, and the
+// full series only of the followers drawn one by one: all of a small fleet, the selection of a
+// large one.
 #pragma once
 
 #include <span>

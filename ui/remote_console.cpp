@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cfloat>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <set>
 #include <utility>
 
@@ -404,9 +406,22 @@ void RemoteConsole::render_loop() {
         frame_ready_.notify_all();
         return;
     }
-    RunnerCommands commands(runner_);
+    std::optional<MissionsFolder> folder;
+    try {
+        folder.emplace(
+            !options_.missions_dir.empty() ? options_.missions_dir
+            : options_.mission_path.empty()
+                ? std::string(".")
+                : std::filesystem::absolute(options_.mission_path).parent_path().string());
+    } catch (const FileRefused& e) {
+        const std::lock_guard lock(mutex_);
+        status_.unavailable = std::string("the console could not start: ") + e.what();
+        frame_ready_.notify_all();
+        return;
+    }
+    RunnerCommands commands(runner_, folder);
     ConsoleOptions console_options;
-    console_options.mission_path = options_.mission_path;
+    console_options.mission_path = folder->name_of(options_.mission_path);
     console_options.timeline = options_.timeline;
     std::unique_ptr<Console> made;
     try {

@@ -1,4 +1,4 @@
-// The console for a browser (issue 6): the same Console, drawn off-screen (OSMesa) on a thread
+// The console for a browser: the same Console, drawn off-screen (OSMesa) on a thread
 // of its own while some viewer asks for frames, each frame JPEG-encoded (libturbojpeg) and
 // published as an immutable buffer; input that viewers send is fed into ImGui between frames.
 // Nothing is drawn while nobody watches or nobody waits for the next frame, and a picture that
@@ -75,7 +75,11 @@ struct RemoteFrame {
 };
 
 struct RemoteConsoleOptions {
-    std::string mission_path;      // for the mission panel's open/save
+    // Open and Save reach only names in this folder (sim/io/missions_folder.hpp): a browser
+    // user's files are the missions, never the server's. Empty: mission_path's folder (the
+    // working folder without one). mission_path's name is shown first when it is in the folder.
+    std::string missions_dir;
+    std::string mission_path;
     Timeline* timeline = nullptr;  // a recording played back (ConsoleOptions::timeline)
     int width = 1600, height = 900;
     double max_fps = 30;

@@ -252,6 +252,9 @@ ApiResponse Api::handle(const ApiRequest& request) {
         for (const auto& [key, value] : e.headers) r.headers[key] = value;
     } catch (const MissionError& e) {
         r = error_response(422, "invalid_mission", e.reason(), e.path());
+    } catch (const std::bad_alloc&) {
+        // A request that needs more memory than is left is refused; the server goes on.
+        r = error_response(503, "out_of_memory", "not enough memory to carry out this request");
     } catch (const std::exception& e) {
         r = error_response(500, "internal", e.what());
     }

@@ -1,7 +1,7 @@
 // The mission and its live edits (docs/api.md, "Mission" and "Live edits by resource"). Every
 // live edit is a copy of the current mission changed through its JSON document
-// (sim/live/live_edit.hpp), so it is validated exactly as a mission file is, then sent to the runner
-// as one EditMission command.
+// (sim/live/live_edit.hpp), so it is validated exactly as a mission file is, then sent to the
+// runner as one EditMission command.
 #include <algorithm>
 #include <array>
 #include <cmath>

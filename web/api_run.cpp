@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/report/metrics.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
+#include "sim/report/metrics.hpp"
 #include "web/event_stream.hpp"
 #include "web/handlers.hpp"
 #include "web/limits.hpp"

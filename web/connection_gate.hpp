@@ -1,6 +1,6 @@
 // Holds every connection until its whole request (head and body) has arrived, with the limits
 // of web/limits.hpp, so that a slow or idle client costs a file descriptor and a few bytes but
-// never a worker thread: workers only ever see complete requests (issue 12 item 7). One thread
+// never a worker thread: workers only ever see complete requests. One thread
 // waits on all of them with epoll; keep-alive connections come back here between requests.
 #pragma once
 

@@ -1,4 +1,4 @@
-// What the HTTP API needs of a web-served console (issue 6): encoded frames, a way to send it
+// What the HTTP API needs of a web-served console: encoded frames, a way to send it
 // input, and where its widgets are. The console itself lives in ui/ (ui/remote_console.hpp),
 // which web/ does not depend on; the app hands the server an implementation of this interface.
 #pragma once

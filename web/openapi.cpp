@@ -2,8 +2,8 @@
 // route of Api::routes() appears here with its method, so the two cannot drift apart silently.
 #include <cctype>
 
-#include "sim/mission/mission_docs.hpp"
 #include "sim/live/sample_series.hpp"
+#include "sim/mission/mission_docs.hpp"
 #include "web/api.hpp"
 
 namespace shoal {

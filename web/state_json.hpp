@@ -1,6 +1,7 @@
 // The /state document of one snapshot, also the data of the event stream's `state` events: the
 // run's status, the leader, a fleet summary, and the selected vehicles with the selected fields
-// (web/selection.hpp), each field read through the sample-series table (sim/live/sample_series.hpp).
+// (web/selection.hpp), each field read through the sample-series table
+// (sim/live/sample_series.hpp).
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// The acoustic channel's delay (SCENARIO.md section 2): per-link delay evaluated at the send
+// The acoustic channel's delay (docs/scenario.md section 2): per-link delay evaluated at the send
 // time, delivery at the first integration step at or after t_send + delay (never in the step it
 // was sent). The messages themselves are in sim/engine/messages.hpp.
 #pragma once

@@ -1,4 +1,4 @@
-// External disturbances (article Section 4, SCENARIO.md section 1): per DOF, time segments of
+// External disturbances (article Section 4, docs/scenario.md section 1): per DOF, time segments of
 // muparser expressions of t, in the mission's frame, plus optional Gaussian noise per step.
 #pragma once
 

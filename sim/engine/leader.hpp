@@ -1,4 +1,4 @@
-// The leader's planned spiral dive (SCENARIO.md section 1); ideal: p_0'' = U_0 exactly.
+// The leader's planned spiral dive (docs/scenario.md section 1); ideal: p_0'' = U_0 exactly.
 // The heading is w t + pi/2 for the article's counter-clockwise circle (w > 0) and w t - pi/2
 // for a clockwise one, so that it always points along the horizontal velocity.
 #pragma once

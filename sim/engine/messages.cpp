@@ -4,6 +4,7 @@
 #include <map>
 
 #include "sim/engine/model.hpp"
+#include "sim/mission/limits.hpp"
 
 namespace shoal {
 

@@ -1,5 +1,5 @@
-// Messages held once per sender (SCENARIO.md sections 2 and 6). A sender's messages of one kind
-// sit in its ring of its outbox; each link keeps only which of them its receiver uses now and
+// Messages held once per sender (docs/scenario.md sections 2 and 6). A sender's messages of one
+// kind sit in its ring of its outbox; each link keeps only which of them its receiver uses now and
 // the step its next pending one is due. Memory is O(senders x messages in flight) plus O(links),
 // never a copy per link; the arrival of a message on a link is computed from the send record of
 // its sample (the delay classes' arrivals and every vehicle's position when it was sent).

@@ -17,8 +17,8 @@
 #include "control/sparse_coupling.hpp"
 #include "sim/engine/channel.hpp"
 #include "sim/engine/disturbance.hpp"
-#include "sim/mission/mission.hpp"
 #include "sim/engine/vehicle.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal {
 
@@ -37,7 +37,7 @@ struct LinkSet {
     std::size_t size() const { return from.size(); }
 };
 
-// The compiled switches of SCENARIO.md sections 2, 5 and 9 (one field per mission switch).
+// The compiled switches of docs/scenario.md sections 2, 5 and 9 (one field per mission switch).
 struct StepSwitches {
     LeaderSpec leader;            // p_0(t) and its derivatives
     bool predict = false;         // channel.compensation = predict (messages 1, 2)

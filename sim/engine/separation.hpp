@@ -1,5 +1,5 @@
-// Minimum separation (SCENARIO.md section 10): the smallest distance |p_i - p_j| (x, y, z of the
-// true positions) between any two vehicles, the leader included. A safety figure: the article's
+// Minimum separation (docs/scenario.md section 10): the smallest distance |p_i - p_j| (x, y, z of
+// the true positions) between any two vehicles, the leader included. A safety figure: the article's
 // controller keeps no distance. Found with a uniform grid, so that a sample of a fleet of
 // 10 000 costs about linear time, not the 5 10^7 pairs.
 #pragma once

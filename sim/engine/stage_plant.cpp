@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/mission/limits.hpp"
 #include "sim/engine/parallel.hpp"
 #include "sim/engine/stages.hpp"
+#include "sim/mission/limits.hpp"
 
 namespace shoal {
 

@@ -80,7 +80,7 @@ void stage_disturbance_observer(StepContext& c) {
     const Eigen::Map<const Eigen::ArrayXd> v_flat(w.v_meas.data(), 5 * n);
     switch (m.sw.observer) {
         case DisturbanceObserver::fxtdo:
-            // FxTDO (eq. 16) on f = v - E, optionally low-passed (SCENARIO.md section 9).
+            // FxTDO (eq. 16) on f = v - E, optionally low-passed (docs/scenario.md section 9).
             for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
                 const Eigen::Index at = 5 * b, count = 5 * len;
                 if (c.k > 0) {

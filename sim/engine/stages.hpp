@@ -1,7 +1,7 @@
-// The stages of one world step (SCENARIO.md sections 2-6 and 9), in the order `step` runs them.
-// Each works over all followers (or all links) of the struct-of-arrays state; the heavy ones run
-// over the fixed blocks of sim/engine/parallel.hpp on the model's threads. Stages that draw from the
-// state's RNG (measurement and disturbance noise) draw serially, in follower order.
+// The stages of one world step (docs/scenario.md sections 2-6 and 9), in the order `step` runs
+// them. Each works over all followers (or all links) of the struct-of-arrays state; the heavy
+// ones run over the fixed blocks of sim/engine/parallel.hpp on the model's threads. Stages that
+// draw from the state's RNG (measurement and disturbance noise) draw serially, in follower order.
 #pragma once
 
 #include "sim/engine/world.hpp"

@@ -1,5 +1,6 @@
-// The 5-DOF AUV (SCENARIO.md section 1): eta' = J(eta) nu, M nu' + C(nu) nu + D nu + g(eta) = tau,
-// the on-board feedback linearisation with the nominal model, and one RK4 step.
+// The 5-DOF AUV (docs/scenario.md section 1): eta' = J(eta) nu,
+// M nu' + C(nu) nu + D nu + g(eta) = tau, the on-board feedback linearisation with the nominal
+// model, and one RK4 step.
 #pragma once
 
 #include <optional>
@@ -16,7 +17,7 @@ struct PlantParameters {
     double restoring = 0;  // W_GML
 };
 
-PlantParameters preset_parameters(const std::string& preset);  // SCENARIO.md section 8
+PlantParameters preset_parameters(const std::string& preset);  // docs/scenario.md section 8
 PlantParameters nominal_parameters(const VehiclesSpec& spec);
 // Each parameter times (1 + delta), delta ~ U[-variation, variation], drawn in a fixed order.
 PlantParameters vary_parameters(const PlantParameters& nominal, double variation,

@@ -6,9 +6,9 @@
 #include <limits>
 #include <sstream>
 
-#include "sim/mission/limits.hpp"
 #include "sim/engine/parallel.hpp"
 #include "sim/engine/stages.hpp"
+#include "sim/mission/limits.hpp"
 
 namespace shoal {
 

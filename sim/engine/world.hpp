@@ -1,7 +1,7 @@
-// The world: a Model (sim/engine/model.hpp, the compiled mission; const while stepping, like MuJoCo's
-// mjModel) and a WorldState (everything that changes; copying it is a checkpoint, hashing it a
-// determinism test), advanced by `step`, a sequence of named stages over all followers
-// (sim/engine/stages.hpp). Order within one step and the message fine print follow SCENARIO.md
+// The world: a Model (sim/engine/model.hpp, the compiled mission; const while stepping, like
+// MuJoCo's mjModel) and a WorldState (everything that changes; copying it is a checkpoint, hashing
+// it a determinism test), advanced by `step`, a sequence of named stages over all followers
+// (sim/engine/stages.hpp). Order within one step and the message fine print follow docs/scenario.md
 // sections 2, 5, 6 and 9.
 #pragma once
 
@@ -28,7 +28,7 @@ struct Divergence {
     std::string describe(const Model& m) const;
 };
 
-// What a sample logs, before that sample's control update (SCENARIO.md section 6).
+// What a sample logs, before that sample's control update (docs/scenario.md section 6).
 struct SampleRecord {
     double t = 0;
     LeaderState leader;
@@ -48,8 +48,8 @@ struct StepWork {
     Mat5X powers_p, powers_v;        // FxTSO link terms
     Mat5X U_s, delta_s, eps_s, g_s;  // what a sample sends and triggers on
     Mat5X tau, noise;                // thrust from the feedback linearisation; plant noise
-    // Per follower block (sim/engine/parallel.hpp): the plant's pass found a follower of the block past
-    // a divergence bound, checked where the block's values are still in its thread's cache;
+    // Per follower block (sim/engine/parallel.hpp): the plant's pass found a follower of the block
+    // past a divergence bound, checked where the block's values are still in its thread's cache;
     // stage_check_divergence then names the first one.
     std::vector<char> out_of_bounds;
     // Broadcast paper coupling (Model::LR_sparse): g as every follower sees it, its mix through
@@ -118,7 +118,7 @@ std::uint64_t state_hash(const WorldState& s);
 // After a live edit replaced the model (same followers): the messages follow the new links.
 void rebind_world(const Model& old_model, const Model& new_model, WorldState& s);
 
-// The true formation error p_i - p_0 - o_i (SCENARIO.md section 7): the one definition.
+// The true formation error p_i - p_0 - o_i (docs/scenario.md section 7): the one definition.
 inline Vec5 formation_error(const Model& m, const Mat5X& eta, Eigen::Index i, const Vec5& p0) {
     return eta.col(i) - m.offsets.col(i) - p0;
 }

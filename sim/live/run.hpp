@@ -6,9 +6,9 @@
 #include <optional>
 #include <ostream>
 
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission.hpp"
 #include "sim/live/run_observer.hpp"
+#include "sim/mission/mission.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 

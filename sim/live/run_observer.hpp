@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "sim/mission/mission.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/mission/mission.hpp"
 
 namespace shoal {
 

@@ -5,9 +5,9 @@
 #include <map>
 #include <stdexcept>
 
+#include "sim/live/sample_series.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
-#include "sim/live/sample_series.hpp"
 
 namespace shoal {
 
@@ -284,13 +284,19 @@ std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t 
 void Runner::load(const Mission& m, bool keep_world) {
     auto model = make_model(m, options_.threads);
     if (!keep_world) {
-        world_ = make_world(*model);
-        metrics_ = std::make_unique<MetricsAccumulator>(*model);
+        // Everything new is made before anything old is let go, so that a mission too large for
+        // the memory left (std::bad_alloc, refused by apply) leaves the run as it was.
+        WorldState world = make_world(*model);
+        auto metrics = std::make_unique<MetricsAccumulator>(*model);
+        std::vector<std::string> names;
+        names.reserve(m.vehicles.followers.size());
+        for (const auto& f : m.vehicles.followers) names.push_back(f.name);
+        world_ = std::move(world);
+        metrics_ = std::move(metrics);
         const std::lock_guard<std::mutex> lock(history_mutex_);
         history_.clear();
         events_.clear();
-        history_names_.clear();
-        for (const auto& f : m.vehicles.followers) history_names_.push_back(f.name);
+        history_names_.swap(names);
     } else {
         rebind_world(*model_, *model, world_);
         // A switched or retuned linear observer continues from the current estimate.
@@ -372,6 +378,9 @@ CommandResult Runner::apply(Command& c) {
                     load(cmd.mission, false);
                 } catch (const MissionError& e) {
                     return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
+                } catch (const std::bad_alloc&) {
+                    return refused(RefusalKind::failed, "",
+                                   "not enough memory for this mission; the run is unchanged", rev);
                 }
                 paused_ = true;
                 return accept_mission(cmd.mission, MissionChange::replace,
@@ -406,6 +415,9 @@ CommandResult Runner::apply(Command& c) {
                     load(cmd.mission, true);
                 } catch (const MissionError& e) {
                     return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
+                } catch (const std::bad_alloc&) {
+                    return refused(RefusalKind::failed, "",
+                                   "not enough memory for this mission; the run is unchanged", rev);
                 }
                 return accept_mission(cmd.mission, MissionChange::edit,
                                       "applied between two steps");

@@ -20,11 +20,11 @@
 #include <variant>
 #include <vector>
 
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission.hpp"
+#include "sim/engine/world.hpp"
 #include "sim/live/run_observer.hpp"
 #include "sim/live/sample_series.hpp"
-#include "sim/engine/world.hpp"
+#include "sim/mission/mission.hpp"
+#include "sim/report/metrics.hpp"
 
 namespace shoal {
 
@@ -196,8 +196,8 @@ class RunSource {
     virtual Mission mission() const = 0;
     virtual std::uint64_t revision() const = 0;
 
-    // The history's series (sim/live/sample_series.hpp) and their column layout in HistoryRow::values,
-    // for every follower or only those of `followers` (0-based, in that order).
+    // The history's series (sim/live/sample_series.hpp) and their column layout in
+    // HistoryRow::values, for every follower or only those of `followers` (0-based, in that order).
     static const std::vector<std::string>& series_names();  // e.g. "formation_error", "d_hat"
     virtual std::vector<std::string> columns(
         const std::string& series,

@@ -1,4 +1,4 @@
-// The sample series, listed once (issue 11 item 4): name, width, meaning and how to read each
+// The sample series, listed once: name, width, meaning and how to read each
 // one. The runner's history (GET /history, the console's plots), timeseries.csv of `shoal run`
 // and the per-vehicle fields of GET /state are all laid out from this table, so a series added
 // here appears everywhere, with its documentation, and nothing lists them again.
@@ -52,7 +52,8 @@ SeriesFrame sample_frame(const SampleRecord& r, const Mat5X* offsets);
 
 inline constexpr const char* kAxisNames[5] = {"x", "y", "z", "theta", "psi"};
 
-// eta - p0 - offset: follower i's formation error (SCENARIO.md section 1: the target is p0 + o_i).
+// eta - p0 - offset: follower i's formation error (docs/scenario.md section 1: the target is
+// p0 + o_i).
 inline Vec5 formation_error(const Mat5X& eta, const Mat5X& offsets, const Vec5& p0,
                             Eigen::Index i) {
     return eta.col(i) - offsets.col(i) - p0;

@@ -65,6 +65,14 @@ void read_fleet(const json& j, const std::string& path, const LeaderSpec& leader
     }
     FleetSpec fleet;
     f.string("name_prefix", fleet.name_prefix);
+    // Checked before the names are made: count times a long prefix would be a small document
+    // that expands without bound.
+    if (fleet.name_prefix.size() + kMaxFollowerNumberDigits > kMaxNameBytes)
+        refuse(f.path("name_prefix"), "a name prefix is at most " +
+                                          std::to_string(kMaxNameBytes - kMaxFollowerNumberDigits) +
+                                          " bytes (a follower's name, with its number, at most " +
+                                          std::to_string(kMaxNameBytes) + "), got " +
+                                          std::to_string(fleet.name_prefix.size()));
     if (const json* v = f.find("formation")) read_plain(*v, f.path("formation"), fleet.formation);
     if (const json* v = f.find("start")) {
         const Fields s(*v, f.path("start"), {"eta", "nu"});

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "sim/mission/limits.hpp"
 #include "sim/mission/number_text.hpp"
 
 namespace shoal {
@@ -101,7 +102,11 @@ bool read_bool(const json& v, const std::string& path) {
 
 std::string read_string(const json& v, const std::string& path) {
     if (!v.is_string()) refuse(path, "expected a string, got " + describe(v));
-    return v.get<std::string>();
+    const auto& text = v.get_ref<const std::string&>();
+    if (text.size() > kMaxStringBytes)
+        refuse(path, "a string is at most " + std::to_string(kMaxStringBytes) + " bytes, got " +
+                         std::to_string(text.size()));
+    return text;
 }
 
 const json& read_array(const json& v, const std::string& path) {

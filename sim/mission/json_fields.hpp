@@ -1,6 +1,6 @@
 // The strict JSON vocabulary of mission files: paths, refusals, typed reads and range checks,
-// shared by the reader, the writer and the validator (sim/mission/mission_read.cpp, mission_write.cpp,
-// mission_validate.cpp). Internal to sim/.
+// shared by the reader, the writer and the validator (sim/mission/mission_read.cpp,
+// mission_write.cpp, mission_validate.cpp). Internal to sim/.
 #pragma once
 
 #include <array>

@@ -4,6 +4,7 @@
 // data, so that the engine can name a limit without including the mission's format.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -42,6 +43,12 @@ inline constexpr Range kWeightRange = positive_up_to(1e6);
 inline constexpr Range kDelayRange = non_negative_up_to(1000.0);
 // What a disturbance expression may evaluate to, in its frame's unit.
 inline constexpr Range kDisturbanceRange = within(-1e6, 1e6);
+
+// Every string of a mission (a description, an expression) is at most kMaxStringBytes; a name
+// (the mission's, a follower's, a fleet's prefix with its number) at most kMaxNameBytes. With at
+// most kMaxFollowers followers, a mission then expands to a bounded size whatever its text.
+inline constexpr std::size_t kMaxStringBytes = 4096;
+inline constexpr std::size_t kMaxNameBytes = 64;
 
 // "in (0, 1] s", "positive and at most 1 s", ...: the range as the refusals and the docs say it.
 std::string describe_range(const Range& r, std::string_view unit);

@@ -1,4 +1,4 @@
-// The article's scenario as a Mission (SCENARIO.md sections 1-8).
+// The article's scenario as a Mission (docs/scenario.md sections 1-8).
 #include "sim/mission/mission.hpp"
 
 #include <numbers>
@@ -22,7 +22,7 @@ Mission make_paper_literal_mission() {
 
     constexpr double a = std::numbers::pi / 6.0;
     const Vec5Array nu0{0.5, 0, 0, 0, 0};
-    // Table 2 start positions; offsets signed to agree with them (SCENARIO.md section 1).
+    // Table 2 start positions; offsets signed to agree with them (docs/scenario.md section 1).
     m.vehicles.followers = {
         {"AUV1", {60, 50, 1, a, a}, nu0, {0, 25, 0, 0, 0}},
         {"AUV2", {110, 0, 1, a, a}, nu0, {25, 0, 0, 0, 0}},

@@ -1,6 +1,7 @@
-// The mission: every number and switch of a run, as plain data (SCENARIO.md sections 1-9).
+// The mission: every number and switch of a run, as plain data (docs/scenario.md sections 1-9).
 // A Mission never changes while the world steps; edits replace it between two steps.
-// Defaults are the article as written (SCENARIO.md sections 1-8, `missions/paper-literal.json`).
+// Defaults are the article as written (docs/scenario.md sections 1-8,
+// `missions/paper-literal.json`).
 #pragma once
 
 #include <array>
@@ -15,7 +16,7 @@ namespace shoal {
 
 using Vec5Array = std::array<double, 5>;
 
-// SCENARIO.md section 8: diagonal 5-DOF model (surge, sway, heave, pitch, yaw).
+// docs/scenario.md section 8: diagonal 5-DOF model (surge, sway, heave, pitch, yaw).
 struct VehicleParameters {
     Vec5Array mass{215, 265, 265, 80, 80};    // m11 m22 m33 m55 m66
     Vec5Array damping{70, 100, 100, 50, 50};  // d11 d22 d33 d55 d66
@@ -77,7 +78,7 @@ struct VehiclesSpec {
     friend bool operator==(const VehiclesSpec&, const VehiclesSpec&) = default;
 };
 
-// SCENARIO.md section 1: spiral dive.
+// docs/scenario.md section 1: spiral dive.
 struct LeaderSpec {
     double radius = 60.0;                           // R, m
     double omega = 0.002 * 3.14159265358979323846;  // w, rad/s
@@ -175,7 +176,7 @@ struct DisturbanceSpec {
 
 struct FxtdoSpec {
     double k1 = 0.2, k2 = 0.3, k3 = 13.0;
-    double input_filter_tau = 0.0;  // s; 0 = no filter (SCENARIO.md section 9)
+    double input_filter_tau = 0.0;  // s; 0 = no filter (docs/scenario.md section 9)
     friend bool operator==(const FxtdoSpec&, const FxtdoSpec&) = default;
 };
 
@@ -303,6 +304,7 @@ struct Mission {
 
 // Largest fleet a mission may hold; the dense (L+R)^-1 of `paper` coupling is capped lower.
 inline constexpr int kMaxFollowers = 10000;
+inline constexpr std::size_t kMaxFollowerNumberDigits = 5;  // "10000", a generated name's number
 inline constexpr int kMaxDenseFollowers = 2000;
 // `complete` links n (n - 1) pairs: beyond this many followers use a sparse generator.
 inline constexpr int kMaxCompleteFollowers = 200;
@@ -311,7 +313,8 @@ inline constexpr int kMaxCompleteFollowers = 200;
 inline constexpr int kMaxLinks = 1000000;
 inline constexpr int kMaxGeneratedNeighbours = 100;
 
-// The article's scenario (SCENARIO.md sections 1-8): five followers, topology A, its disturbances.
+// The article's scenario (docs/scenario.md sections 1-8): five followers, topology A, its
+// disturbances.
 Mission make_paper_literal_mission();
 
 }  // namespace shoal

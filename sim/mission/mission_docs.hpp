@@ -1,6 +1,6 @@
-// The mission format described from its field declarations (sim/mission/mission_fields.hpp): the field
-// table of docs/missions.md (`shoal mission-docs` prints it; a CTest test compares it with the
-// checked-in file) and the mission's JSON schema for the OpenAPI document.
+// The mission format described from its field declarations (sim/mission/mission_fields.hpp): the
+// field table of docs/missions.md (`shoal mission-docs` prints it; a CTest test compares it with
+// the checked-in file) and the mission's JSON schema for the OpenAPI document.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
-// What is generated from the field declarations of sim/mission/mission_fields.hpp: reading a section
-// from JSON, writing it, checking its ranges, and describing it (docs table, JSON schema).
+// What is generated from the field declarations of sim/mission/mission_fields.hpp: reading a
+// section from JSON, writing it, checking its ranges, and describing it (docs table, JSON schema).
 // Internal to sim/.
 #pragma once
 
@@ -70,8 +70,8 @@ void read_section(const Fields& f, S& s) {
     visit_fields(s, r);
 }
 
-// A section's object: the keys its fields declare (sim/mission/mission_fields.hpp) plus `extra`, the
-// ones the caller reads itself.
+// A section's object: the keys its fields declare (sim/mission/mission_fields.hpp) plus `extra`,
+// the ones the caller reads itself.
 template <class S>
 Fields section_object(const nlohmann::json& j, const std::string& path, const S& s,
                       std::initializer_list<std::string_view> extra = {}) {

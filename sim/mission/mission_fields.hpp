@@ -1,12 +1,13 @@
-// Each mission field declared once (issue 11): its JSON name, its member, unit, physical range
-// and one line of doc. From these declarations come the JSON reader and writer of the plain
+// Each mission field declared once: its JSON name, its member, unit, physical range and one
+// line of doc. From these declarations come the JSON reader and writer of the plain
 // sections, the range checks (refusals name the path), the field table of docs/missions.md
 // (`shoal mission-docs`) and the mission's JSON schema (mission_schema()).
 //
 // `visit_fields(spec, visitor)` calls, for each field in the order of the file:
 //   visitor.field(info, member)               number, integer, seed, boolean, string, Vec5Array
 //                                             and their std::optional (null in JSON)
-//   visitor.choice(info, member, names)       an enumeration and its table (sim/mission/mission_names.hpp)
+//   visitor.choice(info, member, names)       an enumeration and its table
+//                                             (sim/mission/mission_names.hpp)
 // with `spec` const for the writer and the checks, mutable for the reader.
 #pragma once
 
@@ -27,8 +28,8 @@ namespace shoal {
 inline constexpr int kExpressionChecks = 4096;
 
 // The sample times at which validate_mission evaluates the delay and disturbance expressions:
-// every sample of a run of up to kExpressionChecks samples (sim/mission/mission_fields.hpp), else the
-// first half of them and the rest spread evenly to time.end, so that validating costs the same
+// every sample of a run of up to kExpressionChecks samples (sim/mission/mission_fields.hpp), else
+// the first half of them and the rest spread evenly to time.end, so that validating costs the same
 // for any run length. The engine checks every value it uses while it runs.
 std::vector<double> expression_check_times(const Mission& m);
 

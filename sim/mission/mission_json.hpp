@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/mission/mission.hpp"
@@ -30,7 +31,11 @@ class MissionError : public std::runtime_error {
 // Parses and validates; throws MissionError. Keys absent from the JSON take the defaults of
 // `Mission` (the article as written); unknown keys are refused.
 Mission mission_from_json(const nlohmann::json& j);
-Mission load_mission_file(const std::string& path);  // also MissionError for I/O and syntax
+// Also MissionError for I/O and syntax, and for a file that is not regular or is over
+// kMaxMissionFileBytes (sim/io/file_rules.hpp).
+Mission load_mission_file(const std::string& path);
+// A mission's JSON text, as from a file named `source` (refusals of its syntax name it).
+Mission mission_from_text(std::string_view text, const std::string& source);
 
 // One follower's fields edited as JSON (any of name, eta, nu, offset, e.g. {"offset": [...]}),
 // read as the loader reads them (refusals at vehicles.followers[i].KEY), then validated. Works
@@ -40,7 +45,9 @@ Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::js
 
 // Every field, in a fixed order.
 nlohmann::json mission_to_json(const Mission& m);
-// Writes atomically (temporary file in the same folder, then rename).
+// Writes durably (write_file_durably, sim/io/durable_file.hpp); throws MissionError naming the
+// file, for a target that is not a regular file too.
+std::string mission_file_text(const Mission& m);
 void save_mission_file(const Mission& m, const std::string& path);
 
 // Whole-mission checks that do not depend on JSON (topology reachable, T/h whole, ...);

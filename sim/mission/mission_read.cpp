@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/io/file_rules.hpp"
 #include "sim/mission/json_fields.hpp"
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
@@ -148,20 +149,25 @@ Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::js
     return m;
 }
 
-Mission load_mission_file(const std::string& path) {
-    if (std::filesystem::is_directory(path)) refuse(path, "cannot open: it is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) refuse(path, std::string("cannot open: ") + std::strerror(errno));
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    if (in.bad()) refuse(path, std::string("cannot read: ") + std::strerror(errno));
+Mission mission_from_text(std::string_view text, const std::string& source) {
     json doc;
     try {
         doc = json::parse(text);
     } catch (const json::exception& e) {
         // parse_error for syntax, out_of_range for numbers such as 1e400.
-        refuse(path, std::string("not valid JSON: ") + e.what());
+        refuse(source, std::string("not valid JSON: ") + e.what());
     }
     return mission_from_json(doc);
+}
+
+Mission load_mission_file(const std::string& path) {
+    std::string text;
+    try {
+        text = read_regular_file(path, kMaxMissionFileBytes, "mission");
+    } catch (const FileRefused& e) {
+        refuse(path, e.what());
+    }
+    return mission_from_text(text, path);
 }
 
 }  // namespace shoal

@@ -11,15 +11,15 @@
 
 namespace shoal {
 
-// sim/mission/topology_json.cpp: the topology in the form it was written (docs/missions.md). Reading
-// needs the followers: the matrix's shape and the generators' slots come from them.
+// sim/mission/topology_json.cpp: the topology in the form it was written (docs/missions.md).
+// Reading needs the followers: the matrix's shape and the generators' slots come from them.
 void read_topology(const nlohmann::json& j, const std::string& path,
                    const std::vector<FollowerSpec>& followers, TopologySpec& t);
 template <class Json>
 Json topology_json(const Mission& m);
 
-// sim/mission/fleet_json.cpp: vehicles.fleet read into v.fleet (the recipe) and v.followers (expanded,
-// overrides applied); written back as the recipe plus the followers that differ from it.
+// sim/mission/fleet_json.cpp: vehicles.fleet read into v.fleet (the recipe) and v.followers
+// (expanded, overrides applied); written back as the recipe plus the followers that differ from it.
 void read_fleet(const nlohmann::json& j, const std::string& path, const LeaderSpec& leader,
                 VehiclesSpec& v);
 template <class Json>

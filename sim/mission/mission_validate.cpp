@@ -195,6 +195,9 @@ void validate_vehicles(const Mission& m) {
         const FollowerSpec& f = v.followers[i];
         const std::string path = index_path("vehicles.followers", i);
         if (f.name.empty()) refuse(path + ".name", "a follower needs a non-empty name");
+        if (f.name.size() > kMaxNameBytes)
+            refuse(path + ".name", "a name is at most " + std::to_string(kMaxNameBytes) +
+                                       " bytes, got " + std::to_string(f.name.size()));
         if (const auto [it, inserted] = first_with_name.emplace(f.name, i); !inserted) {
             refuse(path + ".name", "\"" + f.name + "\" is already the name of " +
                                        index_path("vehicles.followers", it->second));
@@ -306,9 +309,10 @@ void validate_channel(const Mission& m) {
     }
 }
 
-// Beyond kMaxDenseFollowers, `paper` coupling broadcasts message 3 and factors L+R (sim/engine/model.hpp):
-// exact only when every follower hears a broadcast at the same step, so the channel's delay must
-// be the same on every link and lossless, and L+R must be symmetric for its LDL^T.
+// Beyond kMaxDenseFollowers, `paper` coupling broadcasts message 3 and factors L+R
+// (sim/engine/model.hpp): exact only when every follower hears a broadcast at the same step, so the
+// channel's delay must be the same on every link and lossless, and L+R must be symmetric for its
+// LDL^T.
 void validate_paper_broadcast(const Mission& m) {
     const int n = static_cast<int>(m.vehicles.followers.size());
     if (m.controller.coupling != Coupling::paper || n <= kMaxDenseFollowers) return;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <optional>
 
+#include "sim/io/durable_file.hpp"
 #include "sim/mission/json_fields.hpp"
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
@@ -82,26 +83,16 @@ nlohmann::json mission_to_json(const Mission& m) {
     return mission_json<json>(m);
 }
 
+std::string mission_file_text(const Mission& m) {
+    return mission_json<nlohmann::ordered_json>(m).dump(2) + "\n";
+}
+
 void save_mission_file(const Mission& m, const std::string& path) {
-    // Same folder as the target so that the rename cannot cross file systems.
-    const std::string temp = path + ".tmp";
-    const auto fail = [&](const std::string& reason) {
-        std::error_code ignored;
-        std::filesystem::remove(temp, ignored);
-        refuse(path, reason);
-    };
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (!out) fail("cannot write " + temp + ": " + std::strerror(errno));
-        out << mission_json<nlohmann::ordered_json>(m).dump(2) << '\n';
-        out.flush();
-        if (!out) fail("cannot write " + temp + ": " + std::strerror(errno));
-        out.close();
-        if (!out) fail("cannot close " + temp + ": " + std::strerror(errno));
+    try {
+        write_file_durably(path, mission_file_text(m));
+    } catch (const std::runtime_error& e) {
+        refuse(path, e.what());
     }
-    std::error_code error;
-    std::filesystem::rename(temp, path, error);
-    if (error) fail("cannot replace the file: " + error.message());
 }
 
 }  // namespace shoal

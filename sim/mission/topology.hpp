@@ -1,5 +1,5 @@
-// A mission's topology read and changed link by link (TopologySpec in sim/mission/mission.hpp). Every
-// operation keeps the edges sorted by (to, from), so a look-up is a binary search.
+// A mission's topology read and changed link by link (TopologySpec in sim/mission/mission.hpp).
+// Every operation keeps the edges sorted by (to, from), so a look-up is a binary search.
 #pragma once
 
 #include <span>

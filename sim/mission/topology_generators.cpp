@@ -96,27 +96,36 @@ void nearest(std::vector<TopologyEdge>& out, const std::vector<Point>& p, int k,
 }
 
 // Pairs within the radius, each kept with the probability (one draw per pair in the order
-// (i, j), i < j, from the generator's own seed).
+// (i, j), i < j, from the generator's own seed). Follower by follower, its partners j > i found
+// by a scan of the x order around it: memory in the followers, however many pairs the radius
+// holds, and every pair is drawn for (a fleet whose kept links pass kMaxLinks is refused by
+// validate_mission, so drawing stops there).
 void geometric(std::vector<TopologyEdge>& out, const std::vector<Point>& p, double radius,
                double probability, std::uint64_t seed, double w) {
     const int n = static_cast<int>(p.size());
     const std::vector<int> order = by_x(p);
+    std::vector<int> position(p.size());
+    for (int a = 0; a < n; ++a) position[order[a]] = a;
     const double r2 = radius * radius;
-    std::vector<std::pair<int, int>> pairs;
-    for (int a = 0; a < n; ++a) {
-        const int i = order[a];
-        for (int b = a + 1; b < n && p[order[b]].x - p[i].x <= radius; ++b) {
-            const int j = order[b];
-            if (distance2(p[i], p[j]) <= r2) pairs.emplace_back(std::min(i, j), std::max(i, j));
-        }
-        // Beyond the limit the topology is refused anyway (validate_mission): stop collecting.
-        if (pairs.size() > static_cast<std::size_t>(kMaxLinks) / 2) break;
-    }
-    std::sort(pairs.begin(), pairs.end());
     std::mt19937_64 rng(seed);
-    for (const auto& [i, j] : pairs) {
-        const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-        if (u < probability) both_ways(out, i, j, w);
+    std::vector<int> partners;
+    for (int i = 0; i < n && out.size() <= static_cast<std::size_t>(kMaxLinks); ++i) {
+        partners.clear();
+        // The x difference is taken from the lower to the higher in x order, as a sweep from
+        // the lower one would: the same pairs on either side.
+        for (int b = position[i] - 1; b >= 0 && p[i].x - p[order[b]].x <= radius; --b) {
+            const int j = order[b];
+            if (j > i && distance2(p[i], p[j]) <= r2) partners.push_back(j);
+        }
+        for (int b = position[i] + 1; b < n && p[order[b]].x - p[i].x <= radius; ++b) {
+            const int j = order[b];
+            if (j > i && distance2(p[i], p[j]) <= r2) partners.push_back(j);
+        }
+        std::sort(partners.begin(), partners.end());
+        for (const int j : partners) {
+            const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+            if (u < probability) both_ways(out, i, j, w);
+        }
     }
 }
 

@@ -1,6 +1,6 @@
 // The sparse topology's recipe expanded (TopologySpec::generator and ::leader_links in
-// sim/mission/mission.hpp), and the written edge list as the difference between what the recipe gives
-// and what the mission holds, so that saving gives back the compact form (docs/missions.md).
+// sim/mission/mission.hpp), and the written edge list as the difference between what the recipe
+// gives and what the mission holds, so that saving gives back the compact form (docs/missions.md).
 #pragma once
 
 #include <span>

@@ -1,5 +1,5 @@
-// Fleet summaries (SCENARIO.md section 10): a per-follower quantity over the whole fleet as its
-// minimum, median, 95th percentile and maximum. One definition for the report, the API's state
+// Fleet summaries (docs/scenario.md section 10): a per-follower quantity over the whole fleet as
+// its minimum, median, 95th percentile and maximum. One definition for the report, the API's state
 // event, the console's fleet bands and the sweeps.
 #pragma once
 

@@ -1,4 +1,4 @@
-// What a run reports (SCENARIO.md section 7): events and saving rates (Table 3), RMSEs,
+// What a run reports (docs/scenario.md section 7): events and saving rates (Table 3), RMSEs,
 // settling times beside the theorem bounds, steady-state errors. Accumulated sample by sample.
 #pragma once
 
@@ -48,7 +48,7 @@ struct RunMetrics {
     Bounds bounds;
     std::vector<std::string> warnings;
     // The closest two vehicles came (the leader included) over the run's samples, with the pair
-    // and the time (SCENARIO.md section 10). Names: the follower's, or "leader".
+    // and the time (docs/scenario.md section 10). Names: the follower's, or "leader".
     Separation min_separation;
     std::string min_separation_a, min_separation_b;
 };

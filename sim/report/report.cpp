@@ -1,5 +1,5 @@
-// The readable report of a run (`shoal run`): SCENARIO.md section 7's figures, per follower for
-// the article's five and as fleet summaries (sim/report/fleet_summary.hpp) for large fleets.
+// The readable report of a run (`shoal run`): docs/scenario.md section 7's figures, per follower
+// for the article's five and as fleet summaries (sim/report/fleet_summary.hpp) for large fleets.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -52,7 +52,7 @@ void summary_row(std::ostringstream& o, const std::string& name, const FleetSumm
     o << line;
 }
 
-// "Worst" is the largest formation error (SCENARIO.md section 10): the steady-state
+// "Worst" is the largest formation error (docs/scenario.md section 10): the steady-state
 // |p - o - p0|xyz, or where there is none (a short or diverged run) the RMSE norm.
 double formation_badness(const FollowerMetrics& f) {
     if (std::isfinite(f.steady[kFormationPosition])) return f.steady[kFormationPosition];

@@ -10,9 +10,9 @@
 #include <cstdlib>
 
 #include "bench/fleet.hpp"
-#include "sim/report/metrics.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/mission/mission_json.hpp"
+#include "sim/report/metrics.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -97,7 +97,8 @@ TEST(NoAllocation, PaperMissionStepsAllocateNothing) {
 
 TEST(NoAllocation, PaperCouplingStepsAllocateNothing) {
     // The literal mission diverges within its first steps, and the delayed (L+R)^-1 mixing of
-    // the practical one within seconds (SCENARIO.md section 9): its coupling with a one-step delay.
+    // the practical one within seconds (docs/scenario.md section 9): its coupling with a one-step
+    // delay.
     Mission m = load("paper");
     m.controller.coupling = Coupling::paper;
     m.channel.delay.model = DelaySpec::Model::constant;

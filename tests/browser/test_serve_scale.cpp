@@ -1,7 +1,8 @@
 // A real `shoal serve --headless` (no browser needed) given a fleet past ImGui's 64-column table
-// limit by PUT /api/v1/mission, then asked for console frames: before issue 10 the process
-// aborted in BeginTableEx the moment a frame was drawn, losing the whole live session. It must
-// answer every request and stay alive, with no frame and no panel failed.
+// limit by PUT /api/v1/mission, then asked for console frames: before the console clipped its
+// tables to that limit, the process aborted in BeginTableEx the moment a frame was drawn, losing
+// the whole live session. It must answer every request and stay alive, with no frame and no
+// panel failed.
 #include <gtest/gtest.h>
 
 #include <chrono>

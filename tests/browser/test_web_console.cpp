@@ -1,4 +1,4 @@
-// The web-served console (issue 6) as a person meets it: `shoal serve missions/paper.json
+// The web-served console as a person meets it: `shoal serve missions/paper.json
 // --headless` on loopback, its page in headless Chromium, input sent as trusted DOM events
 // (DevTools protocol) and every effect checked through the REST API, never through the page's
 // own word for it. The page's protocol is docs/api.md (console routes); the page itself is
@@ -260,6 +260,60 @@ TEST_F(WebConsole, OffsetTypedIntoThePageReachesTheMission) {
     json expected = original;
     expected["vehicles"]["followers"][1]["offset"][0] = 31.5;
     EXPECT_EQ(mission, expected) << "only that offset changes";
+}
+
+// A served console's Open takes a name in its missions folder, never a path of the server's; the
+// page itself downloads the live mission and uploads one as a PUT /api/v1/mission.
+TEST_F(WebConsole, FilesGoThroughTheMissionsFolderAndThePageAlone) {
+    open(kPaused);
+    ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
+    const json before = get("/api/v1/state");
+    ASSERT_TRUE(before.is_object());
+
+    click_widget("mission.path");
+    browser_->press_key("End");
+    for (int k = 0; k < 16; ++k) browser_->press_key("Backspace");
+    // A valid mission, but a path: in a subfolder, so outside the missions folder.
+    const std::string elsewhere = SHOAL_SOURCE_DIR "/missions/variants/paper-do.json";
+    ASSERT_TRUE(std::filesystem::exists(elsewhere));
+    browser_->type(elsewhere);
+    click_widget("mission.open");
+    std::this_thread::sleep_for(1s);
+    const json after = get("/api/v1/state");
+    ASSERT_TRUE(after.is_object());
+    EXPECT_EQ(after["revision"], before["revision"]) << "a path outside the folder opens nothing";
+    EXPECT_EQ(get("/api/v1/mission")["name"], "paper");
+
+    browser_->evaluate("document.getElementById('mission-download').click()");
+    ASSERT_TRUE(browser_->wait_until(
+        "document.getElementById('mission-result').textContent.startsWith('downloaded paper.json')",
+        10s))
+        << browser_->evaluate("document.getElementById('mission-result').textContent").dump();
+
+    // An upload of an invalid mission is refused with the API's path and reason; a valid one
+    // becomes the live mission.
+    const auto upload = [&](const std::string& name, const json& mission) {
+        browser_->evaluate("(() => { const t = new DataTransfer(); t.items.add(new File([" +
+                           json(mission.dump()).dump() + "], " + json(name).dump() +
+                           ")); const i = document.getElementById('mission-upload'); i.files = "
+                           "t.files; i.dispatchEvent(new Event('change')); })()");
+    };
+    json bad = get("/api/v1/mission");
+    bad["time"]["step"] = -1;
+    upload("bad.json", bad);
+    ASSERT_TRUE(browser_->wait_until(
+        "document.getElementById('mission-result').textContent.startsWith('bad.json refused: "
+        "time.step')",
+        10s))
+        << browser_->evaluate("document.getElementById('mission-result').textContent").dump();
+    json good = get("/api/v1/mission");
+    good["name"] = "uploaded";
+    upload("good.json", good);
+    ASSERT_TRUE(browser_->wait_until(
+        "document.getElementById('mission-result').textContent.startsWith('uploaded good.json')",
+        10s))
+        << browser_->evaluate("document.getElementById('mission-result').textContent").dump();
+    EXPECT_EQ(get("/api/v1/mission")["name"], "uploaded");
 }
 
 TEST_F(WebConsole, CanvasFollowsTheWindowsSize) {

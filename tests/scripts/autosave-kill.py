@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 12 item 9: `shoal serve --autosave FILE` keeps the live mission on disk at every
+"""`shoal serve --autosave FILE` keeps the live mission on disk at every
 accepted revision, and `--resume` restores it. Each round starts a server, fires a burst of
 live edits (each sets controller.kappa1 to a value of its own), kills the server with SIGKILL
 in the middle of the burst, then checks the file: it must be a whole mission that `shoal

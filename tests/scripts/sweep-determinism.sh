@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sweep's determinism and resume contract (issue 13), on the real binary: the same spec run
+# The sweep's determinism and resume contract, on the real binary: the same spec run
 # with --jobs 1, --jobs 2, as shards 0/3 1/3 2/3 (run by GNU parallel, as docs/sweeps.md's
 # one-liner does) merged, under `mpirun -np 2 --mpi`, and killed with SIGKILL after three
 # committed runs then resumed (with a torn journal line added), must all give byte-identical

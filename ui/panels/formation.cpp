@@ -39,7 +39,8 @@ ImU32 with_alpha(ImU32 c, int alpha) {
     return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
 }
 
-// The delay of each live link, as the channel evaluates it (sim/engine/channel.hpp), for the flashes.
+// The delay of each live link, as the channel evaluates it (sim/engine/channel.hpp), for the
+// flashes.
 class LinkDelays {
   public:
     void rebuild(const Mission& m) {

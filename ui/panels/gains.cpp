@@ -1,6 +1,6 @@
 // Gains: every parameter of the article's Table 1 and kappa4, kappa5, chi, with the switches of
-// SCENARIO.md section 9, each theorem condition shown held or broken (broken_theorem_conditions),
-// and the bounds T_d, T_e, T_s of the mission as it stands.
+// docs/scenario.md section 9, each theorem condition shown held or broken
+// (broken_theorem_conditions), and the bounds T_d, T_e, T_s of the mission as it stands.
 #include <imgui.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Metrics: the run's live report (snapshot->metrics, SCENARIO.md section 7): events and saving
+// Metrics: the run's live report (snapshot->metrics, docs/scenario.md section 7): events and saving
 // rates per follower (the article's Table 3), RMSEs, and each settling time beside the bound
 // of its theorem, "never" shown as such. The followers' table holds any fleet: clipped,
 // sortable, the worst first.

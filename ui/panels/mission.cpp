@@ -7,7 +7,6 @@
 #include <string>
 
 #include "sim/report/metrics.hpp"
-#include "sim/mission/mission_json.hpp"
 #include "ui/edit.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
@@ -122,9 +121,9 @@ class MissionPanel final : public Panel {
   private:
     void open(Commands& out) {
         try {
-            out.submit(command::ReplaceMission{load_mission_file(path_)});
+            out.submit(command::ReplaceMission{out.load_mission(path_)});
             error_.clear();
-        } catch (const MissionError& e) {
+        } catch (const std::exception& e) {  // MissionError, FileRefused
             error_ = "cannot open: " + std::string(e.what());
         }
     }

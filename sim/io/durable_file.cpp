@@ -1,4 +1,4 @@
-#include "sim/live/durable_file.hpp"
+#include "sim/io/durable_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+
+#include "sim/io/file_rules.hpp"
 
 namespace shoal {
 
@@ -20,12 +22,13 @@ namespace {
 }  // namespace
 
 void write_file_durably(const std::string& path, std::string_view text) {
+    check_write_target(path);
     // A name of its own per write, so that two writers never share a temporary file.
     static std::atomic<unsigned> counter{0};
     const std::string temp =
         path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter.fetch_add(1));
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) fail("create", temp);
+    if (fd < 0) fail("write", temp);
     for (std::size_t done = 0; done < text.size();) {
         const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
         if (n < 0 && errno == EINTR) continue;

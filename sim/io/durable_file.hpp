@@ -8,7 +8,8 @@
 
 namespace shoal {
 
-// Throws std::runtime_error naming the file and the system's reason.
+// Throws std::runtime_error naming the file and the system's reason, and FileRefused
+// (sim/io/file_rules.hpp) when the target exists and is not a regular file.
 void write_file_durably(const std::string& path, std::string_view text);
 
 }  // namespace shoal
