@@ -27,6 +27,7 @@
 #include "sim/report/metrics.hpp"
 #include "study/compare.hpp"
 #include "study/process.hpp"
+#include "study/sweep_spec.hpp"
 #include "ui/remote_console.hpp"
 
 namespace {
@@ -206,7 +207,7 @@ int main(int argc, char** argv) {
                         "folder with paper.json, variants/, ablation/, sweep/");
     compare->add_option("--out", compare_out, "report folder");
     compare->add_option("--jobs", jobs, "parallel runs (default: one per core)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, shoal::kMaxSweepJobs));
     compare->add_option("--t-end", t_end, "stop every run at this simulated time, s (quick checks)")
         ->check(CLI::PositiveNumber);
     compare->add_flag("--no-figures", no_figures, "skip the matplotlib figures");

@@ -44,7 +44,7 @@ SweepCommandLine::SweepCommandLine(CLI::App& app) : options_(std::make_unique<Op
     o.sweep
         ->add_option("--jobs", o.jobs,
                      "parallel runs in this process (default: one per core; 1 under --mpi)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, kMaxSweepJobs));
     o.sweep->add_option("--shard", o.shard,
                         "I/K: run only the points with index % K == I (batch schedulers)");
     o.sweep->add_flag("--resume", o.resume,

@@ -264,6 +264,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& o, SweepCluste
         throw SweepError("--shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards) +
                          ": I must be in [0, K) and K >= 1");
     }
+    if (o.jobs < 0 || o.jobs > kMaxSweepJobs) {
+        throw SweepError("--jobs " + std::to_string(o.jobs) + ": at most " +
+                         std::to_string(kMaxSweepJobs) + " parallel runs in one process");
+    }
     const std::vector<SweepPoint> all = expand_points(spec);
     std::vector<SweepPoint> points;
     for (const auto& p : all) {

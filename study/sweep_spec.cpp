@@ -18,8 +18,8 @@ using nlohmann::json;
 
 namespace {
 
-// Points a spec may expand to: far beyond any real sweep, small enough to hold in memory.
-constexpr long kMaxPoints = 10'000'000;
+// Points a spec may expand to (kMaxSweepPoints, study/sweep_spec.hpp).
+constexpr long kMaxPoints = kMaxSweepPoints;
 
 [[noreturn]] void refuse(const std::string& where, const std::string& what) {
     throw SweepError(where + ": " + what);

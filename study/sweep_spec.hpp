@@ -60,6 +60,14 @@ struct SweepSpec {
     nlohmann::json report = nlohmann::json::object();  // options for scripts/sweep_report.py
 };
 
+// A sweep has at most this many points. Every point is expanded (about 1 KB: its values and its
+// merge patch) and validated before the first run, so a spec of 10^7 points would hold about
+// 10 GB and validate for hours before running anything; 10^5 is about 100 MB and a minute. A
+// larger study is several specs.
+inline constexpr long kMaxSweepPoints = 100'000;
+// Parallel runs in one process (--jobs): far more than any machine's cores, few enough threads.
+inline constexpr int kMaxSweepJobs = 256;
+
 struct SweepPoint {
     long index = 0;
     std::vector<nlohmann::json> values;  // one per axis

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "sim/engine/leader.hpp"
+#include "study/sweep_cluster.hpp"
 #include "study/sweep_journal.hpp"
 #include "study/sweep_progress.hpp"
 #include "study/sweep_row.hpp"
@@ -265,6 +266,81 @@ TEST(SweepJournal, ATornLastLineIsIgnoredAndTheRunRedone) {
     again.append({2, "2,e,f", 0.1});
     EXPECT_EQ(read_journals(dir).size(), 3u);
     EXPECT_TRUE(fs::exists(dir / "journal" / "main.1.log"));
+    fs::remove_all(dir);
+}
+
+// What a spec may ask is bounded before anything is expanded or started: 10^7 seeds would hold
+// about 10 GB of points, --jobs 5000 as many threads.
+TEST(SweepLimits, PointsAndJobsAreBoundedBeforeAnythingRuns) {
+    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 1}, {"to", 10000000}}}}}))
+                  .find("more than 100000 values"),
+              std::string::npos);
+    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 1}, {"to", 1000}}}},
+                                 {{"path", "trigger.kappa4"},
+                                  {"linspace", {{"from", 0.1}, {"to", 0.2}, {"count", 1000}}}}}))
+                  .find("more than 100000 points"),
+              std::string::npos);
+    const SweepSpec s = sweep_spec_from_json(
+        spec_with({{{"path", "trigger.kappa4"}, {"values", {0.1}}}}), kSpecFile);
+    SweepOptions o;
+    o.out_dir = (fs::temp_directory_path() / ("shoal-jobs-" + std::to_string(::getpid()))).string();
+    o.jobs = 5000;
+    o.progress = false;
+    LocalCluster cluster;
+    try {
+        run_sweep(s, o, cluster);
+        ADD_FAILURE() << "--jobs 5000 was accepted";
+    } catch (const SweepError& e) {
+        EXPECT_NE(std::string(e.what()).find("at most 256"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(o.out_dir)) << "nothing is written for a refused sweep";
+}
+
+// A damaged sweep folder is named, with the line and what to do, instead of a parser's word.
+TEST(SweepLimits, ADamagedManifestOrTableNamesItsFileAndLine) {
+    const SweepSpec s = sweep_spec_from_json(
+        spec_with({{{"path", "trigger.kappa4"}, {"values", {0.1, 0.2}}}}, {{"t_end", 1.0}}),
+        kSpecFile);
+    const fs::path dir =
+        fs::temp_directory_path() / ("shoal-damaged-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    const auto sweep = [&](const fs::path& out, bool resume) {
+        SweepOptions o;
+        o.out_dir = out.string();
+        o.progress = false;
+        o.resume = resume;
+        LocalCluster cluster;
+        return run_sweep(s, o, cluster);
+    };
+    const auto refusal_of = [](const auto& f) -> std::string {
+        try {
+            f();
+        } catch (const SweepError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    ASSERT_EQ(sweep(dir / "a", false).finished, 2);
+    const std::string manifest = (dir / "a" / "sweep.json").string();
+    fs::resize_file(manifest, fs::file_size(manifest) / 2);
+    const std::string resumed = refusal_of([&] { sweep(dir / "a", true); });
+    EXPECT_NE(resumed.find(manifest + ": not a whole sweep manifest"), std::string::npos)
+        << resumed;
+    EXPECT_NE(resumed.find("run it again into a new folder"), std::string::npos) << resumed;
+
+    ASSERT_EQ(sweep(dir / "b", false).finished, 2);
+    SweepOptions merged;
+    merged.progress = false;
+    merged.out_dir = (dir / "merged-blank").string();
+    { std::ofstream(dir / "b" / "runs.csv", std::ios::app) << "\n"; }
+    EXPECT_EQ(merge_sweeps({(dir / "b").string()}, merged).points, 2)
+        << "a blank line is no row, and no harm";
+    { std::ofstream(dir / "b" / "runs.csv", std::ios::app) << "garbage\n"; }
+    merged.out_dir = (dir / "merged-garbage").string();
+    const std::string garbage = refusal_of([&] { merge_sweeps({(dir / "b").string()}, merged); });
+    EXPECT_NE(garbage.find((dir / "b" / "runs.csv").string() + " line 5: not a row of this sweep"),
+              std::string::npos)
+        << garbage;
     fs::remove_all(dir);
 }
 
