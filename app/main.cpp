@@ -20,6 +20,7 @@
 #include "app/size.hpp"
 #include "app/sweep.hpp"
 #include "record/recorder.hpp"
+#include "sim/io/file_rules.hpp"
 #include "sim/live/run.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_docs.hpp"
@@ -59,6 +60,8 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
     std::ofstream csv;
     if (!out_dir.empty() && !bench) {
         std::filesystem::create_directories(out_dir);
+        shoal::check_write_target((std::filesystem::path(out_dir) / "timeseries.csv").string());
+        shoal::check_write_target((std::filesystem::path(out_dir) / "metrics.json").string());
         csv.open(std::filesystem::path(out_dir) / "timeseries.csv");
         if (!csv) throw std::runtime_error("cannot write " + out_dir + "/timeseries.csv");
         options.timeseries = &csv;

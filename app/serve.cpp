@@ -32,10 +32,8 @@ std::string read_token(const ServeOptions& o) {
     if (o.token_file.empty()) return o.token;
     if (!o.token.empty())
         throw std::runtime_error("give --token (or SHOAL_TOKEN) or --token-file, not both");
-    std::ifstream in(o.token_file);
-    if (!in) throw std::runtime_error("cannot read the token file " + o.token_file);
-    std::string token;
-    std::getline(in, token);
+    const std::string text = read_regular_file(o.token_file, 4096, "token file");
+    std::string token = text.substr(0, text.find('\n'));
     while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back())))
         token.pop_back();
     if (token.empty())

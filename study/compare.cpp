@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "sim/io/file_rules.hpp"
 #include "sim/live/run.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "study/compare_report.hpp"
@@ -35,6 +36,7 @@ const std::set<std::string> kTimeseriesRuns = {"paper",
 
 void write_text(const fs::path& path, const std::string& text) {
     fs::create_directories(path.parent_path());
+    check_write_target(path.string());
     std::ofstream out(path);
     out << text;
     if (!out) throw std::runtime_error("cannot write " + path.string());
@@ -110,6 +112,7 @@ CompareResult run_compare(const CompareOptions& opt) {
                 const fs::path dir = out / "runs" / run.id;
                 fs::create_directories(dir);
                 if (run.timeseries) {
+                    check_write_target((dir / "timeseries.csv").string());
                     csv.open(dir / "timeseries.csv");
                     ro.timeseries = &csv;
                 }

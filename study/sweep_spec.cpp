@@ -7,6 +7,7 @@
 #include <set>
 
 #include "sim/engine/leader.hpp"
+#include "sim/io/file_rules.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "study/sweep_rng.hpp"
 #include "study/sweep_row.hpp"
@@ -371,11 +372,15 @@ SweepSpec sweep_spec_from_json(const json& j, const std::string& file) {
 }
 
 SweepSpec load_sweep_spec(const std::string& file) {
-    std::ifstream in(file);
-    if (!in) throw SweepError(file + ": cannot read the sweep spec");
+    std::string text;
+    try {
+        text = read_regular_file(file, kMaxSweepSpecBytes, "sweep spec");
+    } catch (const FileRefused& e) {
+        throw SweepError(e.what());
+    }
     json j;
     try {
-        j = json::parse(in);
+        j = json::parse(text);
     } catch (const json::exception& e) {
         // parse_error for syntax, out_of_range for numbers such as 1e400.
         throw SweepError(file + ": not JSON: " + e.what());

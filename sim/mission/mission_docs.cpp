@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/io/durable_file.hpp"
+#include "sim/io/file_rules.hpp"
 #include "sim/mission/mission_field_visitors.hpp"
 
 namespace shoal {
@@ -165,11 +167,7 @@ std::string mission_field_table() {
 }
 
 void write_field_table(const std::string& markdown_path) {
-    std::ifstream in(markdown_path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read " + markdown_path);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string doc = text.str();
+    std::string doc = read_regular_file(markdown_path, kMaxMissionFileBytes, "document");
     const std::string begin = kFieldTableBegin;
     const auto a = doc.find(begin), b = doc.find(kFieldTableEnd);
     if (a == std::string::npos || b == std::string::npos || b < a) {
@@ -177,13 +175,7 @@ void write_field_table(const std::string& markdown_path) {
                                  kFieldTableEnd);
     }
     doc.replace(a + begin.size(), b - a - begin.size(), mission_field_table());
-    const std::string temp = markdown_path + ".tmp";
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        out << doc;
-        if (!out) throw std::runtime_error("cannot write " + temp);
-    }
-    std::filesystem::rename(temp, markdown_path);
+    write_file_durably(markdown_path, doc);
 }
 
 json mission_schema() {

@@ -8,6 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "sim/io/file_rules.hpp"
+
 namespace shoal {
 
 void write_png(const Image& image, const std::string& path) {
@@ -20,6 +22,7 @@ void write_png(const Image& image, const std::string& path) {
                                 image.width * 4)) {
         throw std::runtime_error("cannot encode " + path + " as PNG");
     }
+    check_write_target(path);
     const std::filesystem::path target(path);
     std::filesystem::path temporary = target;
     temporary += ".tmp";
