@@ -119,6 +119,7 @@ class Sweep:
         with open(out / "runs.csv", newline="") as f:
             self.rows = list(csv.DictReader(f))
         self.axes = [a["name"] for a in self.manifest["axes"]]
+        self.seed_axes = {a["name"] for a in self.manifest["axes"] if a.get("seed")}
         self.report = self.manifest.get("report") or {}
         tolerance = self.manifest["base"]["metrics"]["formation_position_tolerance"]
         self.tolerance = self.report.get("steady_tolerance", tolerance)
@@ -222,7 +223,8 @@ def draw_map(sw, plt, np, figures, x_axis, y_axis, metric):
             elif (ys[i], xs[j]) in cells:
                 ax.text(j, i, "invalid", ha="center", va="center", fontsize=6, color="grey")
     fig.colorbar(image, ax=ax, label=metric)
-    ax.set_title(f"{metric} over {x_axis} x {y_axis} (mean over the other axes)")
+    # On two lines and small: the map of a few cells is narrower than its one-line title.
+    ax.set_title(f"{metric} over {x_axis} x {y_axis}\n(mean over the other axes)", fontsize=9)
     fig.tight_layout()
     fig.savefig(figures / "stability_map.png", dpi=110)
     plt.close(fig)
@@ -251,8 +253,20 @@ def draw_distributions(sw, plt, figures):
     plt.close(fig)
 
 
+# Fewer runs than this give a rank correlation that means nothing (four runs can show |rho| = 1
+# by chance one time in twelve).
+MIN_RUNS_FOR_CORRELATION = 10
+
+
+def correlated_axes(sw):
+    """The axes worth correlating with the metrics: numeric, not a random seed, with enough runs."""
+    if len(sw.rows) < MIN_RUNS_FOR_CORRELATION:
+        return []
+    return [a for a in sw.axes if sw.numeric(a) and a not in sw.seed_axes]
+
+
 def draw_axes_metrics(sw, plt, figures):
-    axes = [a for a in sw.axes if sw.numeric(a)]
+    axes = correlated_axes(sw)
     table_rows = []
     if not axes:
         return table_rows
@@ -373,6 +387,11 @@ def write_report(out):
     md.append("\n![distributions](figures/distributions.png)\n")
 
     corr = draw_axes_metrics(sw, plt, figures)
+    left_out = sorted(sw.seed_axes)
+    if len(sw.rows) < MIN_RUNS_FOR_CORRELATION:
+        md.append(f"No rank correlations: {len(sw.rows)} runs are too few (at least {MIN_RUNS_FOR_CORRELATION}).\n")
+    elif left_out:
+        md.append("Seeds are left out of the correlations (they order nothing): " + ", ".join(left_out) + ".\n")
     if corr:
         md.append("## Each axis against each metric (Spearman rank correlation)\n")
         md.append(table(["axis", "metric", "rho", "runs"], [[a, b, fmt(r, 2), k] for a, b, r, k in corr]))
@@ -408,6 +427,17 @@ def self_test():
     assert abs(spearman([1, 2, 3, 4], [4, 3, 2, 1])[0] + 1) < 1e-12
     assert ranks([3, 1, 3]) == [2.5, 1.0, 2.5]
     assert pareto_front([(1, 1), (2, 2), (2, 1), (0, 0.5)]) == [3, 2]
+
+    class Fake:
+        rows = [{}] * 12
+        axes = ["gain", "seed", "label"]
+        seed_axes = {"seed"}
+
+        def numeric(self, axis):
+            return axis != "label"
+    assert correlated_axes(Fake()) == ["gain"], "a seed and a text axis are left out"
+    Fake.rows = [{}] * 4
+    assert correlated_axes(Fake()) == [], "four runs are too few for a correlation"
     print("sweep_report self-test: ok")
 
 

@@ -230,6 +230,12 @@ json sweep_manifest(const SweepSpec& spec, long points, const SweepOptions& o) {
                    {"values", a.values}};
         if (a.kind == AxisKind::linspace || a.kind == AxisKind::logspace)
             ax["interval"] = {a.from, a.to};
+        // A random seed (the mission's, a generator's, the scatter's) orders nothing: the report
+        // leaves it out of its correlations.
+        const bool seed_path =
+            a.path == "seed" ||
+            (a.path.size() > 5 && a.path.compare(a.path.size() - 5, 5, ".seed") == 0);
+        ax["seed"] = a.scatter || seed_path;
         axes.push_back(ax);
     }
     json set = json::object();

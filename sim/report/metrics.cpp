@@ -79,6 +79,8 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
     if (s.status == RunStatus::diverged) r.divergence = s.divergence.describe(*m_);
     r.t_end = s.t;
     r.sampling_period = m_->T;
+    r.window_end = m_->mission.metrics.window_end;
+    r.steady_from = std::max(0.0, m_->mission.time.end - m_->mission.metrics.steady_window);
     r.settling.fill(0.0);
     r.steady.fill(0.0);
     const bool reached_steady = s.status == RunStatus::finished;

@@ -42,6 +42,9 @@ struct RunMetrics {
     std::string divergence;      // describe() when diverged
     double t_end = 0;            // simulated time reached
     double sampling_period = 0;  // T
+    // The windows the settling times and the steady state were taken over, s: settling in
+    // [0, window_end), the steady state the mean over [steady_from, the mission's end].
+    double window_end = 0, steady_from = 0;
     std::vector<FollowerMetrics> followers;
     std::array<double, kQuantities> settling{};  // worst follower
     std::array<double, kQuantities> steady{};    // worst follower

@@ -61,8 +61,7 @@ double formation_badness(const FollowerMetrics& f) {
 }
 
 void fleet_report(std::ostringstream& o, const RunMetrics& r) {
-    o << "\nFleet of " << r.followers.size()
-      << " followers (article Table 3 saving rates: 37.8-67.9 %)\n";
+    o << "\nFleet of " << r.followers.size() << " followers\n";
     char head[256];
     std::snprintf(head, sizeof head, "  %-34s %10s %10s %10s %10s\n", "per follower", "min",
                   "median", "p95", "max");
@@ -137,7 +136,7 @@ std::string format_report(const RunMetrics& r) {
     if (fleet) {
         fleet_report(o, r);
     } else {
-        o << "\nEvents (article Table 3: saving rates 58.5, 60.5, 60.1, 37.8, 67.9 %)\n";
+        o << "\nEvents and saving rates\n";
         o << "  follower   events  samples  saving   min gap  mean gap   RMSE e1_z   RMSE x/y/z "
              "(m)\n";
         for (const auto& f : r.followers) {
@@ -160,7 +159,10 @@ std::string format_report(const RunMetrics& r) {
     const std::array<const char*, kQuantities> bound_name = {"T_d", "T_e", "T_e", "T_s", "T_s"};
     const std::array<const char*, kQuantities> article = {"~13 s", "~10 s", "~10 s", "~60 s",
                                                           "~60 s"};
-    o << "\nSettling (window [0, 400) s; worst follower) beside the theorem bounds\n";
+    // The window as the run had it: a run shorter than the window settles within its length.
+    const std::string window = r.window_end < r.t_end ? "[0, " + fmt("%g", r.window_end) + ")"
+                                                      : "[0, " + fmt("%g", r.t_end) + "]";
+    o << "\nSettling (window " << window << " s; worst follower) beside the theorem bounds\n";
     // Per follower only for small fleets; large ones have the summaries above.
     for (int k = 0; k < kQuantities; ++k) {
         char line[256];
@@ -173,7 +175,8 @@ std::string format_report(const RunMetrics& r) {
         }
         o << '\n';
     }
-    o << "\nSteady state (mean over the last 100 s; worst follower)\n";
+    o << "\nSteady state (mean over [" << fmt("%g", r.steady_from) << ", " << fmt("%g", r.t_end)
+      << "] s; worst follower)\n";
     for (int k = 0; k < kQuantities; ++k) {
         o << "  " << kQuantityNames[k] << ": " << value_text(r.steady[k], "%.5f") << '\n';
     }
