@@ -709,6 +709,13 @@ TEST(ApiRoutes, EveryRouteIsInTheOpenApiDocument) {
         std::string method = r.method;
         for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
         EXPECT_TRUE(paths[r.pattern].contains(method)) << r.method << " " << r.pattern;
+        const json& op = paths[r.pattern][method];
+        EXPECT_TRUE(op.contains("responses") && op["responses"].contains("403"))
+            << r.method << " " << r.pattern;
+        const bool if_match =
+            op.contains("parameters") &&
+            op["parameters"].dump().find("parameters/IfMatch") != std::string::npos;
+        EXPECT_EQ(if_match, r.edits) << r.method << " " << r.pattern << ": an edit takes If-Match";
         EXPECT_TRUE(r.pattern == "/" || r.pattern == "/console" ||
                     r.pattern.starts_with(kApiPrefix))
             << r.pattern;

@@ -118,7 +118,13 @@ void expect_hashes(const Pinned& p, std::uint64_t state, std::uint64_t trajector
     ::testing::Test::RecordProperty("trajectory_hash", std::to_string(p.trajectory));
     std::printf("state hash %llu, trajectory hash %llu\n", (unsigned long long)p.state,
                 (unsigned long long)p.trajectory);
-    if (!kBitExact) return;
+    if (!kBitExact) {
+        // Said, not passed: a build for this CPU cannot check bits that depend on it.
+        GTEST_SKIP() << "state and trajectory hashes not compared: this build is not portable "
+                        "(-march=native moves the last bits between CPUs); the portable build "
+                        "(scripts/sanitize.sh, or cmake -DSHOAL_NATIVE=OFF) pins them. The events, "
+                        "settling and steady checks above held within their tolerances.";
+    }
     EXPECT_EQ(p.state, state);
     EXPECT_EQ(p.trajectory, trajectory);
 }

@@ -678,5 +678,21 @@ TEST(FleetReport, SummariesInsteadOfRowsBeyondTwentyFollowers) {
     EXPECT_NE(five.find("AUV5 "), std::string::npos);
 }
 
+// The report says the windows the run had, and quotes the article only where the article's
+// mission was run (`shoal compare`), not above any mission's numbers.
+TEST(RunReport, WindowsAreTheRunsOwnAndNoArticleTableIsNamed) {
+    RunOptions o;
+    o.t_end = 30.0;
+    Mission m = paper();
+    m.metrics.steady_window = 12.5;
+    const std::string text = format_report(run_mission(m, o).metrics);
+    EXPECT_NE(text.find("Settling (window [0, 30] s;"), std::string::npos) << text;
+    EXPECT_NE(text.find("Steady state (mean over [17.5, 30] s;"), std::string::npos) << text;
+    EXPECT_EQ(text.find("Table 3"), std::string::npos) << text;
+    EXPECT_EQ(text.find("last 100 s"), std::string::npos) << text;
+    const std::string fleet = format_report(run_mission(make_ring_fleet(40, 5), o).metrics);
+    EXPECT_EQ(fleet.find("Table 3"), std::string::npos) << fleet;
+}
+
 }  // namespace
 }  // namespace shoal

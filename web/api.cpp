@@ -239,7 +239,7 @@ Api::Api(RunSource& runner, ApiOptions options) : runner_(runner), options_(std:
 
 std::vector<RouteInfo> Api::routes() {
     std::vector<RouteInfo> out;
-    for (const Route& r : kRoutes) out.push_back({r.method, r.pattern, r.access});
+    for (const Route& r : kRoutes) out.push_back({r.method, r.pattern, r.access, r.edits});
     return out;
 }
 

@@ -40,6 +40,7 @@ enum class Access { open, token };
 struct RouteInfo {
     std::string method, pattern;  // pattern segments "{name}" match one path segment
     Access access;
+    bool edits = false;  // changes the mission: takes If-Match, answers with the new revision
 };
 
 // 127.0.0.0/8, ::1, "localhost" and names under .localhost (RFC 6761).

@@ -1,6 +1,7 @@
 // The OpenAPI 3.0 description of /api/v1, kept as data. tests/test_api.cpp checks that every
 // route of Api::routes() appears here with its method, so the two cannot drift apart silently.
 #include <cctype>
+#include <stdexcept>
 
 #include "sim/live/sample_series.hpp"
 #include "sim/mission/mission_docs.hpp"
@@ -138,14 +139,12 @@ constexpr const char* kDocument = R"json(
     "/api/v1/console": {
       "get": {
         "summary": "the web console's status: available (or why not), viewers, frames drawn and sent, fps, last render time, size",
-        "security": [{"bearer": []}],
         "responses": {"200": {"description": "status", "content": {"application/json": {}}}, "401": {"$ref": "#/components/responses/Error"}}
       }
     },
     "/api/v1/console/frame": {
       "get": {
         "summary": "long poll: the console's newest frame once it is newer than 'after', as JPEG; headers X-Frame-Seq, X-Input-Seq (the newest input event it reflects), X-Frame-Width, X-Frame-Height. The console is drawn only while some viewer asks.",
-        "security": [{"bearer": []}],
         "parameters": [
           {"name": "after", "in": "query", "required": false, "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "the X-Frame-Seq the client has"},
           {"name": "wait_ms", "in": "query", "required": false, "schema": {"type": "integer", "minimum": 0, "maximum": 5000, "default": 1000}},
@@ -163,7 +162,6 @@ constexpr const char* kDocument = R"json(
     "/api/v1/console/input": {
       "post": {
         "summary": "input for the console, applied in order between frames: mouse_move {x, y}, mouse_down/mouse_up {x, y, button 0 left 1 right 2 middle, ctrl, shift, alt, super}, wheel {dx, dy} in lines, key_down/key_up {key: DOM key name, modifiers}, text {text}, resize {width, height}, leave",
-        "security": [{"bearer": []}],
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["events"], "properties": {"events": {"type": "array", "maxItems": 1000, "items": {"type": "object", "required": ["type"]}}}}}}},
         "responses": {"200": {"description": "queued; input_seq is the seq of the last event (compare X-Input-Seq)", "content": {"application/json": {}}}, "default": {"$ref": "#/components/responses/Error"}}
       }
@@ -171,7 +169,6 @@ constexpr const char* kDocument = R"json(
     "/api/v1/console/widgets": {
       "get": {
         "summary": "where the console's named widgets (mission.start, mission.pause, topology.a[i][j], offsets.o[i][k], tab.NAME, ...) were drawn in the newest frame, in frame pixels: {frame_seq, width, height, widgets: {name: {x, y, w, h}}}",
-        "security": [{"bearer": []}],
         "responses": {"200": {"description": "widget rectangles", "content": {"application/json": {}}}, "401": {"$ref": "#/components/responses/Error"}, "503": {"$ref": "#/components/responses/Error"}}
       }
     },
@@ -185,92 +182,63 @@ constexpr const char* kDocument = R"json(
       },
       "put": {
         "summary": "replace the mission and reset the world (paused)",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
-        "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Mission"}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Mission"}}}}
       },
       "patch": {
         "summary": "live edit: an RFC 7396 merge patch of the mission, applied between two steps (the world is kept)",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
         "requestBody": {"required": true, "content": {
           "application/merge-patch+json": {"schema": {"$ref": "#/components/schemas/MergePatch"}},
-          "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+          "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}}
       }
     },
     "/api/v1/topology/links/{to}/{from}": {
       "parameters": [{"$ref": "#/components/parameters/To"}, {"$ref": "#/components/parameters/From"}],
       "put": {
         "summary": "add a link (or set its weight): follower {to} hears {from}",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
-        "requestBody": {"required": false, "content": {"application/json": {"schema": {"type": "object", "properties": {"weight": {"type": "number", "default": 1}}}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+        "requestBody": {"required": false, "content": {"application/json": {"schema": {"type": "object", "properties": {"weight": {"type": "number", "default": 1}}}}}}
       },
       "delete": {
-        "summary": "remove a link (and its channel override); refused if a follower would be left unreachable",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+        "summary": "remove a link (and its channel override); refused if a follower would be left unreachable"
       }
     },
     "/api/v1/followers/{name}/offset": {
       "put": {
         "summary": "set a follower's formation offset",
-        "security": [{"bearer": []}],
-        "parameters": [{"name": "name", "in": "path", "required": true, "schema": {"type": "string"}}, {"$ref": "#/components/parameters/IfMatch"}],
+        "parameters": [{"name": "name", "in": "path", "required": true, "schema": {"type": "string"}}],
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"oneOf": [
           {"$ref": "#/components/schemas/Vec5"},
-          {"type": "object", "properties": {"offset": {"$ref": "#/components/schemas/Vec5"}}, "required": ["offset"]}]}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+          {"type": "object", "properties": {"offset": {"$ref": "#/components/schemas/Vec5"}}, "required": ["offset"]}]}}}}
       }
     },
     "/api/v1/channel/delay": {
       "put": {
         "summary": "the delay model of every link without an override",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
-        "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Delay"}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Delay"}}}}
       }
     },
     "/api/v1/channel/links/{to}/{from}": {
       "parameters": [{"$ref": "#/components/parameters/To"}, {"$ref": "#/components/parameters/From"}],
       "put": {
         "summary": "set one link's channel override (delay and/or loss probability)",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "properties": {
-          "delay": {"$ref": "#/components/schemas/Delay"}, "loss": {"type": "number", "minimum": 0, "maximum": 1}}}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+          "delay": {"$ref": "#/components/schemas/Delay"}, "loss": {"type": "number", "minimum": 0, "maximum": 1}}}}}}
       },
       "delete": {
-        "summary": "remove one link's channel override",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+        "summary": "remove one link's channel override"
       }
     },
     "/api/v1/disturbance": {
       "put": {
         "summary": "replace the disturbance (frame, per-DOF segments, noise)",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
-        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object"}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object"}}}}
       }
     },
     "/api/v1/gains": {
       "patch": {
         "summary": "merge patch restricted to fxtdo, fxtso, observers, controller, consensus, trigger",
-        "security": [{"bearer": []}],
-        "parameters": [{"$ref": "#/components/parameters/IfMatch"}],
         "requestBody": {"required": true, "content": {
           "application/merge-patch+json": {"schema": {"$ref": "#/components/schemas/MergePatch"}},
-          "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}},
-        "responses": {"200": {"$ref": "#/components/responses/Edit"}, "default": {"$ref": "#/components/responses/Error"}}
+          "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}}
       }
     },
     "/api/v1/state": {
@@ -314,7 +282,6 @@ constexpr const char* kDocument = R"json(
     "/api/v1/control": {
       "post": {
         "summary": "start, pause, step (count steps or samples), reset, or set the speed (rtf 0 = as fast as possible, else 0.1..1000)",
-        "security": [{"bearer": []}],
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["action"], "properties": {
           "action": {"type": "string", "enum": ["start", "pause", "step", "reset", "speed"]},
           "count": {"type": "integer", "minimum": 1},
@@ -339,14 +306,21 @@ constexpr const char* kDocument = R"json(
 )json";
 
 // What the route table and the series table say, written into the document rather than beside it:
-// each route's access, and the history's series.
+// each route's access, what every edit takes and answers, and the history's series.
 nlohmann::json make_document() {
     nlohmann::json doc = nlohmann::json::parse(kDocument);
     doc["components"]["schemas"]["Mission"] = mission_schema();  // from the field declarations
     for (const RouteInfo& r : Api::routes()) {
         std::string method = r.method;
         for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-        nlohmann::json& op = doc["paths"][r.pattern][method];
+        // Looked up, never made: a route the document does not describe is an error here, and
+        // ApiRoutes.EveryRouteIsInTheOpenApiDocument fails on it.
+        const auto path = doc["paths"].find(r.pattern);
+        if (path == doc["paths"].end() || !path->contains(method)) {
+            throw std::logic_error("the OpenAPI document does not describe " + r.method + " " +
+                                   r.pattern);
+        }
+        nlohmann::json& op = (*path)[method];
         if (r.access == Access::token) {
             op["security"] = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
             op["responses"]["401"] = {{"$ref", "#/components/responses/Error"}};
@@ -354,6 +328,12 @@ nlohmann::json make_document() {
             op.erase("security");
         }
         op["responses"]["403"] = {{"$ref", "#/components/responses/Error"}};
+        // An edit of the mission: If-Match, and the new revision or the refusal, for each.
+        if (r.edits) {
+            op["parameters"].push_back({{"$ref", "#/components/parameters/IfMatch"}});
+            op["responses"]["200"] = {{"$ref", "#/components/responses/Edit"}};
+            op["responses"]["default"] = {{"$ref", "#/components/responses/Error"}};
+        }
     }
     std::string series;
     for (const SampleSeries& s : sample_series()) {
