@@ -49,10 +49,16 @@ set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
 # builds choose their own levels.
 set(SHOAL_TEST_OPTIONS ${SHOAL_WARNINGS} $<$<CONFIG:Release>:-O1>)
 # Eigen (with -march=native) and nlohmann/json take about 4 s each to parse, and nearly every
-# source includes them through its headers: each target parses them once, into its precompiled
-# header, instead of once per file (docs/performance.md, "Build time").
+# source includes them through its headers: a build parses them once, into one precompiled
+# header (shoal_pch, made below) that every library and the command line reuse, and once more
+# with GoogleTest for the test code, which compiles at its own flags (shoal_test_pch). A header
+# made at other flags would be refused by the compiler (docs/performance.md, "Build time").
 function(shoal_precompile target)
-  target_precompile_headers(${target} PRIVATE <Eigen/Dense> ${ARGN})
+  if(ARGN STREQUAL "TEST")
+    target_precompile_headers(${target} REUSE_FROM shoal_test_pch)
+  else()
+    target_precompile_headers(${target} REUSE_FROM shoal_pch)
+  endif()
 endfunction()
 if(SHOAL_NATIVE)
   add_compile_options(-march=native)
@@ -64,6 +70,25 @@ if(SHOAL_NATIVE)
 else()
   # Same bits on every x86-64: the pinned hashes of tests/test_pins.cpp are checked only here.
   add_compile_definitions(SHOAL_PORTABLE=1)
+endif()
+
+# The donors of the shared precompiled headers (shoal_precompile): an empty source each, compiled
+# with the flags of the targets that reuse them.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/pch_donor.cpp CONTENT
+     "// The donor of a precompiled header shared by several targets (CMakeLists.txt).\n")
+add_library(shoal_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/generated/pch_donor.cpp)
+target_link_libraries(shoal_pch PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_options(shoal_pch PRIVATE ${SHOAL_WARNINGS})
+target_precompile_headers(shoal_pch PRIVATE <Eigen/Dense> <nlohmann/json.hpp>)
+add_library(shoal_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/generated/pch_donor.cpp)
+target_link_libraries(shoal_test_pch PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_options(shoal_test_pch PRIVATE ${SHOAL_TEST_OPTIONS})
+if(SHOAL_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  target_link_libraries(shoal_test_pch PRIVATE GTest::gtest)
+  target_precompile_headers(shoal_test_pch PRIVATE <Eigen/Dense> <nlohmann/json.hpp> <gtest/gtest.h>)
+else()
+  target_precompile_headers(shoal_test_pch PRIVATE <Eigen/Dense> <nlohmann/json.hpp>)
 endif()
 
 # control/: the article's algorithms, pure (Eigen only).
@@ -79,7 +104,7 @@ file(GLOB SHOAL_SIM_SOURCES CONFIGURE_DEPENDS sim/*/*.cpp)
 add_library(shoal_sim STATIC ${SHOAL_SIM_SOURCES})
 target_link_libraries(shoal_sim PUBLIC shoal_control nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
-shoal_precompile(shoal_sim <nlohmann/json.hpp>)
+shoal_precompile(shoal_sim)
 
 # record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
 # CRC-32), the recorder thread, replay and verify.
@@ -89,7 +114,7 @@ file(GLOB SHOAL_RECORD_SOURCES CONFIGURE_DEPENDS record/*.cpp)
 add_library(shoal_record STATIC ${SHOAL_RECORD_SOURCES})
 target_link_libraries(shoal_record PUBLIC shoal_sim PkgConfig::ZSTD ZLIB::ZLIB)
 target_compile_options(shoal_record PRIVATE ${SHOAL_WARNINGS})
-shoal_precompile(shoal_record <nlohmann/json.hpp>)
+shoal_precompile(shoal_record)
 
 # study/: studies over many runs (`shoal compare`, `shoal sweep`) and their reports; sim holds
 # no report text.
@@ -97,7 +122,7 @@ file(GLOB SHOAL_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
 add_library(shoal_study STATIC ${SHOAL_STUDY_SOURCES})
 target_link_libraries(shoal_study PUBLIC shoal_sim)
 target_compile_options(shoal_study PRIVATE ${SHOAL_WARNINGS})
-shoal_precompile(shoal_study <nlohmann/json.hpp>)
+shoal_precompile(shoal_study)
 # `shoal sweep --mpi` (OpenMPI from Debian), on by default where CMake finds it.
 # (The project is C++ only, so the CXX component: its target carries the C API shoal calls.)
 find_package(MPI COMPONENTS CXX QUIET)
@@ -120,15 +145,15 @@ else()
 endif()
 # The web console's page, compiled in as a raw string (web/console_page.hpp); editing the page
 # re-runs this configure step.
-set(SHOAL_CONSOLE_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/web/console/index.html)
+set(SHOAL_CONSOLE_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/assets/console/index.html)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SHOAL_CONSOLE_PAGE})
 file(READ ${SHOAL_CONSOLE_PAGE} SHOAL_CONSOLE_PAGE_TEXT)
 string(FIND "${SHOAL_CONSOLE_PAGE_TEXT}" ")shoal_page" SHOAL_PAGE_DELIMITER_USED)
 if(NOT SHOAL_PAGE_DELIMITER_USED EQUAL -1)
-  message(FATAL_ERROR "web/console/index.html contains the raw-string delimiter )shoal_page")
+  message(FATAL_ERROR "assets/console/index.html contains the raw-string delimiter )shoal_page")
 endif()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/console_page.cpp @ONLY CONTENT [==[
-// Generated by CMakeLists.txt from web/console/index.html; edit that file instead.
+// Generated by CMakeLists.txt from assets/console/index.html; edit that file instead.
 #include "web/console_page.hpp"
 
 namespace shoal {
@@ -143,7 +168,7 @@ file(GLOB SHOAL_WEB_SOURCES CONFIGURE_DEPENDS web/*.cpp)
 add_library(shoal_web STATIC ${SHOAL_WEB_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/console_page.cpp)
 target_link_libraries(shoal_web PUBLIC shoal_sim ${SHOAL_HTTPLIB})
 target_compile_options(shoal_web PRIVATE ${SHOAL_WARNINGS})
-shoal_precompile(shoal_web <nlohmann/json.hpp>)
+shoal_precompile(shoal_web)
 
 # ui/: the ImGui console and its GLFW window / OSMesa off-screen platforms (ui/CMakeLists.txt).
 add_subdirectory(ui)
@@ -158,7 +183,7 @@ target_link_libraries(shoal PRIVATE shoal_web shoal_study CLI11::CLI11)
 target_link_libraries(shoal PRIVATE shoal_ui)
 target_link_libraries(shoal PRIVATE shoal_record)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
-shoal_precompile(shoal <nlohmann/json.hpp>)
+shoal_precompile(shoal)
 # The commit a sweep's sweep.json names: read at configure time, and configure re-runs when
 # the checked-out commit moves.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
@@ -183,13 +208,12 @@ target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 
 if(SHOAL_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
   file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   # tests/support/: what both test executables share (the golden-image comparison).
   add_library(shoal_test_support STATIC tests/support/golden.cpp tests/support/fleet.cpp)
   target_link_libraries(shoal_test_support PUBLIC shoal_ui GTest::gtest)
   target_compile_options(shoal_test_support PRIVATE ${SHOAL_TEST_OPTIONS})
-  shoal_precompile(shoal_test_support <nlohmann/json.hpp> <gtest/gtest.h>)
+  shoal_precompile(shoal_test_support TEST)
   target_compile_definitions(shoal_test_support PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
   target_link_libraries(shoal_tests PRIVATE shoal_web shoal_study GTest::gtest GTest::gtest_main)
@@ -197,7 +221,7 @@ if(SHOAL_BUILD_TESTS)
   target_link_libraries(shoal_tests PRIVATE shoal_record)
   target_link_libraries(shoal_tests PRIVATE shoal_fuzz_console)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_TEST_OPTIONS})
-  shoal_precompile(shoal_tests <nlohmann/json.hpp> <gtest/gtest.h>)
+  shoal_precompile(shoal_tests TEST)
   target_compile_definitions(shoal_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SHOAL_BINARY="$<TARGET_FILE:shoal>")
@@ -206,14 +230,24 @@ if(SHOAL_BUILD_TESTS)
   # The CompareReport tests read one `shoal compare` report (about 12 s of CPU) written once by
   # the fixture test compare_report: CTest runs every discovered test in a process of its own,
   # so a report made in the suite's set-up would be made once per test.
-  gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-CompareReport.*")
+  # Labels for `ctest -L`: unit (one process, no thread of its own beyond a runner's), integration
+  # (servers, subprocesses, the console drawn, recordings on disk, whole missions run), e2e (the
+  # command line and its scripts end to end) and browser (Chromium). `scripts/test.sh --quick`
+  # runs unit and integration.
+  set(SHOAL_INTEGRATION_SUITES
+      Api*:Http*:LongPolls*:Runner*:Pacer*:Console*:RemoteConsole*:Replay*:Record*:Mcap*:CommandLine*:CompareCommand*:Cli*:Shipped*:Missions/*:PaperMission*:PaperLiteralMission*:LiteralMission*:TopologyBNoise*:PaperPins*:WorldThreads*:WorldDeterminism*:FuzzRegressions*:Sweep*:FleetReport*:RunReport*)
+  gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60
+                       TEST_FILTER "-CompareReport.*:${SHOAL_INTEGRATION_SUITES}"
+                       PROPERTIES LABELS unit)
+  gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${SHOAL_INTEGRATION_SUITES}"
+                       PROPERTIES LABELS integration)
   set(SHOAL_COMPARE_FIXTURE ${CMAKE_CURRENT_BINARY_DIR}/compare-fixture)
   add_test(NAME compare_report
            COMMAND bash -c "rm -rf \"$1\" && exec \"$0\" compare --out \"$1\""
                    $<TARGET_FILE:shoal> ${SHOAL_COMPARE_FIXTURE})
-  set_tests_properties(compare_report PROPERTIES FIXTURES_SETUP compare_report TIMEOUT 600)
+  set_tests_properties(compare_report PROPERTIES FIXTURES_SETUP compare_report TIMEOUT 600 LABELS e2e)
   gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "CompareReport.*"
-                       PROPERTIES FIXTURES_REQUIRED compare_report
+                       PROPERTIES FIXTURES_REQUIRED compare_report LABELS e2e
                                   ENVIRONMENT SHOAL_COMPARE_REPORT=${SHOAL_COMPARE_FIXTURE})
   # The tests of threads and parsing alone (the runner, the HTTP API and server, mission
   # loading), without the console and the command line: what scripts/sanitize.sh builds and runs
@@ -224,14 +258,14 @@ if(SHOAL_BUILD_TESTS)
                  tests/test_pins.cpp)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_TEST_OPTIONS})
-  shoal_precompile(shoal_sanitizer_tests <nlohmann/json.hpp> <gtest/gtest.h>)
+  shoal_precompile(shoal_sanitizer_tests TEST)
   target_compile_definitions(shoal_sanitizer_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # "No allocation per step": an executable of its own, since it replaces malloc (tests/alloc/).
   add_executable(shoal_alloc_tests tests/alloc/test_no_allocation.cpp)
   target_link_libraries(shoal_alloc_tests PRIVATE shoal_sim GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_alloc_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   target_compile_definitions(shoal_alloc_tests PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  gtest_discover_tests(shoal_alloc_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(shoal_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   # The recording tests alone (tests/test_record*.cpp, also in shoal_tests), for building only them.
   add_executable(shoal_record_tests EXCLUDE_FROM_ALL tests/test_record.cpp tests/test_record_mcap.cpp)
   target_link_libraries(shoal_record_tests PRIVATE shoal_record GTest::gtest GTest::gtest_main)
@@ -260,7 +294,7 @@ if(SHOAL_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_report.py --self-test)
   # The curl-only operator script of docs/api.md, against a real `shoal serve`.
   add_test(NAME live_edit_script
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/live-edit-test.sh $<TARGET_FILE:shoal>
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/live-edit-example.sh $<TARGET_FILE:shoal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
   # --autosave: kill -9 in a burst of edits leaves a whole mission at an accepted revision.
@@ -274,6 +308,10 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap/check.sh $<TARGET_FILE:shoal>
                    ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
   set_tests_properties(mcap_independent_check PROPERTIES TIMEOUT 300)
+  set_tests_properties(include_floors sweep_report_statistics PROPERTIES LABELS unit)
+  set_tests_properties(console_window_xvfb PROPERTIES LABELS integration)
+  set_tests_properties(serve_console_modes sweep_determinism live_edit_script autosave_kill
+                       mcap_independent_check PROPERTIES LABELS e2e)
   # tests/browser/: the web-served console through headless Chromium (DevTools protocol over a
   # pipe) against a real `shoal serve --headless` (tests/browser/README.md). An executable of its
   # own: every test starts a browser and a server, and they take one test at a time
@@ -284,7 +322,7 @@ if(SHOAL_BUILD_TESTS)
   target_link_libraries(shoal_browser_tests PRIVATE shoal_test_support nlohmann_json::nlohmann_json
                         ${SHOAL_HTTPLIB} PkgConfig::TURBOJPEG GTest::gtest_main Threads::Threads)
   target_compile_options(shoal_browser_tests PRIVATE ${SHOAL_TEST_OPTIONS})
-  shoal_precompile(shoal_browser_tests <nlohmann/json.hpp> <gtest/gtest.h>)
+  shoal_precompile(shoal_browser_tests TEST)
   target_compile_definitions(shoal_browser_tests PRIVATE
     SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SHOAL_BINARY="$<TARGET_FILE:shoal>")
@@ -300,7 +338,7 @@ if(SHOAL_BUILD_BENCH)
   add_executable(shoal_bench ${SHOAL_BENCH_SOURCES})
   target_link_libraries(shoal_bench PRIVATE shoal_web benchmark::benchmark)
   target_compile_options(shoal_bench PRIVATE ${SHOAL_WARNINGS})
-  shoal_precompile(shoal_bench <nlohmann/json.hpp>)
+  shoal_precompile(shoal_bench)
   target_compile_definitions(shoal_bench PRIVATE SHOAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # One point of scripts/bench-scale.sh per process (its own peak memory).
   add_executable(shoal_bench_scale bench/scale_run.cpp)

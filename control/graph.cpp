@@ -71,18 +71,6 @@ Eigen::MatrixXd leader_laplacian(const Graph& g) {
     return LR;
 }
 
-Graph graph_from_edges(int n, std::span<const TopologyEdge> edges) {
-    Graph g{Eigen::MatrixXd::Zero(n, n), Eigen::VectorXd::Zero(n)};
-    for (const TopologyEdge& e : edges) {
-        if (e.from == kLeaderSender) {
-            g.leader(e.to) = e.weight;
-        } else {
-            g.adjacency(e.to, e.from) = e.weight;
-        }
-    }
-    return g;
-}
-
 namespace {
 Eigen::VectorXd sym_eigenvalues(const Eigen::MatrixXd& M) {
     const Eigen::MatrixXd S = 0.5 * (M + M.transpose());

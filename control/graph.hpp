@@ -4,7 +4,6 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
-#include <span>
 #include <vector>
 
 #include "control/topology_edge.hpp"
@@ -41,9 +40,6 @@ Eigen::SparseMatrix<double> leader_laplacian(const SparseGraph& g);  // L + R
 Eigen::MatrixXd laplacian(const Graph& g);         // L = C - A
 Eigen::MatrixXd leader_laplacian(const Graph& g);  // L + R
 Eigen::VectorXd in_degree(const Graph& g);         // c_i
-
-// The dense matrices of a topology's edges (control/topology_edge.hpp) for n followers.
-Graph graph_from_edges(int n, std::span<const TopologyEdge> edges);
 
 // Up to this many followers the spectra below are computed densely (exactly); beyond, by
 // shift-invert Lanczos on the sparse matrices (cost about linear in followers + links).

@@ -8,7 +8,7 @@ add_library(shoal_fuzz_targets STATIC EXCLUDE_FROM_ALL
 target_include_directories(shoal_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shoal_fuzz_targets PUBLIC shoal_web shoal_record)
 target_compile_options(shoal_fuzz_targets PRIVATE ${SHOAL_TEST_OPTIONS})
-shoal_precompile(shoal_fuzz_targets <nlohmann/json.hpp>)
+shoal_precompile(shoal_fuzz_targets)
 target_compile_definitions(shoal_fuzz_targets PRIVATE SHOAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_library(shoal_fuzz_console STATIC EXCLUDE_FROM_ALL console_target.cpp)
 target_link_libraries(shoal_fuzz_console PUBLIC shoal_fuzz_targets shoal_ui)

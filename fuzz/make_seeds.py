@@ -5,7 +5,7 @@
                `paper` coupling (its broadcast form, past the dense limit of 2000)
   patch/       the merge patch (RFC 7396) from missions/paper.json to every other mission, and
                every JSON body of the PATCH/PUT examples in docs/api.md
-  api/         every curl command of docs/api.md and examples/live-edit.sh as a request
+  api/         every curl command of docs/api.md and examples/curl/live-edit.sh as a request
                (fuzz/request_text.hpp), with the fuzz server's token; and all of them as one session
   console/     the click of docs/api.md, and a click-then-type at points over the whole console
   expression/  every expression string in missions/ and docs/missions.md
@@ -123,7 +123,7 @@ def main():
         write("expression", f"expression-{k}", e)
 
     session = []
-    sources = [root / "docs" / "api.md", root / "examples" / "live-edit.sh"]
+    sources = [root / "docs" / "api.md", root / "examples" / "curl" / "live-edit.sh"]
     for source in sources:
         for k, argv in enumerate(curl_commands(source.read_text())):
             r = request_of(argv, root)

@@ -9,6 +9,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 rounds="${1:-10}"
 build="${2:-$root/build}"
+cmake "$build" -DSHOAL_BUILD_BENCH=ON >/dev/null  # the test build leaves them out
 cmake --build "$build" --target shoal_bench_scale shoal_bench -j 2 >/dev/null
 fleet="$root/missions/scale/fleet-1000.json"
 rtf() { awk '{print $5}'; }

@@ -10,7 +10,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
 bin="$build/shoal_bench_scale"
-[ -x "$bin" ] || cmake --build "$build" --target shoal_bench_scale -j 2 >/dev/null
+# The test build leaves the benchmarks out (scripts/test.sh): turned on here.
+[ -x "$bin" ] || { cmake "$build" -DSHOAL_BUILD_BENCH=ON >/dev/null &&
+                   cmake --build "$build" --target shoal_bench_scale -j 2 >/dev/null; }
 scale="${SECONDS_SCALE:-1}"
 repeats="${REPEATS:-3}"
 seconds() { awk -v s="$1" -v k="$scale" 'BEGIN { printf "%g", s * k }'; }

@@ -31,15 +31,8 @@ for t in "${targets[@]}"; do
   [[ " ${all[*]} " == *" $t "* ]] || { echo "scripts/fuzz.sh: unknown target '$t'; one of ${all[*]}" >&2; exit 2; }
 done
 
-bash "$root/scripts/deps.sh"
 build="$root/build-fuzz"
-# No ccache, as in scripts/build.sh.
-launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
-# Debug keeps assertions (Eigen's bounds checks) on; -O2 for speed, -g1 for the reports' stacks.
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" "${launcher[@]}" -DSHOAL_FUZZ=ON -DSHOAL_NATIVE=OFF \
-  -DSHOAL_BUILD_TESTS=OFF -DSHOAL_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target shoal_fuzzers
+bash "$root/scripts/fuzz-tree.sh" shoal_fuzzers
 
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=0:allocator_may_return_null=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"

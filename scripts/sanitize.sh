@@ -3,32 +3,34 @@
 # concurrency test, mission loading: the shoal_sanitizer_tests target) with a sanitizer, and runs
 # them. Only that target is built: the console, the command line and the benchmarks are not.
 #   scripts/sanitize.sh thread|address
-# `address` is AddressSanitizer and UndefinedBehaviorSanitizer in one build (one compile for
-# both): signed overflow, shifts, out-of-range float-to-integer casts, misaligned or null
-# accesses, bad enum and bool loads stop the run at the first report, as a memory error does.
+# `thread`: ThreadSanitizer (GCC, build-thread/). `address`: AddressSanitizer and
+# UndefinedBehaviorSanitizer in one build, the fuzzers' (clang-14, build-fuzz/, made by
+# scripts/fuzz-tree.sh), so that the libraries compile once for the fuzzers and these tests:
+# signed overflow, shifts, out-of-range float-to-integer casts, misaligned or null accesses, bad
+# enum and bool loads stop the run at the first report, as a memory error does.
 set -euo pipefail
 kind="${1:?usage: scripts/sanitize.sh thread|address}"
+root="$(cd "$(dirname "$0")/.." && pwd)"
 case "$kind" in
-  thread) sanitizers="thread" ;;
-  # GCC leaves float-cast-overflow out of -fsanitize=undefined; a double such as a run length
-  # turned into a step count is where this code casts.
-  address) sanitizers="address,undefined,float-cast-overflow" ;;
+  thread) ;;
+  address)
+    bash "$root/scripts/fuzz-tree.sh" shoal_sanitizer_tests
+    export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
+    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+    exec "$root/build-fuzz/shoal_sanitizer_tests" ;;
   *) echo "scripts/sanitize.sh: unknown sanitizer '$kind'; thread or address" >&2; exit 2 ;;
 esac
-root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/deps.sh"
-build="$root/build-$kind"
+build="$root/build-thread"
 # No ccache, as in scripts/build.sh.
 launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
 # -O1 as the sanitizers' manuals advise; -g1 (line tables) is all a report's stack needs and
 # halves the compile time of -g. Debug keeps assertions (Eigen's bounds checks among them) on.
-# -fno-sanitize-recover: a UBSan report fails the run instead of being printed and passed.
-flags="-fsanitize=$sanitizers -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1"
+# -fno-sanitize-recover: a report fails the run instead of being printed and passed.
+flags="-fsanitize=thread -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$flags" \
   "${launcher[@]}" -DSHOAL_NATIVE=OFF -DSHOAL_BUILD_BENCH=OFF \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$sanitizers" >/dev/null
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" >/dev/null
 cmake --build "$build" -j "$(nproc)" --target shoal_sanitizer_tests
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
-export ASAN_OPTIONS="halt_on_error=1 detect_leaks=1"
-export UBSAN_OPTIONS="halt_on_error=1 print_stacktrace=1"
 "$build/shoal_sanitizer_tests"

@@ -110,7 +110,7 @@ def random_edit(rng, names):
         return "PATCH", "/gains", {"controller": {"kappa2": rng.uniform(0.5, 5)}, "trigger": {"kappa4": rng.uniform(0.01, 0.1)}}
     if k == 2:
         return "PUT", "/channel/delay", {"model": "constant", "value": rng.uniform(0.05, 1.0)}
-    # AUV1 hears the leader in every paper topology (examples/live-edit.sh edits the same link).
+    # AUV1 hears the leader in every paper topology (examples/curl/live-edit.sh edits the same link).
     return "PUT", "/channel/links/1/0", {"delay": {"model": "constant", "value": rng.uniform(0.05, 1.0)}}
 
 

@@ -1,16 +1,40 @@
 #!/usr/bin/env bash
-# Checks the formatting of every C++ file (scripts/check-format.sh), builds shoal with its tests
-# and runs the whole suite through CTest (the generated docs tables among it), then the tests of threads
-# and parsing again under ThreadSanitizer and under AddressSanitizer with UndefinedBehaviorSanitizer
-# (scripts/sanitize.sh, each in its own build folder: build-thread, build-address), and a short
-# run of every fuzz target (scripts/fuzz.sh).
+# The whole check, as CI runs it (.ci/run): the formatting of every C++ file
+# (scripts/check-format.sh); shoal built with its tests (no benchmarks: none runs here) and the
+# whole suite through CTest, the generated docs tables among it; the tests of threads and parsing
+# again under ThreadSanitizer (scripts/sanitize.sh thread, build-thread/); every fuzz target for
+# 30 s (scripts/fuzz.sh, clang-14 with ASan + UBSan, build-fuzz/); and the tests of threads and
+# parsing under ASan + UBSan in that same tree (scripts/sanitize.sh address), so the libraries
+# compile once for both.
+#   scripts/test.sh            all of it
+#   scripts/test.sh --quick    for daily work: the build, then the unit and integration tests
+#                              (CTest labels; no end-to-end scripts, browser, sanitizers or fuzzing)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-bash "$root/scripts/check-format.sh"
-bash "$root/scripts/build.sh" -DSHOAL_BUILD_TESTS=ON
-(cd "$root/build" && ctest --output-on-failure -j "$(nproc)" --timeout 600)
-bash "$root/scripts/sanitize.sh" thread
-bash "$root/scripts/sanitize.sh" address
-# Every fuzz target of fuzz/ for 30 s from its seeds (clang-14, ASan + UBSan, build-fuzz/;
-# docs/reliability.md); a finding fails CI.
-bash "$root/scripts/fuzz.sh" -t 30
+quick=0
+case "${1:-}" in
+  "") ;;
+  --quick) quick=1 ;;
+  *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
+esac
+phase() {  # the phases' times, for docs/performance.md ("CI time")
+  local name="$1" start=$SECONDS
+  shift
+  "$@"
+  echo "shoal test phase: $name $((SECONDS - start)) s" >&2
+}
+total_start=$SECONDS
+if [ "$quick" -eq 1 ]; then
+  phase build bash "$root/scripts/build.sh" -DSHOAL_BUILD_TESTS=ON -DSHOAL_BUILD_BENCH=OFF
+  (cd "$root/build" && phase ctest-quick ctest --output-on-failure -j "$(nproc)" --timeout 600 \
+    -L 'unit|integration')
+  exit 0
+fi
+phase format bash "$root/scripts/check-format.sh"
+phase build bash "$root/scripts/build.sh" -DSHOAL_BUILD_TESTS=ON -DSHOAL_BUILD_BENCH=OFF
+(cd "$root/build" && phase ctest ctest --output-on-failure -j "$(nproc)" --timeout 600)
+phase tsan bash "$root/scripts/sanitize.sh" thread
+# Every fuzz target of fuzz/ for 30 s from its seeds (docs/reliability.md); a finding fails CI.
+phase fuzz bash "$root/scripts/fuzz.sh" -t 30
+phase asan-ubsan bash "$root/scripts/sanitize.sh" address
+echo "shoal test phase: total $((SECONDS - total_start)) s" >&2

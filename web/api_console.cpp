@@ -21,7 +21,7 @@ ConsoleService& available(ConsoleService* console) {
 
 }  // namespace
 
-// The web console's page (web/console/index.html, compiled in): it shows the console's frames,
+// The web console's page (assets/console/index.html, compiled in): it shows the console's frames,
 // forwards input, and links the API reference; without a console it says why.
 ApiResponse get_page(const ApiContext&, const ApiRequest&, const Params&) {
     ApiResponse r;

@@ -1,4 +1,4 @@
-// The web console's page, web/console/index.html, compiled into the binary at build time
+// The web console's page, assets/console/index.html, compiled into the binary at build time
 // (CMakeLists.txt writes console_page.cpp from it), so `shoal serve` needs no files beside it.
 #pragma once
 

@@ -10,10 +10,6 @@ namespace shoal {
 
 namespace {
 
-Vec5 to_vec5(const Vec5Array& a) {
-    return Eigen::Map<const Vec5>(a.data());
-}
-
 int find_override(const ChannelSpec& c, int to, int from) {
     for (std::size_t k = 0; k < c.links.size(); ++k) {
         if (c.links[k].to == to && c.links[k].from == from) return static_cast<int>(k);

@@ -22,6 +22,11 @@
 
 namespace shoal {
 
+// A mission's five numbers (plain data) as the engine's vector.
+inline Vec5 to_vec5(const Vec5Array& a) {
+    return Eigen::Map<const Vec5>(a.data());
+}
+
 // The directed links of one message kind, sorted by (to, from); `from == -1` is the leader.
 // CSR both ways: links [first[i], first[i + 1]) feed follower i, and out_links[out_first[s] ..
 // out_first[s + 1]) are the links sender s of this kind's outbox talks on.

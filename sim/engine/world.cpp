@@ -14,9 +14,6 @@ namespace shoal {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-Vec5 to_vec5(const Vec5Array& a) {
-    return Eigen::Map<const Vec5>(a.data());
-}
 
 // The step's buffers at their final sizes, so that stepping never resizes them.
 StepWork make_work(const Model& m, const Mat5X& eta) {

@@ -125,15 +125,6 @@ Vec5Array read_vec5(const json& v, const std::string& path) {
     return out;
 }
 
-std::vector<double> read_numbers(const json& v, const std::string& path) {
-    read_array(v, path);
-    std::vector<double> out;
-    out.reserve(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k)
-        out.push_back(read_number(v[k], index_path(path, k)));
-    return out;
-}
-
 Fields::Fields(const json& j, std::string path, std::initializer_list<std::string_view> keys)
     : Fields(j, std::move(path), std::span<const std::string_view>(keys.begin(), keys.size())) {}
 

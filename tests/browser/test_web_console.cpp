@@ -2,7 +2,7 @@
 // --headless` on loopback, its page in headless Chromium, input sent as trusted DOM events
 // (DevTools protocol) and every effect checked through the REST API, never through the page's
 // own word for it. The page's protocol is docs/api.md (console routes); the page itself is
-// web/console/index.html.
+// assets/console/index.html.
 //
 // Golden image: tests/golden/web-console-paused-t0.png, the whole viewport (canvas and status
 // bar), compared as tests/test_console.cpp compares its images (tests/support/golden.hpp);

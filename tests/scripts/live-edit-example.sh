@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# The CTest of examples/live-edit.sh: starts `shoal serve missions/paper.json --port 0` with a
+# The CTest of examples/curl/live-edit.sh: starts `shoal serve missions/paper.json --port 0` with a
 # bearer token, reads the URL from its "listening on" line, runs the script against it, and
 # checks that SIGTERM stops the server cleanly (exit 0).
 #
-#   examples/live-edit-test.sh path/to/shoal
+#   tests/scripts/live-edit-example.sh path/to/shoal
 set -euo pipefail
 
-SHOAL=${1:?usage: live-edit-test.sh path/to/shoal}
-HERE=$(cd "$(dirname "$0")" && pwd)
+SHOAL=${1:?usage: live-edit-example.sh path/to/shoal}
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 OUT=$(mktemp -d)
 PID=""
 cleanup() {
@@ -18,7 +18,7 @@ trap cleanup EXIT
 
 # The server reads it from the environment, the script sends it: the token path is exercised too.
 export SHOAL_TOKEN="live-edit-test-$$"
-"$SHOAL" serve "$HERE/../missions/paper.json" --port 0 --paused --headless --autosave "$OUT/autosave.json" > "$OUT/stdout" 2> "$OUT/stderr" &
+"$SHOAL" serve "$ROOT/missions/paper.json" --port 0 --paused --headless --autosave "$OUT/autosave.json" > "$OUT/stdout" 2> "$OUT/stderr" &
 PID=$!
 
 URL=""
@@ -34,7 +34,7 @@ for _ in $(seq 1 200); do
 done
 [ -n "$URL" ] || { echo "live-edit-test: no 'listening on' line from shoal serve" >&2; exit 1; }
 
-bash "$HERE/live-edit.sh" "$URL"
+bash "$ROOT/examples/curl/live-edit.sh" "$URL"
 
 kill -TERM "$PID"
 status=0

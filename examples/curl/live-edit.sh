@@ -4,7 +4,7 @@
 # to AUV1 and AUV1's formation offset mid-run, watches both take effect in /state and
 # /events, and fetches the metrics. Exits non-zero at the first failure.
 #
-#   examples/live-edit.sh [BASE_URL]     default http://127.0.0.1:8080
+#   examples/curl/live-edit.sh [BASE_URL]     default http://127.0.0.1:8080
 #
 # SHOAL_TOKEN, when set, is sent as the bearer token (a server started with --token needs it for
 # every route, reads included).
@@ -13,7 +13,7 @@ set -euo pipefail
 BASE=${1:-http://127.0.0.1:8080}
 API=$BASE/api/v1
 HERE=$(cd "$(dirname "$0")" && pwd)
-MISSION=${MISSION:-$HERE/../missions/paper.json}
+MISSION=${MISSION:-$HERE/../../missions/paper.json}
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 
