@@ -763,6 +763,7 @@ TEST(ApiLimits, SecurityPageQuotesEveryLimit) {
     const std::vector<std::pair<std::string, std::string>> quoted = {
         {"kMaxBodyBytes", std::to_string(l::kMaxBodyBytes) + " bytes"},
         {"kMaxHeadBytes", std::to_string(l::kMaxHeadBytes) + " bytes"},
+        {"kMaxLineBytes", std::to_string(l::kMaxLineBytes) + " bytes"},
         {"kMaxConnections", std::to_string(l::kMaxConnections) + " connections"},
         {"kMaxBufferedBytes", std::to_string(l::kMaxBufferedBytes) + " bytes"},
         {"kHeadTimeout", seconds(l::kHeadTimeout)},

@@ -21,6 +21,7 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "web/api.hpp"
+#include "web/limits.hpp"
 #include "web/server.hpp"
 
 // After Eigen (through the headers above): httplib.h pulls in <resolv.h>, whose `_res` macro
@@ -419,6 +420,69 @@ TEST(HttpSlowClients, TwoHundredSlowOrIdleConnectionsDoNotStarveARequest) {
     EXPECT_EQ(r->status, 200);
     std::printf("GET /state with 200 slow connections open: answered in %.1f ms\n", seconds * 1e3);
     for (const int fd : slow) ::close(fd);
+}
+
+// The status of the answer to GET `target` with `headers` (whole lines), and its error body
+// as "type: message" (empty when it is not one).
+std::pair<int, std::string> get_raw(int port, const std::string& target,
+                                    const std::string& headers = "") {
+    const std::string answer =
+        raw_exchange(port, "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + headers +
+                               "Connection: close\r\n\r\n");
+    if (answer.size() < 12) return {-1, "no answer"};
+    const int status = std::stoi(answer.substr(9, 3));
+    const json body = json::parse(answer.substr(answer.find("\r\n\r\n") + 4), nullptr, false);
+    const bool error = body.is_object() && body.contains("error");
+    return {status, error ? body["error"]["type"].get<std::string>() + ": " +
+                                body["error"]["message"].get<std::string>()
+                          : ""};
+}
+
+// The head may be 16 KiB, but cpp-httplib reads no line of it longer than 8 KiB: the request
+// line (a long vehicles= selection) is refused with 414 and a header line with 431, each
+// saying which limit it passed, while a head of shorter lines may still reach 16 KiB.
+TEST(HttpLimits, EachLineOfTheHeadIsBoundedAsDocumented) {
+    Runner runner(load_mission_file(mission_file()), RunnerOptions{});
+    HttpServer server(runner, loopback());
+    const int port = server.bound_port();
+    const std::string line = std::to_string(limits::kMaxLineBytes) + " bytes";
+    // "GET " + target + " HTTP/1.1\r\n" of exactly `bytes`.
+    const auto target = [](std::size_t bytes) {
+        const std::string path = "/api/v1/state?pad=";
+        return path + std::string(bytes - path.size() - 4 - 11, 'a');
+    };
+    EXPECT_EQ(get_raw(port, target(limits::kMaxLineBytes)).first, 200);
+    const auto [status, error] = get_raw(port, target(limits::kMaxLineBytes + 1));
+    EXPECT_EQ(status, 414);
+    EXPECT_EQ(error.substr(0, 14), "uri_too_long: ") << error;
+    EXPECT_NE(error.find(line), std::string::npos) << error;
+
+    // The 14 KB selection of names (the limit is on bytes, not on its 256 items).
+    std::string names = "AUV1";
+    while (names.size() < 14'000) names += ",AUV1";
+    const auto selection = get_raw(port, "/api/v1/state?vehicles=" + names);
+    EXPECT_EQ(selection.first, 414);
+    EXPECT_NE(selection.second.find(line), std::string::npos) << selection.second;
+
+    // "X-Pad: " + value + "\r\n" of exactly `bytes`.
+    const auto header = [](std::size_t bytes) {
+        return "X-Pad: " + std::string(bytes - 7 - 2, 'h') + "\r\n";
+    };
+    EXPECT_EQ(get_raw(port, "/api/v1/state", header(limits::kMaxLineBytes)).first, 200);
+    const auto [header_status, header_error] =
+        get_raw(port, "/api/v1/state", header(limits::kMaxLineBytes + 1));
+    EXPECT_EQ(header_status, 431);
+    EXPECT_EQ(header_error.substr(0, 19), "headers_too_large: ") << header_error;
+    EXPECT_NE(header_error.find(line), std::string::npos) << header_error;
+
+    // Three lines of 5000 bytes: a 15 KB head, within kMaxHeadBytes; a fourth passes it.
+    const std::string three = header(5000) + header(5000) + header(5000);
+    EXPECT_EQ(get_raw(port, "/api/v1/state", three).first, 200);
+    const auto whole = get_raw(port, "/api/v1/state", three + header(5000));
+    EXPECT_EQ(whole.first, 431);
+    EXPECT_NE(whole.second.find(std::to_string(limits::kMaxHeadBytes) + " bytes"),
+              std::string::npos)
+        << whole.second;
 }
 
 TEST(HttpSecurity, NonLoopbackNeedsAToken) {

@@ -14,6 +14,7 @@
 #include "web/http_message.hpp"
 #include "web/limits.hpp"
 #include "web/state_json.hpp"
+#include "web/worker_holds.hpp"
 
 namespace shoal {
 
@@ -32,6 +33,10 @@ struct ApiOptions {
     // Non-empty: every route that edits the mission answers 409 with this message (a recording
     // played back: "replay is read-only"); reads and the playback's controls still work.
     std::string read_only;
+    // The budget of workers held for long (web/worker_holds.hpp), shared with the event streams
+    // the transport pumps: a console frame long poll takes a hold while it waits. Null: no
+    // bound (an Api called directly, without a pool of workers to keep free).
+    WorkerHolds* holds = nullptr;
 };
 
 // Who may call a route when the server has a token.

@@ -66,8 +66,22 @@ ApiResponse get_console_frame(const ApiContext& ctx, const ApiRequest& req, cons
                            " characters",
                        "viewer");
     }
+    // Waiting holds this worker, so a wait takes a hold from the budget the event streams share
+    // (web/worker_holds.hpp). Beyond it the poll does not wait: a newer frame is still sent at
+    // once, and without one the client hears that the slots are taken (503 with Retry-After),
+    // not a 204 that a page would ask again at once.
+    WorkerHolds::Hold hold;
+    const bool refused =
+        wait.count() > 0 && ctx.holds != nullptr && !(hold = ctx.holds->try_take());
+    if (refused) wait = std::chrono::milliseconds(0);
     const auto frame = c.wait_frame(after, wait, viewer != nullptr ? *viewer : "anonymous");
     available(ctx.console);  // it may have failed while we waited
+    if (!frame && refused) {
+        ApiError e(503, "too_many_long_polls",
+                   ctx.holds->full() + "; retry in a moment, or ask with wait_ms=0");
+        e.headers["Retry-After"] = "1";
+        throw e;
+    }
     ApiResponse r;
     r.headers["Cache-Control"] = "no-store";
     if (!frame) {

@@ -59,6 +59,7 @@ RequestExtent chunked_extent(const std::string& b, RequestExtent e, std::size_t 
         }
         if (size > max_body || (data += size) > max_body) {
             e.state = State::too_large;
+            e.over = RequestExtent::Over::body;
             return e;
         }
         at = eol + 2;
@@ -83,6 +84,30 @@ std::string refusal(int status, const char* reason, const std::string& type,
            std::to_string(r.body.size()) + "\r\n\r\n" + r.body;
 }
 
+// The refusal of a request over one of the limits.
+std::string too_large(RequestExtent::Over over) {
+    using Over = RequestExtent::Over;
+    const std::string line = std::to_string(limits::kMaxLineBytes);
+    switch (over) {
+        case Over::request_line:
+            return refusal(414, "URI Too Long", "uri_too_long",
+                           "the request line (method, path with its query, version) is over " +
+                               line + " bytes; a long vehicles= selection can use ranges (1-50)");
+        case Over::header_line:
+            return refusal(431, "Request Header Fields Too Large", "headers_too_large",
+                           "a header line is over " + line + " bytes");
+        case Over::body:
+            return refusal(413, "Payload Too Large", "payload_too_large",
+                           "the body is over " + std::to_string(limits::kMaxBodyBytes) + " bytes");
+        case Over::head:
+        case Over::none:
+            break;
+    }
+    return refusal(431, "Request Header Fields Too Large", "headers_too_large",
+                   "the request line and headers are over " +
+                       std::to_string(limits::kMaxHeadBytes) + " bytes");
+}
+
 // The Expect line goes: the gate has answered it, httplib must not answer it again.
 void strip_expect(std::string& b, std::size_t head) {
     for (std::size_t at = b.find('\n') + 1; at < head;) {
@@ -98,12 +123,27 @@ void strip_expect(std::string& b, std::size_t head) {
 
 }  // namespace
 
-RequestExtent request_extent(const std::string& b, std::size_t max_head, std::size_t max_body) {
+RequestExtent request_extent(const std::string& b, std::size_t max_head, std::size_t max_line,
+                             std::size_t max_body) {
+    using Over = RequestExtent::Over;
     RequestExtent e;
     const std::size_t head = head_end(b);
+    // Every line of the head so far, the one still arriving included.
+    const std::size_t scanned = head == std::string::npos ? b.size() : head;
+    for (std::size_t at = 0; at < scanned;) {
+        const std::size_t eol = b.find('\n', at);
+        const std::size_t end = eol == std::string::npos ? scanned : std::min(eol + 1, scanned);
+        if (end - at > max_line) {
+            e.state = State::too_large;
+            e.over = at == 0 ? Over::request_line : Over::header_line;
+            return e;
+        }
+        at = end;
+    }
     if (head == std::string::npos || head > max_head) {
-        e.state = (head == std::string::npos ? b.size() : head) > max_head ? State::too_large
-                                                                           : State::incomplete;
+        const bool over = (head == std::string::npos ? b.size() : head) > max_head;
+        e.state = over ? State::too_large : State::incomplete;
+        if (over) e.over = Over::head;
         return e;
     }
     e.head_end = head;
@@ -134,6 +174,7 @@ RequestExtent request_extent(const std::string& b, std::size_t max_head, std::si
     if (chunked) return chunked_extent(b, e, max_body);
     if (length && *length > max_body) {
         e.state = State::too_large;
+        e.over = Over::body;
         return e;
     }
     e.end = head + length.value_or(0);
@@ -268,16 +309,10 @@ void ConnectionGate::evict_oldest() {
 }
 
 void ConnectionGate::check(int fd, Pending& p) {
-    const RequestExtent e =
-        request_extent(p.buffered, limits::kMaxHeadBytes, limits::kMaxBodyBytes);
+    const RequestExtent e = request_extent(p.buffered, limits::kMaxHeadBytes, limits::kMaxLineBytes,
+                                           limits::kMaxBodyBytes);
     if (e.state == State::too_large) {
-        const bool head = e.head_end == 0;
-        linger(fd, head ? refusal(431, "Request Header Fields Too Large", "headers_too_large",
-                                  "the request line and headers are over " +
-                                      std::to_string(limits::kMaxHeadBytes) + " bytes")
-                        : refusal(413, "Payload Too Large", "payload_too_large",
-                                  "the body is over " + std::to_string(limits::kMaxBodyBytes) +
-                                      " bytes"));
+        linger(fd, too_large(e.over));
         return;
     }
     if (e.state == State::malformed) {
@@ -335,8 +370,9 @@ void ConnectionGate::on_readable(int fd) {
         if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
         if (n < 0 && errno == EINTR) continue;
         // Closed (or failed): a whole request that came before the close is still answered.
-        if (request_extent(p.buffered, limits::kMaxHeadBytes, limits::kMaxBodyBytes).state ==
-            State::complete) {
+        if (request_extent(p.buffered, limits::kMaxHeadBytes, limits::kMaxLineBytes,
+                           limits::kMaxBodyBytes)
+                .state == State::complete) {
             check(fd, p);
         } else {
             drop(fd);

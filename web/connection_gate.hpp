@@ -25,11 +25,16 @@ struct ReadyConnection {
 // Where a request head ends and how long its body is, from the bytes so far.
 struct RequestExtent {
     enum class State { incomplete, complete, too_large, malformed } state = State::incomplete;
+    // When too_large: the limit passed.
+    enum class Over { none, request_line, header_line, head, body } over = Over::none;
     std::size_t head_end = 0;  // bytes of request line and headers, blank line included
     std::size_t end = 0;       // bytes of the whole request, when complete
     bool expects_continue = false;
 };
-RequestExtent request_extent(const std::string& bytes, std::size_t max_head, std::size_t max_body);
+// `max_line` bounds each line of the head (the request line and each header line, line end
+// included), `max_head` the whole head, `max_body` the body.
+RequestExtent request_extent(const std::string& bytes, std::size_t max_head, std::size_t max_line,
+                             std::size_t max_body);
 
 class ConnectionGate {
   public:

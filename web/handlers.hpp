@@ -11,15 +11,18 @@
 #include "web/console_service.hpp"
 #include "web/http_message.hpp"
 #include "web/state_json.hpp"
+#include "web/worker_holds.hpp"
 
 namespace shoal {
 
-// What a handler may use: the run, the web console when the server has one (else null), and
-// the fleet summary of the newest snapshot, shared by the requests that read it.
+// What a handler may use: the run, the web console when the server has one (else null), the
+// fleet summary of the newest snapshot, shared by the requests that read it, and the budget of
+// workers a request may hold for long (null: unbounded).
 struct ApiContext {
     RunSource& runner;
     ConsoleService* console;
     FleetJsonCache& fleet;
+    WorkerHolds* holds;
 };
 
 using Params = std::map<std::string, std::string>;  // the route pattern's {name} segments

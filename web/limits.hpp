@@ -12,6 +12,11 @@ namespace shoal::limits {
 // Requests.
 inline constexpr std::size_t kMaxBodyBytes = std::size_t{1} << 20;  // larger is 413
 inline constexpr std::size_t kMaxHeadBytes = 16 * 1024;  // request line and headers; larger is 431
+// Each line of the head, CRLF included: the request line (method, path with its query, version;
+// larger is 414) and every header line (larger is 431). cpp-httplib's own limits
+// (CPPHTTPLIB_REQUEST_URI_MAX_LENGTH, CPPHTTPLIB_HEADER_MAX_LENGTH) are compiled into Debian's
+// library, so they cannot be raised to the head's; the gate refuses beyond them itself, saying so.
+inline constexpr std::size_t kMaxLineBytes = 8192;
 // Connections: more are accepted by closing the one that has waited longest for its request.
 inline constexpr std::size_t kMaxConnections = 512;
 // Bytes buffered over all connections still sending their requests; more evicts the oldest.
@@ -34,7 +39,8 @@ inline constexpr int kEditAttempts = 5;
 
 // GET /events: state events per second, and the streams open at once (each holds a worker).
 inline constexpr double kMinEventRate = 0.1, kMaxEventRate = 100.0, kDefaultEventRate = 10.0;
-// Workers kept free for REST requests when streams and frame polls take the others.
+// Workers kept free for the requests answered at once: event streams and console frame long
+// polls, together, hold the others at most (web/worker_holds.hpp); more are refused (503).
 inline constexpr int kWorkersKeptFromStreams = 2;
 
 // GET /console/frame long polls.

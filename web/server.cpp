@@ -24,10 +24,16 @@
 
 namespace shoal {
 
+// The gate refuses a line httplib would refuse, with the reason; so both must agree.
+static_assert(limits::kMaxLineBytes == CPPHTTPLIB_REQUEST_URI_MAX_LENGTH &&
+                  limits::kMaxLineBytes == CPPHTTPLIB_HEADER_MAX_LENGTH,
+              "web/limits.hpp's kMaxLineBytes must be cpp-httplib's line limits");
+
 namespace {
 
-// Streams beyond this leave too few workers for the REST requests, so they are refused (503).
-int max_streams(int threads) {
+// Event streams and frame long polls beyond this, together, would leave too few workers for
+// the requests answered at once, so they are refused (503).
+int max_holds(int threads) {
     return std::max(1, threads - limits::kWorkersKeptFromStreams);
 }
 
@@ -187,10 +193,12 @@ std::string transport_error_type(int status) {
 
 struct HttpServer::Impl {
     Impl(RunSource& runner, ServerOptions o)
-        : options(std::move(o)), api(runner, api_options(options)) {}
+        : options(std::move(o)),
+          holds(max_holds(options.threads)),
+          api(runner, api_options(options, holds)) {}
 
-    static ApiOptions api_options(const ServerOptions& o) {
-        ApiOptions a{o.token, o.console, o.allow_hosts, o.read_only};
+    static ApiOptions api_options(const ServerOptions& o, WorkerHolds& holds) {
+        ApiOptions a{o.token, o.console, o.allow_hosts, o.read_only, &holds};
         // The address it listens on is a name clients use, unless it is a wildcard (a page
         // could reach 0.0.0.0 as a name for this machine).
         if (o.host != "0.0.0.0" && o.host != "::") a.allowed_hosts.push_back(o.host);
@@ -200,12 +208,12 @@ struct HttpServer::Impl {
     void serve(const httplib::Request& req, std::string body, httplib::Response& res);
 
     ServerOptions options;
+    WorkerHolds holds;  // before api, which shares it
     Api api;
     GatedServer server{std::max(2, options.threads)};
     int port = -1;
     std::atomic<bool> stopping{false};
     std::atomic<bool> finished{false};  // listen_after_bind returned
-    std::atomic<int> streams{0};
     std::thread thread;
     std::mutex stop_mutex;
 };
@@ -222,12 +230,14 @@ void HttpServer::Impl::serve(const httplib::Request& req, std::string body,
     ApiResponse r = api.handle(request);
 
     if (r.stream && req.method == "HEAD") r.stream.reset();
-    if (r.stream && streams.fetch_add(1) >= max_streams(options.threads)) {
-        streams.fetch_sub(1);
-        r = error_response(503, "too_many_streams",
-                           "every stream slot is taken (" +
-                               std::to_string(max_streams(options.threads)) +
-                               "); close one or raise the server's thread count");
+    // A stream holds its worker until it ends: it takes a hold for as long as httplib keeps its
+    // content provider, from the budget the frame long polls share.
+    WorkerHolds::Hold hold;
+    if (r.stream && !(hold = holds.try_take())) {
+        r = error_response(
+            503, "too_many_streams",
+            holds.full() + "; close a stream or a console page, or retry in a moment");
+        r.headers["Retry-After"] = "1";
     }
     res.status = r.status;
     for (const auto& [key, value] : r.headers) res.set_header(key, value);
@@ -236,16 +246,14 @@ void HttpServer::Impl::serve(const httplib::Request& req, std::string body,
         return;
     }
     res.set_chunked_content_provider(
-        r.content_type,
-        [this, stream = r.stream](std::size_t, httplib::DataSink& sink) {
+        r.content_type, [this, stream = r.stream, hold](std::size_t, httplib::DataSink& sink) {
             const std::string chunk = stream->next(stopping);
             if (chunk.empty()) {
                 sink.done();
                 return true;
             }
             return sink.write(chunk.data(), chunk.size());  // false: the client left
-        },
-        [this](bool) { streams.fetch_sub(1); });
+        });
 }
 
 HttpServer::HttpServer(RunSource& runner, ServerOptions options)
