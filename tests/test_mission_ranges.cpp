@@ -11,6 +11,7 @@
 
 #include "sim/engine/model.hpp"
 #include "sim/live/run.hpp"
+#include "sim/mission/field_lookup.hpp"
 #include "sim/mission/mission_docs.hpp"
 #include "sim/mission/mission_fields.hpp"
 #include "sim/mission/mission_json.hpp"
@@ -175,6 +176,37 @@ TEST(MissionDocs, SchemaHoldsEveryDeclaredField) {
             EXPECT_TRUE(p[it.key()]["properties"].contains(f.key())) << it.key() << "." << f.key();
         }
     }
+}
+
+}  // namespace
+}  // namespace shoal
+
+namespace shoal {
+namespace {
+
+// An editor finds a field by its JSON path and takes the declared range, so the console's gains
+// panel and validation cannot disagree (the panel once let time.end reach 1e7, past
+// kMaxRunSeconds).
+TEST(FieldLookup, APathGivesTheDeclarationAndTheMember) {
+    Mission m;
+    const auto end = find_field(m, "time.end");
+    ASSERT_TRUE(end.has_value());
+    ASSERT_NE(end->number, nullptr);
+    EXPECT_EQ(end->number, &m.time.end);
+    EXPECT_EQ(end->info.range.max, kMaxRunSeconds);
+    const auto bandwidth = find_field(m, "do.bandwidth");
+    ASSERT_TRUE(bandwidth && bandwidth->number);
+    EXPECT_EQ(bandwidth->number, &m.linear_do.bandwidth);
+    const auto cap = find_field(m, "controller.power_cap");
+    ASSERT_TRUE(cap && cap->optional);
+    EXPECT_EQ(cap->optional, &m.controller.power_cap);
+    const Mission& constant = m;
+    const auto average = find_field(constant, "sampling.average");
+    ASSERT_TRUE(average && average->flag);
+    EXPECT_EQ(average->flag, &m.sampling.average);
+    EXPECT_FALSE(find_field(m, "time.nothing").has_value());
+    EXPECT_FALSE(find_field(m, "vehicles.count").has_value()) << "not a plain section";
+    EXPECT_FALSE(find_field(m, "time").has_value());
 }
 
 }  // namespace

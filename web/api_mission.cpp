@@ -6,9 +6,12 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "sim/live/live_edit.hpp"
+#include "sim/mission/mission_fields.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "web/handlers.hpp"
@@ -130,14 +133,17 @@ ApiResponse patch_mission(const ApiContext& ctx, const ApiRequest& req, const Pa
 ApiResponse patch_gains(const ApiContext& ctx, const ApiRequest& req, const Params&) {
     const json patch = parse_body(req);
     require_object(patch, "", "a JSON merge patch object of gain sections");
+    std::vector<std::string> sections;
+    const Mission defaults;
+    visit_gain_sections(defaults,
+                        [&](const char* key, const auto&) { sections.emplace_back(key); });
     for (const auto& item : patch.items()) {
-        constexpr std::array<std::string_view, 6> kSections = {
-            "fxtdo", "fxtso", "observers", "controller", "consensus", "trigger"};
-        if (std::find(kSections.begin(), kSections.end(), item.key()) == kSections.end()) {
+        if (std::find(sections.begin(), sections.end(), item.key()) == sections.end()) {
+            std::string names;
+            for (const std::string& s : sections) names += (names.empty() ? "" : ", ") + s;
             throw ApiError(
                 422, "invalid_body",
-                "not a gain section (fxtdo, fxtso, observers, controller, consensus, trigger); "
-                "PATCH /api/v1/mission edits the rest",
+                "not a gain section (" + names + "); PATCH /api/v1/mission edits the rest",
                 item.key());
         }
     }

@@ -285,4 +285,15 @@ requires Same<M, Mission>::value void visit_plain_sections(M& m, V&& visit) {
     visit("metrics", m.metrics);
 }
 
+// The sections an operator tunes as gains, live (PATCH /api/v1/gains), in declaration order.
+template <class M, class V>
+requires Same<M, Mission>::value void visit_gain_sections(M& m, V&& visit) {
+    visit("fxtdo", m.fxtdo);
+    visit("fxtso", m.fxtso);
+    visit("observers", m.observers);
+    visit("controller", m.controller);
+    visit("consensus", m.consensus);
+    visit("trigger", m.trigger);
+}
+
 }  // namespace shoal

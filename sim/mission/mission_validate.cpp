@@ -380,12 +380,7 @@ void validate_disturbance(const Mission& m) {
 }
 
 void validate_gains(const Mission& m) {
-    check_ranges(m.fxtdo, "fxtdo");
-    check_ranges(m.fxtso, "fxtso");
-    check_ranges(m.observers, "observers");
-    check_ranges(m.controller, "controller");
-    check_ranges(m.consensus, "consensus");
-    check_ranges(m.trigger, "trigger");
+    visit_gain_sections(m, [](const char* key, const auto& s) { check_ranges(s, key); });
     check_ranges(m.bounds, "bounds");
     check_ranges(m.metrics, "metrics");
     check_ranges(m.linear_do, "do");

@@ -7,8 +7,11 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
+#include "sim/mission/field_lookup.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_theorems.hpp"
 #include "ui/edit.hpp"
@@ -18,6 +21,16 @@
 namespace shoal {
 
 namespace {
+
+// What a drag may reach: the declared range, an open end a hair inside it, an unbounded end at
+// a value no gain needs.
+std::pair<double, double> drag_limits(const Range& r) {
+    constexpr double kUnbounded = 1e9;
+    const double lo = std::isfinite(r.min) ? r.min : -kUnbounded;
+    const double hi = std::isfinite(r.max) ? r.max : kUnbounded;
+    const double inside = 1e-9 * std::max(1.0, std::max(std::abs(lo), std::abs(hi)));
+    return {r.min_open ? lo + inside : lo, r.max_open ? hi - inside : hi};
+}
 
 // A condition the article's theorems need (sim/mission/mission_json.hpp), as the panel names it.
 struct Condition {
@@ -60,127 +73,78 @@ class GainsPanel final : public Panel {
         if (refusal_) error_text(refusal_->message);
 
         if (section("FxTDO, Theorem 1 (eq. 16)")) {
-            number(
-                "k\u2081", [](auto& m) -> auto& { return m.fxtdo.k1; }, 0.01f);
-            number(
-                "k\u2082", [](auto& m) -> auto& { return m.fxtdo.k2; }, 0.01f);
-            number(
-                "k\u2083", [](auto& m) -> auto& { return m.fxtdo.k3; }, 0.1f);
-            number(
-                "\u03B1", [](auto& m) -> auto& { return m.observers.alpha; }, 0.01f, 0.01, 0.99);
-            number(
-                "\u03B2", [](auto& m) -> auto& { return m.observers.beta; }, 0.01f, 1.01, 10.0);
-            number(
-                "input filter \u03C4 (s)",
-                [](auto& m) -> auto& { return m.fxtdo.input_filter_tau; }, 0.005f, 0.0, 10.0);
+            number("k\u2081", "fxtdo.k1", 0.01f);
+            number("k\u2082", "fxtdo.k2", 0.01f);
+            number("k\u2083", "fxtdo.k3", 0.1f);
+            number("\u03B1", "observers.alpha", 0.01f);
+            number("\u03B2", "observers.beta", 0.01f);
+            number("input filter \u03C4 (s)", "fxtdo.input_filter_tau", 0.005f);
             choice(
                 "observer", [](auto& m) -> auto& { return m.observers.disturbance; },
                 "FxTDO\0linear DO\0ESO\0");
-            number(
-                "DO bandwidth", [](auto& m) -> auto& { return m.linear_do.bandwidth; }, 0.1f, 0.01,
-                99.0);
-            number(
-                "ESO bandwidth", [](auto& m) -> auto& { return m.eso.bandwidth; }, 0.1f, 0.01,
-                99.0);
+            number("DO bandwidth", "do.bandwidth", 0.1f);
+            number("ESO bandwidth", "eso.bandwidth", 0.1f);
             end_section();
         }
         if (section("FxTSO, Theorem 2 (eqs. 19-20)")) {
-            number(
-                "k\u2084", [](auto& m) -> auto& { return m.fxtso.k4; }, 0.01f);
-            number(
-                "k\u2085", [](auto& m) -> auto& { return m.fxtso.k5; }, 0.01f);
-            number(
-                "k\u2086", [](auto& m) -> auto& { return m.fxtso.k6; }, 0.01f);
-            number(
-                "k\u2087", [](auto& m) -> auto& { return m.fxtso.k7; }, 0.01f);
+            number("k\u2084", "fxtso.k4", 0.01f);
+            number("k\u2085", "fxtso.k5", 0.01f);
+            number("k\u2086", "fxtso.k6", 0.01f);
+            number("k\u2087", "fxtso.k7", 0.01f);
             choice(
                 "initial estimate", [](auto& m) -> auto& { return m.observers.initial_estimate; },
                 "zero\0leader plan\0");
             end_section();
         }
         if (section("Sliding surface and law, Theorems 3-4 (eqs. 27-30)")) {
-            number(
-                "\u03C1\u2081", [](auto& m) -> auto& { return m.controller.rho1; }, 1.0f);
-            number(
-                "\u03C1\u2082", [](auto& m) -> auto& { return m.controller.rho2; }, 1.0f);
-            number(
-                "\u03C1\u2083", [](auto& m) -> auto& { return m.controller.rho3; }, 1.0f);
-            number(
-                "\u03C1\u2084", [](auto& m) -> auto& { return m.controller.rho4; }, 1.0f);
-            number(
-                "\u03B2\u2081", [](auto& m) -> auto& { return m.controller.beta1; }, 1.0f);
-            number(
-                "\u03B2\u2082", [](auto& m) -> auto& { return m.controller.beta2; }, 1.0f);
-            number(
-                "\u03B2\u2083", [](auto& m) -> auto& { return m.controller.beta3; }, 1.0f);
-            number(
-                "\u03B2\u2084", [](auto& m) -> auto& { return m.controller.beta4; }, 1.0f);
-            number(
-                "b\u2081", [](auto& m) -> auto& { return m.controller.b1; }, 0.01f);
-            number(
-                "b\u2082", [](auto& m) -> auto& { return m.controller.b2; }, 0.01f);
-            number(
-                "b\u2083", [](auto& m) -> auto& { return m.controller.b3; }, 0.01f);
-            number(
-                "b\u2084", [](auto& m) -> auto& { return m.controller.b4; }, 0.01f);
-            number(
-                "\u03BA\u2081", [](auto& m) -> auto& { return m.controller.kappa1; }, 0.01f);
-            number(
-                "\u03BA\u2082", [](auto& m) -> auto& { return m.controller.kappa2; }, 0.01f);
-            number(
-                "\u03BA\u2083", [](auto& m) -> auto& { return m.controller.kappa3; }, 0.01f);
-            number(
-                "\u03C7", [](auto& m) -> auto& { return m.controller.chi; }, 0.01f);
+            number("\u03C1\u2081", "controller.rho1", 1.0f);
+            number("\u03C1\u2082", "controller.rho2", 1.0f);
+            number("\u03C1\u2083", "controller.rho3", 1.0f);
+            number("\u03C1\u2084", "controller.rho4", 1.0f);
+            number("\u03B2\u2081", "controller.beta1", 1.0f);
+            number("\u03B2\u2082", "controller.beta2", 1.0f);
+            number("\u03B2\u2083", "controller.beta3", 1.0f);
+            number("\u03B2\u2084", "controller.beta4", 1.0f);
+            number("b\u2081", "controller.b1", 0.01f);
+            number("b\u2082", "controller.b2", 0.01f);
+            number("b\u2083", "controller.b3", 0.01f);
+            number("b\u2084", "controller.b4", 0.01f);
+            number("\u03BA\u2081", "controller.kappa1", 0.01f);
+            number("\u03BA\u2082", "controller.kappa2", 0.01f);
+            number("\u03BA\u2083", "controller.kappa3", 0.01f);
+            number("\u03C7", "controller.chi", 0.01f);
             choice(
                 "law", [](auto& m) -> auto& { return m.controller.law; },
                 "ET-FxSMC\0FSMC\0FxETC\0");
             choice(
                 "coupling", [](auto& m) -> auto& { return m.controller.coupling; },
                 "paper (L+R)^-1\0local\0");
-            optional(
-                "power cap X", [](auto& m) -> auto& { return m.controller.power_cap; }, 0.01f, 0.1);
-            optional(
-                "U limit (m/s\u00B2)", [](auto& m) -> auto& { return m.controller.accel_limit; },
-                0.1f, 10.0);
-            number(
-                "linear zone \u03B5", [](auto& m) -> auto& { return m.controller.linear_zone; },
-                0.001f, 0.0, 10.0);
-            number(
-                "neighbour weight \u03B3",
-                [](auto& m) -> auto& { return m.consensus.neighbour_weight; }, 0.01f, 0.01, 1.0);
+            optional("power cap X", "controller.power_cap", 0.01f, 0.1);
+            optional("U limit (m/s\u00B2)", "controller.accel_limit", 0.1f, 10.0);
+            number("linear zone \u03B5", "controller.linear_zone", 0.001f);
+            number("neighbour weight \u03B3", "consensus.neighbour_weight", 0.01f);
             end_section();
         }
         if (section("Event trigger (eqs. 31-34)")) {
-            number(
-                "\u03BA\u2084", [](auto& m) -> auto& { return m.trigger.kappa4; }, 0.01f, 0.0);
-            number(
-                "\u03BA\u2085", [](auto& m) -> auto& { return m.trigger.kappa5; }, 0.01f, 0.0);
+            number("\u03BA\u2084", "trigger.kappa4", 0.01f);
+            number("\u03BA\u2085", "trigger.kappa5", 0.01f);
             choice(
                 "mode", [](auto& m) -> auto& { return m.trigger.mode; },
                 "event\0time (every sample)\0");
             choice(
                 "holds", [](auto& m) -> auto& { return m.trigger.holds; }, "control\0broadcast\0");
-            number(
-                "FxETC threshold", [](auto& m) -> auto& { return m.trigger.static_threshold; },
-                0.01f, 0.0);
+            number("FxETC threshold", "trigger.static_threshold", 0.01f);
             flag(
                 "interval averaging", [](auto& m) -> auto& { return m.sampling.average; });
             end_section();
         }
         if (section("Leader, bounds and run", false)) {
-            number(
-                "R (m)", [](auto& m) -> auto& { return m.leader.radius; }, 0.5f, 0.0, 1e5);
-            number(
-                "\u03C9 (rad/s)", [](auto& m) -> auto& { return m.leader.omega; }, 0.0001f, -10.0,
-                10.0);
-            number(
-                "c (m/s)", [](auto& m) -> auto& { return m.leader.climb; }, 0.001f, -10.0, 10.0);
-            number(
-                "\u03A9 (Thm 3)", [](auto& m) -> auto& { return m.bounds.omega; }, 0.01f);
-            number(
-                "run end (s)", [](auto& m) -> auto& { return m.time.end; }, 1.0f, 1.0, 1e7);
-            number(
-                "settling window (s)", [](auto& m) -> auto& { return m.metrics.window_end; }, 1.0f);
+            number("R (m)", "leader.radius", 0.5f);
+            number("\u03C9 (rad/s)", "leader.omega", 0.0001f);
+            number("c (m/s)", "leader.climb", 0.001f);
+            number("\u03A9 (Thm 3)", "bounds.omega", 0.01f);
+            number("run end (s)", "time.end", 1.0f);
+            number("settling window (s)", "metrics.window_end", 1.0f);
             end_section();
         }
     }
@@ -225,35 +189,50 @@ class GainsPanel final : public Panel {
         ImGui::SetNextItemWidth(-1.0f);
     }
 
-    template <class Get>
-    void number(const char* name, Get get, float speed, double lo = 1e-9, double hi = 1e6) {
+    // A number field by its JSON path: its value, and the range its declaration gives
+    // (sim/mission/mission_fields.hpp), which the drag is clamped to.
+    void number(const char* name, std::string_view path, float speed) {
         label(name);
+        const std::optional<ConstFieldRef> field = find_field(*m_, path);
+        if (!field || field->number == nullptr) {
+            error_text("no number field " + std::string(path));
+            return;
+        }
+        const auto [lo, hi] = drag_limits(field->info.range);
         const std::string id = std::string("##") + name;
-        if (const auto v = drafts_.drag(id.c_str(), get(*m_), speed, lo, hi, "%.4g")) {
+        if (const auto v = drafts_.drag(id.c_str(), *field->number, speed, lo, hi, "%.4g")) {
             Mission edited = *m_;
-            get(edited) = *v;
+            *find_field(edited, path)->number = *v;
             refusal_ = send_edit(*out_, edited);
         }
     }
 
-    template <class Get>
-    void optional(const char* name, Get get, float speed, double fallback) {
+    // A number-or-null field by its JSON path: a tick box for null, the number and the declared
+    // range as number() has them.
+    void optional(const char* name, std::string_view path, float speed, double fallback) {
         label(name);
-        const std::optional<double>& value = get(*m_);
+        const std::optional<ConstFieldRef> field = find_field(*m_, path);
+        if (!field || field->optional == nullptr) {
+            error_text("no optional number field " + std::string(path));
+            return;
+        }
+        const std::optional<double>& value = *field->optional;
         bool on = value.has_value();
         const std::string id = std::string("##on") + name;
         if (ImGui::Checkbox(id.c_str(), &on)) {
             Mission edited = *m_;
-            get(edited) = on ? std::optional<double>(fallback) : std::nullopt;
+            *find_field(edited, path)->optional =
+                on ? std::optional<double>(fallback) : std::nullopt;
             refusal_ = send_edit(*out_, edited);
         }
         if (!value) return;
         ImGui::SameLine();
         ImGui::SetNextItemWidth(-1.0f);
-        const std::string field = std::string("##") + name;
-        if (const auto v = drafts_.drag(field.c_str(), *value, speed, 1e-9, 1e6, "%.4g")) {
+        const auto [lo, hi] = drag_limits(field->info.range);
+        const std::string field_id = std::string("##") + name;
+        if (const auto v = drafts_.drag(field_id.c_str(), *value, speed, lo, hi, "%.4g")) {
             Mission edited = *m_;
-            get(edited) = *v;
+            *find_field(edited, path)->optional = *v;
             refusal_ = send_edit(*out_, edited);
         }
     }
