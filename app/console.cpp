@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/exit_codes.hpp"
 #include "app/size.hpp"
 #include "record/playback.hpp"
 #include "sim/live/runner.hpp"
@@ -26,9 +27,6 @@
 namespace shoal {
 
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitError = 1;
 
 // CPU time of the whole process (every thread: llvmpipe's rasteriser threads, the runner), s.
 double process_cpu_seconds() {
