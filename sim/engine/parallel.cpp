@@ -1,15 +1,12 @@
-// The parallel stages' thread pool. A fork-join region per stage (OpenMP's, the first version)
-// waits at every parallel loop, 18 times a step, for the last thread to arrive; on the shared
-// 2-core machine that thread is often descheduled, and libgomp's spin-waiting took the core
-// from it: two threads ran 4 to 28 times slower than one (10 000 to 100 followers,
-// docs/performance.md). Here the caller publishes a call, takes blocks itself, and waits only
-// for blocks already taken; workers spin briefly between calls (the next stage follows within
-// microseconds), then sleep. Each claim takes a share of what is left (guided scheduling): the
-// first about 1/threads of the call, then less and less, so that a pass of 16 blocks costs 4 to
-// 6 claims instead of 16. Every claim moves the ticket's cache line between the cores, which
-// this host makes dear for minutes at a time: then a pass of 16 trivial blocks (a scalar -O2
-// build) took 2.8 us on two threads against 1.3 us on one, and 2.0 us with the shares
-// (docs/performance.md; BM_ForBlocksPass in bench/bench_parallel.cpp times one pass).
+// The parallel stages' thread pool. The caller publishes a call, takes blocks itself, and waits
+// only for blocks already taken, never for a thread to arrive: on a shared machine the last
+// thread is often descheduled, and a fork-join region that waits for every thread at every
+// stage (OpenMP's, an earlier version) made two threads slower than one. Workers spin briefly
+// between calls (the next stage follows within microseconds), then sleep. Each claim takes a
+// share of what is left (guided scheduling): the first about 1/threads of the call, then less
+// and less, so that a pass of 16 blocks costs a handful of claims instead of 16, since every
+// claim moves the ticket's cache line between the cores. The measurements behind these choices
+// are in docs/performance.md ("Fleets of thousands"); BM_ForBlocksPass times one pass.
 #include "sim/engine/parallel.hpp"
 
 #include <algorithm>
@@ -28,9 +25,8 @@ namespace {
 // caller claims from the front and the workers from the back: each thread then gets about the
 // same part of the fleet in every pass (links are sorted by receiver, so a link pass's front is
 // the follower pass's front too), and the data one pass writes is in the cache of the core that
-// reads it next. Claimed from one end, the blocks went to either thread by chance in every pass
-// and most of them crossed between the cores' caches: two threads were only 1.2 to 1.3 times as
-// fast as one at 1 000 and 10 000 followers, with the blocks split evenly between them.
+// reads it next. Claimed from one end, the blocks go to either thread by chance in every pass
+// and most of them cross between the cores' caches.
 constexpr int kGenerationShift = 40, kFrontShift = 20;
 constexpr std::uint64_t kField = (std::uint64_t{1} << kFrontShift) - 1;
 constexpr std::uint64_t kGenerations = std::uint64_t{1} << (64 - kGenerationShift);
