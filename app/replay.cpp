@@ -23,8 +23,10 @@ namespace shoal {
 
 namespace {
 
-// Exit codes (as main's): 0 identical, 1 an error, 4 a hash differs or a change was refused.
+// Exit codes (as main's): 0 identical, 1 an error (a damaged file among them), 4 a sample differs
+// or a change was refused.
 constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
 constexpr int kExitDiffers = 4;
 
 double seconds(std::uint64_t ns) {
@@ -50,14 +52,49 @@ void describe(const Recording& rec) {
     if (const auto& r = rec.recovery()) {
         const double lost = static_cast<double>(r->file_bytes - r->readable_bytes);
         std::printf(
-            "  recovered: %s; readable up to byte %llu of %llu (%.0f bytes, %.1f %% lost after the "
-            "last "
-            "complete chunk); the recording ends at t = %.3f s\n",
+            "  recovered: %s; readable up to byte %llu of %llu (%.0f bytes, %.1f %% lost %s); the "
+            "recording ends at t = %.3f s\n",
             r->reason.c_str(), static_cast<unsigned long long>(r->readable_bytes),
             static_cast<unsigned long long>(r->file_bytes), lost,
             r->file_bytes > 0 ? 100.0 * lost / static_cast<double>(r->file_bytes) : 0.0,
+            r->damage.empty() ? "after the last complete chunk" : "from the damage on",
             rec.size() > 0 ? rec.sample(rec.size() - 1).record.t : 0.0);
     }
+}
+
+// Checks what describe() reported, so that a summary never calls a damaged file fine. A file
+// with its summary: everything mcap::Reader::verify checks (every chunk read back to its CRC,
+// the data section's CRC, the message indexes the samples were found through, the statistics).
+// A recovered file: the scan at open read every chunk up to where it stopped, each to its CRC,
+// and says whether it stopped at the cut or at damage. Prints what was checked; returns "" or
+// the first damage, naming the chunk or record and its offset.
+std::string check(const Recording& rec) {
+    const auto& file = rec.file();
+    if (const auto& r = rec.recovery()) {
+        if (!r->damage.empty()) return r->damage;
+        std::printf(
+            "  checked: every chunk up to the cut read back to its CRC (%zu chunks); nothing after "
+            "byte %llu\n",
+            file.chunks().size(), static_cast<unsigned long long>(r->readable_bytes));
+        return "";
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const bool tty = isatty(STDERR_FILENO);
+    if (tty) std::fprintf(stderr, "checking %zu chunks...", file.chunks().size());
+    std::string damage;
+    try {
+        file.verify();
+    } catch (const mcap::FormatError& e) {
+        damage = e.what();
+    }
+    if (tty) std::fprintf(stderr, "\r%40s\r", "");
+    if (!damage.empty()) return damage;
+    std::printf(
+        "  checked: every chunk read back to its CRC (%zu chunks), the data section's CRC, the "
+        "message indexes and the statistics (%.2f s)\n",
+        file.chunks().size(),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return "";
 }
 
 // Moves the replay console's cursor to `count` random session times, each from a cold cache
@@ -122,6 +159,7 @@ struct ReplayCommandLine::Options {
     CLI::App* replay = nullptr;
     std::string file;
     bool verify = false;
+    bool no_check = false;
     int bench_seek = 0;
     PresentOptions present;
     std::string size = "1600x900";
@@ -135,14 +173,20 @@ ReplayCommandLine::ReplayCommandLine(CLI::App& app) : options_(std::make_unique<
     Options& o = *options_;
     o.replay = app.add_subcommand(
         "replay",
-        "read a recording (.mcap): what it holds; with --verify, re-simulate it and compare the "
-        "state hash at every sample; with --headless or --console, play it in the console "
+        "read a recording (.mcap): what it holds, every chunk checked (exit 1 naming the first "
+        "damaged one); with --verify, re-simulate it and compare every sample, its state hash "
+        "and every recorded value; with --headless or --console, play it in the console "
         "behind the read-only HTTP API");
     o.replay->add_option("file", o.file, "recording written by run or serve --record")->required();
     o.replay->add_flag(
         "--verify", o.verify,
-        "re-simulate from the recorded mission and edits; exit 0 when every sample's state hash is "
-        "identical, 4 naming the first that differs");
+        "re-simulate from the recorded mission and edits; exit 0 when every sample (its state "
+        "hash and every recorded value) is bit-identical, 4 naming the first sample and value "
+        "that differ");
+    o.replay->add_flag("--no-check", o.no_check,
+                       "say what the file holds from its indexes alone, without reading its "
+                       "chunks (the summary says it did not check them): for a long file, where "
+                       "reading every chunk takes a while");
     o.replay
         ->add_option("--bench-seek", o.bench_seek,
                      "time N seeks to random times (cold cache) and exit")
@@ -184,6 +228,19 @@ std::optional<int> ReplayCommandLine::run() const {
     }
     const Recording rec(o.file);
     describe(rec);
+    // A recovered file's chunks were all read at open (the scan): only a whole file's check
+    // costs a read of every chunk.
+    if (o.no_check && !rec.recovery()) {
+        std::printf(
+            "  not checked: its chunks were not read (--no-check), so damage in them is not "
+            "ruled out\n");
+    } else if (std::string damage = check(rec); !damage.empty()) {
+        // The reader's reasons may name the file already.
+        if (const std::string named = o.file + ": "; damage.rfind(named, 0) == 0)
+            damage.erase(0, named.size());
+        std::fprintf(stderr, "shoal: %s is damaged: %s\n", o.file.c_str(), damage.c_str());
+        return kExitError;
+    }
     if (!o.verify) return kExitOk;
 
     const auto start = std::chrono::steady_clock::now();
@@ -199,18 +256,35 @@ std::optional<int> ReplayCommandLine::run() const {
                     v.problem.c_str());
         return kExitDiffers;
     }
+    if (v.value_mismatch) {
+        const ValueMismatch& m = *v.value_mismatch;
+        std::string who;
+        if (!m.vehicle.empty() || !m.component.empty()) {
+            who = " (" + m.vehicle + (!m.vehicle.empty() && !m.component.empty() ? ", " : "") +
+                  m.component + ")";
+        }
+        std::printf(
+            "verify: FAILED: sample %zu (t = %.6g s, step %ld): %s%s differs: recorded %s, "
+            "re-simulated %s; %s\n",
+            m.sample, m.t, m.step, m.quantity.c_str(), who.c_str(), m.recorded.c_str(),
+            m.replayed.c_str(),
+            v.mismatch ? "the state hash differs too"
+                       : "its state hash is the re-simulated one: the value was changed after "
+                         "the run");
+        return kExitDiffers;
+    }
     if (v.mismatch) {
         const HashMismatch& m = *v.mismatch;
         std::printf(
-            "verify: FAILED: sample %zu (t = %.6g s, step %ld) differs: recorded %s, re-simulated "
-            "%s\n",
+            "verify: FAILED: sample %zu (t = %.6g s, step %ld): its state hash differs: recorded "
+            "%s, re-simulated %s\n",
             m.sample, m.t, m.step, recording::hash_text(m.recorded).c_str(),
             m.replayed ? recording::hash_text(*m.replayed).c_str() : "(not reached)");
         return kExitDiffers;
     }
     std::printf(
-        "verify: OK: %zu of %zu samples bit-identical (state hash), %zu mission changes "
-        "re-applied, %.2f s\n",
+        "verify: OK: %zu of %zu samples bit-identical (every recorded value and the state hash), "
+        "%zu mission changes re-applied, %.2f s\n",
         v.samples, rec.size(), v.changes, wall);
     return kExitOk;
 }

@@ -409,9 +409,13 @@ Sample decode_sample(std::string_view text) {
     const auto n = static_cast<Eigen::Index>(followers.size());
     for (const auto& f : kSampleFields) (r.*f.member).resize(5, n);
     r.event.assign(static_cast<std::size_t>(n), 0);
+    s.names.resize(static_cast<std::size_t>(n));
     for (Eigen::Index i = 0; i < n; ++i) {
         const json& fj = followers[static_cast<std::size_t>(i)];
         const std::string where = "followers[" + std::to_string(i) + "].";
+        const json& name = field(fj, "name", where);
+        if (!name.is_string()) throw std::invalid_argument(where + "name: not a string");
+        s.names[static_cast<std::size_t>(i)] = name.get<std::string>();
         r.event[static_cast<std::size_t>(i)] = field(fj, "event", where).get<bool>() ? 1 : 0;
         for (const auto& f : kSampleFields)
             read_vec5(field(fj, f.name, where), (r.*f.member).col(i).data(), where + f.name);

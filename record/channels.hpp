@@ -98,6 +98,7 @@ struct Sample {
     std::uint64_t log_time = 0;
     RunStatus status = RunStatus::running;
     SampleRecord record;
+    std::vector<std::string> names;  // the followers', in the order of the record's columns
 };
 Sample decode_sample(std::string_view json);
 

@@ -8,9 +8,12 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <set>
 #include <stdexcept>
+
+#include "sim/io/file_rules.hpp"
 
 namespace shoal::mcap {
 
@@ -18,12 +21,22 @@ namespace {
 
 constexpr std::uint64_t kRecordHead = 9;  // opcode + length
 constexpr std::uint64_t kFooterRecord = 9 + 20;
-// The largest chunk a reader inflates (shoal writes 1 MiB ones): a damaged header cannot ask for
-// more memory than this.
-constexpr std::uint64_t kMaxChunkBytes = std::uint64_t(1) << 30;
 
 std::string at_text(std::uint64_t at) {
     return " at byte " + std::to_string(at);
+}
+
+std::string hex32(std::uint32_t v) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "0x%08x", v);
+    return buf;
+}
+
+// Log times (ns) in seconds, as a chunk's messages span them.
+std::string seconds_text(std::uint64_t ns) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(ns) * 1e-9);
+    return buf;
 }
 
 // One framed record of a section: opcode, content, where it starts.
@@ -141,12 +154,25 @@ ChunkInfo parse_chunk_header(std::string_view content, std::uint64_t at,
 }
 
 Reader::Reader(const std::string& path) : path_(path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+    // A regular file within the limit, refused with file_rules' reasons ("recording PATH: cannot
+    // open: it is a character device, not a regular file"): a device would map as an empty or an
+    // endless file, a FIFO would block the open.
+    regular_file_size(path, kMaxRecordingBytes, "recording");
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) throw FileRefused("recording " + path + ": cannot open: " + std::strerror(errno));
     struct stat st {};
     if (::fstat(fd, &st) != 0) {
+        const std::string why = std::strerror(errno);
         ::close(fd);
-        throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+        throw FileRefused("recording " + path + ": cannot read: " + why);
+    }
+    // What is mapped is what was checked, though the name may have been replaced in between.
+    if (!S_ISREG(st.st_mode) || static_cast<std::uint64_t>(st.st_size) > kMaxRecordingBytes) {
+        ::close(fd);
+        throw FileRefused("recording " + path +
+                          ": replaced while being opened by something other than a regular file "
+                          "of at most " +
+                          std::to_string(kMaxRecordingBytes) + " bytes");
     }
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ > 0) {
@@ -186,18 +212,21 @@ void Reader::read_structure() {
     const std::uint64_t tail = sizeof kMagic + kFooterRecord;
     if (size_ < data_start_ + tail ||
         std::memcmp(data_ + size_ - sizeof kMagic, kMagic, sizeof kMagic) != 0) {
-        scan_data_section("no footer and closing magic (the writer did not finish)");
+        scan_data_section("no footer and closing magic (the writer did not finish)", "");
         return;
     }
     try {
-        read_summary();
+        if (!read_summary())
+            scan_data_section("the footer points to no summary (written without one)", "");
     } catch (const FormatError& e) {
         schemas_.clear();
         channels_.clear();
         chunks_.clear();
         statistics_.reset();
         metadata_.clear();
-        scan_data_section(std::string("unusable summary: ") + e.what());
+        // A writer that finished wrote its summary: one that does not read is damage.
+        const std::string why = std::string("unusable summary: ") + e.what();
+        scan_data_section(why, why);
     }
 }
 
@@ -205,14 +234,14 @@ Reader::~Reader() {
     if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
 }
 
-void Reader::read_summary() {
+bool Reader::read_summary() {
     const std::uint64_t footer_at = size_ - sizeof kMagic - kFooterRecord;
     ByteReader f(file().substr(footer_at, kFooterRecord), "footer", footer_at);
     if (static_cast<Op>(f.u8()) != Op::footer || f.u64() != 20) f.fail("not a footer record");
     const std::uint64_t summary_start = f.u64();
     const std::uint64_t offsets_start = f.u64();
     const std::uint32_t crc = f.u32();
-    if (summary_start == 0) throw FormatError("the footer points to no summary");
+    if (summary_start == 0) return false;
     if (summary_start < data_start_ || summary_start > footer_at)
         f.fail("summary start out of the file");
     if (offsets_start != 0 && (offsets_start < summary_start || offsets_start > footer_at)) {
@@ -263,12 +292,14 @@ void Reader::read_summary() {
             bad("chunk index points" + at_text(c.offset) + " past the end of the file");
         }
     }
+    return true;
 }
 
-void Reader::scan_data_section(std::string reason) {
+void Reader::scan_data_section(std::string reason, std::string damage) {
     Recovery r;
     r.file_bytes = size_;
     r.reason = std::move(reason);
+    r.damage = std::move(damage);
     std::uint64_t pos = data_start_;
     for (;;) {
         const auto rec = next_record(file(), pos);
@@ -293,7 +324,9 @@ void Reader::scan_data_section(std::string reason) {
                 std::string name = m.str();
                 metadata_[std::move(name)] = m.string_map();
             }
-        } catch (const FormatError&) {
+        } catch (const FormatError& e) {
+            // A record that fits but does not read is damage, not the end of what was written.
+            if (r.damage.empty()) r.damage = e.what();
             break;
         }
         pos = rec->end;
@@ -330,42 +363,69 @@ const Channel* Reader::channel(std::string_view topic) const {
     return nullptr;
 }
 
-std::string Reader::chunk_records(const ChunkInfo& chunk) const {
-    const auto rec = next_record(file(), chunk.offset);
-    if (!rec || rec->op != Op::chunk) bad("no chunk record" + at_text(chunk.offset));
-    ByteReader r(rec->content, "chunk", rec->offset + kRecordHead);
-    r.u64();
-    r.u64();
-    const std::uint64_t uncompressed = r.u64();
-    const std::uint32_t crc = r.u32();
-    const std::string compression = r.str();
-    const std::string_view records = r.raw(r.u64());
-    // The sizes are the file's word: check them before allocating what they ask for.
-    if (uncompressed > kMaxChunkBytes) r.fail("implausible uncompressed size");
-    std::string out;
-    if (compression.empty()) {
-        out.assign(records);
-    } else if (compression == "zstd") {
-        const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
-        if (framed == ZSTD_CONTENTSIZE_ERROR) bad("chunk" + at_text(chunk.offset) + ": not zstd");
-        if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != uncompressed) {
-            bad("chunk" + at_text(chunk.offset) + ": its zstd frame holds " +
-                std::to_string(framed) + " bytes, its header says " + std::to_string(uncompressed));
+std::string Reader::inflate(const ChunkInfo& chunk, std::string& out) const {
+    try {
+        const auto rec = next_record(file(), chunk.offset);
+        if (!rec || rec->op != Op::chunk) return "no chunk record there";
+        ByteReader r(rec->content, "its header field", rec->offset + kRecordHead);
+        r.u64();
+        r.u64();
+        const std::uint64_t uncompressed = r.u64();
+        const std::uint32_t crc = r.u32();
+        const std::string compression = r.str();
+        const std::string_view records = r.raw(r.u64());
+        // The sizes are the file's word: what the compressed bytes can hold bounds what is
+        // allocated, checked before allocating it.
+        if (compression.empty()) {
+            if (uncompressed != records.size()) {
+                return "uncompressed, but its header says " + std::to_string(uncompressed) +
+                       " bytes for its " + std::to_string(records.size());
+            }
+            out.assign(records);
+        } else if (compression == "zstd") {
+            const std::uint64_t most = max_chunk_bytes(records.size());
+            if (uncompressed > most) {
+                return "its header says it inflates to " + std::to_string(uncompressed) +
+                       " bytes from " + std::to_string(records.size()) +
+                       " compressed ones, more than the " + std::to_string(most) +
+                       " a chunk may (" + std::to_string(kMaxChunkRatio) +
+                       " times its compressed size and 1 MiB, at most 1 GiB)";
+            }
+            const unsigned long long framed =
+                ZSTD_getFrameContentSize(records.data(), records.size());
+            if (framed == ZSTD_CONTENTSIZE_ERROR) return "its records are not a zstd frame";
+            if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != uncompressed) {
+                return "its zstd frame holds " + std::to_string(framed) +
+                       " bytes, its header says " + std::to_string(uncompressed);
+            }
+            out.resize(uncompressed);
+            const std::size_t n =
+                ZSTD_decompress(out.data(), out.size(), records.data(), records.size());
+            if (ZSTD_isError(n)) return std::string("zstd: ") + ZSTD_getErrorName(n);
+            if (n != uncompressed) {
+                return "decompressed to " + std::to_string(n) + " bytes, its header says " +
+                       std::to_string(uncompressed);
+            }
+        } else {
+            return "unsupported compression '" + compression + "'";
         }
-        out.resize(uncompressed);
-        const std::size_t n =
-            ZSTD_decompress(out.data(), out.size(), records.data(), records.size());
-        if (ZSTD_isError(n))
-            bad("chunk" + at_text(chunk.offset) + ": zstd: " + ZSTD_getErrorName(n));
-        if (n != uncompressed)
-            bad("chunk" + at_text(chunk.offset) + ": decompressed to " + std::to_string(n) +
-                " bytes, not " + std::to_string(uncompressed));
-    } else {
-        bad("chunk" + at_text(chunk.offset) + ": unsupported compression '" + compression + "'");
+        if (crc != 0) {
+            const std::uint32_t actual = crc32(out);
+            if (actual != crc) {
+                return "CRC mismatch (its header says " + hex32(crc) + ", its records hash to " +
+                       hex32(actual) + ")";
+            }
+        }
+        return "";
+    } catch (const FormatError& e) {
+        return e.what();
     }
-    if (out.size() != uncompressed)
-        bad("chunk" + at_text(chunk.offset) + ": size differs from its header");
-    if (crc != 0 && crc32(out) != crc) bad("chunk" + at_text(chunk.offset) + ": CRC mismatch");
+}
+
+std::string Reader::chunk_records(const ChunkInfo& chunk) const {
+    std::string out;
+    if (const std::string why = inflate(chunk, out); !why.empty())
+        bad(path_ + ": chunk" + at_text(chunk.offset) + ": " + why);
     return out;
 }
 
@@ -374,7 +434,7 @@ void Reader::messages(const ChunkInfo& chunk,
     const std::string records = chunk_records(chunk);
     for (std::uint64_t pos = 0; pos < records.size();) {
         const auto rec = next_record(records, pos);
-        if (!rec) bad("chunk" + at_text(chunk.offset) + ": a record runs past its end");
+        if (!rec) bad(path_ + ": chunk" + at_text(chunk.offset) + ": a record runs past its end");
         if (rec->op == Op::message) each(parse_message(rec->content, rec->offset));
         pos = rec->end;
     }
@@ -428,7 +488,13 @@ std::uint64_t Reader::verify() const {
             case Op::chunk: {
                 ChunkInfo c = parse_chunk_header(rec->content, rec->offset + kRecordHead,
                                                  rec->end - rec->offset);
-                const std::string records = chunk_records(c);
+                std::string records;
+                if (const std::string why = inflate(c, records); !why.empty()) {
+                    bad("chunk " + std::to_string(chunks.size() + 1) + " of " +
+                        std::to_string(chunks_.size()) + " (" + at_text(c.offset).substr(1) +
+                        ", log time " + seconds_text(c.start_time) + " to " +
+                        seconds_text(c.end_time) + " s): " + why);
+                }
                 std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> where;
                 std::uint64_t lo = ~std::uint64_t(0), hi = 0;
                 for (std::uint64_t p = 0; p < records.size();) {

@@ -3,6 +3,9 @@
 // and seeking cost the same for any length; a file without a valid summary (a writer killed
 // mid-run) is read by scanning its data section up to the last complete record instead, and
 // says what was lost. verify() checks everything a file claims: CRCs, indexes, statistics.
+// It reads only a regular file of at most kMaxRecordingBytes (sim/io/file_rules.hpp), and a
+// chunk's sizes are the file's word: no chunk is inflated beyond what its compressed size can
+// plausibly hold (max_chunk_bytes), checked before anything is allocated.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +20,20 @@
 #include "record/mcap_writer.hpp"
 
 namespace shoal::mcap {
+
+// The most a chunk may inflate to: kMaxChunkRatio times its compressed size, plus
+// kChunkSlackBytes (the writer's chunk size, so that any chunk it closes at that size opens
+// whatever its ratio), and never more than kMaxChunkBytes. shoal's chunks inflate x4 (the 800 s
+// paper run), x42 at most (fleet-10000's first chunk: its mission and first sample), and a
+// sample of 10 000 followers all at zero x161 (zstd level 1; x187 at level 19).
+inline constexpr std::uint64_t kMaxChunkRatio = 256;
+inline constexpr std::uint64_t kChunkSlackBytes = std::uint64_t(1) << 20;
+inline constexpr std::uint64_t kMaxChunkBytes = std::uint64_t(1) << 30;
+constexpr std::uint64_t max_chunk_bytes(std::uint64_t compressed) {
+    return compressed > (kMaxChunkBytes - kChunkSlackBytes) / kMaxChunkRatio
+               ? kMaxChunkBytes
+               : compressed * kMaxChunkRatio + kChunkSlackBytes;
+}
 
 struct ChunkInfo {
     std::uint64_t start_time = 0, end_time = 0;
@@ -47,12 +64,18 @@ struct Recovery {
     std::uint64_t file_bytes = 0;
     std::uint64_t readable_bytes = 0;  // up to the end of the last complete record
     std::string reason;                // why the summary could not be used
+    // Empty when the file is only cut short (its data section ends in a record that does not
+    // fit: a writer that did not finish). Otherwise the first damage found: a summary that
+    // fails its CRC or does not parse, or the record (a chunk that fails its CRC, ...) at which
+    // the scan stopped before the end.
+    std::string damage;
 };
 
 class Reader {
   public:
-    // Maps `path`. Throws std::runtime_error if it cannot be read, FormatError if it is not an
-    // MCAP file at all (no leading magic and header).
+    // Maps `path`. Throws FileRefused (a std::runtime_error, sim/io/file_rules.hpp) if it is not
+    // a regular file of at most kMaxRecordingBytes or cannot be read, FormatError if it is not
+    // an MCAP file at all (no leading magic and header).
     explicit Reader(const std::string& path);
     ~Reader();
     Reader(const Reader&) = delete;
@@ -72,7 +95,8 @@ class Reader {
     std::string_view bytes() const { return file(); }  // the whole mapped file
     const Channel* channel(std::string_view topic) const;
 
-    // The chunk's records, decompressed and CRC-checked (FormatError otherwise).
+    // The chunk's records, decompressed and CRC-checked. Throws FormatError otherwise, naming
+    // the file and the chunk's offset ("PATH: chunk at byte N: CRC mismatch ...").
     std::string chunk_records(const ChunkInfo& chunk) const;
     // Calls `each` for every message of the chunk, in file order.
     void messages(const ChunkInfo& chunk,
@@ -86,13 +110,16 @@ class Reader {
     // Checks the whole file: magic, header, every record's framing, data-section CRC, each
     // chunk's CRC and sizes, chunk indexes against the chunks, message indexes against the
     // messages, statistics against the counts, schemas and channels against their copies.
-    // Throws FormatError naming the first inconsistency; returns the number of messages.
+    // Throws FormatError naming the first inconsistency and where it lies ("chunk 14 of 16 (at
+    // byte N, log time 650 to 699.5 s): CRC mismatch ..."); returns the number of messages.
     std::uint64_t verify() const;
 
   private:
     void read_structure();  // the header, then the summary or a scan of the data section
-    void read_summary();
-    void scan_data_section(std::string reason);
+    bool read_summary();    // false: the footer says the file has none
+    void scan_data_section(std::string reason, std::string damage);
+    // The chunk's records into `out`, decompressed and CRC-checked: "" or why not.
+    std::string inflate(const ChunkInfo& chunk, std::string& out) const;
     void add_schema(Schema s);
     void add_channel(Channel c);
 

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "sim/io/file_rules.hpp"
+
 namespace shoal::mcap {
 
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
@@ -23,6 +25,9 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
 
 Writer::Writer(const std::string& path, WriterOptions options)
     : options_(std::move(options)), path_(path) {
+    // "wb" would truncate whatever the name is: a device, a FIFO (and wait for a reader), or the
+    // file a symbolic link points to. Only a regular file, or nothing yet, is written.
+    check_write_target(path);
     file_ = std::fopen(path.c_str(), "wb");
     if (file_ == nullptr)
         throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));

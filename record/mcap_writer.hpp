@@ -41,7 +41,9 @@ struct WriterOptions {
 
 class Writer {
   public:
-    // Creates (truncates) `path` and writes the magic and header. Throws std::runtime_error.
+    // Creates (truncates) `path` and writes the magic and header. Throws FileRefused
+    // (sim/io/file_rules.hpp) when `path` exists and is not a regular file (a device, a FIFO, a
+    // folder, a symbolic link), std::runtime_error when it cannot be created.
     Writer(const std::string& path, WriterOptions options = {});
     ~Writer();  // closes the file as it is (no summary) unless close() ran: see close()
     Writer(const Writer&) = delete;

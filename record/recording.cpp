@@ -48,6 +48,14 @@ mcap::MessageView message_at(const std::string& records, std::uint64_t offset) {
     return mcap::parse_message(r.raw(length), offset + 9);
 }
 
+// What a recovered file's scan stopped at, when that was damage: the likelier reason a file
+// opens without its channels or its first mission.
+std::string damage_note(const mcap::Reader& reader) {
+    const auto& r = reader.recovery();
+    return r && !r->damage.empty() ? " (its data section was read up to damage: " + r->damage + ")"
+                                   : "";
+}
+
 }  // namespace
 
 Recording::Recording(const std::string& path)
@@ -57,7 +65,8 @@ Recording::Recording(const std::string& path)
     if (mission == nullptr || sample == nullptr) {
         throw std::invalid_argument(path + " is an MCAP file but not a shoal recording (no " +
                                     std::string(recording::kMissionTopic) + " or " +
-                                    std::string(recording::kSampleTopic) + " channel)");
+                                    std::string(recording::kSampleTopic) + " channel)" +
+                                    damage_note(*reader_));
     }
     // The samples from the message indexes alone; the missions from the few chunks that hold them.
     const auto& chunks = reader_->chunks();
@@ -89,7 +98,8 @@ Recording::Recording(const std::string& path)
         return a.log_time < b.log_time;
     });
     if (missions_.empty() || missions_.front().change != MissionChange::start) {
-        throw std::invalid_argument(path + ": the recording does not start with its mission");
+        throw std::invalid_argument(path + ": the recording does not start with its mission" +
+                                    damage_note(*reader_));
     }
 }
 

@@ -1,6 +1,8 @@
 // Recordings (record/): a run or a live session recorded to MCAP replays bit for bit through
-// `verify_recording`, which also names the first sample that differs when one does; a
-// recording cut by kill -9 still opens up to its last complete chunk.
+// `verify_recording`, which also names the first sample that differs when one does, in its state
+// hash or in any recorded value; `shoal replay FILE` reads every chunk before it says what the
+// file holds, and names the first damaged one; a recording cut by kill -9 still opens up to its
+// last complete chunk.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -8,7 +10,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
@@ -55,6 +62,27 @@ void copy_recording(const std::string& from, const std::string& to,
         if (edit(in.channels()[m.channel].topic, data)) out.write(m.channel, m.log_time, data);
     });
     out.close();
+}
+
+// `shoal ARGS` with its standard output and error in `output`; its exit code (-1: a signal).
+int run_shoal(const std::string& args, std::string& output) {
+    const std::string command = std::string(SHOAL_BINARY) + " " + args + " 2>&1 </dev/null";
+    FILE* out = popen(command.c_str(), "r");
+    if (out == nullptr) return -1;
+    output.clear();
+    char buf[512];
+    while (fgets(buf, sizeof buf, out)) output += buf;
+    const int status = pclose(out);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void spit(const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }
 
 TEST(Record, ARunRecordsEverySampleAndVerifies) {
@@ -182,6 +210,117 @@ TEST(Record, VerifyNamesTheFirstSampleThatDiffers) {
     EXPECT_EQ(v.samples, 7u);
     std::filesystem::remove(path);
     std::filesystem::remove(tampered);
+}
+
+// A recording whose sample values were changed after the run, with every CRC and index written
+// afresh (copy_recording writes a valid file) and the state hashes left as they were: verify
+// compares the values themselves, bit for bit, and names the first that differs. One ulp is
+// enough.
+TEST(Record, VerifyComparesEveryRecordedValueNotOnlyTheStateHash) {
+    const std::string path = temp_path("values.mcap");
+    {
+        Recorder recorder(recording_to(path));
+        RunOptions options;
+        options.observer = &recorder;
+        run_mission(paper(10), options);
+    }
+    const std::string tampered = temp_path("values-tampered.mcap");
+    int samples = 0;
+    double was = 0;
+    copy_recording(path, tampered, [&](std::string_view topic, std::string& data) {
+        if (topic == recording::kSampleTopic && samples++ == 7) {
+            nlohmann::json j = nlohmann::json::parse(data);
+            was = j["followers"][2]["eta"][1].get<double>();
+            j["followers"][2]["eta"][1] = std::nextafter(was, 1e300);
+            data = j.dump();
+        }
+        return true;
+    });
+    const Recording rec(tampered);
+    ASSERT_NO_THROW(rec.file().verify());  // a valid MCAP file: only its values are wrong
+    const VerifyResult v = verify_recording(rec);
+    EXPECT_FALSE(v.ok());
+    EXPECT_EQ(v.samples, 7u);
+    EXPECT_FALSE(v.mismatch);  // the state hash is the re-simulated one
+    ASSERT_TRUE(v.value_mismatch);
+    const ValueMismatch& m = *v.value_mismatch;
+    EXPECT_EQ(m.sample, 7u);
+    EXPECT_EQ(m.t, 3.5);
+    EXPECT_EQ(m.quantity, "followers[2].eta[1]");
+    EXPECT_EQ(m.vehicle, paper(10).vehicles.followers[2].name);
+    EXPECT_EQ(m.component, "y");
+    EXPECT_EQ(std::stod(m.recorded), std::nextafter(was, 1e300));
+    EXPECT_EQ(std::stod(m.replayed), was);
+
+    std::string out;
+    EXPECT_EQ(run_shoal("replay " + tampered + " --verify", out), 4) << out;
+    EXPECT_NE(out.find("sample 7 (t = 3.5 s"), std::string::npos) << out;
+    EXPECT_NE(out.find("followers[2].eta[1]"), std::string::npos) << out;
+    EXPECT_EQ(run_shoal("replay " + path + " --verify", out), 0) << out;
+    EXPECT_NE(out.find("20 of 20 samples bit-identical"), std::string::npos) << out;
+
+    // The follower's name and its event flag are recorded values too.
+    samples = 0;
+    copy_recording(path, tampered, [&](std::string_view topic, std::string& data) {
+        if (topic == recording::kSampleTopic && samples++ == 12) {
+            nlohmann::json j = nlohmann::json::parse(data);
+            j["followers"][4]["event"] = !j["followers"][4]["event"].get<bool>();
+            data = j.dump();
+        }
+        return true;
+    });
+    const VerifyResult e = verify_recording(Recording(tampered));
+    ASSERT_TRUE(e.value_mismatch);
+    EXPECT_EQ(e.value_mismatch->sample, 12u);
+    EXPECT_EQ(e.value_mismatch->quantity, "followers[4].event");
+    std::filesystem::remove(path);
+    std::filesystem::remove(tampered);
+}
+
+// One flipped bit in a later chunk: `shoal replay FILE` (the summary) reads every chunk, so it
+// does not call the file fine; it exits 1, as --verify and `shoal snapshot` do on a damaged
+// file, naming the chunk and where it lies.
+TEST(Record, TheSummaryReadsEveryChunkAndNamesTheFirstDamagedOne) {
+    const std::string path = temp_path("summary.mcap");
+    {
+        RecorderOptions o = recording_to(path);
+        o.writer.chunk_size = 64 << 10;  // several chunks in 30 s
+        Recorder recorder(o);
+        RunOptions options;
+        options.observer = &recorder;
+        run_mission(paper(30), options);
+    }
+    std::string out;
+    ASSERT_EQ(run_shoal("replay " + path, out), 0) << out;
+    EXPECT_NE(out.find("checked"), std::string::npos) << out;
+
+    std::vector<mcap::ChunkInfo> chunks;
+    {
+        const mcap::Reader clean(path);
+        chunks = clean.chunks();
+    }
+    ASSERT_GE(chunks.size(), 4u);
+    const mcap::ChunkInfo& late = chunks[chunks.size() - 2];
+    const std::string bytes = slurp(path);
+    const std::string at = "at byte " + std::to_string(late.offset);
+    // A bit of its records (zstd may or may not notice; the CRC does), then a bit of its CRC.
+    for (const std::uint64_t where : {late.offset + late.length / 2, late.offset + 9 + 24 + 1}) {
+        std::string damaged = bytes;
+        damaged[where] = static_cast<char>(damaged[where] ^ 0x10);
+        const std::string bad = temp_path("summary-damaged.mcap");
+        spit(bad, damaged);
+        EXPECT_EQ(run_shoal("replay " + bad, out), 1) << "bit flipped at byte " << where << ":\n"
+                                                      << out;
+        EXPECT_NE(out.find("chunk " + std::to_string(chunks.size() - 1) + " of " +
+                           std::to_string(chunks.size())),
+                  std::string::npos)
+            << out;
+        EXPECT_NE(out.find(at), std::string::npos) << out;
+        EXPECT_EQ(run_shoal("replay " + bad + " --verify", out), 1) << out;
+        EXPECT_NE(out.find(at), std::string::npos) << out;
+        std::filesystem::remove(bad);
+    }
+    std::filesystem::remove(path);
 }
 
 TEST(Record, ResetsAndReplacedMissionsStartNewSegmentsThatVerify) {

@@ -1,6 +1,12 @@
 // The MCAP writer and reader (record/mcap_*): what is written reads back, the summary describes
-// the data section, and damage (a flipped byte, a cut file) is caught or recovered as designed.
+// the data section, and damage (a flipped byte, a cut file) is caught or recovered as designed;
+// a chunk cannot make the reader allocate more than its compressed size can hold; only regular
+// files of at most kMaxRecordingBytes are read, and only regular files written.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <zstd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +16,7 @@
 
 #include "record/mcap_reader.hpp"
 #include "record/mcap_writer.hpp"
+#include "sim/io/file_rules.hpp"
 
 namespace shoal::mcap {
 namespace {
@@ -119,6 +126,33 @@ TEST(Mcap, AFlippedByteInAChunkFailsItsCrc) {
     std::filesystem::remove(bad);
 }
 
+// A file without its summary (a writer that did not finish) and a flipped byte in its second
+// chunk: the scan stops there, and says it stopped at damage, not at the cut.
+TEST(Mcap, AScanThatStopsAtADamagedChunkSaysSo) {
+    const std::string path = temp_path("scan-flip.mcap");
+    write_file(path, 200, false);
+    std::uint64_t at = 0;
+    {
+        Reader clean(path);
+        ASSERT_TRUE(clean.recovery());
+        EXPECT_EQ(clean.recovery()->damage, "");
+        ASSERT_GE(clean.chunks().size(), 3u);
+        at = clean.chunks()[1].offset;
+    }
+    std::string bytes = slurp(path);
+    bytes[at + 9 + 24] ^= 0x01;  // its CRC
+    spit(path, bytes);
+    Reader r(path);
+    ASSERT_TRUE(r.recovery());
+    EXPECT_EQ(r.chunks().size(), 1u);
+    EXPECT_EQ(r.recovery()->readable_bytes, at);
+    const std::string& damage = r.recovery()->damage;
+    EXPECT_NE(damage.find(path + ": chunk at byte " + std::to_string(at) + ": CRC mismatch"),
+              std::string::npos)
+        << damage;
+    std::filesystem::remove(path);
+}
+
 TEST(Mcap, AFlippedByteInTheSummaryIsCaughtAndTheDataSectionStillReads) {
     const std::string path = temp_path("summary.mcap");
     write_file(path, 200);
@@ -128,6 +162,7 @@ TEST(Mcap, AFlippedByteInTheSummaryIsCaughtAndTheDataSectionStillReads) {
     Reader r(path);
     ASSERT_TRUE(r.recovery());
     EXPECT_NE(r.recovery()->reason.find("summary CRC"), std::string::npos) << r.recovery()->reason;
+    EXPECT_NE(r.recovery()->damage.find("summary CRC"), std::string::npos) << r.recovery()->damage;
     std::size_t n = 0;
     r.messages([&](const MessageView&) { ++n; });
     EXPECT_EQ(n, 300u);
@@ -181,6 +216,7 @@ TEST(Mcap, AFileCutMidChunkRecoversItsCompleteChunks) {
     EXPECT_EQ(r.chunks().size(), whole.chunks().size() - 1);
     EXPECT_EQ(r.recovery()->readable_bytes, last.offset);
     EXPECT_EQ(r.recovery()->file_bytes, bytes.size());
+    EXPECT_EQ(r.recovery()->damage, "");  // cut short, not damaged
     EXPECT_EQ(r.channels().size(), 2u);
     std::size_t n = 0;
     r.messages([&](const MessageView&) { ++n; });
@@ -200,6 +236,145 @@ TEST(Mcap, AWriterDestroyedWithoutCloseLeavesARecoverableFile) {
     r.messages([&](const MessageView&) { ++n; });
     EXPECT_EQ(n, 150u);  // the destructor wrote the open chunk
     std::filesystem::remove(path);
+}
+
+// A file of magic, header and one chunk whose header says it inflates to 1 GiB - 1 bytes, with a
+// zstd frame that does not say its size (ZSTD_CONTENTSIZE_UNKNOWN) and holds one small message:
+// no footer, so the reader scans it. `chunk_at` is where the chunk record starts.
+std::string file_with_a_lying_chunk(std::uint64_t& chunk_at) {
+    ByteWriter records;
+    const std::size_t m = records.open(Op::message);
+    records.u16(1);
+    records.u32(0);
+    records.u64(0);
+    records.u64(0);
+    records.raw("{}");
+    records.close(m);
+    ZSTD_CCtx* cctx = ZSTD_createCCtx();
+    ZSTD_CCtx_setParameter(cctx, ZSTD_c_contentSizeFlag, 0);
+    std::string frame(ZSTD_compressBound(records.size()), '\0');
+    const std::size_t n =
+        ZSTD_compress2(cctx, frame.data(), frame.size(), records.bytes().data(), records.size());
+    ZSTD_freeCCtx(cctx);
+    EXPECT_FALSE(ZSTD_isError(n));
+    frame.resize(n);
+    EXPECT_EQ(ZSTD_getFrameContentSize(frame.data(), frame.size()), ZSTD_CONTENTSIZE_UNKNOWN);
+
+    ByteWriter w;
+    w.raw(std::string_view(kMagic, sizeof kMagic));
+    const std::size_t h = w.open(Op::header);
+    w.str("");
+    w.str("test");
+    w.close(h);
+    chunk_at = w.size();
+    const std::size_t c = w.open(Op::chunk);
+    w.u64(0);
+    w.u64(0);
+    w.u64((std::uint64_t(1) << 30) - 1);  // uncompressed size
+    w.u32(0);                             // no CRC
+    w.str("zstd");
+    w.u64(frame.size());
+    w.raw(frame);
+    w.close(c);
+    return w.bytes();
+}
+
+// The reader refuses such a chunk before allocating what it asks for. Checked in a child
+// process whose address space is limited to what it already has and 256 MiB more: reading the
+// chunk must be a FormatError naming the chunk and the bound, not a std::bad_alloc.
+TEST(Mcap, AChunkCannotAllocateMoreThanItsCompressedSizeCanHold) {
+    std::uint64_t chunk_at = 0;
+    const std::string path = temp_path("lying-chunk.mcap");
+    spit(path, file_with_a_lying_chunk(chunk_at));
+    int pipe_fds[2];
+    ASSERT_EQ(::pipe(pipe_fds), 0);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        ::close(pipe_fds[0]);
+        long pages = 0;
+        std::ifstream("/proc/self/statm") >> pages;
+        const rlim_t limit = rlim_t(pages) * rlim_t(::sysconf(_SC_PAGESIZE)) + (rlim_t(256) << 20);
+        const rlimit rl{limit, limit};
+        int code = 0;
+        std::string message;
+        if (::setrlimit(RLIMIT_AS, &rl) != 0) {
+            code = 20;
+        } else {
+            try {
+                const Reader r(path);
+                ChunkInfo chunk;
+                chunk.offset = chunk_at;
+                r.chunk_records(chunk);
+                code = 21;  // accepted
+            } catch (const FormatError& e) {
+                message = e.what();
+            } catch (const std::bad_alloc&) {
+                code = 22;
+                message = "std::bad_alloc";
+            } catch (const std::exception& e) {
+                code = 23;
+                message = e.what();
+            }
+        }
+        [[maybe_unused]] const ssize_t written =
+            ::write(pipe_fds[1], message.data(), message.size());
+        ::_exit(code);
+    }
+    ::close(pipe_fds[1]);
+    std::string message;
+    char buf[512];
+    for (ssize_t n; (n = ::read(pipe_fds[0], buf, sizeof buf)) > 0;) message.append(buf, n);
+    ::close(pipe_fds[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << message;
+    EXPECT_NE(message.find("chunk at byte " + std::to_string(chunk_at)), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("1073741823"), std::string::npos) << message;
+    EXPECT_NE(message.find("compressed"), std::string::npos) << message;
+    std::filesystem::remove(path);
+}
+
+// Only a regular file of at most kMaxRecordingBytes is opened (sim/io/file_rules.hpp): a device
+// would map as an empty or endless file, a FIFO would block the open.
+TEST(Mcap, ADeviceOrAFileOverTheLimitIsRefusedNamingWhy) {
+    try {
+        Reader r("/dev/zero");
+        FAIL() << "opened /dev/zero";
+    } catch (const FileRefused& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/zero"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("character device"), std::string::npos) << e.what();
+    }
+    // A sparse file one byte over the limit: no disk space, only its size.
+    const std::string big = temp_path("too-big.mcap");
+    std::ofstream(big, std::ios::binary) << std::string(kMagic, sizeof kMagic);
+    std::filesystem::resize_file(big, kMaxRecordingBytes + 1);
+    try {
+        Reader r(big);
+        FAIL() << "opened a file of " << kMaxRecordingBytes + 1 << " bytes";
+    } catch (const FileRefused& e) {
+        EXPECT_NE(std::string(e.what()).find(big), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("more than the " + std::to_string(kMaxRecordingBytes)),
+                  std::string::npos)
+            << e.what();
+    }
+    std::filesystem::remove(big);
+}
+
+// The writer checks its target first (check_write_target): a symbolic link is refused, and the
+// file it points to is left as it was.
+TEST(Mcap, TheWriterRefusesALinkOrADevice) {
+    const std::string target = temp_path("link-target.txt"), link = temp_path("link.mcap");
+    spit(target, "keep me");
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink(target, link);
+    EXPECT_THROW(Writer{link}, FileRefused);
+    EXPECT_EQ(slurp(target), "keep me");
+    EXPECT_THROW(Writer{"/dev/null"}, FileRefused);
+    std::filesystem::remove(link);
+    std::filesystem::remove(target);
 }
 
 TEST(Mcap, NotAnMcapFileIsRefusedWithItsReason) {
