@@ -159,7 +159,7 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
         }
         for (std::size_t l = 0; l < m->state_links.size(); ++l) {
             const int to = m->state_links.to[l], from = m->state_links.from[l];
-            m->neighbour_event_link.push_back(to * (n - 1) + (from < to ? from : from - 1));
+            m->neighbour_event_link.push_back(paper_event_link(n, to, from));
         }
     } else {
         m->event_links = m->state_links;

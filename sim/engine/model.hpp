@@ -22,6 +22,12 @@
 
 namespace shoal {
 
+// Under paper coupling message 3 goes over every ordered pair of followers, sorted by (to, from):
+// the index of the pair's event link.
+inline int paper_event_link(int n, int to, int from) {
+    return to * (n - 1) + (from < to ? from : from - 1);
+}
+
 // A mission's five numbers (plain data) as the engine's vector.
 inline Vec5 to_vec5(const Vec5Array& a) {
     return Eigen::Map<const Vec5>(a.data());

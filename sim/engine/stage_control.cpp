@@ -13,11 +13,6 @@ struct PaperView {
     Mat5X g_view;  // g as one follower sees it (paper coupling), reused row after row
 };
 
-// Event links under paper coupling are every ordered pair, sorted by (to, from).
-int paper_event_link(int n, int to, int from) {
-    return to * (n - 1) + (from < to ? from : from - 1);
-}
-
 }  // namespace
 
 void stage_consensus_control(StepContext& c) {
