@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/exit_codes.hpp"
 #include "app/present.hpp"
 #include "app/size.hpp"
 #include "record/playback.hpp"
@@ -23,11 +24,8 @@ namespace shoal {
 
 namespace {
 
-// Exit codes (as main's): 0 identical, 1 an error (a damaged file among them), 4 a sample differs
-// or a change was refused.
-constexpr int kExitOk = 0;
-constexpr int kExitError = 1;
-constexpr int kExitDiffers = 4;
+// Exit codes (app/exit_codes.hpp): 0 identical, 1 an error (a damaged file among them), 4 a
+// sample differs or a change was refused.
 
 double seconds(std::uint64_t ns) {
     return static_cast<double>(ns) * 1e-9;

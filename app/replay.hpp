@@ -1,8 +1,8 @@
 // `shoal replay FILE`: what a recording holds (and, for one cut short, what was lost);
-// `--verify` re-simulates it and compares the state hash at every recorded sample
-// (record/verify.hpp); `--headless` or `--console MODE` plays it in the console behind the
-// read-only HTTP API (record/playback.hpp, app/present.hpp). Registered on the command line by
-// ReplayCommandLine, like app/console.hpp.
+// every chunk is read back and checked; `--verify` re-simulates it and compares every recorded
+// sample, its state hash and every recorded value bit for bit (record/verify.hpp); `--headless` or
+// `--console MODE` plays it in the console behind the read-only HTTP API (record/playback.hpp,
+// app/present.hpp). Registered on the command line by ReplayCommandLine, like app/console.hpp.
 #pragma once
 
 #include <memory>

@@ -109,12 +109,6 @@ void check_content_type(Body body, const ApiRequest& req) {
         "Content-Type");
 }
 
-std::string lower(std::string_view s) {
-    std::string out(s);
-    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-}
-
 // The host name of an authority ("name", "name:port", "[v6]", "[v6]:port"), lower case, without
 // brackets or a trailing dot; empty when it cannot be one.
 std::string authority_host(std::string_view a) {

@@ -25,12 +25,6 @@ using State = RequestExtent::State;
 // How long a refused connection is read (and ignored) before it is closed.
 constexpr auto kLinger = std::chrono::seconds(2);
 
-std::string lower(std::string_view s) {
-    std::string out(s);
-    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-}
-
 // The end of the blank line that closes a head (CRLF CRLF, or bare LF LF as httplib also
 // reads), or npos.
 std::size_t head_end(const std::string& b) {

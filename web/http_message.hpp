@@ -59,6 +59,8 @@ struct ApiError : std::runtime_error {
 // ---- text ---------------------------------------------------------------------------------
 
 bool iequals(std::string_view a, std::string_view b);
+// ASCII lower case (header names, host names).
+std::string lower(std::string_view s);
 std::string_view trim(std::string_view s);  // spaces and tabs
 std::vector<std::string_view> split(std::string_view s, char sep);
 std::string join(const std::vector<std::string>& parts, const char* sep);
