@@ -18,7 +18,9 @@ const std::array<SampleField, 11> kSampleFields = {{
     {"v_hat", "FxTSO estimate of the leader's velocity (eq. 12)", &SampleRecord::v_hat},
     {"d", "true lumped disturbance d = p'' - U over the last step", &SampleRecord::d_true},
     {"d_hat", "FxTDO estimate of the lumped disturbance (eq. 9)", &SampleRecord::d_hat},
-    {"U_held", "acceleration command held by the vehicle", &SampleRecord::U_held},
+    // Named U_held in every recording since the first: the name stays, so old files read.
+    {"U_held", "acceleration command applied over the last step (the U of d)",
+     &SampleRecord::U_applied},
     {"U_event", "acceleration command at the follower's last event", &SampleRecord::U_event},
     {"e1", "position consensus error (eq. 17)", &SampleRecord::e1},
     {"e2", "velocity consensus error (eq. 17)", &SampleRecord::e2},

@@ -152,7 +152,7 @@ void Playback::publish() {
     s->v_hat = r.v_hat;
     s->d_hat = r.d_hat;
     s->d_true = r.d_true;
-    s->U = r.U_held;
+    s->U = r.U_applied;
     s->U_event = r.U_event;
     s->offsets = model.offsets;
     s->formation_error.resize(5, model.n);

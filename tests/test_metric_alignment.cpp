@@ -49,7 +49,7 @@ TEST(MetricAlignment, SampleLogsTheLastStepsDisturbanceAndTheEstimateThatHasSeen
             ++samples;
             const Mat5X d = (r.v - v_prev) / h - U_prev;
             EXPECT_LT((r.d_true - d).cwiseAbs().maxCoeff(), 1e-9) << "t = " << r.t;
-            EXPECT_EQ((r.U_held - U_prev).cwiseAbs().maxCoeff(), 0.0) << "t = " << r.t;
+            EXPECT_EQ((r.U_applied - U_prev).cwiseAbs().maxCoeff(), 0.0) << "t = " << r.t;
             EXPECT_EQ((r.d_hat - d_hat).cwiseAbs().maxCoeff(), 0.0) << "t = " << r.t;
             // With k3 > sup|d| the FxTDO stays on its sliding set, where its estimate is the
             // input filter's first-order low-pass of d, one step at a time: d^(t_m) has taken in

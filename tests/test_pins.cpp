@@ -52,7 +52,7 @@ Pinned run_pinned(const Mission& mission) {
         const SampleRecord& r = s.sample;
         acc.add(r);
         fnv(p.trajectory, &r.t, sizeof r.t);
-        for (const Mat5X* x : {&r.eta, &r.v, &r.p_hat, &r.v_hat, &r.d_true, &r.d_hat, &r.U_held,
+        for (const Mat5X* x : {&r.eta, &r.v, &r.p_hat, &r.v_hat, &r.d_true, &r.d_hat, &r.U_applied,
                                &r.U_event, &r.e1, &r.e2, &r.s}) {
             fnv(p.trajectory, *x);
         }

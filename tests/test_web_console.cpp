@@ -180,8 +180,12 @@ TEST_F(RemoteConsoleTest, AStillPictureIsNotSentAgain) {
     RemoteConsole console(runner_, small());
     // A paused run with no input settles on one picture (the first frames still lay out).
     std::uint64_t newest = 0;
+    // Until 600 ms pass without a new one (at most ten frames): waiting out the other timeouts
+    // once the picture is still only cost the test its time.
     for (int k = 0; k < 10; ++k) {
-        if (const auto f = console.wait_frame(newest, 600ms, "test")) newest = f->seq;
+        const auto f = console.wait_frame(newest, 600ms, "test");
+        if (!f) break;
+        newest = f->seq;
     }
     ASSERT_GT(newest, 0u);
     EXPECT_EQ(console.wait_frame(newest, 800ms, "test"), nullptr)

@@ -472,10 +472,11 @@ TEST(BeforeFirstMessage, OneStepLeavesFiniteState) {
         EXPECT_TRUE(all_finite(r.eta) && all_finite(r.v) && all_finite(r.p_hat) &&
                     all_finite(r.v_hat))
             << mi.name;
-        EXPECT_TRUE(all_finite(r.d_hat) && all_finite(r.U_held) && all_finite(r.e1) &&
+        EXPECT_TRUE(all_finite(r.d_hat) && all_finite(r.U_applied) && all_finite(r.e1) &&
                     all_finite(r.e2) && all_finite(r.s))
             << mi.name;
-        EXPECT_TRUE(r.U_held.isZero()) << mi.name;  // the held control is 0 before the first event
+        EXPECT_TRUE(r.U_applied.isZero())
+            << mi.name;  // the held control is 0 before the first event
         ASSERT_EQ(r.event.size(), std::size_t(model->n));
         for (int i = 0; i < model->n; ++i) {
             EXPECT_EQ(r.event[i], 1) << mi.name << " follower " << i;

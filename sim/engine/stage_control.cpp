@@ -144,7 +144,7 @@ void stage_sample_trigger_send(StepContext& c) {
         r.v_hat = s.v_hat;
         r.d_true = s.d_true;
         r.d_hat = Eigen::Map<const Mat5X>(s.d_hat.data(), 5, n);
-        r.U_held = s.U_prev;
+        r.U_applied = s.U_prev;
         r.U_event = s.U_event;
         r.e1 = w.e1;
         r.e2 = w.e2;

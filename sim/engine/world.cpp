@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "sim/engine/parallel.hpp"
 #include "sim/engine/stages.hpp"
@@ -14,6 +15,24 @@ namespace shoal {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Every declared member of the state (visit_state) at its shape's zero: a member make_world
+// gives no other start begins here.
+struct Shaper {
+    int n;
+    template <class T>
+    requires std::is_arithmetic_v<T> || std::is_enum_v<T>
+    void field(const char*, T&) {}
+    template <class T>
+    void field(const char*, std::vector<T>& x) {
+        x.assign(std::size_t(n), T{});
+    }
+    void field(const char*, Mat5X& x) { x.setZero(5, n); }
+    void field(const char*, Vec5& x) { x.setZero(); }
+    void field(const char*, Eigen::ArrayXd& x) { x.setZero(5 * Eigen::Index(n)); }
+    void field(const char*, Messages&) {}         // laid out by make_messages
+    void field(const char*, std::mt19937_64&) {}  // seeded from the mission
+};
 
 // The step's buffers at their final sizes, so that stepping never resizes them.
 StepWork make_work(const Model& m, const Mat5X& eta) {
@@ -46,44 +65,31 @@ WorldState make_world(const Model& m) {
     const int n = m.n;
     const auto& mi = m.mission;
     WorldState s;
+    Shaper shaper{n};
+    visit_state(s, shaper);
     s.rng.seed(mi.seed ^ 0x9E3779B97F4A7C15ull);  // a stream apart from the parameter draws
-    s.eta.resize(5, n);
-    s.nu.resize(5, n);
     for (int i = 0; i < n; ++i) {
         s.eta.col(i) = to_vec5(mi.vehicles.followers[i].eta);
         s.nu.col(i) = to_vec5(mi.vehicles.followers[i].nu);
     }
     const Mat5X v0 = earth_velocities(s.eta, s.nu);
-    const Mat5X zero = Mat5X::Zero(5, n);
-    s.E = zero;
     const Eigen::Map<const Eigen::ArrayXd> f0(v0.data(), 5 * n);
     s.f_filtered = f0;
     s.fxtdo = make_fxtdo_state(f0);
     s.linear_do = make_linear_do_state(mi.linear_do.bandwidth, f0);
     s.eso = make_eso_state(f0);
-    s.d_hat = Eigen::ArrayXd::Zero(5 * n);
     if (mi.observers.initial_estimate == InitialEstimate::leader_plan) {
         const LeaderState l = leader_state(m.sw.leader, 0.0);
         s.p_hat = l.p.replicate(1, n);
         s.v_hat = l.v.replicate(1, n);
-    } else {
-        s.p_hat = zero;
-        s.v_hat = zero;
     }
-    s.F = s.U_applied = s.U_held = s.U_event = s.U_prev = zero;
     s.v_prev = v0;
     s.d_true = Mat5X::Constant(5, n, kNaN);
-    s.sum_U = s.sum_delta = s.sum_eps = s.sum_g = zero;
-    s.sum_p0.setZero();
-    s.sum_v0.setZero();
     s.messages = make_messages(m);
     post_initial_messages(s.messages);
-    s.events.assign(n, 0);
-    s.last_event_time.assign(n, 0.0);
     s.min_interval.assign(n, std::numeric_limits<double>::infinity());
-    s.sum_interval.assign(n, 0.0);
     for (Mat5X* x : {&s.sample.eta, &s.sample.v, &s.sample.p_hat, &s.sample.v_hat, &s.sample.d_true,
-                     &s.sample.d_hat, &s.sample.U_held, &s.sample.U_event, &s.sample.e1,
+                     &s.sample.d_hat, &s.sample.U_applied, &s.sample.U_event, &s.sample.e1,
                      &s.sample.e2, &s.sample.s}) {
         x->setZero(5, n);
     }
@@ -158,6 +164,37 @@ struct Hasher {
     }
     void mat(const Mat5X& x) { bytes(x.data(), sizeof(double) * x.size()); }
     void arr(const Eigen::ArrayXd& x) { bytes(x.data(), sizeof(double) * x.size()); }
+    // The declared state (visit_state), each member by its kind.
+    template <class T>
+    requires std::is_arithmetic_v<T> || std::is_enum_v<T>
+    void field(const char*, const T& x) { value(x); }
+    template <class T>
+    void field(const char*, const std::vector<T>& x) {
+        vec(x);
+    }
+    void field(const char*, const Mat5X& x) { mat(x); }
+    void field(const char*, const Vec5& x) { bytes(x.data(), sizeof(double) * 5); }
+    void field(const char*, const Eigen::ArrayXd& x) { arr(x); }
+    void field(const char*, const Messages& m) {
+        mailbox(m.leader);
+        mailbox(m.state);
+        mailbox(m.event);
+        const SendRecords& r = m.records;
+        value(r.capacity);
+        vec(r.step);
+        vec(r.t);
+        vec(r.arrival);
+        bytes(r.positions.data(), sizeof(double) * std::size_t(r.positions.size()));
+    }
+    // The generator by what it will draw: its next state_size outputs determine its state (the
+    // tempering is invertible), and drawing them from a copy costs about a microsecond, where
+    // writing the state as text cost 200 us at every recorded sample.
+    void field(const char*, const std::mt19937_64& generator) {
+        std::mt19937_64 rng = generator;
+        std::array<std::uint64_t, std::mt19937_64::state_size> next;
+        for (std::uint64_t& x : next) x = rng();
+        bytes(next.data(), sizeof next);
+    }
     template <int N>
     void mailbox(const Mailbox<N>& box) {
         value(box.outbox.capacity);
@@ -184,44 +221,7 @@ struct Hasher {
 
 std::uint64_t state_hash(const WorldState& s) {
     Hasher H;
-    H.value(s.step);
-    H.value(s.status);
-    for (const Mat5X* x :
-         {&s.eta, &s.nu, &s.E, &s.p_hat, &s.v_hat, &s.F, &s.U_applied, &s.U_held, &s.U_event,
-          &s.v_prev, &s.U_prev, &s.sum_U, &s.sum_delta, &s.sum_eps, &s.sum_g})
-        H.mat(*x);
-    H.bytes(s.sum_p0.data(), sizeof(double) * 5);
-    H.bytes(s.sum_v0.data(), sizeof(double) * 5);
-    H.value(s.sum_count);
-    H.value(s.samples);
-    H.vec(s.last_event_time);
-    H.vec(s.min_interval);
-    H.vec(s.sum_interval);
-    H.arr(s.f_filtered);
-    H.arr(s.fxtdo.f_hat);
-    H.arr(s.fxtdo.d_hat);
-    H.arr(s.fxtdo.f_prev);
-    H.arr(s.linear_do.z);
-    H.arr(s.eso.z1);
-    H.arr(s.eso.z2);
-    H.arr(s.d_hat);
-    H.mailbox(s.messages.leader);
-    H.mailbox(s.messages.state);
-    H.mailbox(s.messages.event);
-    const SendRecords& r = s.messages.records;
-    H.value(r.capacity);
-    H.vec(r.step);
-    H.vec(r.t);
-    H.vec(r.arrival);
-    H.bytes(r.positions.data(), sizeof(double) * std::size_t(r.positions.size()));
-    H.vec(s.events);
-    // The generator by what it will draw: its next state_size outputs determine its state (the
-    // tempering is invertible), and drawing them from a copy costs about a microsecond, where
-    // writing the state as text cost 200 us at every recorded sample.
-    std::mt19937_64 rng = s.rng;
-    std::array<std::uint64_t, std::mt19937_64::state_size> next;
-    for (std::uint64_t& x : next) x = rng();
-    H.bytes(next.data(), sizeof next);
+    visit_state(s, H);
     return H.h;
 }
 

@@ -9,6 +9,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "control/linear_observers.hpp"
@@ -32,8 +33,9 @@ struct Divergence {
 struct SampleRecord {
     double t = 0;
     LeaderState leader;
-    Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_held, U_event, e1, e2,
-        s;  // U_event: at the last event
+    // U_applied: the command applied over the last step, the U of d = p'' - U (which is not
+    // WorldState::U_held, the zero-order hold); U_event: at the last event.
+    Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_applied, U_event, e1, e2, s;
     std::vector<char> event;
 };
 
@@ -105,6 +107,52 @@ struct WorldState {
 
     StepWork work;  // not state: excluded from the hash
 };
+
+// Every member of the world that is state, declared once, in the order state_hash reads them
+// (the pinned hashes were made in this order): `v.field(name, member)` for each. A member
+// declared here is hashed, and starts at its shape's zero (5 x n, n, 5 n) unless make_world
+// gives it more. Not declared, because they are not state: t (step times h), the divergence's
+// report, the disturbance memo, the sample record (what the last sample logged), d_true (made
+// afresh every step) and the step's work buffers.
+template <class S, class V>
+requires std::is_same_v<std::remove_const_t<S>, WorldState>
+void visit_state(S& s, V& v) {
+    v.field("step", s.step);
+    v.field("status", s.status);
+    v.field("eta", s.eta);
+    v.field("nu", s.nu);
+    v.field("E", s.E);
+    v.field("p_hat", s.p_hat);
+    v.field("v_hat", s.v_hat);
+    v.field("F", s.F);
+    v.field("U_applied", s.U_applied);
+    v.field("U_held", s.U_held);
+    v.field("U_event", s.U_event);
+    v.field("v_prev", s.v_prev);
+    v.field("U_prev", s.U_prev);
+    v.field("sum_U", s.sum_U);
+    v.field("sum_delta", s.sum_delta);
+    v.field("sum_eps", s.sum_eps);
+    v.field("sum_g", s.sum_g);
+    v.field("sum_p0", s.sum_p0);
+    v.field("sum_v0", s.sum_v0);
+    v.field("sum_count", s.sum_count);
+    v.field("samples", s.samples);
+    v.field("last_event_time", s.last_event_time);
+    v.field("min_interval", s.min_interval);
+    v.field("sum_interval", s.sum_interval);
+    v.field("f_filtered", s.f_filtered);
+    v.field("fxtdo.f_hat", s.fxtdo.f_hat);
+    v.field("fxtdo.d_hat", s.fxtdo.d_hat);
+    v.field("fxtdo.f_prev", s.fxtdo.f_prev);
+    v.field("do.z", s.linear_do.z);
+    v.field("eso.z1", s.eso.z1);
+    v.field("eso.z2", s.eso.z2);
+    v.field("d_hat", s.d_hat);
+    v.field("messages", s.messages);
+    v.field("events", s.events);
+    v.field("rng", s.rng);
+}
 
 WorldState make_world(const Model& m);
 

@@ -91,7 +91,7 @@ SeriesFrame sample_frame(const SampleRecord& r, const Mat5X* offsets) {
     f.v_hat = &r.v_hat;
     f.d = &r.d_true;
     f.d_hat = &r.d_hat;
-    f.U = &r.U_held;
+    f.U = &r.U_applied;
     f.U_event = &r.U_event;
     f.e1 = &r.e1;
     f.e2 = &r.e2;

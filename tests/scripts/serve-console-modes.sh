@@ -45,6 +45,8 @@ echo "with a display: window console, API answered (t = $t s), clean stop"
 start_serve env -u DISPLAY -u WAYLAND_DISPLAY
 status="$(curl -sf "$url/api/v1/console")"
 echo "$status" | grep -q '"available":true' || { echo "without a display the console is served: $status"; exit 1; }
+# stderr names the URL itself: "the URL below" read wrong wherever stderr and stdout interleave.
+grep -q "console in the browser at $url" "$out/stderr" || { echo "stderr should name the URL $url:"; cat "$out/stderr"; exit 1; }
 curl -sf -o "$out/frame.jpg" "$url/api/v1/console/frame?viewer=modes&wait_ms=5000" || { echo "no frame"; exit 1; }
 [ "$(head -c 2 "$out/frame.jpg" | od -An -tx1 | tr -d ' ')" = "ffd8" ] || { echo "the frame is not a JPEG ($(stat -c %s "$out/frame.jpg") bytes: none within 5 s?)"; exit 1; }
 stop_serve "headless"
