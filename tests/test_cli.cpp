@@ -14,7 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/temp_dir.hpp"
+
 namespace {
+
+using shoal::TempDir;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -41,29 +45,6 @@ std::string read_text(const fs::path& p) {
     o << in.rdbuf();
     return o.str();
 }
-
-// A fresh folder per test, removed afterwards.
-class TempDir {
-  public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                (std::string("shoal-cli-") + info->test_suite_name() + "-" + info->name() + "-" +
-                 std::to_string(std::random_device{}()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ignored;
-        fs::remove_all(path_, ignored);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
 
 struct Result {
     int exit_code = -1;
@@ -100,14 +81,14 @@ std::vector<std::string> split(const std::string& line, char sep) {
 }
 
 TEST(Cli, ValidateAcceptsThePaperMission) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     const Result r = shoal(dir, "validate " + quote(mission_path("paper")));
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_TRUE(contains(r.out, "valid")) << r.out;
 }
 
 TEST(Cli, ValidateRefusesAnUnknownKeyNamingItsPath) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     json j;
     std::ifstream(mission_path("paper")) >> j;
     j["controller"]["kappa_typo"] = 1.0;
@@ -126,7 +107,7 @@ TEST(Cli, ValidateRefusesAnUnknownKeyNamingItsPath) {
 }
 
 TEST(Cli, LiteralMissionExitsDivergedQuickly) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     const auto start = std::chrono::steady_clock::now();
     const Result r = shoal(dir, "run " + quote(mission_path("paper-literal")));
     const double wall =
@@ -138,7 +119,7 @@ TEST(Cli, LiteralMissionExitsDivergedQuickly) {
 }
 
 TEST(Cli, RunWritesMetricsAndTimeseries) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     const fs::path out = dir.path() / "out";
     const Result r = shoal(
         dir, "run " + quote(mission_path("paper")) + " --t-end 20 --out " + quote(out.string()));
@@ -205,7 +186,7 @@ TEST(Cli, RunWritesMetricsAndTimeseries) {
 }
 
 TEST(Cli, BoundsPrintsTheoremOneBound) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     const Result r = shoal(dir, "bounds " + quote(mission_path("paper")));
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_TRUE(contains(r.out, "T_d")) << r.out;
@@ -215,7 +196,7 @@ TEST(Cli, BoundsPrintsTheoremOneBound) {
 }
 
 TEST(Cli, ServeRefusesARealTimeFactorOutOfRange) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     // Under `timeout`: a server that took the value would run until killed (exit 124), not hang the
     // test.
     const Result r =
@@ -228,7 +209,7 @@ TEST(Cli, ServeRefusesARealTimeFactorOutOfRange) {
 }
 
 TEST(Cli, RunOnAMissingFileExitsTwoNamingIt) {
-    TempDir dir;
+    TempDir dir("shoal-cli");
     const fs::path missing = dir.path() / "no-such-mission.json";
     const Result r = shoal(dir, "run " + quote(missing.string()));
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;

@@ -12,21 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Folder {
-    fs::path path;
-    Folder() {
-        path = fs::temp_directory_path() /
-               ("shoal-cli-files-" + std::to_string(::getpid()) + "-" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~Folder() { fs::remove_all(path); }
-};
+using shoal::TempDir;
 
 struct Ran {
     int code = -1;
@@ -51,9 +43,9 @@ Ran shoal(const std::string& args, int seconds = 30) {
 const std::string kPaper = SHOAL_SOURCE_DIR "/missions/paper.json";
 
 TEST(CommandLineFiles, RunOutRefusesAFifoInsteadOfWaitingOnIt) {
-    Folder d;
-    ASSERT_EQ(::mkfifo((d.path / "timeseries.csv").c_str(), 0600), 0);
-    const Ran r = shoal("run " + kPaper + " --t-end 1 --out " + d.path.string());
+    TempDir d("shoal-cli-files");
+    ASSERT_EQ(::mkfifo((d.path() / "timeseries.csv").c_str(), 0600), 0);
+    const Ran r = shoal("run " + kPaper + " --t-end 1 --out " + d.path().string());
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("timeseries.csv: it is a FIFO; shoal writes only regular files"),
               std::string::npos)
@@ -71,8 +63,8 @@ TEST(CommandLineFiles, ServeRefusesAnAutosaveThatIsADevice) {
 }
 
 TEST(CommandLineFiles, ResumeNamesAnInvalidAutosaveAndTheWayOut) {
-    Folder d;
-    const fs::path autosave = d.path / "autosave.json";
+    TempDir d("shoal-cli-files");
+    const fs::path autosave = d.path() / "autosave.json";
     nlohmann::json mission = nlohmann::json::parse(std::ifstream(kPaper));
     mission["time"]["step"] = -1;  // valid JSON, an invalid mission
     std::ofstream(autosave) << mission.dump();
@@ -87,9 +79,9 @@ TEST(CommandLineFiles, ResumeNamesAnInvalidAutosaveAndTheWayOut) {
 }
 
 TEST(CommandLineFiles, ServeRemovesTheTemporariesOfAKilledServe) {
-    Folder d;
-    const fs::path autosave = d.path / "autosave.json";
-    const fs::path leftover = d.path / "autosave.json.tmp.99999999.3";
+    TempDir d("shoal-cli-files");
+    const fs::path autosave = d.path() / "autosave.json";
+    const fs::path leftover = d.path() / "autosave.json.tmp.99999999.3";
     std::ofstream(leftover) << "half a mission";
     // --console none: the server runs until timeout stops it.
     const Ran r = shoal("serve " + kPaper + " --autosave " + autosave.string() +

@@ -12,25 +12,13 @@
 #include "sim/io/missions_folder.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "ui/commands.hpp"
 
 namespace shoal {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Folder {
-    fs::path path;
-    Folder() {
-        path = fs::temp_directory_path() /
-               ("shoal-files-" + std::to_string(::getpid()) + "-" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(path);
-        fs::create_directories(path / "missions");
-    }
-    ~Folder() { fs::remove_all(path); }
-    std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
 
 void write(const std::string& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
@@ -47,7 +35,8 @@ std::string refusal(F&& f) {
 }
 
 TEST(FileRules, ReadsOnlyRegularFilesWithinTheirLimit) {
-    Folder d;
+    TempDir d("shoal-files");
+    fs::create_directories(d.path() / "missions");
     write(d / "a.txt", "hello");
     EXPECT_EQ(read_regular_file(d / "a.txt", 5, "note"), "hello");
     EXPECT_NE(refusal([&] {
@@ -60,7 +49,7 @@ TEST(FileRules, ReadsOnlyRegularFilesWithinTheirLimit) {
               }).find("mission /dev/zero: cannot open: it is a character device"),
               std::string::npos);
     EXPECT_NE(refusal([&] {
-                  read_regular_file(d.path.string(), 1 << 20, "mission");
+                  read_regular_file(d.path().string(), 1 << 20, "mission");
               }).find("it is a folder"),
               std::string::npos);
     // A FIFO with no writer would block an ordinary open for good.
@@ -72,7 +61,8 @@ TEST(FileRules, ReadsOnlyRegularFilesWithinTheirLimit) {
 }
 
 TEST(FileRules, MissionFilesAreRefusedWhenNotRegularOrTooLarge) {
-    Folder d;
+    TempDir d("shoal-files");
+    fs::create_directories(d.path() / "missions");
     const std::string big = d / "big.json";
     write(big, std::string(kMaxMissionFileBytes + 1, ' '));
     const std::string why = refusal([&] { load_mission_file(big); });
@@ -83,7 +73,8 @@ TEST(FileRules, MissionFilesAreRefusedWhenNotRegularOrTooLarge) {
 }
 
 TEST(FileRules, WritesNeverReplaceWhatIsNotARegularFile) {
-    Folder d;
+    TempDir d("shoal-files");
+    fs::create_directories(d.path() / "missions");
     EXPECT_NE(refusal([] {
                   write_file_durably("/dev/null", "x");
               }).find("cannot write /dev/null: it is a character device"),
@@ -110,12 +101,13 @@ TEST(FileRules, WritesNeverReplaceWhatIsNotARegularFile) {
     std::ifstream in(d / "fresh");
     EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "two");
     int files = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(d.path)) ++files;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(d.path())) ++files;
     EXPECT_EQ(files, 4) << "missions, target, link and fresh: no temporary is left";
 }
 
 TEST(FileRules, LeftoverTemporariesOfDeadWritersAreRemoved) {
-    Folder d;
+    TempDir d("shoal-files");
+    fs::create_directories(d.path() / "missions");
     const std::string target = d / "autosave.json";
     // A PID that cannot be running (above the kernel's pid_max of 2^22).
     write(target + ".tmp.99999999.0", "half");
@@ -142,7 +134,8 @@ TEST(MissionsFolder, TakesNamesNotPaths) {
 }
 
 TEST(MissionsFolder, ReadsAndWritesOnlyInsideAndNeverThroughALink) {
-    Folder d;
+    TempDir d("shoal-files");
+    fs::create_directories(d.path() / "missions");
     const MissionsFolder folder(d / "missions");
     const std::string paper = SHOAL_SOURCE_DIR "/missions/paper.json";
     const std::string text = mission_file_text(load_mission_file(paper));
@@ -169,7 +162,8 @@ TEST(MissionsFolder, ReadsAndWritesOnlyInsideAndNeverThroughALink) {
 }
 
 TEST(MissionsFolder, AServedConsoleSinkOpensAndSavesOnlyByName) {
-    Folder d;
+    TempDir d("shoal-files");
+    fs::create_directories(d.path() / "missions");
     const std::string paper = SHOAL_SOURCE_DIR "/missions/paper.json";
     RunnerOptions o;
     o.start_paused = true;

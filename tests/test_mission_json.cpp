@@ -14,6 +14,7 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "tests/support/refusal.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace shoal {
 namespace {
@@ -24,27 +25,6 @@ namespace fs = std::filesystem;
 json literal_json() {
     return mission_to_json(make_paper_literal_mission());
 }
-
-// A fresh folder per test, removed afterwards.
-class TempDir {
-  public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                (std::string("shoal-mission-") + info->test_suite_name() + "-" + info->name() +
-                 "-" + std::to_string(std::random_device{}()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ignored;
-        fs::remove_all(path_, ignored);
-    }
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
 
 // ---- the article's mission ----------------------------------------------------------------
 
@@ -144,7 +124,7 @@ TEST(MissionJson, ShippedMissionsSurviveSaveAndReload) {
         }
     }
     ASSERT_GE(files.size(), 3u) << "the shipped missions are missing";
-    TempDir dir;
+    TempDir dir("shoal-mission");
     for (const auto& file : files) {
         SCOPED_TRACE(file.string());
         const Mission loaded = load_mission_file(file.string());
@@ -247,7 +227,7 @@ TEST(MissionJsonRefuses, NonFiniteNumber) {
 
 TEST(MissionJsonRefuses, OverflowingNumberInAFile) {
     // nlohmann refuses 1e400 while parsing (out_of_range 406) rather than making it infinity.
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string file = (dir.path() / "huge.json").string();
     std::ofstream(file) << R"({"controller": {"kappa1": 1e400}})";
     expect_refused([&] { load_mission_file(file); }, file, "not valid JSON");
@@ -272,13 +252,13 @@ TEST(MissionJsonRefuses, LinkEndsMustBeIntegers) {
 }
 
 TEST(MissionFile, UnreadableFile) {
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string file = (dir.path() / "absent.json").string();
     expect_refused([&] { load_mission_file(file); }, file, "cannot open");
 }
 
 TEST(MissionFile, SyntaxError) {
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string file = (dir.path() / "broken.json").string();
     std::ofstream(file) << R"({"name": "x",})";
     expect_refused([&] { load_mission_file(file); }, file,
@@ -286,7 +266,7 @@ TEST(MissionFile, SyntaxError) {
 }
 
 TEST(MissionFile, ErrorPathsAreRelativeToTheDocument) {
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string file = (dir.path() / "bad.json").string();
     json j = literal_json();
     j["time"]["step"] = -0.01;
@@ -603,7 +583,7 @@ TEST(ValidateMission, GuardsValuesSetInCode) {
 // ---- saving -------------------------------------------------------------------------------
 
 TEST(MissionFile, SaveIntoMissingFolderThrowsAndLeavesNoTemporary) {
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string target = (dir.path() / "no-such-folder" / "m.json").string();
     expect_refused([&] { save_mission_file(make_paper_literal_mission(), target); }, target,
                    "cannot write");
@@ -612,7 +592,7 @@ TEST(MissionFile, SaveIntoMissingFolderThrowsAndLeavesNoTemporary) {
 }
 
 TEST(MissionFile, SaveReplacesAnExistingFile) {
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string target = (dir.path() / "m.json").string();
     save_mission_file(make_paper_literal_mission(), target);
     Mission changed = make_paper_literal_mission();
@@ -628,7 +608,7 @@ TEST(MissionFile, SaveReplacesAnExistingFile) {
 }
 
 TEST(MissionFile, SavedFileIsIndentedAndOrderedLikeTheMission) {
-    TempDir dir;
+    TempDir dir("shoal-mission");
     const std::string target = (dir.path() / "m.json").string();
     save_mission_file(make_paper_literal_mission(), target);
     std::ifstream in(target);
