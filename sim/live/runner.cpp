@@ -16,11 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr auto kMetricsEvery = std::chrono::milliseconds(250);
-// The width of a history series' block in a row of n followers.
-Eigen::Index block_width(const SampleSeries& s, Eigen::Index n) {
-    return s.scope == SeriesScope::follower ? s.width * n : s.width;
-}
-
 CommandResult refused(RefusalKind kind, std::string path, std::string message,
                       std::uint64_t revision) {
     return CommandResult{kind, std::move(path), std::move(message), revision};
@@ -65,119 +60,6 @@ SeriesFrame snapshot_frame(const Snapshot& s) {
     f.U = &s.U;
     f.U_event = &s.U_event;
     return f;
-}
-
-bool valid_real_time_factor(double rtf) {
-    return rtf == 0.0 || (rtf >= kMinRealTimeFactor && rtf <= kMaxRealTimeFactor);
-}
-
-std::string real_time_factor_range() {
-    return "0 (as fast as possible) or in [" + format_number(kMinRealTimeFactor) + ", " +
-           format_number(kMaxRealTimeFactor) + "]";
-}
-
-void Pacer::reset(double sim_time, Clock::time_point wall) {
-    sim_origin_ = sim_time;
-    wall_origin_ = wall;
-}
-
-void Pacer::set_rtf(double rtf, double sim_time, Clock::time_point wall) {
-    rtf_ = rtf;
-    reset(sim_time, wall);
-}
-
-long Pacer::steps_due(double sim_time, double h, Clock::time_point wall, long max_steps) const {
-    if (rtf_ <= 0.0) return max_steps;
-    const double elapsed = std::chrono::duration<double>(wall - wall_origin_).count();
-    const double target = sim_origin_ + rtf_ * elapsed;
-    const double due = std::floor((target - sim_time) / h + 1e-9);
-    if (due <= 0.0) return 0;
-    return due > double(max_steps) ? max_steps : static_cast<long>(due);
-}
-
-const std::vector<std::string>& RunSource::series_names() {
-    return history_series_names();
-}
-
-HistoryRow history_row(const SampleRecord& r, const Mat5X& offsets) {
-    const Eigen::Index n = r.eta.cols();
-    HistoryRow row;
-    row.t = r.t;
-    const SeriesFrame frame = sample_frame(r, &offsets);
-    for (const SampleSeries& s : sample_series()) {
-        if (!s.history) continue;
-        const std::size_t at = row.values.size();
-        row.values.resize(at + static_cast<std::size_t>(block_width(s, n)));
-        if (s.scope == SeriesScope::leader) {
-            s.read(frame, 0, row.values.data() + at);
-            continue;
-        }
-        for (Eigen::Index i = 0; i < n; ++i)
-            s.read(frame, i, row.values.data() + at + static_cast<std::size_t>(i * s.width));
-    }
-    return row;
-}
-
-std::vector<std::string> history_columns(const std::string& series,
-                                         const std::vector<std::string>& names,
-                                         const std::vector<int>* followers) {
-    const SampleSeries* s = find_series(series);
-    if (s == nullptr || !s->history) throw std::out_of_range("unknown series '" + series + "'");
-    std::vector<std::string> cols;
-    if (s->scope == SeriesScope::leader) {
-        for (int k = 0; k < s->width; ++k)
-            cols.push_back(std::string(s->name) + "_" + kAxisNames[k]);
-        return cols;
-    }
-    const auto column_names = [&](const std::string& f) {
-        if (s->width == 1) {
-            cols.push_back(f);
-            return;
-        }
-        for (int k = 0; k < s->width; ++k) cols.push_back(f + "_" + kAxisNames[k]);
-    };
-    if (followers == nullptr) {
-        for (const auto& f : names) column_names(f);
-    } else {
-        for (const int i : *followers) {
-            if (i >= 0 && static_cast<std::size_t>(i) < names.size())
-                column_names(names[static_cast<std::size_t>(i)]);
-        }
-    }
-    return cols;
-}
-
-HistorySelection::HistorySelection(const std::vector<std::string>& series, Eigen::Index n,
-                                   const std::vector<int>* followers) {
-    for (const auto& name : series.empty() ? RunSource::series_names() : series) {
-        Eigen::Index offset = 0;
-        const SampleSeries* found = nullptr;
-        for (const SampleSeries& s : sample_series()) {
-            if (!s.history) continue;
-            if (name == s.name) {
-                found = &s;
-                break;
-            }
-            offset += block_width(s, n);
-        }
-        if (found == nullptr) throw std::out_of_range("unknown series '" + name + "'");
-        if (found->scope == SeriesScope::leader || followers == nullptr) {
-            ranges_.emplace_back(offset, block_width(*found, n));
-            continue;
-        }
-        for (const int i : *followers) {
-            if (i >= 0 && i < n) ranges_.emplace_back(offset + i * found->width, found->width);
-        }
-    }
-}
-
-HistoryRow HistorySelection::operator()(const HistoryRow& stored) const {
-    HistoryRow out{stored.t, {}};
-    for (const auto& [offset, width] : ranges_) {
-        out.values.insert(out.values.end(), stored.values.begin() + offset,
-                          stored.values.begin() + offset + width);
-    }
-    return out;
 }
 
 Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options) {
