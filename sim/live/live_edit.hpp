@@ -6,6 +6,8 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "sim/mission/mission.hpp"
 
@@ -14,6 +16,14 @@ namespace shoal {
 // `edit` changes the document of `base`; throws MissionError (with the JSON path) when the
 // result is not a valid mission, and whatever `edit` throws.
 Mission edit_mission_json(const Mission& base, const std::function<void(nlohmann::json&)>& edit);
+
+// What a live edit may not change, since the world it is applied to keeps running: the number
+// and names of the followers, the integration step and the sampling period (a new mission
+// changes those). The path and the reason of the first such change, or nothing.
+struct LiveEditRefusal {
+    std::string path, reason;
+};
+std::optional<LiveEditRefusal> live_edit_refusal(const Mission& running, const Mission& edited);
 
 // A JSON Merge Patch (RFC 7396) of the mission document: objects merge, null removes a key (it
 // takes its default), arrays are replaced whole.

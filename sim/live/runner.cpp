@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "sim/live/live_edit.hpp"
 #include "sim/live/sample_series.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
@@ -211,102 +212,87 @@ void Runner::load(const Mission& m, bool keep_world) {
 }
 
 CommandResult Runner::apply(Command& c) {
-    const std::uint64_t rev = revision();
-    return std::visit(
-        [&](auto& cmd) -> CommandResult {
-            using T = std::decay_t<decltype(cmd)>;
-            if constexpr (std::is_same_v<T, command::Start>) {
-                paused_ = false;
-                pacer_.reset(world_.t, Clock::now());
-                rate_wall_ = Clock::now();
-                rate_sim_ = world_.t;
-            } else if constexpr (std::is_same_v<T, command::Pause>) {
-                paused_ = true;
-            } else if constexpr (std::is_same_v<T, command::Step>) {
-                if (world_.status != RunStatus::running) {
-                    return refused(RefusalKind::conflict, "",
-                                   "the run has " + status_name(world_.status) + "; reset it first",
-                                   rev);
-                }
-                if (cmd.count < 1)
-                    return refused(RefusalKind::invalid, "count", "must be at least 1", rev);
-                const std::optional<long> steps =
-                    steps_wanted(cmd, world_.step, model_->steps_per_sample);
-                if (!steps) {
-                    return refused(RefusalKind::invalid, "count",
-                                   std::to_string(cmd.count) +
-                                       (cmd.sample ? " samples" : " steps") + " is more than " +
-                                       std::to_string(kMaxStepsPerCommand) +
-                                       " integration steps at once",
-                                   rev);
-                }
-                paused_ = true;
-                advance(*steps);
-            } else if constexpr (std::is_same_v<T, command::Reset>) {
-                paused_ = true;
-                load(model_->mission, false);
-                notify(MissionChange::reset, rev);
-            } else if constexpr (std::is_same_v<T, command::Speed>) {
-                if (!valid_real_time_factor(cmd.rtf)) {
-                    return refused(RefusalKind::invalid, "rtf",
-                                   "real-time factor must be " + real_time_factor_range(), rev);
-                }
-                pacer_.set_rtf(cmd.rtf, world_.t, Clock::now());
-            } else if constexpr (std::is_same_v<T, command::ReplaceMission>) {
-                if (cmd.if_revision && *cmd.if_revision != rev)
-                    return stale_revision(*cmd.if_revision, rev);
-                try {
-                    validate_mission(cmd.mission);
-                    load(cmd.mission, false);
-                } catch (const MissionError& e) {
-                    return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
-                } catch (const std::bad_alloc&) {
-                    return refused(RefusalKind::failed, "",
-                                   "not enough memory for this mission; the run is unchanged", rev);
-                }
-                paused_ = true;
-                return accept_mission(cmd.mission, MissionChange::replace,
-                                      "mission replaced; the world is reset");
-            } else if constexpr (std::is_same_v<T, command::EditMission>) {
-                if (cmd.if_revision && *cmd.if_revision != rev)
-                    return stale_revision(*cmd.if_revision, rev);
-                const Mission& old = model_->mission;
-                if (cmd.mission.vehicles.followers.size() != old.vehicles.followers.size()) {
-                    return refused(RefusalKind::invalid, "vehicles.followers",
-                                   "a live edit keeps the followers; replacing the mission changes "
-                                   "their number",
-                                   rev);
-                }
-                for (std::size_t i = 0; i < old.vehicles.followers.size(); ++i) {
-                    if (cmd.mission.vehicles.followers[i].name != old.vehicles.followers[i].name) {
-                        return refused(RefusalKind::invalid,
-                                       "vehicles.followers[" + std::to_string(i) + "].name",
-                                       "a live edit keeps the followers' names", rev);
-                    }
-                }
-                if (cmd.mission.time.step != old.time.step) {
-                    return refused(RefusalKind::invalid, "time.step",
-                                   "the integration step changes only with a new mission", rev);
-                }
-                if (cmd.mission.sampling.period != old.sampling.period) {
-                    return refused(RefusalKind::invalid, "sampling.period",
-                                   "the sampling period changes only with a new mission", rev);
-                }
-                try {
-                    validate_mission(cmd.mission);
-                    load(cmd.mission, true);
-                } catch (const MissionError& e) {
-                    return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
-                } catch (const std::bad_alloc&) {
-                    return refused(RefusalKind::failed, "",
-                                   "not enough memory for this mission; the run is unchanged", rev);
-                }
-                return accept_mission(cmd.mission, MissionChange::edit,
-                                      "applied between two steps");
-            }
-            return accepted("", rev);
-        },
-        c);
+    return std::visit([&](auto& cmd) { return apply_command(cmd, revision()); }, c);
+}
+
+CommandResult Runner::apply_command(command::Start&, std::uint64_t rev) {
+    paused_ = false;
+    pacer_.reset(world_.t, Clock::now());
+    rate_wall_ = Clock::now();
+    rate_sim_ = world_.t;
+    return accepted("", rev);
+}
+
+CommandResult Runner::apply_command(command::Pause&, std::uint64_t rev) {
+    paused_ = true;
+    return accepted("", rev);
+}
+
+CommandResult Runner::apply_command(command::Step& cmd, std::uint64_t rev) {
+    if (world_.status != RunStatus::running) {
+        return refused(RefusalKind::conflict, "",
+                       "the run has " + status_name(world_.status) + "; reset it first", rev);
+    }
+    if (cmd.count < 1) return refused(RefusalKind::invalid, "count", "must be at least 1", rev);
+    const std::optional<long> steps = steps_wanted(cmd, world_.step, model_->steps_per_sample);
+    if (!steps) {
+        return refused(RefusalKind::invalid, "count",
+                       std::to_string(cmd.count) + (cmd.sample ? " samples" : " steps") +
+                           " is more than " + std::to_string(kMaxStepsPerCommand) +
+                           " integration steps at once",
+                       rev);
+    }
+    paused_ = true;
+    advance(*steps);
+    return accepted("", rev);
+}
+
+CommandResult Runner::apply_command(command::Reset&, std::uint64_t rev) {
+    paused_ = true;
+    load(model_->mission, false);
+    notify(MissionChange::reset, rev);
+    return accepted("", rev);
+}
+
+CommandResult Runner::apply_command(command::Speed& cmd, std::uint64_t rev) {
+    if (!valid_real_time_factor(cmd.rtf)) {
+        return refused(RefusalKind::invalid, "rtf",
+                       "real-time factor must be " + real_time_factor_range(), rev);
+    }
+    pacer_.set_rtf(cmd.rtf, world_.t, Clock::now());
+    return accepted("", rev);
+}
+
+CommandResult Runner::apply_command(command::ReplaceMission& cmd, std::uint64_t rev) {
+    if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
+    if (const auto refusal = load_validated(cmd.mission, false, rev)) return *refusal;
+    paused_ = true;
+    return accept_mission(cmd.mission, MissionChange::replace,
+                          "mission replaced; the world is reset");
+}
+
+CommandResult Runner::apply_command(command::EditMission& cmd, std::uint64_t rev) {
+    if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
+    if (const auto why = live_edit_refusal(model_->mission, cmd.mission))
+        return refused(RefusalKind::invalid, why->path, why->reason, rev);
+    if (const auto refusal = load_validated(cmd.mission, true, rev)) return *refusal;
+    return accept_mission(cmd.mission, MissionChange::edit, "applied between two steps");
+}
+
+// Validates and loads `m`; the refusal when it is invalid or does not fit in memory (the run is
+// left as it was: load builds the new world before it lets the old one go).
+std::optional<CommandResult> Runner::load_validated(const Mission& m, bool keep_world,
+                                                    std::uint64_t rev) {
+    try {
+        validate_mission(m);
+        load(m, keep_world);
+    } catch (const MissionError& e) {
+        return refused(RefusalKind::invalid, e.path(), e.reason(), rev);
+    } catch (const std::bad_alloc&) {
+        return refused(RefusalKind::failed, "",
+                       "not enough memory for this mission; the run is unchanged", rev);
+    }
+    return std::nullopt;
 }
 
 CommandResult Runner::accept_mission(const Mission& m, MissionChange change, std::string message) {

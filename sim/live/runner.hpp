@@ -76,6 +76,16 @@ class Runner final : public RunSource {
     };
     void loop();
     CommandResult apply(Command& c);
+    // One per command; `rev` is the revision the command found.
+    CommandResult apply_command(command::Start&, std::uint64_t rev);
+    CommandResult apply_command(command::Pause&, std::uint64_t rev);
+    CommandResult apply_command(command::Step& cmd, std::uint64_t rev);
+    CommandResult apply_command(command::Reset&, std::uint64_t rev);
+    CommandResult apply_command(command::Speed& cmd, std::uint64_t rev);
+    CommandResult apply_command(command::ReplaceMission& cmd, std::uint64_t rev);
+    CommandResult apply_command(command::EditMission& cmd, std::uint64_t rev);
+    std::optional<CommandResult> load_validated(const Mission& m, bool keep_world,
+                                                std::uint64_t rev);
     void load(const Mission& m, bool keep_world);
     void advance(long steps);
     void record_sample();
