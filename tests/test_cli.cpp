@@ -1,7 +1,6 @@
 // The `shoal` command line, run as a real process: exit codes (0 ok, 2 refused mission,
 // 3 diverged), the report, and the files `run --out` writes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cmath>
@@ -14,10 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/run_shoal.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
+using shoal::quote;
+using shoal::read_text;
+using shoal::Result;
 using shoal::TempDir;
 
 namespace fs = std::filesystem;
@@ -25,46 +28,6 @@ using nlohmann::json;
 
 std::string mission_path(const std::string& name) {
     return std::string(SHOAL_SOURCE_DIR) + "/missions/" + name + ".json";
-}
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) {
-        if (c == '\'') {
-            q += "'\\''";
-        } else {
-            q += c;
-        }
-    }
-    return q + "'";
-}
-
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream o;
-    o << in.rdbuf();
-    return o.str();
-}
-
-struct Result {
-    int exit_code = -1;
-    std::string out, err;
-};
-
-// Runs `shoal ARGS` (ARGS already quoted), capturing stdout and stderr separately; with a
-// timeout, killed after that many seconds (exit 124).
-Result shoal(const TempDir& dir, const std::string& args, int timeout_seconds = 0) {
-    const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
-    const std::string limit =
-        timeout_seconds > 0 ? "timeout " + std::to_string(timeout_seconds) + " " : "";
-    const std::string cmd = limit + quote(SHOAL_BINARY) + " " + args + " >" + quote(out.string()) +
-                            " 2>" + quote(err.string()) + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
 }
 
 bool contains(const std::string& text, const std::string& what) {
@@ -82,7 +45,7 @@ std::vector<std::string> split(const std::string& line, char sep) {
 
 TEST(Cli, ValidateAcceptsThePaperMission) {
     TempDir dir("shoal-cli");
-    const Result r = shoal(dir, "validate " + quote(mission_path("paper")));
+    const Result r = shoal::run_shoal(dir, "validate " + quote(mission_path("paper")));
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_TRUE(contains(r.out, "valid")) << r.out;
 }
@@ -95,13 +58,13 @@ TEST(Cli, ValidateRefusesAnUnknownKeyNamingItsPath) {
     const fs::path file = dir.path() / "typo.json";
     std::ofstream(file) << j.dump(2) << '\n';
 
-    const Result r = shoal(dir, "validate " + quote(file.string()));
+    const Result r = shoal::run_shoal(dir, "validate " + quote(file.string()));
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
     EXPECT_TRUE(contains(r.err, "controller.kappa_typo")) << r.err;
     EXPECT_TRUE(contains(r.err, "unknown key")) << r.err;
 
     // `run` refuses the same mission the same way.
-    const Result run = shoal(dir, "run " + quote(file.string()));
+    const Result run = shoal::run_shoal(dir, "run " + quote(file.string()));
     EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
     EXPECT_TRUE(contains(run.err, "controller.kappa_typo")) << run.err;
 }
@@ -109,7 +72,7 @@ TEST(Cli, ValidateRefusesAnUnknownKeyNamingItsPath) {
 TEST(Cli, LiteralMissionExitsDivergedQuickly) {
     TempDir dir("shoal-cli");
     const auto start = std::chrono::steady_clock::now();
-    const Result r = shoal(dir, "run " + quote(mission_path("paper-literal")));
+    const Result r = shoal::run_shoal(dir, "run " + quote(mission_path("paper-literal")));
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_EQ(r.exit_code, 3) << r.out << r.err;  // diverged: distinct from 0, 1 and 2
@@ -121,7 +84,7 @@ TEST(Cli, LiteralMissionExitsDivergedQuickly) {
 TEST(Cli, RunWritesMetricsAndTimeseries) {
     TempDir dir("shoal-cli");
     const fs::path out = dir.path() / "out";
-    const Result r = shoal(
+    const Result r = shoal::run_shoal(
         dir, "run " + quote(mission_path("paper")) + " --t-end 20 --out " + quote(out.string()));
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_TRUE(contains(r.out, "finished")) << r.out;
@@ -187,7 +150,7 @@ TEST(Cli, RunWritesMetricsAndTimeseries) {
 
 TEST(Cli, BoundsPrintsTheoremOneBound) {
     TempDir dir("shoal-cli");
-    const Result r = shoal(dir, "bounds " + quote(mission_path("paper")));
+    const Result r = shoal::run_shoal(dir, "bounds " + quote(mission_path("paper")));
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_TRUE(contains(r.out, "T_d")) << r.out;
     EXPECT_TRUE(contains(r.out, "29.9")) << r.out;
@@ -200,7 +163,7 @@ TEST(Cli, ServeRefusesARealTimeFactorOutOfRange) {
     // Under `timeout`: a server that took the value would run until killed (exit 124), not hang the
     // test.
     const Result r =
-        shoal(dir, "serve " + quote(mission_path("paper")) + " --port 0 --rtf 5000", 10);
+        shoal::run_shoal(dir, "serve " + quote(mission_path("paper")) + " --port 0 --rtf 5000", 10);
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
     EXPECT_TRUE(contains(r.err, "rtf")) << r.err;
     EXPECT_TRUE(contains(r.err, "[0.1, 1000]")) << r.err;
@@ -211,7 +174,7 @@ TEST(Cli, ServeRefusesARealTimeFactorOutOfRange) {
 TEST(Cli, RunOnAMissingFileExitsTwoNamingIt) {
     TempDir dir("shoal-cli");
     const fs::path missing = dir.path() / "no-such-mission.json";
-    const Result r = shoal(dir, "run " + quote(missing.string()));
+    const Result r = shoal::run_shoal(dir, "run " + quote(missing.string()));
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
     EXPECT_TRUE(contains(r.err, missing.string())) << r.err;
 }
