@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/exit_codes.hpp"
+#include "app/mission_argument.hpp"
 #include "app/size.hpp"
 #include "record/playback.hpp"
 #include "sim/live/runner.hpp"
@@ -59,7 +60,7 @@ void run_to(Runner& runner, const Mission& mission, double seconds) {
 struct ConsoleCommandLine::Options {
     CLI::App* snapshot = nullptr;
     CLI::App* console = nullptr;
-    std::string mission;
+    MissionArgument mission;
     double at = 0.0;
     std::string out = "console.png";
     std::string size = "1600x900";
@@ -79,11 +80,9 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
 
     o.snapshot = app.add_subcommand(
         "snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
-    o.snapshot
-        ->add_option(
-            "mission", o.mission,
-            "mission file (JSON), or a recording (.mcap): its console at session time --at")
-        ->required();
+    add_mission_argument(
+        *o.snapshot, o.mission,
+        "mission file (JSON), or a recording (.mcap): its console at session time --at");
     // Said as a time: CLI::NonNegativeNumber's message quotes its range up to DBL_MAX.
     const CLI::Validator time_check(
         [](const std::string& text) {
@@ -112,7 +111,7 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
         ->check(CLI::PositiveNumber);
 
     o.console = app.add_subcommand("console", "open the mission console in a window (GLFW)");
-    o.console->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.console, o.mission, "mission file (JSON)");
     o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")
         ->check(size_validator({200, 150}, {8192, 8192}))
         ->capture_default_str();
@@ -133,20 +132,24 @@ std::optional<int> ConsoleCommandLine::run() const {
 
 int ConsoleCommandLine::Options::snapshot_command() const {
     // A recording (.mcap) is drawn as `shoal replay` shows it, its cursor at session time --at.
-    const bool recording = mission.ends_with(".mcap");
+    const bool recording = mission.path.ends_with(".mcap");
+    if (recording && !mission.sets.empty()) {
+        throw std::runtime_error("--set changes a mission file; " + mission.path +
+                                 " is a recording, which replays as it was recorded");
+    }
     const Size s = parse_size(size);
     std::unique_ptr<Runner> runner_owned;
     std::unique_ptr<Playback> playback;
     if (recording) {
-        playback = std::make_unique<Playback>(mission);
+        playback = std::make_unique<Playback>(mission.path);
         if (at > playback->end()) {
             throw std::runtime_error("--at " + format_number(at) +
                                      " s is beyond the recording's end, t = " +
-                                     format_number(playback->end()) + " s (" + mission + ")");
+                                     format_number(playback->end()) + " s (" + mission.path + ")");
         }
         playback->seek(at);
     } else {
-        const Mission m = load_mission_file(mission);
+        const Mission m = mission.load();
         RunnerOptions runner_options;
         runner_options.start_paused = true;
         runner_owned = std::make_unique<Runner>(m, runner_options);
@@ -158,7 +161,7 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     // The file's name alone: the same mission gives the same pixels however its path is spelled,
     // and the picture is the served console's, which shows names in its missions folder.
     console_options.mission_path =
-        recording ? "" : std::filesystem::path(mission).filename().string();
+        recording ? "" : std::filesystem::path(mission.path).filename().string();
     console_options.only = find_panel(panel);
     console_options.timeline = playback.get();
     Console console(runner, commands, console_options);
@@ -210,14 +213,14 @@ int ConsoleCommandLine::Options::snapshot_command() const {
 }
 
 int ConsoleCommandLine::Options::console_command() const {
-    const Mission m = load_mission_file(mission);
+    const Mission m = mission.load();
     const Size s = parse_size(size);
     RunnerOptions runner_options;
     runner_options.start_paused = !start;
     Runner runner(m, runner_options);
     RunnerCommands commands(runner);
     ConsoleOptions console_options;
-    console_options.mission_path = mission;
+    console_options.mission_path = mission.path;
     Console console(runner, commands, console_options);
     WindowOptions window;
     window.title = "shoal console: " + m.name;
@@ -237,7 +240,7 @@ int ConsoleCommandLine::Options::console_command() const {
                      "shoal console: there is no display to open a window on (%s).\n"
                      "Without one, `shoal snapshot %s --at SECONDS --out console.png` draws the "
                      "console to a PNG.\n",
-                     e.what(), mission.c_str());
+                     e.what(), mission.path.c_str());
         return kExitError;
     }
     return kExitOk;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/exit_codes.hpp"
+#include "app/mission_argument.hpp"
 #include "record/recorder.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/io/file_rules.hpp"
@@ -31,9 +32,10 @@ void print_progress(double fraction) {
     std::fflush(stderr);
 }
 
-int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir,
-            bool bench, const RecorderOptions& record, int threads) {
-    const Mission mission = load_mission_file(path);
+int cmd_run(const MissionArgument& argument, std::optional<double> t_end,
+            const std::string& out_dir, bool bench, const RecorderOptions& record, int threads) {
+    const std::string& path = argument.path;
+    const Mission mission = argument.load();
     RunOptions options;
     options.t_end = t_end;
     options.threads = threads;
@@ -83,8 +85,8 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
     return result.metrics.status == RunStatus::diverged ? kExitDiverged : kExitOk;
 }
 
-int cmd_bounds(const std::string& path) {
-    const Mission m = load_mission_file(path);
+int cmd_bounds(const MissionArgument& argument) {
+    const Mission m = argument.load();
     const Bounds b = calc_mission_bounds(m);
     std::printf("%s: n = %d followers\n", m.name.c_str(), b.n);
     std::printf("  lambda2(sym L)         = %.6f\n", b.lambda2);
@@ -100,9 +102,9 @@ int cmd_bounds(const std::string& path) {
     return kExitOk;
 }
 
-int cmd_validate(const std::string& path) {
-    const Mission m = load_mission_file(path);
-    std::printf("%s: valid mission '%s' (%zu followers)\n", path.c_str(), m.name.c_str(),
+int cmd_validate(const MissionArgument& argument) {
+    const Mission m = argument.load();
+    std::printf("%s: valid mission '%s' (%zu followers)\n", argument.path.c_str(), m.name.c_str(),
                 m.vehicles.followers.size());
     for (const auto& w : theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
     return kExitOk;
@@ -115,7 +117,7 @@ struct RunCommandLine::Options {
     CLI::App* bounds = nullptr;
     CLI::App* validate = nullptr;
     CLI::App* mission_docs = nullptr;
-    std::string mission;
+    MissionArgument mission;
     std::optional<double> t_end;
     std::string out_dir;
     bool bench = false;
@@ -128,7 +130,7 @@ RunCommandLine::RunCommandLine(CLI::App& app) : options_(std::make_unique<Option
     Options& o = *options_;
     o.run = app.add_subcommand(
         "run", "simulate a mission headless as fast as possible and print its report");
-    o.run->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.run, o.mission, "mission file (JSON)");
     o.run->add_option("--t-end", o.t_end, "stop at this simulated time, s")
         ->check(CLI::PositiveNumber);
     o.run->add_option("--out", o.out_dir, "write metrics.json and timeseries.csv into this folder");
@@ -144,10 +146,10 @@ RunCommandLine::RunCommandLine(CLI::App& app) : options_(std::make_unique<Option
 
     o.bounds = app.add_subcommand(
         "bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
-    o.bounds->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.bounds, o.mission, "mission file (JSON)");
     o.validate = app.add_subcommand(
         "validate", "check a mission file; exit 2 with the reason if it is refused");
-    o.validate->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.validate, o.mission, "mission file (JSON)");
 
     o.mission_docs = app.add_subcommand(
         "mission-docs",

@@ -50,11 +50,11 @@ std::string prepare_autosave(const ServeOptions& o) {
         const std::filesystem::path parent = std::filesystem::path(autosave).parent_path();
         if (!parent.empty()) std::filesystem::create_directories(parent);
     } else {
-        const std::filesystem::path folder = state_folder(o.mission);
+        const std::filesystem::path folder = state_folder(o.mission.path);
         std::filesystem::create_directories(folder);
         if (!o.resume) {
             write_file_durably((folder / "mission.json").string(),
-                               read_regular_file(o.mission, kMaxMissionFileBytes, "mission"));
+                               read_regular_file(o.mission.path, kMaxMissionFileBytes, "mission"));
         }
         autosave = (folder / "autosave.json").string();
     }
@@ -70,12 +70,12 @@ std::string prepare_autosave(const ServeOptions& o) {
 // The mission to start from: the autosave when resuming, else the mission file. An autosave
 // that does not load is named as such, with the way to start from the mission instead.
 Mission starting_mission(const ServeOptions& o, const std::string& autosave, bool resumed) {
-    if (!resumed) return load_mission_file(o.mission);
+    if (!resumed) return o.mission.load();
     try {
         return load_mission_file(autosave);
     } catch (const MissionError& e) {
         throw MissionError(e.path(), e.reason() + "\n  in the autosave " + autosave +
-                                         " that --resume reads; to start from " + o.mission +
+                                         " that --resume reads; to start from " + o.mission.path +
                                          " instead, serve it without --resume (the next accepted "
                                          "edit then replaces the autosave)");
     }
@@ -114,7 +114,7 @@ int cmd_serve(const ServeOptions& options) {
     if (options.resume && !resumed) {
         std::fprintf(stderr, "shoal serve: nothing to resume (%s), starting from %s\n",
                      autosave.empty() ? "autosave is off" : ("no " + autosave).c_str(),
-                     options.mission.c_str());
+                     options.mission.path.c_str());
     }
     const std::string token = read_token(options);
     if (options.allow_hosts.size() > limits::kMaxAllowedHosts) {
@@ -157,10 +157,10 @@ int cmd_serve(const ServeOptions& options) {
     present_options.token = token;
     present_options.allow_hosts = options.allow_hosts;
     present_options.size = size;
-    present_options.mission_path = options.mission;
+    present_options.mission_path = options.mission.path;
     present_options.missions_dir =
         options.missions_dir.empty()
-            ? std::filesystem::absolute(options.mission).parent_path().string()
+            ? std::filesystem::absolute(options.mission.path).parent_path().string()
             : options.missions_dir;
     present_options.window_title = "shoal console: " + mission.name;
     present_options.started = [&](const char* where) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/mission_argument.hpp"
+
 namespace shoal {
 
 // Where the console is drawn. `automatic`: in a desktop window when there is a display
@@ -18,7 +20,7 @@ inline constexpr const char* kConsoleModeHelp =
     "(off-screen, served to browsers at the printed URL), window, none";
 
 struct ServeOptions {
-    std::string mission;  // mission file
+    MissionArgument mission;  // the mission file and its --set changes
     std::string listen = "127.0.0.1";
     int port = 8080;         // 0: any free port (printed)
     std::string token;       // --token or SHOAL_TOKEN

@@ -21,7 +21,7 @@ ServeCommandLine::ServeCommandLine(CLI::App& app) : options_(std::make_unique<Op
     Options& o = *options_;
     o.command = app.add_subcommand(
         "serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
-    o.command->add_option("mission", o.serve.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.command, o.serve.mission, "mission file (JSON)");
     o.command->add_option("--threads", o.serve.threads, kThreadsHelp)
         ->check(CLI::Range(1, kMaxThreads))
         ->capture_default_str();

@@ -8,6 +8,7 @@
 
 #include "sim/engine/leader.hpp"
 #include "sim/io/file_rules.hpp"
+#include "sim/mission/json_path.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "study/sweep_rng.hpp"
 #include "study/sweep_row.hpp"
@@ -18,6 +19,15 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+// A malformed path in a spec is the spec's error.
+json::json_pointer path_pointer(const std::string& path) {
+    try {
+        return json_path_pointer(path);
+    } catch (const std::invalid_argument& e) {
+        throw SweepError(e.what());
+    }
+}
 
 // Points a spec may expand to (kMaxSweepPoints, study/sweep_spec.hpp).
 constexpr long kMaxPoints = kMaxSweepPoints;
@@ -124,7 +134,7 @@ SweepAxis read_axis(const json& j, const std::string& where, const json& base) {
     if (j.contains("path")) {
         if (!j.at("path").is_string()) refuse(where + ".path", "must be a string");
         a.path = j.at("path").get<std::string>();
-        if (!base.contains(json_path_pointer(a.path))) {
+        if (!base.contains(path_pointer(a.path))) {
             refuse(where + ".path",
                    "'" + a.path + "' is not a field of the base mission (see docs/missions.md)");
         }
@@ -247,37 +257,6 @@ std::string fill_template(std::string text, const SweepSpec& spec, const SweepPo
 
 }  // namespace
 
-json::json_pointer json_path_pointer(const std::string& path) {
-    if (path.empty()) throw SweepError("empty mission path");
-    std::string pointer;
-    std::size_t k = 0;
-    while (k < path.size()) {
-        if (path[k] == '.') {
-            ++k;
-            continue;
-        }
-        if (path[k] == '[') {
-            const std::size_t end = path.find(']', k);
-            const std::string index =
-                end == std::string::npos ? "" : path.substr(k + 1, end - k - 1);
-            if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) {
-                throw SweepError("malformed mission path '" + path +
-                                 "': [index] must be a whole number");
-            }
-            pointer += "/" + index;
-            k = end + 1;
-            continue;
-        }
-        const std::size_t end = path.find_first_of(".[", k);
-        std::string key = path.substr(k, end == std::string::npos ? std::string::npos : end - k);
-        for (std::size_t t; (t = key.find('~')) != std::string::npos;) key.replace(t, 1, "~0");
-        for (std::size_t t; (t = key.find('/')) != std::string::npos;) key.replace(t, 1, "~1");
-        pointer += "/" + key;
-        k = end == std::string::npos ? path.size() : end;
-    }
-    return json::json_pointer(pointer);
-}
-
 std::string value_text(const json& v) {
     return v.is_string() ? v.get<std::string>() : v.dump();
 }
@@ -340,7 +319,7 @@ SweepSpec sweep_spec_from_json(const json& j, const std::string& file) {
     const json set = j.value("set", json::object());
     for (const auto& [path, value] : set.items()) {
         const std::string where = "set." + path;
-        if (!s.base.contains(json_path_pointer(path)))
+        if (!s.base.contains(path_pointer(path)))
             refuse(where, "'" + path + "' is not a field of the base mission");
         if (value.is_string()) {
             for (const auto& n : template_names(value.get<std::string>(), where)) {
@@ -447,11 +426,11 @@ std::vector<SweepPoint> expand_points(const SweepSpec& spec) {
         json doc = spec.base;
         if (spec.t_end) doc["time"]["end"] = *spec.t_end;
         for (const auto& [path, value] : spec.set) {
-            doc[json_path_pointer(path)] =
+            doc[path_pointer(path)] =
                 value.is_string() ? json(fill_template(value.get<std::string>(), spec, p)) : value;
         }
         for (std::size_t a = 0; a < n_axes; ++a) {
-            if (!spec.axes[a].path.empty()) doc[json_path_pointer(spec.axes[a].path)] = p.values[a];
+            if (!spec.axes[a].path.empty()) doc[path_pointer(spec.axes[a].path)] = p.values[a];
         }
         for (std::size_t a = 0; a < n_axes;
              ++a) {  // after the others: the slots may move with them

@@ -98,7 +98,4 @@ std::string value_text(const nlohmann::json& v);
 // The smallest merge patch that turns `from` into `to`.
 nlohmann::json merge_patch_between(const nlohmann::json& from, const nlohmann::json& to);
 
-// "a.b[2].c" -> "/a/b/2/c"; throws SweepError for a malformed path.
-nlohmann::json::json_pointer json_path_pointer(const std::string& path);
-
 }  // namespace shoal

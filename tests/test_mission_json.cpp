@@ -154,7 +154,7 @@ TEST(MissionJson, AbsentKeysKeepTheDefaults) {
     EXPECT_EQ(m.name, "mission");
     EXPECT_EQ(m.time.end, 800.0);
     EXPECT_EQ(m.channel.delay.expression, "2 + sin(0.1*pi*t)");
-    EXPECT_EQ(m.fxtdo.k3, 13.0);
+    EXPECT_EQ(m.fxtdo.k3, 30.0);  // a switch of the practical scheme (docs/scenario.md section 9)
     EXPECT_TRUE(m.disturbance.dofs[0].empty());
 }
 

@@ -21,7 +21,13 @@ void RunnerCommands::submit(Command command) {
 }
 
 Mission RunnerCommands::load_mission(const std::string& file) {
-    return folder_ ? mission_from_text(folder_->read(file), file) : load_mission_file(file);
+    if (!folder_) return load_mission_file(file);
+    // A served console's `extends` names another file of its folder, under the folder's rules.
+    const MissionsFolder& folder = *folder_;
+    return mission_from_text(folder.read(file), file,
+                             [&folder](const std::string& name, const std::string&) {
+                                 return MissionSource{name, folder.read(name)};
+                             });
 }
 
 void RunnerCommands::save_mission(const Mission& mission, const std::string& file) {

@@ -3,6 +3,7 @@
 
 #include <numbers>
 
+#include "sim/mission/scheme.hpp"
 #include "sim/mission/topology.hpp"
 
 namespace shoal {
@@ -18,6 +19,7 @@ std::vector<DisturbanceSegment> two_phase(const char* first, const char* second)
 
 Mission make_paper_literal_mission() {
     Mission m;
+    apply_literal_scheme(m);
     m.name = "paper-literal";
 
     constexpr double a = std::numbers::pi / 6.0;

@@ -1,7 +1,8 @@
 // The mission: every number and switch of a run, as plain data (docs/scenario.md sections 1-9).
 // A Mission never changes while the world steps; edits replace it between two steps.
-// Defaults are the article as written (docs/scenario.md sections 1-8,
-// `missions/paper-literal.json`).
+// Defaults are the practical scheme (docs/scenario.md section 9), so that a mission written from
+// scratch converges; sim/mission/scheme.hpp holds the article's literal values of the nine
+// switches, which `"scheme": "literal"` asks for (`missions/paper-literal.json`).
 #pragma once
 
 #include <array>
@@ -154,7 +155,7 @@ struct ChannelSpec {
     double loss = 0.0;                        // probability a message is lost
     std::vector<LinkSpec> links;              // per-link overrides
     double measurement_noise_variance = 0.0;  // Gaussian, on every measured eta and eta'
-    Compensation compensation = Compensation::none;
+    Compensation compensation = Compensation::predict;
     bool compensate_event_messages = false;  // also propagate message 3 as delta + a eps
     friend bool operator==(const ChannelSpec&, const ChannelSpec&) = default;
 };
@@ -175,8 +176,8 @@ struct DisturbanceSpec {
 };
 
 struct FxtdoSpec {
-    double k1 = 0.2, k2 = 0.3, k3 = 13.0;
-    double input_filter_tau = 0.0;  // s; 0 = no filter (docs/scenario.md section 9)
+    double k1 = 0.2, k2 = 0.3, k3 = 30.0;
+    double input_filter_tau = 0.05;  // s; 0 = no filter (docs/scenario.md section 9)
     friend bool operator==(const FxtdoSpec&, const FxtdoSpec&) = default;
 };
 
@@ -192,7 +193,7 @@ enum class DisturbanceObserver { fxtdo, linear_do, eso };
 
 struct ObserversSpec {
     double alpha = 0.6, beta = 1.2;  // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
-    InitialEstimate initial_estimate = InitialEstimate::zero;
+    InitialEstimate initial_estimate = InitialEstimate::leader_plan;
     DisturbanceObserver disturbance = DisturbanceObserver::fxtdo;
     friend bool operator==(const ObserversSpec&, const ObserversSpec&) = default;
 };
@@ -223,15 +224,15 @@ struct ControllerSpec {
     double b1 = 1, b2 = 1, b3 = 0.9, b4 = 0.9;
     double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
     ControlLaw law = ControlLaw::et_fxsmc;
-    Coupling coupling = Coupling::paper;
-    std::optional<double> power_cap;    // X: powers > 1 continue linearly beyond |x| > X
-    double linear_zone = 0.0;           // eps: powers < 1 are linear inside |x| < eps
-    std::optional<double> accel_limit;  // U_max: each component of U clamped to +-U_max
+    Coupling coupling = Coupling::local;
+    std::optional<double> power_cap = 0.1;  // X: powers > 1 continue linearly beyond |x| > X
+    double linear_zone = 0.0;               // eps: powers < 1 are linear inside |x| < eps
+    std::optional<double> accel_limit;      // U_max: each component of U clamped to +-U_max
     friend bool operator==(const ControllerSpec&, const ControllerSpec&) = default;
 };
 
 struct ConsensusSpec {
-    double neighbour_weight = 1.0;  // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
+    double neighbour_weight = 0.5;  // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
     friend bool operator==(const ConsensusSpec&, const ConsensusSpec&) = default;
 };
 
@@ -240,7 +241,7 @@ enum class TriggerMode { event, time };  // time: every sample is an event
 
 struct TriggerSpec {
     TriggerMode mode = TriggerMode::event;
-    Holds holds = Holds::control;
+    Holds holds = Holds::broadcast;
     double kappa4 = 0.1, kappa5 = 0.2;
     double static_threshold =
         0.2;  // fxetc: W = |U_c - U_h| - c; default kappa5, the relative part dropped
@@ -248,8 +249,8 @@ struct TriggerSpec {
 };
 
 struct SamplingSpec {
-    double period = 0.5;   // T, s
-    bool average = false;  // integrate-and-dump over (t_m - T, t_m]
+    double period = 0.5;  // T, s
+    bool average = true;  // integrate-and-dump over (t_m - T, t_m]
     friend bool operator==(const SamplingSpec&, const SamplingSpec&) = default;
 };
 

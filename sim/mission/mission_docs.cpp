@@ -245,6 +245,7 @@ json mission_schema() {
     json properties = {{"name", {{"type", "string"}}},
                        {"description", {{"type", "string"}}},
                        {"seed", {{"type", "integer"}, {"minimum", 0}}},
+                       {"scheme", {{"type", "string"}, {"enum", {"practical", "literal"}}}},
                        {"vehicles", vehicles},
                        {"topology", topology},
                        {"channel", channel},

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/mission/mission.hpp"
+#include "sim/mission/mission_document.hpp"
 
 namespace shoal {
 
@@ -29,13 +30,19 @@ class MissionError : public std::runtime_error {
 };
 
 // Parses and validates; throws MissionError. Keys absent from the JSON take the defaults of
-// `Mission` (the article as written); unknown keys are refused.
+// `Mission` (the practical scheme), or the article's for the nine switches of a mission that
+// says `"scheme": "literal"`; unknown keys are refused, and so is `extends`, which only a
+// mission read from a file can resolve.
 Mission mission_from_json(const nlohmann::json& j);
 // Also MissionError for I/O and syntax, and for a file that is not regular or is over
-// kMaxMissionFileBytes (sim/io/file_rules.hpp).
-Mission load_mission_file(const std::string& path);
-// A mission's JSON text, as from a file named `source` (refusals of its syntax name it).
-Mission mission_from_text(std::string_view text, const std::string& source);
+// kMaxMissionFileBytes (sim/io/file_rules.hpp). Resolves the file's `extends` chain, then
+// applies `overrides` (sim/mission/mission_document.hpp).
+Mission load_mission_file(const std::string& path,
+                          const std::vector<MissionOverride>& overrides = {});
+// A mission's JSON text, as from a file named `source` (refusals of its syntax name it); its
+// `extends` is read with `read`, and refused when there is none.
+Mission mission_from_text(std::string_view text, const std::string& source,
+                          const MissionSourceReader& read = {});
 
 // One follower's fields edited as JSON (any of name, eta, nu, offset, e.g. {"offset": [...]}),
 // read as the loader reads them (refusals at vehicles.followers[i].KEY), then validated. Works

@@ -15,6 +15,7 @@
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
+#include "sim/mission/scheme.hpp"
 
 namespace shoal {
 
@@ -115,14 +116,39 @@ void read_disturbance(const json& j, const std::string& path, DisturbanceSpec& d
     }
 }
 
+json parse_mission_text(std::string_view text, const std::string& source) {
+    try {
+        return json::parse(text);
+    } catch (const json::exception& e) {
+        // parse_error for syntax, out_of_range for numbers such as 1e400.
+        refuse(source, std::string("not valid JSON: ") + e.what());
+    }
+}
+
 }  // namespace
 
 Mission mission_from_json(const nlohmann::json& j) {
     Mission m;
-    std::vector<std::string_view> keys = {"name",     "description", "seed",       "vehicles",
-                                          "topology", "channel",     "disturbance"};
+    std::vector<std::string_view> keys = {"name",     "description", "seed",    "scheme",
+                                          "vehicles", "topology",    "channel", "disturbance"};
     visit_plain_sections(m, [&](const char* key, const auto&) { keys.push_back(key); });
+    if (j.is_object() && j.contains("extends")) {
+        refuse("extends",
+               "a mission's extends names a file, and is resolved only when the mission is "
+               "loaded from one (shoal run|validate|serve FILE, the console's Open): send the "
+               "whole mission here");
+    }
     const Fields f(j, "", keys);
+    // The switches a mission does not name take its scheme's values (docs/scenario.md
+    // section 9): practical unless it asks for the article's literal reading.
+    if (const json* scheme = f.find("scheme")) {
+        if (!scheme->is_string() || !scheme_from_name(scheme->get<std::string>())) {
+            refuse("scheme", "must be \"practical\" or \"literal\"");
+        }
+        if (scheme_from_name(scheme->get<std::string>()) == Scheme::literal) {
+            apply_literal_scheme(m);
+        }
+    }
     f.string("name", m.name);
     f.string("description", m.description);
     if (const json* seed = f.find("seed")) m.seed = read_seed(*seed, "seed");
@@ -149,25 +175,28 @@ Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::js
     return m;
 }
 
-Mission mission_from_text(std::string_view text, const std::string& source) {
-    json doc;
-    try {
-        doc = json::parse(text);
-    } catch (const json::exception& e) {
-        // parse_error for syntax, out_of_range for numbers such as 1e400.
-        refuse(source, std::string("not valid JSON: ") + e.what());
-    }
+Mission mission_from_text(std::string_view text, const std::string& source,
+                          const MissionSourceReader& read) {
+    json doc = parse_mission_text(text, source);
+    if (read) doc = resolve_extends(std::move(doc), source, read);
     return mission_from_json(doc);
 }
 
-Mission load_mission_file(const std::string& path) {
+Mission load_mission_file(const std::string& path, const std::vector<MissionOverride>& overrides) {
     std::string text;
     try {
         text = read_regular_file(path, kMaxMissionFileBytes, "mission");
     } catch (const FileRefused& e) {
         refuse(path, e.what());
     }
-    return mission_from_text(text, path);
+    // Its identity in the chain is the canonical path, so that a cycle is found however the
+    // files spell each other.
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+    json doc = resolve_extends(parse_mission_text(text, path), ec ? path : canonical.string(),
+                               file_source_reader());
+    apply_overrides(doc, overrides);
+    return mission_from_json(doc);
 }
 
 }  // namespace shoal
