@@ -11,7 +11,9 @@ std::vector<MissionOverride> MissionArgument::overrides() const {
     return out;
 }
 
-Mission MissionArgument::load() const { return load_mission_file(path, overrides()); }
+Mission MissionArgument::load() const {
+    return load_mission_file(path, overrides());
+}
 
 void add_mission_argument(CLI::App& command, MissionArgument& argument, const std::string& what) {
     command.add_option("mission", argument.path, what)->required();

@@ -18,6 +18,7 @@
 #include "record/playback.hpp"
 #include "record/recording.hpp"
 #include "record/verify.hpp"
+#include "sim/mission/mission_json.hpp"
 #include "ui/remote_console.hpp"
 
 namespace shoal {
@@ -157,6 +158,7 @@ struct ReplayCommandLine::Options {
     CLI::App* replay = nullptr;
     std::string file;
     bool verify = false;
+    std::string verify_as;
     bool no_check = false;
     int bench_seek = 0;
     PresentOptions present;
@@ -181,6 +183,12 @@ ReplayCommandLine::ReplayCommandLine(CLI::App& app) : options_(std::make_unique<
         "re-simulate from the recorded mission and edits; exit 0 when every sample (its state "
         "hash and every recorded value) is bit-identical, 4 naming the first sample and value "
         "that differ");
+    o.replay
+        ->add_option("--as", o.verify_as,
+                     "with --verify: re-simulate this mission instead (a session saved as a "
+                     "mission, GET /api/v1/mission/session), applying none of the recorded "
+                     "edits: its timeline holds them")
+        ->needs("--verify");
     o.replay->add_flag("--no-check", o.no_check,
                        "say what the file holds from its indexes alone, without reading its "
                        "chunks (the summary says it did not check them): for a long file, where "
@@ -243,9 +251,14 @@ std::optional<int> ReplayCommandLine::run() const {
 
     const auto start = std::chrono::steady_clock::now();
     const bool tty = isatty(STDERR_FILENO);
-    const VerifyResult v = verify_recording(rec, [&](double f) {
-        if (tty) std::fprintf(stderr, "\rverifying %3d %%", static_cast<int>(100 * f));
-    });
+    const std::optional<Mission> as =
+        o.verify_as.empty() ? std::nullopt : std::optional<Mission>(load_mission_file(o.verify_as));
+    const VerifyResult v = verify_recording(
+        rec,
+        [&](double f) {
+            if (tty) std::fprintf(stderr, "\rverifying %3d %%", static_cast<int>(100 * f));
+        },
+        as ? &*as : nullptr);
     if (tty) std::fprintf(stderr, "\r%20s\r", "");
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -28,6 +28,18 @@ void calc_consensus_error(const Eigen::VectorXd& self_weight, double gamma,
 }
 
 namespace {
+
+// A follower with no link at all (c_i + a_i0 = 0: a timeline took them down) has no consensus
+// error to correct, and g_i / 0 would poison its command: it flies the leader's plan,
+// U_i = U0 - d^_i, on its own estimates.
+void keep_isolated_on_plan(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat,
+                           const Eigen::VectorXd& self_weight, Mat5X& U, Eigen::Index begin,
+                           Eigen::Index count) {
+    for (Eigen::Index i = begin; i < begin + count; ++i) {
+        if (self_weight(i) == 0.0) U.col(i) = U0 - d_hat.col(i);
+    }
+}
+
 // Grown to the largest block seen, never shrunk; a block uses the first columns.
 struct SurfaceScratch {
     Mat5X e2_low, e2_high, e1_low, e1_high, s_alpha, s_beta;
@@ -72,6 +84,7 @@ void calc_control_local(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat, co
     Ub = -d_hat.middleCols(begin, count) -
          g.middleCols(begin, count) * self_weight.segment(begin, count).cwiseInverse().asDiagonal();
     Ub.colwise() += U0;
+    keep_isolated_on_plan(U0, d_hat, self_weight, U, begin, count);
 }
 
 void calc_control_paper_broadcast(const Vec5& U0, const Eigen::Ref<const Mat5X>& d_hat,
@@ -105,6 +118,7 @@ Mat5X calc_control_local(const Vec5& U0, const Mat5X& d_hat, const Mat5X& g,
                          const Eigen::VectorXd& self_weight) {
     Mat5X U = -d_hat - g * self_weight.cwiseInverse().asDiagonal();
     U.colwise() += U0;
+    keep_isolated_on_plan(U0, d_hat, self_weight, U, 0, U.cols());
     return U;
 }
 

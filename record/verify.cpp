@@ -205,9 +205,24 @@ std::string step_to(Runner& runner, long& step, long target) {
 
 }  // namespace
 
-VerifyResult verify_recording(const Recording& rec, const std::function<void(double)>& progress) {
+VerifyResult verify_recording(const Recording& rec, const std::function<void(double)>& progress,
+                              const Mission* as) {
     VerifyResult result;
     const auto& missions = rec.missions();
+    if (as != nullptr) {
+        // One mission replays one session: a reset or a replaced mission began another.
+        for (const auto& change : missions) {
+            if (change.change == MissionChange::replace || change.change == MissionChange::reset) {
+                result.problem =
+                    "the session was " +
+                    std::string(change.change == MissionChange::reset ? "reset"
+                                                                      : "given a new mission") +
+                    " at step " + std::to_string(change.step) +
+                    "; a mission replays a session up to its first reset";
+                return result;
+            }
+        }
+    }
 
     // Each recorded sample's segment: how many resets or replacements came before it.
     std::vector<int> segment(rec.size(), 0);
@@ -248,7 +263,7 @@ VerifyResult verify_recording(const Recording& rec, const std::function<void(dou
     options.rtf = 0.0;
     options.start_paused = true;
     options.observer = &collector;
-    Runner runner(missions.front().mission, options);
+    Runner runner(as != nullptr ? *as : missions.front().mission, options);
 
     long step = 0;  // the re-simulated world's step
     auto advance_to = [&](long target) {
@@ -256,7 +271,8 @@ VerifyResult verify_recording(const Recording& rec, const std::function<void(dou
         if (progress) progress(double(step) / double(std::max(1L, last_step.back())));
         return result.problem.empty();
     };
-    for (std::size_t m = 1; m < missions.size() && result.problem.empty(); ++m) {
+    // A mission given in the recording's place holds its edits in its timeline.
+    for (std::size_t m = 1; as == nullptr && m < missions.size() && result.problem.empty(); ++m) {
         const auto& change = missions[m];
         if (!advance_to(change.step)) break;
         if (step != change.step) {

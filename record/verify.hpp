@@ -53,7 +53,11 @@ struct VerifyResult {
 // `progress(fraction)` is called now and then. Throws what Runner throws for a recorded mission
 // that is no longer valid (MissionError), and what Recording throws for a sample that cannot be
 // read (mcap::FormatError, std::invalid_argument).
+// `as`: re-simulate this mission instead of the recording's first, applying none of the
+// recorded changes: a session saved as a mission (GET /api/v1/mission/session) holds its live
+// edits in its timeline, so its run must give the session's samples bit for bit.
 VerifyResult verify_recording(const Recording& rec,
-                              const std::function<void(double)>& progress = {});
+                              const std::function<void(double)>& progress = {},
+                              const Mission* as = nullptr);
 
 }  // namespace shoal

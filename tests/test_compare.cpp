@@ -277,9 +277,10 @@ TEST(ShippedVariants, DifferFromTheirBaseInTheirOwnFieldsOnly) {
               S({"consensus.neighbour_weight"}));
     EXPECT_EQ(changed_fields("ablation/b-noise-no-average.json", "paper-topology-b-noise.json"),
               S({"sampling.average"}));
-    // The practical mission is the literal one plus exactly the nine switches of section 9.
+    // The practical mission is the literal one plus exactly the nine switches of section 9
+    // (and the literal one says which scheme it is).
     EXPECT_EQ(changed_fields("paper.json", "paper-literal.json"),
-              S({"trigger.holds", "controller.coupling", "channel.compensation",
+              S({"scheme", "trigger.holds", "controller.coupling", "channel.compensation",
                  "controller.power_cap", "observers.initial_estimate", "fxtdo.k3",
                  "consensus.neighbour_weight", "fxtdo.input_filter_tau", "sampling.average"}));
 }

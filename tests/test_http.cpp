@@ -124,6 +124,16 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
          [&] {
              return patch("/api/v1/mission", {{"controller", {{"kappa1", 0.12}}}});
          }},
+        {"POST /api/v1/mission/timeline",
+         [&] {
+             return client_.Post("/api/v1/mission/timeline",
+                                 R"({"at": 500, "action": "link_down", "to": 2, "from": 0})",
+                                 "application/json");
+         }},
+        {"GET /api/v1/mission/timeline", [&] { return client_.Get("/api/v1/mission/timeline"); }},
+        {"DELETE /api/v1/mission/timeline/{index}",
+         [&] { return client_.Delete("/api/v1/mission/timeline/0"); }},
+        {"GET /api/v1/mission/session", [&] { return client_.Get("/api/v1/mission/session"); }},
         {"PUT /api/v1/topology/links/{to}/{from}",
          [&] { return client_.Put("/api/v1/topology/links/3/0"); }},
         {"DELETE /api/v1/topology/links/{to}/{from}",
@@ -179,7 +189,7 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
         EXPECT_NE(std::find(covered.begin(), covered.end(), name), covered.end())
             << name << " untested over HTTP";
     }
-    EXPECT_EQ(runner_.revision(), 11u);  // one PUT and nine live edits
+    EXPECT_EQ(runner_.revision(), 13u);  // one PUT and eleven live edits
 
     const auto csv = client_.Get("/api/v1/history?series=events", {{"Accept", "text/csv"}});
     ASSERT_TRUE(csv);

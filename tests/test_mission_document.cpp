@@ -52,8 +52,8 @@ TEST(MissionExtends, ChainsApplyFromTheFarthestAncestor) {
           {{"extends", "../a.json"}, {"name", "b"}, {"trigger", {{"kappa5", 0.5}}}});
     const Mission b = load_mission_file((dir.path() / "sub" / "b.json").string());
     EXPECT_EQ(b.name, "b");
-    EXPECT_EQ(b.trigger.kappa4, 0.3);  // from a
-    EXPECT_EQ(b.trigger.kappa5, 0.5);  // b over a
+    EXPECT_EQ(b.trigger.kappa4, 0.3);            // from a
+    EXPECT_EQ(b.trigger.kappa5, 0.5);            // b over a
     EXPECT_EQ(b.vehicles.followers.size(), 5u);  // from paper.json
 }
 
@@ -74,11 +74,11 @@ TEST(MissionExtends, ACycleIsRefusedNamingTheFiles) {
 TEST(MissionExtends, ABadLinkIsRefusedWithItsReason) {
     TempDir dir;
     write(dir.path() / "missing.json", {{"extends", "nowhere.json"}});
-    expect_refused([&] { load_mission_file((dir.path() / "missing.json").string()); },
-                   "extends", "nowhere.json");
+    expect_refused([&] { load_mission_file((dir.path() / "missing.json").string()); }, "extends",
+                   "nowhere.json");
     write(dir.path() / "number.json", {{"extends", 3}});
-    expect_refused([&] { load_mission_file((dir.path() / "number.json").string()); },
-                   "extends", "must name the mission file");
+    expect_refused([&] { load_mission_file((dir.path() / "number.json").string()); }, "extends",
+                   "must name the mission file");
     std::ofstream(dir.path() / "broken.json") << "{not json";
     write(dir.path() / "child.json", {{"extends", "broken.json"}});
     expect_refused([&] { load_mission_file((dir.path() / "child.json").string()); }, "extends",
@@ -100,19 +100,20 @@ TEST(MissionExtends, AMissionSentWholeMayNotExtend) {
 
 TEST(MissionSet, OverridesApplyInOrderAndAreValidated) {
     const Mission m = load_mission_file(
-        kPaper.string(), {parse_mission_override("channel.delay.model=constant"),
-                          parse_mission_override("channel.delay.value=1.5"),
-                          parse_mission_override("vehicles.followers[1].eta[2]=4"),
-                          parse_mission_override("trigger.kappa5=0.1"),
-                          parse_mission_override("trigger.kappa5=0.3"),
-                          parse_mission_override("controller.power_cap=null")});
+        kPaper.string(),
+        {parse_mission_override("channel.delay.model=constant"),
+         parse_mission_override("channel.delay.value=1.5"),
+         parse_mission_override("vehicles.followers[1].eta[2]=4"),
+         parse_mission_override("trigger.kappa5=0.1"), parse_mission_override("trigger.kappa5=0.3"),
+         parse_mission_override("controller.power_cap=null")});
     EXPECT_EQ(m.channel.delay.model, DelaySpec::Model::constant);
     EXPECT_EQ(m.channel.delay.value, 1.5);
     EXPECT_EQ(m.vehicles.followers[1].eta[2], 4.0);
     EXPECT_EQ(m.trigger.kappa5, 0.3);
     EXPECT_FALSE(m.controller.power_cap.has_value());
-    expect_refused([&] { load_mission_file(kPaper.string(), {parse_mission_override("fxtdo.k3=-1")}); },
-                   "fxtdo.k3", "");
+    expect_refused(
+        [&] { load_mission_file(kPaper.string(), {parse_mission_override("fxtdo.k3=-1")}); },
+        "fxtdo.k3", "");
 }
 
 TEST(MissionSet, MalformedOverridesAreRefused) {
@@ -121,7 +122,8 @@ TEST(MissionSet, MalformedOverridesAreRefused) {
     expect_refused([] { parse_mission_override("a[x]=3"); }, "--set", "whole number");
     expect_refused(
         [] {
-            load_mission_file(kPaper.string(), {parse_mission_override("vehicles.followers[9].eta=[]")});
+            load_mission_file(kPaper.string(),
+                              {parse_mission_override("vehicles.followers[9].eta=[]")});
         },
         "--set vehicles.followers[9].eta", "past the end");
     expect_refused(

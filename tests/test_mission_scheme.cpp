@@ -51,7 +51,8 @@ TEST(MissionScheme, LiteralGivesTheArticlesValues) {
     json j = from_scratch();
     j["scheme"] = "literal";
     EXPECT_EQ(switches_of(mission_from_json(j)), switches_of(shipped("paper-literal.json")));
-    EXPECT_EQ(switches_of(make_paper_literal_mission()), switches_of(shipped("paper-literal.json")));
+    EXPECT_EQ(switches_of(make_paper_literal_mission()),
+              switches_of(shipped("paper-literal.json")));
     // The two schemes differ in every one of the nine.
     const json practical = switches_of(mission_from_json(from_scratch()));
     const json literal = switches_of(mission_from_json(j));

@@ -191,7 +191,7 @@ TEST_F(Replay, EveryEditRouteAnswers409ReplayIsReadOnly) {
         EXPECT_EQ(body["error"]["code"], 409);
         ++edits;
     }
-    EXPECT_EQ(edits, 10);
+    EXPECT_EQ(edits, 12);
     EXPECT_EQ(playback.revision(), 1u) << "nothing changed";
     // Reads and the playback's controls still answer.
     EXPECT_EQ(call(api, "GET", "/api/v1/mission").status, 200);

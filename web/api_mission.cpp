@@ -37,27 +37,6 @@ ApiResponse edit_response(const CommandResult& r, const std::vector<std::string>
     return out;
 }
 
-// A live edit: `change` maps the current mission to the edited one (throwing ApiError or
-// MissionError to refuse); the result goes to the runner as one EditMission.
-ApiResponse apply_edit(RunSource& runner, const ApiRequest& req,
-                       const std::function<Mission(const Mission&)>& change) {
-    const std::optional<std::uint64_t> wanted = if_match(req);
-    for (int attempt = 1;; ++attempt) {
-        VersionedMission base = current_mission(runner);
-        if (wanted && *wanted != base.revision) throw stale(*wanted, base.revision);
-        Mission next = change(base.mission);
-        const std::vector<std::string> warnings = theorem_warnings(next);
-        const CommandResult r =
-            run_command(runner, command::EditMission{std::move(next), base.revision});
-        if (r.refusal == RefusalKind::stale) {
-            if (wanted) throw stale(*wanted, r.revision);
-            if (attempt < limits::kEditAttempts) continue;
-        }
-        check(r);
-        return edit_response(r, warnings);
-    }
-}
-
 // A live edit through the mission's JSON document.
 ApiResponse apply_json_edit(RunSource& runner, const ApiRequest& req,
                             const std::function<void(const Mission&, json&)>& edit) {
@@ -104,6 +83,25 @@ std::string sender_name(int from) {
 }
 
 }  // namespace
+
+ApiResponse apply_edit(RunSource& runner, const ApiRequest& req,
+                       const std::function<Mission(const Mission&)>& change) {
+    const std::optional<std::uint64_t> wanted = if_match(req);
+    for (int attempt = 1;; ++attempt) {
+        VersionedMission base = current_mission(runner);
+        if (wanted && *wanted != base.revision) throw stale(*wanted, base.revision);
+        Mission next = change(base.mission);
+        const std::vector<std::string> warnings = theorem_warnings(next);
+        const CommandResult r =
+            run_command(runner, command::EditMission{std::move(next), base.revision});
+        if (r.refusal == RefusalKind::stale) {
+            if (wanted) throw stale(*wanted, r.revision);
+            if (attempt < limits::kEditAttempts) continue;
+        }
+        check(r);
+        return edit_response(r, warnings);
+    }
+}
 
 ApiResponse get_mission(const ApiContext& ctx, const ApiRequest&, const Params&) {
     const VersionedMission v = current_mission(ctx.runner);

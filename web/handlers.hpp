@@ -4,6 +4,7 @@
 // ApiError / MissionError for the one error wrapper (Api::handle) to turn into the error body.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 
@@ -44,6 +45,11 @@ CommandResult run_command(RunSource& runner, Command c);
 void check(const CommandResult& r, const char* invalid_type = "invalid_mission");
 
 // ---- web/api_mission.cpp: the mission and its live edits ----------------------------------
+// A live edit: `change` maps the current mission to the edited one (throwing ApiError or
+// MissionError to refuse); the result goes to the runner as one EditMission, retried on a
+// revision that moved meanwhile unless the request named one (If-Match).
+ApiResponse apply_edit(RunSource& runner, const ApiRequest& req,
+                       const std::function<Mission(const Mission&)>& change);
 ApiResponse get_mission(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse put_mission(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse patch_mission(const ApiContext&, const ApiRequest&, const Params&);
@@ -55,6 +61,12 @@ ApiResponse put_channel_delay(const ApiContext&, const ApiRequest&, const Params
 ApiResponse put_channel_link(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse delete_channel_link(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse put_disturbance(const ApiContext&, const ApiRequest&, const Params&);
+
+// ---- web/api_timeline.cpp: the scenario timeline and the session as a mission ------------
+ApiResponse get_timeline(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse post_timeline(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse delete_timeline_action(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_session(const ApiContext&, const ApiRequest&, const Params&);
 
 // ---- web/api_run.cpp: the run (state, metrics, bounds, history, control, events) ---------
 ApiResponse get_state(const ApiContext&, const ApiRequest&, const Params&);

@@ -191,6 +191,33 @@ constexpr const char* kDocument = R"json(
           "application/json": {"schema": {"$ref": "#/components/schemas/MergePatch"}}}}
       }
     },
+    "/api/v1/mission/timeline": {
+      "get": {
+        "summary": "the scenario timeline: the planned actions and the live edits received, in the order they act, each with whether and when it took effect and the revision it made (docs/missions.md, Timeline)",
+        "responses": {"200": {"description": "the timeline", "content": {"application/json": {"schema": {"type": "object", "properties": {
+          "revision": {"type": "integer"},
+          "actions": {"type": "array", "items": {"type": "object", "required": ["at", "action", "source", "applied"], "properties": {
+            "at": {"type": "number"}, "action": {"type": "string"}, "source": {"type": "string", "enum": ["plan", "edit"]},
+            "index": {"type": "integer", "nullable": true}, "applied": {"type": "boolean"},
+            "applied_t": {"type": "number", "nullable": true}, "revision": {"type": "integer", "nullable": true}}}}}}}}}}
+      },
+      "post": {
+        "summary": "plan an action ({at, action, ...}, at no earlier than the run's time): a live edit of the mission's timeline, validated with the mission",
+        "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["at", "action"]}}}}
+      }
+    },
+    "/api/v1/mission/timeline/{index}": {
+      "parameters": [{"name": "index", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 0}}],
+      "delete": {
+        "summary": "take back a planned action that has not taken effect (409 if it has)"
+      }
+    },
+    "/api/v1/mission/session": {
+      "get": {
+        "summary": "the session so far as a mission: the mission it started from, with the planned actions and every live edit received in its timeline; running it reproduces the session bit for bit",
+        "responses": {"200": {"description": "the session", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Mission"}}}}}
+      }
+    },
     "/api/v1/topology/links/{to}/{from}": {
       "parameters": [{"$ref": "#/components/parameters/To"}, {"$ref": "#/components/parameters/From"}],
       "put": {

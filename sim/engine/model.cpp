@@ -97,7 +97,10 @@ SparseGraph make_graph(const Mission& mi) {
     std::vector<GraphEdge> edges;
     edges.reserve(mi.topology.edges.size());
     // The leader's edge (from = -1) sorts first in each row; make_sparse_graph keeps it apart.
-    for (const TopologyEdge& e : mi.topology.edges) edges.push_back({e.to, e.from, e.weight});
+    // Less what a running timeline took down: its links, and every link of a lost follower.
+    for (const TopologyEdge& e : mi.topology.edges) {
+        if (!mi.effects.removes(e)) edges.push_back({e.to, e.from, e.weight});
+    }
     return make_sparse_graph(n, edges);
 }
 
@@ -126,6 +129,9 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
         m->LR_inverse = leader_laplacian(to_dense(g)).inverse();
     }
 
+    m->lost.assign(std::size_t(n), 0);
+    for (const int i : mi.effects.lost) m->lost[std::size_t(i)] = 1;
+    m->any_lost = !mi.effects.lost.empty();
     m->offsets.resize(5, n);
     for (int i = 0; i < n; ++i) m->offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
     m->nominal = nominal_parameters(mi.vehicles);

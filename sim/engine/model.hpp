@@ -86,6 +86,9 @@ struct Model {
     std::optional<SparseCoupling> LR_sparse;
 
     Mat5X offsets;  // o_i, one column per follower
+    // Followers a timeline lost (mission.effects): thrusters off, so their plants drift.
+    std::vector<unsigned char> lost;
+    bool any_lost = false;
     PlantParameters nominal;
     std::vector<PlantParameters> truth;  // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;

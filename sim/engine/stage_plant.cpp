@@ -168,6 +168,18 @@ void stage_plant(StepContext& c) {
                 x.s_psi[l] = a.s_psi;
             }
             feedback_linearise(m.nominal, m.thrust_limit, x);
+            // A lost follower is the bare vehicle: no thrust, and none of the lumped
+            // disturbance, which the scenario defines for a vehicle under control; it coasts to
+            // rest on its damping (docs/modelling.md, "A lost follower").
+            if (m.any_lost) {
+                for (int l = 0; l < kPlantLanes; ++l) {
+                    if (!m.lost[std::size_t(g + std::min(l, used - 1))]) continue;
+                    for (int k = 0; k < 5; ++k) {
+                        x.tau[k][l] = 0.0;
+                        for (int q = 0; q < 3; ++q) x.tau_dist[q][k][l] = 0.0;
+                    }
+                }
+            }
             rk4_step(h, x);
             for (int l = 0; l < used; ++l) {
                 for (int k = 0; k < 5; ++k) {

@@ -14,25 +14,25 @@ Mission apply_merge_patch(const Mission& base, const nlohmann::json& patch) {
     return edit_mission_json(base, [&](nlohmann::json& doc) { doc.merge_patch(patch); });
 }
 
-std::optional<LiveEditRefusal> live_edit_refusal(const Mission& running, const Mission& edited) {
-    const auto& before = running.vehicles.followers;
-    const auto& after = edited.vehicles.followers;
-    if (after.size() != before.size()) {
-        return LiveEditRefusal{"vehicles.followers",
-                               "a live edit keeps the followers; replacing the mission changes "
-                               "their number"};
+nlohmann::json changed_sections(const Mission& before, const Mission& after) {
+    nlohmann::json a = mission_to_json(before), b = mission_to_json(after);
+    a.erase("timeline");
+    b.erase("timeline");
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [key, value] : b.items()) {
+        if (!a.contains(key) || a.at(key) != value) out[key] = value;
     }
-    for (std::size_t i = 0; i < before.size(); ++i) {
-        if (after[i].name != before[i].name) {
-            return LiveEditRefusal{"vehicles.followers[" + std::to_string(i) + "].name",
-                                   "a live edit keeps the followers' names"};
+    return out;
+}
+
+std::optional<LiveEditRefusal> applied_actions_changed(std::size_t applied, const Mission& running,
+                                                       const Mission& edited) {
+    for (std::size_t k = 0; k < applied; ++k) {
+        if (k >= edited.timeline.size() || !(edited.timeline[k] == running.timeline[k])) {
+            return LiveEditRefusal{"timeline[" + std::to_string(k) + "]",
+                                   "this action has taken effect; only the planned ones after "
+                                   "it may change"};
         }
-    }
-    if (edited.time.step != running.time.step)
-        return LiveEditRefusal{"time.step", "the integration step changes only with a new mission"};
-    if (edited.sampling.period != running.sampling.period) {
-        return LiveEditRefusal{"sampling.period",
-                               "the sampling period changes only with a new mission"};
     }
     return std::nullopt;
 }

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "sim/mission/edit_rules.hpp"
 #include "sim/mission/mission.hpp"
 
 namespace shoal {
@@ -17,13 +18,14 @@ namespace shoal {
 // result is not a valid mission, and whatever `edit` throws.
 Mission edit_mission_json(const Mission& base, const std::function<void(nlohmann::json&)>& edit);
 
-// What a live edit may not change, since the world it is applied to keeps running: the number
-// and names of the followers, the integration step and the sampling period (a new mission
-// changes those). The path and the reason of the first such change, or nothing.
-struct LiveEditRefusal {
-    std::string path, reason;
-};
-std::optional<LiveEditRefusal> live_edit_refusal(const Mission& running, const Mission& edited);
+// The top-level sections of `after`'s document that differ from `before`'s (the timeline left
+// out), each whole: what an `edit` action replaces to repeat the change.
+nlohmann::json changed_sections(const Mission& before, const Mission& after);
+
+// An edit may change the planned actions of the timeline, not the `applied` first ones: the
+// path and the reason when it does.
+std::optional<LiveEditRefusal> applied_actions_changed(std::size_t applied, const Mission& running,
+                                                       const Mission& edited);
 
 // A JSON Merge Patch (RFC 7396) of the mission document: objects merge, null removes a key (it
 // takes its default), arrays are replaced whole.

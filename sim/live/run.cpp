@@ -1,5 +1,7 @@
 #include "sim/live/run.hpp"
 
+#include "sim/live/timeline_player.hpp"
+#include "sim/live/world_rebind.hpp"
 #include "sim/report/timeseries.hpp"
 
 namespace shoal {
@@ -7,13 +9,25 @@ namespace shoal {
 RunResult run_mission(const Mission& mission, const RunOptions& options) {
     Mission mi = mission;
     if (options.t_end) mi.time.end = *options.t_end;
-    const auto model = make_model(mi, options.threads);
+    std::unique_ptr<Model> model = make_model(mi, options.threads);
     WorldState state = make_world(*model);
     MetricsAccumulator metrics(*model);
+    TimelinePlayer timeline(mi.timeline);
     if (options.timeseries) write_timeseries_header(*options.timeseries, *model);
     if (options.observer) options.observer->on_mission(MissionChange::start, mi, 1, state);
     const long report_every = std::max(1L, model->total_steps / 100);
     while (state.status == RunStatus::running) {
+        // The live runner plays a timeline the same way (Runner::play_timeline): same bits.
+        if (timeline.due(state.t)) {
+            Mission running = model->mission;
+            const std::size_t before = timeline.applied_count();
+            if (timeline.advance(running, state.t)) {
+                model = rebind_to_mission(*model, running, options.threads, state);
+                metrics.rebind(*model);
+                metrics.on_actions(timeline.applied(), before);
+            }
+            if (state.status != RunStatus::running) break;
+        }
         step(*model, state);
         if (options.observer) options.observer->on_step(*model, state);
         if (state.sampled) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,6 +84,16 @@ class HistorySelection {
     std::vector<std::pair<Eigen::Index, Eigen::Index>> ranges_;  // (offset, width) in a row
 };
 
+// One entry of a run's scenario timeline (docs/missions.md, "Timeline"): a planned action, or
+// a live edit the run received (which a saved session replays as an `edit` action).
+struct TimelineEntry {
+    TimelineAction action;
+    std::optional<std::size_t> plan_index;  // its place in mission().timeline; none: an edit
+    bool applied = false;
+    double applied_t = 0.0;      // when it took effect, s
+    std::uint64_t revision = 0;  // the mission revision it made
+};
+
 // A run as its readers see it: snapshots, the mission, the history, trigger events, and
 // commands. The live Runner is one; a recording played back (record/playback.hpp) is another,
 // so the console and the HTTP API show either without knowing which.
@@ -97,6 +108,12 @@ class RunSource {
     virtual std::shared_ptr<const Snapshot> snapshot() const = 0;
     virtual Mission mission() const = 0;
     virtual std::uint64_t revision() const = 0;
+    // The timeline's planned actions and the live edits received, in the order they act.
+    virtual std::vector<TimelineEntry> timeline() const { return {}; }
+    // The session so far as a mission: the mission it started from, its timeline holding the
+    // planned actions and every live edit received, so that running it gives the session's
+    // bits. A recording played back is its first mission.
+    virtual Mission session_mission() const { return mission(); }
 
     // The history's series (sim/live/sample_series.hpp) and their column layout in
     // HistoryRow::values, for every follower or only those of `followers` (0-based, in that order).

@@ -7,6 +7,7 @@
 
 #include "sim/live/live_edit.hpp"
 #include "sim/live/sample_series.hpp"
+#include "sim/live/world_rebind.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
 
@@ -73,7 +74,8 @@ Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options
     paused_ = options.start_paused;
     pacer_.set_rtf(options.rtf, 0.0, Clock::now());
     load(mission, false);
-    if (options_.persist) options_.persist(mission_, revision_);
+    publish_timeline();
+    if (options_.persist) options_.persist(session_view_, revision_);
     notify(MissionChange::start, revision_);
     publish();
     thread_ = std::thread([this] { loop(); });
@@ -128,6 +130,45 @@ std::uint64_t Runner::revision() const {
     return revision_;
 }
 
+std::vector<TimelineEntry> Runner::timeline() const {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    return timeline_view_;
+}
+
+Mission Runner::session_mission() const {
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    return session_view_;
+}
+
+void Runner::publish_timeline() {
+    const auto& plan = player_->plan();
+    std::vector<TimelineEntry> view;
+    Mission session = session_start_;
+    session.timeline.clear();
+    std::size_t r = 0;
+    for (std::size_t k = 0; k <= plan.size(); ++k) {
+        for (; r < received_.size() && received_[r].after_applied == k; ++r) {
+            TimelineAction edit = received_[r].action;
+            // Due in the same step as the planned action after it, and in this order.
+            if (k < plan.size()) edit.at = std::min(edit.at, plan[k].at);
+            session.timeline.push_back(edit);
+            view.push_back({received_[r].action, std::nullopt, true, received_[r].action.at,
+                            received_[r].revision});
+        }
+        if (k == plan.size()) break;
+        session.timeline.push_back(plan[k]);
+        TimelineEntry e{plan[k], k, k < player_->applied_count(), 0.0, 0};
+        if (e.applied) {
+            e.applied_t = player_->applied()[k].t;
+            e.revision = applied_revisions_[k];
+        }
+        view.push_back(std::move(e));
+    }
+    const std::lock_guard<std::mutex> lock(mission_mutex_);
+    timeline_view_ = std::move(view);
+    session_view_ = std::move(session);
+}
+
 std::vector<std::string> Runner::columns(const std::string& series,
                                          const std::vector<int>* followers) const {
     std::vector<std::string> names;
@@ -165,49 +206,31 @@ std::vector<TriggerEvent> Runner::events_since(std::uint64_t after, std::size_t 
 }
 
 void Runner::load(const Mission& m, bool keep_world) {
-    auto model = make_model(m, options_.threads);
     if (!keep_world) {
+        auto model = make_model(m, options_.threads);
         // Everything new is made before anything old is let go, so that a mission too large for
         // the memory left (std::bad_alloc, refused by apply) leaves the run as it was.
         WorldState world = make_world(*model);
         auto metrics = std::make_unique<MetricsAccumulator>(*model);
+        auto player = std::make_unique<TimelinePlayer>(m.timeline);
         std::vector<std::string> names;
         names.reserve(m.vehicles.followers.size());
         for (const auto& f : m.vehicles.followers) names.push_back(f.name);
         world_ = std::move(world);
         metrics_ = std::move(metrics);
+        player_ = std::move(player);
+        session_start_ = m;
+        received_.clear();
+        applied_revisions_.clear();
+        model_ = std::move(model);
         const std::lock_guard<std::mutex> lock(history_mutex_);
         history_.clear();
         events_.clear();
         history_names_.swap(names);
     } else {
-        rebind_world(*model_, *model, world_);
-        // A switched or retuned linear observer continues from the current estimate.
-        const Mission& old = model_->mission;
-        const int n = model->n;
-        const Mat5X v = earth_velocities(world_.eta, world_.nu);
-        const Eigen::Map<const Eigen::ArrayXd> v_flat(v.data(), 5 * n);
-        if (m.observers.disturbance != old.observers.disturbance ||
-            m.linear_do.bandwidth != old.linear_do.bandwidth) {
-            world_.linear_do.z = world_.d_hat - m.linear_do.bandwidth * v_flat;
-        }
-        if (m.observers.disturbance != old.observers.disturbance) {
-            world_.eso.z1 = v_flat;
-            world_.eso.z2 = world_.d_hat;
-            Mat5X f = v - world_.E;
-            const Eigen::Map<const Eigen::ArrayXd> f_flat(f.data(), 5 * n);
-            world_.fxtdo.f_hat = f_flat;
-            world_.fxtdo.f_prev = f_flat;
-            world_.f_filtered = f_flat;
-            world_.fxtdo.d_hat = world_.d_hat;
-        }
-        if (world_.status == RunStatus::finished && world_.step < model->total_steps)
-            world_.status = RunStatus::running;
-        if (world_.status == RunStatus::running && world_.step >= model->total_steps)
-            world_.status = RunStatus::finished;
-        metrics_->rebind(*model);
+        model_ = rebind_to_mission(*model_, m, options_.threads, world_);
+        metrics_->rebind(*model_);
     }
-    model_ = std::move(model);
     metrics_snapshot_.reset();
 }
 
@@ -249,7 +272,10 @@ CommandResult Runner::apply_command(command::Step& cmd, std::uint64_t rev) {
 
 CommandResult Runner::apply_command(command::Reset&, std::uint64_t rev) {
     paused_ = true;
-    load(model_->mission, false);
+    // A run with a timeline starts its session again (the edits replayed at their times);
+    // one without starts the current mission again.
+    load(player_->plan().empty() && received_.empty() ? model_->mission : session_mission(), false);
+    publish_timeline();
     notify(MissionChange::reset, rev);
     return accepted("", rev);
 }
@@ -273,9 +299,26 @@ CommandResult Runner::apply_command(command::ReplaceMission& cmd, std::uint64_t 
 
 CommandResult Runner::apply_command(command::EditMission& cmd, std::uint64_t rev) {
     if (cmd.if_revision && *cmd.if_revision != rev) return stale_revision(*cmd.if_revision, rev);
+    // What the timeline has done stays done: its links down and lost followers are the run's,
+    // not the document's.
+    cmd.mission.effects = model_->mission.effects;
     if (const auto why = live_edit_refusal(model_->mission, cmd.mission))
         return refused(RefusalKind::invalid, why->path, why->reason, rev);
+    if (const auto why =
+            applied_actions_changed(player_->applied_count(), model_->mission, cmd.mission)) {
+        return refused(RefusalKind::invalid, why->path, why->reason, rev);
+    }
+    const nlohmann::json changed = changed_sections(model_->mission, cmd.mission);
     if (const auto refusal = load_validated(cmd.mission, true, rev)) return *refusal;
+    player_->replan(cmd.mission.timeline);
+    // The edit, as the action that repeats it: a session saved as a mission replays it here.
+    if (!changed.empty()) {
+        TimelineAction a;
+        a.at = world_.t;
+        a.action = ActionKind::edit;
+        a.patch = changed.dump();
+        received_.push_back({player_->applied_count(), std::move(a)});
+    }
     return accept_mission(cmd.mission, MissionChange::edit, "applied between two steps");
 }
 
@@ -302,9 +345,14 @@ CommandResult Runner::accept_mission(const Mission& m, MissionChange change, std
         mission_ = m;
         revision = ++revision_;
     }
+    if (change == MissionChange::edit && !received_.empty() && received_.back().revision == 0) {
+        received_.back().revision = revision;
+    }
+    publish_timeline();
+    // The session as a mission: resuming from it replays every edit at its time.
     if (options_.persist) {
         try {
-            options_.persist(m, revision);
+            options_.persist(session_mission(), revision);
         } catch (const std::exception& e) {
             message += std::string("; not saved: ") + e.what();
         }
@@ -319,10 +367,35 @@ void Runner::notify(MissionChange change, std::uint64_t revision) {
 
 void Runner::advance(long steps) {
     for (long k = 0; k < steps && world_.status == RunStatus::running; ++k) {
+        if (player_->due(world_.t)) {
+            play_timeline();
+            if (world_.status != RunStatus::running) break;
+        }
         step(*model_, world_);
         if (options_.observer) options_.observer->on_step(*model_, world_);
         if (world_.sampled) record_sample();
     }
+}
+
+void Runner::play_timeline() {
+    Mission running = model_->mission;
+    const std::size_t before = player_->applied_count();
+    if (!player_->advance(running, world_.t)) return;
+    model_ = rebind_to_mission(*model_, running, options_.threads, world_);
+    metrics_->rebind(*model_);
+    metrics_->on_actions(player_->applied(), before);
+    if (player_->applied_count() == before) return;  // a blend moving on
+    // An action taken: the mission readers see, at a revision of its own.
+    std::uint64_t revision = 0;
+    {
+        const std::lock_guard<std::mutex> lock(mission_mutex_);
+        mission_ = running;
+        revision = ++revision_;
+    }
+    for (std::size_t k = before; k < player_->applied_count(); ++k) {
+        applied_revisions_.push_back(revision);
+    }
+    publish_timeline();
 }
 
 void Runner::record_sample() {

@@ -25,6 +25,7 @@
 #include "sim/live/run_observer.hpp"
 #include "sim/live/run_source.hpp"
 #include "sim/live/sample_series.hpp"
+#include "sim/live/timeline_player.hpp"
 #include "sim/mission/mission.hpp"
 #include "sim/report/metrics.hpp"
 
@@ -59,6 +60,8 @@ class Runner final : public RunSource {
     std::shared_ptr<const Snapshot> snapshot() const override;
     Mission mission() const override;
     std::uint64_t revision() const override;
+    std::vector<TimelineEntry> timeline() const override;
+    Mission session_mission() const override;
     std::vector<std::string> columns(const std::string& series,
                                      const std::vector<int>* followers = nullptr) const override;
     std::vector<HistoryRow> history(const std::vector<std::string>& series, double since,
@@ -88,6 +91,11 @@ class Runner final : public RunSource {
                                                 std::uint64_t rev);
     void load(const Mission& m, bool keep_world);
     void advance(long steps);
+    // Applies the timeline's due actions (and a formation blend under way) before a step.
+    void play_timeline();
+    // Rebuilds what timeline() and session_mission() return (the simulation thread's state
+    // copied for readers).
+    void publish_timeline();
     void record_sample();
     void publish();
     // The accepted mission: stored, persisted, observed; its new revision and message.
@@ -99,6 +107,18 @@ class Runner final : public RunSource {
     std::unique_ptr<Model> model_;
     WorldState world_;
     std::unique_ptr<MetricsAccumulator> metrics_;
+    std::unique_ptr<TimelinePlayer> player_;
+    // The session as a mission (docs/missions.md, "Timeline"): the mission it started from (or
+    // was last replaced by) and the live edits received since, each as an `edit` action with
+    // the count of planned actions applied before it.
+    Mission session_start_;
+    struct Received {
+        std::size_t after_applied;
+        TimelineAction action;
+        std::uint64_t revision = 0;
+    };
+    std::vector<Received> received_;
+    std::vector<std::uint64_t> applied_revisions_;  // the revision each applied action made
     Pacer pacer_;
     bool paused_ = true;
     double measured_rtf_ = 0;
@@ -107,8 +127,10 @@ class Runner final : public RunSource {
     std::chrono::steady_clock::time_point last_metrics_{};
     std::shared_ptr<const RunMetrics> metrics_snapshot_;
 
-    mutable std::mutex mission_mutex_;  // guards mission_ and revision_ for readers
+    mutable std::mutex mission_mutex_;  // guards mission_, revision_ and the two below
     Mission mission_;
+    std::vector<TimelineEntry> timeline_view_;
+    Mission session_view_;
     std::uint64_t revision_ = 1;
 
     mutable std::mutex queue_mutex_;

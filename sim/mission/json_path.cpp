@@ -22,7 +22,7 @@ json::json_pointer json_path_pointer(const std::string& path) {
                 end == std::string::npos ? "" : path.substr(k + 1, end - k - 1);
             if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) {
                 throw std::invalid_argument("malformed mission path '" + path +
-                                 "': [index] must be a whole number");
+                                            "': [index] must be a whole number");
             }
             pointer += "/" + index;
             k = end + 1;

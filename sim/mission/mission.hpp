@@ -5,6 +5,7 @@
 // switches, which `"scheme": "literal"` asks for (`missions/paper-literal.json`).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <optional>
@@ -276,6 +277,57 @@ struct MetricsSpec {
     friend bool operator==(const MetricsSpec&, const MetricsSpec&) = default;
 };
 
+// A planned action of the scenario timeline (docs/missions.md, "Timeline"), applied between two
+// steps once the simulated time reaches `at`. Followers are 1-based, as in channel.links; a
+// link's `from` 0 is the leader. Each kind reads only its own members.
+enum class ActionKind {
+    link_down,       // to, from
+    link_up,         // to, from
+    links_down,      // followers: every link into and out of each
+    links_up,        // followers
+    vehicle_lost,    // followers: no messages either way, thrusters off (the plant drifts)
+    vehicle_rejoin,  // followers
+    formation,       // offsets (one per follower) or pattern; blended over `transition`
+    channel,         // patch: {"channel": ...}, the delay model or the loss
+    gust,            // dof, expression (of t), duration: added to the disturbance
+    gains,           // patch: gain sections (sim/mission/mission_fields.hpp)
+    topology,        // patch: {"topology": ...}, the topology replaced
+    edit,            // patch: any live edit, as the mission's sections it replaced, each whole
+};
+
+struct TimelineAction {
+    double at = 0.0;  // s
+    ActionKind action = ActionKind::edit;
+    int to = 0, from = 0;
+    std::vector<int> followers;
+    std::vector<Vec5Array> offsets;
+    std::optional<FormationSpec> pattern;
+    double transition = 0.0;  // s; 0: the new offsets at once
+    int dof = 0;              // 0..4: u v w q r
+    std::string expression;
+    double duration = 0.0;  // s
+    std::string patch;      // JSON text: the mission's sections the action changes
+    friend bool operator==(const TimelineAction&, const TimelineAction&) = default;
+};
+
+// What a running timeline has done that the mission's sections do not say: the links it took
+// down and the followers it lost. Set by the timeline alone (sim/mission/mission_timeline.hpp);
+// never read from or written to a file. The topology keeps the declared links; the model
+// leaves these out (make_graph).
+struct TimelineEffects {
+    std::vector<TopologyEdge> links_down;  // 0-based, sorted by (to, from); weight unused
+    std::vector<int> lost;                 // 0-based, sorted
+    bool empty() const { return links_down.empty() && lost.empty(); }
+    // Whether the model leaves the declared link `e` out.
+    bool removes(const TopologyEdge& e) const {
+        if (empty()) return false;
+        const auto is_lost = [&](int i) { return std::binary_search(lost.begin(), lost.end(), i); };
+        if (is_lost(e.to) || (e.from != kLeaderSender && is_lost(e.from))) return true;
+        return std::binary_search(links_down.begin(), links_down.end(), e, edge_before);
+    }
+    friend bool operator==(const TimelineEffects&, const TimelineEffects&) = default;
+};
+
 // Structures compare member by member (operator==), so that round trips compare missions rather
 // than their JSON text. Doubles compare by value: a NaN never equals itself, and no valid
 // mission holds one.
@@ -300,6 +352,8 @@ struct Mission {
     TriggerSpec trigger;
     BoundsSpec bounds;
     MetricsSpec metrics;
+    std::vector<TimelineAction> timeline;  // in time order (equal times: as written)
+    TimelineEffects effects;
     friend bool operator==(const Mission&, const Mission&) = default;
 };
 
@@ -312,6 +366,8 @@ inline constexpr int kMaxCompleteFollowers = 200;
 // Links of a topology (about 100 per follower of the largest fleet), and the neighbours a
 // ring, path or nearest generator may give each follower.
 inline constexpr int kMaxLinks = 1000000;
+// Actions of a timeline: a planned action costs nothing between its time and the next.
+inline constexpr std::size_t kMaxTimelineActions = 100000;
 inline constexpr int kMaxGeneratedNeighbours = 100;
 
 // The article's scenario (docs/scenario.md sections 1-8): five followers, topology A, its

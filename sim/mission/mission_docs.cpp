@@ -242,14 +242,18 @@ json mission_schema() {
     for (const auto dof : kDofNames) dofs["properties"][std::string(dof)] = array_of(segment);
     const json disturbance = object_schema(m.disturbance, {{"dofs", dofs}});
 
-    json properties = {{"name", {{"type", "string"}}},
-                       {"description", {{"type", "string"}}},
-                       {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                       {"scheme", {{"type", "string"}, {"enum", {"practical", "literal"}}}},
-                       {"vehicles", vehicles},
-                       {"topology", topology},
-                       {"channel", channel},
-                       {"disturbance", disturbance}};
+    json properties = {
+        {"name", {{"type", "string"}}},
+        {"description", {{"type", "string"}}},
+        {"seed", {{"type", "integer"}, {"minimum", 0}}},
+        {"scheme", {{"type", "string"}, {"enum", {"practical", "literal"}}}},
+        {"vehicles", vehicles},
+        {"topology", topology},
+        {"channel", channel},
+        {"disturbance", disturbance},
+        {"timeline", array_of({{"type", "object"},
+                               {"description", "an action (docs/missions.md, \"Timeline\")"},
+                               {"required", {"at", "action"}}})}};
     visit_plain_sections(
         m, [&](const char* key, const auto& s) { properties[key] = object_schema(s); });
     return {{"type", "object"},

@@ -121,9 +121,8 @@ void apply_overrides(json& doc, const std::vector<MissionOverride>& overrides) {
                 if (token.find_first_not_of("0123456789") != std::string::npos ||
                     token.size() > 9 || std::stoul(token) >= at->size()) {
                     refuse("--set " + o.path, "index " + token + " is past the end of " +
-                                                  (walked.empty() ? "the mission" : walked) +
-                                                  " (" + std::to_string(at->size()) +
-                                                  " elements)");
+                                                  (walked.empty() ? "the mission" : walked) + " (" +
+                                                  std::to_string(at->size()) + " elements)");
                 }
                 at = &(*at)[std::stoul(token)];
             } else if (at->is_object() || at->is_null()) {

@@ -77,6 +77,21 @@ inline constexpr std::array<Named<LeaderRule>, 2> kLeaderRules{{
     {LeaderRule::every, "every"},
 }};
 
+inline constexpr std::array<Named<ActionKind>, 12> kActionKinds{{
+    {ActionKind::link_down, "link_down"},
+    {ActionKind::link_up, "link_up"},
+    {ActionKind::links_down, "links_down"},
+    {ActionKind::links_up, "links_up"},
+    {ActionKind::vehicle_lost, "vehicle_lost"},
+    {ActionKind::vehicle_rejoin, "vehicle_rejoin"},
+    {ActionKind::formation, "formation"},
+    {ActionKind::channel, "channel"},
+    {ActionKind::gust, "gust"},
+    {ActionKind::gains, "gains"},
+    {ActionKind::topology, "topology"},
+    {ActionKind::edit, "edit"},
+}};
+
 // DOF keys of disturbance.dofs, in the order of Mission::disturbance.dofs.
 inline constexpr std::array<std::string_view, 5> kDofNames{"u", "v", "w", "q", "r"};
 

@@ -16,6 +16,7 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
 #include "sim/mission/scheme.hpp"
+#include "sim/mission/timeline_json.hpp"
 
 namespace shoal {
 
@@ -132,6 +133,7 @@ Mission mission_from_json(const nlohmann::json& j) {
     std::vector<std::string_view> keys = {"name",     "description", "seed",    "scheme",
                                           "vehicles", "topology",    "channel", "disturbance"};
     visit_plain_sections(m, [&](const char* key, const auto&) { keys.push_back(key); });
+    keys.push_back("timeline");
     if (j.is_object() && j.contains("extends")) {
         refuse("extends",
                "a mission's extends names a file, and is resolved only when the mission is "
@@ -164,6 +166,7 @@ Mission mission_from_json(const nlohmann::json& j) {
     }
     if (const json* v = f.find("channel")) read_channel(*v, "channel", m.channel);
     if (const json* v = f.find("disturbance")) read_disturbance(*v, "disturbance", m.disturbance);
+    if (const json* v = f.find("timeline")) m.timeline = read_timeline(*v, "timeline");
     validate_mission(m);
     return m;
 }

@@ -14,6 +14,7 @@
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
+#include "sim/mission/timeline_actions.hpp"
 #include "sim/mission/topology.hpp"
 
 namespace shoal {
@@ -407,6 +408,7 @@ void validate_mission(const Mission& m) {
     validate_paper_broadcast(m);
     validate_disturbance(m);
     validate_gains(m);
+    (void)validate_timeline(m);  // the warnings are `shoal validate`'s to print
 }
 
 }  // namespace shoal

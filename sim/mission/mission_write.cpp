@@ -12,6 +12,7 @@
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
+#include "sim/mission/timeline_json.hpp"
 
 namespace shoal {
 
@@ -73,6 +74,12 @@ Json mission_json(const Mission& m) {
             segments.push_back(std::move(segment));
         }
         disturbance["dofs"][std::string(kDofNames[k])] = std::move(segments);
+    }
+    // An empty timeline is left out, so that a mission without one is written as before.
+    if (!m.timeline.empty()) {
+        Json& timeline = j["timeline"];
+        timeline = Json::array();
+        for (const auto& a : m.timeline) timeline.push_back(action_json<Json>(a));
     }
     return j;
 }

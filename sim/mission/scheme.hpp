@@ -15,10 +15,15 @@ namespace shoal {
 enum class Scheme { practical, literal };
 
 // The nine switches by JSON path, in docs/scenario.md's order.
-inline constexpr std::array<std::string_view, 9> kSchemeSwitches = {
-    "trigger.holds",       "controller.coupling", "channel.compensation",
-    "controller.power_cap", "observers.initial_estimate", "fxtdo.k3",
-    "consensus.neighbour_weight", "fxtdo.input_filter_tau", "sampling.average"};
+inline constexpr std::array<std::string_view, 9> kSchemeSwitches = {"trigger.holds",
+                                                                    "controller.coupling",
+                                                                    "channel.compensation",
+                                                                    "controller.power_cap",
+                                                                    "observers.initial_estimate",
+                                                                    "fxtdo.k3",
+                                                                    "consensus.neighbour_weight",
+                                                                    "fxtdo.input_filter_tau",
+                                                                    "sampling.average"};
 
 // "practical" or "literal"; nullopt for any other name.
 std::optional<Scheme> scheme_from_name(std::string_view name);

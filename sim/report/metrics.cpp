@@ -17,8 +17,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(const Model& m) : f_(m.n) {
-    rebind(m);
+MetricsAccumulator::MetricsAccumulator(const Model& m)
+    : m_(&m),
+      bounds_(calc_mission_bounds(m.mission)),
+      warnings_(theorem_warnings(m.mission)),
+      f_(m.n),
+      formation_scratch_(std::size_t(m.n)) {
     for (auto& p : f_) {
         p.last_violation.fill(-kInf);
         p.steady_sum.fill(0.0);
@@ -26,8 +30,24 @@ MetricsAccumulator::MetricsAccumulator(const Model& m) : f_(m.n) {
     }
 }
 
+namespace {
+
+// Whether two missions differ in more than their followers' offsets (what a formation blend
+// moves every step): the bounds and warnings depend on the rest only.
+bool differs_beyond_offsets(const Mission& a, const Mission& b) {
+    if (a.vehicles.followers.size() != b.vehicles.followers.size()) return true;
+    Mission c = b;
+    for (std::size_t i = 0; i < c.vehicles.followers.size(); ++i)
+        c.vehicles.followers[i].offset = a.vehicles.followers[i].offset;
+    return !(c == a);
+}
+
+}  // namespace
+
 void MetricsAccumulator::rebind(const Model& m) {
+    const bool recompute = differs_beyond_offsets(m_->mission, m.mission);
     m_ = &m;
+    if (!recompute) return;
     bounds_ = calc_mission_bounds(m.mission);
     warnings_ = theorem_warnings(m.mission);
 }
@@ -48,6 +68,7 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         q[kLeaderVelocity] = (r.v_hat.col(i) - r.leader.v).cwiseAbs().maxCoeff();
         q[kFormationPosition] = formation.head<3>().cwiseAbs().maxCoeff();
         q[kFormationAngle] = formation.tail<2>().cwiseAbs().maxCoeff();
+        if (timeline_.watching()) formation_scratch_[std::size_t(i)] = q[kFormationPosition];
         for (int k = 0; k < kQuantities; ++k) {
             if (std::isnan(q[k])) continue;  // d is undefined at t = 0
             if (in_window && !(q[k] <= tol[k])) p.last_violation[k] = r.t;
@@ -61,6 +82,7 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         for (int a = 0; a < 3; ++a) p.formation_sq[a] += formation(a) * formation(a);
         ++p.count;
     }
+    if (timeline_.watching()) timeline_.add(r.t, formation_scratch_, tol[kFormationPosition]);
     const Separation here = closest_pair(r.eta, r.leader.p, r.t, grid_);
     if (here.distance < closest_.distance) closest_ = here;
 }
@@ -118,6 +140,7 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
     }
     r.bounds = bounds_;
     r.warnings = warnings_;
+    r.actions = timeline_.finish(s.t);
     r.min_separation = closest_;
     r.min_separation_a = vehicle_name(m_->mission, closest_.a);
     r.min_separation_b = vehicle_name(m_->mission, closest_.b);
@@ -208,6 +231,21 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
                number_or_null(f.rmse_formation[2])}},
              {"settling", quantities_json(f.settling, true)},
              {"steady", quantities_json(f.steady, false)}});
+    }
+    using nlohmann::json;
+    j["actions"] = json::array();
+    for (const auto& a : r.actions) {
+        json cut = json::array();
+        for (std::size_t k = 0; k < a.cut_off.size(); ++k)
+            cut.push_back({{"follower", a.cut_off[k]}, {"seconds", a.cut_off_for[k]}});
+        j["actions"].push_back(
+            {{"index", a.index},
+             {"t", a.t},
+             {"action", a.action},
+             {"cut_off", cut},
+             {"restored", a.restored},
+             {"recovery", a.recovery ? json(*a.recovery) : json(nullptr)},
+             {"recovered", a.watched ? json(a.recovery.has_value()) : json(nullptr)}});
     }
     return j;
 }

@@ -10,6 +10,7 @@
 #include "control/bounds.hpp"
 #include "sim/engine/separation.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/report/timeline_metrics.hpp"
 
 namespace shoal {
 
@@ -54,6 +55,7 @@ struct RunMetrics {
     // and the time (docs/scenario.md section 10). Names: the follower's, or "leader".
     Separation min_separation;
     std::string min_separation_a, min_separation_b;
+    std::vector<ActionReport> actions;  // the timeline's, in the order they took effect
 };
 
 // Followers beyond which the report prints fleet summaries instead of one row per follower.
@@ -64,6 +66,10 @@ class MetricsAccumulator {
     explicit MetricsAccumulator(const Model& m);
     // A live edit swaps the model (same followers); the sums so far are kept.
     void rebind(const Model& m);
+    // Timeline actions applied[first_new..] have just taken effect (after the rebind).
+    void on_actions(const std::vector<AppliedAction>& applied, std::size_t first_new) {
+        timeline_.on_actions(applied, first_new, m_->mission);
+    }
     void add(const SampleRecord& r);
     RunMetrics finish(const WorldState& s) const;
 
@@ -85,6 +91,8 @@ class MetricsAccumulator {
     std::vector<PerFollower> f_;
     SeparationGrid grid_;
     Separation closest_;
+    TimelineMetrics timeline_;
+    std::vector<double> formation_scratch_;
 };
 
 Bounds calc_mission_bounds(const Mission& m);

@@ -124,6 +124,31 @@ void separation_line(std::ostringstream& o, const RunMetrics& r) {
     o << fmt("%.3f m", r.min_separation.distance) << " between " << r.min_separation_a << " and "
       << r.min_separation_b << " at t = " << fmt("%.1f s", r.min_separation.time) << "\n";
 }
+// The timeline's faults: per action, who it cut off and for how long, and the recovery once
+// followers were reconnected (sim/report/timeline_metrics.hpp).
+void timeline_lines(std::ostringstream& o, const RunMetrics& r) {
+    if (r.actions.empty()) return;
+    o << "\nTimeline (peak: the largest |p - o - p0|xyz of a follower the leader reaches until the "
+         "next action; recovery: until they all stayed within tolerance)\n";
+    constexpr std::size_t kListed = 6;
+    for (const auto& a : r.actions) {
+        o << "  " << fmt("t = %7.1f s", a.t) << "  timeline[" << a.index << "] " << a.action
+          << "; peak " << value_text(a.peak_error, "%.3f m");
+        if (!a.cut_off.empty()) {
+            o << "; cut off:";
+            for (std::size_t k = 0; k < std::min(kListed, a.cut_off.size()); ++k)
+                o << " " << a.cut_off[k] << " " << fmt("%.1f s", a.cut_off_for[k]);
+            if (a.cut_off.size() > kListed) o << " and " << a.cut_off.size() - kListed << " more";
+        }
+        if (!a.restored.empty()) o << "; back in reach: " << a.restored.size();
+        if (a.watched) {
+            o << "; recovery "
+              << (a.recovery ? fmt("%.1f s", *a.recovery) : std::string("not by the end"));
+        }
+        o << "\n";
+    }
+}
+
 }  // namespace
 
 std::string format_report(const RunMetrics& r) {
@@ -181,6 +206,7 @@ std::string format_report(const RunMetrics& r) {
         o << "  " << kQuantityNames[k] << ": " << value_text(r.steady[k], "%.5f") << '\n';
     }
     separation_line(o, r);
+    timeline_lines(o, r);
     o << "\nGraph: lambda2(sym L) = " << fmt("%.4f", r.bounds.lambda2)
       << ", lambda_min(sym(L+R)) = " << fmt("%.4f", r.bounds.lambda_min) << "\n";
     return o.str();
