@@ -107,12 +107,15 @@ target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal_sim)
 
 # record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
-# CRC-32), the recorder thread, replay and verify.
+# CRC-32), the recorder thread, replay and verify; a run's results as HDF5.
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(ZLIB REQUIRED)
 file(GLOB SHOAL_RECORD_SOURCES CONFIGURE_DEPENDS record/*.cpp)
 add_library(shoal_record STATIC ${SHOAL_RECORD_SOURCES})
 target_link_libraries(shoal_record PUBLIC shoal_sim PkgConfig::ZSTD ZLIB::ZLIB)
+# Results as HDF5 (record/h5_results.*, `shoal run --format h5`; Debian: libhdf5-dev).
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+target_link_libraries(shoal_record PRIVATE PkgConfig::HDF5)
 target_compile_options(shoal_record PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal_record)
 
@@ -297,6 +300,39 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/live-edit-example.sh $<TARGET_FILE:shoal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
+  # python/shoal_client with Debian's python3 (its numpy, jsonschema), whatever python is first
+  # on PATH: its pieces alone, one method per OpenAPI operation, every live answer against the
+  # document's schemas, and the examples of examples/python/ against private servers.
+  set(SHOAL_PYTHON_ENV "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python" "SHOAL=$<TARGET_FILE:shoal>")
+  add_test(NAME python_client_unit
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/python-client-unit.py)
+  add_test(NAME python_client_coverage
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/python-client-coverage.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  add_test(NAME openapi_live_responses
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/openapi-responses.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR})
+  # `shoal run --format h5` read back with python3-h5py against the CSV of the same run.
+  add_test(NAME h5_results
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/h5-results.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(h5_results PROPERTIES TIMEOUT 120 LABELS integration)
+  foreach(example private_run parameter_study live_edit)
+    add_test(NAME python_example_${example}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/python/${example}.py
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  endforeach()
+  set_tests_properties(python_client_unit python_client_coverage openapi_live_responses
+                       python_example_private_run python_example_parameter_study
+                       PROPERTIES ENVIRONMENT "${SHOAL_PYTHON_ENV}")
+  set_tests_properties(python_example_live_edit PROPERTIES
+                       ENVIRONMENT "${SHOAL_PYTHON_ENV};SHOAL_TOKEN=python-example")
+  set_tests_properties(python_client_coverage openapi_live_responses python_example_private_run
+                       python_example_parameter_study python_example_live_edit PROPERTIES TIMEOUT 120)
+  set_tests_properties(python_client_unit PROPERTIES LABELS unit)
+  set_tests_properties(python_client_coverage openapi_live_responses PROPERTIES LABELS integration)
+  set_tests_properties(python_example_private_run python_example_parameter_study
+                       python_example_live_edit PROPERTIES LABELS e2e)
   # --autosave: kill -9 in a burst of edits leaves a whole mission at an accepted revision.
   add_test(NAME autosave_kill
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/autosave-kill.py

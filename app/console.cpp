@@ -14,6 +14,7 @@
 
 #include "app/exit_codes.hpp"
 #include "app/size.hpp"
+#include "app/snapshot_compare.hpp"
 #include "record/playback.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
@@ -21,6 +22,7 @@
 #include "sim/report/metrics.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
+#include "ui/platform/image_compare.hpp"
 #include "ui/platform/offscreen.hpp"
 #include "ui/platform/window.hpp"
 
@@ -64,6 +66,9 @@ struct ConsoleCommandLine::Options {
     std::string out = "console.png";
     std::string size = "1600x900";
     std::string panel;
+    std::string compare, diff;
+    double tolerance = kDefaultTolerance;
+    int tile = kDefaultTile;
     bool bench = false;
     long frames = 0;
     bool start = false;
@@ -106,10 +111,28 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
         ->capture_default_str();
     o.snapshot->add_option("--panel", o.panel, "draw this panel alone")
         ->check(CLI::IsMember(names));
+    o.snapshot
+        ->add_option("--compare", o.compare,
+                     "compare with this PNG instead of writing --out (unless --out is given): exit "
+                     "0 within --tolerance, 5 beyond it, naming the panels that differ")
+        ->check(CLI::ExistingFile);
+    o.snapshot
+        ->add_option("--tolerance", o.tolerance,
+                     "--compare: the largest difference of a tile's mean colour, per channel, of "
+                     "255")
+        ->check(CLI::Range(0.0, 255.0))
+        ->capture_default_str();
+    o.snapshot->add_option("--tile", o.tile, "--compare: the tiles' side, px")
+        ->check(CLI::Range(1, 512))
+        ->capture_default_str();
+    o.snapshot->add_option("--diff", o.diff,
+                           "--compare: write the diff image here (default: GOLDEN-diff.png in the "
+                           "working directory, when it differs)");
     o.snapshot->add_flag("--bench", o.bench,
                          "time off-screen frames with the mission running (real time) instead");
     o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")
         ->check(CLI::PositiveNumber);
+    o.snapshot->get_option("--compare")->excludes("--bench");
 
     o.console = app.add_subcommand("console", "open the mission console in a window (GLFW)");
     o.console->add_option("mission", o.mission, "mission file (JSON)")->required();
@@ -164,12 +187,22 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     Console console(runner, commands, console_options);
 
     if (!bench) {
-        write_png(render_offscreen(console, s.width, s.height), out);
+        const Image image = render_offscreen(console, s.width, s.height);
+        const bool write = compare.empty() || snapshot->get_option("--out")->count() > 0;
+        if (write) write_png(image, out);
         const auto snap = runner.snapshot();
-        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", out.c_str(), snap->t,
-                    status_name(snap->status).c_str(), s.width, s.height,
+        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", write ? out.c_str() : "snapshot",
+                    snap->t, status_name(snap->status).c_str(), s.width, s.height,
                     panel.empty() ? "" : ", panel ", panel.c_str());
-        return kExitOk;
+        if (compare.empty()) return kExitOk;
+        SnapshotCompare c;
+        c.golden = compare;
+        c.tolerance = tolerance;
+        c.tile = tile;
+        c.diff = diff;
+        c.only = console_options.only;
+        c.timeline = recording;
+        return compare_snapshot(image, c);
     }
 
     // The console as an operator sees it: the mission running in real time while frames are drawn.

@@ -9,6 +9,8 @@ inline constexpr int kExitError = 1;           // anything else: I/O, a refused 
 inline constexpr int kExitInvalidMission = 2;  // the message names the JSON path and the reason
 inline constexpr int kExitDiverged = 3;        // the report names the time, vehicle and quantity
 inline constexpr int kExitDiffers = 4;         // a replayed recording differs (its first sample)
+inline constexpr int kExitImageDiffers = 5;    // snapshot --compare: beyond the tolerance (the
+                                               // panels named, a diff image written)
 
 // --threads, for run and serve alike.
 inline constexpr const char* kThreadsHelp =

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/exit_codes.hpp"
+#include "app/results_options.hpp"
 #include "record/recorder.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/io/file_rules.hpp"
@@ -31,9 +32,10 @@ void print_progress(double fraction) {
     std::fflush(stderr);
 }
 
-int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir,
+int cmd_run(const std::string& path, std::optional<double> t_end, const ResultsOptions& results,
             bool bench, const RecorderOptions& record, int threads) {
     const Mission mission = load_mission_file(path);
+    const std::string& out_dir = results.dir;
     RunOptions options;
     options.t_end = t_end;
     options.threads = threads;
@@ -42,14 +44,11 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
         recorder.emplace(record);
         options.observer = &*recorder;
     }
-    std::ofstream csv;
+    std::optional<ResultsFile> series;
     if (!out_dir.empty() && !bench) {
-        std::filesystem::create_directories(out_dir);
-        check_write_target((std::filesystem::path(out_dir) / "timeseries.csv").string());
+        series.emplace(results, mission);  // makes the folder
         check_write_target((std::filesystem::path(out_dir) / "metrics.json").string());
-        csv.open(std::filesystem::path(out_dir) / "timeseries.csv");
-        if (!csv) throw std::runtime_error("cannot write " + out_dir + "/timeseries.csv");
-        options.timeseries = &csv;
+        options.samples = &series->writer();
     }
     const bool show_progress = !bench && isatty(STDERR_FILENO);
     if (show_progress) options.progress = print_progress;
@@ -75,6 +74,7 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
         std::printf("\nwall time %.3f s, state hash %016llx\n", wall,
                     static_cast<unsigned long long>(result.hash));
     }
+    if (series) series->check();
     if (!out_dir.empty() && !bench) {
         std::ofstream metrics(std::filesystem::path(out_dir) / "metrics.json");
         metrics << metrics_to_json(result.metrics).dump(2) << '\n';
@@ -117,7 +117,7 @@ struct RunCommandLine::Options {
     CLI::App* mission_docs = nullptr;
     std::string mission;
     std::optional<double> t_end;
-    std::string out_dir;
+    ResultsOptions results;
     bool bench = false;
     int threads = 1;
     RecorderOptions record;
@@ -131,7 +131,9 @@ RunCommandLine::RunCommandLine(CLI::App& app) : options_(std::make_unique<Option
     o.run->add_option("mission", o.mission, "mission file (JSON)")->required();
     o.run->add_option("--t-end", o.t_end, "stop at this simulated time, s")
         ->check(CLI::PositiveNumber);
-    o.run->add_option("--out", o.out_dir, "write metrics.json and timeseries.csv into this folder");
+    o.run->add_option("--out", o.results.dir,
+                      "write metrics.json and timeseries.csv (or .h5) into this folder");
+    add_results_options(*o.run, o.results);
     o.run->add_flag("--bench", o.bench, "time the run only (no files, no report)");
     o.run->add_option("--threads", o.threads, kThreadsHelp)
         ->check(CLI::Range(1, kMaxThreads))
@@ -160,7 +162,7 @@ RunCommandLine::~RunCommandLine() = default;
 
 std::optional<int> RunCommandLine::run() const {
     const Options& o = *options_;
-    if (*o.run) return cmd_run(o.mission, o.t_end, o.out_dir, o.bench, o.record, o.threads);
+    if (*o.run) return cmd_run(o.mission, o.t_end, o.results, o.bench, o.record, o.threads);
     if (*o.bounds) return cmd_bounds(o.mission);
     if (*o.validate) return cmd_validate(o.mission);
     if (*o.mission_docs) {

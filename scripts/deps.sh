@@ -8,7 +8,8 @@ SHOAL_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libmuparser-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-matplotlib curl
+  python3 python3-numpy python3-matplotlib python3-jsonschema python3-httpx python3-h5py curl
+  libhdf5-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
   chromium libturbojpeg0-dev
   libopenmpi-dev openmpi-bin libzstd-dev zlib1g-dev parallel

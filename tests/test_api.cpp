@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -15,6 +16,7 @@
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
+#include "sim/report/metrics.hpp"
 #include "web/api.hpp"
 
 namespace shoal {
@@ -458,6 +460,19 @@ TEST_F(ApiTest, HistoryAsJsonAndCsv) {
     EXPECT_DOUBLE_EQ(some["rows"][0][0].get<double>(), third);
     EXPECT_EQ(some["rows"][0].size(), some["columns"].size());
 
+    // How a row splits: [vehicles, width] per follower series, in the order of the series.
+    EXPECT_EQ(some.at("shapes").at("formation_error"), json::array({5, 5}));
+    EXPECT_EQ(some.at("shapes").at("events"), json::array({5, 1}));
+    EXPECT_EQ(some.at("vehicles").size(), 5u);
+    r.query["vehicles"] = "AUV2";
+    r.query["series"] = "events,leader";
+    const json two = body_of(api_.handle(r));
+    EXPECT_EQ(two.at("shapes").at("leader"), json::array({5}));
+    EXPECT_EQ(two.at("vehicles"), json::array({"AUV2"}));
+    EXPECT_EQ(two.at("columns").size(), 1u + 1u + 5u);
+    r.query.erase("vehicles");
+    r.query["series"] = "formation_error,events";
+
     r.headers["Accept"] = "text/csv";
     const ApiResponse csv = api_.handle(r);
     EXPECT_EQ(csv.content_type, "text/csv");
@@ -469,6 +484,64 @@ TEST_F(ApiTest, HistoryAsJsonAndCsv) {
     r.query["series"] = "events";
     r.query["since"] = "soon";
     expect_error(api_.handle(r), 400, "bad_query", "since");
+}
+
+// GET /state?wait=...: a long poll that answers when the run has ended (any end), when its
+// time reaches until=, or after timeout=, saying which in X-Wait.
+TEST(ApiStateWait, AnswersAtTheEndAtATimeOrAfterTheTimeout) {
+    Mission m = paper();
+    m.time.end = 3.0;
+    Runner runner(m, RunnerOptions{});
+    Api api(runner);
+    const auto get = [&](std::map<std::string, std::string> query) {
+        ApiRequest r = request("GET", "/api/v1/state");
+        for (auto& [k, v] : query) r.query[k] = v;
+        return api.handle(r);
+    };
+    // Paused: the time does not move, so the wait ends by its timeout, with the state.
+    const ApiResponse paused = get({{"wait", "finished"}, {"timeout", "0.2"}});
+    ASSERT_EQ(paused.status, 200) << paused.body;
+    EXPECT_EQ(paused.headers.at("X-Wait"), "timeout");
+    EXPECT_EQ(body_of(paused).at("status"), "running");
+    EXPECT_FALSE(get({}).headers.contains("X-Wait")) << "no wait asked, no X-Wait";
+
+    runner.run_command(command::Speed{0});
+    runner.run_command(command::Start{});
+    const ApiResponse at_one = get({{"until", "1"}, {"timeout", "30"}, {"vehicles", "none"}});
+    EXPECT_EQ(at_one.headers.at("X-Wait"), "met");
+    EXPECT_GE(body_of(at_one).at("t").get<double>(), 1.0);
+    const ApiResponse done = get({{"wait", "finished"}, {"timeout", "30"}});
+    EXPECT_EQ(done.headers.at("X-Wait"), "met");
+    EXPECT_EQ(body_of(done).at("status"), "finished");
+    // Ended, but not as asked: answered at once, and said so.
+    const ApiResponse other = get({{"wait", "diverged"}});
+    EXPECT_EQ(other.headers.at("X-Wait"), "ended");
+    EXPECT_EQ(get({{"until", "100"}}).headers.at("X-Wait"), "ended");
+
+    expect_error(get({{"wait", "soon"}}), 400, "bad_query", "wait");
+    expect_error(get({{"wait", "finished"}, {"timeout", "61"}}), 400, "bad_query", "timeout");
+    expect_error(get({{"timeout", "5"}}), 400, "bad_query", "timeout");
+    expect_error(get({{"wait", "ended"}, {"until", "2"}}), 400, "bad_query", "until");
+    expect_error(get({{"until", "nan"}}), 400, "bad_query", "until");
+}
+
+// A wait takes a slot from the budget of waiting requests; with none left it is refused at
+// once (503 with Retry-After) unless its answer is ready.
+TEST(ApiStateWait, RefusedAtOnceWhenEverySlotIsTaken) {
+    Runner runner(paper(), RunnerOptions{});
+    WorkerHolds holds(1);
+    ApiOptions options;
+    options.holds = &holds;
+    Api api(runner, options);
+    const WorkerHolds::Hold taken = holds.try_take();
+    ASSERT_TRUE(taken);
+    ApiRequest r = request("GET", "/api/v1/state");
+    r.query["wait"] = "finished";
+    const ApiResponse refused = api.handle(r);
+    expect_error(refused, 503, "too_many_long_polls", "");
+    EXPECT_EQ(refused.headers.at("Retry-After"), "1");
+    r.query["timeout"] = "0";  // asks for no wait: answered
+    EXPECT_EQ(api.handle(r).status, 200);
 }
 
 TEST_F(ApiTest, ControlActions) {
@@ -725,6 +798,65 @@ TEST(ApiRoutes, EveryRouteIsInTheOpenApiDocument) {
     EXPECT_GE(Api::routes().size(), 19u);
 }
 
+// Every answer an operation documents has a complete schema: each media type of each response
+// names a component schema (a $ref that resolves to a non-empty one), so that a client can
+// validate what it gets (tests/scripts/openapi-responses.py does, against a live server).
+TEST(ApiRoutes, EveryResponseHasAComponentSchema) {
+    const json doc = openapi_document();
+    const json& components = doc.at("components");
+    const auto resolve = [&](const json& node) -> const json& {
+        if (!node.is_object() || !node.contains("$ref")) return node;
+        const std::string ref = node.at("$ref");
+        const std::string prefix = "#/components/";
+        EXPECT_TRUE(ref.starts_with(prefix)) << ref;
+        const auto slash = ref.find('/', prefix.size());
+        const json& kind = components.at(ref.substr(prefix.size(), slash - prefix.size()));
+        EXPECT_TRUE(kind.contains(ref.substr(slash + 1))) << ref << " is not a component";
+        return kind.at(ref.substr(slash + 1));
+    };
+    int checked = 0;
+    std::set<std::string> ids;
+    for (const auto& path : doc.at("paths").items()) {
+        for (const auto& op : path.value().items()) {
+            if (op.key() == "parameters") continue;
+            const std::string where = op.key() + " " + path.key();
+            ASSERT_TRUE(op.value().contains("responses")) << where;
+            // The name a client's method has (python/shoal_client: one method per operationId).
+            ASSERT_TRUE(op.value().contains("operationId")) << where;
+            EXPECT_TRUE(ids.insert(op.value().at("operationId").get<std::string>()).second)
+                << where << ": operationId used twice";
+            bool has_success = false;
+            for (const auto& answer : op.value().at("responses").items()) {
+                const json& response = resolve(answer.value());
+                has_success |= answer.key().starts_with('2');
+                if (answer.key() == "204") {
+                    EXPECT_FALSE(response.contains("content")) << where << ": 204 has no body";
+                    continue;
+                }
+                ASSERT_TRUE(response.contains("content"))
+                    << where << " " << answer.key() << " has no content";
+                for (const auto& media : response.at("content").items()) {
+                    const std::string what = where + " " + answer.key() + " " + media.key();
+                    ASSERT_TRUE(media.value().contains("schema")) << what << ": no schema";
+                    const json& schema = media.value().at("schema");
+                    ASSERT_TRUE(schema.contains("$ref")) << what << ": not a component schema";
+                    const json& target = resolve(schema);
+                    EXPECT_TRUE(target.is_object() && target.contains("type"))
+                        << what << ": the schema " << schema.dump() << " is empty";
+                    ++checked;
+                }
+            }
+            EXPECT_TRUE(has_success) << where << " documents no success";
+        }
+    }
+    EXPECT_GE(checked, 40) << "responses checked";
+    // The metrics' per-quantity objects name every quantity.
+    for (const char* name : {"Settling", "Settled", "Steady"}) {
+        EXPECT_EQ(components.at("schemas").at(name).at("required").size(), std::size_t{kQuantities})
+            << name;
+    }
+}
+
 // docs/api.md's GET /history paragraph and the OpenAPI `series` parameter name every series.
 TEST(ApiRoutes, EveryHistorySeriesIsDocumented) {
     std::ifstream in(std::string(SHOAL_SOURCE_DIR) + "/docs/api.md");
@@ -776,6 +908,7 @@ TEST(ApiLimits, SecurityPageQuotesEveryLimit) {
          format_number(l::kMinEventRate) + " to " + format_number(l::kMaxEventRate)},
         {"kWorkersKeptFromStreams", std::to_string(l::kWorkersKeptFromStreams) + " workers"},
         {"kMaxFrameWait", std::to_string(l::kMaxFrameWait.count()) + " ms"},
+        {"kMaxStateWait", seconds(l::kMaxStateWait)},
         {"kMaxViewerIdBytes", std::to_string(l::kMaxViewerIdBytes) + " bytes"},
         {"kMaxSelectionItems", std::to_string(l::kMaxSelectionItems) + " items"},
         {"kMaxAllowedHosts", std::to_string(l::kMaxAllowedHosts) + " "},

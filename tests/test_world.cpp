@@ -366,6 +366,32 @@ TEST(LiteralMission, RunMissionReturnsTheDivergence) {
     // A diverged run reports "never" (infinity), not a settling time.
     for (int k = 0; k < kQuantities; ++k)
         EXPECT_TRUE(std::isinf(r.metrics.settling[k])) << kQuantityNames[k];
+    // In JSON "never" is null beside settled: false, never a string (docs/api.md).
+    const nlohmann::json j = metrics_to_json(r.metrics);
+    for (int k = 0; k < kQuantities; ++k) {
+        EXPECT_TRUE(j["settling"][kQuantityNames[k]].is_null()) << kQuantityNames[k];
+        EXPECT_EQ(j["settled"][kQuantityNames[k]], false) << kQuantityNames[k];
+        EXPECT_TRUE(j["followers"][0]["settling"][kQuantityNames[k]].is_null());
+        EXPECT_EQ(j["followers"][0]["settled"][kQuantityNames[k]], false);
+    }
+}
+
+TEST(PaperMission, SettlingTimesInJsonAreNumbersWithSettledTrue) {
+    RunOptions o;
+    o.t_end = 60.0;
+    const RunResult r = run_mission(paper(), o);
+    ASSERT_EQ(r.metrics.status, RunStatus::finished) << r.metrics.divergence;
+    const nlohmann::json j = metrics_to_json(r.metrics);
+    EXPECT_EQ(j["settled"]["formation_position"], true) << "it settles at about 22 s";
+    for (int k = 0; k < kQuantities; ++k) {
+        const bool settled = std::isfinite(r.metrics.settling[k]);
+        EXPECT_EQ(j["settled"][kQuantityNames[k]], settled) << kQuantityNames[k];
+        if (settled) {
+            EXPECT_EQ(j["settling"][kQuantityNames[k]].get<double>(), r.metrics.settling[k]);
+        } else {
+            EXPECT_TRUE(j["settling"][kQuantityNames[k]].is_null()) << kQuantityNames[k];
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -308,7 +308,7 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
         throw ApiError(409, "read_only", options_.read_only);
     }
     check_content_type(route->body, request);
-    const ApiContext ctx{runner_, options_.console, fleet_, options_.holds};
+    const ApiContext ctx{runner_, options_.console, fleet_, options_.holds, options_.stopping};
     return route->handler(ctx, request, params);
 }
 

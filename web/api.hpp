@@ -5,6 +5,7 @@
 // Api::handle directly and web/server.* only carries bytes.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct ApiOptions {
     // the transport pumps: a console frame long poll takes a hold while it waits. Null: no
     // bound (an Api called directly, without a pool of workers to keep free).
     WorkerHolds* holds = nullptr;
+    // Set when the server stops: a GET /state long poll ends at its next slice. Null: never.
+    const std::atomic<bool>* stopping = nullptr;
 };
 
 // Who may call a route when the server has a token.

@@ -1,8 +1,10 @@
 // The run (docs/api.md, "State, metrics, bounds, history", "Control", "Events"): snapshots and
 // the runner's history turned into JSON or CSV, and the controls turned into runner commands.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
@@ -16,14 +18,110 @@ namespace shoal {
 
 using nlohmann::json;
 
+namespace {
+
+// GET /state?wait=finished|diverged|ended&until=T&timeout=S (docs/api.md, "Waiting"): what the
+// long poll waits for. Any end of the run answers it, the one asked for or not, since a run that
+// ended does not go on by itself.
+struct StateWait {
+    std::optional<RunStatus> status;  // finished or diverged; none with "ended" (either)
+    bool any = false;                 // a wait was asked at all
+    std::optional<double> until;      // simulated time
+    std::chrono::milliseconds timeout = limits::kDefaultStateWait;
+
+    bool ended(const Snapshot& s) const { return s.status != RunStatus::running; }
+    bool met(const Snapshot& s) const {
+        if (until) return s.t >= *until;
+        return ended(s) && (!status || s.status == *status);
+    }
+    bool done(const Snapshot& s) const { return ended(s) || (until && s.t >= *until); }
+};
+
+StateWait state_wait_query(const ApiRequest& req) {
+    StateWait w;
+    if (const std::string* s = find_query(req, "wait")) {
+        const std::string_view v = trim(*s);
+        if (v == "finished") {
+            w.status = RunStatus::finished;
+        } else if (v == "diverged") {
+            w.status = RunStatus::diverged;
+        } else if (v != "ended") {
+            throw ApiError(400, "bad_query", "wait must be finished, diverged or ended", "wait");
+        }
+        w.any = true;
+    }
+    if (const std::string* s = find_query(req, "until")) {
+        if (w.any) throw ApiError(400, "bad_query", "ask for wait= or until=, not both", "until");
+        const auto value = parse_number<double>(trim(*s));
+        if (!value || !std::isfinite(*value)) {
+            throw ApiError(400, "bad_query", "until must be a simulated time in seconds", "until");
+        }
+        w.until = *value;
+        w.any = true;
+    }
+    if (const std::string* s = find_query(req, "timeout")) {
+        const auto value = parse_number<double>(trim(*s));
+        const double most = double(limits::kMaxStateWait.count());
+        if (!value || !(*value >= 0 && *value <= most)) {
+            throw ApiError(
+                400, "bad_query",
+                "timeout must be a number of seconds in [0, " + format_number(most) + "]",
+                "timeout");
+        }
+        if (!w.any) {
+            throw ApiError(400, "bad_query", "timeout needs wait= or until= to wait for",
+                           "timeout");
+        }
+        w.timeout = std::chrono::milliseconds(std::lround(*value * 1000));
+    }
+    return w;
+}
+
+// Waits in slices (a stopping server ends the wait at the next one) for a snapshot that
+// answers `w`, or until its timeout; the newest snapshot either way.
+std::shared_ptr<const Snapshot> wait_for_state(const ApiContext& ctx, const StateWait& w) {
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + w.timeout;
+    auto snapshot = ctx.runner.snapshot();
+    while (!w.done(*snapshot) && !(ctx.stopping != nullptr && ctx.stopping->load())) {
+        const auto now = Clock::now();
+        if (now >= deadline) break;
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
+        snapshot = ctx.runner.wait_snapshot(
+            snapshot->sequence, std::min<std::chrono::milliseconds>(
+                                    left + std::chrono::milliseconds(1), limits::kStateWaitSlice));
+    }
+    return snapshot;
+}
+
+}  // namespace
+
 ApiResponse get_state(const ApiContext& ctx, const ApiRequest& req, const Params&) {
-    const auto snapshot = ctx.runner.snapshot();
+    auto snapshot = ctx.runner.snapshot();
     StateSelection selection;
     selection.vehicles = vehicles_query(req, snapshot->names);
     selection.fields = fields_query(req);
+    const StateWait wait = state_wait_query(req);
+    std::string outcome;
+    if (wait.any) {
+        // Waiting holds this worker: it takes a hold from the budget the event streams and the
+        // frame long polls share (web/worker_holds.hpp). Beyond it a poll whose answer is not
+        // ready yet is refused at once, with Retry-After.
+        WorkerHolds::Hold hold;
+        if (!wait.done(*snapshot) && wait.timeout.count() > 0 && ctx.holds != nullptr &&
+            !(hold = ctx.holds->try_take())) {
+            ApiError e(503, "too_many_long_polls",
+                       ctx.holds->full() + "; retry in a moment, or ask with timeout=0");
+            e.headers["Retry-After"] = "1";
+            throw e;
+        }
+        snapshot = wait_for_state(ctx, wait);
+        outcome = wait.met(*snapshot) ? "met" : wait.ended(*snapshot) ? "ended" : "timeout";
+    }
     const auto fleet = ctx.fleet.get(snapshot);
     ApiResponse r = json_response(state_json(*snapshot, selection, fleet.get()));
     r.headers["X-Revision"] = std::to_string(snapshot->revision);
+    if (!outcome.empty()) r.headers["X-Wait"] = outcome;
     return r;
 }
 
@@ -107,7 +205,28 @@ ApiResponse get_history(const ApiContext& ctx, const ApiRequest& req, const Para
         for (const double x : row.values) line.push_back(x);
         out_rows.push_back(std::move(line));
     }
-    return json_response({{"series", series}, {"columns", columns}, {"rows", std::move(out_rows)}});
+    // How a row's values split into arrays, so a client reshapes them without parsing column
+    // names: each series' shape, [vehicles, width] per follower or [width] for the leader, in
+    // the order of `series`, over the selected followers' `vehicles`.
+    const auto names = ctx.runner.snapshot()->names;
+    json vehicle_names = json::array();
+    if (followers == nullptr) {
+        vehicle_names = names;
+    } else {
+        for (const int i : *followers) vehicle_names.push_back(names[static_cast<std::size_t>(i)]);
+    }
+    json shapes = json::object();
+    for (const auto& name : series) {
+        const SampleSeries& s = *find_series(name);
+        shapes[name] = s.scope == SeriesScope::leader
+                           ? json::array({s.width})
+                           : json::array({vehicle_names.size(), s.width});
+    }
+    return json_response({{"series", series},
+                          {"columns", columns},
+                          {"vehicles", std::move(vehicle_names)},
+                          {"shapes", std::move(shapes)},
+                          {"rows", std::move(out_rows)}});
 }
 
 namespace {

@@ -17,12 +17,14 @@ namespace shoal {
 
 // What a handler may use: the run, the web console when the server has one (else null), the
 // fleet summary of the newest snapshot, shared by the requests that read it, and the budget of
-// workers a request may hold for long (null: unbounded).
+// workers a request may hold for long (null: unbounded), and whether the server is stopping
+// (null: never), which a long poll checks between its slices.
 struct ApiContext {
     RunSource& runner;
     ConsoleService* console;
     FleetJsonCache& fleet;
     WorkerHolds* holds;
+    const std::atomic<bool>* stopping = nullptr;
 };
 
 using Params = std::map<std::string, std::string>;  // the route pattern's {name} segments

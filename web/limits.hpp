@@ -48,6 +48,12 @@ inline constexpr auto kMaxFrameWait = std::chrono::milliseconds(5000);
 inline constexpr auto kDefaultFrameWait = std::chrono::milliseconds(1000);
 inline constexpr std::size_t kMaxViewerIdBytes = 64;
 
+// GET /state?wait=...: the longest wait a long poll may ask (and the default), and the slice
+// after which it looks again at whether the server is stopping.
+inline constexpr auto kMaxStateWait = std::chrono::seconds(60);
+inline constexpr auto kDefaultStateWait = std::chrono::seconds(30);
+inline constexpr auto kStateWaitSlice = std::chrono::milliseconds(100);
+
 // Vehicle selections (?vehicles=1-50,AUV7): items in one selection.
 inline constexpr std::size_t kMaxSelectionItems = 256;
 

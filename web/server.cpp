@@ -195,10 +195,11 @@ struct HttpServer::Impl {
     Impl(RunSource& runner, ServerOptions o)
         : options(std::move(o)),
           holds(max_holds(options.threads)),
-          api(runner, api_options(options, holds)) {}
+          api(runner, api_options(options, holds, stopping)) {}
 
-    static ApiOptions api_options(const ServerOptions& o, WorkerHolds& holds) {
-        ApiOptions a{o.token, o.console, o.allow_hosts, o.read_only, &holds};
+    static ApiOptions api_options(const ServerOptions& o, WorkerHolds& holds,
+                                  const std::atomic<bool>& stopping) {
+        ApiOptions a{o.token, o.console, o.allow_hosts, o.read_only, &holds, &stopping};
         // The address it listens on is a name clients use, unless it is a wildcard (a page
         // could reach 0.0.0.0 as a name for this machine).
         if (o.host != "0.0.0.0" && o.host != "::") a.allowed_hosts.push_back(o.host);

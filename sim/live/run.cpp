@@ -1,6 +1,6 @@
 #include "sim/live/run.hpp"
 
-#include "sim/report/timeseries.hpp"
+#include <optional>
 
 namespace shoal {
 
@@ -10,7 +10,12 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
     const auto model = make_model(mi, options.threads);
     WorldState state = make_world(*model);
     MetricsAccumulator metrics(*model);
-    if (options.timeseries) write_timeseries_header(*options.timeseries, *model);
+    std::optional<TimeseriesCsv> csv;
+    if (options.timeseries) {
+        csv.emplace(*options.timeseries, CsvLayout::wide, default_selection(model->n));
+        csv->begin(*model);
+    }
+    if (options.samples) options.samples->begin(*model);
     if (options.observer) options.observer->on_mission(MissionChange::start, mi, 1, state);
     const long report_every = std::max(1L, model->total_steps / 100);
     while (state.status == RunStatus::running) {
@@ -18,12 +23,15 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
         if (options.observer) options.observer->on_step(*model, state);
         if (state.sampled) {
             metrics.add(state.sample);
-            if (options.timeseries) write_timeseries_row(*options.timeseries, state.sample);
+            if (csv) csv->add(state.sample);
+            if (options.samples) options.samples->add(state.sample);
         }
         if (options.progress && state.step % report_every == 0) {
             options.progress(double(state.step) / double(model->total_steps));
         }
     }
+    if (csv) csv->finish();
+    if (options.samples) options.samples->finish();
     return RunResult{metrics.finish(state), state_hash(state), state.divergence};
 }
 

@@ -9,12 +9,14 @@
 #include "sim/live/run_observer.hpp"
 #include "sim/mission/mission.hpp"
 #include "sim/report/metrics.hpp"
+#include "sim/report/timeseries.hpp"
 
 namespace shoal {
 
 struct RunOptions {
-    std::optional<double> t_end;                    // overrides mission.time.end
-    std::ostream* timeseries = nullptr;             // CSV, one row per sample
+    std::optional<double> t_end;         // overrides mission.time.end
+    std::ostream* timeseries = nullptr;  // timeseries.csv, wide, every default series and follower
+    SampleWriter* samples = nullptr;     // any other results file (sim/report/timeseries.hpp)
     std::function<void(double fraction)> progress;  // called about every 1 % of the run
     int threads = 1;                                // parallel stages (same bits for any count)
     RunObserver* observer = nullptr;  // told of the mission (revision 1) and every step

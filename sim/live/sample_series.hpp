@@ -34,6 +34,7 @@ struct SampleSeries {
     bool history;       // kept in the runner's history
     SeriesScope scope;  // per follower, or one for the leader
     int width;          // 5 (x y z theta psi) or 1
+    const char* units;  // of each component, space-separated ("m m m rad rad"), for files
     const char* doc;    // one line, for docs and the OpenAPI document
     // Writes the `width` values of follower i (the leader's for leader scope: i is ignored).
     void (*read)(const SeriesFrame& f, Eigen::Index i, double* out);

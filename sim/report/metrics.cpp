@@ -151,20 +151,22 @@ std::string status_name(RunStatus s) {
 }
 
 namespace {
-// JSON has no infinity or NaN: "never" for an unsettled error, null for undefined.
-nlohmann::json time_or_never(double t) {
-    if (std::isinf(t)) return "never";
-    if (std::isnan(t)) return nullptr;
-    return t;
-}
+// JSON has no infinity or NaN, and a number is never a string (a client's column of settling
+// times must stay numeric): null for an unsettled or undefined value, and beside the settling
+// times a `settled` object that tells "never settled" (false) from a time (true).
 nlohmann::json number_or_null(double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
-nlohmann::json quantities_json(const std::array<double, kQuantities>& q, bool times) {
+nlohmann::json quantities_json(const std::array<double, kQuantities>& q) {
     nlohmann::json j = nlohmann::json::object();
-    for (int k = 0; k < kQuantities; ++k)
-        j[kQuantityNames[k]] = times ? time_or_never(q[k]) : number_or_null(q[k]);
+    for (int k = 0; k < kQuantities; ++k) j[kQuantityNames[k]] = number_or_null(q[k]);
+    return j;
+}
+
+nlohmann::json settled_json(const std::array<double, kQuantities>& settling) {
+    nlohmann::json j = nlohmann::json::object();
+    for (int k = 0; k < kQuantities; ++k) j[kQuantityNames[k]] = std::isfinite(settling[k]);
     return j;
 }
 }  // namespace
@@ -182,8 +184,9 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
                    {"lambda_min", r.bounds.lambda_min},
                    {"leader_weight_min", r.bounds.leader_weight_min},
                    {"n", r.bounds.n}};
-    j["settling"] = quantities_json(r.settling, true);
-    j["steady"] = quantities_json(r.steady, false);
+    j["settling"] = quantities_json(r.settling);
+    j["settled"] = settled_json(r.settling);
+    j["steady"] = quantities_json(r.steady);
     j["warnings"] = r.warnings;
     if (r.min_separation.found()) {
         j["min_separation"] = {{"distance", r.min_separation.distance},
@@ -206,8 +209,9 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
              {"rmse_formation",
               {number_or_null(f.rmse_formation[0]), number_or_null(f.rmse_formation[1]),
                number_or_null(f.rmse_formation[2])}},
-             {"settling", quantities_json(f.settling, true)},
-             {"steady", quantities_json(f.steady, false)}});
+             {"settling", quantities_json(f.settling)},
+             {"settled", settled_json(f.settling)},
+             {"steady", quantities_json(f.steady)}});
     }
     return j;
 }

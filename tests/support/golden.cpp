@@ -9,28 +9,6 @@
 
 namespace shoal {
 
-TileDifference compare_tiles(const Image& a, const Image& b, int tile) {
-    TileDifference d;
-    for (int ty = 0; ty < a.height; ty += tile) {
-        for (int tx = 0; tx < a.width; tx += tile) {
-            double sum_a[3] = {}, sum_b[3] = {};
-            int count = 0;
-            for (int y = ty; y < std::min(ty + tile, a.height); ++y) {
-                for (int x = tx; x < std::min(tx + tile, a.width); ++x) {
-                    for (int c = 0; c < 3; ++c)
-                        sum_a[c] += a.pixel(x, y)[c], sum_b[c] += b.pixel(x, y)[c];
-                    ++count;
-                }
-            }
-            for (int c = 0; c < 3; ++c) {
-                const double diff = std::abs(sum_a[c] - sum_b[c]) / count;
-                if (diff > d.worst) d = {diff, tx, ty};
-            }
-        }
-    }
-    return d;
-}
-
 bool update_golden() {
     const char* v = std::getenv("SHOAL_UPDATE_GOLDEN");
     return v && std::string(v) == "1";

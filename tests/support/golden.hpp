@@ -5,21 +5,14 @@
 
 #include <string>
 
-#include "ui/platform/image.hpp"
+#include "ui/platform/image_compare.hpp"
 
 namespace shoal {
 
-// Per-tile mean colour, compared channel by channel: a glyph or a line moved by a pixel barely
-// changes a tile's mean, a missing panel or an empty plot changes it by far more.
-struct TileDifference {
-    double worst = 0;
-    int x = 0, y = 0;  // the worst tile's top-left pixel
-};
-
-TileDifference compare_tiles(const Image& a, const Image& b, int tile);
-
-inline constexpr int kGoldenTile = 20;            // px
-inline constexpr double kGoldenTolerance = 10.0;  // of 255, in one tile's mean of one channel
+// The comparison is shoal snapshot --compare's (ui/platform/image_compare.hpp), with its
+// default tile and tolerance.
+inline constexpr int kGoldenTile = kDefaultTile;
+inline constexpr double kGoldenTolerance = kDefaultTolerance;
 
 // True when SHOAL_UPDATE_GOLDEN=1: golden images are written, not compared.
 bool update_golden();
