@@ -34,8 +34,7 @@ void print_progress(double fraction) {
 }
 
 int cmd_run(const MissionArgument& argument, std::optional<double> t_end,
-            const ResultsOptions& results, bool bench, const RecorderOptions& record,
-            int threads) {
+            const ResultsOptions& results, bool bench, const RecorderOptions& record, int threads) {
     const std::string& path = argument.path;
     const Mission mission = argument.load();
     const std::string& out_dir = results.dir;
