@@ -13,6 +13,7 @@
 
 #include "app/exit_codes.hpp"
 #include "app/mission_argument.hpp"
+#include "app/results_options.hpp"
 #include "record/recorder.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/io/file_rules.hpp"
@@ -33,9 +34,10 @@ void print_progress(double fraction) {
 }
 
 int cmd_run(const MissionArgument& argument, std::optional<double> t_end,
-            const std::string& out_dir, bool bench, const RecorderOptions& record, int threads) {
+            const ResultsOptions& results, bool bench, const RecorderOptions& record, int threads) {
     const std::string& path = argument.path;
     const Mission mission = argument.load();
+    const std::string& out_dir = results.dir;
     RunOptions options;
     options.t_end = t_end;
     options.threads = threads;
@@ -44,14 +46,11 @@ int cmd_run(const MissionArgument& argument, std::optional<double> t_end,
         recorder.emplace(record);
         options.observer = &*recorder;
     }
-    std::ofstream csv;
+    std::optional<ResultsFile> series;
     if (!out_dir.empty() && !bench) {
-        std::filesystem::create_directories(out_dir);
-        check_write_target((std::filesystem::path(out_dir) / "timeseries.csv").string());
+        series.emplace(results, mission);  // makes the folder
         check_write_target((std::filesystem::path(out_dir) / "metrics.json").string());
-        csv.open(std::filesystem::path(out_dir) / "timeseries.csv");
-        if (!csv) throw std::runtime_error("cannot write " + out_dir + "/timeseries.csv");
-        options.timeseries = &csv;
+        options.samples = &series->writer();
     }
     const bool show_progress = !bench && isatty(STDERR_FILENO);
     if (show_progress) options.progress = print_progress;
@@ -77,6 +76,7 @@ int cmd_run(const MissionArgument& argument, std::optional<double> t_end,
         std::printf("\nwall time %.3f s, state hash %016llx\n", wall,
                     static_cast<unsigned long long>(result.hash));
     }
+    if (series) series->check();
     if (!out_dir.empty() && !bench) {
         std::ofstream metrics(std::filesystem::path(out_dir) / "metrics.json");
         metrics << metrics_to_json(result.metrics).dump(2) << '\n';
@@ -119,7 +119,7 @@ struct RunCommandLine::Options {
     CLI::App* mission_docs = nullptr;
     MissionArgument mission;
     std::optional<double> t_end;
-    std::string out_dir;
+    ResultsOptions results;
     bool bench = false;
     int threads = 1;
     RecorderOptions record;
@@ -133,7 +133,9 @@ RunCommandLine::RunCommandLine(CLI::App& app) : options_(std::make_unique<Option
     add_mission_argument(*o.run, o.mission, "mission file (JSON)");
     o.run->add_option("--t-end", o.t_end, "stop at this simulated time, s")
         ->check(CLI::PositiveNumber);
-    o.run->add_option("--out", o.out_dir, "write metrics.json and timeseries.csv into this folder");
+    o.run->add_option("--out", o.results.dir,
+                      "write metrics.json and timeseries.csv (or .h5) into this folder");
+    add_results_options(*o.run, o.results);
     o.run->add_flag("--bench", o.bench, "time the run only (no files, no report)");
     o.run->add_option("--threads", o.threads, kThreadsHelp)
         ->check(CLI::Range(1, kMaxThreads))
@@ -162,7 +164,7 @@ RunCommandLine::~RunCommandLine() = default;
 
 std::optional<int> RunCommandLine::run() const {
     const Options& o = *options_;
-    if (*o.run) return cmd_run(o.mission, o.t_end, o.out_dir, o.bench, o.record, o.threads);
+    if (*o.run) return cmd_run(o.mission, o.t_end, o.results, o.bench, o.record, o.threads);
     if (*o.bounds) return cmd_bounds(o.mission);
     if (*o.validate) return cmd_validate(o.mission);
     if (*o.mission_docs) {

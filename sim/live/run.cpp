@@ -1,8 +1,9 @@
 #include "sim/live/run.hpp"
 
+#include <optional>
+
 #include "sim/live/timeline_player.hpp"
 #include "sim/live/world_rebind.hpp"
-#include "sim/report/timeseries.hpp"
 
 namespace shoal {
 
@@ -13,7 +14,12 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
     WorldState state = make_world(*model);
     MetricsAccumulator metrics(*model);
     TimelinePlayer timeline(mi.timeline);
-    if (options.timeseries) write_timeseries_header(*options.timeseries, *model);
+    std::optional<TimeseriesCsv> csv;
+    if (options.timeseries) {
+        csv.emplace(*options.timeseries, CsvLayout::wide, default_selection(model->n));
+        csv->begin(*model);
+    }
+    if (options.samples) options.samples->begin(*model);
     if (options.observer) options.observer->on_mission(MissionChange::start, mi, 1, state);
     const long report_every = std::max(1L, model->total_steps / 100);
     while (state.status == RunStatus::running) {
@@ -25,6 +31,8 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
                 model = rebind_to_mission(*model, running, options.threads, state);
                 metrics.rebind(*model);
                 metrics.on_actions(timeline.applied(), before);
+                if (csv) csv->rebind(*model);
+                if (options.samples) options.samples->rebind(*model);
             }
             if (state.status != RunStatus::running) break;
         }
@@ -32,12 +40,15 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
         if (options.observer) options.observer->on_step(*model, state);
         if (state.sampled) {
             metrics.add(state.sample);
-            if (options.timeseries) write_timeseries_row(*options.timeseries, state.sample);
+            if (csv) csv->add(state.sample);
+            if (options.samples) options.samples->add(state.sample);
         }
         if (options.progress && state.step % report_every == 0) {
             options.progress(double(state.step) / double(model->total_steps));
         }
     }
+    if (csv) csv->finish();
+    if (options.samples) options.samples->finish();
     return RunResult{metrics.finish(state), state_hash(state), state.divergence};
 }
 
