@@ -116,6 +116,20 @@ target_link_libraries(shoal_record PUBLIC shoal_sim PkgConfig::ZSTD ZLIB::ZLIB)
 target_compile_options(shoal_record PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal_record)
 
+# foxglove/: `shoal serve --foxglove`, the live run over the foxglove.websocket.v1 protocol on
+# the recording's channels. Debian's libwebsocketpp-dev over standalone asio (libasio-dev), both
+# header-only; websocketpp 0.8.2 does not compile as C++20, so its one file is C++17 (no PCH).
+find_path(SHOAL_WEBSOCKETPP_INCLUDE websocketpp/server.hpp REQUIRED)
+find_path(SHOAL_ASIO_INCLUDE asio.hpp REQUIRED)
+file(GLOB SHOAL_FOXGLOVE_SOURCES CONFIGURE_DEPENDS foxglove/*.cpp)
+add_library(shoal_foxglove STATIC ${SHOAL_FOXGLOVE_SOURCES})
+target_link_libraries(shoal_foxglove PUBLIC shoal_record)
+target_include_directories(shoal_foxglove SYSTEM PRIVATE ${SHOAL_WEBSOCKETPP_INCLUDE} ${SHOAL_ASIO_INCLUDE})
+target_compile_options(shoal_foxglove PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_foxglove)
+set_source_files_properties(foxglove/websocket_server.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17"
+                            SKIP_PRECOMPILE_HEADERS ON)
+
 # study/: studies over many runs (`shoal compare`, `shoal sweep`) and their reports; sim holds
 # no report text.
 file(GLOB SHOAL_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
@@ -181,7 +195,7 @@ file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(shoal ${SHOAL_APP_SOURCES})
 target_link_libraries(shoal PRIVATE shoal_web shoal_study CLI11::CLI11)
 target_link_libraries(shoal PRIVATE shoal_ui)
-target_link_libraries(shoal PRIVATE shoal_record)
+target_link_libraries(shoal PRIVATE shoal_record shoal_foxglove)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal)
 # The commit a sweep's sweep.json names: read at configure time, and configure re-runs when
@@ -218,7 +232,7 @@ if(SHOAL_BUILD_TESTS)
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
   target_link_libraries(shoal_tests PRIVATE shoal_web shoal_study GTest::gtest GTest::gtest_main)
   target_link_libraries(shoal_tests PRIVATE shoal_ui shoal_test_support)
-  target_link_libraries(shoal_tests PRIVATE shoal_record)
+  target_link_libraries(shoal_tests PRIVATE shoal_record shoal_foxglove)
   target_link_libraries(shoal_tests PRIVATE shoal_fuzz_console)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   shoal_precompile(shoal_tests TEST)
@@ -308,10 +322,16 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap/check.sh $<TARGET_FILE:shoal>
                    ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
   set_tests_properties(mcap_independent_check PROPERTIES TIMEOUT 300)
+  # tests/foxglove/: `shoal serve --foxglove` against Foxglove's own client, @foxglove/ws-protocol
+  # (pinned; `npm ci` at test time): channels, a SceneUpdate decoded, a parameter set live.
+  add_test(NAME foxglove_client
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/foxglove/check.sh $<TARGET_FILE:shoal>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(foxglove_client PROPERTIES TIMEOUT 300)
   set_tests_properties(include_floors sweep_report_statistics PROPERTIES LABELS unit)
   set_tests_properties(console_window_xvfb PROPERTIES LABELS integration)
   set_tests_properties(serve_console_modes sweep_determinism live_edit_script autosave_kill
-                       mcap_independent_check PROPERTIES LABELS e2e)
+                       mcap_independent_check foxglove_client PROPERTIES LABELS e2e)
   # tests/browser/: the web-served console through headless Chromium (DevTools protocol over a
   # pipe) against a real `shoal serve --headless` (tests/browser/README.md). An executable of its
   # own: every test starts a browser and a server, and they take one test at a time

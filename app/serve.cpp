@@ -16,6 +16,7 @@
 
 #include "app/present.hpp"
 #include "app/size.hpp"
+#include "foxglove/bridge.hpp"
 #include "record/recorder.hpp"
 #include "sim/io/durable_file.hpp"
 #include "sim/io/file_rules.hpp"
@@ -136,8 +137,21 @@ int cmd_serve(const ServeOptions& options) {
         record.when_full = RecorderOptions::WhenFull::drop;  // never block the simulation
         recorder.emplace(record);
     }
+    // Foxglove's bridge listens on loopback only: the WebSocket protocol has no token (tunnel
+    // the port to reach it from elsewhere, docs/console.md).
+    std::optional<FoxgloveBridge> foxglove;
+    if (options.foxglove_port >= 0) {
+        FoxgloveOptions f;
+        f.port = options.foxglove_port;
+        foxglove.emplace(f);
+        std::printf("foxglove on ws://127.0.0.1:%d\n", foxglove->port());
+        std::fflush(stdout);
+    }
+    RunObservers observers;
+    if (recorder) observers.add(&*recorder);
+    if (foxglove) observers.add(&*foxglove);
     RunnerOptions runner_options;
-    runner_options.observer = recorder ? &*recorder : nullptr;
+    runner_options.observer = observers.empty() ? nullptr : &observers;
     runner_options.history_length = options.history;
     runner_options.rtf = options.rtf;
     runner_options.start_paused = options.paused;
@@ -148,6 +162,7 @@ int cmd_serve(const ServeOptions& options) {
     }
     runner_options.threads = options.threads;
     Runner runner(mission, runner_options);
+    if (foxglove) foxglove->attach(runner);
 
     PresentOptions present_options;
     present_options.command = "shoal serve";
@@ -178,6 +193,7 @@ int cmd_serve(const ServeOptions& options) {
     };
     const std::string stopped = present(runner, present_options, signals);
     std::fprintf(stderr, "shoal serve: %s, stopping\n", stopped.c_str());
+    if (foxglove) foxglove->detach();  // no more live edits from Foxglove once stopping
     if (recorder) {
         const RecorderStats r = recorder->finish();
         if (!r.error.empty())

@@ -39,6 +39,7 @@ struct ServeOptions {
     std::string size = "1600x900";  // the console's first size (the browser's window then sets it)
     std::string record;             // --record FILE: the session to MCAP (record/recorder.hpp)
     bool record_messages = false;
+    int foxglove_port = -1;  // --foxglove [PORT]: the run over foxglove.websocket.v1; -1: off
 };
 
 // Where `shoal serve MISSION` keeps its state by default: $SHOAL_STATE_DIR, else

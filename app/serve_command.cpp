@@ -66,6 +66,13 @@ ServeCommandLine::ServeCommandLine(CLI::App& app) : options_(std::make_unique<Op
     o.command->add_flag("--record-messages", o.serve.record_messages,
                         "also record every message sent and delivered");
     o.command
+        ->add_option("--foxglove", o.serve.foxglove_port,
+                     "also serve the run to Foxglove or Lichtblick over foxglove.websocket.v1 on "
+                     "this loopback port (docs/console.md)")
+        ->expected(0, 1)
+        ->default_str("8765")
+        ->check(CLI::Range(0, 65535));
+    o.command
         ->add_option("--size", o.serve.size,
                      "the console's size WIDTHxHEIGHT until a browser or window sets it")
         ->check(size_validator({kMinConsoleWidth, kMinConsoleHeight},

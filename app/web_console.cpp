@@ -48,8 +48,8 @@ std::shared_ptr<const ConsoleFrame> WebConsole::wait_frame(std::uint64_t after,
     if (!c) return nullptr;
     const auto frame = c->wait_frame(after, timeout, viewer);
     if (!frame) return nullptr;
-    return std::make_shared<const ConsoleFrame>(
-        ConsoleFrame{frame->seq, frame->input_seq, frame->width, frame->height, frame->jpeg});
+    return std::make_shared<const ConsoleFrame>(ConsoleFrame{
+        frame->seq, frame->input_seq, frame->width, frame->height, frame->jpeg, frame->t});
 }
 
 std::uint64_t WebConsole::push_input(const json& batch) {
@@ -64,7 +64,11 @@ std::uint64_t WebConsole::push_input(const json& batch) {
 
 json WebConsole::widgets() const {
     const auto c = console();
-    const auto frame = c ? c->newest_frame() : nullptr;
+    // Drawn on demand: a script may ask where the widgets are before any page has looked, or
+    // after every page has gone (a frame from then is not current). The asker counts as a
+    // viewer for as long as a page would.
+    auto frame = c ? c->wait_frame(0, kWidgetsWait, "widgets") : nullptr;
+    if (!frame && c) frame = c->newest_frame();
     json out = {{"frame_seq", 0}, {"width", 0}, {"height", 0}, {"widgets", json::object()}};
     if (!frame) return out;
     out["frame_seq"] = frame->seq;
@@ -89,6 +93,7 @@ json WebConsole::status() const {
             {"input_seq", s.input_seq},
             {"fps", s.fps},
             {"render_ms", s.render_ms},
+            {"modifiers", s.modifiers},
             {"width", s.width},
             {"height", s.height},
             {"errors", s.errors},

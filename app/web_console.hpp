@@ -2,6 +2,7 @@
 // the one place where web/ and ui/ meet, so neither depends on the other.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -28,6 +29,9 @@ class WebConsole final : public ConsoleService {
     std::uint64_t push_input(const nlohmann::json& batch) override;
     nlohmann::json widgets() const override;
     nlohmann::json status() const override;
+
+    // How long GET /console/widgets may wait for a frame to be drawn for it.
+    static constexpr std::chrono::milliseconds kWidgetsWait{3000};
 
   private:
     std::shared_ptr<RemoteConsole> console() const;

@@ -1,13 +1,15 @@
 // The web console's input path (POST /api/v1/console/input): the batch is parsed whole
 // (parse_remote_input: a RemoteInputError is its refusal), then its events are fed into the
-// console frame by frame (apply_remote_input), each frame drawn off-screen, as RemoteConsole's
-// render thread does. An ImGui assertion, an exception out of a frame or a sanitizer report is
-// a finding. The console's commands go to a Runner (the same edits the window makes); saving a
-// mission writes nothing: the fuzzer types file names.
+// console frame by frame (RemoteInputFeed), each frame drawn off-screen, as RemoteConsole's
+// render thread does; every event must be applied within a bounded number of frames. An ImGui
+// assertion, an exception out of a frame or a sanitizer report is a finding. The console's commands
+// go to a Runner (the same edits the window makes); saving a mission writes nothing: the fuzzer
+// types file names.
 #include <imgui.h>
 
+#include <algorithm>
 #include <cfloat>
-#include <deque>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -16,7 +18,7 @@
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/platform/offscreen.hpp"
-#include "ui/remote_console.hpp"
+#include "ui/remote_input.hpp"
 
 namespace shoal::fuzz {
 
@@ -87,17 +89,21 @@ std::string console_input(std::string_view data) {
         ConsoleOptions options;
         options.mission_path = "fuzz.json";
         Console console(station.runner, station.commands, options);
-        std::deque<std::pair<std::uint64_t, RemoteInput>> pending;
+        RemoteInputFeed pending;
         std::uint64_t seq = 0;
-        for (RemoteInput& e : events) pending.emplace_back(++seq, std::move(e));
+        for (RemoteInput& e : events) pending.push(++seq, std::move(e));
         station.renderer.frame(console);
-        // Each frame applies at least one event (apply_remote_input's contract); the bound
-        // turns a broken contract into a finding rather than a hang.
-        std::uint64_t applied = 0;
-        for (std::size_t frames = 0; !pending.empty(); ++frames) {
-            if (frames > events.size() + 1) return "input events were never applied";
+        // The feed's contract: the k-th event is applied, and so acknowledged by the frame drawn
+        // next, within k * kFramesPerEvent frames, whatever its coordinates or keys. A broken
+        // contract is a finding rather than a hang or a console that ignores its operator.
+        for (std::size_t frames = 1; !pending.empty(); ++frames) {
             ImGui::SetCurrentContext(station.renderer.context());
-            applied = apply_remote_input(pending, station.renderer, applied);
+            const std::uint64_t applied = pending.apply(station.renderer);
+            const std::uint64_t due = frames / RemoteInputFeed::kFramesPerEvent;
+            if (applied < std::min<std::uint64_t>(due, seq)) {
+                return "input event " + std::to_string(applied + 1) + " was not applied within " +
+                       std::to_string(frames) + " frames";
+            }
             station.renderer.frame(console);
         }
         station.renderer.frame(console);

@@ -350,6 +350,18 @@ void encode_scene_links(JsonOut& out, double t_session, const Layout& layout,
     out.end_object().end_array().end_object().end_array().end_object();
 }
 
+std::string trigger_events_line(const std::vector<std::string>& names,
+                                const std::vector<char>& event) {
+    std::string fired;
+    int count = 0;
+    for (std::size_t i = 0; i < event.size() && i < names.size(); ++i) {
+        if (!event[i]) continue;
+        if (++count <= 20) fired += (count > 1 ? ", " : "") + names[i];
+    }
+    if (count > 20) fired += " and " + std::to_string(count - 20) + " more";
+    return count > 0 ? "trigger event: " + fired : "";
+}
+
 // ---- decoders ----
 
 namespace {

@@ -78,6 +78,11 @@ void encode_scene_entities(JsonOut& out, double t_session,
 void encode_scene_links(JsonOut& out, double t_session, const Layout& layout,
                         const SampleRecord& r);
 
+// The log line of a sample's trigger events, "trigger event: AUV1, AUV3" (the first 20 named,
+// then how many more); empty when none fired.
+std::string trigger_events_line(const std::vector<std::string>& names,
+                                const std::vector<char>& event);
+
 // foxglove.Log levels.
 inline constexpr int kDebug = 1, kInfo = 2, kWarning = 3, kError = 4;
 

@@ -195,14 +195,9 @@ void Recorder::write(Item& item) {
                 json_.clear();
                 recording::encode_scene_links(json_, it.session, layout_, record);
                 writer_->write(ch_scene_, at, json_.text());
-                std::string fired;
-                int count = 0;
-                for (std::size_t i = 0; i < record.event.size(); ++i) {
-                    if (!record.event[i]) continue;
-                    if (++count <= 20) fired += (count > 1 ? ", " : "") + layout_.names[i];
-                }
-                if (count > 20) fired += " and " + std::to_string(count - 20) + " more";
-                if (count > 0) log(it.session, recording::kDebug, "trigger event: " + fired);
+                const std::string fired =
+                    recording::trigger_events_line(layout_.names, record.event);
+                if (!fired.empty()) log(it.session, recording::kDebug, fired);
                 ++written_samples_;
             } else if constexpr (std::is_same_v<T, EndItem>) {
                 if (it.status == RunStatus::diverged) {

@@ -10,7 +10,7 @@ SHOAL_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib curl
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
-  chromium libturbojpeg0-dev
+  chromium libturbojpeg0-dev libwebsocketpp-dev libasio-dev
   libopenmpi-dev openmpi-bin libzstd-dev zlib1g-dev parallel
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   "$@"

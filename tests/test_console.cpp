@@ -354,6 +354,43 @@ TEST_F(ConsoleInput, SpaceBarSendsStart) {
     EXPECT_TRUE(std::holds_alternative<command::Start>(sink_.commands[0]));
 }
 
+// A well-formed expression that validate_mission refuses (a delay below zero before t = 1 s):
+// nothing is sent, the field keeps "t - 1" in red with the reason beside it, the mission bar says
+// "refused"; Escape gives the field back its value.
+TEST_F(ConsoleInput, ARefusedEditKeepsItsTextAndSaysWhyBesideIt) {
+    ImGuiIO& io = ImGui::GetIO();
+    click(centre("delays.global.expression"));
+    io.KeyCtrl = true;
+    press(ImGuiKey_A);  // select all, then type over it
+    io.KeyCtrl = false;
+    for (const char c : std::string("t - 1")) io.AddInputCharacter(static_cast<unsigned>(c));
+    frames(1);
+    press(ImGuiKey_Enter);
+    frames(2);
+    EXPECT_TRUE(sink_.commands.empty()) << "a refused edit is not sent";
+    const auto reason = console_->widgets().find("delays.global.expression.refusal");
+    ASSERT_TRUE(reason.has_value()) << "the reason is drawn beside the field";
+    const auto field = console_->widgets().find("delays.global.expression");
+    ASSERT_TRUE(field.has_value());
+    EXPECT_GE(reason->min.x, field->max.x) << "beside it, not rows below";
+    EXPECT_LT(std::abs(reason->min.y - field->min.y), field->height());
+    const Image image = renderer_->read();
+    const std::uint8_t* inside =
+        image.pixel(static_cast<int>(field->min.x) + 3, static_cast<int>(field->min.y) + 3);
+    EXPECT_GT(inside[0], inside[1] + 30) << "the field is red";
+    ASSERT_FALSE(console_->state().messages.empty());
+    const ConsoleMessage& bar = console_->state().messages.back();
+    EXPECT_FALSE(bar.ok);
+    EXPECT_NE(bar.text.find("edit refused: channel.delay.expression"), std::string::npos)
+        << bar.text;
+
+    press(ImGuiKey_Escape);
+    frames(1);
+    EXPECT_FALSE(console_->widgets().find("delays.global.expression.refusal").has_value())
+        << "Escape drops the refusal";
+    EXPECT_TRUE(sink_.commands.empty());
+}
+
 TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
     const Mission m = paper();
     auto runner = runner_at(m, 5.0);

@@ -1,11 +1,13 @@
 // The web console's server side: RemoteConsole draws the real console off-screen only
 // while a viewer asks, sends a picture only when it changed, applies browser input to the real
-// widgets (a click on Start starts the run) and follows a resize; its input parser refuses bad
-// events with their JSON path; the /console routes over real HTTP, with their errors and the
-// token rule (the browser itself is tests/browser/).
+// widgets (a click on Start starts the run, a press at a fractional place lands) and follows a
+// resize; every input is acknowledged by a frame; the /console routes over real HTTP, with their
+// errors and the token rule (the parser and the feed alone: tests/test_remote_input.cpp; the
+// browser itself: tests/browser/).
 #include <gtest/gtest.h>
 #include <turbojpeg.h>
 
+#include <atomic>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -50,60 +52,6 @@ Decoded decode_jpeg(const std::string& jpeg) {
     }
     tjDestroy(h);
     return d;
-}
-
-// ---- the input parser -------------------------------------------------------------------------
-
-void expect_refused(const json& batch, const std::string& path, const std::string& words) {
-    try {
-        parse_remote_input(batch);
-        ADD_FAILURE() << batch.dump() << " was accepted";
-    } catch (const RemoteInputError& e) {
-        EXPECT_EQ(e.path, path) << batch.dump();
-        EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-    }
-}
-
-TEST(RemoteInputParse, AcceptsEveryEventType) {
-    const auto events = parse_remote_input(json::parse(R"({"events": [
-        {"type": "mouse_move", "x": 10, "y": 20.5},
-        {"type": "mouse_down", "x": 10, "y": 20.5, "button": 1, "ctrl": true},
-        {"type": "mouse_up", "x": 10, "y": 20.5, "button": 1},
-        {"type": "wheel", "dx": 0, "dy": -3},
-        {"type": "key_down", "key": "Enter"}, {"type": "key_up", "key": "F7", "shift": true},
-        {"type": "text", "text": "3.5"}, {"type": "resize", "width": 800, "height": 600}, {"type": "leave"}]})"));
-    ASSERT_EQ(events.size(), 9u);
-    EXPECT_EQ(events[1].kind, RemoteInput::Kind::mouse_down);
-    EXPECT_EQ(events[1].button, 1);
-    EXPECT_TRUE(events[1].ctrl);
-    EXPECT_FLOAT_EQ(events[0].y, 20.5f);
-    EXPECT_GE(events[4].key, 0) << "Enter is a key ImGui knows";
-    EXPECT_EQ(events[5].key, -1) << "F7 is not: it only carries its modifiers";
-    EXPECT_EQ(events[6].text, "3.5");
-    EXPECT_EQ(events[7].width, 800);
-}
-
-TEST(RemoteInputParse, RefusesWithThePath) {
-    expect_refused(json::array(), "", "object");
-    expect_refused({{"events", 3}}, "events", "array");
-    expect_refused({{"events", json::array()}, {"extra", 1}}, "extra", "unknown field");
-    expect_refused({{"events", {{{"type", "jump"}}}}}, "events[0].type",
-                   "unknown event type 'jump'");
-    expect_refused({{"events", {{{"x", 1}}}}}, "events[0].type", "missing type");
-    expect_refused({{"events", {{{"type", "mouse_move"}, {"x", 1}}}}}, "events[0].y", "missing y");
-    expect_refused(
-        {{"events",
-          {{{"type", "leave"}}, {{"type", "mouse_down"}, {"x", 1}, {"y", 1}, {"button", 7}}}}},
-        "events[1].button", "button must be");
-    expect_refused({{"events", {{{"type", "resize"}, {"width", 100}, {"height", 600}}}}},
-                   "events[0].width", "[320, 3840]");
-    expect_refused({{"events", {{{"type", "wheel"}, {"dx", 0}, {"dy", "up"}}}}}, "events[0].dy",
-                   "number");
-    expect_refused({{"events", {{{"type", "key_down"}, {"key", "a"}, {"ctrl", 1}}}}},
-                   "events[0].ctrl", "true or false");
-    expect_refused({{"events", {{{"type", "text"}, {"text", std::string(300, 'a')}}}}},
-                   "events[0].text", "256");
-    expect_refused({{"events", {{{"type", "leave"}, {"x", 1}}}}}, "events[0].x", "unknown field");
 }
 
 // ---- the console, drawn for a viewer ----------------------------------------------------------
@@ -236,6 +184,104 @@ TEST_F(RemoteConsoleTest, FollowsAResize) {
     EXPECT_EQ(console.status().width, 900);
 }
 
+// The freeze a served console had: with a viewer fetching frames, a move to (414.5, 32), half a
+// second, then a press and a release there in requests of their own. ImGui floors the pointer
+// each frame, and the press waited for the pointer to be exactly where it was: X-Input-Seq
+// stopped at the move for good. Now the press lands and every later input is applied.
+TEST_F(RemoteConsoleTest, APressAtAFractionalPlaceIsApplied) {
+    RemoteConsoleOptions o;  // 1600x900, as `shoal serve` draws it
+    RemoteConsole console(runner_, o);
+    std::atomic<bool> watching{true};
+    std::thread viewer([&] {
+        std::uint64_t after = 0;
+        while (watching) {
+            if (const auto f = console.wait_frame(after, 200ms, "page")) after = f->seq;
+        }
+    });
+    const auto seq_shown = [&](std::uint64_t seq) {
+        return frame_where(console, [&](const RemoteFrame& f) { return f.input_seq >= seq; });
+    };
+    RemoteInput move, down, up;
+    move.kind = RemoteInput::Kind::mouse_move;
+    down.kind = RemoteInput::Kind::mouse_down;
+    up.kind = RemoteInput::Kind::mouse_up;
+    move.x = down.x = up.x = 414.5f;
+    move.y = down.y = up.y = 32.0f;
+    EXPECT_NE(seq_shown(console.push_input({move})), nullptr);
+    std::this_thread::sleep_for(500ms);
+    console.push_input({down});
+    const std::uint64_t last = console.push_input({up});
+    EXPECT_NE(seq_shown(last), nullptr) << "the press and release were never applied";
+    // (414.5, 32) is on Start at 1600x900: the run starts, as it stayed paused before.
+    const auto started = Clock::now() + 5s;
+    while (runner_.snapshot()->paused && Clock::now() < started) std::this_thread::sleep_for(20ms);
+    EXPECT_FALSE(runner_.snapshot()->paused) << "the fractional click reached Start";
+
+    // And later input still lands: Pause, pressed at another fractional place, pauses.
+    const auto running = frame_where(
+        console, [](const RemoteFrame& f) { return f.widgets.contains("mission.pause"); });
+    ASSERT_NE(running, nullptr);
+    const Rect r = running->widgets.at("mission.pause");
+    down.x = up.x = move.x = (r.min.x + r.max.x) / 2 + 0.75f;
+    down.y = up.y = move.y = (r.min.y + r.max.y) / 2 + 0.25f;
+    console.push_input({move});
+    std::this_thread::sleep_for(300ms);
+    console.push_input({down});
+    EXPECT_NE(seq_shown(console.push_input({up})), nullptr);
+    const auto paused = Clock::now() + 5s;
+    while (!runner_.snapshot()->paused && Clock::now() < paused) std::this_thread::sleep_for(20ms);
+    EXPECT_TRUE(runner_.snapshot()->paused) << "the fractional click reached Pause";
+    watching = false;
+    viewer.join();
+}
+
+// Every input is acknowledged by a frame's input_seq, also when it changes nothing on screen;
+// the sender of input counts as a viewer, so a script needs no page.
+TEST_F(RemoteConsoleTest, InputIsAcknowledgedEvenWhenThePictureStaysTheSame) {
+    RemoteConsole console(runner_, small());
+    RemoteInput away;
+    away.kind = RemoteInput::Kind::leave;
+    const std::uint64_t seq = console.push_input({away});
+    const auto shown =
+        frame_where(console, [&](const RemoteFrame& f) { return f.input_seq >= seq; });
+    ASSERT_NE(shown, nullptr);
+    const std::uint64_t again = console.push_input({away});
+    const auto acknowledged = console.wait_frame(shown->seq, 3s, "test");
+    ASSERT_NE(acknowledged, nullptr) << "the same picture, but newer input: a frame says so";
+    EXPECT_EQ(acknowledged->input_seq, again);
+    EXPECT_EQ(acknowledged->jpeg, shown->jpeg) << "the picture is shared, not encoded again";
+}
+
+TEST_F(RemoteConsoleTest, TheSpaceBarStartsTheRunWithoutAViewer) {
+    RemoteConsole console(runner_, small());
+    console.push_input(parse_remote_input(json::parse(R"({"events": [
+        {"type": "key_down", "key": " "}, {"type": "key_up", "key": " "}]})")));
+    const auto end = Clock::now() + 10s;
+    while (runner_.snapshot()->paused && Clock::now() < end) std::this_thread::sleep_for(20ms);
+    EXPECT_FALSE(runner_.snapshot()->paused) << "a key_down of space is the space bar";
+}
+
+// A frame from before the viewers went is not an answer to `after=0`: it is drawn anew.
+TEST(RemoteConsoleFreshness, AFrameAfterZeroShowsTheRunNow) {
+    RunnerOptions running;
+    running.start_paused = false;
+    running.rtf = 4.0;
+    Runner runner(paper(), running);
+    RemoteConsoleOptions o;
+    o.width = 640;
+    o.height = 360;
+    o.viewer_timeout = 200ms;
+    RemoteConsole console(runner, o);
+    const auto first = console.wait_frame(0, 10s, "test");
+    ASSERT_NE(first, nullptr);
+    std::this_thread::sleep_for(1500ms);  // nobody watches: nothing is drawn
+    const auto later = console.wait_frame(0, 10s, "test");
+    ASSERT_NE(later, nullptr);
+    const double now = runner.snapshot()->t;
+    EXPECT_GT(later->t, first->t + 3.0) << "the run went on by 6 s; the frame must show that";
+    EXPECT_NEAR(later->t, now, 1.0) << "within a frame or two of the run";
+}
+
 TEST(RemoteConsoleOptionsCheck, RefusesASizeOutOfRange) {
     Runner runner(paper(), RunnerOptions{});
     RemoteConsoleOptions o;
@@ -265,7 +311,7 @@ class FakeConsole final : public ConsoleService {
 
     std::string reason;
     std::shared_ptr<const ConsoleFrame> frame = std::make_shared<const ConsoleFrame>(ConsoleFrame{
-        7, 3, 640, 480, std::make_shared<const std::string>("\xff\xd8 jpeg bytes", 13)});
+        7, 3, 640, 480, std::make_shared<const std::string>("\xff\xd8 jpeg bytes", 13), 12.5});
     std::vector<std::string> viewers;
     std::vector<json> batches;
 };
@@ -312,6 +358,7 @@ TEST_F(ConsoleRoutes, PageFramesInputWidgetsAndStatus) {
     EXPECT_EQ(frame->body, *console_.frame->jpeg);
     EXPECT_EQ(frame->get_header_value("X-Frame-Seq"), "7");
     EXPECT_EQ(frame->get_header_value("X-Input-Seq"), "3");
+    EXPECT_EQ(frame->get_header_value("X-Frame-Time"), "12.5");
     EXPECT_EQ(frame->get_header_value("X-Frame-Width"), "640");
     EXPECT_EQ(frame->get_header_value("X-Frame-Height"), "480");
     EXPECT_EQ(frame->get_header_value("Cache-Control"), "no-store");

@@ -30,6 +30,9 @@ class Commands {
     virtual void save_mission(const Mission& mission, const std::string& file) = 0;
     // Outcomes that completed since the last call, oldest first.
     virtual std::vector<Outcome> take_outcomes() = 0;
+    // A command the console refused itself before sending it (an edit validate_mission refused):
+    // the console shows it as it shows the runner's refusals.
+    virtual void refused(const std::string& /*what*/, const std::string& /*reason*/) {}
 };
 
 // The app's sink. Without a folder, Open and Save take any path (the desktop window: the local

@@ -63,6 +63,10 @@ class Console::Sink final : public Commands {
 
     std::vector<Outcome> take_outcomes() override { return c_.commands_.take_outcomes(); }
 
+    void refused(const std::string& what, const std::string& reason) override {
+        c_.state_.messages.push_back({what + " refused: " + reason, false});
+    }
+
   private:
     Console& c_;
 };
@@ -75,6 +79,7 @@ Console::Console(RunSource& runner, Commands& commands, ConsoleOptions options)
       options_(std::move(options)),
       sink_(std::make_unique<Sink>(*this)) {
     state_.mission_path = options_.mission_path;
+    state_.replay = options_.timeline != nullptr;
     state_.revision = runner_.revision();
     expected_revision_ = state_.revision;
     adopt(runner_.mission());
@@ -140,12 +145,16 @@ void Console::refresh() {
         state_.events.end());
 }
 
+double Console::shown_time() const {
+    return snapshot_ ? snapshot_->t : 0.0;
+}
+
 // Keys, by the character they type so that both platforms agree: space start/pause, n next
 // sample, s one integration step, R reset, + and - double and halve the speed. Nothing while a
-// text field has the keyboard.
+// text field has the keyboard, nor in a replay (its timeline has the time).
 void Console::shortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput) return;
+    if (io.WantTextInput || state_.replay) return;
     const Snapshot& s = *snapshot_;
     for (const ImWchar c : io.InputQueueCharacters) {
         switch (c) {

@@ -39,6 +39,8 @@ struct ConsoleState {
     bool bounds_from_run = false;      // `bounds` are the run's: the console's edit is not in them
     std::vector<std::string> warnings;  // theorem_warnings(mission)
     std::string mission_path;           // the file the console was started with
+    // A recording played back: its timeline drives time, so the run's buttons and keys are gone.
+    bool replay = false;
     HistoryCache history;
     std::vector<TriggerEvent> events;      // the last kRecentEvents seconds, for the link flashes
     std::vector<ConsoleMessage> messages;  // outcomes of commands, newest last
@@ -79,6 +81,8 @@ class Console {
     // Draws the console into the current ImGui frame (between ImGui::NewFrame and ImGui::Render).
     void frame();
     const ConsoleState& state() const { return state_; }
+    // The simulated time of the snapshot the last frame drew (0 before the first).
+    double shown_time() const;
     // Where the named widgets were drawn in the last frame (ui/locate.hpp).
     const WidgetLocator& widgets() const { return widgets_; }
 

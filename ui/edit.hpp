@@ -28,6 +28,9 @@ std::optional<Refusal> send_edit(Commands& commands, const Mission& edited);
 // Red, wrapped text: a refusal or a parse error, right where the edit was made.
 void error_text(const std::string& text);
 
+// The fields of one panel and their drafts. A field whose edit is refused keeps what was typed
+// or dragged, turns red and shows the reason beside it (and as its tooltip) until the user
+// changes it or presses Escape (docs/console.md, "Editing").
 class FieldDrafts {
   public:
     // A drag field (double-click or Ctrl+click types a value); the new value once the user lets go.
@@ -38,6 +41,9 @@ class FieldDrafts {
     // `name` names the field for ui/locate.hpp.
     std::optional<std::string> expression(const char* label, const std::string& value,
                                           std::string_view name = {});
+    // The outcome of sending what a field of this frame committed: a refusal stays on that field.
+    // Returns `refusal`, so that a panel writes `refusal_ = drafts_.sent(send_edit(...))`.
+    std::optional<Refusal> sent(std::optional<Refusal> refusal);
 
   private:
     unsigned int active_ = 0;  // the drag field being dragged or typed into
@@ -45,7 +51,18 @@ class FieldDrafts {
     struct Text {
         std::string text, error;
     };
-    std::map<unsigned int, Text> texts_;  // expression fields being typed, or left unparsed
+    std::map<unsigned int, Text> texts_;  // expression fields being typed, unparsed or refused
+    struct Value {
+        double value;
+        std::string reason;
+    };
+    std::map<unsigned int, Value> refused_values_;  // drag fields whose value was refused
+    // The field that committed in frame `committed_frame_`, and what it committed.
+    unsigned int committed_ = 0;
+    int committed_frame_ = -1;
+    double committed_value_ = 0;
+    std::string committed_text_;
+    bool committed_is_text_ = false;
 };
 
 }  // namespace shoal

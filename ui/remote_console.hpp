@@ -22,53 +22,15 @@
 #include "sim/live/runner.hpp"
 #include "sim/live/timeline.hpp"
 #include "ui/layout.hpp"
+#include "ui/remote_input.hpp"
 
 namespace shoal {
 
-// One input event from a browser, in the console's pixels.
-struct RemoteInput {
-    enum class Kind {
-        mouse_move,
-        mouse_down,
-        mouse_up,
-        wheel,
-        key_down,
-        key_up,
-        text,
-        resize,
-        leave
-    };
-    Kind kind = Kind::mouse_move;
-    float x = 0, y = 0;    // mouse_move, mouse_down, mouse_up
-    int button = 0;        // 0 left, 1 right, 2 middle (ImGui's order; the page maps DOM's)
-    float dx = 0, dy = 0;  // wheel, in lines (positive: right, up)
-    int key = -1;          // key_down/up: an ImGuiKey_ (only keys ImGui 1.86 names)
-    bool ctrl = false, shift = false, alt = false, super = false;  // key_down/up
-    std::string text;                                              // text: UTF-8 as typed
-    int width = 0, height = 0;                                     // resize
-};
-
-// A batch that is not what the input route accepts: `path` names the field ("events[2].type").
-struct RemoteInputError : std::runtime_error {
-    RemoteInputError(std::string path_, const std::string& message)
-        : std::runtime_error(message), path(std::move(path_)) {}
-    std::string path;
-};
-
-inline constexpr int kMinConsoleWidth = 320, kMinConsoleHeight = 240;
-inline constexpr int kMaxConsoleWidth = 3840, kMaxConsoleHeight = 2160;
-
-// Parses {"events": [...]} (docs/api.md, POST /api/v1/console/input) whole, or throws.
-std::vector<RemoteInput> parse_remote_input(const nlohmann::json& batch);
-
-class OffscreenRenderer;
-// Feeds queued events (seq, event) into the renderer's ImGui context for one frame, as the render
-// thread does before drawing; returns the seq of the last event applied (fuzz/ calls it too).
-std::uint64_t apply_remote_input(std::deque<std::pair<std::uint64_t, RemoteInput>>& pending,
-                                 OffscreenRenderer& renderer, std::uint64_t applied);
-
+// A frame is published when its picture changed or when it shows newer input than the last one
+// (the same JPEG, shared): every input event is acknowledged by a frame's input_seq.
 struct RemoteFrame {
     std::uint64_t seq = 0, input_seq = 0;
+    double t = 0;  // the simulated time it shows
     int width = 0, height = 0;
     std::shared_ptr<const std::string> jpeg;  // shared with whoever serves it, never copied
     std::map<std::string, Rect, std::less<>> widgets;  // ui/locate.hpp names, frame pixels
@@ -94,6 +56,9 @@ struct RemoteConsoleStatus {
     std::uint64_t frames_drawn = 0, frames_sent = 0, input_seq = 0;
     double fps = 0;        // frames drawn per second over the last second
     double render_ms = 0;  // the last frame: draw, read back, compare, encode
+    // Modifiers the console holds down ("ctrl", "shift", "alt", "super"): a script that sees one
+    // here sends its key_up (held ones are let go after RemoteInputFeed::kModifierTimeout).
+    std::vector<std::string> modifiers;
     int width = 0, height = 0;
     // Frames that failed (an exception while drawing, reading back or encoding: the frame is
     // dropped, the render thread goes on) or in which a panel failed to draw (shown in its place).
@@ -103,6 +68,9 @@ struct RemoteConsoleStatus {
 
 class RemoteConsole {
   public:
+    // The idle period (5 frames/s on a still picture) and a little more.
+    static constexpr std::chrono::milliseconds kCurrentFrameAge{300};
+
     // Starts the render thread; it makes its OSMesa context there (GL contexts belong to one
     // thread) and waits for a viewer.
     RemoteConsole(RunSource& runner, RemoteConsoleOptions options);
@@ -110,12 +78,15 @@ class RemoteConsole {
     RemoteConsole(const RemoteConsole&) = delete;
     RemoteConsole& operator=(const RemoteConsole&) = delete;
 
-    // Counts `viewer` as watching, then waits up to `timeout` for a frame newer than `after`;
+    // Counts `viewer` as watching, then waits up to `timeout` for a frame newer than `after` that
+    // is current: drawn, or found unchanged, within the last kCurrentFrameAge. A frame from before
+    // the console last stopped drawing (nobody watched) is not; the viewer's asking draws anew.
     // nullptr when none came (or frames cannot be made: see status().unavailable).
     std::shared_ptr<const RemoteFrame> wait_frame(std::uint64_t after,
                                                   std::chrono::milliseconds timeout,
                                                   const std::string& viewer);
-    // Queues the events for the next frames; returns the seq of the last one.
+    // Queues the events for the next frames; returns the seq of the last one. The sender counts
+    // as a viewer (a script may drive the console without fetching frames), so they are applied.
     std::uint64_t push_input(std::vector<RemoteInput> events);
     std::shared_ptr<const RemoteFrame> newest_frame() const;
     RemoteConsoleStatus status() const;
@@ -138,6 +109,8 @@ class RemoteConsole {
     std::deque<Queued> input_;
     std::uint64_t input_seq_ = 0;
     std::shared_ptr<const RemoteFrame> frame_;
+    std::chrono::steady_clock::time_point
+        checked_;  // when frame_ was last drawn or found unchanged
     RemoteConsoleStatus status_;
     std::deque<std::chrono::steady_clock::time_point> drawn_;  // the last second's frames, for fps
     std::thread thread_;

@@ -93,6 +93,7 @@ ApiResponse get_console_frame(const ApiContext& ctx, const ApiRequest& req, cons
     r.body = *frame->jpeg;
     r.headers["X-Frame-Seq"] = std::to_string(frame->seq);
     r.headers["X-Input-Seq"] = std::to_string(frame->input_seq);
+    r.headers["X-Frame-Time"] = nlohmann::json(frame->t).dump();
     r.headers["X-Frame-Width"] = std::to_string(frame->width);
     r.headers["X-Frame-Height"] = std::to_string(frame->height);
     return r;

@@ -14,10 +14,11 @@ namespace shoal {
 
 // One rendered console frame, as sent to a browser.
 struct ConsoleFrame {
-    std::uint64_t seq = 0;        // 1, 2, ...: bumps only when the picture changed
+    std::uint64_t seq = 0;        // 1, 2, ...: bumps when the picture changed or input_seq did
     std::uint64_t input_seq = 0;  // the newest input event applied before it was drawn
     int width = 0, height = 0;
     std::shared_ptr<const std::string> jpeg;  // the console's own buffer, shared, not copied
+    double t = 0;                             // the simulated time it shows
 };
 
 // An input batch that is not what POST /console/input accepts; `path` is the JSON path of the

@@ -144,7 +144,7 @@ constexpr const char* kDocument = R"json(
     },
     "/api/v1/console/frame": {
       "get": {
-        "summary": "long poll: the console's newest frame once it is newer than 'after', as JPEG; headers X-Frame-Seq, X-Input-Seq (the newest input event it reflects), X-Frame-Width, X-Frame-Height. The console is drawn only while some viewer asks.",
+        "summary": "long poll: the console's newest frame once it is newer than 'after', as JPEG; headers X-Frame-Seq, X-Input-Seq (the newest input event it reflects; every input is acknowledged), X-Frame-Time (the simulated time it shows), X-Frame-Width, X-Frame-Height. Only a current frame answers (drawn within 0.3 s); the console is drawn only while some viewer asks.",
         "parameters": [
           {"name": "after", "in": "query", "required": false, "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "the X-Frame-Seq the client has"},
           {"name": "wait_ms", "in": "query", "required": false, "schema": {"type": "integer", "minimum": 0, "maximum": 5000, "default": 1000}},
@@ -161,7 +161,7 @@ constexpr const char* kDocument = R"json(
     },
     "/api/v1/console/input": {
       "post": {
-        "summary": "input for the console, applied in order between frames: mouse_move {x, y}, mouse_down/mouse_up {x, y, button 0 left 1 right 2 middle, ctrl, shift, alt, super}, wheel {dx, dy} in lines, key_down/key_up {key: DOM key name, modifiers}, text {text}, resize {width, height}, leave",
+        "summary": "input for the console, applied in order between frames: mouse_move {x, y}, mouse_down/mouse_up {x, y, button 0 left 1 right 2 middle, ctrl, shift, alt, super}, wheel {dx, dy} in lines, key_down/key_up {key: DOM key name, modifiers; a key_down of ' ' types the space}, text {text}, resize {width, height}, leave. Coordinates are finite numbers, fractions and places off the canvas included; each event is applied within two frames of the one before it",
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["events"], "properties": {"events": {"type": "array", "maxItems": 1000, "items": {"type": "object", "required": ["type"]}}}}}}},
         "responses": {"200": {"description": "queued; input_seq is the seq of the last event (compare X-Input-Seq)", "content": {"application/json": {}}}, "default": {"$ref": "#/components/responses/Error"}}
       }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "sim/engine/world.hpp"
 #include "sim/mission/mission.hpp"
@@ -27,6 +28,23 @@ class RunObserver {
     // After every integration step (world.sampled says whether it took a sample; world.status
     // whether it ended the run). Cheap to ignore: most steps take no sample.
     virtual void on_step(const Model& model, const WorldState& world) = 0;
+};
+
+// Several observers as one, called in the order added (a recorder and a Foxglove bridge).
+class RunObservers final : public RunObserver {
+  public:
+    void add(RunObserver* o) { list_.push_back(o); }
+    bool empty() const { return list_.empty(); }
+    void on_mission(MissionChange change, const Mission& mission, std::uint64_t revision,
+                    const WorldState& world) override {
+        for (RunObserver* o : list_) o->on_mission(change, mission, revision, world);
+    }
+    void on_step(const Model& model, const WorldState& world) override {
+        for (RunObserver* o : list_) o->on_step(model, world);
+    }
+
+  private:
+    std::vector<RunObserver*> list_;
 };
 
 }  // namespace shoal

@@ -205,7 +205,7 @@ Chromium::Chromium(ChromiumOptions options) : options_(options), directory_("sho
         call("Log.enable");
         call("Emulation.setDeviceMetricsOverride", {{"width", options_.width},
                                                     {"height", options_.height},
-                                                    {"deviceScaleFactor", 1},
+                                                    {"deviceScaleFactor", options_.device_scale},
                                                     {"mobile", false}});
         // Headless windows never have the focus; the page must act as a focused tab does.
         call("Emulation.setFocusEmulationEnabled", {{"enabled", true}});

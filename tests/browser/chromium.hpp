@@ -4,8 +4,9 @@
 // the same message with a "sessionId".
 //
 // The browser is /usr/bin/chromium, or $SHOAL_CHROMIUM. Its viewport is fixed (device metrics
-// override, scale 1) and everything that makes a picture depend on the machine or on timing is
-// turned off (colour profile, font hinting, LCD text, background throttling).
+// override, scale 1 unless asked otherwise) and everything that makes a picture depend on the
+// machine or on timing is turned off (colour profile, font hinting, LCD text, background
+// throttling).
 #pragma once
 
 #include <atomic>
@@ -35,7 +36,8 @@ struct CdpError : std::runtime_error {
 std::string chromium_path();
 
 struct ChromiumOptions {
-    int width = 1600, height = 924;  // the page's viewport, CSS px = device px
+    int width = 1600, height = 924;  // the page's viewport, in CSS px
+    double device_scale = 1;         // device px per CSS px (window.devicePixelRatio)
 };
 
 class Chromium {

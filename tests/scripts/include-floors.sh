@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The floors of docs/architecture.md, checked on every #include "..." of the sources:
-#   control <- sim <- {record, study, ui, web} <- app
+#   control <- sim <- {record, study, ui, web} <- app, and record <- foxglove <- app
 # and, inside sim/, an engine that reads only the plain mission (sim/mission/mission.hpp) and
 # its limits (sim/mission/limits.hpp), never the mission's format, the live run or the reports.
 # With --graph, prints the room-to-room include counts instead of checking.
@@ -36,6 +36,7 @@ allowed() {  # room of the includer, included path
                        "$inc" == sim/mission/mission.hpp || "$inc" == sim/mission/limits.hpp ]] ;;
         sim/*) [[ "$inc" == control/* || "$inc" == sim/* ]] ;;
         record | study | web | ui) [[ "$inc" == control/* || "$inc" == sim/* || "$inc" == "$from"/* ]] ;;
+        foxglove) [[ "$inc" == control/* || "$inc" == sim/* || "$inc" == record/* || "$inc" == foxglove/* ]] ;;
         *) true ;;
     esac
 }

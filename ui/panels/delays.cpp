@@ -42,7 +42,7 @@ class DelaysPanel final : public Panel {
         if (auto d = delay_editor("delays.global", m.channel.delay, false)) {
             Mission edited = m;
             edited.channel.delay = *d;
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         preview_window_.track(s.t + preview_window_.span * 0.5);
         PlotLine line{"delay (s)", follower_colour(0), preview_t_, preview_delay_};
@@ -57,14 +57,14 @@ class DelaysPanel final : public Panel {
                 drafts_.drag("loss probability", m.channel.loss, 0.005f, 0.0, 1.0, "%.3f")) {
             Mission edited = m;
             edited.channel.loss = *v;
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         if (const auto v =
                 drafts_.drag("measurement noise variance", m.channel.measurement_noise_variance,
                              0.0005f, 0.0, 100.0, "%.4f")) {
             Mission edited = m;
             edited.channel.measurement_noise_variance = *v;
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         int compensation = m.channel.compensation == Compensation::predict ? 1 : 0;
         if (ImGui::Combo("compensation", &compensation,
@@ -72,13 +72,13 @@ class DelaysPanel final : public Panel {
             Mission edited = m;
             edited.channel.compensation =
                 compensation == 1 ? Compensation::predict : Compensation::none;
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         bool events = m.channel.compensate_event_messages;
         if (ImGui::Checkbox("also predict event messages (delta + a eps)", &events)) {
             Mission edited = m;
             edited.channel.compensate_event_messages = events;
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         ImGui::PopItemWidth();
         if (refusal_) error_text(refusal_->message);
@@ -229,7 +229,7 @@ class DelaysPanel final : public Panel {
                         list.insert(list.end(), LinkSpec{l.to, l.from, std::nullopt, std::nullopt});
                 change(*found);
                 if (!found->delay && !found->loss) list.erase(found);
-                link_refusal_ = send_edit(out, edited);
+                link_refusal_ = drafts_.sent(send_edit(out, edited));
             };
             ImGui::TableNextColumn();
             bool own_delay = spec && spec->delay;

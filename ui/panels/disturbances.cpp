@@ -41,14 +41,14 @@ class DisturbancesPanel final : public Panel {
                          "acceleration (added to p'')\0")) {
             Mission edited = m;
             edited.disturbance.frame = static_cast<DisturbanceFrame>(frame);
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         ImGui::SameLine();
         ImGui::SetNextItemWidth(80.0f);
         if (const auto v = drafts_.drag("noise std", d.noise_std, 0.01f, 0.0, 1e4, "%.3f")) {
             Mission edited = m;
             edited.disturbance.noise_std = *v;
-            refusal_ = send_edit(out, edited);
+            refusal_ = drafts_.sent(send_edit(out, edited));
         }
         ImGui::PopItemWidth();
 
@@ -145,7 +145,7 @@ class DisturbancesPanel final : public Panel {
     void edit(const Mission& m, Commands& out, Change change) {
         Mission edited = m;
         change(edited.disturbance.dofs[dof_]);
-        refusal_ = send_edit(out, edited);
+        refusal_ = drafts_.sent(send_edit(out, edited));
     }
 
     void rebuild_preview(const Mission& m) {

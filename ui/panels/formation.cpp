@@ -111,36 +111,25 @@ class FormationPanel final : public Panel {
         return whole(n) || state.selection.contains(i);
     }
 
+    // What the top view draws this frame, in world metres (x north, y east).
+    struct TopScene {
+        int n = 0;
+        Xy leader{0, 0};
+        std::vector<Xy> followers, slots;  // true positions; slots p0 + o_i
+        std::vector<int> trailed;          // followers whose trails are drawn
+        std::size_t first = 0;             // the history's first row within the trail
+        bool history_ok = false;           // the history holds this fleet
+    };
+
+    // The top view: the scene, the fit, the operator's gestures, then the picture and the
+    // tooltips, each below.
     void top_view(const Snapshot& s, const ConsoleState& state, Commands& out, ImVec2 size) {
-        const Mission& m = state.mission;
-        const int n = static_cast<int>(s.eta.cols());
-        if (static_cast<int>(m.vehicles.followers.size()) != n) {
+        if (static_cast<int>(state.mission.vehicles.followers.size()) != s.eta.cols()) {
             ImGui::Dummy(
                 size);  // a new fleet on its way to the runner: drawn from its first snapshot
             return;
         }
-        const HistoryCache& h = state.history;
-        const std::span<const double> t = h.t();
-        const std::size_t first = static_cast<std::size_t>(
-            std::lower_bound(t.begin(), t.end(), s.t - trail_) - t.begin());
-        const bool history_ok = h.followers() == n;
-
-        const Xy leader{s.leader.p(0), s.leader.p(1)};
-        std::vector<Xy> followers(n), slots(n);
-        for (int i = 0; i < n; ++i) {
-            followers[i] = {s.eta(0, i), s.eta(1, i)};
-            const auto& o = m.vehicles.followers[i].offset;
-            slots[i] = {leader.x + o[0], leader.y + o[1]};
-        }
-        // The trails are the true positions sampled (not rebuilt from the formation error and
-        // today's offsets, which would move the whole trail when an offset is edited).
-        std::vector<int> trailed;
-        if (history_ok) {
-            for (int i = 0; i < n; ++i) {
-                if (h.holds(i) && detailed(state, n, i)) trailed.push_back(i);
-            }
-        }
-
+        const TopScene scene = top_scene(s, state);
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::InvisibleButton(
             "##top", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
@@ -149,40 +138,91 @@ class FormationPanel final : public Panel {
         const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
         const ImVec2 end(at.x + size.x, at.y + size.y);
         origin_ = ImVec2((at.x + end.x) * 0.5f, (at.y + end.y) * 0.5f);
-
-        if (fitted_) {
-            double x0 = leader.x, x1 = leader.x, y0 = leader.y, y1 = leader.y;
-            auto grow = [&](Xy p) {
-                if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
-                x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
-                y1 = std::max(y1, p.y);
-            };
-            for (int i = 0; i < n; ++i) grow(followers[i]), grow(slots[i]);
-            if (history_ok) {
-                const auto lx = h.leader(0), ly = h.leader(1);
-                for (std::size_t r = first; r < t.size(); ++r) grow({lx[r], ly[r]});
-                for (const int i : trailed) {
-                    const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
-                    for (std::size_t r = first; r < t.size(); ++r) grow({ex[r], ey[r]});
-                }
-            }
-            centre_ = {(x0 + x1) * 0.5, (y0 + y1) * 0.5};
-            const double dx = std::max(x1 - x0, kMinExtent) * 1.15,
-                         dy = std::max(y1 - y0, kMinExtent) * 1.15;
-            scale_ = std::min(size.x / dy, size.y / dx);
-        }
+        if (fitted_) fit(scene, state.history, size);
         // Vehicles as triangles where the fleet's spacing leaves room for them (or few are drawn).
-        const double spacing = n > 1 ? std::sqrt(extent_area(followers) / n) : kMinExtent;
+        const int n = scene.n;
+        const double spacing = n > 1 ? std::sqrt(extent_area(scene.followers) / n) : kMinExtent;
         const bool glyphs = whole(n) || spacing * scale_ >= kVehiclePixels;
+        interact(scene, state, out, hovered, active);
+        ImDrawList* dl = ImGui::GetWindowDrawList();
+        dl->PushClipRect(at, end, true);
+        dl->AddRectFilled(at, end, IM_COL32(8, 20, 34, 255));
+        grid(dl, at, end);
+        const ImRect view(ImVec2(at.x - 10, at.y - 10), ImVec2(end.x + 10, end.y + 10));  // culling
+        draw_trails(dl, scene, state);
+        if (show_links_) links(dl, s, state, scene.leader, scene.followers);
+        draw_slots(dl, scene, s, state, view, glyphs);
+        draw_vehicles(dl, scene, s, state, view, glyphs);
+        legend(dl, at, !whole(n));
+        dl->PopClipRect();
+        tooltips(scene, s, state, hovered);
+        if (refusal_) error_text(refusal_->message);
+    }
 
-        // Interaction: a drawn slot under the mouse is dragged; a click (no drag) picks the
-        // nearest vehicle; elsewhere the view pans and zooms.
+    TopScene top_scene(const Snapshot& s, const ConsoleState& state) const {
+        const Mission& m = state.mission;
+        const HistoryCache& h = state.history;
+        TopScene scene;
+        scene.n = static_cast<int>(s.eta.cols());
+        const int n = scene.n;
+        const std::span<const double> t = h.t();
+        scene.first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), s.t - trail_) -
+                                               t.begin());
+        scene.history_ok = h.followers() == n;
+        scene.leader = {s.leader.p(0), s.leader.p(1)};
+        scene.followers.resize(n);
+        scene.slots.resize(n);
+        for (int i = 0; i < n; ++i) {
+            scene.followers[i] = {s.eta(0, i), s.eta(1, i)};
+            const auto& o = m.vehicles.followers[i].offset;
+            scene.slots[i] = {scene.leader.x + o[0], scene.leader.y + o[1]};
+        }
+        // The trails are the true positions sampled (not rebuilt from the formation error and
+        // today's offsets, which would move the whole trail when an offset is edited).
+        if (scene.history_ok) {
+            for (int i = 0; i < n; ++i) {
+                if (h.holds(i) && detailed(state, n, i)) scene.trailed.push_back(i);
+            }
+        }
+        return scene;
+    }
+
+    // Centre and scale that show the leader, every vehicle and slot and the trails drawn.
+    void fit(const TopScene& scene, const HistoryCache& h, ImVec2 size) {
+        double x0 = scene.leader.x, x1 = scene.leader.x, y0 = scene.leader.y, y1 = scene.leader.y;
+        auto grow = [&](Xy p) {
+            if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+            x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+            y1 = std::max(y1, p.y);
+        };
+        for (int i = 0; i < scene.n; ++i) grow(scene.followers[i]), grow(scene.slots[i]);
+        if (scene.history_ok) {
+            const std::span<const double> t = h.t();
+            const auto lx = h.leader(0), ly = h.leader(1);
+            for (std::size_t r = scene.first; r < t.size(); ++r) grow({lx[r], ly[r]});
+            for (const int i : scene.trailed) {
+                const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
+                for (std::size_t r = scene.first; r < t.size(); ++r) grow({ex[r], ey[r]});
+            }
+        }
+        centre_ = {(x0 + x1) * 0.5, (y0 + y1) * 0.5};
+        const double dx = std::max(x1 - x0, kMinExtent) * 1.15,
+                     dy = std::max(y1 - y0, kMinExtent) * 1.15;
+        scale_ = std::min(size.x / dy, size.y / dx);
+    }
+
+    // A drawn slot under the mouse is dragged (its offset sent when let go); a click (no drag)
+    // picks the nearest vehicle; elsewhere the view pans and zooms.
+    void interact(const TopScene& scene, const ConsoleState& state, Commands& out, bool hovered,
+                  bool active) {
+        const Mission& m = state.mission;
+        const int n = scene.n;
         const ImGuiIO& io = ImGui::GetIO();
         if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
             dragged_slot_ = -1;
             for (int i = 0; i < n; ++i) {
                 if (!detailed(state, n, i)) continue;
-                const ImVec2 q = screen(slots[i]);
+                const ImVec2 q = screen(scene.slots[i]);
                 if (std::hypot(q.x - io.MousePos.x, q.y - io.MousePos.y) <= kSlotRadius + 3.0f)
                     dragged_slot_ = i;
             }
@@ -205,7 +245,7 @@ class FormationPanel final : public Panel {
             dragged_slot_ = -1;
         }
         if (click) {
-            const int i = nearest(followers, io.MousePos);
+            const int i = nearest(scene.followers, io.MousePos);
             if (i >= 0 && io.KeyCtrl) {
                 state.selection.toggle(i);
             } else if (i >= 0) {
@@ -228,42 +268,44 @@ class FormationPanel final : public Panel {
             fitted_ = false;
         }
         if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) fitted_ = true;
+    }
 
-        ImDrawList* dl = ImGui::GetWindowDrawList();
-        dl->PushClipRect(at, end, true);
-        dl->AddRectFilled(at, end, IM_COL32(8, 20, 34, 255));
-        grid(dl, at, end);
-        const ImRect view(ImVec2(at.x - 10, at.y - 10), ImVec2(end.x + 10, end.y + 10));  // culling
-
-        if (history_ok && first + 1 < t.size()) {
-            std::vector<ImVec2> line;
-            line.reserve(t.size() - first);
-            const auto lx = h.leader(0), ly = h.leader(1);
-            for (std::size_t r = first; r < t.size(); ++r) line.push_back(screen({lx[r], ly[r]}));
+    // The leader's trail and those of the followers drawn one by one.
+    void draw_trails(ImDrawList* dl, const TopScene& scene, const ConsoleState& state) const {
+        const HistoryCache& h = state.history;
+        const std::span<const double> t = h.t();
+        if (!scene.history_ok || scene.first + 1 >= t.size()) return;
+        std::vector<ImVec2> line;
+        line.reserve(t.size() - scene.first);
+        const auto lx = h.leader(0), ly = h.leader(1);
+        for (std::size_t r = scene.first; r < t.size(); ++r) line.push_back(screen({lx[r], ly[r]}));
+        dl->AddPolyline(line.data(), static_cast<int>(line.size()),
+                        with_alpha(leader_colour(), 110), ImDrawFlags_None, 1.0f);
+        for (const int i : scene.trailed) {
+            const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
+            line.clear();
+            for (std::size_t r = scene.first; r < t.size(); ++r)
+                line.push_back(screen({ex[r], ey[r]}));
             dl->AddPolyline(line.data(), static_cast<int>(line.size()),
-                            with_alpha(leader_colour(), 110), ImDrawFlags_None, 1.0f);
-            for (const int i : trailed) {
-                const auto ex = h.follower("eta", i, 0), ey = h.follower("eta", i, 1);
-                line.clear();
-                for (std::size_t r = first; r < t.size(); ++r)
-                    line.push_back(screen({ex[r], ey[r]}));
-                dl->AddPolyline(line.data(), static_cast<int>(line.size()),
-                                with_alpha(colour(state, n, i), 130), ImDrawFlags_None, 1.0f);
-                const ImVec2 head = line.back();
-                locate("formation.trail[" + std::to_string(i) + "]", Rect{head, head});
-            }
+                            with_alpha(colour(state, scene.n, i), 130), ImDrawFlags_None, 1.0f);
+            const ImVec2 head = line.back();
+            locate("formation.trail[" + std::to_string(i) + "]", Rect{head, head});
         }
+    }
 
-        if (show_links_) links(dl, s, state, leader, followers);
-
+    // Each slot tied to its vehicle (the one being dragged where the mouse has it), and the
+    // follower's estimate of the leader.
+    void draw_slots(ImDrawList* dl, const TopScene& scene, const Snapshot& s,
+                    const ConsoleState& state, const ImRect& view, bool glyphs) const {
+        const int n = scene.n;
         for (int i = 0; i < n; ++i) {
             if (!detailed(state, n, i) && !glyphs) continue;
             const ImU32 c = colour(state, n, i);
-            Xy slot = slots[i];
+            Xy slot = scene.slots[i];
             if (i == dragged_slot_) slot = {slot.x + drag_delta().x, slot.y + drag_delta().y};
             const ImVec2 q = screen(slot);
             if (!view.Contains(q)) continue;
-            dl->AddLine(screen(followers[i]), q, with_alpha(c, 60), 1.0f);
+            dl->AddLine(screen(scene.followers[i]), q, with_alpha(c, 60), 1.0f);
             dl->AddCircle(q, kSlotRadius, with_alpha(c, i == dragged_slot_ ? 255 : 170), 16, 1.5f);
             if (detailed(state, n, i)) {
                 locate("formation.slot[" + std::to_string(i) + "]",
@@ -276,11 +318,16 @@ class FormationPanel final : public Panel {
                 dl->AddLine(ImVec2(e.x, e.y - 4), ImVec2(e.x, e.y + 4), c, 1.5f);
             }
         }
-        vehicle(dl, screen(leader), s.leader.p(4), 9.0f, leader_colour(), "L");
-        // The fleet first, the selection over it.
+    }
+
+    // The leader, the fleet (glyphs or points), then the selection over it.
+    void draw_vehicles(ImDrawList* dl, const TopScene& scene, const Snapshot& s,
+                       const ConsoleState& state, const ImRect& view, bool glyphs) const {
+        const int n = scene.n;
+        vehicle(dl, screen(scene.leader), s.leader.p(4), 9.0f, leader_colour(), "L");
         for (int i = 0; i < n; ++i) {
             if (state.selection.contains(i) && !whole(n)) continue;
-            const ImVec2 q = screen(followers[i]);
+            const ImVec2 q = screen(scene.followers[i]);
             if (!view.Contains(q)) continue;
             if (glyphs) {
                 vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i),
@@ -293,20 +340,24 @@ class FormationPanel final : public Panel {
         }
         for (const int i : state.selection.followers()) {
             if (i >= n) continue;
-            const ImVec2 q = screen(followers[i]);
+            const ImVec2 q = screen(scene.followers[i]);
             if (!whole(n))
                 vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), s.names[i].c_str());
             dl->AddCircle(q, 11.0f, IM_COL32(255, 255, 255, 200), 20, 1.5f);
             locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
         }
-        legend(dl, at, !whole(n));
-        dl->PopClipRect();
+    }
 
+    // A slot's offset, a vehicle's distance from its slot, or the offset being dragged to.
+    void tooltips(const TopScene& scene, const Snapshot& s, const ConsoleState& state,
+                  bool hovered) const {
+        const Mission& m = state.mission;
+        const ImGuiIO& io = ImGui::GetIO();
         if (hovered && dragged_slot_ < 0) {
             bool on_slot = false;
-            for (int i = 0; i < n && !on_slot; ++i) {
-                if (!detailed(state, n, i)) continue;
-                const ImVec2 q = screen(slots[i]);
+            for (int i = 0; i < scene.n && !on_slot; ++i) {
+                if (!detailed(state, scene.n, i)) continue;
+                const ImVec2 q = screen(scene.slots[i]);
                 if (std::hypot(q.x - io.MousePos.x, q.y - io.MousePos.y) <= kSlotRadius + 3.0f) {
                     const auto& o = m.vehicles.followers[i].offset;
                     ImGui::SetTooltip("%s slot: p0 + o, o = (%.1f, %.1f, %.1f) m\ndrag to move it",
@@ -314,7 +365,7 @@ class FormationPanel final : public Panel {
                     on_slot = true;
                 }
             }
-            if (const int i = nearest(followers, io.MousePos); !on_slot && i >= 0) {
+            if (const int i = nearest(scene.followers, io.MousePos); !on_slot && i >= 0) {
                 ImGui::SetTooltip(
                     "%s: %.2f m from its slot\nclick to pick it, Ctrl+click to add it",
                     s.names[i].c_str(), s.formation_error.col(i).head<3>().norm());
@@ -324,7 +375,6 @@ class FormationPanel final : public Panel {
             ImGui::SetTooltip("%s offset (%.1f, %.1f) m", s.names[dragged_slot_].c_str(),
                               o[0] + drag_delta().x, o[1] + drag_delta().y);
         }
-        if (refusal_) error_text(refusal_->message);
     }
 
     // The follower drawn nearest `q`, within kPickRadius; -1 when none is.

@@ -203,7 +203,7 @@ class GainsPanel final : public Panel {
         if (const auto v = drafts_.drag(id.c_str(), *field->number, speed, lo, hi, "%.4g")) {
             Mission edited = *m_;
             *find_field(edited, path)->number = *v;
-            refusal_ = send_edit(*out_, edited);
+            refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
     }
 
@@ -223,7 +223,7 @@ class GainsPanel final : public Panel {
             Mission edited = *m_;
             *find_field(edited, path)->optional =
                 on ? std::optional<double>(fallback) : std::nullopt;
-            refusal_ = send_edit(*out_, edited);
+            refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
         if (!value) return;
         ImGui::SameLine();
@@ -233,7 +233,7 @@ class GainsPanel final : public Panel {
         if (const auto v = drafts_.drag(field_id.c_str(), *value, speed, lo, hi, "%.4g")) {
             Mission edited = *m_;
             *find_field(edited, path)->optional = *v;
-            refusal_ = send_edit(*out_, edited);
+            refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
     }
 
@@ -245,7 +245,7 @@ class GainsPanel final : public Panel {
         if (ImGui::Combo(id.c_str(), &k, items)) {
             Mission edited = *m_;
             get(edited) = static_cast<std::decay_t<decltype(get(edited))>>(k);
-            refusal_ = send_edit(*out_, edited);
+            refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
     }
 
@@ -257,7 +257,7 @@ class GainsPanel final : public Panel {
         if (ImGui::Checkbox(id.c_str(), &on)) {
             Mission edited = *m_;
             get(edited) = on;
-            refusal_ = send_edit(*out_, edited);
+            refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
     }
 

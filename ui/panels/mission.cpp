@@ -50,6 +50,39 @@ class MissionPanel final : public Panel {
             ImGui::SetTooltip(
                 "write the mission as it is now (atomic: a crash never leaves half a file)");
 
+        // A replay's time is its timeline's (ui/timeline_bar.hpp): no run buttons beside it.
+        if (!state.replay) run_controls(s, out);
+
+        // Second row: status, time, speed; then the newest message or the divergence.
+        ImVec4 colour = as_vec4(ok_colour());
+        std::string status = status_name(s.status);
+        if (s.status == RunStatus::running && s.paused)
+            status = "paused", colour = as_vec4(muted_colour());
+        if (s.status == RunStatus::diverged) colour = as_vec4(error_colour());
+        ImGui::TextColored(colour, "\u25CF %s", status.c_str());
+        ImGui::SameLine();
+        char speed[32] = "fastest";
+        if (s.rtf > 0.0) std::snprintf(speed, sizeof speed, "x%.3g", s.rtf);
+        ImGui::Text("t = %.2f s of %.0f s   step %ld   speed %s (measured x%.2f)   revision %llu",
+                    s.t, state.mission.time.end, s.step, speed, s.measured_rtf,
+                    static_cast<unsigned long long>(s.revision));
+        ImGui::SameLine(0.0f, 18.0f);
+        if (s.status == RunStatus::diverged) {
+            ImGui::TextColored(as_vec4(error_colour()), "%s",
+                               s.divergence.c_str());  // "diverged at t = ..."
+        } else if (!error_.empty()) {
+            ImGui::TextColored(as_vec4(error_colour()), "%s", error_.c_str());
+        } else if (!state.panel_error.empty()) {
+            ImGui::TextColored(as_vec4(error_colour()), "%s", state.panel_error.c_str());
+        } else if (!state.messages.empty()) {
+            const ConsoleMessage& m = state.messages.back();
+            ImGui::TextColored(as_vec4(m.ok ? muted_colour() : error_colour()), "%s",
+                               m.text.c_str());
+        }
+    }
+
+  private:
+    void run_controls(const Snapshot& s, Commands& out) {
         same_line_if_fits(320.0f);
         const bool running = s.status == RunStatus::running;
         ImGui::BeginDisabled(!running);
@@ -89,36 +122,8 @@ class MissionPanel final : public Panel {
         speed_active_ = ImGui::IsItemActive();
         if (ImGui::IsItemDeactivatedAfterEdit()) out.submit(command::Speed{speed_});
         ImGui::EndDisabled();
-
-        // Second row: status, time, speed; then the newest message or the divergence.
-        ImVec4 colour = as_vec4(ok_colour());
-        std::string status = status_name(s.status);
-        if (s.status == RunStatus::running && s.paused)
-            status = "paused", colour = as_vec4(muted_colour());
-        if (s.status == RunStatus::diverged) colour = as_vec4(error_colour());
-        ImGui::TextColored(colour, "\u25CF %s", status.c_str());
-        ImGui::SameLine();
-        char speed[32] = "fastest";
-        if (s.rtf > 0.0) std::snprintf(speed, sizeof speed, "x%.3g", s.rtf);
-        ImGui::Text("t = %.2f s of %.0f s   step %ld   speed %s (measured x%.2f)   revision %llu",
-                    s.t, state.mission.time.end, s.step, speed, s.measured_rtf,
-                    static_cast<unsigned long long>(s.revision));
-        ImGui::SameLine(0.0f, 18.0f);
-        if (s.status == RunStatus::diverged) {
-            ImGui::TextColored(as_vec4(error_colour()), "%s",
-                               s.divergence.c_str());  // "diverged at t = ..."
-        } else if (!error_.empty()) {
-            ImGui::TextColored(as_vec4(error_colour()), "%s", error_.c_str());
-        } else if (!state.panel_error.empty()) {
-            ImGui::TextColored(as_vec4(error_colour()), "%s", state.panel_error.c_str());
-        } else if (!state.messages.empty()) {
-            const ConsoleMessage& m = state.messages.back();
-            ImGui::TextColored(as_vec4(m.ok ? muted_colour() : error_colour()), "%s",
-                               m.text.c_str());
-        }
     }
 
-  private:
     void open(Commands& out) {
         try {
             out.submit(command::ReplaceMission{out.load_mission(path_)});

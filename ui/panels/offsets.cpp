@@ -96,7 +96,7 @@ class OffsetsPanel final : public Panel {
             if (v) {
                 Mission edited = m;
                 edited.vehicles.followers[i].offset[k] = *v;
-                refusal_ = send_edit(out, edited);
+                refusal_ = drafts_.sent(send_edit(out, edited));
             }
         }
         ImGui::TableNextColumn();
