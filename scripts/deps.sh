@@ -11,7 +11,7 @@ SHOAL_PACKAGES=(
   python3 python3-numpy python3-matplotlib python3-jsonschema python3-h5py curl
   libhdf5-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
-  chromium libturbojpeg0-dev
+  chromium libturbojpeg0-dev libwebsocketpp-dev libasio-dev
   libopenmpi-dev openmpi-bin libzstd-dev zlib1g-dev parallel
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   "$@"
