@@ -294,7 +294,7 @@ constexpr const char* kDocument = R"json(
       }
     },
     "/api/v1/mission/timeline": {
-      "get": {
+      "get": {"operationId": "get_timeline",
         "summary": "the scenario timeline: the planned actions and the live edits received, in the order they act, each with whether and when it took effect and the revision it made (docs/missions.md, Timeline)",
         "responses": {"200": {"description": "the timeline", "content": {"application/json": {"schema": {"type": "object", "properties": {
           "revision": {"type": "integer"},
@@ -303,19 +303,19 @@ constexpr const char* kDocument = R"json(
             "index": {"type": "integer", "nullable": true}, "applied": {"type": "boolean"},
             "applied_t": {"type": "number", "nullable": true}, "revision": {"type": "integer", "nullable": true}}}}}}}}}}
       },
-      "post": {
+      "post": {"operationId": "post_timeline",
         "summary": "plan an action ({at, action, ...}, at no earlier than the run's time): a live edit of the mission's timeline, validated with the mission",
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["at", "action"]}}}}
       }
     },
     "/api/v1/mission/timeline/{index}": {
       "parameters": [{"name": "index", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 0}}],
-      "delete": {
+      "delete": {"operationId": "delete_timeline_action",
         "summary": "take back a planned action that has not taken effect (409 if it has)"
       }
     },
     "/api/v1/mission/session": {
-      "get": {
+      "get": {"operationId": "get_session",
         "summary": "the session so far as a mission: the mission it started from, with the planned actions and every live edit received in its timeline; running it reproduces the session bit for bit",
         "responses": {"200": {"description": "the session", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Mission"}}}}}
       }

@@ -163,6 +163,25 @@ class Client:
         return self._request("PUT", "/api/v1/disturbance", body=disturbance,
                              headers=self._if_match(if_match))
 
+    def get_timeline(self):
+        """The scenario timeline: planned actions and the live edits received, each with
+        whether and when it took effect and the revision it made."""
+        return self._request("GET", "/api/v1/mission/timeline")
+
+    def post_timeline(self, action, if_match=None):
+        """Plans an action ({"at": s, "action": name, ...}) no earlier than the run's time."""
+        return self._request("POST", "/api/v1/mission/timeline", body=action,
+                             headers=self._if_match(if_match))
+
+    def delete_timeline_action(self, index, if_match=None):
+        """Takes back planned action `index` (409 once it has taken effect)."""
+        return self._request("DELETE", f"/api/v1/mission/timeline/{int(index)}",
+                             headers=self._if_match(if_match))
+
+    def get_session(self):
+        """The session so far as a mission: running it reproduces the session bit for bit."""
+        return self._request("GET", "/api/v1/mission/session")
+
     def patch_gains(self, patch, if_match=None):
         return self._request("PATCH", "/api/v1/gains", body=patch,
                              content_type="application/merge-patch+json",
