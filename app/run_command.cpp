@@ -18,6 +18,7 @@
 #include "sim/live/run.hpp"
 #include "sim/mission/mission_docs.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "sim/mission/mission_theorems.hpp"
 #include "sim/report/metrics.hpp"
 
 namespace shoal {
@@ -96,6 +97,11 @@ int cmd_bounds(const std::string& path) {
     std::printf("  T_e (Theorem 2)        = %.3f s   (article: ~15 s)\n", b.T_e);
     std::printf("  T_s (Theorem 3)        = %.3f s   (article: ~102 s; Omega = %.3g)\n", b.T_s,
                 m.bounds.omega);
+    const PathPeaks peaks = leader_peak_accelerations(m);
+    std::printf("  sup |U_0| x y z        = %.6g m/s^2 (%s)\n", peaks.position.value,
+                describe_peak(peaks.position).c_str());
+    std::printf("  sup |U_0| theta psi    = %.6g rad/s^2 (%s)\n", peaks.angle.value,
+                describe_peak(peaks.angle).c_str());
     for (const auto& w : theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
     return kExitOk;
 }

@@ -6,6 +6,8 @@
 # other runs were slowed by someone else's work, not by less of ours).
 #   bash scripts/bench-scale.sh [build dir]     (SECONDS_SCALE=0.5 halves every fleet's run)
 # Fleets: missions/scale/fleet-N.json where shipped, else the C++ ring fleet (bench/fleet.hpp).
+# Then the paper mission and fleet-1000 with a lawnmower leader (missions/survey/), each beside
+# its spiral base.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
@@ -44,6 +46,25 @@ for n in 10 100 1000 10000; do
         best "$what" "$threads" "$(seconds "$secs")" | awk -v p="$paper_wall" \
             '{printf "| %d | %d | %g | %.3f | %.3f | %.1f | %.3f | %.0f | %.2f |\n", $1, $2, $3, $4, $8, $5, $6, $7, $4 / p}'
     done
+done
+# Leader paths (docs/modelling.md, "Leader paths"): the same missions with a lawnmower leader
+# instead of the spiral, each beside its spiral base in the same run (the goal: at most 5 % more).
+printf '\n| mission | leader | threads | simulated s | wall s | CPU s | us per follower-step | path / spiral |\n'
+printf '|---|---|---|---|---|---|---|---|\n'
+path_rows() {  # base path threads seconds
+    local base what spiral
+    base=$(best "$1" "$3" "$4")
+    what=$(best "$2" "$3" "$4")
+    spiral=$(echo "$base" | awk '{print $4}')
+    echo "$base" | awk -v m="$(basename "$1" .json)" -v t="$3" \
+        '{printf "| %s | spiral | %d | %g | %.3f | %.3f | %.3f | |\n", m, t, $3, $4, $8, $6}'
+    echo "$what" | awk -v m="$(basename "$2" .json)" -v t="$3" -v s="$spiral" \
+        '{printf "| %s | lawnmower | %d | %g | %.3f | %.3f | %.3f | %.3f |\n", m, t, $3, $4, $8, $6, $4 / s}'
+}
+path_rows "$root/missions/paper.json" "$root/missions/survey/paper-lawnmower.json" 1 800
+for threads in 1 2; do
+    path_rows "$root/missions/scale/fleet-1000.json" "$root/missions/survey/fleet-1000-survey.json" \
+        "$threads" "$(seconds 10)"
 done
 echo
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

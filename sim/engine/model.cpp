@@ -67,7 +67,7 @@ void index_links(LinkSet& set, int n, int senders) {
 
 StepSwitches compile_switches(const Mission& mi) {
     StepSwitches sw;
-    sw.leader = mi.leader;
+    sw.leader = LeaderPath(mi.leader, mi.time.end);
     sw.predict = mi.channel.compensation == Compensation::predict;
     sw.predict_events = sw.predict && mi.channel.compensate_event_messages;
     sw.average = mi.sampling.average;

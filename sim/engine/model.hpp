@@ -17,6 +17,7 @@
 #include "control/sparse_coupling.hpp"
 #include "sim/engine/channel.hpp"
 #include "sim/engine/disturbance.hpp"
+#include "sim/engine/leader.hpp"
 #include "sim/engine/vehicle.hpp"
 #include "sim/mission/mission.hpp"
 
@@ -50,7 +51,7 @@ struct LinkSet {
 
 // The compiled switches of docs/scenario.md sections 2, 5 and 9 (one field per mission switch).
 struct StepSwitches {
-    LeaderSpec leader;            // p_0(t) and its derivatives
+    LeaderPath leader;            // p_0(t) and its derivatives
     bool predict = false;         // channel.compensation = predict (messages 1, 2)
     bool predict_events = false;  // ... and message 3 (channel.compensate_event_messages)
     bool average = false;         // sampling.average (integrate-and-dump)

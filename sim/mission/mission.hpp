@@ -78,11 +78,51 @@ struct VehiclesSpec {
     friend bool operator==(const VehiclesSpec&, const VehiclesSpec&) = default;
 };
 
-// docs/scenario.md section 1: spiral dive.
+// docs/missions.md, "Leader paths": what the leader flies. `spiral` is the article's
+// (leader.radius, omega, climb); the others are sampled and smoothed (docs/modelling.md).
+enum class PathKind { spiral, waypoints, lawnmower, expression, samples };
+// After the last waypoint: stop there, close to the first, or turn around and fly them back.
+enum class PathEnd { hold, loop, reverse };
+
+struct Waypoint {
+    double x = 0, y = 0, z = 0;   // m (NED: z is depth)
+    std::optional<double> speed;  // of the leg that starts here; absent: the cruise speed
+    friend bool operator==(const Waypoint&, const Waypoint&) = default;
+};
+
+struct PathSample {
+    double t = 0, x = 0, y = 0, z = 0;  // s, m
+    friend bool operator==(const PathSample&, const PathSample&) = default;
+};
+
+// Most waypoints or samples a path may hold: saved inline, they stay within a mission file.
+inline constexpr int kMaxPathPoints = 10000;
+
+struct LeaderPathSpec {
+    PathKind kind = PathKind::spiral;
+    std::vector<Waypoint> waypoints;  // waypoints
+    double speed = 1.0;               // waypoints, lawnmower: cruise speed, m/s
+    double turn_radius = 10.0;        // m: each corner an arc of it ...
+    double smoothing = 0.0;           // m: > 0: ... or an arc taking this much of either leg
+    PathEnd end = PathEnd::hold;
+    std::array<double, 2> origin{};  // lawnmower: the first lane's start x, y, m
+    double heading = 0.0;            // rad: the first lane's direction (0: +x)
+    double lane_length = 200.0;      // m
+    double lane_spacing = 40.0;      // m: each lane at +90 deg of the heading from the last
+    int lanes = 4;
+    double depth = 10.0;                    // m (z)
+    std::string x = "t", y = "0", z = "0";  // expression: muparser of t, m
+    std::string file;                 // samples: CSV t,x,y,z, relative to the mission's folder
+    std::vector<PathSample> samples;  // samples: read from `file` or written inline
+    friend bool operator==(const LeaderPathSpec&, const LeaderPathSpec&) = default;
+};
+
+// docs/scenario.md section 1: the spiral dive, the default path.
 struct LeaderSpec {
     double radius = 60.0;                           // R, m
     double omega = 0.002 * 3.14159265358979323846;  // w, rad/s
     double climb = 0.03;                            // c, m/s (z grows: diving in NED)
+    LeaderPathSpec path;
     friend bool operator==(const LeaderSpec&, const LeaderSpec&) = default;
 };
 

@@ -162,7 +162,21 @@ std::string mission_field_table() {
     rows(out, "channel", m.channel);
     rows(out, "channel.delay", m.channel.delay);
     rows(out, "disturbance", m.disturbance);
-    visit_plain_sections(m, [&](const char* key, const auto& s) { rows(out, key, s); });
+    visit_plain_sections(m, [&](const char* key, const auto& s) {
+        rows(out, key, s);
+        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, LeaderSpec>) {
+            rows(out, "leader.path", s.path);
+            out += "| `leader.path.waypoints` | [] | m, m/s | at most " +
+                   std::to_string(kMaxPathPoints) +
+                   " | waypoints: [x, y, z] or [x, y, z, speed] (of the leg that starts there) |\n";
+            out +=
+                "| `leader.path.origin` | [0, 0] | m | | lawnmower: the first lane's start x, y "
+                "|\n";
+            out += "| `leader.path.samples` | [] | s, m | at most " +
+                   std::to_string(kMaxPathPoints) +
+                   ", t increasing | samples: [t, x, y, z] rows (from `file` when absent) |\n";
+        }
+    });
     return out;
 }
 
@@ -251,6 +265,16 @@ json mission_schema() {
                        {"disturbance", disturbance}};
     visit_plain_sections(
         m, [&](const char* key, const auto& s) { properties[key] = object_schema(s); });
+    const auto numbers = [](int least, int most) {
+        return json{{"type", "array"},
+                    {"items", {{"type", "number"}}},
+                    {"minItems", least},
+                    {"maxItems", most}};
+    };
+    const json path = object_schema(m.leader.path, {{"waypoints", array_of(numbers(3, 4))},
+                                                    {"origin", numbers(2, 2)},
+                                                    {"samples", array_of(numbers(4, 4))}});
+    properties["leader"] = object_schema(m.leader, {{"path", path}});
     return {{"type", "object"},
             {"description", "A mission (docs/missions.md); absent keys take the defaults."},
             {"properties", properties},

@@ -109,6 +109,36 @@ requires Same<S, LeaderSpec>::value void visit_fields(S& s, V& v) {
     v.field({"climb", "m/s", within(-10.0, 10.0), "c: z grows (diving, NED)"}, s.climb);
 }
 
+// leader.path (docs/missions.md, "Leader paths"); its lists (waypoints, origin, samples) are
+// read and written by sim/mission/leader_path_json.cpp.
+template <class S, class V>
+requires Same<S, LeaderPathSpec>::value void visit_fields(S& s, V& v) {
+    v.choice({"kind", "", {}, "spiral (leader.radius, omega, climb) or a path below"}, s.kind,
+             kPathKinds);
+    v.field({"speed", "m/s", positive_up_to(100.0), "waypoints, lawnmower: cruise speed"}, s.speed);
+    v.field({"turn_radius", "m", positive_up_to(1e5), "waypoints, lawnmower: each corner's arc"},
+            s.turn_radius);
+    v.field({"smoothing", "m", non_negative_up_to(1e5),
+             "> 0: instead, each corner's arc takes this much of either leg"},
+            s.smoothing);
+    v.choice({"end", "", {}, "after the last waypoint: stop, close the loop, fly them back"}, s.end,
+             kPathEnds);
+    v.field({"heading", "rad", within(-7.0, 7.0), "lawnmower: the first lane's direction (0: +x)"},
+            s.heading);
+    v.field({"lane_length", "m", positive_up_to(1e5), "lawnmower"}, s.lane_length);
+    v.field({"lane_spacing", "m", within(-1e5, 1e5),
+             "lawnmower: each lane at +90 deg of the heading from the last (< 0: -90 deg)"},
+            s.lane_spacing);
+    v.field({"lanes", "", within(1, 1000), "lawnmower"}, s.lanes);
+    v.field({"depth", "m", within(-1e4, 1e4), "lawnmower: z of the lanes"}, s.depth);
+    v.field({"x", "m", {}, "expression: muparser of t"}, s.x);
+    v.field({"y", "m", {}, "expression: muparser of t"}, s.y);
+    v.field({"z", "m", {}, "expression: muparser of t (depth)"}, s.z);
+    v.field(
+        {"file", "", {}, "samples: CSV t,x,y,z beside the mission, read when samples is absent"},
+        s.file);
+}
+
 template <class S, class V>
 requires Same<S, LinkGeneratorSpec>::value void visit_fields(S& s, V& v) {
     v.choice({"pattern", "", {}, "which links (each both ways)"}, s.pattern, kLinkPatterns);

@@ -56,6 +56,18 @@ inline constexpr std::array<Named<ControlLaw>, 3> kControlLaws{{
     {ControlLaw::fsmc, "fsmc"},
     {ControlLaw::fxetc, "fxetc"},
 }};
+inline constexpr std::array<Named<PathKind>, 5> kPathKinds{{
+    {PathKind::spiral, "spiral"},
+    {PathKind::waypoints, "waypoints"},
+    {PathKind::lawnmower, "lawnmower"},
+    {PathKind::expression, "expression"},
+    {PathKind::samples, "samples"},
+}};
+inline constexpr std::array<Named<PathEnd>, 3> kPathEnds{{
+    {PathEnd::hold, "hold"},
+    {PathEnd::loop, "loop"},
+    {PathEnd::reverse, "reverse"},
+}};
 inline constexpr std::array<std::string_view, 2> kPresets{"formation-literature", "remus100"};
 
 inline constexpr std::array<Named<FormationPattern>, 4> kFormationPatterns{{

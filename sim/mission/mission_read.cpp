@@ -127,9 +127,17 @@ Mission mission_from_json(const nlohmann::json& j) {
     f.string("description", m.description);
     if (const json* seed = f.find("seed")) m.seed = read_seed(*seed, "seed");
     visit_plain_sections(m, [&](const char* key, auto& section) {
-        if (const json* v = f.find(key)) read_plain(*v, key, section);
+        const json* v = f.find(key);
+        if (v == nullptr) return;
+        if constexpr (std::is_same_v<std::decay_t<decltype(section)>, LeaderSpec>) {
+            read_leader(*v, key, section);
+        } else {
+            read_plain(*v, key, section);
+        }
     });
-    // The leader is read above: a generated fleet starts on its planned start.
+    // The leader is read (and its path checked) above: a generated fleet starts on its planned
+    // start.
+    validate_leader_path(m.leader, m.time.end);
     if (const json* v = f.find("vehicles")) read_vehicles(*v, "vehicles", m.leader, m.vehicles);
     // The topology's shape depends on the fleet's size, so that is checked first.
     check_fleet_size(m.vehicles.followers.size());
@@ -149,15 +157,21 @@ Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::js
     return m;
 }
 
-Mission mission_from_text(std::string_view text, const std::string& source) {
-    json doc;
+namespace {
+
+json parse_mission(std::string_view text, const std::string& source) {
     try {
-        doc = json::parse(text);
+        return json::parse(text);
     } catch (const json::exception& e) {
         // parse_error for syntax, out_of_range for numbers such as 1e400.
         refuse(source, std::string("not valid JSON: ") + e.what());
     }
-    return mission_from_json(doc);
+}
+
+}  // namespace
+
+Mission mission_from_text(std::string_view text, const std::string& source) {
+    return mission_from_json(parse_mission(text, source));
 }
 
 Mission load_mission_file(const std::string& path) {
@@ -167,7 +181,9 @@ Mission load_mission_file(const std::string& path) {
     } catch (const FileRefused& e) {
         refuse(path, e.what());
     }
-    return mission_from_text(text, path);
+    json doc = parse_mission(text, path);
+    read_path_samples_file(doc, path);
+    return mission_from_json(doc);
 }
 
 }  // namespace shoal

@@ -25,6 +25,16 @@ void read_fleet(const nlohmann::json& j, const std::string& path, const LeaderSp
 template <class Json>
 Json fleet_json(const VehiclesSpec& v, const LeaderSpec& leader);
 
+// sim/mission/leader_path_json.cpp: the leader's section with leader.path and its lists.
+void read_leader(const nlohmann::json& j, const std::string& path, LeaderSpec& l);
+template <class Json>
+Json leader_json(const LeaderSpec& l);
+// A mission file's leader.path.file, read beside the file into leader.path.samples (when the
+// samples are not written inline). Only files are read so: a document from the API names none.
+void read_path_samples_file(nlohmann::json& doc, const std::string& mission_file);
+// Refuses, at its path under leader.path, a path that cannot be flown over `duration` s.
+void validate_leader_path(const LeaderSpec& l, double duration);
+
 // sim/mission/mission_validate.cpp: 1 to kMaxFollowers followers, refused at vehicles.followers.
 void check_fleet_size(std::size_t n);
 // A recipe's parameters, checked before it is expanded (a ring of 10^9 neighbours must be

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -81,7 +82,33 @@ std::vector<TheoremWarning> broken_theorem_conditions(const Mission& m) {
                        "Theorem 3: kappa3 = " + format_number(c.kappa3) +
                            " must exceed kappa4 + kappa5 = " + format_number(threshold)});
     }
+
+    // Theorem 1's mu bounds |d|; flying the leader's path, the model mismatch alone gives a
+    // follower |d| ~ variation / (1 - variation) |U_0| (docs/modelling.md, "Leader paths").
+    const PathPeaks peaks = leader_peak_accelerations(m);
+    const PathPeak& peak = peaks.angle.value > peaks.position.value ? peaks.angle : peaks.position;
+    const double variation = m.vehicles.variation;
+    const double share = variation / (1.0 - variation) * peak.value;
+    if (!(m.fxtdo.k3 > share)) {
+        out.push_back({C::k3_below_path_mismatch,
+                       "Theorem 1: k3 = " + format_number(m.fxtdo.k3) +
+                           " must exceed the model mismatch's share of sup |d|, variation / (1 - "
+                           "variation) sup |U_0| = " +
+                           format_number(share) + " (sup |U_0| = " + format_number(peak.value) +
+                           ", " + describe_peak(peak) + ")"});
+    }
     return out;
+}
+
+PathPeaks leader_peak_accelerations(const Mission& m) {
+    return LeaderPath(m.leader, m.time.end).peak_accelerations();
+}
+
+std::string describe_peak(const PathPeak& p) {
+    static constexpr const char* kDof[] = {"x", "y", "z", "theta", "psi"};
+    char at[48];
+    std::snprintf(at, sizeof at, " at t = %.6g s: ", p.t);
+    return std::string(kDof[p.dof]) + at + p.where;
 }
 
 std::vector<std::string> theorem_warnings(const Mission& m) {

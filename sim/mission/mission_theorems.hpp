@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/engine/leader.hpp"
 #include "sim/mission/mission.hpp"
 
 namespace shoal {
@@ -19,6 +20,7 @@ enum class TheoremCondition {
     rho_ratio,                  // Theorem 4: rho4/rho3 = rho2/(2 rho1 - rho2)
     beta_ratio,                 // Theorem 4: beta4/beta3 = beta2/(2 beta1 - beta2)
     trigger_below_robust_gain,  // Theorem 3: kappa3 > kappa4 + kappa5
+    k3_below_path_mismatch,     // Theorem 1: k3 > mu >= variation / (1 - variation) sup|U_0|
 };
 
 struct TheoremWarning {
@@ -28,6 +30,10 @@ struct TheoremWarning {
 
 // Each broken condition once per offending value, in a fixed order.
 std::vector<TheoremWarning> broken_theorem_conditions(const Mission& m);
-std::vector<TheoremWarning> broken_theorem_conditions(const Mission& m);
+
+// The leader path's sup |U_0| and what sets it (docs/modelling.md, "Leader paths").
+PathPeaks leader_peak_accelerations(const Mission& m);
+// "x at t = 12.5 s: the turn at waypoints[2]".
+std::string describe_peak(const PathPeak& p);
 
 }  // namespace shoal

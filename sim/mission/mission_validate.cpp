@@ -211,8 +211,10 @@ void validate_vehicles(const Mission& m) {
     }
 }
 
-void validate_leader(const LeaderSpec& l) {
+void validate_leader(const LeaderSpec& l, double duration) {
     check_ranges(l, "leader");
+    validate_leader_path(l, duration);
+    if (l.path.kind != PathKind::spiral) return;
     // theta0 = -atan(c / (R w)): needs R w != 0 and the same pitch margin as the followers.
     if (l.radius * l.omega == 0) {
         refuse(l.radius == 0 ? "leader.radius" : "leader.omega",
@@ -401,7 +403,7 @@ void validate_gains(const Mission& m) {
 void validate_mission(const Mission& m) {
     validate_time(m);
     validate_vehicles(m);
-    validate_leader(m.leader);
+    validate_leader(m.leader, m.time.end);
     validate_topology(m);
     validate_channel(m);
     validate_paper_broadcast(m);

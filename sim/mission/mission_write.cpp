@@ -27,8 +27,13 @@ Json mission_json(const Mission& m) {
     j["name"] = m.name;
     j["description"] = m.description;
     j["seed"] = m.seed;
-    visit_plain_sections(
-        m, [&](const char* key, const auto& section) { write_section(j[key], section); });
+    visit_plain_sections(m, [&](const char* key, const auto& section) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(section)>, LeaderSpec>) {
+            j[key] = leader_json<Json>(section);
+        } else {
+            write_section(j[key], section);
+        }
+    });
 
     Json& vehicles = j["vehicles"];
     write_section(vehicles, m.vehicles);

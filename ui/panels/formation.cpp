@@ -19,6 +19,7 @@
 #include "ui/graph_edges.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
+#include "ui/panels/planned_path.hpp"
 #include "ui/plot.hpp"
 #include "ui/theme.hpp"
 
@@ -67,6 +68,7 @@ class FormationPanel final : public Panel {
         if (serial_ != state.mission_serial) {
             delays_.rebuild(state.mission);
             edges_ = graph_edges(state.mission);
+            path_.rebuild(state.mission);
             serial_ = state.mission_serial;
         }
         toolbar();
@@ -93,7 +95,8 @@ class FormationPanel final : public Panel {
         ImGui::SameLine();
         if (ImGui::Button("Fit")) fitted_ = true;
         ImGui::SameLine();
-        ImGui::TextColored(as_vec4(muted_colour()), "wheel: zoom, drag: pan or move a slot \u25CB");
+        ImGui::TextColored(as_vec4(muted_colour()),
+                           "wheel: zoom, drag: pan or move a slot \u25CB or waypoint \u25A1");
     }
 
     ImVec2 screen(Xy p) const {
@@ -178,7 +181,13 @@ class FormationPanel final : public Panel {
         // Interaction: a drawn slot under the mouse is dragged; a click (no drag) picks the
         // nearest vehicle; elsewhere the view pans and zooms.
         const ImGuiIO& io = ImGui::GetIO();
-        if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+        const auto to_screen = [this](PlannedPath::Xy p) { return screen({p.x, p.y}); };
+        const auto to_world = [this](ImVec2 q) {
+            const Xy w = world(q);
+            return PlannedPath::Xy{w.x, w.y};
+        };
+        const bool on_path = path_.mouse(m, hovered, active, to_screen, to_world, out);
+        if (hovered && !on_path && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
             dragged_slot_ = -1;
             for (int i = 0; i < n; ++i) {
                 if (!detailed(state, n, i)) continue;
@@ -192,7 +201,8 @@ class FormationPanel final : public Panel {
         const bool released =
             ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left);
         const bool click =
-            released && std::hypot(io.MousePos.x - press_at_.x, io.MousePos.y - press_at_.y) < 3.0f;
+            released && !on_path &&
+            std::hypot(io.MousePos.x - press_at_.x, io.MousePos.y - press_at_.y) < 3.0f;
         if (dragged_slot_ >= 0 && !active) {
             // Released: the offset moves by the drag (to a tenth of a metre), so a drag along one
             // axis leaves the other exactly as it was, wherever on the circle it was grabbed.
@@ -212,7 +222,8 @@ class FormationPanel final : public Panel {
                 state.selection.only(i);
             }
         }
-        if (active && dragged_slot_ < 0 && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) &&
+        if (active && !on_path && dragged_slot_ < 0 &&
+            (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) &&
             (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
              ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
             centre_.x += io.MouseDelta.y / scale_;
@@ -227,12 +238,15 @@ class FormationPanel final : public Panel {
             centre_.y += before.y - after.y;
             fitted_ = false;
         }
-        if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) fitted_ = true;
+        if (hovered && !on_path && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+            fitted_ = true;
+        }
 
         ImDrawList* dl = ImGui::GetWindowDrawList();
         dl->PushClipRect(at, end, true);
         dl->AddRectFilled(at, end, IM_COL32(8, 20, 34, 255));
         grid(dl, at, end);
+        path_.draw(dl, to_screen);
         const ImRect view(ImVec2(at.x - 10, at.y - 10), ImVec2(end.x + 10, end.y + 10));  // culling
 
         if (history_ok && first + 1 < t.size()) {
@@ -325,6 +339,7 @@ class FormationPanel final : public Panel {
                               o[0] + drag_delta().x, o[1] + drag_delta().y);
         }
         if (refusal_) error_text(refusal_->message);
+        if (path_.refusal()) error_text(path_.refusal()->message);
     }
 
     // The follower drawn nearest `q`, within kPickRadius; -1 when none is.
@@ -498,6 +513,7 @@ class FormationPanel final : public Panel {
     int dragged_slot_ = -1;
     Xy drag_from_{0, 0};  // where the drag of a slot began, in the world
     std::optional<Refusal> refusal_;
+    PlannedPath path_;
     TimeWindow depth_window_;
 };
 
