@@ -99,8 +99,8 @@ void FoxgloveBridge::on_mission(MissionChange change, const Mission& mission,
     JsonOut out;
     recording::encode_mission(out, change, mission, revision, world.t, world.step);
     const std::string line = "mission " + std::string(recording::change_name(change)) +
-                             ": revision " + std::to_string(revision) + " at t = " +
-                             seconds(world.t) + " s";
+                             ": revision " + std::to_string(revision) +
+                             " at t = " + seconds(world.t) + " s";
     {
         const std::lock_guard lock(mutex_);
         mission_text_ = std::move(out.text());
@@ -183,8 +183,9 @@ void FoxgloveBridge::request(std::uint64_t connection, const std::string& text) 
     try {
         req = foxglove::parse_request(text);
     } catch (const foxglove::ProtocolError& e) {
-        server_->send_text(connection, foxglove::status(StatusLevel::error,
-                                                        std::string("request refused: ") + e.what()));
+        server_->send_text(
+            connection,
+            foxglove::status(StatusLevel::error, std::string("request refused: ") + e.what()));
         return;
     }
     if (const auto* s = std::get_if<foxglove::Subscribe>(&req)) {
@@ -211,7 +212,8 @@ void FoxgloveBridge::request(std::uint64_t connection, const std::string& text) 
     } else if (const auto* u = std::get_if<foxglove::Unsubscribe>(&req)) {
         const std::lock_guard lock(mutex_);
         Client& c = clients_[connection];
-        for (const std::uint32_t id : u->subscriptions) subscribers_ -= static_cast<int>(c.subscriptions.erase(id));
+        for (const std::uint32_t id : u->subscriptions)
+            subscribers_ -= static_cast<int>(c.subscriptions.erase(id));
     } else if (const auto* g = std::get_if<foxglove::GetParameters>(&req)) {
         RunSource* runner = runner_;
         if (runner == nullptr) {
@@ -254,10 +256,10 @@ void FoxgloveBridge::set_parameters(std::uint64_t connection, const foxglove::Se
         if (!result.ok()) {
             refusal = (result.path.empty() ? "" : result.path + ": ") + result.message;
         } else {
-            server_->send_text(connection,
-                               foxglove::status(StatusLevel::info,
-                                                "setParameters applied: mission revision " +
-                                                    std::to_string(result.revision)));
+            server_->send_text(
+                connection,
+                foxglove::status(StatusLevel::info, "setParameters applied: mission revision " +
+                                                        std::to_string(result.revision)));
         }
     } catch (const ParameterError& e) {
         refusal = e.what();
@@ -265,11 +267,11 @@ void FoxgloveBridge::set_parameters(std::uint64_t connection, const foxglove::Se
         refusal = e.what();
     }
     if (!refusal.empty()) {
-        server_->send_text(connection, foxglove::status(StatusLevel::error,
-                                                        "setParameters refused: " + refusal));
+        server_->send_text(
+            connection, foxglove::status(StatusLevel::error, "setParameters refused: " + refusal));
     }
-    server_->send_text(connection, foxglove::parameter_values(
-                                       live_parameters(runner->mission(), names), set.id));
+    server_->send_text(
+        connection, foxglove::parameter_values(live_parameters(runner->mission(), names), set.id));
 }
 
 // ---- the sender thread ----

@@ -30,8 +30,8 @@ namespace shoal {
 
 struct FoxgloveOptions {
     std::string host = "127.0.0.1";
-    int port = 8765;    // 0: any free port
-    double rate = 10;   // samples a second sent at most (the scene, transforms, samples)
+    int port = 8765;   // 0: any free port
+    double rate = 10;  // samples a second sent at most (the scene, transforms, samples)
     std::size_t max_buffered = 16u << 20;  // a client with more unsent bytes skips samples
 };
 

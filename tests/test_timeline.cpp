@@ -56,12 +56,21 @@ TEST(Timeline, EveryKindReadsBackAsWritten) {
 }
 
 TEST(Timeline, BadActionsAreRefusedWithTheirPath) {
-    expect_refused([] { with_timeline({{{"at", 1}, {"action", "explode"}}}); },
-                   "timeline[0].action", "expected one of");
-    expect_refused([] { with_timeline({{{"at", 1}, {"action", "link_down"}, {"followers", {1}}}}); },
-                   "timeline[0].followers", "unknown key");
-    expect_refused([] { with_timeline({{{"action", "link_down"}, {"to", 1}, {"from", 0}}}); },
-                   "timeline[0].at", "missing");
+    expect_refused(
+        [] {
+            with_timeline({{{"at", 1}, {"action", "explode"}}});
+        },
+        "timeline[0].action", "expected one of");
+    expect_refused(
+        [] {
+            with_timeline({{{"at", 1}, {"action", "link_down"}, {"followers", {1}}}});
+        },
+        "timeline[0].followers", "unknown key");
+    expect_refused(
+        [] {
+            with_timeline({{{"action", "link_down"}, {"to", 1}, {"from", 0}}});
+        },
+        "timeline[0].at", "missing");
     expect_refused(
         [] {
             with_timeline({{{"at", 5}, {"action", "links_down"}, {"followers", {1}}},
@@ -69,25 +78,33 @@ TEST(Timeline, BadActionsAreRefusedWithTheirPath) {
         },
         "timeline[1].at", "time order");
     expect_refused(
-        [] { with_timeline({{{"at", 1}, {"action", "link_down"}, {"to", 3}, {"from", 0}}}); },
+        [] {
+            with_timeline({{{"at", 1}, {"action", "link_down"}, {"to", 3}, {"from", 0}}});
+        },
         "timeline[0]", "is not a link of the topology");
     expect_refused(
-        [] { with_timeline({{{"at", 1}, {"action", "vehicle_lost"}, {"followers", {6}}}}); },
+        [] {
+            with_timeline({{{"at", 1}, {"action", "vehicle_lost"}, {"followers", {6}}}});
+        },
         "timeline[0].followers[0]", "does not exist");
     expect_refused(
         [] {
-            with_timeline({{{"at", 1}, {"action", "gains"}, {"gains", {{"channel", json::object()}}}}});
+            with_timeline(
+                {{{"at", 1}, {"action", "gains"}, {"gains", {{"channel", json::object()}}}}});
         },
         "timeline[0].gains.channel", "not a gain section");
     expect_refused(
         [] {
-            with_timeline({{{"at", 1}, {"action", "gains"},
-                            {"gains", {{"controller", {{"rho1", -1}}}}}}});
+            with_timeline(
+                {{{"at", 1}, {"action", "gains"}, {"gains", {{"controller", {{"rho1", -1}}}}}}});
         },
         "timeline[0]", "controller.rho1");
     expect_refused(
         [] {
-            with_timeline({{{"at", 1}, {"action", "gust"}, {"dof", "u"}, {"expression", "1/"},
+            with_timeline({{{"at", 1},
+                            {"action", "gust"},
+                            {"dof", "u"},
+                            {"expression", "1/"},
                             {"duration", 2}}});
         },
         "timeline[0].expression", "");
@@ -128,10 +145,10 @@ TEST(Timeline, TheBlendIsSmoothAndEndsOnTheNewOffsets) {
 }
 
 TEST(Timeline, ALostFollowerDriftsAndTheReportSaysHowLongItWasCutOff) {
-    const Mission m = with_timeline(
-        {{{"at", 20}, {"action", "vehicle_lost"}, {"followers", {5}}},
-         {{"at", 40}, {"action", "vehicle_rejoin"}, {"followers", {5}}}},
-        80);
+    const Mission m =
+        with_timeline({{{"at", 20}, {"action", "vehicle_lost"}, {"followers", {5}}},
+                       {{"at", 40}, {"action", "vehicle_rejoin"}, {"followers", {5}}}},
+                      80);
     const RunResult r = run_mission(m);
     ASSERT_EQ(r.metrics.status, RunStatus::finished);
     ASSERT_EQ(r.metrics.actions.size(), 2u);
@@ -164,7 +181,9 @@ class HashAt final : public RunObserver {
 TEST(Timeline, TheLiveRunnerPlaysItWithTheHeadlessRunsBits) {
     const Mission m = with_timeline(
         {{{"at", 5}, {"action", "link_down"}, {"to", 2}, {"from", 0}},
-         {{"at", 10}, {"action", "formation"}, {"pattern", {{"pattern", "line"}, {"spacing", 15}}},
+         {{"at", 10},
+          {"action", "formation"},
+          {"pattern", {{"pattern", "line"}, {"spacing", 15}}},
           {"transition", 8}},
          {{"at", 12}, {"action", "gust"}, {"dof", "r"}, {"expression", "0.5"}, {"duration", 3}},
          {{"at", 20}, {"action", "link_up"}, {"to", 2}, {"from", 0}}},
@@ -184,10 +203,9 @@ TEST(Timeline, TheLiveRunnerPlaysItWithTheHeadlessRunsBits) {
 }
 
 TEST(Timeline, ALiveSessionSavedAsAMissionReproducesItBitForBit) {
-    const Mission m = with_timeline(
-        {{{"at", 5}, {"action", "link_down"}, {"to", 2}, {"from", 0}},
-         {{"at", 15}, {"action", "link_up"}, {"to", 2}, {"from", 0}}},
-        30);
+    const Mission m = with_timeline({{{"at", 5}, {"action", "link_down"}, {"to", 2}, {"from", 0}},
+                                     {{"at", 15}, {"action", "link_up"}, {"to", 2}, {"from", 0}}},
+                                    30);
     HashAt at_end(3000);
     RunnerOptions o;
     o.observer = &at_end;

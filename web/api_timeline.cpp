@@ -27,7 +27,8 @@ json entry_json(const TimelineEntry& e) {
 
 std::size_t parse_index(const Params& params) {
     const std::string& text = params.at("index");
-    if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos)
+    if (text.empty() || text.size() > 9 ||
+        text.find_first_not_of("0123456789") != std::string::npos)
         throw ApiError(400, "invalid_path", "the action's index must be a whole number", "index");
     return std::stoul(text);
 }
@@ -55,9 +56,9 @@ ApiResponse post_timeline(const ApiContext& ctx, const ApiRequest& req, const Pa
     return apply_edit(ctx.runner, req, [&](const Mission& base) {
         Mission m = base;
         // After every action at or before its time: planned ones keep their order.
-        const auto at = std::upper_bound(
-            m.timeline.begin(), m.timeline.end(), action.at,
-            [](double t, const TimelineAction& a) { return t < a.at; });
+        const auto at =
+            std::upper_bound(m.timeline.begin(), m.timeline.end(), action.at,
+                             [](double t, const TimelineAction& a) { return t < a.at; });
         m.timeline.insert(at, action);
         return m;
     });
@@ -69,8 +70,9 @@ ApiResponse delete_timeline_action(const ApiContext& ctx, const ApiRequest& req,
     for (const auto& e : ctx.runner.timeline()) {
         if (e.plan_index == index && e.applied) {
             throw ApiError(409, "conflict",
-                           "timeline[" + std::to_string(index) + "] took effect at t = " +
-                               std::to_string(e.applied_t) + " s; only a planned action can be "
+                           "timeline[" + std::to_string(index) +
+                               "] took effect at t = " + std::to_string(e.applied_t) +
+                               " s; only a planned action can be "
                                "taken back",
                            "index");
         }

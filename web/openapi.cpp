@@ -174,6 +174,19 @@ constexpr const char* kDocument = R"json(
           "steady": {"$ref": "#/components/schemas/Steady"}
         }
       },
+      "Timeline": {"type": "object", "required": ["revision", "actions"], "additionalProperties": false, "properties": {
+        "revision": {"type": "integer"},
+        "actions": {"type": "array", "items": {"type": "object", "required": ["at", "action", "source", "index", "applied", "applied_t", "revision"], "properties": {
+          "at": {"type": "number"}, "action": {"type": "string"}, "source": {"type": "string", "enum": ["plan", "edit"]},
+          "index": {"type": "integer", "nullable": true}, "applied": {"type": "boolean"},
+          "applied_t": {"type": "number", "nullable": true}, "revision": {"type": "integer", "nullable": true}}}}}},
+      "ActionReport": {"type": "object", "required": ["index", "t", "action", "cut_off", "restored", "peak_error", "recovery", "recovered"], "additionalProperties": false, "properties": {
+        "index": {"type": "integer"}, "t": {"type": "number"}, "action": {"type": "string"},
+        "cut_off": {"type": "array", "items": {"type": "object", "required": ["follower", "seconds"], "properties": {"follower": {"type": "string"}, "seconds": {"type": "number"}}}},
+        "restored": {"type": "array", "items": {"type": "string"}},
+        "peak_error": {"type": "number", "nullable": true, "description": "m: the largest formation position error of a follower the leader reaches until the next action"},
+        "recovery": {"type": "number", "nullable": true, "description": "s until every reached follower stayed within tolerance; null: not watched, or not by the end"},
+        "recovered": {"type": "boolean", "nullable": true, "description": "null when the action brought no link back"}}},
       "Metrics": {
         "type": "object",
         "description": "the run's report so far, as metrics.json of shoal run (plus revision)",
@@ -193,6 +206,7 @@ constexpr const char* kDocument = R"json(
             "distance": {"type": "number"}, "pair": {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2},
             "vehicles": {"type": "array", "items": {"type": "integer"}, "minItems": 2, "maxItems": 2}, "time": {"type": "number"}}},
           "followers": {"type": "array", "items": {"$ref": "#/components/schemas/FollowerMetrics"}},
+          "actions": {"type": "array", "items": {"$ref": "#/components/schemas/ActionReport"}, "description": "the timeline's actions as they took effect (docs/missions.md, Timeline)"},
           "revision": {"type": "integer"}
         }
       },
@@ -296,12 +310,7 @@ constexpr const char* kDocument = R"json(
     "/api/v1/mission/timeline": {
       "get": {"operationId": "get_timeline",
         "summary": "the scenario timeline: the planned actions and the live edits received, in the order they act, each with whether and when it took effect and the revision it made (docs/missions.md, Timeline)",
-        "responses": {"200": {"description": "the timeline", "content": {"application/json": {"schema": {"type": "object", "properties": {
-          "revision": {"type": "integer"},
-          "actions": {"type": "array", "items": {"type": "object", "required": ["at", "action", "source", "applied"], "properties": {
-            "at": {"type": "number"}, "action": {"type": "string"}, "source": {"type": "string", "enum": ["plan", "edit"]},
-            "index": {"type": "integer", "nullable": true}, "applied": {"type": "boolean"},
-            "applied_t": {"type": "number", "nullable": true}, "revision": {"type": "integer", "nullable": true}}}}}}}}}}
+        "responses": {"200": {"description": "the timeline", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Timeline"}}}}}
       },
       "post": {"operationId": "post_timeline",
         "summary": "plan an action ({at, action, ...}, at no earlier than the run's time): a live edit of the mission's timeline, validated with the mission",

@@ -155,9 +155,17 @@ Mission mission_from_json(const nlohmann::json& j) {
     f.string("description", m.description);
     if (const json* seed = f.find("seed")) m.seed = read_seed(*seed, "seed");
     visit_plain_sections(m, [&](const char* key, auto& section) {
-        if (const json* v = f.find(key)) read_plain(*v, key, section);
+        const json* v = f.find(key);
+        if (v == nullptr) return;
+        if constexpr (std::is_same_v<std::decay_t<decltype(section)>, LeaderSpec>) {
+            read_leader(*v, key, section);
+        } else {
+            read_plain(*v, key, section);
+        }
     });
-    // The leader is read above: a generated fleet starts on its planned start.
+    // The leader is read (and its path checked) above: a generated fleet starts on its planned
+    // start.
+    validate_leader_path(m.leader, m.time.end);
     if (const json* v = f.find("vehicles")) read_vehicles(*v, "vehicles", m.leader, m.vehicles);
     // The topology's shape depends on the fleet's size, so that is checked first.
     check_fleet_size(m.vehicles.followers.size());
@@ -198,6 +206,7 @@ Mission load_mission_file(const std::string& path, const std::vector<MissionOver
     const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
     json doc = resolve_extends(parse_mission_text(text, path), ec ? path : canonical.string(),
                                file_source_reader());
+    read_path_samples_file(doc, path);
     apply_overrides(doc, overrides);
     return mission_from_json(doc);
 }

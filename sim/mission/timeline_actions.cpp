@@ -97,8 +97,8 @@ void set_follower_links(Mission& m, const std::vector<int>& followers, bool down
 
 // The disturbance of `dof` with `g` added over (a, b]: the segments split at a and b, each piece
 // inside the interval summing its expression and g.
-std::vector<DisturbanceSegment> add_gust(const std::vector<DisturbanceSegment>& segments,
-                                         double a, double b, const std::string& g) {
+std::vector<DisturbanceSegment> add_gust(const std::vector<DisturbanceSegment>& segments, double a,
+                                         double b, const std::string& g) {
     std::vector<double> cuts{a, b};
     for (const auto& s : segments) cuts.push_back(s.until);
     std::sort(cuts.begin(), cuts.end());
@@ -196,9 +196,9 @@ std::optional<FormationBlend> apply_action(Mission& m, const TimelineAction& a,
             for (std::size_t i = 0; i < to.size(); ++i) {
                 for (std::size_t k = 0; k < 5; ++k) {
                     if (!std::isfinite(to[i][k]) || std::abs(to[i][k]) > 1e6) {
-                        refuse(index_path(index_path(path + ".offsets", i), k),
-                               "must be a finite offset within 1e6, got " +
-                                   format_number(to[i][k]));
+                        refuse(
+                            index_path(index_path(path + ".offsets", i), k),
+                            "must be a finite offset within 1e6, got " + format_number(to[i][k]));
                     }
                 }
             }
@@ -206,7 +206,8 @@ std::optional<FormationBlend> apply_action(Mission& m, const TimelineAction& a,
                 refuse(path + ".transition", "must be in [0, " + format_number(kMaxTransition) +
                                                  "] s, got " + format_number(a.transition));
             }
-            if (a.transition > 0) return FormationBlend{offsets_of(m), to, a.at, a.at + a.transition};
+            if (a.transition > 0)
+                return FormationBlend{offsets_of(m), to, a.at, a.at + a.transition};
             for (std::size_t i = 0; i < n; ++i) m.vehicles.followers[i].offset = to[i];
             break;
         }
@@ -235,9 +236,8 @@ std::optional<FormationBlend> apply_action(Mission& m, const TimelineAction& a,
             if (a.action == ActionKind::gains) {
                 for (const auto& [key, value] : patch.items()) {
                     bool known = false;
-                    visit_gain_sections(m, [&](const char* name, const auto&) {
-                        known = known || key == name;
-                    });
+                    visit_gain_sections(
+                        m, [&](const char* name, const auto&) { known = known || key == name; });
                     if (!known) {
                         refuse(path + ".gains." + key,
                                "not a gain section (fxtdo, fxtso, observers, controller, "

@@ -74,8 +74,8 @@ TimelineAction read_timeline_action(const json& j, const std::string& path) {
         const std::string dof = read_string(*v, f.path("dof"));
         const auto it = std::find(kDofNames.begin(), kDofNames.end(), dof);
         if (it == kDofNames.end()) {
-            refuse(f.path("dof"), "expected one of " + quoted_list(kDofNames) + ", got \"" + dof +
-                                      "\"");
+            refuse(f.path("dof"),
+                   "expected one of " + quoted_list(kDofNames) + ", got \"" + dof + "\"");
         }
         a.dof = int(it - kDofNames.begin());
     }

@@ -44,7 +44,8 @@ void TimelineMetrics::on_actions(const std::vector<AppliedAction>& applied, std:
         if (reconnects) {
             std::vector<int> reached;
             for (int i = 0; i < int(m.vehicles.followers.size()); ++i) {
-                if (!std::binary_search(a.cut_off.begin(), a.cut_off.end(), i)) reached.push_back(i);
+                if (!std::binary_search(a.cut_off.begin(), a.cut_off.end(), i))
+                    reached.push_back(i);
             }
             recovering_.push_back({r, std::move(reached), a.t, a.t, a.t});
             report.watched = true;

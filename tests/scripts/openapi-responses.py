@@ -123,6 +123,12 @@ with shoal_client.Server(f"{ROOT}/missions/paper.json", shoal=shoal) as client:
     call("delete_channel_link", client.delete_channel_link, 1, 0)
     call("put_disturbance", client.put_disturbance, mission["disturbance"])
     call("put_mission", client.put_mission, mission)
+    call("post_timeline", client.post_timeline,
+         {"at": 500, "action": "link_down", "to": 2, "from": 0})
+    call("get_timeline", client.get_timeline)
+    call("delete_timeline_action", client.delete_timeline_action, 0)
+    refusal("delete_timeline_action", "not_found", client.delete_timeline_action, 7)
+    call("get_session", client.get_session)
 
     call("get_state", client.get_state)
     call("get_state", client.get_state, vehicles="1-2", fields="eta,events")
