@@ -206,8 +206,8 @@ Mission load_mission_file(const std::string& path, const std::vector<MissionOver
     const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
     json doc = resolve_extends(parse_mission_text(text, path), ec ? path : canonical.string(),
                                file_source_reader());
-    read_path_samples_file(doc, path);
     apply_overrides(doc, overrides);
+    read_path_samples_file(doc, path);
     return mission_from_json(doc);
 }
 
