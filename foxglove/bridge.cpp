@@ -1,5 +1,6 @@
 #include "foxglove/bridge.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -50,7 +51,10 @@ FoxgloveBridge::FoxgloveBridge(FoxgloveOptions options)
         const std::lock_guard lock(mutex_);
         const auto it = clients_.find(c);
         if (it == clients_.end()) return;
-        subscribers_ -= static_cast<int>(it->second.subscriptions.size());
+        for (const auto& [id, channel] : it->second.subscriptions) {
+            --subscribers_;
+            if (channel == ch_sample_) --sample_subscribers_;
+        }
         clients_.erase(it);
     };
     server_ = std::make_unique<WebSocketServer>(options_.host, options_.port,
@@ -99,8 +103,8 @@ void FoxgloveBridge::on_mission(MissionChange change, const Mission& mission,
     JsonOut out;
     recording::encode_mission(out, change, mission, revision, world.t, world.step);
     const std::string line = "mission " + std::string(recording::change_name(change)) +
-                             ": revision " + std::to_string(revision) + " at t = " +
-                             seconds(world.t) + " s";
+                             ": revision " + std::to_string(revision) +
+                             " at t = " + seconds(world.t) + " s";
     {
         const std::lock_guard lock(mutex_);
         mission_text_ = std::move(out.text());
@@ -147,12 +151,17 @@ void FoxgloveBridge::on_step(const Model& model, const WorldState& world) {
         }
         wake_.notify_one();
     }
-    // Nothing more unless someone listens and the last copy is a publish period old.
+    // Nothing more unless someone listens and the publish schedule is due. The schedule keeps
+    // its own beat (not "a period after the last copy"), so that samples arriving a little more
+    // often than the rate are sent at the rate, not at every second one.
     if (!world.sampled || subscribers_.load(std::memory_order_relaxed) == 0) return;
     const auto now = Clock::now();
-    if (now - last_copy_ < std::chrono::duration<double>(1.0 / options_.rate)) return;
-    last_copy_ = now;
-    const std::uint64_t hash = state_hash(world);
+    if (now < next_copy_) return;
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / options_.rate));
+    next_copy_ = std::max(next_copy_ + period, now - period);
+    const std::uint64_t hash =
+        sample_subscribers_.load(std::memory_order_relaxed) > 0 ? state_hash(world) : 0;
     {
         const std::lock_guard lock(mutex_);
         sample_ = world.sample;  // into the buffers of the last copy: no allocation
@@ -183,8 +192,9 @@ void FoxgloveBridge::request(std::uint64_t connection, const std::string& text) 
     try {
         req = foxglove::parse_request(text);
     } catch (const foxglove::ProtocolError& e) {
-        server_->send_text(connection, foxglove::status(StatusLevel::error,
-                                                        std::string("request refused: ") + e.what()));
+        server_->send_text(
+            connection,
+            foxglove::status(StatusLevel::error, std::string("request refused: ") + e.what()));
         return;
     }
     if (const auto* s = std::get_if<foxglove::Subscribe>(&req)) {
@@ -197,7 +207,9 @@ void FoxgloveBridge::request(std::uint64_t connection, const std::string& text) 
                     unknown += (unknown.empty() ? "" : ", ") + std::to_string(channel);
                     continue;
                 }
-                if (c.subscriptions.emplace(id, channel).second) ++subscribers_;
+                if (!c.subscriptions.emplace(id, channel).second) continue;
+                ++subscribers_;
+                if (channel == ch_sample_) ++sample_subscribers_;
                 c.needs_scene = c.needs_scene || channel == ch_scene_;
                 c.needs_mission = c.needs_mission || channel == ch_mission_;
             }
@@ -211,7 +223,13 @@ void FoxgloveBridge::request(std::uint64_t connection, const std::string& text) 
     } else if (const auto* u = std::get_if<foxglove::Unsubscribe>(&req)) {
         const std::lock_guard lock(mutex_);
         Client& c = clients_[connection];
-        for (const std::uint32_t id : u->subscriptions) subscribers_ -= static_cast<int>(c.subscriptions.erase(id));
+        for (const std::uint32_t id : u->subscriptions) {
+            const auto it = c.subscriptions.find(id);
+            if (it == c.subscriptions.end()) continue;
+            --subscribers_;
+            if (it->second == ch_sample_) --sample_subscribers_;
+            c.subscriptions.erase(it);
+        }
     } else if (const auto* g = std::get_if<foxglove::GetParameters>(&req)) {
         RunSource* runner = runner_;
         if (runner == nullptr) {
@@ -254,10 +272,10 @@ void FoxgloveBridge::set_parameters(std::uint64_t connection, const foxglove::Se
         if (!result.ok()) {
             refusal = (result.path.empty() ? "" : result.path + ": ") + result.message;
         } else {
-            server_->send_text(connection,
-                               foxglove::status(StatusLevel::info,
-                                                "setParameters applied: mission revision " +
-                                                    std::to_string(result.revision)));
+            server_->send_text(
+                connection,
+                foxglove::status(StatusLevel::info, "setParameters applied: mission revision " +
+                                                        std::to_string(result.revision)));
         }
     } catch (const ParameterError& e) {
         refusal = e.what();
@@ -265,11 +283,11 @@ void FoxgloveBridge::set_parameters(std::uint64_t connection, const foxglove::Se
         refusal = e.what();
     }
     if (!refusal.empty()) {
-        server_->send_text(connection, foxglove::status(StatusLevel::error,
-                                                        "setParameters refused: " + refusal));
+        server_->send_text(
+            connection, foxglove::status(StatusLevel::error, "setParameters refused: " + refusal));
     }
-    server_->send_text(connection, foxglove::parameter_values(
-                                       live_parameters(runner->mission(), names), set.id));
+    server_->send_text(
+        connection, foxglove::parameter_values(live_parameters(runner->mission(), names), set.id));
 }
 
 // ---- the sender thread ----

@@ -30,8 +30,8 @@ namespace shoal {
 
 struct FoxgloveOptions {
     std::string host = "127.0.0.1";
-    int port = 8765;    // 0: any free port
-    double rate = 10;   // samples a second sent at most (the scene, transforms, samples)
+    int port = 8765;   // 0: any free port
+    double rate = 10;  // samples a second sent at most (the scene, transforms, samples)
     std::size_t max_buffered = 16u << 20;  // a client with more unsent bytes skips samples
 };
 
@@ -78,12 +78,14 @@ class FoxgloveBridge final : public RunObserver {
     std::uint32_t ch_mission_ = 0, ch_sample_ = 0, ch_divergence_ = 0, ch_log_ = 0, ch_tf_ = 0,
                   ch_scene_ = 0;
     std::atomic<RunSource*> runner_{nullptr};
-    std::atomic<int> subscribers_{0};  // subscriptions to the sampled channels, over all clients
+    std::atomic<int> subscribers_{0};  // subscriptions, over all clients
+    // Subscriptions to /shoal/sample: only they need the state hash (a pass over the world).
+    std::atomic<int> sample_subscribers_{0};
 
     // Simulation thread only.
     double segment_base_ = 0, session_now_ = 0;
     bool layout_due_ = true, ended_ = false;
-    std::chrono::steady_clock::time_point last_copy_{};
+    std::chrono::steady_clock::time_point next_copy_{};  // the publish schedule, 1/rate apart
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;

@@ -17,7 +17,9 @@ template <class F>
 struct NumberFields {
     std::string_view prefix;
     F& each;
-    void field(const FieldInfo& info, double& x) { each(std::string(prefix) + "." + std::string(info.name), x); }
+    void field(const FieldInfo& info, double& x) {
+        each(std::string(prefix) + "." + std::string(info.name), x);
+    }
     template <class T>
     void field(const FieldInfo&, T&) {}
     template <class T, class Names>

@@ -57,7 +57,8 @@ struct SetParameters {
 struct OtherRequest {  // a request shoal does not serve (advertise, services, ...)
     std::string op;
 };
-using ClientRequest = std::variant<Subscribe, Unsubscribe, GetParameters, SetParameters, OtherRequest>;
+using ClientRequest =
+    std::variant<Subscribe, Unsubscribe, GetParameters, SetParameters, OtherRequest>;
 
 // A request that is not what the protocol says it must be: what is wrong, for a status message.
 struct ProtocolError : std::runtime_error {

@@ -22,7 +22,8 @@ struct WebSocketServer::Impl {
     std::thread thread;
     mutable std::mutex mutex;
     std::map<std::uint64_t, websocketpp::connection_hdl> connections;
-    std::map<websocketpp::connection_hdl, std::uint64_t, std::owner_less<websocketpp::connection_hdl>>
+    std::map<websocketpp::connection_hdl, std::uint64_t,
+             std::owner_less<websocketpp::connection_hdl>>
         ids;
     std::uint64_t next = 0;
     int port = 0;

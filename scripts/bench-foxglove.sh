@@ -4,13 +4,16 @@
 # one reading a second) over ROUNDS rounds of SECONDS without a client, then with one Foxglove
 # client subscribed to the 3-D scene and the transforms (tests/foxglove/bench-client.js, on
 # @foxglove/ws-protocol), alternating. Prints each round and the ratio of the means.
-# Usage: scripts/bench-foxglove.sh [build] [mission] [seconds] [rounds]
+# Usage: scripts/bench-foxglove.sh [build] [mission] [seconds] [rounds] [serve options...]
+#   e.g. ... build missions/scale/fleet-1000.json 10 3 --set sampling.period=0.1: samples ten times
+#   a simulated second, so that a slow machine still has 10 a wall second to send
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
 mission="${2:-$root/missions/scale/fleet-1000.json}"
 seconds="${3:-10}"
 rounds="${4:-3}"
+shift $(( $# < 4 ? $# : 4 ))
 here="$root/tests/foxglove"
 work="$(mktemp -d)"
 server=""
@@ -21,7 +24,7 @@ cleanup() {
 trap cleanup EXIT
 (cd "$here" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 
-"$build/shoal" serve "$mission" --port 0 --console none --rtf 0 --autosave off --foxglove 0 \
+"$build/shoal" serve "$mission" --port 0 --console none --rtf 0 --autosave off --foxglove 0 "$@" \
   >"$work/serve.out" 2>"$work/serve.err" &
 server=$!
 for _ in $(seq 200); do grep -q "listening on" "$work/serve.out" && break; sleep 0.1; done
@@ -43,7 +46,7 @@ print(f"{sum(values) / len(values):.3f}")
 PY
 }
 
-echo "mission $(basename "$mission"), --rtf 0, $seconds s a round"
+echo "mission $(basename "$mission"), --rtf 0 $*, $seconds s a round"
 without=()
 with=()
 for round in $(seq "$rounds"); do

@@ -6,9 +6,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "foxglove/parameters.hpp"
@@ -52,7 +52,8 @@ TEST(FoxgloveParameters, AreTheGainsAndTheTriggerThresholds) {
 
 TEST(FoxgloveParameters, SetOnlyWhatIsNamedOrRefuseWithTheName) {
     const Mission m = paper();
-    const Mission edited = with_parameters(m, {{"controller.kappa1", 0.25}, {"trigger.kappa5", 0.3}});
+    const Mission edited =
+        with_parameters(m, {{"controller.kappa1", 0.25}, {"trigger.kappa5", 0.3}});
     Mission expected = m;
     expected.controller.kappa1 = 0.25;
     expected.trigger.kappa5 = 0.3;
@@ -64,8 +65,9 @@ TEST(FoxgloveParameters, SetOnlyWhatIsNamedOrRefuseWithTheName) {
         EXPECT_EQ(e.name, "time.step");
         EXPECT_NE(std::string(e.what()).find("not a live parameter"), std::string::npos);
     }
-    EXPECT_THROW(with_parameters(m, {{"controller.kappa1", std::numeric_limits<double>::infinity()}}),
-                 ParameterError);
+    EXPECT_THROW(
+        with_parameters(m, {{"controller.kappa1", std::numeric_limits<double>::infinity()}}),
+        ParameterError);
     // Out of range is validate_mission's to refuse, with the JSON path, as for any live edit.
     const Mission negative = with_parameters(m, {{"controller.kappa1", -1.0}});
     try {
@@ -111,8 +113,8 @@ TEST(FoxgloveProtocol, AdvertisesTheRecordingsChannels) {
 }
 
 TEST(FoxgloveProtocol, ReadsRequestsAndRefusesMalformedOnes) {
-    const auto sub = std::get<foxglove::Subscribe>(foxglove::parse_request(
-        R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":3}]})"));
+    const auto sub = std::get<foxglove::Subscribe>(
+        foxglove::parse_request(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":3}]})"));
     ASSERT_EQ(sub.subscriptions.size(), 1u);
     EXPECT_EQ(sub.subscriptions[0], std::make_pair(7u, 3u));
     const auto set = std::get<foxglove::SetParameters>(foxglove::parse_request(
@@ -150,7 +152,8 @@ TEST(FoxgloveLayout, NamesOnlyChannelsAndFieldsThatExist) {
             const std::string value = path["value"];
             const std::string prefix = "/shoal/sample.followers[:].";
             ASSERT_EQ(value.rfind(prefix, 0), 0u) << value;
-            const std::string field = value.substr(prefix.size(), value.find('[', prefix.size()) - prefix.size());
+            const std::string field =
+                value.substr(prefix.size(), value.find('[', prefix.size()) - prefix.size());
             EXPECT_TRUE(fields.contains(field)) << value;
             ++plotted;
         }

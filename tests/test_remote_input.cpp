@@ -80,9 +80,8 @@ TEST(RemoteInputParse, RefusesNonFiniteNumbers) {
     const double inf = std::numeric_limits<double>::infinity();
     expect_refused({{"events", {{{"type", "mouse_move"}, {"x", nan}, {"y", 1}}}}}, "events[0].x",
                    "number in");
-    expect_refused(
-        {{"events", {{{"type", "mouse_down"}, {"x", 1}, {"y", -inf}, {"button", 0}}}}},
-        "events[0].y", "number in");
+    expect_refused({{"events", {{{"type", "mouse_down"}, {"x", 1}, {"y", -inf}, {"button", 0}}}}},
+                   "events[0].y", "number in");
     expect_refused({{"events", {{{"type", "wheel"}, {"dx", inf}, {"dy", 0}}}}}, "events[0].dx",
                    "number in");
     expect_refused(json::parse(R"({"events": [{"type": "mouse_move", "x": 1e300, "y": 0}]})"),
@@ -156,8 +155,8 @@ class RemoteInputFeedTest : public ::testing::Test {
             const std::uint64_t applied = frame();
             const std::uint64_t due =
                 std::min(last, first - 1 + frames / RemoteInputFeed::kFramesPerEvent);
-            ASSERT_GE(applied, due) << "event " << applied + 1 << " not applied after " << frames
-                                    << " frames";
+            ASSERT_GE(applied, due)
+                << "event " << applied + 1 << " not applied after " << frames << " frames";
         }
         frame();
     }

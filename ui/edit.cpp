@@ -144,7 +144,8 @@ std::optional<std::string> FieldDrafts::expression(const char* label, const std:
 }
 
 std::optional<Refusal> FieldDrafts::sent(std::optional<Refusal> refusal) {
-    if (refusal && committed_frame_ == ImGui::GetFrameCount()) {
+    const bool taken = refusal && committed_frame_ == ImGui::GetFrameCount();
+    if (taken) {
         if (committed_is_text_) {
             texts_[committed_] = Text{committed_text_, refusal->message};
         } else {
@@ -152,7 +153,7 @@ std::optional<Refusal> FieldDrafts::sent(std::optional<Refusal> refusal) {
         }
     }
     committed_frame_ = -1;
-    return refusal;
+    return taken ? std::nullopt : refusal;
 }
 
 }  // namespace shoal

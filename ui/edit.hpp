@@ -42,7 +42,8 @@ class FieldDrafts {
     std::optional<std::string> expression(const char* label, const std::string& value,
                                           std::string_view name = {});
     // The outcome of sending what a field of this frame committed: a refusal stays on that field.
-    // Returns `refusal`, so that a panel writes `refusal_ = drafts_.sent(send_edit(...))`.
+    // Returns the refusal no field took (a checkbox's, a choice's) for the panel to show, so that
+    // a panel writes `refusal_ = drafts_.sent(send_edit(...))`.
     std::optional<Refusal> sent(std::optional<Refusal> refusal);
 
   private:

@@ -173,7 +173,6 @@ RemoteInput parse_event(const json& e, const std::string& at) {
     return in;
 }
 
-
 void set_modifiers(ImGuiIO& io, const RemoteInput& e) {
     io.KeyCtrl = e.ctrl;
     io.KeyShift = e.shift;

@@ -97,13 +97,12 @@ class ConsoleInputAtScale : public ConsoleInput, public ::testing::WithParamInte
 TEST_P(ConsoleInputAtScale, ClicksOnStartAndPauseLand) {
     open(kPaused, ChromiumOptions{1600, 924, GetParam().device_scale});
     ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
-    EXPECT_EQ(browser_->evaluate("window.devicePixelRatio").get<double>(),
-              GetParam().device_scale);
+    EXPECT_EQ(browser_->evaluate("window.devicePixelRatio").get<double>(), GetParam().device_scale);
     if (*GetParam().canvas_css) {
         browser_->evaluate("document.getElementById('console').style.cssText += " +
                            json(GetParam().canvas_css).dump());
-        const json width = browser_->evaluate(
-            "document.getElementById('console').getBoundingClientRect().width");
+        const json width =
+            browser_->evaluate("document.getElementById('console').getBoundingClientRect().width");
         ASSERT_NE(width.get<double>(), 1600.0) << "the canvas is scaled";
     }
     for (int round = 0; round < 2; ++round) {
@@ -117,12 +116,12 @@ TEST_P(ConsoleInputAtScale, ClicksOnStartAndPauseLand) {
         << "every event the page sent is acknowledged by a frame";
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Pages, ConsoleInputAtScale,
-    ::testing::Values(PageScale{"dpr1", 1, ""}, PageScale{"dpr1_25", 1.25, ""},
-                      PageScale{"dpr2", 2, ""},
-                      PageScale{"css_scaled", 1, "width: 1237px; height: 695.8px;"}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Pages, ConsoleInputAtScale,
+                         ::testing::Values(PageScale{"dpr1", 1, ""}, PageScale{"dpr1_25", 1.25, ""},
+                                           PageScale{"dpr2", 2, ""},
+                                           PageScale{"css_scaled", 1,
+                                                     "width: 1237px; height: 695.8px;"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(ConsoleInput, TheSpaceBarAndEnterWorkAsKeyDown) {
     server_ = std::make_unique<ShoalServer>(kPaused);  // a script, no page
