@@ -28,8 +28,11 @@ RunResult run_mission(const Mission& mission, const RunOptions& options) {
             Mission running = model->mission;
             const std::size_t before = timeline.applied_count();
             if (timeline.advance(running, state.t)) {
-                model = rebind_to_mission(*model, running, options.threads, state);
-                metrics.rebind(*model);
+                // The metrics compare the new model with the old one, which lives until then.
+                std::unique_ptr<Model> next =
+                    rebind_to_mission(*model, running, options.threads, state);
+                metrics.rebind(*next);
+                model = std::move(next);
                 metrics.on_actions(timeline.applied(), before);
                 if (csv) csv->rebind(*model);
                 if (options.samples) options.samples->rebind(*model);

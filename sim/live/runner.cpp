@@ -228,8 +228,10 @@ void Runner::load(const Mission& m, bool keep_world) {
         events_.clear();
         history_names_.swap(names);
     } else {
-        model_ = rebind_to_mission(*model_, m, options_.threads, world_);
-        metrics_->rebind(*model_);
+        // The metrics compare the new model with the old one, which lives until then.
+        std::unique_ptr<Model> next = rebind_to_mission(*model_, m, options_.threads, world_);
+        metrics_->rebind(*next);
+        model_ = std::move(next);
     }
     metrics_snapshot_.reset();
 }
@@ -381,8 +383,9 @@ void Runner::play_timeline() {
     Mission running = model_->mission;
     const std::size_t before = player_->applied_count();
     if (!player_->advance(running, world_.t)) return;
-    model_ = rebind_to_mission(*model_, running, options_.threads, world_);
-    metrics_->rebind(*model_);
+    std::unique_ptr<Model> next = rebind_to_mission(*model_, running, options_.threads, world_);
+    metrics_->rebind(*next);
+    model_ = std::move(next);
     metrics_->on_actions(player_->applied(), before);
     if (player_->applied_count() == before) return;  // a blend moving on
     // An action taken: the mission readers see, at a revision of its own.

@@ -64,7 +64,8 @@ inline constexpr std::size_t kFleetReportFollowers = 20;
 class MetricsAccumulator {
   public:
     explicit MetricsAccumulator(const Model& m);
-    // A live edit swaps the model (same followers); the sums so far are kept.
+    // A live edit swaps the model (same followers); the sums so far are kept. The model bound
+    // so far must still be alive: the two missions are compared.
     void rebind(const Model& m);
     // Timeline actions applied[first_new..] have just taken effect (after the rebind).
     void on_actions(const std::vector<AppliedAction>& applied, std::size_t first_new) {
