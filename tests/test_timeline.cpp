@@ -157,6 +157,10 @@ TEST(Timeline, ALostFollowerDriftsAndTheReportSaysHowLongItWasCutOff) {
     EXPECT_DOUBLE_EQ(lost.cut_off_for[0], 20.0);
     // Coasting to rest while the leader flies on: far out of its slot within 20 s.
     EXPECT_GT(lost.peak_error, 0.2);
+    const json written = metrics_to_json(r.metrics).at("actions");  // as /metrics gives it
+    EXPECT_EQ(written.at(0).at("peak_error").get<double>(), lost.peak_error);
+    EXPECT_EQ(written.at(0).at("cut_off").at(0).at("seconds").get<double>(), 20.0);
+    EXPECT_TRUE(written.at(0).at("recovered").is_null());  // a loss brings no link back
     const ActionReport& rejoin = r.metrics.actions[1];
     EXPECT_EQ(rejoin.restored, std::vector<std::string>{"AUV5"});
     ASSERT_TRUE(rejoin.recovery.has_value()) << "AUV5 did not come back within tolerance";

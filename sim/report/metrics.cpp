@@ -248,6 +248,7 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
              {"action", a.action},
              {"cut_off", cut},
              {"restored", a.restored},
+             {"peak_error", number_or_null(a.peak_error)},
              {"recovery", a.recovery ? json(*a.recovery) : json(nullptr)},
              {"recovered", a.watched ? json(a.recovery.has_value()) : json(nullptr)}});
     }
