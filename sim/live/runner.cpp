@@ -75,7 +75,7 @@ Runner::Runner(const Mission& mission, RunnerOptions options) : options_(options
     pacer_.set_rtf(options.rtf, 0.0, Clock::now());
     load(mission, false);
     publish_timeline();
-    if (options_.persist) options_.persist(session_view_, revision_);
+    if (options_.persist) options_.persist(mission_, revision_);
     notify(MissionChange::start, revision_);
     publish();
     thread_ = std::thread([this] { loop(); });
@@ -351,10 +351,11 @@ CommandResult Runner::accept_mission(const Mission& m, MissionChange change, std
         received_.back().revision = revision;
     }
     publish_timeline();
-    // The session as a mission: resuming from it replays every edit at its time.
+    // With a timeline, the session as a mission: resuming from it replays every action and
+    // edit at its time. Without one, the mission as edited, as a resumed run starts from it.
     if (options_.persist) {
         try {
-            options_.persist(session_mission(), revision);
+            options_.persist(player_->plan().empty() ? m : session_mission(), revision);
         } catch (const std::exception& e) {
             message += std::string("; not saved: ") + e.what();
         }
