@@ -234,7 +234,8 @@ std::optional<FormationBlend> apply_action(Mission& m, const TimelineAction& a,
         case ActionKind::edit: {
             const json patch = json::parse(a.patch);
             if (a.action == ActionKind::gains) {
-                for (const auto& [key, value] : patch.items()) {
+                for (const auto& item : patch.items()) {
+                    const std::string key = item.key();  // a lambda cannot capture a binding
                     bool known = false;
                     visit_gain_sections(
                         m, [&](const char* name, const auto&) { known = known || key == name; });
