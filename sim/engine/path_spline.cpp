@@ -35,13 +35,23 @@ PathSpline::PathSpline(double step, const std::vector<Vec5>& samples)
     }
 }
 
-SplineValue PathSpline::at(double t) const {
-    const double x = t * inv_step_;
+namespace {
+
+// The piece holding x = t / step (clamped to the spline's pieces) and x's fraction u within it.
+std::size_t piece_at(double x, long pieces, double& u) {
     double piece = std::floor(x);
     if (piece < 0) piece = 0;
-    if (piece > double(pieces_ - 1)) piece = double(pieces_ - 1);
-    const double u = x - piece;
-    const auto* c = &poly_[static_cast<std::size_t>(piece) * 5];
+    if (piece > double(pieces - 1)) piece = double(pieces - 1);
+    u = x - piece;
+    return static_cast<std::size_t>(piece);
+}
+
+}  // namespace
+
+SplineValue PathSpline::at(double t) const {
+    double u = 0.0;
+    const std::size_t piece = piece_at(t * inv_step_, pieces_, u);
+    const auto* c = &poly_[piece * 5];
     SplineValue s;
     for (int d = 0; d < 5; ++d) {
         const auto& k = c[d];
@@ -55,12 +65,9 @@ SplineValue PathSpline::at(double t) const {
 }
 
 Vec5 PathSpline::third(double t) const {
-    const double x = t * inv_step_;
-    double piece = std::floor(x);
-    if (piece < 0) piece = 0;
-    if (piece > double(pieces_ - 1)) piece = double(pieces_ - 1);
-    const double u = x - piece;
-    const auto* c = &poly_[static_cast<std::size_t>(piece) * 5];
+    double u = 0.0;
+    const std::size_t piece = piece_at(t * inv_step_, pieces_, u);
+    const auto* c = &poly_[piece * 5];
     Vec5 j;
     for (int d = 0; d < 5; ++d) {
         const auto& k = c[d];
