@@ -4,50 +4,44 @@
 # and, inside sim/, an engine that reads only the plain mission (sim/mission/mission.hpp) and
 # its limits (sim/mission/limits.hpp), never the mission's format, the live run or the reports.
 # With --graph, prints the room-to-room include counts instead of checking.
+# One grep and one awk over every file (a process per include took a minute on a loaded machine).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
 
 # Every project include as "FILE INCLUDED" (paths from the root).
 edges() {
-    git ls-files -co --exclude-standard -- '*.cpp' '*.hpp' | while read -r f; do
-        [ -f "$f" ] || continue
-        sed -n 's/^#include "\([^"]*\)".*/\1/p' "$f" | while read -r inc; do echo "$f $inc"; done
-    done
+    git ls-files -z -co --exclude-standard -- '*.cpp' '*.hpp' |
+        xargs -0 -r grep -H '^#include "' 2>/dev/null |
+        sed -n 's/^\([^:]*\):#include "\([^"]*\)".*/\1 \2/p' || true
 }
-room() {  # control, sim/engine, sim/mission, ..., or the top folder
-    case "$1" in
-        sim/*/*) echo "$1" | cut -d/ -f1-2 ;;
-        *) echo "$1" | cut -d/ -f1 ;;
-    esac
-}
+# The rooms: sim/engine, sim/mission, ... inside sim/, else the top folder.
+rooms='function room(p,   a) { split(p, a, "/"); return (a[1] == "sim" && p ~ /^sim\/[^\/]+\//) ? a[1] "/" a[2] : a[1] }'
 
 if [ "${1:-}" = "--graph" ]; then
-    edges | while read -r f inc; do echo "$(room "$f") -> $(room "$inc")"; done | sort | uniq -c |
-        awk '$2 != $4'
+    edges | awk "$rooms"' { print room($1) " -> " room($2) }' | sort | uniq -c | awk '$2 != $4'
     exit 0
 fi
 
-allowed() {  # room of the includer, included path
-    local from="$1" inc="$2"
-    case "$from" in
-        control) [[ "$inc" == control/* ]] ;;
-        sim/engine) [[ "$inc" == control/* || "$inc" == sim/engine/* ||
-                       "$inc" == sim/mission/mission.hpp || "$inc" == sim/mission/limits.hpp ]] ;;
-        sim/*) [[ "$inc" == control/* || "$inc" == sim/* ]] ;;
-        record | study | web | ui) [[ "$inc" == control/* || "$inc" == sim/* || "$inc" == "$from"/* ]] ;;
-        foxglove) [[ "$inc" == control/* || "$inc" == sim/* || "$inc" == record/* || "$inc" == foxglove/* ]] ;;
-        *) true ;;
-    esac
+edges | awk "$rooms"'
+function allowed(from, inc) {
+    if (from == "control") return inc ~ /^control\//
+    if (from == "sim/engine")
+        return inc ~ /^(control|sim\/engine)\// || inc == "sim/mission/mission.hpp" ||
+               inc == "sim/mission/limits.hpp"
+    if (from ~ /^sim\//) return inc ~ /^(control|sim)\//
+    if (from == "record" || from == "study" || from == "web" || from == "ui")
+        return inc ~ /^(control|sim)\// || index(inc, from "/") == 1
+    if (from == "foxglove") return inc ~ /^(control|sim|record|foxglove)\//
+    return 1
 }
-
-bad=0
-while read -r f inc; do
-    r=$(room "$f")
-    if ! allowed "$r" "$inc"; then
-        echo "include-floors: $f includes $inc, which $r may not (docs/architecture.md)" >&2
-        bad=1
-    fi
-done < <(edges)
-[ "$bad" -eq 0 ] && echo "include-floors: every include keeps to its floor"
-exit "$bad"
+{
+    if (!allowed(room($1), $2)) {
+        printf "include-floors: %s includes %s, which %s may not (docs/architecture.md)\n", $1, $2, room($1) > "/dev/stderr"
+        bad = 1
+    }
+}
+END {
+    if (bad) exit 1
+    print "include-floors: every include keeps to its floor"
+}'
