@@ -36,9 +36,15 @@ status="$(curl -sf "$url/api/v1/console")"
 echo "$status" | grep -q '"available":false' || { echo "console should be in the window: $status"; exit 1; }
 echo "$status" | grep -q 'desktop window' || { echo "the reason should name the window: $status"; exit 1; }
 grep -q "console in a window" "$out/stderr" || { echo "stderr should say the window is used:"; cat "$out/stderr"; exit 1; }
-sleep 1
-t="$(curl -sf "$url/api/v1/state" | python3 -c 'import json,sys; print(json.load(sys.stdin)["t"])')"
-python3 -c "import sys; sys.exit(0 if float('$t') > 0.3 else 1)" || { echo "the run should advance beside the window: t = $t"; exit 1; }
+# The run advances beside the window: t past 0.3 s, asked every 0.1 s for up to 10 s (a fixed
+# second's wait spent most of this test waiting).
+advanced=0
+for _ in $(seq 100); do
+  t="$(curl -sf "$url/api/v1/state" | python3 -c 'import json,sys; print(json.load(sys.stdin)["t"])')"
+  python3 -c "import sys; sys.exit(0 if float('$t') > 0.3 else 1)" && { advanced=1; break; }
+  sleep 0.1
+done
+[ "$advanced" -eq 1 ] || { echo "the run should advance beside the window: t = $t after 10 s"; exit 1; }
 stop_serve "window"
 echo "with a display: window console, API answered (t = $t s), clean stop"
 
