@@ -41,9 +41,21 @@ for n in 10 100 1000 10000; do
     what=$n
     [ -f "$root/missions/scale/fleet-$n.json" ] && what="$root/missions/scale/fleet-$n.json"
     for threads in 1 2; do
-        best "$what" "$threads" "$(seconds "$secs")" | awk -v p="$paper_wall" \
+        line=$(best "$what" "$threads" "$(seconds "$secs")")
+        [ "$n" = 1000 ] && eval "fleet1000_wall_$threads=$(echo "$line" | awk '{print $4}')"
+        echo "$line" | awk -v p="$paper_wall" \
             '{printf "| %d | %d | %g | %.3f | %.3f | %.1f | %.3f | %.0f | %.2f |\n", $1, $2, $3, $4, $8, $5, $6, $7, $4 / p}'
     done
+done
+# The ocean and the modem at scale: fleet-1000 in a sheared tidal current over the acoustic
+# modem (missions/scale/fleet-1000-ocean.json), against plain fleet-1000 of the same run (goal:
+# at most 1.15, docs/performance.md).
+printf '\n| fleet-1000 with current + modem | threads | simulated s | wall s | CPU s | RTF | us per follower-step | peak MiB | wall / fleet-1000 |\n'
+printf '|---|---|---|---|---|---|---|---|---|\n'
+for threads in 1 2; do
+    eval "plain=\$fleet1000_wall_$threads"
+    best "$root/missions/scale/fleet-1000-ocean.json" "$threads" "$(seconds 10)" | awk -v p="$plain" \
+        '{printf "| %d | %d | %g | %.3f | %.3f | %.1f | %.3f | %.0f | %.3f |\n", $1, $2, $3, $4, $8, $5, $6, $7, $4 / p}'
 done
 echo
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -122,12 +122,13 @@ TEST(Cli, RunWritesMetricsAndTimeseries) {
         return -1L;
     };
     for (const char* name : {"p0_x", "v0_psi", "AUV1_eta_x", "AUV1_d_hat_x", "AUV1_p_hat_z",
-                             "AUV1_U_theta", "AUV3_e1_z", "AUV5_s_psi", "AUV5_event"}) {
+                             "AUV1_U_theta", "AUV3_e1_z", "AUV5_s_psi", "AUV5_event",
+                             "AUV2_current_x"}) {
         EXPECT_GE(column(name), 0) << "no column " << name << " in: " << line;
     }
-    // t, leader p0 and v0 (5 each), per follower 10 blocks of 5 plus the event flag.
-    EXPECT_EQ(header.size(),
-              1u + 10u + 5u * (11u * 5u + 1u));  // t, leader p0 v0, 11 blocks + event flag
+    // t, leader p0 and v0 (5 each), per follower 12 blocks of 5 (the current's among them)
+    // plus the event flag.
+    EXPECT_EQ(header.size(), 1u + 10u + 5u * (12u * 5u + 1u));
 
     std::vector<long> event_sum(5, 0);
     long rows = 0;

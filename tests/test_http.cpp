@@ -150,6 +150,7 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
          }},
         {"GET /api/v1/state", [&] { return client_.Get("/api/v1/state"); }},
         {"GET /api/v1/metrics", [&] { return client_.Get("/api/v1/metrics"); }},
+        {"GET /api/v1/channel/stats", [&] { return client_.Get("/api/v1/channel/stats"); }},
         {"GET /api/v1/bounds", [&] { return client_.Get("/api/v1/bounds"); }},
         {"GET /api/v1/history",
          [&] { return client_.Get("/api/v1/history?series=d_hat&since=0"); }},

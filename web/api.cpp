@@ -62,6 +62,7 @@ const std::array kRoutes = {
     Route{"PATCH", "/api/v1/gains", Body::merge_patch, kToken, patch_gains, kEdits},
     Route{"GET", "/api/v1/state", Body::none, kToken, get_state},
     Route{"GET", "/api/v1/metrics", Body::none, kToken, get_metrics},
+    Route{"GET", "/api/v1/channel/stats", Body::none, kToken, get_channel_stats},
     Route{"GET", "/api/v1/bounds", Body::none, kToken, get_bounds},
     Route{"GET", "/api/v1/history", Body::none, kToken, get_history},
     Route{"POST", "/api/v1/control", Body::json, kToken, post_control},

@@ -36,6 +36,16 @@ ApiResponse get_metrics(const ApiContext& ctx, const ApiRequest&, const Params&)
     return r;
 }
 
+ApiResponse get_channel_stats(const ApiContext& ctx, const ApiRequest&, const Params&) {
+    const auto snapshot = ctx.runner.snapshot();
+    json body = channel_stats_json(*snapshot->metrics);
+    body["t"] = snapshot->metrics->t_end;
+    body["revision"] = snapshot->revision;
+    ApiResponse r = json_response(body);
+    r.headers["X-Revision"] = std::to_string(snapshot->revision);
+    return r;
+}
+
 ApiResponse get_bounds(const ApiContext& ctx, const ApiRequest&, const Params&) {
     const VersionedMission v = current_mission(ctx.runner);
     const Bounds b = calc_mission_bounds(v.mission);

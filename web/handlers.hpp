@@ -59,6 +59,7 @@ ApiResponse put_disturbance(const ApiContext&, const ApiRequest&, const Params&)
 // ---- web/api_run.cpp: the run (state, metrics, bounds, history, control, events) ---------
 ApiResponse get_state(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse get_metrics(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_channel_stats(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse get_bounds(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse get_history(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse post_control(const ApiContext&, const ApiRequest&, const Params&);

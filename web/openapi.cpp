@@ -279,6 +279,21 @@ constexpr const char* kDocument = R"json(
         }
       }
     },
+    "/api/v1/channel/stats": {
+      "get": {
+        "summary": "the acoustic modem's packets per directed link so far (channel.acoustic; docs/modelling.md): sent, delivered, lost to range, to collision, at random",
+        "responses": {"200": {"description": "the statistics", "content": {"application/json": {"schema": {
+          "type": "object", "required": ["acoustic", "total", "links", "t", "revision"],
+          "properties": {
+            "acoustic": {"type": "boolean", "description": "whether the modem model is on (else the lists are empty and the totals 0)"},
+            "t": {"type": "number", "description": "simulated time of the figures, s"},
+            "revision": {"type": "integer"},
+            "total": {"$ref": "#/components/schemas/LinkStats"},
+            "links": {"type": "array", "items": {"allOf": [{"$ref": "#/components/schemas/LinkStats"}, {"type": "object", "required": ["from", "to"], "properties": {
+              "from": {"type": "string", "description": "the sending vehicle's name, or leader"},
+              "to": {"type": "string", "description": "the receiving follower's name"}}}]}}}}}}}}
+      }
+    },
     "/api/v1/control": {
       "post": {
         "summary": "start, pause, step (count steps or samples), reset, or set the speed (rtf 0 = as fast as possible, else 0.1..1000)",
@@ -310,6 +325,23 @@ constexpr const char* kDocument = R"json(
 nlohmann::json make_document() {
     nlohmann::json doc = nlohmann::json::parse(kDocument);
     doc["components"]["schemas"]["Mission"] = mission_schema();  // from the field declarations
+    const nlohmann::json count = {{"type", "integer"}, {"minimum", 0}};
+    doc["components"]["schemas"]["LinkStats"] = {
+        {"type", "object"},
+        {"required",
+         {"sent", "delivered", "lost_range", "lost_collision", "lost_random", "delivery_ratio"}},
+        {"properties",
+         {{"sent", count},
+          {"delivered", count},
+          {"lost_range", count},
+          {"lost_collision", count},
+          {"lost_random", count},
+          {"delivery_ratio",
+           {{"type", "number"},
+            {"minimum", 0},
+            {"maximum", 1},
+            {"nullable", true},
+            {"description", "delivered / sent; null before anything was sent"}}}}}};
     for (const RouteInfo& r : Api::routes()) {
         std::string method = r.method;
         for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

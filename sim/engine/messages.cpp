@@ -45,7 +45,18 @@ long arrival(const Model& m, const LinkSet& links, const SendRecords& r, std::si
     const long base = slot * (m.n + 1);
     const int a = links.from[l] < 0 ? m.n : links.from[l];
     const double range = (r.positions.col(base + a) - r.positions.col(base + links.to[l])).norm();
-    return arrival_step(r.step[slot], r.t[slot], m.delays[c](r.t[slot], range), m.h);
+    double delay = m.delays[c](r.t[slot], range);
+    // Under the modem model the packet leaves in the sender's slot and is usable once its last
+    // bit has arrived.
+    if (m.acoustic.enabled) delay += m.acoustic.send_offset(a, msg.sample) + m.acoustic.duration;
+    return arrival_step(r.step[slot], r.t[slot], delay, m.h);
+}
+
+// Lost to the channel's coin (per message) or, under the modem model, with its transmission.
+template <int N>
+bool lost_message(const Model& m, const LinkSet& links, const SendRecords& r, int kind,
+                  std::size_t l, long seq, const Message<N>& msg) {
+    return lost(m, links, kind, l, seq) || acoustic_lost(m.acoustic, links, kind, r, l, msg.sample);
 }
 
 // The earliest arrival among the link's messages newer than the one in use.
@@ -56,8 +67,9 @@ long next_due(const Model& m, const LinkSet& links, const SendRecords& r, int ki
     const int sender = links.sender[l];
     long due = kNever;
     for (long q = rc.current + 1; q < box.outbox.next[sender]; ++q) {
-        if (!lost(m, links, kind, l, q))
-            due = std::min(due, arrival(m, links, r, l, box.outbox.at(sender, q)));
+        const Message<N>& msg = box.outbox.at(sender, q);
+        if (!lost_message(m, links, r, kind, l, q, msg))
+            due = std::min(due, arrival(m, links, r, l, msg));
     }
     return due;
 }
@@ -113,12 +125,13 @@ void needs(const LinkSet& links, const Mailbox<N>& box, long& capacity, long& ol
 }
 
 // A larger, empty ring; prepare_sends moves the records still needed into it.
-void resize_records(SendRecords& r, long capacity, int n) {
+void resize_records(SendRecords& r, long capacity, int n, std::size_t pairs) {
     r.capacity = capacity;
     r.step.assign(std::size_t(capacity), -1);
     r.t.assign(std::size_t(capacity), 0.0);
     r.arrival.assign(std::size_t(capacity * r.classes), 0);
     r.positions = Eigen::Matrix3Xd::Zero(3, capacity * (n + 1));
+    r.fate.assign(std::size_t(capacity) * pairs, kDelivered);
 }
 
 template <int N>
@@ -146,7 +159,8 @@ Messages make_messages(const Model& m) {
     box.state = make_mailbox<10>(m.state_links);
     box.event = make_mailbox<15>(m.event_links);
     box.records.classes = static_cast<int>(m.delays.size());
-    resize_records(box.records, kInitialCapacity, m.n);
+    resize_records(box.records, kInitialCapacity, m.n, m.acoustic.pairs());
+    box.link_stats.assign(m.acoustic.pairs(), LinkStats{});
     return box;
 }
 
@@ -164,8 +178,9 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
         if (step < rc.due) continue;
         const int sender = links.sender[l];
         for (long q = box.outbox.next[sender] - 1; q > rc.current; --q) {
-            if (lost(m, links, kind, l, q)) continue;
-            if (arrival(m, links, r, l, box.outbox.at(sender, q)) <= step) {
+            const Message<N>& msg = box.outbox.at(sender, q);
+            if (lost_message(m, links, r, kind, l, q, msg)) continue;
+            if (arrival(m, links, r, l, msg) <= step) {
                 rc.current = q;
                 rc.usable = true;
                 break;
@@ -191,9 +206,12 @@ bool prepare_sends(const Model& m, Messages& box, long sample, long step, double
     if (span > r.capacity) {
         // Re-place the records still needed (samples oldest .. sample - 1) in a larger ring.
         const SendRecords old = r;
-        resize_records(r, power_of_two_at_least(span), m.n);
+        resize_records(r, power_of_two_at_least(span), m.n, m.acoustic.pairs());
+        const std::size_t pairs = m.acoustic.pairs();
         for (long q = oldest; q < sample; ++q) {
             const long from = old.slot(q), to = r.slot(q);
+            std::copy_n(old.fate.begin() + std::ptrdiff_t(std::size_t(from) * pairs), pairs,
+                        r.fate.begin() + std::ptrdiff_t(std::size_t(to) * pairs));
             r.step[to] = old.step[from];
             r.t[to] = old.t[from];
             for (int c = 0; c < r.classes; ++c)
@@ -221,6 +239,7 @@ bool prepare_sends(const Model& m, Messages& box, long sample, long step, double
     auto P = r.positions.middleCols(slot * (m.n + 1), m.n + 1);
     P.leftCols(m.n) = eta.topRows<3>();
     P.col(m.n) = leader_p.head<3>();
+    if (m.acoustic.enabled) decide_transmissions(m.acoustic, r, box.link_stats, sample);
     return ok;
 }
 
@@ -231,7 +250,7 @@ void send(const Model& m, const LinkSet& links, const SendRecords& r, int kind, 
     box.outbox.at(sender, seq) = msg;
     for (int k = links.out_first[sender]; k < links.out_first[sender + 1]; ++k) {
         const std::size_t l = std::size_t(links.out_links[k]);
-        if (lost(m, links, kind, l, seq)) continue;
+        if (lost_message(m, links, r, kind, l, seq, msg)) continue;
         Reception& rc = box.links[l];
         rc.due = std::min(rc.due, arrival(m, links, r, l, msg));
     }
@@ -241,8 +260,22 @@ void carry_over(const Model& old_model, const Model& new_model, Messages& box) {
     carry(old_model.leader_links, new_model.leader_links, box.leader);
     carry(old_model.state_links, new_model.state_links, box.state);
     carry(old_model.event_links, new_model.event_links, box.event);
-    // The delay classes may have changed: re-time every kept record under the new ones.
+    // The modem's pairs may have changed: each surviving pair keeps its statistics; the fates of
+    // transmissions still in flight are forgotten (they arrive).
     SendRecords& r = box.records;
+    {
+        const AcousticModel &was = old_model.acoustic, &now = new_model.acoustic;
+        std::map<std::pair<int, int>, LinkStats> kept;
+        for (std::size_t p = 0; p < was.pairs() && p < box.link_stats.size(); ++p)
+            kept[{was.pair_from[p], was.pair_to[p]}] = box.link_stats[p];
+        box.link_stats.assign(now.pairs(), LinkStats{});
+        for (std::size_t p = 0; p < now.pairs(); ++p) {
+            const auto it = kept.find({now.pair_from[p], now.pair_to[p]});
+            if (it != kept.end()) box.link_stats[p] = it->second;
+        }
+        r.fate.assign(std::size_t(r.capacity) * now.pairs(), kDelivered);
+    }
+    // The delay classes may have changed: re-time every kept record under the new ones.
     r.classes = static_cast<int>(new_model.delays.size());
     r.arrival.assign(std::size_t(r.capacity * r.classes), 0);
     for (long slot = 0; slot < r.capacity; ++slot) {

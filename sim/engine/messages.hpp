@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "control/types.hpp"
+#include "sim/engine/acoustic.hpp"
 
 namespace shoal {
 
@@ -71,6 +72,10 @@ struct SendRecords {
     std::vector<double> t;
     std::vector<long> arrival;   // slot-major, `classes` per slot
     Eigen::Matrix3Xd positions;  // 3 x (n + 1) per slot
+    // The acoustic modem (sim/engine/acoustic.hpp): each pair's fate for the transmissions of
+    // each period kept, slot-major (empty without it), and the last period decided.
+    std::vector<std::uint8_t> fate;
+    long latest = -1;
     long slot(long sample) const { return sample & (capacity - 1); }
 };
 
@@ -85,6 +90,7 @@ struct Messages {
     Mailbox<10> state;   // message 2: (p^_j, v^_j)
     Mailbox<15> event;   // message 3: (delta_j, eps_j, g_j)
     SendRecords records;
+    std::vector<LinkStats> link_stats;  // the acoustic modem's, per pair (empty without it)
 };
 
 // Empty outboxes and receptions for the model's links (`senders` followers).

@@ -106,6 +106,7 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
     m->mission = mi;
     m->threads = std::max(1, threads);
     m->disturbance = DisturbanceProfile(mi.disturbance);
+    m->current = CurrentField(mi.environment.current);
     const int n = static_cast<int>(mi.vehicles.followers.size());
     m->n = n;
     m->h = mi.time.step;
@@ -169,6 +170,7 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
     index_links(m->leader_links, n, 1);
     index_links(m->state_links, n, n);
     index_links(m->event_links, n, n);
+    m->acoustic = make_acoustic(mi, n, m->T, m->leader_links, m->state_links, m->event_links);
 
     // Observer links: the state links, then the leader links (this order fixes the bits).
     const std::size_t ns = m->state_links.size(), nl = m->leader_links.size();

@@ -15,7 +15,9 @@
 #include "control/graph.hpp"
 #include "control/leader_observer.hpp"
 #include "control/sparse_coupling.hpp"
+#include "sim/engine/acoustic.hpp"
 #include "sim/engine/channel.hpp"
+#include "sim/engine/current.hpp"
 #include "sim/engine/disturbance.hpp"
 #include "sim/engine/vehicle.hpp"
 #include "sim/mission/mission.hpp"
@@ -90,6 +92,7 @@ struct Model {
     std::vector<PlantParameters> truth;  // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;
     DisturbanceProfile disturbance;
+    CurrentField current;  // environment.current; inactive: still water
 
     std::vector<DelayModel> delays;         // 0: the channel's; then per-link overrides
     std::vector<char> delay_uses_range;     // acoustic: depends on the range, not only on t_send
@@ -97,6 +100,7 @@ struct Model {
     LinkSet state_links;                    // message 2: j -> i where a_ij > 0
     LinkSet event_links;                    // message 3: neighbours, all pairs, or broadcasts
     std::vector<int> neighbour_event_link;  // state_links[l]'s pair as an event_links index
+    AcousticModel acoustic;                 // channel.acoustic: the modem over these links
 
     ObserverLinks observer_links;    // state_links then leader_links, with CSR rows
     NeighbourLinks neighbour_links;  // state_links with weights a_ij

@@ -149,6 +149,10 @@ void stage_sample_trigger_send(StepContext& c) {
         r.e1 = w.e1;
         r.e2 = w.e2;
         r.s = w.terms.s;
+        if (m.current.active()) {
+            for (int i = 0; i < n; ++i)
+                r.current.col(i).head<3>() = m.current(t, s.eta.col(i).head<3>());
+        }
         r.event.assign(std::size_t(n), 0);
 
         // Integrate-and-dump (section 9) or point samples; the t = 0 messages stay point samples.

@@ -123,6 +123,7 @@ void stage_plant(StepContext& c) {
         }
     }
     const DisturbanceFrame frame = m.sw.disturbance_frame;
+    const CurrentField& current = m.current;
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
         // The block in groups of kPlantLanes followers; the lanes past the block's end repeat
         // its last follower and are not written back.
@@ -168,7 +169,12 @@ void stage_plant(StepContext& c) {
                 x.s_psi[l] = a.s_psi;
             }
             feedback_linearise(m.nominal, m.thrust_limit, x);
-            rk4_step(h, x);
+            if (!current.active()) {
+                rk4_step(h, x);
+            } else if (double bad = 0; !rk4_step(h, t, current, x, bad)) {
+                w.current_fault[std::size_t(b / kFollowerBlock)] = 1;
+                w.current_fault_value[std::size_t(b / kFollowerBlock)] = bad;
+            }
             for (int l = 0; l < used; ++l) {
                 for (int k = 0; k < 5; ++k) {
                     w.tau(k, g + l) = x.tau[k][l];
@@ -186,6 +192,14 @@ bool stage_check_divergence(const Model& m, WorldState& s) {
     if (s.work.input_fault) {
         s.status = RunStatus::diverged;
         s.divergence = {s.work.input_fault_time, -1, s.work.input_fault, s.work.input_fault_value};
+        return true;
+    }
+    // A current sampled by the plant past its limit (an expression at a place or time that
+    // validation did not check): the first block's, as a divergence of the input.
+    for (std::size_t b = 0; b < s.work.current_fault.size(); ++b) {
+        if (!s.work.current_fault[b]) continue;
+        s.status = RunStatus::diverged;
+        s.divergence = {s.t - m.h, -1, "current", s.work.current_fault_value[b]};
         return true;
     }
     if (std::none_of(s.work.out_of_bounds.begin(), s.work.out_of_bounds.end(),

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "control/horner.hpp"
+#include "sim/mission/limits.hpp"
 
 namespace shoal {
 
@@ -296,6 +297,57 @@ void rk4(const StepInputs<T>& in, double h, const Turn<T>& a1, T* eta, T* nu) {
     }
 }
 
+// RK4 in a current: (eta, nu_r) integrated, the current sampled at each stage's time and place by
+// `sample(t, eta, v_c)`; the derivative is the still-water one of nu_r, plus v_c in eta'.
+template <class T, class Sample>
+void rk4_in_current(const StepInputs<T>& in, double h, double t, const Turn<T>& a1, T* eta, T* nu,
+                    Sample&& sample) {
+    T vc[5], e[5], nr[5], n[5];
+    T k1e[5], k1n[5], k2e[5], k2n[5], k3e[5], k3n[5], k4e[5], k4n[5];
+    vc[3] = vc[4] = filled<T>(0.0);
+    auto relative = [&](const Turn<T>& a, const T* velocity, T* out, double sign) {
+        T body[5];
+        earth_to_body(a, vc, body);
+        for (int k = 0; k < 5; ++k) out[k] = velocity[k] + sign * body[k];
+    };
+    auto stage = [&](double ts, const Turn<T>& a, const T* pose, const T* rel, const T* dist, T* de,
+                     T* dn) {
+        sample(ts, pose, vc);
+        derivative(in, a, rel, dist, de, dn);
+        for (int k = 0; k < 3; ++k) de[k] = de[k] + vc[k];
+    };
+    sample(t, eta, vc);
+    relative(a1, nu, nr, -1.0);
+    stage(t, a1, eta, nr, in.dist[0], k1e, k1n);
+    for (int k = 0; k < 5; ++k) {
+        e[k] = eta[k] + 0.5 * h * k1e[k];
+        n[k] = nr[k] + 0.5 * h * k1n[k];
+    }
+    stage(t + 0.5 * h, turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), e, n, in.dist[1], k2e,
+          k2n);
+    for (int k = 0; k < 5; ++k) {
+        e[k] = eta[k] + 0.5 * h * k2e[k];
+        n[k] = nr[k] + 0.5 * h * k2n[k];
+    }
+    stage(t + 0.5 * h, turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), e, n, in.dist[1], k3e,
+          k3n);
+    for (int k = 0; k < 5; ++k) {
+        e[k] = eta[k] + h * k3e[k];
+        n[k] = nr[k] + h * k3n[k];
+    }
+    stage(t + h, turned<T>(a1, h * k3e[3], h * k3e[4]), e, n, in.dist[2], k4e, k4n);
+    T d_theta = filled<T>(0.0), d_psi = filled<T>(0.0);
+    for (int k = 0; k < 5; ++k) {
+        const T de = h / 6.0 * (k1e[k] + 2.0 * k2e[k] + 2.0 * k3e[k] + k4e[k]);
+        eta[k] += de;
+        nr[k] += h / 6.0 * (k1n[k] + 2.0 * k2n[k] + 2.0 * k3n[k] + k4n[k]);
+        if (k == 3) d_theta = de;
+        if (k == 4) d_psi = de;
+    }
+    sample(t + h, eta, vc);
+    relative(turned<T>(a1, d_theta, d_psi), nr, nu, 1.0);
+}
+
 }  // namespace
 
 Vec5 body_to_earth(const Attitude& a, const Vec5& nu) {
@@ -361,6 +413,49 @@ void rk4_step(double h, PlantLanes& x) {
     const StepInputs<PlantLane> in{
         x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
     rk4(in, h, Turn<PlantLane>{x.c_theta, x.s_theta, x.c_psi, x.s_psi}, x.eta, x.nu);
+}
+
+bool rk4_step(const PlantParameters& p, double h, double t, const CurrentField& current,
+              const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu, double& bad) {
+    const StepInputs<double> in{p.mass.data(),
+                                p.damping.data(),
+                                p.restoring,
+                                tau.data(),
+                                {tau_dist[0].data(), tau_dist[1].data(), tau_dist[2].data()}};
+    bool ok = true;
+    auto sample = [&](double ts, const double* pose, double* vc) {
+        const Vec3 v = current(ts, Vec3(pose[0], pose[1], pose[2]));
+        for (int k = 0; k < 3; ++k) {
+            vc[k] = v[k];
+            if (!(std::abs(v[k]) <= kMaxCurrentSpeed) && ok) {
+                ok = false;
+                bad = v[k];
+            }
+        }
+    };
+    rk4_in_current(in, h, t, turn_of(Attitude(eta)), eta.data(), nu.data(), sample);
+    return ok;
+}
+
+bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, double& bad) {
+    const StepInputs<PlantLane> in{
+        x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
+    bool ok = true;
+    auto sample = [&](double ts, const PlantLane* pose, PlantLane* vc) {
+        for (int l = 0; l < kPlantLanes; ++l) {
+            const Vec3 v = current(ts, Vec3(pose[0][l], pose[1][l], pose[2][l]));
+            for (int k = 0; k < 3; ++k) {
+                vc[k][l] = v[k];
+                if (!(std::abs(v[k]) <= kMaxCurrentSpeed) && ok) {
+                    ok = false;
+                    bad = v[k];
+                }
+            }
+        }
+    };
+    rk4_in_current(in, h, t, Turn<PlantLane>{x.c_theta, x.s_theta, x.c_psi, x.s_psi}, x.eta, x.nu,
+                   sample);
+    return ok;
 }
 
 double kinetic_energy(const PlantParameters& p, const Vec5& nu) {

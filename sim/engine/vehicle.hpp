@@ -7,6 +7,7 @@
 #include <random>
 
 #include "control/types.hpp"
+#include "sim/engine/current.hpp"
 #include "sim/mission/mission.hpp"
 
 namespace shoal {
@@ -84,6 +85,16 @@ struct PlantLanes {
 void feedback_linearise(const PlantParameters& nominal, const std::optional<Vec5>& thrust_limit,
                         PlantLanes& x);
 void rk4_step(double h, PlantLanes& x);
+
+// The same two steps in a current (docs/modelling.md, "Ocean current"): the water moves at
+// v_c(t, p), sampled at each RK4 stage's time and position, and the plant is integrated in the
+// relative velocity nu_r = nu - nu_c (nu_c = J(eta)^-1 [v_c, 0, 0]):
+//     eta' = J(eta) nu_r + [v_c, 0, 0],   M nu_r' + C(nu_r) nu_r + D nu_r + g(eta) = tau + tau_dist
+// and nu = nu_r + nu_c at the step's end. `t` is the step's start. Returns false when a sampled
+// current was not finite or faster than kMaxCurrentSpeed (its value in `bad`).
+bool rk4_step(const PlantParameters& p, double h, double t, const CurrentField& current,
+              const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu, double& bad);
+bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, double& bad);
 
 // Kinetic energy 1/2 nu' M nu, and the restoring potential W_GML (1 - cos theta).
 double kinetic_energy(const PlantParameters& p, const Vec5& nu);

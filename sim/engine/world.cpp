@@ -51,6 +51,8 @@ StepWork make_work(const Model& m, const Mat5X& eta) {
     for (Mat5X* x : {&w.recv_delta, &w.recv_eps}) x->setZero(5, ns);
     w.noise.setZero(5, n);
     w.out_of_bounds.assign(std::size_t((n + kFollowerBlock - 1) / kFollowerBlock), 0);
+    w.current_fault.assign(w.out_of_bounds.size(), 0);
+    w.current_fault_value.assign(w.out_of_bounds.size(), 0.0);
     if (m.LR_sparse) {
         for (Mat5X* x : {&w.g_seen, &w.g_mixed, &w.mix_work}) x->setZero(5, n);
         w.g_mixed_from.setConstant(5, n, kNaN);
@@ -90,7 +92,7 @@ WorldState make_world(const Model& m) {
     s.min_interval.assign(n, std::numeric_limits<double>::infinity());
     for (Mat5X* x : {&s.sample.eta, &s.sample.v, &s.sample.p_hat, &s.sample.v_hat, &s.sample.d_true,
                      &s.sample.d_hat, &s.sample.U_applied, &s.sample.U_event, &s.sample.e1,
-                     &s.sample.e2, &s.sample.s}) {
+                     &s.sample.e2, &s.sample.s, &s.sample.current}) {
         x->setZero(5, n);
     }
     s.sample.event.assign(std::size_t(n), 0);
@@ -106,6 +108,9 @@ std::string Divergence::describe(const Model& m) const {
     if (quantity == "theta") o << " rad (pitch beyond +-85 deg, J(eta) singular)";
     // An expression's value at a time validation did not check (sim/mission/limits.hpp).
     if (quantity == "delay") o << " s; a delay must be " << describe_range(kDelayRange, "s");
+    if (quantity == "current") {
+        o << " m/s; a current must be within +-" << kMaxCurrentSpeed << " m/s";
+    }
     if (quantity == "disturbance") {
         o << "; a disturbance must be " << describe_range(kDisturbanceRange, "");
     }
@@ -185,6 +190,9 @@ struct Hasher {
         vec(r.t);
         vec(r.arrival);
         bytes(r.positions.data(), sizeof(double) * std::size_t(r.positions.size()));
+        // The modem's (none without it: the bytes, and the pinned hashes, stay as they were).
+        vec(r.fate);
+        vec(m.link_stats);
     }
     // The generator by what it will draw: its next state_size outputs determine its state (the
     // tempering is invertible), and drawing them from a copy costs about a microsecond, where

@@ -36,6 +36,8 @@ struct SampleRecord {
     // U_applied: the command applied over the last step, the U of d = p'' - U (which is not
     // WorldState::U_held, the zero-order hold); U_event: at the last event.
     Mat5X eta, v, p_hat, v_hat, d_true, d_hat, U_applied, U_event, e1, e2, s;
+    // The water's velocity at each follower, as a rate of eta (north, east, down, 0, 0).
+    Mat5X current;
     std::vector<char> event;
 };
 
@@ -54,6 +56,9 @@ struct StepWork {
     // past a divergence bound, checked where the block's values are still in its thread's cache;
     // stage_check_divergence then names the first one.
     std::vector<char> out_of_bounds;
+    // Per follower block: the plant sampled a current past kMaxCurrentSpeed (and its value).
+    std::vector<char> current_fault;
+    std::vector<double> current_fault_value;
     // Broadcast paper coupling (Model::LR_sparse): g as every follower sees it, its mix through
     // (L+R)^-1, the g_seen that mix was made from (NaN at first: mix again only when it
     // changes, at an arrival), and the solve's scratch. Empty otherwise.

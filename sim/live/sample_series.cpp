@@ -71,6 +71,16 @@ const std::array kSeries = {
                  [](const SeriesFrame& f, Index i, double* out) {
                      copy5(f.v_hat->col(i) - f.leader->v, out);
                  }},
+    SampleSeries{"current", "current", nullptr, true, SeriesScope::follower, 5,
+                 "the water's velocity at the follower (north, east, down; 0 in still water)",
+                 [](const SeriesFrame& f, Index i, double* out) {
+                     // A recording holds no current (its samples are replayed without one).
+                     if (f.current == nullptr || i >= f.current->cols()) {
+                         std::fill(out, out + 5, 0.0);
+                     } else {
+                         copy5(f.current->col(i), out);
+                     }
+                 }},
     SampleSeries{"leader", "p0", nullptr, true, SeriesScope::leader, 5,
                  "the leader's pose p0 (columns leader_x ... leader_psi)",
                  [](const SeriesFrame& f, Index, double* out) { copy5(f.leader->p, out); }},
@@ -97,6 +107,7 @@ SeriesFrame sample_frame(const SampleRecord& r, const Mat5X* offsets) {
     f.e2 = &r.e2;
     f.s = &r.s;
     f.fired = &r.event;
+    f.current = &r.current;
     return f;
 }
 

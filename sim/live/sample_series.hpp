@@ -22,6 +22,7 @@ struct SeriesFrame {
     const Mat5X *eta = nullptr, *v = nullptr, *p_hat = nullptr, *v_hat = nullptr;
     const Mat5X *d = nullptr, *d_hat = nullptr, *U = nullptr, *U_event = nullptr;
     const Mat5X *e1 = nullptr, *e2 = nullptr, *s = nullptr;
+    const Mat5X* current = nullptr;            // the water's velocity at each follower
     const std::vector<char>* fired = nullptr;  // the trigger fired at this sample
 };
 

@@ -114,15 +114,24 @@ const json& read_array(const json& v, const std::string& path) {
     return v;
 }
 
-Vec5Array read_vec5(const json& v, const std::string& path) {
-    if (!v.is_array()) refuse(path, "expected an array of 5 numbers, got " + describe(v));
-    if (v.size() != 5) {
-        refuse(path,
-               "expected an array of 5 numbers, got " + std::to_string(v.size()) + " elements");
-    }
-    Vec5Array out{};
-    for (std::size_t k = 0; k < 5; ++k) out[k] = read_number(v[k], index_path(path, k));
+namespace {
+template <std::size_t N>
+std::array<double, N> read_numbers(const json& v, const std::string& path) {
+    const std::string expected = "expected an array of " + std::to_string(N) + " numbers, got ";
+    if (!v.is_array()) refuse(path, expected + describe(v));
+    if (v.size() != N) refuse(path, expected + std::to_string(v.size()) + " elements");
+    std::array<double, N> out{};
+    for (std::size_t k = 0; k < N; ++k) out[k] = read_number(v[k], index_path(path, k));
     return out;
+}
+}  // namespace
+
+Vec5Array read_vec5(const json& v, const std::string& path) {
+    return read_numbers<5>(v, path);
+}
+
+Vec3Array read_vec3(const json& v, const std::string& path) {
+    return read_numbers<3>(v, path);
 }
 
 Fields::Fields(const json& j, std::string path, std::initializer_list<std::string_view> keys)

@@ -34,6 +34,7 @@ bool read_bool(const nlohmann::json& v, const std::string& path);
 std::string read_string(const nlohmann::json& v, const std::string& path);
 const nlohmann::json& read_array(const nlohmann::json& v, const std::string& path);
 Vec5Array read_vec5(const nlohmann::json& v, const std::string& path);
+Vec3Array read_vec3(const nlohmann::json& v, const std::string& path);
 
 template <class E, std::size_t N>
 E read_choice(const nlohmann::json& v, const std::string& path,

@@ -44,6 +44,9 @@ inline constexpr Range kDelayRange = non_negative_up_to(1000.0);
 // What a disturbance expression may evaluate to, in its frame's unit.
 inline constexpr Range kDisturbanceRange = within(-1e6, 1e6);
 
+// The fastest water a current may give, m/s (the fastest tidal races run at about 8 m/s).
+inline constexpr double kMaxCurrentSpeed = 20.0;
+
 // Every string of a mission (a description, an expression) is at most kMaxStringBytes; a name
 // (the mission's, a follower's, a fleet's prefix with its number) at most kMaxNameBytes. With at
 // most kMaxFollowers followers, a mission then expands to a bounded size whatever its text.

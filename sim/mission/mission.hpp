@@ -149,6 +149,33 @@ struct LinkSpec {
 
 enum class Compensation { none, predict };
 
+// The acoustic modem (docs/modelling.md, "Acoustic channel"): range, packet error, message
+// duration, collisions, half duplex and TDMA on top of the acoustic delay. Off: today's channel.
+enum class PacketErrorModel { none, logistic, sonar };
+enum class CollisionRule { none, both, weaker };
+
+struct AcousticSpec {
+    bool enabled = false;
+    std::optional<double> max_range;  // m; beyond it nothing is heard; null: no limit
+    PacketErrorModel packet_error = PacketErrorModel::sonar;
+    double range_50 = 1000.0;  // logistic: m where half the packets are lost
+    double width = 100.0;      // logistic: m
+    // sonar: SL - TL(r) - NL(f) - 10 log10(B); the WHOI Micro-Modem's figures (docs/modelling.md)
+    double source_level = 185.0;  // dB re 1 uPa at 1 m
+    double frequency = 25.0;      // carrier, kHz (Thorp absorption, ambient noise)
+    double spreading = 1.5;       // k in TL = 10 k log10(r) + alpha(f) r
+    double shipping = 0.5;        // shipping activity 0..1 (ambient noise)
+    double wind = 5.0;            // wind speed, m/s (ambient noise)
+    double bandwidth = 5000.0;    // Hz
+    double bit_rate = 5000.0;     // bit/s (coherent BPSK)
+    int packet_bits = 256;        // one packet per sender per transmission
+    CollisionRule collisions = CollisionRule::both;
+    bool half_duplex = true;  // a vehicle cannot receive while it transmits
+    int tdma_slots = 0;       // 0: every vehicle sends at the sample; else slots per frame
+    double tdma_slot = 0.2;   // s
+    friend bool operator==(const AcousticSpec&, const AcousticSpec&) = default;
+};
+
 struct ChannelSpec {
     DelaySpec delay;                          // every link unless a link overrides it
     double loss = 0.0;                        // probability a message is lost
@@ -156,6 +183,7 @@ struct ChannelSpec {
     double measurement_noise_variance = 0.0;  // Gaussian, on every measured eta and eta'
     Compensation compensation = Compensation::none;
     bool compensate_event_messages = false;  // also propagate message 3 as delta + a eps
+    AcousticSpec acoustic;
     friend bool operator==(const ChannelSpec&, const ChannelSpec&) = default;
 };
 
@@ -172,6 +200,50 @@ struct DisturbanceSpec {
     std::array<std::vector<DisturbanceSegment>, 5> dofs;  // u v w q r; empty = 0
     double noise_std = 0.0;                               // Gaussian added per step, per DOF
     friend bool operator==(const DisturbanceSpec&, const DisturbanceSpec&) = default;
+};
+
+// The ocean current (docs/modelling.md, "Ocean current"): the water's earth-frame (NED)
+// velocity, a field of time and place. The plant moves through the water at nu_r = nu - nu_c.
+enum class CurrentKind { none, uniform, profile, gradient, expression, grid };
+
+using Vec3Array = std::array<double, 3>;  // north, east, down
+
+// One depth of a current profile: the velocity there (linear between depths, held beyond).
+struct CurrentLayer {
+    double depth = 0.0;    // m, z (positive down)
+    Vec3Array velocity{};  // m/s
+    friend bool operator==(const CurrentLayer&, const CurrentLayer&) = default;
+};
+
+// A gridded current: velocity on every (t, x, y, z) of the axes, t slowest, z fastest; a single
+// t is a steady field. Read from a CSV file (`file`) or written inline.
+struct CurrentGrid {
+    std::vector<double> t, x, y, z;   // strictly increasing
+    std::vector<Vec3Array> velocity;  // t.size() x.size() y.size() z.size() of them
+    friend bool operator==(const CurrentGrid&, const CurrentGrid&) = default;
+};
+
+struct CurrentSpec {
+    CurrentKind kind = CurrentKind::none;
+    Vec3Array velocity{};                 // uniform; gradient: the velocity at `origin`
+    Vec3Array origin{};                   // gradient: m
+    Vec3Array dv_dx{}, dv_dy{}, dv_dz{};  // gradient: the velocity's change along x, y, z, 1/s
+    std::vector<CurrentLayer> profile;    // profile: by increasing depth
+    std::string north = "0", east = "0", down = "0";  // expression: muparser of t, x, y, z
+    std::string file;                                 // grid: a CSV file beside the mission
+    CurrentGrid grid;                                 // grid: the file's field (or written inline)
+    // Tidal, added to any kind: amplitude sin(2 pi t / period + phase) along the heading
+    // `direction` (rad from north, horizontal).
+    double tidal_amplitude = 0.0;
+    double tidal_period = 44714.16;  // the M2 tide, 12.42 h
+    double tidal_phase = 0.0;
+    double tidal_direction = 0.0;
+    friend bool operator==(const CurrentSpec&, const CurrentSpec&) = default;
+};
+
+struct EnvironmentSpec {
+    CurrentSpec current;
+    friend bool operator==(const EnvironmentSpec&, const EnvironmentSpec&) = default;
 };
 
 struct FxtdoSpec {
@@ -289,6 +361,7 @@ struct Mission {
     TopologySpec topology;
     ChannelSpec channel;
     DisturbanceSpec disturbance;
+    EnvironmentSpec environment;
     FxtdoSpec fxtdo;
     FxtsoSpec fxtso;
     ObserversSpec observers;

@@ -58,7 +58,8 @@ class TableRows {
     template <class T>
     static constexpr bool ranged() {
         return std::is_same_v<T, double> || std::is_same_v<T, int> ||
-               std::is_same_v<T, Vec5Array> || std::is_same_v<T, std::optional<double>> ||
+               std::is_same_v<T, Vec5Array> || std::is_same_v<T, Vec3Array> ||
+               std::is_same_v<T, std::optional<double>> ||
                std::is_same_v<T, std::optional<Vec5Array>>;
     }
     void row(const FieldInfo& i, const std::string& value, const std::string& allowed) {
@@ -124,6 +125,8 @@ class SchemaProperties {
             return {{"type", "string"}};
         } else if constexpr (std::is_same_v<T, Vec5Array>) {
             return {{"type", "array"}, {"items", number(r)}, {"minItems", 5}, {"maxItems", 5}};
+        } else if constexpr (std::is_same_v<T, Vec3Array>) {
+            return {{"type", "array"}, {"items", number(r)}, {"minItems", 3}, {"maxItems", 3}};
         } else {
             return nullable(schema_of<typename T::value_type>(r));
         }
@@ -161,7 +164,10 @@ std::string mission_field_table() {
     rows(out, "topology.generator", LinkGeneratorSpec{});
     rows(out, "channel", m.channel);
     rows(out, "channel.delay", m.channel.delay);
+    rows(out, "channel.acoustic", m.channel.acoustic);
     rows(out, "disturbance", m.disturbance);
+    rows(out, "environment.current", m.environment.current);
+    rows(out, "environment.current.profile[]", CurrentLayer{});
     visit_plain_sections(m, [&](const char* key, const auto& s) { rows(out, key, s); });
     return out;
 }
@@ -232,7 +238,10 @@ json mission_schema() {
                          {"delay", nullable(delay)},
                          {"loss", {{"type", "number"}, {"nullable", true}}}}},
                        {"additionalProperties", false}};
-    const json channel = object_schema(m.channel, {{"delay", delay}, {"links", array_of(link)}});
+    const json channel =
+        object_schema(m.channel, {{"delay", delay},
+                                  {"links", array_of(link)},
+                                  {"acoustic", object_schema(m.channel.acoustic)}});
     const json segment = {{"type", "object"},
                           {"properties",
                            {{"until", {{"type", "number"}, {"nullable", true}}},
@@ -241,6 +250,23 @@ json mission_schema() {
     json dofs = {{"type", "object"}, {"additionalProperties", false}};
     for (const auto dof : kDofNames) dofs["properties"][std::string(dof)] = array_of(segment);
     const json disturbance = object_schema(m.disturbance, {{"dofs", dofs}});
+    const json vec3 = SchemaProperties::schema_of<Vec3Array>(within(-1e6, 1e6));
+    const json grid = {
+        {"type", "object"},
+        {"description", "the gridded field, as read from `file` (t slowest, z fastest)"},
+        {"properties",
+         {{"t", array_of({{"type", "number"}})},
+          {"x", array_of({{"type", "number"}})},
+          {"y", array_of({{"type", "number"}})},
+          {"z", array_of({{"type", "number"}})},
+          {"velocity", array_of(vec3)}}},
+        {"additionalProperties", false}};
+    const json current = object_schema(
+        m.environment.current,
+        {{"profile", array_of(object_schema(CurrentLayer{}))}, {"grid", nullable(grid)}});
+    const json environment = {{"type", "object"},
+                              {"properties", {{"current", current}}},
+                              {"additionalProperties", false}};
 
     json properties = {{"name", {{"type", "string"}}},
                        {"description", {{"type", "string"}}},
@@ -248,7 +274,8 @@ json mission_schema() {
                        {"vehicles", vehicles},
                        {"topology", topology},
                        {"channel", channel},
-                       {"disturbance", disturbance}};
+                       {"disturbance", disturbance},
+                       {"environment", environment}};
     visit_plain_sections(
         m, [&](const char* key, const auto& s) { properties[key] = object_schema(s); });
     return {{"type", "object"},

@@ -44,6 +44,9 @@ class SectionReader {
     void field(const FieldInfo& i, bool& x) { f_.boolean(i.name, x); }
     void field(const FieldInfo& i, std::string& x) { f_.string(i.name, x); }
     void field(const FieldInfo& i, Vec5Array& x) { f_.vec5(i.name, x); }
+    void field(const FieldInfo& i, Vec3Array& x) {
+        if (const nlohmann::json* v = f_.find(i.name)) x = read_vec3(*v, f_.path(i.name));
+    }
     void field(const FieldInfo& i, std::optional<Vec5Array>& x) {
         if (const nlohmann::json* v = f_.find(i.name)) {
             x = v->is_null() ? std::nullopt : std::optional(read_vec5(*v, f_.path(i.name)));
@@ -128,6 +131,11 @@ class RangeChecker {
     }
     void field(const FieldInfo& i, const std::optional<Vec5Array>& x) {
         if (x) field(i, *x);
+    }
+    void field(const FieldInfo& i, const Vec3Array& x) {
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            check(i, x[k], index_path(child_path(path_, i.name), k));
+        }
     }
     void field(const FieldInfo&, const bool&) {}
     void field(const FieldInfo&, const std::string&) {}

@@ -137,6 +137,39 @@ requires Same<S, DelaySpec>::value void visit_fields(S& s, V& v) {
 }
 
 template <class S, class V>
+requires Same<S, AcousticSpec>::value void visit_fields(S& s, V& v) {
+    v.field({"enabled", "", {}, "the modem model below; off: range / c + processing only"},
+            s.enabled);
+    v.field({"max_range", "m", positive_up_to(1e6), "nothing is heard beyond it; null: no limit"},
+            s.max_range);
+    v.choice({"packet_error", "", {}, "range-dependent packet loss (sonar: the default)"},
+             s.packet_error, kPacketErrorModels);
+    v.field({"range_50", "m", positive_up_to(1e6), "logistic: half the packets lost here"},
+            s.range_50);
+    v.field({"width", "m", positive_up_to(1e6), "logistic: 1 / slope"}, s.width);
+    v.field({"source_level", "dB re 1 uPa at 1 m", within(100.0, 250.0), "sonar: SL"},
+            s.source_level);
+    v.field({"frequency", "kHz", within(0.1, 1000.0), "sonar: carrier (Thorp, noise)"},
+            s.frequency);
+    v.field({"spreading", "", within(1.0, 2.0), "sonar: k (1 cylindrical, 2 spherical)"},
+            s.spreading);
+    v.field({"shipping", "", within(0.0, 1.0), "sonar: shipping activity (ambient noise)"},
+            s.shipping);
+    v.field({"wind", "m/s", non_negative_up_to(50.0), "sonar: wind speed (ambient noise)"}, s.wind);
+    v.field({"bandwidth", "Hz", positive_up_to(1e6), "sonar: receiver bandwidth B"}, s.bandwidth);
+    v.field({"bit_rate", "bit/s", positive_up_to(1e7), "a packet lasts packet_bits / bit_rate"},
+            s.bit_rate);
+    v.field({"packet_bits", "bit", within(1, 1000000), "one packet per sender per transmission"},
+            s.packet_bits);
+    v.choice({"collisions", "", {}, "overlapping arrivals: both lost, or only the weaker"},
+             s.collisions, kCollisionRules);
+    v.field({"half_duplex", "", {}, "no reception while transmitting"}, s.half_duplex);
+    v.field({"tdma_slots", "", within(0, 100000), "slots per TDMA frame; 0: no TDMA"},
+            s.tdma_slots);
+    v.field({"tdma_slot", "s", positive_up_to(100.0), "TDMA slot length"}, s.tdma_slot);
+}
+
+template <class S, class V>
 requires Same<S, ChannelSpec>::value void visit_fields(S& s, V& v) {
     v.field({"loss", "", within(0.0, 1.0), "probability a message is lost"}, s.loss);
     v.field({"measurement_noise_variance", "m^2, rad^2", non_negative_up_to(1e4),
@@ -153,6 +186,44 @@ requires Same<S, DisturbanceSpec>::value void visit_fields(S& s, V& v) {
     v.choice({"frame", "", {}, "what the expressions are"}, s.frame, kFrames);
     v.field({"noise_std", "as the frame", non_negative_up_to(1e4), "Gaussian added per step"},
             s.noise_std);
+}
+
+template <class S, class V>
+requires Same<S, CurrentSpec>::value void visit_fields(S& s, V& v) {
+    const Range speed = within(-kMaxCurrentSpeed, kMaxCurrentSpeed);
+    v.choice({"kind", "", {}, "which of the fields below give the current (none: still water)"},
+             s.kind, kCurrentKinds);
+    v.field({"velocity", "m/s", speed, "uniform; gradient: at origin (north east down)"},
+            s.velocity);
+    v.field({"origin", "m", within(-1e6, 1e6), "gradient: where the velocity is `velocity`"},
+            s.origin);
+    v.field({"dv_dx", "1/s", within(-10.0, 10.0), "gradient: the velocity's change along x"},
+            s.dv_dx);
+    v.field({"dv_dy", "1/s", within(-10.0, 10.0), "gradient: the velocity's change along y"},
+            s.dv_dy);
+    v.field({"dv_dz", "1/s", within(-10.0, 10.0), "gradient: the velocity's change along z"},
+            s.dv_dz);
+    v.field({"north", "m/s", {}, "expression: muparser of t, x, y, z"}, s.north);
+    v.field({"east", "m/s", {}, "expression: muparser of t, x, y, z"}, s.east);
+    v.field({"down", "m/s", {}, "expression: muparser of t, x, y, z"}, s.down);
+    v.field({"file", "", {}, "grid: CSV beside the mission (t,)x,y,z,north,east,down"}, s.file);
+    v.field({"tidal_amplitude", "m/s", non_negative_up_to(kMaxCurrentSpeed),
+             "added to any kind: amplitude sin(2 pi t / period + phase)"},
+            s.tidal_amplitude);
+    v.field({"tidal_period", "s", positive_up_to(1e7), "tidal: period (M2: 44714 s)"},
+            s.tidal_period);
+    v.field({"tidal_phase", "rad", within(-7.0, 7.0), "tidal: phase at t = 0"}, s.tidal_phase);
+    v.field(
+        {"tidal_direction", "rad", within(-7.0, 7.0), "tidal: heading of the flood, from north"},
+        s.tidal_direction);
+}
+
+template <class S, class V>
+requires Same<S, CurrentLayer>::value void visit_fields(S& s, V& v) {
+    v.field({"depth", "m", within(-1e4, 1e5), "z of this layer (by increasing depth)"}, s.depth);
+    v.field({"velocity", "m/s", within(-kMaxCurrentSpeed, kMaxCurrentSpeed),
+             "north east down at this depth"},
+            s.velocity);
 }
 
 template <class S, class V>

@@ -29,13 +29,15 @@ class MissionError : public std::runtime_error {
 };
 
 // Parses and validates; throws MissionError. Keys absent from the JSON take the defaults of
-// `Mission` (the article as written); unknown keys are refused.
-Mission mission_from_json(const nlohmann::json& j);
+// `Mission` (the article as written); unknown keys are refused. `folder` is where a gridded
+// current's file is read from (a mission file's folder; empty: no file is read).
+Mission mission_from_json(const nlohmann::json& j, const std::string& folder = {});
 // Also MissionError for I/O and syntax, and for a file that is not regular or is over
 // kMaxMissionFileBytes (sim/io/file_rules.hpp).
 Mission load_mission_file(const std::string& path);
 // A mission's JSON text, as from a file named `source` (refusals of its syntax name it).
-Mission mission_from_text(std::string_view text, const std::string& source);
+Mission mission_from_text(std::string_view text, const std::string& source,
+                          const std::string& folder = {});
 
 // One follower's fields edited as JSON (any of name, eta, nu, offset, e.g. {"offset": [...]}),
 // read as the loader reads them (refusals at vehicles.followers[i].KEY), then validated. Works

@@ -30,6 +30,24 @@ inline constexpr std::array<Named<DisturbanceFrame>, 3> kFrames{{
     {DisturbanceFrame::body_force, "body-force"},
     {DisturbanceFrame::earth_acceleration, "earth-acceleration"},
 }};
+inline constexpr std::array<Named<CurrentKind>, 6> kCurrentKinds{{
+    {CurrentKind::none, "none"},
+    {CurrentKind::uniform, "uniform"},
+    {CurrentKind::profile, "profile"},
+    {CurrentKind::gradient, "gradient"},
+    {CurrentKind::expression, "expression"},
+    {CurrentKind::grid, "grid"},
+}};
+inline constexpr std::array<Named<PacketErrorModel>, 3> kPacketErrorModels{{
+    {PacketErrorModel::none, "none"},
+    {PacketErrorModel::logistic, "logistic"},
+    {PacketErrorModel::sonar, "sonar"},
+}};
+inline constexpr std::array<Named<CollisionRule>, 3> kCollisionRules{{
+    {CollisionRule::none, "none"},
+    {CollisionRule::both, "both"},
+    {CollisionRule::weaker, "weaker"},
+}};
 inline constexpr std::array<Named<InitialEstimate>, 2> kInitialEstimates{{
     {InitialEstimate::zero, "zero"},
     {InitialEstimate::leader_plan, "leader-plan"},

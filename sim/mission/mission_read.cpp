@@ -65,9 +65,10 @@ void read_vehicles(const json& j, const std::string& path, const LeaderSpec& lea
     }
 }
 void read_channel(const json& j, const std::string& path, ChannelSpec& c) {
-    const Fields f = section_object(j, path, c, {"delay", "links"});
+    const Fields f = section_object(j, path, c, {"delay", "links", "acoustic"});
     read_section(f, c);
     if (const json* d = f.find("delay")) read_plain(*d, f.path("delay"), c.delay);
+    if (const json* a = f.find("acoustic")) read_plain(*a, f.path("acoustic"), c.acoustic);
     if (const json* list = f.find("links")) {
         const std::string list_path = f.path("links");
         read_array(*list, list_path);
@@ -117,10 +118,10 @@ void read_disturbance(const json& j, const std::string& path, DisturbanceSpec& d
 
 }  // namespace
 
-Mission mission_from_json(const nlohmann::json& j) {
+Mission mission_from_json(const nlohmann::json& j, const std::string& folder) {
     Mission m;
-    std::vector<std::string_view> keys = {"name",     "description", "seed",       "vehicles",
-                                          "topology", "channel",     "disturbance"};
+    std::vector<std::string_view> keys = {"name",     "description", "seed",        "vehicles",
+                                          "topology", "channel",     "disturbance", "environment"};
     visit_plain_sections(m, [&](const char* key, const auto&) { keys.push_back(key); });
     const Fields f(j, "", keys);
     f.string("name", m.name);
@@ -138,6 +139,9 @@ Mission mission_from_json(const nlohmann::json& j) {
     }
     if (const json* v = f.find("channel")) read_channel(*v, "channel", m.channel);
     if (const json* v = f.find("disturbance")) read_disturbance(*v, "disturbance", m.disturbance);
+    if (const json* v = f.find("environment")) {
+        read_environment(*v, "environment", folder, m.environment);
+    }
     validate_mission(m);
     return m;
 }
@@ -149,7 +153,8 @@ Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::js
     return m;
 }
 
-Mission mission_from_text(std::string_view text, const std::string& source) {
+Mission mission_from_text(std::string_view text, const std::string& source,
+                          const std::string& folder) {
     json doc;
     try {
         doc = json::parse(text);
@@ -157,7 +162,7 @@ Mission mission_from_text(std::string_view text, const std::string& source) {
         // parse_error for syntax, out_of_range for numbers such as 1e400.
         refuse(source, std::string("not valid JSON: ") + e.what());
     }
-    return mission_from_json(doc);
+    return mission_from_json(doc, folder);
 }
 
 Mission load_mission_file(const std::string& path) {
@@ -167,7 +172,10 @@ Mission load_mission_file(const std::string& path) {
     } catch (const FileRefused& e) {
         refuse(path, e.what());
     }
-    return mission_from_text(text, path);
+    // A gridded current's file is read from beside the mission.
+    std::string folder = std::filesystem::path(path).parent_path().string();
+    if (folder.empty()) folder = ".";
+    return mission_from_text(text, path, folder);
 }
 
 }  // namespace shoal

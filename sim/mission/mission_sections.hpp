@@ -32,4 +32,12 @@ void check_fleet_size(std::size_t n);
 void validate_generator(const LinkGeneratorSpec& g, int n);
 void validate_leader_links(const LeaderLinksSpec& l);
 
+// sim/mission/current_json.cpp: environment.current read (a grid file named relative to
+// `folder`, the mission file's; empty: none may be read), written back, and validated.
+void read_environment(const nlohmann::json& j, const std::string& path, const std::string& folder,
+                      EnvironmentSpec& e);
+template <class Json>
+Json environment_json(const EnvironmentSpec& e);
+void validate_current(const Mission& m);
+
 }  // namespace shoal

@@ -275,6 +275,57 @@ void validate_topology(const Mission& m) {
     }
 }
 
+// The modem model (docs/modelling.md, "Acoustic channel") sits on the acoustic delay, and decides
+// collisions within one sampling period: every arrival must be over before the next period's
+// transmissions (or, under TDMA, before the next slot's).
+void validate_acoustic(const Mission& m) {
+    const AcousticSpec& a = m.channel.acoustic;
+    const std::string path = "channel.acoustic";
+    check_ranges(a, path);
+    if (!a.enabled) return;
+    if (m.channel.delay.model != DelaySpec::Model::acoustic) {
+        refuse("channel.delay.model",
+               "the modem model (channel.acoustic.enabled) needs the "
+               "\"acoustic\" delay, got \"" +
+                   std::string(name_of(kDelayModels, m.channel.delay.model)) + "\"");
+    }
+    for (std::size_t k = 0; k < m.channel.links.size(); ++k) {
+        if (m.channel.links[k].delay) {
+            refuse(index_path("channel.links", k) + ".delay",
+                   "under the modem model every link has the acoustic delay");
+        }
+    }
+    if (m.controller.coupling == Coupling::paper &&
+        m.vehicles.followers.size() > std::size_t(kMaxCompleteFollowers)) {
+        refuse(path + ".enabled",
+               "\"paper\" coupling links every pair of followers: the modem "
+               "model takes at most " +
+                   std::to_string(kMaxCompleteFollowers) +
+                   " followers with it (use coupling \"local\")");
+    }
+    const double duration = a.packet_bits / a.bit_rate;
+    const bool listens = a.collisions != CollisionRule::none || a.half_duplex;
+    if (listens && !a.max_range) {
+        refuse(path + ".max_range",
+               "collisions and half duplex need a range that bounds who hears "
+               "whom; set max_range or turn both off");
+    }
+    if (!listens) return;
+    const double last_bit = duration + *a.max_range / m.channel.delay.sound_speed;
+    if (a.tdma_slots == 0 && !(last_bit < m.sampling.period)) {
+        refuse(path + ".packet_bits",
+               "a packet (" + format_number(duration) + " s) and its travel over max_range (" +
+                   format_number(last_bit - duration) + " s) must end within the sampling period " +
+                   format_number(m.sampling.period) + " s");
+    }
+    if (a.tdma_slots > 0 && !(last_bit <= a.tdma_slot)) {
+        refuse(path + ".tdma_slot", "a slot must hold a packet (" + format_number(duration) +
+                                        " s) and its travel over max_range (" +
+                                        format_number(last_bit - duration) + " s), got " +
+                                        format_number(a.tdma_slot) + " s");
+    }
+}
+
 void validate_channel(const Mission& m) {
     const ChannelSpec& c = m.channel;
     const int n = static_cast<int>(m.vehicles.followers.size());
@@ -307,6 +358,7 @@ void validate_channel(const Mission& m) {
         if (link.delay) validate_delay(*link.delay, path + ".delay", m);
         if (link.loss) require_probability(*link.loss, path + ".loss");
     }
+    validate_acoustic(m);
 }
 
 // Beyond kMaxDenseFollowers, `paper` coupling broadcasts message 3 and factors L+R
@@ -406,6 +458,7 @@ void validate_mission(const Mission& m) {
     validate_channel(m);
     validate_paper_broadcast(m);
     validate_disturbance(m);
+    validate_current(m);
     validate_gains(m);
 }
 

@@ -50,6 +50,7 @@ Json mission_json(const Mission& m) {
     Json& channel = j["channel"];
     write_section(channel, m.channel);
     write_section(channel["delay"], m.channel.delay);
+    write_section(channel["acoustic"], m.channel.acoustic);
     channel["links"] = Json::array();
     for (const auto& link : m.channel.links) {
         Json l;
@@ -74,6 +75,7 @@ Json mission_json(const Mission& m) {
         }
         disturbance["dofs"][std::string(kDofNames[k])] = std::move(segments);
     }
+    j["environment"] = environment_json<Json>(m.environment);
     return j;
 }
 

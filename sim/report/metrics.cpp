@@ -59,6 +59,11 @@ void MetricsAccumulator::add(const SampleRecord& r) {
         if (in_window) p.last_in_window = r.t;
         p.e1_z_sq += r.e1(2, i) * r.e1(2, i);
         for (int a = 0; a < 3; ++a) p.formation_sq[a] += formation(a) * formation(a);
+        if (m_->current.active()) {
+            const double speed = r.current.col(i).head<3>().norm();
+            p.current_sum += speed;
+            p.current_max = std::max(p.current_max, speed);
+        }
         ++p.count;
     }
     const Separation here = closest_pair(r.eta, r.leader.p, r.t, grid_);
@@ -114,7 +119,24 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
                               ? kNaN
                               : std::max(r.steady[k], fm.steady[k]);
         }
+        const bool water = m_->current.active() && p.count > 0;
+        fm.current_mean = water ? p.current_sum / double(p.count) : kNaN;
+        fm.current_max = water ? p.current_max : kNaN;
         r.followers.push_back(fm);
+    }
+    r.current = m_->current.active();
+    const AcousticModel& a = m_->acoustic;
+    r.acoustic = a.enabled;
+    for (std::size_t p = 0; p < a.pairs() && p < s.messages.link_stats.size(); ++p) {
+        const LinkStats& st = s.messages.link_stats[p];
+        const int from = a.pair_from[p] == m_->n ? -1 : a.pair_from[p];
+        r.channel.push_back({vehicle_name(m_->mission, from),
+                             vehicle_name(m_->mission, a.pair_to[p]), from, a.pair_to[p], st});
+        r.channel_total.sent += st.sent;
+        r.channel_total.delivered += st.delivered;
+        r.channel_total.lost_range += st.lost_range;
+        r.channel_total.lost_collision += st.lost_collision;
+        r.channel_total.lost_random += st.lost_random;
     }
     r.bounds = bounds_;
     r.warnings = warnings_;
@@ -169,6 +191,28 @@ nlohmann::json quantities_json(const std::array<double, kQuantities>& q, bool ti
 }
 }  // namespace
 
+nlohmann::json link_stats_json(const LinkStats& s) {
+    return {{"sent", s.sent},
+            {"delivered", s.delivered},
+            {"lost_range", s.lost_range},
+            {"lost_collision", s.lost_collision},
+            {"lost_random", s.lost_random},
+            {"delivery_ratio", s.sent > 0 ? nlohmann::json(double(s.delivered) / double(s.sent))
+                                          : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json channel_stats_json(const RunMetrics& r) {
+    nlohmann::json links = nlohmann::json::array();
+    for (const auto& l : r.channel) {
+        nlohmann::json j = link_stats_json(l.stats);
+        j["from"] = l.from;
+        j["to"] = l.to;
+        links.push_back(std::move(j));
+    }
+    return {
+        {"acoustic", r.acoustic}, {"total", link_stats_json(r.channel_total)}, {"links", links}};
+}
+
 nlohmann::json metrics_to_json(const RunMetrics& r) {
     nlohmann::json j;
     j["mission"] = r.mission;
@@ -193,6 +237,7 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
     } else {
         j["min_separation"] = nullptr;  // fewer than two vehicles with finite positions
     }
+    j["channel"] = r.acoustic ? channel_stats_json(r) : nlohmann::json(nullptr);
     j["followers"] = nlohmann::json::array();
     for (const auto& f : r.followers) {
         j["followers"].push_back(
@@ -207,7 +252,9 @@ nlohmann::json metrics_to_json(const RunMetrics& r) {
               {number_or_null(f.rmse_formation[0]), number_or_null(f.rmse_formation[1]),
                number_or_null(f.rmse_formation[2])}},
              {"settling", quantities_json(f.settling, true)},
-             {"steady", quantities_json(f.steady, false)}});
+             {"steady", quantities_json(f.steady, false)},
+             {"current_speed",
+              {{"mean", number_or_null(f.current_mean)}, {"max", number_or_null(f.current_max)}}}});
     }
     return j;
 }

@@ -34,6 +34,8 @@ struct FollowerMetrics {
     std::array<double, kQuantities> settling{};  // s; +inf = never settled in the window
     std::array<double, kQuantities>
         steady{};  // mean over the last steady_window s; NaN if not reached
+    // The water's speed |v_c| at the follower over the samples, m/s (NaN in still water).
+    double current_mean = 0, current_max = 0;
 };
 
 struct RunMetrics {
@@ -54,6 +56,17 @@ struct RunMetrics {
     // and the time (docs/scenario.md section 10). Names: the follower's, or "leader".
     Separation min_separation;
     std::string min_separation_a, min_separation_b;
+    bool current = false;  // the mission has an ocean current (environment.current)
+    // The acoustic modem's statistics (channel.acoustic), per directed pair that carries a link,
+    // sorted by (to, from); empty without the modem. Names: the follower's, or "leader".
+    struct ChannelLink {
+        std::string from, to;
+        int from_index = -1, to_index = 0;  // 0-based followers, -1 the leader
+        LinkStats stats;
+    };
+    bool acoustic = false;
+    std::vector<ChannelLink> channel;
+    LinkStats channel_total;
 };
 
 // Followers beyond which the report prints fleet summaries instead of one row per follower.
@@ -81,6 +94,7 @@ class MetricsAccumulator {
         std::array<double, 3> formation_sq{};
         long count = 0;
         double last_in_window = -1;
+        double current_sum = 0, current_max = 0;
     };
     std::vector<PerFollower> f_;
     SeparationGrid grid_;
@@ -89,6 +103,9 @@ class MetricsAccumulator {
 
 Bounds calc_mission_bounds(const Mission& m);
 nlohmann::json metrics_to_json(const RunMetrics& r);
+// The acoustic modem's statistics: {acoustic, total, links: [{from, to, sent, delivered,
+// lost_range, lost_collision, lost_random, delivery_ratio}]} (GET /api/v1/channel/stats).
+nlohmann::json channel_stats_json(const RunMetrics& r);
 std::string status_name(RunStatus s);
 // The readable report `shoal run` prints (sim/report/report.cpp): one row per follower, or fleet
 // summaries beyond kFleetReportFollowers.

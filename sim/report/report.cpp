@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -124,6 +125,64 @@ void separation_line(std::ostringstream& o, const RunMetrics& r) {
     o << fmt("%.3f m", r.min_separation.distance) << " between " << r.min_separation_a << " and "
       << r.min_separation_b << " at t = " << fmt("%.1f s", r.min_separation.time) << "\n";
 }
+std::string stats_text(const LinkStats& s) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "sent %6ld  delivered %6ld (%5.1f %%)  lost: range %6ld  collision %6ld  "
+                  "random %6ld",
+                  s.sent, s.delivered, s.sent ? 100.0 * double(s.delivered) / double(s.sent) : 0.0,
+                  s.lost_range, s.lost_collision, s.lost_random);
+    return line;
+}
+
+// The acoustic modem's packets (channel.acoustic): the total, then every link of a small fleet,
+// or the ten with the lowest delivery ratio.
+void channel_lines(std::ostringstream& o, const RunMetrics& r) {
+    o << "\nAcoustic channel (packets per directed link)\n  all " << r.channel.size()
+      << " links: " << stats_text(r.channel_total) << "\n";
+    std::vector<std::size_t> order(r.channel.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    const bool all = r.followers.size() <= kFleetReportFollowers;
+    if (!all) {
+        auto ratio = [&](std::size_t k) {
+            const LinkStats& s = r.channel[k].stats;
+            return s.sent ? double(s.delivered) / double(s.sent) : 1.0;
+        };
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return ratio(a) < ratio(b); });
+        order.resize(std::min<std::size_t>(order.size(), 10));
+        o << "  the " << order.size() << " with the lowest delivery ratio:\n";
+    }
+    for (std::size_t k : order) {
+        const auto& l = r.channel[k];
+        char name[64];
+        std::snprintf(name, sizeof name, "%s -> %s", l.from.c_str(), l.to.c_str());
+        o << "  " << std::string(name)
+          << std::string(name[0] && std::strlen(name) < 18 ? 18 - std::strlen(name) : 1, ' ')
+          << stats_text(l.stats) << "\n";
+    }
+}
+
+// The water met by the followers (environment.current): per follower for a small fleet, the
+// fleet's extremes beyond.
+void current_lines(std::ostringstream& o, const RunMetrics& r) {
+    o << "\nOcean current at the followers (|v_c| over the samples, m/s)\n";
+    if (r.followers.size() <= kFleetReportFollowers) {
+        for (const auto& f : r.followers) {
+            o << "  " << f.name << ": mean " << value_text(f.current_mean, "%.3f") << ", max "
+              << value_text(f.current_max, "%.3f") << "\n";
+        }
+        return;
+    }
+    double low = std::numeric_limits<double>::infinity(), high = 0, sum = 0;
+    for (const auto& f : r.followers) {
+        low = std::min(low, f.current_mean);
+        high = std::max(high, f.current_max);
+        sum += f.current_mean;
+    }
+    o << "  mean over the fleet " << fmt("%.3f", sum / double(r.followers.size()))
+      << ", lowest follower mean " << fmt("%.3f", low) << ", largest " << fmt("%.3f", high) << "\n";
+}
 }  // namespace
 
 std::string format_report(const RunMetrics& r) {
@@ -181,6 +240,8 @@ std::string format_report(const RunMetrics& r) {
         o << "  " << kQuantityNames[k] << ": " << value_text(r.steady[k], "%.5f") << '\n';
     }
     separation_line(o, r);
+    if (r.current) current_lines(o, r);
+    if (r.acoustic) channel_lines(o, r);
     o << "\nGraph: lambda2(sym L) = " << fmt("%.4f", r.bounds.lambda2)
       << ", lambda_min(sym(L+R)) = " << fmt("%.4f", r.bounds.lambda_min) << "\n";
     return o.str();

@@ -82,11 +82,73 @@ class DelaysPanel final : public Panel {
         }
         ImGui::PopItemWidth();
         if (refusal_) error_text(refusal_->message);
+        if (m.channel.acoustic.enabled) modem(s, m);
         ImGui::Separator();
         per_link(s, m, out);
     }
 
   private:
+    // The acoustic modem (channel.acoustic): its settings, and what became of its packets so far
+    // by cause (the report's per-link statistics): the whole channel as one bar, then the links
+    // with the lowest delivery ratio.
+    static void modem(const Snapshot& s, const Mission& m) {
+        const AcousticSpec& a = m.channel.acoustic;
+        ImGui::Separator();
+        ImGui::Text("Acoustic modem: range %s, %d-bit packets at %.0f bit/s (%.3f s), %s%s",
+                    a.max_range ? (std::to_string(static_cast<int>(*a.max_range)) + " m").c_str()
+                                : "unlimited",
+                    a.packet_bits, a.bit_rate, a.packet_bits / a.bit_rate,
+                    a.tdma_slots > 0 ? "TDMA" : "no TDMA", a.half_duplex ? ", half duplex" : "");
+        if (!s.metrics || !s.metrics->acoustic) return;
+        const LinkStats& t = s.metrics->channel_total;
+        const ImU32 colours[4] = {IM_COL32(90, 190, 110, 255), IM_COL32(120, 120, 130, 255),
+                                  IM_COL32(230, 90, 70, 255), IM_COL32(230, 180, 60, 255)};
+        const long parts[4] = {t.delivered, t.lost_range, t.lost_collision, t.lost_random};
+        const char* names[4] = {"delivered", "lost: range", "lost: collision", "lost: random"};
+        const ImVec2 at = ImGui::GetCursorScreenPos();
+        const float width = std::max(ImGui::GetContentRegionAvail().x, 10.0f), height = 14.0f;
+        ImDrawList* dl = ImGui::GetWindowDrawList();
+        float x = at.x;
+        for (int k = 0; k < 4; ++k) {
+            const float w = t.sent > 0 ? width * float(parts[k]) / float(t.sent) : 0.0f;
+            dl->AddRectFilled(ImVec2(x, at.y), ImVec2(x + w, at.y + height), colours[k]);
+            x += w;
+        }
+        ImGui::Dummy(ImVec2(width, height));
+        for (int k = 0; k < 4; ++k) {
+            if (k > 0) ImGui::SameLine();
+            ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(colours[k]), "%s %ld", names[k],
+                               parts[k]);
+        }
+        ImGui::Text("%ld packets sent on %zu links", t.sent, s.metrics->channel.size());
+        std::vector<std::size_t> order(s.metrics->channel.size());
+        for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+        auto ratio = [&](std::size_t k) {
+            const LinkStats& l = s.metrics->channel[k].stats;
+            return l.sent > 0 ? double(l.delivered) / double(l.sent) : 1.0;
+        };
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t p, std::size_t q) { return ratio(p) < ratio(q); });
+        order.resize(std::min<std::size_t>(order.size(), 6));
+        if (order.empty() || !ImGui::BeginTable("modem.links", 6, ImGuiTableFlags_SizingFixedFit))
+            return;
+        for (const char* h : {"link", "sent", "delivered", "range", "collision", "random"})
+            ImGui::TableSetupColumn(h);
+        ImGui::TableHeadersRow();
+        for (const std::size_t k : order) {
+            const auto& l = s.metrics->channel[k];
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::Text("%s -> %s", l.from.c_str(), l.to.c_str());
+            for (long v : {l.stats.sent, l.stats.delivered, l.stats.lost_range,
+                           l.stats.lost_collision, l.stats.lost_random}) {
+                ImGui::TableNextColumn();
+                ImGui::Text("%ld", v);
+            }
+        }
+        ImGui::EndTable();
+    }
+
     // The delay model's fields; the edited model when the user commits a change.
     std::optional<DelaySpec> delay_editor(const std::string& id, const DelaySpec& d, bool compact) {
         ImGui::PushID(id.c_str());

@@ -5,6 +5,9 @@
 // Dragging a slot moves that follower's offset. A large fleet is drawn as points when zoomed
 // out (vehicles when zoomed in), a click picks a follower (Ctrl+click adds), and only the
 // selection's links, slots, trails and labels are drawn: every follower's only when few.
+// In an ocean current (environment.current) the water is drawn as arrows on a grid over the
+// view and at each vehicle; under the acoustic modem (channel.acoustic) the modem's range is a
+// circle around each selected follower and the links take the colour of their delivery ratio.
 #include <imgui.h>
 #include <imgui_internal.h>
 
@@ -15,6 +18,7 @@
 #include <vector>
 
 #include "sim/engine/channel.hpp"
+#include "sim/engine/current.hpp"
 #include "ui/edit.hpp"
 #include "ui/graph_edges.hpp"
 #include "ui/locate.hpp"
@@ -67,6 +71,11 @@ class FormationPanel final : public Panel {
         if (serial_ != state.mission_serial) {
             delays_.rebuild(state.mission);
             edges_ = graph_edges(state.mission);
+            try {
+                water_ = CurrentField(state.mission.environment.current);
+            } catch (const std::exception&) {
+                water_ = CurrentField();  // a mission is validated before it gets here
+            }
             serial_ = state.mission_serial;
         }
         toolbar();
@@ -255,6 +264,14 @@ class FormationPanel final : public Panel {
         }
 
         if (show_links_) links(dl, s, state, leader, followers);
+        if (water_.active()) water(dl, s, state, at, end, followers);
+        if (const auto& range = m.channel.acoustic.max_range; m.channel.acoustic.enabled && range) {
+            for (const int i : state.selection.followers()) {
+                if (i >= n) continue;
+                dl->AddCircle(screen(followers[i]), static_cast<float>(*range * scale_),
+                              IM_COL32(120, 200, 255, 110), 64, 1.0f);
+            }
+        }
 
         for (int i = 0; i < n; ++i) {
             if (!detailed(state, n, i) && !glyphs) continue;
@@ -401,11 +418,27 @@ class FormationPanel final : public Panel {
             return whole(n) || state.selection.contains(e.to) ||
                    (e.from >= 0 && state.selection.contains(e.from));
         };
+        // Under the acoustic modem, each link's delivery ratio so far: red (none) to green (all).
+        std::map<std::pair<int, int>, double> ratio;
+        if (s.metrics && s.metrics->acoustic) {
+            for (const auto& l : s.metrics->channel) {
+                if (l.stats.sent > 0)
+                    ratio[{l.from_index, l.to_index}] =
+                        double(l.stats.delivered) / double(l.stats.sent);
+            }
+        }
+        auto link_shade = [&](const GraphEdge& e) {
+            const auto it = ratio.find({e.from, e.to});
+            if (it == ratio.end()) return link_colour();
+            const double q = std::clamp(it->second, 0.0, 1.0);
+            return IM_COL32(static_cast<int>(230 * (1 - q) + 60 * q),
+                            static_cast<int>(70 * (1 - q) + 200 * q), 70, 200);
+        };
         // Senders whose event messages are drawn in flight, with the links they travel on.
         std::vector<std::vector<int>> out(static_cast<std::size_t>(n));
         for (const GraphEdge& e : edges_) {
             if (e.to < 0 || e.to >= n || e.from >= n || !drawn(e)) continue;
-            arrow(e.from, e.to, link_colour(), 1.0f);
+            arrow(e.from, e.to, link_shade(e), 1.0f);
             if (e.from >= 0) out[static_cast<std::size_t>(e.from)].push_back(e.to);
         }
         for (const TriggerEvent& e : state.events) {
@@ -420,6 +453,43 @@ class FormationPanel final : public Panel {
                 const ImVec2 p = screen({a.x + (b.x - a.x) * u, a.y + (b.y - a.y) * u});
                 dl->AddCircleFilled(p, 3.0f, flash_colour(), 10);
             }
+        }
+    }
+
+    // The water's velocity as arrows: faint ones on a grid of the view, bright ones at the
+    // vehicles drawn, kCurrentPixels long per m/s (at the vehicles' depths; the grid at the
+    // fleet's mean depth).
+    void water(ImDrawList* dl, const Snapshot& s, const ConsoleState& state, ImVec2 at, ImVec2 end,
+               const std::vector<Xy>& followers) const {
+        constexpr float kCurrentPixels = 60.0f;
+        const int n = static_cast<int>(followers.size());
+        auto arrow = [&](ImVec2 from, const Vec3& v, ImU32 colour) {
+            // North is up, east is right.
+            const ImVec2 tip(from.x + static_cast<float>(v.y()) * kCurrentPixels,
+                             from.y - static_cast<float>(v.x()) * kCurrentPixels);
+            const float len = std::hypot(tip.x - from.x, tip.y - from.y);
+            if (len < 1.0f) return;
+            const ImVec2 u((tip.x - from.x) / len, (tip.y - from.y) / len);
+            dl->AddLine(from, tip, colour, 1.2f);
+            dl->AddTriangleFilled(
+                tip, ImVec2(tip.x - u.x * 5 - u.y * 2.5f, tip.y - u.y * 5 + u.x * 2.5f),
+                ImVec2(tip.x - u.x * 5 + u.y * 2.5f, tip.y - u.y * 5 - u.x * 2.5f), colour);
+        };
+        double depth = 0.0;
+        for (int i = 0; i < n; ++i) depth += s.eta(2, i) / n;
+        constexpr int kCells = 8;
+        for (int r = 0; r < kCells; ++r) {
+            for (int c = 0; c < kCells; ++c) {
+                const ImVec2 q(at.x + (c + 0.5f) * (end.x - at.x) / kCells,
+                               at.y + (r + 0.5f) * (end.y - at.y) / kCells);
+                const Xy w = world(q);
+                arrow(q, water_(s.t, Vec3(w.x, w.y, depth)), IM_COL32(110, 170, 230, 70));
+            }
+        }
+        for (int i = 0; i < n; ++i) {
+            if (!detailed(state, n, i)) continue;
+            arrow(screen(followers[i]), water_(s.t, s.eta.col(i).head<3>()),
+                  IM_COL32(120, 210, 255, 220));
         }
     }
 
@@ -486,6 +556,7 @@ class FormationPanel final : public Panel {
     }
 
     LinkDelays delays_;
+    CurrentField water_;
     std::vector<GraphEdge> edges_;
     std::uint64_t serial_ = 0;
     PlotBand depth_band_;

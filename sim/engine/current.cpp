@@ -1,0 +1,139 @@
+#include "sim/engine/current.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "sim/engine/expression.hpp"
+
+namespace shoal {
+
+namespace {
+
+Vec3 vec(const Vec3Array& a) {
+    return Vec3(a[0], a[1], a[2]);
+}
+
+// muparser binds its variables by address, so each thread compiles its own parsers of a field
+// (once, on first use) and keeps the last few fields' parsers.
+struct Parsers {
+    std::uint64_t id;
+    PlaceExpression north, east, down;
+};
+constexpr std::size_t kKeptFields = 8;
+
+const Parsers& parsers_of(std::uint64_t id, const CurrentSpec& spec) {
+    thread_local std::vector<std::unique_ptr<Parsers>> kept;
+    for (const auto& p : kept)
+        if (p->id == id) return *p;
+    if (kept.size() == kKeptFields) kept.erase(kept.begin());
+    kept.push_back(std::make_unique<Parsers>(Parsers{
+        id, PlaceExpression(spec.north), PlaceExpression(spec.east), PlaceExpression(spec.down)}));
+    return *kept.back();
+}
+
+std::atomic<std::uint64_t> next_id{1};
+
+// The cell of `axis` that x falls in, and x's place in it (0..1), held at the ends.
+void locate(const std::vector<double>& axis, double x, std::size_t& i, double& w) {
+    if (axis.size() < 2 || !(x > axis.front())) {
+        i = 0;
+        w = 0.0;
+        return;
+    }
+    if (x >= axis.back()) {
+        i = axis.size() - 2;
+        w = 1.0;
+        return;
+    }
+    i = std::size_t(std::upper_bound(axis.begin(), axis.end(), x) - axis.begin()) - 1;
+    w = (x - axis[i]) / (axis[i + 1] - axis[i]);
+}
+
+}  // namespace
+
+CurrentField::CurrentField(const CurrentSpec& spec)
+    : active_(spec.kind != CurrentKind::none || spec.tidal_amplitude > 0.0), spec_(spec) {
+    tidal_axis_ = Vec3(std::cos(spec.tidal_direction), std::sin(spec.tidal_direction), 0.0);
+    if (spec.kind == CurrentKind::expression) {
+        id_ = next_id.fetch_add(1);
+        parsers_of(id_, spec_);  // compiles here, so that an error surfaces where it is given
+    }
+}
+
+Vec3 CurrentField::operator()(double t, const Vec3& p) const {
+    Vec3 v = base(t, p);
+    if (spec_.tidal_amplitude > 0.0) {
+        v += spec_.tidal_amplitude *
+             std::sin(2.0 * M_PI * t / spec_.tidal_period + spec_.tidal_phase) * tidal_axis_;
+    }
+    return v;
+}
+
+Vec3 CurrentField::base(double t, const Vec3& p) const {
+    switch (spec_.kind) {
+        case CurrentKind::none:
+            return Vec3::Zero();
+        case CurrentKind::uniform:
+            return vec(spec_.velocity);
+        case CurrentKind::profile: {
+            const auto& layers = spec_.profile;
+            if (layers.empty()) return Vec3::Zero();
+            const double z = p.z();
+            if (!(z > layers.front().depth)) return vec(layers.front().velocity);
+            if (z >= layers.back().depth) return vec(layers.back().velocity);
+            std::size_t i = 1;
+            while (layers[i].depth < z) ++i;
+            const double w = (z - layers[i - 1].depth) / (layers[i].depth - layers[i - 1].depth);
+            return (1.0 - w) * vec(layers[i - 1].velocity) + w * vec(layers[i].velocity);
+        }
+        case CurrentKind::gradient: {
+            const Vec3 d = p - vec(spec_.origin);
+            return vec(spec_.velocity) + d.x() * vec(spec_.dv_dx) + d.y() * vec(spec_.dv_dy) +
+                   d.z() * vec(spec_.dv_dz);
+        }
+        case CurrentKind::expression:
+            return expressed(t, p);
+        case CurrentKind::grid:
+            return gridded(t, p);
+    }
+    return Vec3::Zero();
+}
+
+Vec3 CurrentField::expressed(double t, const Vec3& p) const {
+    const Parsers& e = parsers_of(id_, spec_);
+    return Vec3(e.north(t, p.x(), p.y(), p.z()), e.east(t, p.x(), p.y(), p.z()),
+                e.down(t, p.x(), p.y(), p.z()));
+}
+
+// Multilinear in t, x, y and z between the grid's points, held beyond its edges.
+Vec3 CurrentField::gridded(double t, const Vec3& p) const {
+    const CurrentGrid& g = spec_.grid;
+    if (g.velocity.empty()) return Vec3::Zero();
+    const std::vector<double>* axes[4] = {&g.t, &g.x, &g.y, &g.z};
+    const double at[4] = {t, p.x(), p.y(), p.z()};
+    std::size_t index[4], size[4];
+    double weight[4];
+    for (int a = 0; a < 4; ++a) {
+        locate(*axes[a], at[a], index[a], weight[a]);
+        size[a] = axes[a]->size();
+    }
+    Vec3 v = Vec3::Zero();
+    for (int corner = 0; corner < 16; ++corner) {
+        double w = 1.0;
+        std::size_t flat = 0;
+        for (int a = 0; a < 4; ++a) {
+            const bool upper = (corner >> (3 - a)) & 1;
+            if (upper && size[a] < 2) {
+                w = 0.0;
+                break;
+            }
+            w *= upper ? weight[a] : 1.0 - weight[a];
+            flat = flat * size[a] + index[a] + (upper ? 1 : 0);
+        }
+        if (w != 0.0) v += w * vec(g.velocity[flat]);
+    }
+    return v;
+}
+
+}  // namespace shoal
