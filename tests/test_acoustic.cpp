@@ -203,11 +203,13 @@ TEST(AcousticWorld, StatisticsAddUpAndDoNotDependOnTheThreads) {
         const LinkStats& t = r.channel_total;
         EXPECT_EQ(t.sent, t.delivered + t.lost_range + t.lost_collision + t.lost_random);
         if (threads == 1) {
-            std::printf("fleet-150 modem, 6 s: sent %ld delivered %ld range %ld collision %ld "
-                        "random %ld\n",
-                        t.sent, t.delivered, t.lost_range, t.lost_collision, t.lost_random);
+            std::printf(
+                "fleet-150 modem, 6 s: sent %ld delivered %ld range %ld collision %ld "
+                "random %ld\n",
+                t.sent, t.delivered, t.lost_range, t.lost_collision, t.lost_random);
             EXPECT_GT(t.lost_range, 0);
-            EXPECT_GT(t.lost_collision, 0) << "three slots reused: j - 1 and j + 2 share one, and j + 13 is as near";
+            EXPECT_GT(t.lost_collision, 0)
+                << "three slots reused: j - 1 and j + 2 share one, and j + 13 is as near";
             EXPECT_GT(t.lost_random, 0);
             EXPECT_GT(t.delivered, 0);
         }

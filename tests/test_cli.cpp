@@ -121,9 +121,9 @@ TEST(Cli, RunWritesMetricsAndTimeseries) {
         }
         return -1L;
     };
-    for (const char* name : {"p0_x", "v0_psi", "AUV1_eta_x", "AUV1_d_hat_x", "AUV1_p_hat_z",
-                             "AUV1_U_theta", "AUV3_e1_z", "AUV5_s_psi", "AUV5_event",
-                             "AUV2_current_x"}) {
+    for (const char* name :
+         {"p0_x", "v0_psi", "AUV1_eta_x", "AUV1_d_hat_x", "AUV1_p_hat_z", "AUV1_U_theta",
+          "AUV3_e1_z", "AUV5_s_psi", "AUV5_event", "AUV2_current_x"}) {
         EXPECT_GE(column(name), 0) << "no column " << name << " in: " << line;
     }
     // t, leader p0 and v0 (5 each), per follower 12 blocks of 5 (the current's among them)

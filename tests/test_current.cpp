@@ -84,10 +84,11 @@ TEST(CurrentPlant, StationKeepingTakesTheForceTheDampingPredicts) {
     expected << p.damping(0) * u, p.damping(1) * v, p.damping(2) * w,
         (p.mass(0) - p.mass(2)) * u * w + p.restoring * std::sin(eta(3)),
         (p.mass(1) - p.mass(0)) * u * v;  // the Munk moment (m22 - m11) u_r v_r
-    std::printf("station keeping: psi %.4f rad, tau = [%.6f %.6f %.6f %.6f %.6f] N, N m; "
-                "D nu_r + C(nu_r) nu_r + g = [%.6f %.6f %.6f %.6f %.6f]\n",
-                eta(4), tau(0), tau(1), tau(2), tau(3), tau(4), expected(0), expected(1),
-                expected(2), expected(3), expected(4));
+    std::printf(
+        "station keeping: psi %.4f rad, tau = [%.6f %.6f %.6f %.6f %.6f] N, N m; "
+        "D nu_r + C(nu_r) nu_r + g = [%.6f %.6f %.6f %.6f %.6f]\n",
+        eta(4), tau(0), tau(1), tau(2), tau(3), tau(4), expected(0), expected(1), expected(2),
+        expected(3), expected(4));
     for (int k = 0; k < 5; ++k) EXPECT_NEAR(tau(k), expected(k), 1e-6) << k;
     // The surge and sway forces are the damping's: -d11 and -d22 times the water's speed
     // along the body axes (|tau| about 28.3 N and 9.6 N here).
@@ -212,8 +213,8 @@ TEST(CurrentMission, GridIsReadFromItsCsvBesideTheMission) {
         csv << "x,y,z,north,east,down\n";
         for (double x : {0.0, 100.0})
             for (double y : {0.0, 100.0})
-                for (double z : {0.0, 50.0}) csv << x << ',' << y << ',' << z << ",0.2,"
-                                                 << 0.001 * x << ",0\n";
+                for (double z : {0.0, 50.0})
+                    csv << x << ',' << y << ',' << z << ",0.2," << 0.001 * x << ",0\n";
     }
     nlohmann::json j = mission_to_json(make_paper_literal_mission());
     j["environment"]["current"] = {{"kind", "grid"}, {"file", "current.csv"}};

@@ -40,8 +40,9 @@ std::uint64_t mix(std::uint64_t x) {
 }
 
 double uniform_draw(const AcousticModel& a, int pair, long window) {
-    std::uint64_t x = mix(a.seed ^ (std::uint64_t(std::uint32_t(a.pair_from[std::size_t(pair)])) << 32) ^
-                          std::uint64_t(std::uint32_t(a.pair_to[std::size_t(pair)])));
+    std::uint64_t x =
+        mix(a.seed ^ (std::uint64_t(std::uint32_t(a.pair_from[std::size_t(pair)])) << 32) ^
+            std::uint64_t(std::uint32_t(a.pair_to[std::size_t(pair)])));
     x = mix(x ^ std::uint64_t(window));
     return double(x >> 11) * 0x1.0p-53;
 }

@@ -40,10 +40,10 @@ struct AcousticModel {
     double max_range = std::numeric_limits<double>::infinity();
     double sound_speed = 1500.0;
     double T = 0.5;
-    double noise_db = 0.0;       // NL(f) + 10 log10(B), dB re 1 uPa
-    double absorption = 0.0;     // Thorp's alpha(f), dB/m
-    std::uint64_t seed = 0;      // the pairs' random streams
-    int n = 0;                   // followers; vehicle n is the leader
+    double noise_db = 0.0;    // NL(f) + 10 log10(B), dB re 1 uPa
+    double absorption = 0.0;  // Thorp's alpha(f), dB/m
+    std::uint64_t seed = 0;   // the pairs' random streams
+    int n = 0;                // followers; vehicle n is the leader
     // Directed vehicle pairs carrying any link, sorted by (to, from): followers 0..n-1, the
     // leader n. Pairs [first[i], first[i + 1]) are the ones follower i receives on.
     std::vector<int> pair_from, pair_to, first;

@@ -16,7 +16,7 @@ using Vec3 = Eigen::Vector3d;
 
 class CurrentField {
   public:
-    CurrentField() = default;                       // still water
+    CurrentField() = default;                        // still water
     explicit CurrentField(const CurrentSpec& spec);  // throws std::invalid_argument
     // Whether there is any current at all (else the plant takes its still-water path, bit for
     // bit the one before currents existed).

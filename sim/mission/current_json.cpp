@@ -80,8 +80,8 @@ CurrentGrid parse_grid(std::string_view text, const std::string& where) {
     if (points != rows.size()) {
         refuse(where, "is not a full regular grid: " + std::to_string(rows.size()) +
                           " rows for axes of " + std::to_string(g.t.size()) + " x " +
-                          std::to_string(g.x.size()) + " x " + std::to_string(g.y.size()) +
-                          " x " + std::to_string(g.z.size()) + " values");
+                          std::to_string(g.x.size()) + " x " + std::to_string(g.y.size()) + " x " +
+                          std::to_string(g.z.size()) + " values");
     }
     g.velocity.assign(points, Vec3Array{});
     std::vector<char> seen(points, 0);
@@ -131,12 +131,12 @@ std::string grid_file_path(const std::string& file, const std::string& folder,
                            const std::string& path) {
     const std::filesystem::path name(file);
     if (folder.empty()) {
-        refuse(path, "a gridded current's file is read only beside a mission file; a mission "
-                     "given as JSON carries its grid inline (environment.current.grid)");
+        refuse(path,
+               "a gridded current's file is read only beside a mission file; a mission "
+               "given as JSON carries its grid inline (environment.current.grid)");
     }
-    if (name.is_absolute() || std::any_of(name.begin(), name.end(), [](const auto& part) {
-            return part == "..";
-        })) {
+    if (name.is_absolute() ||
+        std::any_of(name.begin(), name.end(), [](const auto& part) { return part == ".."; })) {
         refuse(path, "must name a file in the mission's folder or below it, got \"" + file + "\"");
     }
     return (std::filesystem::path(folder) / name).string();
@@ -205,9 +205,9 @@ void validate_current(const Mission& m) {
         const std::string at = index_path(path + ".profile", k);
         check_ranges(c.profile[k], at);
         if (k > 0 && !(c.profile[k].depth > c.profile[k - 1].depth)) {
-            refuse(at + ".depth", "depths must increase strictly: " +
-                                      format_number(c.profile[k].depth) + " does not follow " +
-                                      format_number(c.profile[k - 1].depth));
+            refuse(at + ".depth",
+                   "depths must increase strictly: " + format_number(c.profile[k].depth) +
+                       " does not follow " + format_number(c.profile[k - 1].depth));
         }
     }
     if (c.kind == CurrentKind::profile && c.profile.empty()) {
@@ -256,9 +256,9 @@ void validate_current(const Mission& m) {
                         const double v = e(t, f.eta[0], f.eta[1], f.eta[2]);
                         if (!(std::abs(v) <= kMaxCurrentSpeed)) {
                             refuse(path + "." + names[k],
-                                   "evaluates to " + format_number(v) + " m/s at t = " +
-                                       format_number(t) + " s at " + f.name + "'s start; a " +
-                                       "current must be within +-" +
+                                   "evaluates to " + format_number(v) +
+                                       " m/s at t = " + format_number(t) + " s at " + f.name +
+                                       "'s start; a " + "current must be within +-" +
                                        format_number(kMaxCurrentSpeed) + " m/s");
                         }
                     }
