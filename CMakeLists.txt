@@ -107,14 +107,31 @@ target_compile_options(shoal_sim PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal_sim)
 
 # record/: recordings in MCAP, written and read from the specification (zstd chunks, zlib's
-# CRC-32), the recorder thread, replay and verify.
+# CRC-32), the recorder thread, replay and verify; a run's results as HDF5.
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(ZLIB REQUIRED)
 file(GLOB SHOAL_RECORD_SOURCES CONFIGURE_DEPENDS record/*.cpp)
 add_library(shoal_record STATIC ${SHOAL_RECORD_SOURCES})
 target_link_libraries(shoal_record PUBLIC shoal_sim PkgConfig::ZSTD ZLIB::ZLIB)
+# Results as HDF5 (record/h5_results.*, `shoal run --format h5`; Debian: libhdf5-dev).
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+target_link_libraries(shoal_record PRIVATE PkgConfig::HDF5)
 target_compile_options(shoal_record PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal_record)
+
+# foxglove/: `shoal serve --foxglove`, the live run over the foxglove.websocket.v1 protocol on
+# the recording's channels. Debian's libwebsocketpp-dev over standalone asio (libasio-dev), both
+# header-only; websocketpp 0.8.2 does not compile as C++20, so its one file is C++17 (no PCH).
+find_path(SHOAL_WEBSOCKETPP_INCLUDE websocketpp/server.hpp REQUIRED)
+find_path(SHOAL_ASIO_INCLUDE asio.hpp REQUIRED)
+file(GLOB SHOAL_FOXGLOVE_SOURCES CONFIGURE_DEPENDS foxglove/*.cpp)
+add_library(shoal_foxglove STATIC ${SHOAL_FOXGLOVE_SOURCES})
+target_link_libraries(shoal_foxglove PUBLIC shoal_record)
+target_include_directories(shoal_foxglove SYSTEM PRIVATE ${SHOAL_WEBSOCKETPP_INCLUDE} ${SHOAL_ASIO_INCLUDE})
+target_compile_options(shoal_foxglove PRIVATE ${SHOAL_WARNINGS})
+shoal_precompile(shoal_foxglove)
+set_source_files_properties(foxglove/websocket_server.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17"
+                            SKIP_PRECOMPILE_HEADERS ON)
 
 # study/: studies over many runs (`shoal compare`, `shoal sweep`) and their reports; sim holds
 # no report text.
@@ -181,7 +198,7 @@ file(GLOB SHOAL_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(shoal ${SHOAL_APP_SOURCES})
 target_link_libraries(shoal PRIVATE shoal_web shoal_study CLI11::CLI11)
 target_link_libraries(shoal PRIVATE shoal_ui)
-target_link_libraries(shoal PRIVATE shoal_record)
+target_link_libraries(shoal PRIVATE shoal_record shoal_foxglove)
 target_compile_options(shoal PRIVATE ${SHOAL_WARNINGS})
 shoal_precompile(shoal)
 # The commit a sweep's sweep.json names: read at configure time, and configure re-runs when
@@ -218,7 +235,7 @@ if(SHOAL_BUILD_TESTS)
   add_executable(shoal_tests ${SHOAL_TEST_SOURCES})
   target_link_libraries(shoal_tests PRIVATE shoal_web shoal_study GTest::gtest GTest::gtest_main)
   target_link_libraries(shoal_tests PRIVATE shoal_ui shoal_test_support)
-  target_link_libraries(shoal_tests PRIVATE shoal_record)
+  target_link_libraries(shoal_tests PRIVATE shoal_record shoal_foxglove)
   target_link_libraries(shoal_tests PRIVATE shoal_fuzz_console)
   target_compile_options(shoal_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   shoal_precompile(shoal_tests TEST)
@@ -235,7 +252,7 @@ if(SHOAL_BUILD_TESTS)
   # command line and its scripts end to end) and browser (Chromium). `scripts/test.sh --quick`
   # runs unit and integration.
   set(SHOAL_INTEGRATION_SUITES
-      Api*:Http*:LongPolls*:Runner*:Pacer*:Console*:RemoteConsole*:Replay*:Record*:Mcap*:CommandLine*:CompareCommand*:Cli*:Shipped*:Missions/*:PaperMission*:PaperLiteralMission*:LiteralMission*:TopologyBNoise*:PaperPins*:WorldThreads*:WorldDeterminism*:FuzzRegressions*:Sweep*:FleetReport*:RunReport*)
+      Api*:Http*:LongPolls*:Runner*:Pacer*:Console*:RemoteConsole*:Replay*:Record*:Mcap*:CommandLine*:CompareCommand*:Cli*:Shipped*:Missions/*:PaperMission*:PaperLiteralMission*:LiteralMission*:TopologyBNoise*:PaperPins*:PathMission*:WorldThreads*:WorldDeterminism*:FuzzRegressions*:Sweep*:FleetReport*:RunReport*)
   gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60
                        TEST_FILTER "-CompareReport.*:${SHOAL_INTEGRATION_SUITES}"
                        PROPERTIES LABELS unit)
@@ -297,6 +314,39 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/live-edit-example.sh $<TARGET_FILE:shoal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(live_edit_script PROPERTIES TIMEOUT 60)
+  # python/shoal_client with Debian's python3 (its numpy, jsonschema), whatever python is first
+  # on PATH: its pieces alone, one method per OpenAPI operation, every live answer against the
+  # document's schemas, and the examples of examples/python/ against private servers.
+  set(SHOAL_PYTHON_ENV "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python" "SHOAL=$<TARGET_FILE:shoal>")
+  add_test(NAME python_client_unit
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/python-client-unit.py)
+  add_test(NAME python_client_coverage
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/python-client-coverage.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  add_test(NAME openapi_live_responses
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/openapi-responses.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR})
+  # `shoal run --format h5` read back with python3-h5py against the CSV of the same run.
+  add_test(NAME h5_results
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/h5-results.py
+                   $<TARGET_FILE:shoal> ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(h5_results PROPERTIES TIMEOUT 120 LABELS integration)
+  foreach(example private_run parameter_study live_edit)
+    add_test(NAME python_example_${example}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/python/${example}.py
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  endforeach()
+  set_tests_properties(python_client_unit python_client_coverage openapi_live_responses
+                       python_example_private_run python_example_parameter_study
+                       PROPERTIES ENVIRONMENT "${SHOAL_PYTHON_ENV}")
+  set_tests_properties(python_example_live_edit PROPERTIES
+                       ENVIRONMENT "${SHOAL_PYTHON_ENV};SHOAL_TOKEN=python-example")
+  set_tests_properties(python_client_coverage openapi_live_responses python_example_private_run
+                       python_example_parameter_study python_example_live_edit PROPERTIES TIMEOUT 120)
+  set_tests_properties(python_client_unit PROPERTIES LABELS unit)
+  set_tests_properties(python_client_coverage openapi_live_responses PROPERTIES LABELS integration)
+  set_tests_properties(python_example_private_run python_example_parameter_study
+                       python_example_live_edit PROPERTIES LABELS e2e)
   # --autosave: kill -9 in a burst of edits leaves a whole mission at an accepted revision.
   add_test(NAME autosave_kill
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/autosave-kill.py
@@ -308,10 +358,16 @@ if(SHOAL_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap/check.sh $<TARGET_FILE:shoal>
                    ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
   set_tests_properties(mcap_independent_check PROPERTIES TIMEOUT 300)
+  # tests/foxglove/: `shoal serve --foxglove` against Foxglove's own client, @foxglove/ws-protocol
+  # (pinned; `npm ci` at test time): channels, a SceneUpdate decoded, a parameter set live.
+  add_test(NAME foxglove_client
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/foxglove/check.sh $<TARGET_FILE:shoal>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/missions/paper.json)
+  set_tests_properties(foxglove_client PROPERTIES TIMEOUT 300)
   set_tests_properties(include_floors sweep_report_statistics PROPERTIES LABELS unit)
   set_tests_properties(console_window_xvfb PROPERTIES LABELS integration)
   set_tests_properties(serve_console_modes sweep_determinism live_edit_script autosave_kill
-                       mcap_independent_check PROPERTIES LABELS e2e)
+                       mcap_independent_check foxglove_client PROPERTIES LABELS e2e)
   # tests/browser/: the web-served console through headless Chromium (DevTools protocol over a
   # pipe) against a real `shoal serve --headless` (tests/browser/README.md). An executable of its
   # own: every test starts a browser and a server, and they take one test at a time

@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "app/exit_codes.hpp"
+#include "app/mission_argument.hpp"
 #include "app/size.hpp"
+#include "app/snapshot_compare.hpp"
 #include "record/playback.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
@@ -21,6 +23,7 @@
 #include "sim/report/metrics.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
+#include "ui/platform/image_compare.hpp"
 #include "ui/platform/offscreen.hpp"
 #include "ui/platform/window.hpp"
 
@@ -59,11 +62,14 @@ void run_to(Runner& runner, const Mission& mission, double seconds) {
 struct ConsoleCommandLine::Options {
     CLI::App* snapshot = nullptr;
     CLI::App* console = nullptr;
-    std::string mission;
+    MissionArgument mission;
     double at = 0.0;
     std::string out = "console.png";
     std::string size = "1600x900";
     std::string panel;
+    std::string compare, diff;
+    double tolerance = kDefaultTolerance;
+    int tile = kDefaultTile;
     bool bench = false;
     long frames = 0;
     bool start = false;
@@ -79,11 +85,9 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
 
     o.snapshot = app.add_subcommand(
         "snapshot", "run a mission to a time and draw the console to a PNG (off-screen, OSMesa)");
-    o.snapshot
-        ->add_option(
-            "mission", o.mission,
-            "mission file (JSON), or a recording (.mcap): its console at session time --at")
-        ->required();
+    add_mission_argument(
+        *o.snapshot, o.mission,
+        "mission file (JSON), or a recording (.mcap): its console at session time --at");
     // Said as a time: CLI::NonNegativeNumber's message quotes its range up to DBL_MAX.
     const CLI::Validator time_check(
         [](const std::string& text) {
@@ -106,13 +110,31 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
         ->capture_default_str();
     o.snapshot->add_option("--panel", o.panel, "draw this panel alone")
         ->check(CLI::IsMember(names));
+    o.snapshot
+        ->add_option("--compare", o.compare,
+                     "compare with this PNG instead of writing --out (unless --out is given): exit "
+                     "0 within --tolerance, 5 beyond it, naming the panels that differ")
+        ->check(CLI::ExistingFile);
+    o.snapshot
+        ->add_option("--tolerance", o.tolerance,
+                     "--compare: the largest difference of a tile's mean colour, per channel, of "
+                     "255")
+        ->check(CLI::Range(0.0, 255.0))
+        ->capture_default_str();
+    o.snapshot->add_option("--tile", o.tile, "--compare: the tiles' side, px")
+        ->check(CLI::Range(1, 512))
+        ->capture_default_str();
+    o.snapshot->add_option("--diff", o.diff,
+                           "--compare: write the diff image here (default: GOLDEN-diff.png in the "
+                           "working directory, when it differs)");
     o.snapshot->add_flag("--bench", o.bench,
                          "time off-screen frames with the mission running (real time) instead");
     o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")
         ->check(CLI::PositiveNumber);
+    o.snapshot->get_option("--compare")->excludes("--bench");
 
     o.console = app.add_subcommand("console", "open the mission console in a window (GLFW)");
-    o.console->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.console, o.mission, "mission file (JSON)");
     o.console->add_option("--size", o.size, "window size WIDTHxHEIGHT")
         ->check(size_validator({200, 150}, {8192, 8192}))
         ->capture_default_str();
@@ -133,20 +155,24 @@ std::optional<int> ConsoleCommandLine::run() const {
 
 int ConsoleCommandLine::Options::snapshot_command() const {
     // A recording (.mcap) is drawn as `shoal replay` shows it, its cursor at session time --at.
-    const bool recording = mission.ends_with(".mcap");
+    const bool recording = mission.path.ends_with(".mcap");
+    if (recording && !mission.sets.empty()) {
+        throw std::runtime_error("--set changes a mission file; " + mission.path +
+                                 " is a recording, which replays as it was recorded");
+    }
     const Size s = parse_size(size);
     std::unique_ptr<Runner> runner_owned;
     std::unique_ptr<Playback> playback;
     if (recording) {
-        playback = std::make_unique<Playback>(mission);
+        playback = std::make_unique<Playback>(mission.path);
         if (at > playback->end()) {
             throw std::runtime_error("--at " + format_number(at) +
                                      " s is beyond the recording's end, t = " +
-                                     format_number(playback->end()) + " s (" + mission + ")");
+                                     format_number(playback->end()) + " s (" + mission.path + ")");
         }
         playback->seek(at);
     } else {
-        const Mission m = load_mission_file(mission);
+        const Mission m = mission.load();
         RunnerOptions runner_options;
         runner_options.start_paused = true;
         runner_owned = std::make_unique<Runner>(m, runner_options);
@@ -158,18 +184,28 @@ int ConsoleCommandLine::Options::snapshot_command() const {
     // The file's name alone: the same mission gives the same pixels however its path is spelled,
     // and the picture is the served console's, which shows names in its missions folder.
     console_options.mission_path =
-        recording ? "" : std::filesystem::path(mission).filename().string();
+        recording ? "" : std::filesystem::path(mission.path).filename().string();
     console_options.only = find_panel(panel);
     console_options.timeline = playback.get();
     Console console(runner, commands, console_options);
 
     if (!bench) {
-        write_png(render_offscreen(console, s.width, s.height), out);
+        const Image image = render_offscreen(console, s.width, s.height);
+        const bool write = compare.empty() || snapshot->get_option("--out")->count() > 0;
+        if (write) write_png(image, out);
         const auto snap = runner.snapshot();
-        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", out.c_str(), snap->t,
-                    status_name(snap->status).c_str(), s.width, s.height,
+        std::printf("%s: console at t = %.2f s (%s), %dx%d%s%s\n", write ? out.c_str() : "snapshot",
+                    snap->t, status_name(snap->status).c_str(), s.width, s.height,
                     panel.empty() ? "" : ", panel ", panel.c_str());
-        return kExitOk;
+        if (compare.empty()) return kExitOk;
+        SnapshotCompare c;
+        c.golden = compare;
+        c.tolerance = tolerance;
+        c.tile = tile;
+        c.diff = diff;
+        c.only = console_options.only;
+        c.timeline = recording;
+        return compare_snapshot(image, c);
     }
 
     // The console as an operator sees it: the mission running in real time while frames are drawn.
@@ -210,14 +246,14 @@ int ConsoleCommandLine::Options::snapshot_command() const {
 }
 
 int ConsoleCommandLine::Options::console_command() const {
-    const Mission m = load_mission_file(mission);
+    const Mission m = mission.load();
     const Size s = parse_size(size);
     RunnerOptions runner_options;
     runner_options.start_paused = !start;
     Runner runner(m, runner_options);
     RunnerCommands commands(runner);
     ConsoleOptions console_options;
-    console_options.mission_path = mission;
+    console_options.mission_path = mission.path;
     Console console(runner, commands, console_options);
     WindowOptions window;
     window.title = "shoal console: " + m.name;
@@ -237,7 +273,7 @@ int ConsoleCommandLine::Options::console_command() const {
                      "shoal console: there is no display to open a window on (%s).\n"
                      "Without one, `shoal snapshot %s --at SECONDS --out console.png` draws the "
                      "console to a PNG.\n",
-                     e.what(), mission.c_str());
+                     e.what(), mission.path.c_str());
         return kExitError;
     }
     return kExitOk;

@@ -12,12 +12,15 @@
 #include <string>
 
 #include "app/exit_codes.hpp"
+#include "app/mission_argument.hpp"
+#include "app/results_options.hpp"
 #include "record/recorder.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/io/file_rules.hpp"
 #include "sim/live/run.hpp"
 #include "sim/mission/mission_docs.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "sim/mission/mission_theorems.hpp"
 #include "sim/report/metrics.hpp"
 
 namespace shoal {
@@ -31,9 +34,11 @@ void print_progress(double fraction) {
     std::fflush(stderr);
 }
 
-int cmd_run(const std::string& path, std::optional<double> t_end, const std::string& out_dir,
-            bool bench, const RecorderOptions& record, int threads) {
-    const Mission mission = load_mission_file(path);
+int cmd_run(const MissionArgument& argument, std::optional<double> t_end,
+            const ResultsOptions& results, bool bench, const RecorderOptions& record, int threads) {
+    const std::string& path = argument.path;
+    const Mission mission = argument.load();
+    const std::string& out_dir = results.dir;
     RunOptions options;
     options.t_end = t_end;
     options.threads = threads;
@@ -42,14 +47,11 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
         recorder.emplace(record);
         options.observer = &*recorder;
     }
-    std::ofstream csv;
+    std::optional<ResultsFile> series;
     if (!out_dir.empty() && !bench) {
-        std::filesystem::create_directories(out_dir);
-        check_write_target((std::filesystem::path(out_dir) / "timeseries.csv").string());
+        series.emplace(results, mission);  // makes the folder
         check_write_target((std::filesystem::path(out_dir) / "metrics.json").string());
-        csv.open(std::filesystem::path(out_dir) / "timeseries.csv");
-        if (!csv) throw std::runtime_error("cannot write " + out_dir + "/timeseries.csv");
-        options.timeseries = &csv;
+        options.samples = &series->writer();
     }
     const bool show_progress = !bench && isatty(STDERR_FILENO);
     if (show_progress) options.progress = print_progress;
@@ -75,6 +77,7 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
         std::printf("\nwall time %.3f s, state hash %016llx\n", wall,
                     static_cast<unsigned long long>(result.hash));
     }
+    if (series) series->check();
     if (!out_dir.empty() && !bench) {
         std::ofstream metrics(std::filesystem::path(out_dir) / "metrics.json");
         metrics << metrics_to_json(result.metrics).dump(2) << '\n';
@@ -83,8 +86,8 @@ int cmd_run(const std::string& path, std::optional<double> t_end, const std::str
     return result.metrics.status == RunStatus::diverged ? kExitDiverged : kExitOk;
 }
 
-int cmd_bounds(const std::string& path) {
-    const Mission m = load_mission_file(path);
+int cmd_bounds(const MissionArgument& argument) {
+    const Mission m = argument.load();
     const Bounds b = calc_mission_bounds(m);
     std::printf("%s: n = %d followers\n", m.name.c_str(), b.n);
     std::printf("  lambda2(sym L)         = %.6f\n", b.lambda2);
@@ -96,13 +99,18 @@ int cmd_bounds(const std::string& path) {
     std::printf("  T_e (Theorem 2)        = %.3f s   (article: ~15 s)\n", b.T_e);
     std::printf("  T_s (Theorem 3)        = %.3f s   (article: ~102 s; Omega = %.3g)\n", b.T_s,
                 m.bounds.omega);
+    const PathPeaks peaks = leader_peak_accelerations(m);
+    std::printf("  sup |U_0| x y z        = %.6g m/s^2 (%s)\n", peaks.position.value,
+                describe_peak(peaks.position).c_str());
+    std::printf("  sup |U_0| theta psi    = %.6g rad/s^2 (%s)\n", peaks.angle.value,
+                describe_peak(peaks.angle).c_str());
     for (const auto& w : theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
     return kExitOk;
 }
 
-int cmd_validate(const std::string& path) {
-    const Mission m = load_mission_file(path);
-    std::printf("%s: valid mission '%s' (%zu followers)\n", path.c_str(), m.name.c_str(),
+int cmd_validate(const MissionArgument& argument) {
+    const Mission m = argument.load();
+    std::printf("%s: valid mission '%s' (%zu followers)\n", argument.path.c_str(), m.name.c_str(),
                 m.vehicles.followers.size());
     for (const auto& w : theorem_warnings(m)) std::printf("  warning: %s\n", w.c_str());
     return kExitOk;
@@ -115,9 +123,9 @@ struct RunCommandLine::Options {
     CLI::App* bounds = nullptr;
     CLI::App* validate = nullptr;
     CLI::App* mission_docs = nullptr;
-    std::string mission;
+    MissionArgument mission;
     std::optional<double> t_end;
-    std::string out_dir;
+    ResultsOptions results;
     bool bench = false;
     int threads = 1;
     RecorderOptions record;
@@ -128,10 +136,12 @@ RunCommandLine::RunCommandLine(CLI::App& app) : options_(std::make_unique<Option
     Options& o = *options_;
     o.run = app.add_subcommand(
         "run", "simulate a mission headless as fast as possible and print its report");
-    o.run->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.run, o.mission, "mission file (JSON)");
     o.run->add_option("--t-end", o.t_end, "stop at this simulated time, s")
         ->check(CLI::PositiveNumber);
-    o.run->add_option("--out", o.out_dir, "write metrics.json and timeseries.csv into this folder");
+    o.run->add_option("--out", o.results.dir,
+                      "write metrics.json and timeseries.csv (or .h5) into this folder");
+    add_results_options(*o.run, o.results);
     o.run->add_flag("--bench", o.bench, "time the run only (no files, no report)");
     o.run->add_option("--threads", o.threads, kThreadsHelp)
         ->check(CLI::Range(1, kMaxThreads))
@@ -144,10 +154,10 @@ RunCommandLine::RunCommandLine(CLI::App& app) : options_(std::make_unique<Option
 
     o.bounds = app.add_subcommand(
         "bounds", "print the Theorem 1-3 bounds T_d, T_e, T_s and the graph quantities");
-    o.bounds->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.bounds, o.mission, "mission file (JSON)");
     o.validate = app.add_subcommand(
         "validate", "check a mission file; exit 2 with the reason if it is refused");
-    o.validate->add_option("mission", o.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.validate, o.mission, "mission file (JSON)");
 
     o.mission_docs = app.add_subcommand(
         "mission-docs",
@@ -160,7 +170,7 @@ RunCommandLine::~RunCommandLine() = default;
 
 std::optional<int> RunCommandLine::run() const {
     const Options& o = *options_;
-    if (*o.run) return cmd_run(o.mission, o.t_end, o.out_dir, o.bench, o.record, o.threads);
+    if (*o.run) return cmd_run(o.mission, o.t_end, o.results, o.bench, o.record, o.threads);
     if (*o.bounds) return cmd_bounds(o.mission);
     if (*o.validate) return cmd_validate(o.mission);
     if (*o.mission_docs) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/mission_argument.hpp"
+
 namespace shoal {
 
 // Where the console is drawn. `automatic`: in a desktop window when there is a display
@@ -18,7 +20,7 @@ inline constexpr const char* kConsoleModeHelp =
     "(off-screen, served to browsers at the printed URL), window, none";
 
 struct ServeOptions {
-    std::string mission;  // mission file
+    MissionArgument mission;  // the mission file and its --set changes
     std::string listen = "127.0.0.1";
     int port = 8080;         // 0: any free port (printed)
     std::string token;       // --token or SHOAL_TOKEN
@@ -39,6 +41,7 @@ struct ServeOptions {
     std::string size = "1600x900";  // the console's first size (the browser's window then sets it)
     std::string record;             // --record FILE: the session to MCAP (record/recorder.hpp)
     bool record_messages = false;
+    int foxglove_port = -1;  // --foxglove [PORT]: the run over foxglove.websocket.v1; -1: off
 };
 
 // Where `shoal serve MISSION` keeps its state by default: $SHOAL_STATE_DIR, else

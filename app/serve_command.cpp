@@ -21,7 +21,7 @@ ServeCommandLine::ServeCommandLine(CLI::App& app) : options_(std::make_unique<Op
     Options& o = *options_;
     o.command = app.add_subcommand(
         "serve", "run a mission live behind the HTTP API (docs/api.md) until SIGINT/SIGTERM");
-    o.command->add_option("mission", o.serve.mission, "mission file (JSON)")->required();
+    add_mission_argument(*o.command, o.serve.mission, "mission file (JSON)");
     o.command->add_option("--threads", o.serve.threads, kThreadsHelp)
         ->check(CLI::Range(1, kMaxThreads))
         ->capture_default_str();
@@ -65,6 +65,13 @@ ServeCommandLine::ServeCommandLine(CLI::App& app) : options_(std::make_unique<Op
         "record the session to this MCAP file: missions, edits, samples (docs/recordings.md)");
     o.command->add_flag("--record-messages", o.serve.record_messages,
                         "also record every message sent and delivered");
+    o.command
+        ->add_option("--foxglove", o.serve.foxglove_port,
+                     "also serve the run to Foxglove or Lichtblick over foxglove.websocket.v1 on "
+                     "this loopback port (docs/console.md)")
+        ->expected(0, 1)
+        ->default_str("8765")
+        ->check(CLI::Range(0, 65535));
     o.command
         ->add_option("--size", o.serve.size,
                      "the console's size WIDTHxHEIGHT until a browser or window sets it")

@@ -8,9 +8,10 @@ SHOAL_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libmuparser-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-matplotlib curl
+  python3 python3-numpy python3-matplotlib python3-jsonschema python3-h5py curl
+  libhdf5-dev
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev fonts-dejavu-core xvfb xauth
-  chromium libturbojpeg0-dev
+  chromium libturbojpeg0-dev libwebsocketpp-dev libasio-dev
   libopenmpi-dev openmpi-bin libzstd-dev zlib1g-dev parallel
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   "$@"

@@ -50,6 +50,11 @@ const std::array kRoutes = {
     Route{"GET", "/api/v1/mission", Body::none, kToken, get_mission},
     Route{"PUT", "/api/v1/mission", Body::json, kToken, put_mission, kEdits},
     Route{"PATCH", "/api/v1/mission", Body::merge_patch, kToken, patch_mission, kEdits},
+    Route{"GET", "/api/v1/mission/timeline", Body::none, kToken, get_timeline},
+    Route{"POST", "/api/v1/mission/timeline", Body::json, kToken, post_timeline, kEdits},
+    Route{"DELETE", "/api/v1/mission/timeline/{index}", Body::none, kToken, delete_timeline_action,
+          kEdits},
+    Route{"GET", "/api/v1/mission/session", Body::none, kToken, get_session},
     Route{"PUT", "/api/v1/topology/links/{to}/{from}", Body::optional_json, kToken, put_link,
           kEdits},
     Route{"DELETE", "/api/v1/topology/links/{to}/{from}", Body::none, kToken, delete_link, kEdits},
@@ -309,7 +314,7 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
         throw ApiError(409, "read_only", options_.read_only);
     }
     check_content_type(route->body, request);
-    const ApiContext ctx{runner_, options_.console, fleet_, options_.holds};
+    const ApiContext ctx{runner_, options_.console, fleet_, options_.holds, options_.stopping};
     return route->handler(ctx, request, params);
 }
 

@@ -19,6 +19,7 @@
 #include "sim/engine/channel.hpp"
 #include "sim/engine/current.hpp"
 #include "sim/engine/disturbance.hpp"
+#include "sim/engine/leader.hpp"
 #include "sim/engine/vehicle.hpp"
 #include "sim/mission/mission.hpp"
 
@@ -52,7 +53,7 @@ struct LinkSet {
 
 // The compiled switches of docs/scenario.md sections 2, 5 and 9 (one field per mission switch).
 struct StepSwitches {
-    LeaderSpec leader;            // p_0(t) and its derivatives
+    LeaderPath leader;            // p_0(t) and its derivatives
     bool predict = false;         // channel.compensation = predict (messages 1, 2)
     bool predict_events = false;  // ... and message 3 (channel.compensate_event_messages)
     bool average = false;         // sampling.average (integrate-and-dump)
@@ -88,6 +89,9 @@ struct Model {
     std::optional<SparseCoupling> LR_sparse;
 
     Mat5X offsets;  // o_i, one column per follower
+    // Followers a timeline lost (mission.effects): thrusters off, so their plants drift.
+    std::vector<unsigned char> lost;
+    bool any_lost = false;
     PlantParameters nominal;
     std::vector<PlantParameters> truth;  // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;

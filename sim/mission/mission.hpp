@@ -1,9 +1,11 @@
 // The mission: every number and switch of a run, as plain data (docs/scenario.md sections 1-9).
 // A Mission never changes while the world steps; edits replace it between two steps.
-// Defaults are the article as written (docs/scenario.md sections 1-8,
-// `missions/paper-literal.json`).
+// Defaults are the practical scheme (docs/scenario.md section 9), so that a mission written from
+// scratch converges; sim/mission/scheme.hpp holds the article's literal values of the nine
+// switches, which `"scheme": "literal"` asks for (`missions/paper-literal.json`).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <optional>
@@ -78,11 +80,51 @@ struct VehiclesSpec {
     friend bool operator==(const VehiclesSpec&, const VehiclesSpec&) = default;
 };
 
-// docs/scenario.md section 1: spiral dive.
+// docs/missions.md, "Leader paths": what the leader flies. `spiral` is the article's
+// (leader.radius, omega, climb); the others are sampled and smoothed (docs/modelling.md).
+enum class PathKind { spiral, waypoints, lawnmower, expression, samples };
+// After the last waypoint: stop there, close to the first, or turn around and fly them back.
+enum class PathEnd { hold, loop, reverse };
+
+struct Waypoint {
+    double x = 0, y = 0, z = 0;   // m (NED: z is depth)
+    std::optional<double> speed;  // of the leg that starts here; absent: the cruise speed
+    friend bool operator==(const Waypoint&, const Waypoint&) = default;
+};
+
+struct PathSample {
+    double t = 0, x = 0, y = 0, z = 0;  // s, m
+    friend bool operator==(const PathSample&, const PathSample&) = default;
+};
+
+// Most waypoints or samples a path may hold: saved inline, they stay within a mission file.
+inline constexpr int kMaxPathPoints = 10000;
+
+struct LeaderPathSpec {
+    PathKind kind = PathKind::spiral;
+    std::vector<Waypoint> waypoints;  // waypoints
+    double speed = 1.0;               // waypoints, lawnmower: cruise speed, m/s
+    double turn_radius = 10.0;        // m: each corner an arc of it ...
+    double smoothing = 0.0;           // m: > 0: ... or an arc taking this much of either leg
+    PathEnd end = PathEnd::hold;
+    std::array<double, 2> origin{};  // lawnmower: the first lane's start x, y, m
+    double heading = 0.0;            // rad: the first lane's direction (0: +x)
+    double lane_length = 200.0;      // m
+    double lane_spacing = 40.0;      // m: each lane at +90 deg of the heading from the last
+    int lanes = 4;
+    double depth = 10.0;                    // m (z)
+    std::string x = "t", y = "0", z = "0";  // expression: muparser of t, m
+    std::string file;                 // samples: CSV t,x,y,z, relative to the mission's folder
+    std::vector<PathSample> samples;  // samples: read from `file` or written inline
+    friend bool operator==(const LeaderPathSpec&, const LeaderPathSpec&) = default;
+};
+
+// docs/scenario.md section 1: the spiral dive, the default path.
 struct LeaderSpec {
     double radius = 60.0;                           // R, m
     double omega = 0.002 * 3.14159265358979323846;  // w, rad/s
     double climb = 0.03;                            // c, m/s (z grows: diving in NED)
+    LeaderPathSpec path;
     friend bool operator==(const LeaderSpec&, const LeaderSpec&) = default;
 };
 
@@ -181,7 +223,7 @@ struct ChannelSpec {
     double loss = 0.0;                        // probability a message is lost
     std::vector<LinkSpec> links;              // per-link overrides
     double measurement_noise_variance = 0.0;  // Gaussian, on every measured eta and eta'
-    Compensation compensation = Compensation::none;
+    Compensation compensation = Compensation::predict;
     bool compensate_event_messages = false;  // also propagate message 3 as delta + a eps
     AcousticSpec acoustic;
     friend bool operator==(const ChannelSpec&, const ChannelSpec&) = default;
@@ -247,8 +289,8 @@ struct EnvironmentSpec {
 };
 
 struct FxtdoSpec {
-    double k1 = 0.2, k2 = 0.3, k3 = 13.0;
-    double input_filter_tau = 0.0;  // s; 0 = no filter (docs/scenario.md section 9)
+    double k1 = 0.2, k2 = 0.3, k3 = 30.0;
+    double input_filter_tau = 0.05;  // s; 0 = no filter (docs/scenario.md section 9)
     friend bool operator==(const FxtdoSpec&, const FxtdoSpec&) = default;
 };
 
@@ -264,7 +306,7 @@ enum class DisturbanceObserver { fxtdo, linear_do, eso };
 
 struct ObserversSpec {
     double alpha = 0.6, beta = 1.2;  // shared by FxTDO, FxTSO and the kappa1/kappa2 terms
-    InitialEstimate initial_estimate = InitialEstimate::zero;
+    InitialEstimate initial_estimate = InitialEstimate::leader_plan;
     DisturbanceObserver disturbance = DisturbanceObserver::fxtdo;
     friend bool operator==(const ObserversSpec&, const ObserversSpec&) = default;
 };
@@ -295,15 +337,15 @@ struct ControllerSpec {
     double b1 = 1, b2 = 1, b3 = 0.9, b4 = 0.9;
     double kappa1 = 0.1, kappa2 = 0.1, kappa3 = 2.0, chi = 1.0;
     ControlLaw law = ControlLaw::et_fxsmc;
-    Coupling coupling = Coupling::paper;
-    std::optional<double> power_cap;    // X: powers > 1 continue linearly beyond |x| > X
-    double linear_zone = 0.0;           // eps: powers < 1 are linear inside |x| < eps
-    std::optional<double> accel_limit;  // U_max: each component of U clamped to +-U_max
+    Coupling coupling = Coupling::local;
+    std::optional<double> power_cap = 0.1;  // X: powers > 1 continue linearly beyond |x| > X
+    double linear_zone = 0.0;               // eps: powers < 1 are linear inside |x| < eps
+    std::optional<double> accel_limit;      // U_max: each component of U clamped to +-U_max
     friend bool operator==(const ControllerSpec&, const ControllerSpec&) = default;
 };
 
 struct ConsensusSpec {
-    double neighbour_weight = 1.0;  // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
+    double neighbour_weight = 0.5;  // gamma in e1_i = (c_i + a_i0) delta_i - gamma sum a_ij delta_j
     friend bool operator==(const ConsensusSpec&, const ConsensusSpec&) = default;
 };
 
@@ -312,7 +354,7 @@ enum class TriggerMode { event, time };  // time: every sample is an event
 
 struct TriggerSpec {
     TriggerMode mode = TriggerMode::event;
-    Holds holds = Holds::control;
+    Holds holds = Holds::broadcast;
     double kappa4 = 0.1, kappa5 = 0.2;
     double static_threshold =
         0.2;  // fxetc: W = |U_c - U_h| - c; default kappa5, the relative part dropped
@@ -320,8 +362,8 @@ struct TriggerSpec {
 };
 
 struct SamplingSpec {
-    double period = 0.5;   // T, s
-    bool average = false;  // integrate-and-dump over (t_m - T, t_m]
+    double period = 0.5;  // T, s
+    bool average = true;  // integrate-and-dump over (t_m - T, t_m]
     friend bool operator==(const SamplingSpec&, const SamplingSpec&) = default;
 };
 
@@ -345,6 +387,57 @@ struct MetricsSpec {
     double formation_position_tolerance = 0.2;
     double formation_angle_tolerance = 0.02;
     friend bool operator==(const MetricsSpec&, const MetricsSpec&) = default;
+};
+
+// A planned action of the scenario timeline (docs/missions.md, "Timeline"), applied between two
+// steps once the simulated time reaches `at`. Followers are 1-based, as in channel.links; a
+// link's `from` 0 is the leader. Each kind reads only its own members.
+enum class ActionKind {
+    link_down,       // to, from
+    link_up,         // to, from
+    links_down,      // followers: every link into and out of each
+    links_up,        // followers
+    vehicle_lost,    // followers: no messages either way, thrusters off (the plant drifts)
+    vehicle_rejoin,  // followers
+    formation,       // offsets (one per follower) or pattern; blended over `transition`
+    channel,         // patch: {"channel": ...}, the delay model or the loss
+    gust,            // dof, expression (of t), duration: added to the disturbance
+    gains,           // patch: gain sections (sim/mission/mission_fields.hpp)
+    topology,        // patch: {"topology": ...}, the topology replaced
+    edit,            // patch: any live edit, as the mission's sections it replaced, each whole
+};
+
+struct TimelineAction {
+    double at = 0.0;  // s
+    ActionKind action = ActionKind::edit;
+    int to = 0, from = 0;
+    std::vector<int> followers;
+    std::vector<Vec5Array> offsets;
+    std::optional<FormationSpec> pattern;
+    double transition = 0.0;  // s; 0: the new offsets at once
+    int dof = 0;              // 0..4: u v w q r
+    std::string expression;
+    double duration = 0.0;  // s
+    std::string patch;      // JSON text: the mission's sections the action changes
+    friend bool operator==(const TimelineAction&, const TimelineAction&) = default;
+};
+
+// What a running timeline has done that the mission's sections do not say: the links it took
+// down and the followers it lost. Set by the timeline alone (sim/mission/mission_timeline.hpp);
+// never read from or written to a file. The topology keeps the declared links; the model
+// leaves these out (make_graph).
+struct TimelineEffects {
+    std::vector<TopologyEdge> links_down;  // 0-based, sorted by (to, from); weight unused
+    std::vector<int> lost;                 // 0-based, sorted
+    bool empty() const { return links_down.empty() && lost.empty(); }
+    // Whether the model leaves the declared link `e` out.
+    bool removes(const TopologyEdge& e) const {
+        if (empty()) return false;
+        const auto is_lost = [&](int i) { return std::binary_search(lost.begin(), lost.end(), i); };
+        if (is_lost(e.to) || (e.from != kLeaderSender && is_lost(e.from))) return true;
+        return std::binary_search(links_down.begin(), links_down.end(), e, edge_before);
+    }
+    friend bool operator==(const TimelineEffects&, const TimelineEffects&) = default;
 };
 
 // Structures compare member by member (operator==), so that round trips compare missions rather
@@ -372,6 +465,8 @@ struct Mission {
     TriggerSpec trigger;
     BoundsSpec bounds;
     MetricsSpec metrics;
+    std::vector<TimelineAction> timeline;  // in time order (equal times: as written)
+    TimelineEffects effects;
     friend bool operator==(const Mission&, const Mission&) = default;
 };
 
@@ -384,6 +479,8 @@ inline constexpr int kMaxCompleteFollowers = 200;
 // Links of a topology (about 100 per follower of the largest fleet), and the neighbours a
 // ring, path or nearest generator may give each follower.
 inline constexpr int kMaxLinks = 1000000;
+// Actions of a timeline: a planned action costs nothing between its time and the next.
+inline constexpr std::size_t kMaxTimelineActions = 100000;
 inline constexpr int kMaxGeneratedNeighbours = 100;
 
 // The article's scenario (docs/scenario.md sections 1-8): five followers, topology A, its

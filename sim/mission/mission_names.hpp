@@ -74,6 +74,18 @@ inline constexpr std::array<Named<ControlLaw>, 3> kControlLaws{{
     {ControlLaw::fsmc, "fsmc"},
     {ControlLaw::fxetc, "fxetc"},
 }};
+inline constexpr std::array<Named<PathKind>, 5> kPathKinds{{
+    {PathKind::spiral, "spiral"},
+    {PathKind::waypoints, "waypoints"},
+    {PathKind::lawnmower, "lawnmower"},
+    {PathKind::expression, "expression"},
+    {PathKind::samples, "samples"},
+}};
+inline constexpr std::array<Named<PathEnd>, 3> kPathEnds{{
+    {PathEnd::hold, "hold"},
+    {PathEnd::loop, "loop"},
+    {PathEnd::reverse, "reverse"},
+}};
 inline constexpr std::array<std::string_view, 2> kPresets{"formation-literature", "remus100"};
 
 inline constexpr std::array<Named<FormationPattern>, 4> kFormationPatterns{{
@@ -93,6 +105,21 @@ inline constexpr std::array<Named<LinkPattern>, 6> kLinkPatterns{{
 inline constexpr std::array<Named<LeaderRule>, 2> kLeaderRules{{
     {LeaderRule::nearest, "nearest"},
     {LeaderRule::every, "every"},
+}};
+
+inline constexpr std::array<Named<ActionKind>, 12> kActionKinds{{
+    {ActionKind::link_down, "link_down"},
+    {ActionKind::link_up, "link_up"},
+    {ActionKind::links_down, "links_down"},
+    {ActionKind::links_up, "links_up"},
+    {ActionKind::vehicle_lost, "vehicle_lost"},
+    {ActionKind::vehicle_rejoin, "vehicle_rejoin"},
+    {ActionKind::formation, "formation"},
+    {ActionKind::channel, "channel"},
+    {ActionKind::gust, "gust"},
+    {ActionKind::gains, "gains"},
+    {ActionKind::topology, "topology"},
+    {ActionKind::edit, "edit"},
 }};
 
 // DOF keys of disturbance.dofs, in the order of Mission::disturbance.dofs.

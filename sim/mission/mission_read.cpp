@@ -15,6 +15,8 @@
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
+#include "sim/mission/scheme.hpp"
+#include "sim/mission/timeline_json.hpp"
 
 namespace shoal {
 
@@ -116,21 +118,56 @@ void read_disturbance(const json& j, const std::string& path, DisturbanceSpec& d
     }
 }
 
+json parse_mission_text(std::string_view text, const std::string& source) {
+    try {
+        return json::parse(text);
+    } catch (const json::exception& e) {
+        // parse_error for syntax, out_of_range for numbers such as 1e400.
+        refuse(source, std::string("not valid JSON: ") + e.what());
+    }
+}
+
 }  // namespace
 
 Mission mission_from_json(const nlohmann::json& j, const std::string& folder) {
     Mission m;
-    std::vector<std::string_view> keys = {"name",     "description", "seed",        "vehicles",
-                                          "topology", "channel",     "disturbance", "environment"};
+    std::vector<std::string_view> keys = {"name",    "description", "seed",
+                                          "scheme",  "vehicles",    "topology",
+                                          "channel", "disturbance", "environment"};
     visit_plain_sections(m, [&](const char* key, const auto&) { keys.push_back(key); });
+    keys.push_back("timeline");
+    if (j.is_object() && j.contains("extends")) {
+        refuse("extends",
+               "a mission's extends names a file, and is resolved only when the mission is "
+               "loaded from one (shoal run|validate|serve FILE, the console's Open): send the "
+               "whole mission here");
+    }
     const Fields f(j, "", keys);
+    // The switches a mission does not name take its scheme's values (docs/scenario.md
+    // section 9): practical unless it asks for the article's literal reading.
+    if (const json* scheme = f.find("scheme")) {
+        if (!scheme->is_string() || !scheme_from_name(scheme->get<std::string>())) {
+            refuse("scheme", "must be \"practical\" or \"literal\"");
+        }
+        if (scheme_from_name(scheme->get<std::string>()) == Scheme::literal) {
+            apply_literal_scheme(m);
+        }
+    }
     f.string("name", m.name);
     f.string("description", m.description);
     if (const json* seed = f.find("seed")) m.seed = read_seed(*seed, "seed");
     visit_plain_sections(m, [&](const char* key, auto& section) {
-        if (const json* v = f.find(key)) read_plain(*v, key, section);
+        const json* v = f.find(key);
+        if (v == nullptr) return;
+        if constexpr (std::is_same_v<std::decay_t<decltype(section)>, LeaderSpec>) {
+            read_leader(*v, key, section);
+        } else {
+            read_plain(*v, key, section);
+        }
     });
-    // The leader is read above: a generated fleet starts on its planned start.
+    // The leader is read (and its path checked) above: a generated fleet starts on its planned
+    // start.
+    validate_leader_path(m.leader, m.time.end);
     if (const json* v = f.find("vehicles")) read_vehicles(*v, "vehicles", m.leader, m.vehicles);
     // The topology's shape depends on the fleet's size, so that is checked first.
     check_fleet_size(m.vehicles.followers.size());
@@ -142,6 +179,7 @@ Mission mission_from_json(const nlohmann::json& j, const std::string& folder) {
     if (const json* v = f.find("environment")) {
         read_environment(*v, "environment", folder, m.environment);
     }
+    if (const json* v = f.find("timeline")) m.timeline = read_timeline(*v, "timeline");
     validate_mission(m);
     return m;
 }
@@ -154,28 +192,31 @@ Mission edit_follower(const Mission& base, std::size_t index, const nlohmann::js
 }
 
 Mission mission_from_text(std::string_view text, const std::string& source,
-                          const std::string& folder) {
-    json doc;
-    try {
-        doc = json::parse(text);
-    } catch (const json::exception& e) {
-        // parse_error for syntax, out_of_range for numbers such as 1e400.
-        refuse(source, std::string("not valid JSON: ") + e.what());
-    }
-    return mission_from_json(doc, folder);
+                          const MissionSourceReader& read) {
+    json doc = parse_mission_text(text, source);
+    if (read) doc = resolve_extends(std::move(doc), source, read);
+    return mission_from_json(doc);
 }
 
-Mission load_mission_file(const std::string& path) {
+Mission load_mission_file(const std::string& path, const std::vector<MissionOverride>& overrides) {
     std::string text;
     try {
         text = read_regular_file(path, kMaxMissionFileBytes, "mission");
     } catch (const FileRefused& e) {
         refuse(path, e.what());
     }
+    // Its identity in the chain is the canonical path, so that a cycle is found however the
+    // files spell each other.
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+    json doc = resolve_extends(parse_mission_text(text, path), ec ? path : canonical.string(),
+                               file_source_reader());
+    apply_overrides(doc, overrides);
+    read_path_samples_file(doc, path);
     // A gridded current's file is read from beside the mission.
     std::string folder = std::filesystem::path(path).parent_path().string();
     if (folder.empty()) folder = ".";
-    return mission_from_text(text, path, folder);
+    return mission_from_json(doc, folder);
 }
 
 }  // namespace shoal

@@ -14,6 +14,7 @@
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
+#include "sim/mission/timeline_actions.hpp"
 #include "sim/mission/topology.hpp"
 
 namespace shoal {
@@ -211,8 +212,10 @@ void validate_vehicles(const Mission& m) {
     }
 }
 
-void validate_leader(const LeaderSpec& l) {
+void validate_leader(const LeaderSpec& l, double duration) {
     check_ranges(l, "leader");
+    validate_leader_path(l, duration);
+    if (l.path.kind != PathKind::spiral) return;
     // theta0 = -atan(c / (R w)): needs R w != 0 and the same pitch margin as the followers.
     if (l.radius * l.omega == 0) {
         refuse(l.radius == 0 ? "leader.radius" : "leader.omega",
@@ -453,13 +456,14 @@ void validate_gains(const Mission& m) {
 void validate_mission(const Mission& m) {
     validate_time(m);
     validate_vehicles(m);
-    validate_leader(m.leader);
+    validate_leader(m.leader, m.time.end);
     validate_topology(m);
     validate_channel(m);
     validate_paper_broadcast(m);
     validate_disturbance(m);
     validate_current(m);
     validate_gains(m);
+    (void)validate_timeline(m);  // the warnings are `shoal validate`'s to print
 }
 
 }  // namespace shoal

@@ -12,6 +12,7 @@
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
+#include "sim/mission/timeline_json.hpp"
 
 namespace shoal {
 
@@ -27,8 +28,13 @@ Json mission_json(const Mission& m) {
     j["name"] = m.name;
     j["description"] = m.description;
     j["seed"] = m.seed;
-    visit_plain_sections(
-        m, [&](const char* key, const auto& section) { write_section(j[key], section); });
+    visit_plain_sections(m, [&](const char* key, const auto& section) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(section)>, LeaderSpec>) {
+            j[key] = leader_json<Json>(section);
+        } else {
+            write_section(j[key], section);
+        }
+    });
 
     Json& vehicles = j["vehicles"];
     write_section(vehicles, m.vehicles);
@@ -76,6 +82,12 @@ Json mission_json(const Mission& m) {
         disturbance["dofs"][std::string(kDofNames[k])] = std::move(segments);
     }
     j["environment"] = environment_json<Json>(m.environment);
+    // An empty timeline is left out, so that a mission without one is written as before.
+    if (!m.timeline.empty()) {
+        Json& timeline = j["timeline"];
+        timeline = Json::array();
+        for (const auto& a : m.timeline) timeline.push_back(action_json<Json>(a));
+    }
     return j;
 }
 

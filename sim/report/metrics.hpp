@@ -10,6 +10,7 @@
 #include "control/bounds.hpp"
 #include "sim/engine/separation.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/report/timeline_metrics.hpp"
 
 namespace shoal {
 
@@ -67,6 +68,7 @@ struct RunMetrics {
     bool acoustic = false;
     std::vector<ChannelLink> channel;
     LinkStats channel_total;
+    std::vector<ActionReport> actions;  // the timeline's, in the order they took effect
 };
 
 // Followers beyond which the report prints fleet summaries instead of one row per follower.
@@ -75,8 +77,13 @@ inline constexpr std::size_t kFleetReportFollowers = 20;
 class MetricsAccumulator {
   public:
     explicit MetricsAccumulator(const Model& m);
-    // A live edit swaps the model (same followers); the sums so far are kept.
+    // A live edit swaps the model (same followers); the sums so far are kept. The model bound
+    // so far must still be alive: the two missions are compared.
     void rebind(const Model& m);
+    // Timeline actions applied[first_new..] have just taken effect (after the rebind).
+    void on_actions(const std::vector<AppliedAction>& applied, std::size_t first_new) {
+        timeline_.on_actions(applied, first_new, m_->mission);
+    }
     void add(const SampleRecord& r);
     RunMetrics finish(const WorldState& s) const;
 
@@ -99,6 +106,8 @@ class MetricsAccumulator {
     std::vector<PerFollower> f_;
     SeparationGrid grid_;
     Separation closest_;
+    TimelineMetrics timeline_;
+    std::vector<double> formation_scratch_;
 };
 
 Bounds calc_mission_bounds(const Mission& m);
