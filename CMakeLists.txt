@@ -252,7 +252,7 @@ if(SHOAL_BUILD_TESTS)
   # command line and its scripts end to end) and browser (Chromium). `scripts/test.sh --quick`
   # runs unit and integration.
   set(SHOAL_INTEGRATION_SUITES
-      Api*:Http*:LongPolls*:Runner*:Pacer*:Console*:RemoteConsole*:Replay*:Record*:Mcap*:CommandLine*:CompareCommand*:Cli*:Shipped*:Missions/*:PaperMission*:PaperLiteralMission*:LiteralMission*:TopologyBNoise*:PaperPins*:PathMission*:WorldThreads*:WorldDeterminism*:FuzzRegressions*:Sweep*:FleetReport*:RunReport*)
+      Api*:Http*:LongPolls*:Runner*:Pacer*:Console*:RemoteConsole*:Replay*:Record*:Mcap*:CommandLine*:CompareCommand*:Cli*:Shipped*:Missions/*:PaperMission*:PaperLiteralMission*:LiteralMission*:TopologyBNoise*:PaperPins*:PathMission*:MessageAgeMission*:WorldThreads*:WorldDeterminism*:FuzzRegressions*:Sweep*:FleetReport*:RunReport*)
   gtest_discover_tests(shoal_tests DISCOVERY_TIMEOUT 60
                        TEST_FILTER "-CompareReport.*:${SHOAL_INTEGRATION_SUITES}"
                        PROPERTIES LABELS unit)

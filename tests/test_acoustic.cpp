@@ -12,6 +12,7 @@
 #include "sim/engine/messages.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/engine/world.hpp"
+#include "sim/live/run.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "sim/report/metrics.hpp"
@@ -250,6 +251,54 @@ TEST(AcousticMission, DefaultIsTodaysChannelAndBadSettingsAreRefused) {
     long_packet.channel.acoustic.tdma_slots = 0;
     long_packet.channel.acoustic.packet_bits = 1000;  // 0.5 s
     EXPECT_EQ(refused_at(long_packet), "channel.acoustic.packet_bits");
+}
+
+// channel.max_age: a link's newest message, once older than max_age, is no longer used (the link
+// pulls nowhere, as before its first arrival) until a fresher one arrives.
+TEST(MessageAge, AMessageOlderThanTheMaximumAgeIsNoLongerUsed) {
+    Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
+    m.channel.delay.model = DelaySpec::Model::constant;
+    m.channel.delay.value = 100.0;  // nothing sent after t = 0 arrives within the test
+    m.channel.links.clear();
+    auto usable_at = [&](std::optional<double> max_age, double t) {
+        Mission mi = m;
+        mi.channel.max_age = max_age;
+        validate_mission(mi);
+        const auto model = make_model(mi);
+        WorldState s = make_world(*model);
+        while (s.t < t - 1e-9) step(*model, s);
+        long usable = 0, links = 0;
+        for (const auto* box : {&s.messages.leader.links, &s.messages.state.links}) {
+            for (const Reception& rc : *box) usable += rc.usable, ++links;
+        }
+        EXPECT_GT(links, 0);
+        return std::pair{usable, links};
+    };
+    const auto [kept, links] = usable_at(std::nullopt, 5.0);
+    EXPECT_EQ(kept, links) << "without max_age the t = 0 messages stay in use";
+    EXPECT_EQ(usable_at(2.0, 1.0).first, links) << "younger than max_age: still used";
+    EXPECT_EQ(usable_at(2.0, 5.0).first, 0) << "older than max_age: dropped";
+}
+
+// A fleet whose far followers are out of the modem's range: without max_age their t = 0 leader
+// messages are extrapolated over an ever longer age (a^2 / 2 U_0) and the formation drifts off;
+// with it they follow the leader through their neighbours.
+TEST(MessageAgeMission, OutOfRangeFollowersStayInFormationOnlyWithAMaximumAge) {
+    Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/ocean/modem-range.json");
+    ASSERT_TRUE(m.channel.max_age);
+    RunOptions o;
+    o.t_end = 300.0;
+    const RunResult with_age = run_mission(m, o);
+    m.channel.max_age.reset();
+    const RunResult without = run_mission(m, o);
+    const double aged = with_age.metrics.steady[kFormationPosition];
+    const double unaged = without.metrics.steady[kFormationPosition];
+    std::printf(
+        "worst steady formation error over [200, 300] s: %.3f m with max_age, %.3f m "
+        "without\n",
+        aged, unaged);
+    EXPECT_LT(aged, 5.0);
+    EXPECT_GT(unaged, 10.0 * aged);
 }
 
 }  // namespace

@@ -171,7 +171,9 @@ constexpr const char* kDocument = R"json(
           "mean_interval": {"type": "number", "nullable": true}, "rmse_e1_z": {"type": "number", "nullable": true},
           "rmse_formation": {"type": "array", "items": {"type": "number", "nullable": true}, "minItems": 3, "maxItems": 3},
           "settling": {"$ref": "#/components/schemas/Settling"}, "settled": {"$ref": "#/components/schemas/Settled"},
-          "steady": {"$ref": "#/components/schemas/Steady"}
+          "steady": {"$ref": "#/components/schemas/Steady"},
+          "current_speed": {"type": "object", "required": ["mean", "max"], "description": "m/s: the water's speed at the follower over the run (null in still water)", "properties": {
+            "mean": {"type": "number", "nullable": true}, "max": {"type": "number", "nullable": true}}}
         }
       },
       "Timeline": {"type": "object", "required": ["revision", "actions"], "additionalProperties": false, "properties": {
@@ -205,6 +207,7 @@ constexpr const char* kDocument = R"json(
           "min_separation": {"type": "object", "nullable": true, "required": ["distance", "pair", "vehicles", "time"], "properties": {
             "distance": {"type": "number"}, "pair": {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2},
             "vehicles": {"type": "array", "items": {"type": "integer"}, "minItems": 2, "maxItems": 2}, "time": {"type": "number"}}},
+          "channel": {"nullable": true, "allOf": [{"$ref": "#/components/schemas/Channel"}], "description": "the acoustic modem's packets (null when channel.acoustic is off)"},
           "followers": {"type": "array", "items": {"$ref": "#/components/schemas/FollowerMetrics"}},
           "actions": {"type": "array", "items": {"$ref": "#/components/schemas/ActionReport"}, "description": "the timeline's actions as they took effect (docs/missions.md, Timeline)"},
           "revision": {"type": "integer"}
@@ -422,18 +425,9 @@ constexpr const char* kDocument = R"json(
       }
     },
     "/api/v1/channel/stats": {
-      "get": {
+      "get": {"operationId": "get_channel_stats",
         "summary": "the acoustic modem's packets per directed link so far (channel.acoustic; docs/modelling.md): sent, delivered, lost to range, to collision, at random",
-        "responses": {"200": {"description": "the statistics", "content": {"application/json": {"schema": {
-          "type": "object", "required": ["acoustic", "total", "links", "t", "revision"],
-          "properties": {
-            "acoustic": {"type": "boolean", "description": "whether the modem model is on (else the lists are empty and the totals 0)"},
-            "t": {"type": "number", "description": "simulated time of the figures, s"},
-            "revision": {"type": "integer"},
-            "total": {"$ref": "#/components/schemas/LinkStats"},
-            "links": {"type": "array", "items": {"allOf": [{"$ref": "#/components/schemas/LinkStats"}, {"type": "object", "required": ["from", "to"], "properties": {
-              "from": {"type": "string", "description": "the sending vehicle's name, or leader"},
-              "to": {"type": "string", "description": "the receiving follower's name"}}}]}}}}}}}}
+        "responses": {"200": {"description": "the statistics", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/ChannelStats"}}}}}
       }
     },
     "/api/v1/control": {
@@ -484,6 +478,21 @@ nlohmann::json make_document() {
             {"maximum", 1},
             {"nullable", true},
             {"description", "delivered / sent; null before anything was sent"}}}}}};
+    // The modem's statistics as metrics.json's `channel` holds them; /channel/stats adds when.
+    doc["components"]["schemas"]["Channel"] = nlohmann::json::parse(R"json({
+      "type": "object", "required": ["acoustic", "total", "links"],
+      "properties": {
+        "acoustic": {"type": "boolean", "description": "whether the modem model is on (else the lists are empty and the totals 0)"},
+        "total": {"$ref": "#/components/schemas/LinkStats"},
+        "links": {"type": "array", "items": {"allOf": [{"$ref": "#/components/schemas/LinkStats"}, {"type": "object", "required": ["from", "to"], "properties": {
+          "from": {"type": "string", "description": "the sending vehicle's name, or leader"},
+          "to": {"type": "string", "description": "the receiving follower's name"}}}]}}}})json");
+    doc["components"]["schemas"]["ChannelStats"] =
+        nlohmann::json::parse(R"json({"type": "object", "allOf": [
+      {"$ref": "#/components/schemas/Channel"},
+      {"type": "object", "required": ["t", "revision"], "properties": {
+        "t": {"type": "number", "description": "simulated time of the figures, s"},
+        "revision": {"type": "integer"}}}]})json");
     // The metrics' per-quantity objects, keyed by sim/report/metrics.hpp's quantity names.
     nlohmann::json& schemas = doc["components"]["schemas"];
     const auto quantities = [&](const char* name, const nlohmann::json& value, const char* what) {

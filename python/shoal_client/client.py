@@ -259,6 +259,9 @@ class Client:
     def get_metrics(self):
         return self._request("GET", "/api/v1/metrics")
 
+    def get_channel_stats(self):
+        return self._request("GET", "/api/v1/channel/stats")
+
     def get_bounds(self):
         return self._request("GET", "/api/v1/bounds")
 

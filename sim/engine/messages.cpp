@@ -1,6 +1,7 @@
 #include "sim/engine/messages.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 
 #include "sim/engine/model.hpp"
@@ -173,20 +174,27 @@ void post_initial_messages(Messages& box) {
 template <int N>
 void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kind, Mailbox<N>& box,
              long step, std::size_t begin, std::size_t count) {
+    const double t = double(step) * m.h;
+    const bool ages = m.sw.max_age < std::numeric_limits<double>::infinity();
     for (std::size_t l = begin; l < begin + count; ++l) {
         Reception& rc = box.links[l];
-        if (step < rc.due) continue;
         const int sender = links.sender[l];
-        for (long q = box.outbox.next[sender] - 1; q > rc.current; --q) {
-            const Message<N>& msg = box.outbox.at(sender, q);
-            if (lost_message(m, links, r, kind, l, q, msg)) continue;
-            if (arrival(m, links, r, l, msg) <= step) {
-                rc.current = q;
-                rc.usable = true;
-                break;
+        if (step >= rc.due) {
+            for (long q = box.outbox.next[sender] - 1; q > rc.current; --q) {
+                const Message<N>& msg = box.outbox.at(sender, q);
+                if (lost_message(m, links, r, kind, l, q, msg)) continue;
+                if (arrival(m, links, r, l, msg) <= step) {
+                    rc.current = q;
+                    rc.usable = true;
+                    break;
+                }
             }
+            rc.due = next_due(m, links, r, kind, box, l);
         }
-        rc.due = next_due(m, links, r, kind, box, l);
+        // channel.max_age: a link whose newest message has grown too old pulls nowhere, as
+        // before its first arrival, rather than extrapolating that message ever further.
+        if (ages && rc.usable && box.outbox.at(sender, rc.current).t_stamp < t - m.sw.max_age)
+            rc.usable = false;
     }
 }
 

@@ -70,6 +70,7 @@ StepSwitches compile_switches(const Mission& mi) {
     sw.leader = LeaderPath(mi.leader, mi.time.end);
     sw.predict = mi.channel.compensation == Compensation::predict;
     sw.predict_events = sw.predict && mi.channel.compensate_event_messages;
+    if (mi.channel.max_age) sw.max_age = *mi.channel.max_age;
     sw.average = mi.sampling.average;
     sw.observer = mi.observers.disturbance;
     const double tau = mi.fxtdo.input_filter_tau;

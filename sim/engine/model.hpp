@@ -56,7 +56,8 @@ struct StepSwitches {
     LeaderPath leader;            // p_0(t) and its derivatives
     bool predict = false;         // channel.compensation = predict (messages 1, 2)
     bool predict_events = false;  // ... and message 3 (channel.compensate_event_messages)
-    bool average = false;         // sampling.average (integrate-and-dump)
+    double max_age = std::numeric_limits<double>::infinity();  // channel.max_age
+    bool average = false;  // sampling.average (integrate-and-dump)
     DisturbanceObserver observer = DisturbanceObserver::fxtdo;
     double input_filter_gain = 0.0;  // 1 - exp(-h / fxtdo.input_filter_tau); 0: no filter
     double linear_do_bandwidth = 0.0;

@@ -225,6 +225,7 @@ struct ChannelSpec {
     double measurement_noise_variance = 0.0;  // Gaussian, on every measured eta and eta'
     Compensation compensation = Compensation::predict;
     bool compensate_event_messages = false;  // also propagate message 3 as delta + a eps
+    std::optional<double> max_age;           // older messages are not used; none: any age
     AcousticSpec acoustic;
     friend bool operator==(const ChannelSpec&, const ChannelSpec&) = default;
 };

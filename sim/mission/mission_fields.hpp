@@ -209,6 +209,9 @@ requires Same<S, ChannelSpec>::value void visit_fields(S& s, V& v) {
              s.compensation, kCompensations);
     v.field({"compensate_event_messages", "", {}, "also propagate message 3 as delta + a eps"},
             s.compensate_event_messages);
+    v.field({"max_age", "s", positive_up_to(1e6),
+             "a message older than this is not used (the link pulls nowhere); null: any age"},
+            s.max_age);
 }
 
 template <class S, class V>

@@ -68,7 +68,7 @@ with h5py.File(f"{h5dir}/timeseries.h5", "r") as f:
         ok = np.allclose(got, want, rtol=2e-7, atol=1e-30, equal_nan=True)
         expect(ok, f"{key}: differs from the CSV by up to {np.nanmax(np.abs(got - want))}")
         compared += 1
-    expect(compared == 14, f"{compared} series compared, 14 wanted")
+    expect(compared == 15, f"{compared} series compared, 15 wanted")
     print(f"h5-results: {compared} series equal to timeseries.csv's columns "
           f"({len(table)} samples x {len(names)} followers)")
 

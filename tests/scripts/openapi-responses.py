@@ -134,6 +134,7 @@ with shoal_client.Server(f"{ROOT}/missions/paper.json", shoal=shoal) as client:
     call("get_state", client.get_state, vehicles="1-2", fields="eta,events")
     refusal("get_state", "bad_query", client.get_state, wait="soon")
     call("get_bounds", client.get_bounds)
+    call("get_channel_stats", client.get_channel_stats)
     call("post_control", client.speed, 0)
     call("post_control", client.step, count=3, unit="sample")
     refusal("post_control", "invalid_body", client.post_control, "fly")
