@@ -32,8 +32,9 @@ class MissionError : public std::runtime_error {
 // Parses and validates; throws MissionError. Keys absent from the JSON take the defaults of
 // `Mission` (the practical scheme), or the article's for the nine switches of a mission that
 // says `"scheme": "literal"`; unknown keys are refused, and so is `extends`, which only a
-// mission read from a file can resolve.
-Mission mission_from_json(const nlohmann::json& j);
+// mission read from a file can resolve. `folder` is where a gridded current's file is read from
+// (a mission file's folder; empty: no file is read).
+Mission mission_from_json(const nlohmann::json& j, const std::string& folder = {});
 // Also MissionError for I/O and syntax, and for a file that is not regular or is over
 // kMaxMissionFileBytes (sim/io/file_rules.hpp). Resolves the file's `extends` chain, then
 // applies `overrides` (sim/mission/mission_document.hpp).

@@ -56,6 +56,7 @@ Json mission_json(const Mission& m) {
     Json& channel = j["channel"];
     write_section(channel, m.channel);
     write_section(channel["delay"], m.channel.delay);
+    write_section(channel["acoustic"], m.channel.acoustic);
     channel["links"] = Json::array();
     for (const auto& link : m.channel.links) {
         Json l;
@@ -80,6 +81,7 @@ Json mission_json(const Mission& m) {
         }
         disturbance["dofs"][std::string(kDofNames[k])] = std::move(segments);
     }
+    j["environment"] = environment_json<Json>(m.environment);
     // An empty timeline is left out, so that a mission without one is written as before.
     if (!m.timeline.empty()) {
         Json& timeline = j["timeline"];
