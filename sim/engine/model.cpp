@@ -105,94 +105,96 @@ SparseGraph make_graph(const Mission& mi) {
     return make_sparse_graph(n, edges);
 }
 
-std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coupling_limit) {
-    auto m = std::make_unique<Model>();
-    m->mission = mi;
-    m->threads = std::max(1, threads);
-    m->disturbance = DisturbanceProfile(mi.disturbance);
-    m->current = CurrentField(mi.environment.current);
-    const int n = static_cast<int>(mi.vehicles.followers.size());
-    m->n = n;
-    m->h = mi.time.step;
-    m->T = mi.sampling.period;
-    m->steps_per_sample = std::lround(mi.sampling.period / mi.time.step);
-    m->total_steps = std::lround(mi.time.end / mi.time.step);
-    m->sw = compile_switches(mi);
+namespace {
 
-    m->graph = make_graph(mi);
-    const SparseGraph& g = m->graph;
-    m->self_weight = in_degree(g) + g.leader;
-    const bool broadcast = m->sw.paper_coupling && n > dense_coupling_limit;
+// The coupling of the paper's law, (L+R)^-1: factored sparse for the broadcast form, else dense.
+void compile_coupling(Model& m, bool broadcast) {
     if (broadcast) {
         std::string why;
-        m->LR_sparse = SparseCoupling::factor(leader_laplacian(g), why);
-        if (!m->LR_sparse) throw std::invalid_argument("topology: " + why);
-    } else if (m->sw.paper_coupling) {
-        m->LR_inverse = leader_laplacian(to_dense(g)).inverse();
+        m.LR_sparse = SparseCoupling::factor(leader_laplacian(m.graph), why);
+        if (!m.LR_sparse) throw std::invalid_argument("topology: " + why);
+    } else if (m.sw.paper_coupling) {
+        m.LR_inverse = leader_laplacian(to_dense(m.graph)).inverse();
     }
+}
 
-    m->lost.assign(std::size_t(n), 0);
-    for (const int i : mi.effects.lost) m->lost[std::size_t(i)] = 1;
-    m->any_lost = !mi.effects.lost.empty();
-    m->offsets.resize(5, n);
-    for (int i = 0; i < n; ++i) m->offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
-    m->nominal = nominal_parameters(mi.vehicles);
+// The followers: lost ones, formation offsets, each vehicle's true parameters (drawn from the
+// seed, in follower order) and the thrust limit.
+void compile_vehicles(Model& m, const Mission& mi) {
+    const int n = m.n;
+    m.lost.assign(std::size_t(n), 0);
+    for (const int i : mi.effects.lost) m.lost[std::size_t(i)] = 1;
+    m.any_lost = !mi.effects.lost.empty();
+    m.offsets.resize(5, n);
+    for (int i = 0; i < n; ++i) m.offsets.col(i) = to_vec5(mi.vehicles.followers[i].offset);
+    m.nominal = nominal_parameters(mi.vehicles);
     std::mt19937_64 parameter_rng(mi.seed);
     for (int i = 0; i < n; ++i)
-        m->truth.push_back(vary_parameters(m->nominal, mi.vehicles.variation, parameter_rng));
-    if (mi.vehicles.thrust_limit) m->thrust_limit = to_vec5(*mi.vehicles.thrust_limit);
+        m.truth.push_back(vary_parameters(m.nominal, mi.vehicles.variation, parameter_rng));
+    if (mi.vehicles.thrust_limit) m.thrust_limit = to_vec5(*mi.vehicles.thrust_limit);
+}
 
-    m->delays.emplace_back(mi.channel.delay);
-    m->delay_uses_range.push_back(mi.channel.delay.model == DelaySpec::Model::acoustic);
-    LinkBuilder links{mi.channel, m->delays, m->delay_uses_range, {}};
+// The links of messages 1, 2 and 3 (docs/scenario.md section 2) with their delay classes and
+// losses, indexed both ways; message 3's set follows the coupling.
+void compile_links(Model& m, const Mission& mi, bool broadcast) {
+    const int n = m.n;
+    const SparseGraph& g = m.graph;
+    m.delays.emplace_back(mi.channel.delay);
+    m.delay_uses_range.push_back(mi.channel.delay.model == DelaySpec::Model::acoustic);
+    LinkBuilder links{mi.channel, m.delays, m.delay_uses_range, {}};
     for (int i = 0; i < n; ++i) {
-        if (g.leader(i) > 0) links.add(m->leader_links, -1, i);
+        if (g.leader(i) > 0) links.add(m.leader_links, -1, i);
     }
     for (int i = 0; i < n; ++i) {
-        for (int k = g.first[i]; k < g.first[i + 1]; ++k) links.add(m->state_links, g.from[k], i);
+        for (int k = g.first[i]; k < g.first[i + 1]; ++k) links.add(m.state_links, g.from[k], i);
     }
     if (broadcast) {
         // One broadcast per sender: validate_mission made the channel's delay the same on every
         // link and lossless, so every follower hears it at the step the pairs would have.
-        for (int j = 0; j < n; ++j) links.add(m->event_links, j, j);
-        for (std::size_t l = 0; l < m->state_links.size(); ++l)
-            m->neighbour_event_link.push_back(m->state_links.from[l]);
-    } else if (m->sw.paper_coupling) {
+        for (int j = 0; j < n; ++j) links.add(m.event_links, j, j);
+        for (std::size_t l = 0; l < m.state_links.size(); ++l)
+            m.neighbour_event_link.push_back(m.state_links.from[l]);
+    } else if (m.sw.paper_coupling) {
         // Every follower needs every g_j (the inverse is dense): message 3 reaches all
         // (kMaxDenseFollowers bounds this all-to-all set; docs/modelling.md).
         for (int i = 0; i < n; ++i) {
             for (int j = 0; j < n; ++j) {
-                if (i != j) links.add(m->event_links, j, i);
+                if (i != j) links.add(m.event_links, j, i);
             }
         }
-        for (std::size_t l = 0; l < m->state_links.size(); ++l) {
-            const int to = m->state_links.to[l], from = m->state_links.from[l];
-            m->neighbour_event_link.push_back(paper_event_link(n, to, from));
+        for (std::size_t l = 0; l < m.state_links.size(); ++l) {
+            const int to = m.state_links.to[l], from = m.state_links.from[l];
+            m.neighbour_event_link.push_back(paper_event_link(n, to, from));
         }
     } else {
-        m->event_links = m->state_links;
-        for (std::size_t l = 0; l < m->state_links.size(); ++l)
-            m->neighbour_event_link.push_back(static_cast<int>(l));
+        m.event_links = m.state_links;
+        for (std::size_t l = 0; l < m.state_links.size(); ++l)
+            m.neighbour_event_link.push_back(static_cast<int>(l));
     }
-    index_links(m->leader_links, n, 1);
-    index_links(m->state_links, n, n);
-    index_links(m->event_links, n, n);
-    m->acoustic = make_acoustic(mi, n, m->T, m->leader_links, m->state_links, m->event_links);
+    index_links(m.leader_links, n, 1);
+    index_links(m.state_links, n, n);
+    index_links(m.event_links, n, n);
+    m.acoustic = make_acoustic(mi, n, m.T, m.leader_links, m.state_links, m.event_links);
+}
 
-    // Observer links: the state links, then the leader links (this order fixes the bits).
-    const std::size_t ns = m->state_links.size(), nl = m->leader_links.size();
-    ObserverLinks& ol = m->observer_links;
+// The FxTSO's links (eqs. 19-20) with their gains: the state links, then the leader links (this
+// order fixes the bits), in CSR rows per follower; and the consensus's neighbour links.
+void compile_observer_links(Model& m, const Mission& mi) {
+    const int n = m.n;
+    const SparseGraph& g = m.graph;
+    const std::size_t ns = m.state_links.size(), nl = m.leader_links.size();
+    ObserverLinks& ol = m.observer_links;
     ol.receiver.resize(ns + nl);
     ol.gain_p.resize(Eigen::Index(ns + nl));
     ol.gain_v.resize(Eigen::Index(ns + nl));
     for (std::size_t l = 0; l < ns; ++l) {
         const double a = g.weight[l];  // state links are the graph's links, in its order
-        ol.receiver[l] = m->state_links.to[l];
+        ol.receiver[l] = m.state_links.to[l];
         ol.gain_p(Eigen::Index(l)) = mi.fxtso.k4 * a;
         ol.gain_v(Eigen::Index(l)) = mi.fxtso.k6 * a;
     }
     for (std::size_t l = 0; l < nl; ++l) {
-        const int i = m->leader_links.to[l];
+        const int i = m.leader_links.to[l];
         ol.receiver[ns + l] = i;
         ol.gain_p(Eigen::Index(ns + l)) = mi.fxtso.k5 * g.leader(i);
         ol.gain_v(Eigen::Index(ns + l)) = mi.fxtso.k7 * g.leader(i);
@@ -202,23 +204,27 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
     ol.order.clear();
     ol.order.reserve(ns + nl);
     for (int i = 0; i < n; ++i) {
-        for (int l = m->state_links.first[i]; l < m->state_links.first[i + 1]; ++l)
+        for (int l = m.state_links.first[i]; l < m.state_links.first[i + 1]; ++l)
             ol.order.push_back(l);
-        for (int l = m->leader_links.first[i]; l < m->leader_links.first[i + 1]; ++l) {
+        for (int l = m.leader_links.first[i]; l < m.leader_links.first[i + 1]; ++l) {
             ol.order.push_back(static_cast<int>(ns) + l);
         }
         ol.first[i + 1] = static_cast<int>(ol.order.size());
     }
-    NeighbourLinks& nb = m->neighbour_links;
-    nb.receiver = m->state_links.to;
+    NeighbourLinks& nb = m.neighbour_links;
+    nb.receiver = m.state_links.to;
     nb.weight = Eigen::Map<const Eigen::ArrayXd>(g.weight.data(), Eigen::Index(ns));
-    nb.first = m->state_links.first;
+    nb.first = m.state_links.first;
+}
 
+// The gains of the observers (eq. 16, eqs. 19-20), the controller (eq. 30) and the trigger
+// (eqs. 31-34).
+void compile_gains(Model& m, const Mission& mi) {
     const auto& ob = mi.observers;
-    m->fxtdo = {mi.fxtdo.k1, mi.fxtdo.k2, mi.fxtdo.k3, ob.alpha, ob.beta};
-    m->fxtso = {mi.fxtso.k4, mi.fxtso.k5, mi.fxtso.k6, mi.fxtso.k7, ob.alpha, ob.beta};
+    m.fxtdo = {mi.fxtdo.k1, mi.fxtdo.k2, mi.fxtdo.k3, ob.alpha, ob.beta};
+    m.fxtso = {mi.fxtso.k4, mi.fxtso.k5, mi.fxtso.k6, mi.fxtso.k7, ob.alpha, ob.beta};
     const auto& c = mi.controller;
-    m->controller = {
+    m.controller = {
         c.rho1,
         c.rho2,
         c.rho3,
@@ -241,9 +247,35 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
     if (c.law == ControlLaw::fsmc) {
         // The finite-time counterpart: the same surface and reaching law without the
         // super-linear (fixed-time) terms (docs/baselines.md).
-        m->controller.b2 = m->controller.b4 = m->controller.kappa2 = 0.0;
+        m.controller.b2 = m.controller.b4 = m.controller.kappa2 = 0.0;
     }
-    m->trigger = {mi.trigger.kappa4, mi.trigger.kappa5};
+    m.trigger = {mi.trigger.kappa4, mi.trigger.kappa5};
+}
+
+}  // namespace
+
+std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coupling_limit) {
+    auto m = std::make_unique<Model>();
+    m->mission = mi;
+    m->threads = std::max(1, threads);
+    m->disturbance = DisturbanceProfile(mi.disturbance);
+    m->current = CurrentField(mi.environment.current);
+    const int n = static_cast<int>(mi.vehicles.followers.size());
+    m->n = n;
+    m->h = mi.time.step;
+    m->T = mi.sampling.period;
+    m->steps_per_sample = std::lround(mi.sampling.period / mi.time.step);
+    m->total_steps = std::lround(mi.time.end / mi.time.step);
+    m->sw = compile_switches(mi);
+
+    m->graph = make_graph(mi);
+    m->self_weight = in_degree(m->graph) + m->graph.leader;
+    const bool broadcast = m->sw.paper_coupling && n > dense_coupling_limit;
+    compile_coupling(*m, broadcast);
+    compile_vehicles(*m, mi);
+    compile_links(*m, mi, broadcast);
+    compile_observer_links(*m, mi);
+    compile_gains(*m, mi);
     return m;
 }
 

@@ -107,140 +107,189 @@ void stage_consensus_control(StepContext& c) {
     }
 }
 
-void stage_sample_trigger_send(StepContext& c) {
+namespace {
+
+// The command applied over the step, for followers [b, b + len): the held one or the candidate.
+void apply_command(const Model& m, WorldState& s, long b, long len) {
+    s.U_applied.middleCols(b, len) =
+        m.sw.hold_control ? s.U_held.middleCols(b, len) : s.work.U_candidate.middleCols(b, len);
+}
+
+// Integrate-and-dump (sampling.average, docs/scenario.md section 9): this step's terms added to
+// the sums over (t_m - T, t_m]. Between samples the command is applied in the same pass.
+void accumulate(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    const StepWork& w = s.work;
+    for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
+        s.sum_U.middleCols(b, len) += w.U_candidate.middleCols(b, len);
+        s.sum_delta.middleCols(b, len) += w.delta.middleCols(b, len);
+        s.sum_eps.middleCols(b, len) += w.eps.middleCols(b, len);
+        s.sum_g.middleCols(b, len) += w.terms.g.middleCols(b, len);
+        if (!c.is_sample) apply_command(m, s, b, len);  // between samples nothing else moves U_held
+    });
+    s.sum_p0 += w.p0_meas;
+    s.sum_v0 += w.v0_meas;
+    ++s.sum_count;
+}
+
+// What the sample logs, before this sample's control update (docs/scenario.md section 6); its
+// events are marked by trigger().
+void record(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    const StepWork& w = s.work;
+    const int n = m.n;
+    auto& r = s.sample;
+    r.t = c.t;
+    r.leader = c.leader;
+    r.eta = s.eta;
+    r.v = w.v_true;
+    r.p_hat = s.p_hat;
+    r.v_hat = s.v_hat;
+    r.d_true = s.d_true;
+    r.d_hat = Eigen::Map<const Mat5X>(s.d_hat.data(), 5, n);
+    r.U_applied = s.U_prev;
+    r.U_event = s.U_event;
+    r.e1 = w.e1;
+    r.e2 = w.e2;
+    r.s = w.terms.s;
+    if (m.current.active()) {
+        for (int i = 0; i < n; ++i)
+            r.current.col(i).head<3>() = m.current(c.t, s.eta.col(i).head<3>());
+    }
+    r.event.assign(std::size_t(n), 0);
+}
+
+// The leader's sampled state and the stamp its messages and message 3 carry.
+struct SampledLeader {
+    Vec5 p0, v0;
+    double stamp;
+};
+
+// The sampled values (interval means under sampling.average, else this step's; the t = 0
+// messages stay point samples) and the trigger (eqs. 31-34): each follower's event, its held
+// command, its event count and intervals.
+SampledLeader trigger(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    StepWork& w = s.work;
+    const long k = c.k;
+    const double t = c.t;
+    const bool use_mean = m.sw.average && k > 0 && s.sum_count > 0;
+    const double inv = use_mean ? 1.0 / s.sum_count : 1.0;
+    const SampledLeader leader{use_mean ? Vec5(s.sum_p0 * inv) : w.p0_meas,
+                               use_mean ? Vec5(s.sum_v0 * inv) : w.v0_meas,
+                               use_mean ? t - (m.T - m.h) / 2.0 : t};
+    const bool fxetc = m.sw.fxetc;
+    auto& event = s.sample.event;
+    for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
+        if (use_mean) {
+            w.U_s.middleCols(b, len) = s.sum_U.middleCols(b, len) * inv;
+            w.delta_s.middleCols(b, len) = s.sum_delta.middleCols(b, len) * inv;
+            w.eps_s.middleCols(b, len) = s.sum_eps.middleCols(b, len) * inv;
+            w.g_s.middleCols(b, len) = s.sum_g.middleCols(b, len) * inv;
+        } else {
+            w.U_s.middleCols(b, len) = w.U_candidate.middleCols(b, len);
+            w.delta_s.middleCols(b, len) = w.delta.middleCols(b, len);
+            w.eps_s.middleCols(b, len) = w.eps.middleCols(b, len);
+            w.g_s.middleCols(b, len) = w.terms.g.middleCols(b, len);
+        }
+        for (long i = b; i < b + len; ++i) {
+            const Vec5 U_i = w.U_s.col(i), held = s.U_event.col(i);
+            const bool fired = k == 0 || m.sw.time_triggered ||
+                               (fxetc ? is_static_event(m.sw.static_threshold, U_i, held)
+                                      : is_event(m.trigger, U_i, held));
+            if (!fired) continue;
+            event[i] = 1;
+            s.U_event.col(i) = U_i;
+            if (m.sw.hold_control) s.U_held.col(i) = U_i;
+            if (s.events[i] > 0) {
+                const double interval = t - s.last_event_time[i];
+                s.min_interval[i] = std::min(s.min_interval[i], interval);
+                s.sum_interval[i] += interval;
+            }
+            ++s.events[i];
+            s.last_event_time[i] = t;
+        }
+    });
+    return leader;
+}
+
+// The sample's messages (docs/scenario.md section 2): message 3 (delta, eps, g) from each
+// follower that had an event, message 1 from the leader, message 2 (p^, v^) from every follower.
+void send_messages(StepContext& c, const SampledLeader& leader) {
     const Model& m = c.m;
     WorldState& s = c.s;
     StepWork& w = s.work;
     const int n = m.n;
-    const long k = c.k;
-    const double t = c.t, h = m.h;
-    const bool average = m.sw.average;
-    // The command applied over the step: the held one or the candidate.
-    const auto apply = [&](long b, long len) {
-        s.U_applied.middleCols(b, len) =
-            m.sw.hold_control ? s.U_held.middleCols(b, len) : w.U_candidate.middleCols(b, len);
-    };
-    if (average) {
-        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-            s.sum_U.middleCols(b, len) += w.U_candidate.middleCols(b, len);
-            s.sum_delta.middleCols(b, len) += w.delta.middleCols(b, len);
-            s.sum_eps.middleCols(b, len) += w.eps.middleCols(b, len);
-            s.sum_g.middleCols(b, len) += w.terms.g.middleCols(b, len);
-            if (!c.is_sample) apply(b, len);  // between samples nothing else moves U_held
-        });
-        s.sum_p0 += w.p0_meas;
-        s.sum_v0 += w.v0_meas;
-        ++s.sum_count;
+    const double t = c.t;
+    Messages& box = s.messages;
+    double bad_delay = 0;
+    if (!prepare_sends(m, box, s.samples, c.k, t, s.eta, c.leader.p, bad_delay)) {
+        w.input_fault = "delay";
+        w.input_fault_value = bad_delay;
+        w.input_fault_time = t;
     }
+    const SendRecords& rec = box.records;
+    for (int j = 0; j < n; ++j) {
+        if (!s.sample.event[j]) continue;
+        Message<15> msg;
+        msg.t_send = t;
+        msg.t_stamp = leader.stamp;
+        msg.sample = s.samples;
+        msg.set_part(0, w.delta_s.col(j));
+        msg.set_part(1, w.eps_s.col(j));
+        msg.set_part(2, w.g_s.col(j));
+        send(m, m.event_links, rec, 3, box.event, j, msg);
+    }
+    Message<10> lead;
+    lead.t_send = t;
+    lead.t_stamp = leader.stamp;
+    lead.sample = s.samples;
+    lead.set_part(0, leader.p0);
+    lead.set_part(1, leader.v0);
+    send(m, m.leader_links, rec, 1, box.leader, 0, lead);
+    for (int j = 0; j < n; ++j) {
+        Message<10> msg;
+        msg.t_send = t;
+        msg.t_stamp = t;
+        msg.sample = s.samples;
+        msg.set_part(0, s.p_hat.col(j));
+        msg.set_part(1, s.v_hat.col(j));
+        send(m, m.state_links, rec, 2, box.state, j, msg);
+    }
+}
 
+// The dump of integrate-and-dump: the next interval starts empty.
+void dump_sums(WorldState& s) {
+    s.sum_U.setZero();
+    s.sum_delta.setZero();
+    s.sum_eps.setZero();
+    s.sum_g.setZero();
+    s.sum_p0.setZero();
+    s.sum_v0.setZero();
+    s.sum_count = 0;
+}
+
+}  // namespace
+
+void stage_sample_trigger_send(StepContext& c) {
+    const Model& m = c.m;
+    WorldState& s = c.s;
+    const bool average = m.sw.average;
+    if (average) accumulate(c);
     s.sampled = c.is_sample;
     if (c.is_sample) {
-        auto& r = s.sample;
-        r.t = t;
-        r.leader = c.leader;
-        r.eta = s.eta;
-        r.v = w.v_true;
-        r.p_hat = s.p_hat;
-        r.v_hat = s.v_hat;
-        r.d_true = s.d_true;
-        r.d_hat = Eigen::Map<const Mat5X>(s.d_hat.data(), 5, n);
-        r.U_applied = s.U_prev;
-        r.U_event = s.U_event;
-        r.e1 = w.e1;
-        r.e2 = w.e2;
-        r.s = w.terms.s;
-        if (m.current.active()) {
-            for (int i = 0; i < n; ++i)
-                r.current.col(i).head<3>() = m.current(t, s.eta.col(i).head<3>());
-        }
-        r.event.assign(std::size_t(n), 0);
-
-        // Integrate-and-dump (section 9) or point samples; the t = 0 messages stay point samples.
-        const bool use_mean = average && k > 0 && s.sum_count > 0;
-        const double inv = use_mean ? 1.0 / s.sum_count : 1.0;
-        const Vec5 p0_s = use_mean ? Vec5(s.sum_p0 * inv) : w.p0_meas;
-        const Vec5 v0_s = use_mean ? Vec5(s.sum_v0 * inv) : w.v0_meas;
-        const double stamp = use_mean ? t - (m.T - h) / 2.0 : t;
-        const bool fxetc = m.sw.fxetc;
-        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) {
-            if (use_mean) {
-                w.U_s.middleCols(b, len) = s.sum_U.middleCols(b, len) * inv;
-                w.delta_s.middleCols(b, len) = s.sum_delta.middleCols(b, len) * inv;
-                w.eps_s.middleCols(b, len) = s.sum_eps.middleCols(b, len) * inv;
-                w.g_s.middleCols(b, len) = s.sum_g.middleCols(b, len) * inv;
-            } else {
-                w.U_s.middleCols(b, len) = w.U_candidate.middleCols(b, len);
-                w.delta_s.middleCols(b, len) = w.delta.middleCols(b, len);
-                w.eps_s.middleCols(b, len) = w.eps.middleCols(b, len);
-                w.g_s.middleCols(b, len) = w.terms.g.middleCols(b, len);
-            }
-            for (long i = b; i < b + len; ++i) {
-                const Vec5 U_i = w.U_s.col(i), held = s.U_event.col(i);
-                const bool event = k == 0 || m.sw.time_triggered ||
-                                   (fxetc ? is_static_event(m.sw.static_threshold, U_i, held)
-                                          : is_event(m.trigger, U_i, held));
-                if (!event) continue;
-                r.event[i] = 1;
-                s.U_event.col(i) = U_i;
-                if (m.sw.hold_control) s.U_held.col(i) = U_i;
-                if (s.events[i] > 0) {
-                    const double interval = t - s.last_event_time[i];
-                    s.min_interval[i] = std::min(s.min_interval[i], interval);
-                    s.sum_interval[i] += interval;
-                }
-                ++s.events[i];
-                s.last_event_time[i] = t;
-            }
-        });
-        if (k > 0) {
-            Messages& box = s.messages;
-            double bad_delay = 0;
-            if (!prepare_sends(m, box, s.samples, k, t, s.eta, c.leader.p, bad_delay)) {
-                w.input_fault = "delay";
-                w.input_fault_value = bad_delay;
-                w.input_fault_time = t;
-            }
-            const SendRecords& rec = box.records;
-            for (int j = 0; j < n; ++j) {
-                if (!r.event[j]) continue;
-                Message<15> msg;
-                msg.t_send = t;
-                msg.t_stamp = stamp;
-                msg.sample = s.samples;
-                msg.set_part(0, w.delta_s.col(j));
-                msg.set_part(1, w.eps_s.col(j));
-                msg.set_part(2, w.g_s.col(j));
-                send(m, m.event_links, rec, 3, box.event, j, msg);
-            }
-            Message<10> lead;
-            lead.t_send = t;
-            lead.t_stamp = stamp;
-            lead.sample = s.samples;
-            lead.set_part(0, p0_s);
-            lead.set_part(1, v0_s);
-            send(m, m.leader_links, rec, 1, box.leader, 0, lead);
-            for (int j = 0; j < n; ++j) {
-                Message<10> msg;
-                msg.t_send = t;
-                msg.t_stamp = t;
-                msg.sample = s.samples;
-                msg.set_part(0, s.p_hat.col(j));
-                msg.set_part(1, s.v_hat.col(j));
-                send(m, m.state_links, rec, 2, box.state, j, msg);
-            }
-        }
-        s.sum_U.setZero();
-        s.sum_delta.setZero();
-        s.sum_eps.setZero();
-        s.sum_g.setZero();
-        s.sum_p0.setZero();
-        s.sum_v0.setZero();
-        s.sum_count = 0;
+        record(c);
+        const SampledLeader leader = trigger(c);
+        if (c.k > 0) send_messages(c, leader);
+        dump_sums(s);
         ++s.samples;
     }
-
     if (c.is_sample || !average) {
-        for_blocks(m.threads, n, kFollowerBlock, [&](long b, long len) { apply(b, len); });
+        for_blocks(m.threads, m.n, kFollowerBlock,
+                   [&](long b, long len) { apply_command(m, s, b, len); });
     }
 }
 
