@@ -64,8 +64,9 @@ CompareCommandLine::CompareCommandLine(CLI::App& app) : options_(std::make_uniqu
     Options& o = *options_;
     o.compare = app.add_subcommand(
         "compare", "run every shipped variant in parallel and write the Section 4 report");
-    o.compare->add_option("--missions", o.missions_dir,
-                          "folder with paper.json, variants/, ablation/, sweep/");
+    o.compare->add_option(
+        "--missions", o.missions_dir,
+        "folder with paper.json, variants/, ablation/, sweep/ (and faults/, survey/)");
     o.compare->add_option("--out", o.out, "report folder");
     o.compare->add_option("--jobs", o.jobs, "parallel runs (default: one per core)")
         ->check(CLI::Range(0, kMaxSweepJobs));

@@ -48,16 +48,21 @@ std::vector<VariantRun> find_variants(const std::string& missions_dir) {
     std::vector<VariantRun> runs;
     const fs::path root(missions_dir);
     if (!fs::is_directory(root)) throw std::runtime_error("no missions folder at " + missions_dir);
-    auto add_folder = [&](const fs::path& folder) {
+    // timeline_only: the scenario folders, whose missions the report's timeline section reads;
+    // one without a timeline (a fleet-1000 survey: minutes of CPU) has nothing to show there.
+    auto add_folder = [&](const fs::path& folder, bool timeline_only = false) {
         if (!fs::is_directory(folder)) return;
         for (const auto& entry : fs::directory_iterator(folder)) {
             if (entry.path().extension() != ".json") continue;
+            if (timeline_only && load_mission_file(entry.path().string()).timeline.empty())
+                continue;
             std::string id = fs::relative(entry.path(), root).replace_extension().generic_string();
             runs.push_back({id, entry.path().string(), kTimeseriesRuns.count(id) > 0, {}, 0});
         }
     };
     add_folder(root);
     for (const char* sub : {"variants", "ablation", "sweep"}) add_folder(root / sub);
+    for (const char* sub : {"faults", "survey"}) add_folder(root / sub, true);
     std::sort(runs.begin(), runs.end(),
               [](const VariantRun& a, const VariantRun& b) { return a.id < b.id; });
     return runs;
@@ -169,6 +174,7 @@ CompareResult run_compare(const CompareOptions& opt) {
     compare::tradeoff(suite, report);
     compare::compensation(suite, report);
     compare::ablation(suite, report);
+    compare::timeline(suite, report);
 
     std::ostringstream md;
     md << "# shoal compare: the article's Section 4\n\n";

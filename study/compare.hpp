@@ -14,7 +14,7 @@
 namespace shoal {
 
 struct CompareOptions {
-    std::string missions_dir;  // holds paper.json, variants/, ablation/, sweep/
+    std::string missions_dir;  // holds paper.json, variants/, ablation/, sweep/, faults/, survey/
     std::string out_dir;
     int jobs = 0;                 // 0: one per core
     std::optional<double> t_end;  // shorten every run (tests); the report says so
@@ -34,7 +34,8 @@ struct CompareResult {
     std::vector<std::string> files;  // every file written, relative to out_dir
 };
 
-// Every mission below missions_dir (top level, variants/, ablation/, sweep/), sorted by id.
+// Every mission below missions_dir (top level, variants/, ablation/, sweep/), and those of
+// faults/ and survey/ that have a timeline, sorted by id.
 std::vector<VariantRun> find_variants(const std::string& missions_dir);
 
 // Runs and writes everything but the figures (see scripts/figures.py). Throws MissionError

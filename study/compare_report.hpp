@@ -69,5 +69,7 @@ void leader_observer(const Suite& s, Report& r);
 void formation(const Suite& s, Report& r);
 void compensation(const Suite& s, Report& r);
 void ablation(const Suite& s, Report& r);
+// The scenario missions' actions: peak error, cut-off times, recovery (compare_timeline.cpp).
+void timeline(const Suite& s, Report& r);
 
 }  // namespace shoal::compare
