@@ -128,6 +128,13 @@ void Console::refresh() {
         expected_revision_ = revision;
         adopt(runner_.mission());
     }
+    // Every action applied makes a revision, and a reset replays the timeline from its start
+    // (the run's time goes back): the timeline is read again then, not every frame.
+    if (revision != timeline_revision_ || snapshot_->t < timeline_t_) {
+        state_.timeline = runner_.timeline();
+        timeline_revision_ = revision;
+    }
+    timeline_t_ = snapshot_->t;
     if (state_.bounds_from_run && snapshot_->metrics) state_.bounds = snapshot_->metrics->bounds;
     state_.selection.fit(static_cast<int>(snapshot_->names.size()));
     state_.history.update(runner_, *snapshot_, history_reset_, state_.selection.followers());

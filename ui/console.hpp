@@ -42,6 +42,9 @@ struct ConsoleState {
     // A recording played back: its timeline drives time, so the run's buttons and keys are gone.
     bool replay = false;
     HistoryCache history;
+    // The scenario timeline's planned actions and the edits received (RunSource::timeline()),
+    // read again whenever the runner's revision changes (every action applied makes one).
+    std::vector<TimelineEntry> timeline;
     std::vector<TriggerEvent> events;      // the last kRecentEvents seconds, for the link flashes
     std::vector<ConsoleMessage> messages;  // outcomes of commands, newest last
     std::string panel_error;               // the newest exception a panel threw while drawing
@@ -104,6 +107,8 @@ class Console {
     WidgetLocator widgets_;
     std::uint64_t expected_revision_ = 0;  // the runner's revision once every edit sent is applied
     std::uint64_t last_event_seq_ = 0;
+    std::optional<std::uint64_t> timeline_revision_;  // state_.timeline was read at
+    double timeline_t_ = 0.0;                         // the run's time at the last frame
     bool history_reset_ = false;
 };
 

@@ -31,9 +31,10 @@ constexpr std::array<WindowInfo, kWindowCount> kWindows = {{
      3},
 }};
 
-// Fractions of the 1600 x 900 design: a mission bar across the top; the formation view over the
-// metrics on the left; the plots in the middle; the editors on the right.
-constexpr float kMissionHeight = 66.0f;
+// Fractions of the 1600 x 900 design: a mission bar across the top, its last row the scenario
+// timeline strip (ui/timeline_strip.hpp); the formation view over the metrics on the left; the
+// plots in the middle; the editors on the right.
+constexpr float kMissionHeight = 94.0f;
 constexpr float kLeftWidth = 0.35f, kMiddleWidth = 0.3375f;
 constexpr float kFormationHeight = 0.64f;  // of the height below the mission bar
 constexpr float kFormationEditorsHeight = 0.43f;

@@ -1,12 +1,12 @@
 // The scenario timeline live (docs/api.md, "Timeline"): the planned actions and the edits
 // received, with when each took effect; planning an action and taking a planned one back, both
 // live edits of the mission's timeline; and the session so far as a mission.
-#include <algorithm>
 #include <string>
 
 #include "sim/mission/json_fields.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/timeline_json.hpp"
+#include "sim/mission/timeline_plan.hpp"
 #include "web/handlers.hpp"
 
 namespace shoal {
@@ -47,19 +47,13 @@ ApiResponse get_timeline(const ApiContext& ctx, const ApiRequest&, const Params&
 ApiResponse post_timeline(const ApiContext& ctx, const ApiRequest& req, const Params&) {
     const TimelineAction action = read_timeline_action(parse_body(req), "");
     const auto snapshot = ctx.runner.snapshot();
-    if (snapshot && action.at < snapshot->t) {
-        throw ApiError(422, "invalid_body",
-                       "at = " + std::to_string(action.at) + " s is before the run's time, t = " +
-                           std::to_string(snapshot->t) + " s: plan an action from now on",
-                       "at");
+    if (snapshot) {
+        if (const auto why = planned_too_late(action, snapshot->t))
+            throw ApiError(422, "invalid_body", *why, "at");
     }
     return apply_edit(ctx.runner, req, [&](const Mission& base) {
         Mission m = base;
-        // After every action at or before its time: planned ones keep their order.
-        const auto at =
-            std::upper_bound(m.timeline.begin(), m.timeline.end(), action.at,
-                             [](double t, const TimelineAction& a) { return t < a.at; });
-        m.timeline.insert(at, action);
+        plan_action(m.timeline, action);
         return m;
     });
 }

@@ -1,5 +1,6 @@
 // Mission panel: open and save the mission file, start/pause/step/reset, the real-time factor,
-// and the run's status (running, paused, finished, diverged with its reason), time and speed.
+// and the run's status (running, paused, finished, diverged with its reason), time and speed;
+// under them the scenario timeline strip (ui/timeline_strip.hpp).
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -11,6 +12,7 @@
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
+#include "ui/timeline_strip.hpp"
 
 namespace shoal {
 
@@ -78,7 +80,10 @@ class MissionPanel final : public Panel {
             const ConsoleMessage& m = state.messages.back();
             ImGui::TextColored(as_vec4(m.ok ? muted_colour() : error_colour()), "%s",
                                m.text.c_str());
+        } else {
+            ImGui::NewLine();  // nothing beside the status: the strip goes below it
         }
+        strip_.draw(s, state, out);
     }
 
   private:
@@ -138,6 +143,7 @@ class MissionPanel final : public Panel {
     std::string error_;
     float speed_ = 1.0f;
     bool speed_active_ = false;
+    TimelineStrip strip_;
 };
 
 }  // namespace
