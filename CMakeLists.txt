@@ -244,9 +244,9 @@ if(SHOAL_BUILD_TESTS)
     SHOAL_BINARY="$<TARGET_FILE:shoal>")
   add_dependencies(shoal_tests shoal)
   include(GoogleTest)
-  # The CompareReport tests read one `shoal compare` report (about 12 s of CPU) written once by
-  # the fixture test compare_report: CTest runs every discovered test in a process of its own,
-  # so a report made in the suite's set-up would be made once per test.
+  # The CompareReport tests read one `shoal compare` report (about 35 s of CPU, lawnmower-8 the
+  # most of it) written once by the fixture test compare_report: CTest runs every discovered test
+  # in a process of its own, so a report made in the suite's set-up would be made once per test.
   # Labels for `ctest -L`: unit (one process, no thread of its own beyond a runner's), integration
   # (servers, subprocesses, the console drawn, recordings on disk, whole missions run), e2e (the
   # command line and its scripts end to end) and browser (Chromium). `scripts/test.sh --quick`

@@ -19,9 +19,9 @@ constexpr std::size_t kNamesShown = 4;
 // cut off as long, else each with its own time.
 std::string cut_off_cell(const ActionReport& a) {
     if (a.cut_off.empty()) return "-";
-    const bool same =
-        std::all_of(a.cut_off_for.begin(), a.cut_off_for.end(),
-                    [&](double t) { return std::abs(t - a.cut_off_for.front()) < 1e-9; });
+    const bool same = std::all_of(a.cut_off_for.begin(), a.cut_off_for.end(), [&](double t) {
+        return std::abs(t - a.cut_off_for.front()) < 1e-9;
+    });
     std::string out;
     const std::size_t shown = std::min(a.cut_off.size(), kNamesShown);
     for (std::size_t k = 0; k < shown; ++k) {
@@ -63,13 +63,15 @@ void timeline(const Suite& s, Report& r) {
         std::vector<std::vector<std::string>> rows;
         for (const auto& a : m.actions) {
             rows.push_back({"timeline[" + std::to_string(a.index) + "]", seconds(a.t), a.action,
-                            std::isnan(a.peak_error) ? "-" : num(a.peak_error, 3) + " m", cut_off_cell(a), recovery_cell(a)});
+                            std::isnan(a.peak_error) ? "-" : num(a.peak_error, 3) + " m",
+                            cut_off_cell(a), recovery_cell(a)});
         }
-        body += "### `" + run.id + "` (" + outcome(m) + ", steady formation error " +
-                num(m.steady[kFormationPosition], 3) + " m)\n\n" +
-                table({"action", "at", "kind", "peak formation error", "cut off", "recovery"},
-                      rows) +
-                "\n";
+        body +=
+            "### `" + run.id + "` (" + outcome(m) +
+            "; steady formation error, worst follower, cut-off ones included: " +
+            num(m.steady[kFormationPosition], 3) + " m)\n\n" +
+            table({"action", "at", "kind", "peak formation error", "cut off", "recovery"}, rows) +
+            "\n";
     }
     if (missions == 0) body += "No run had a timeline.\n";
     r.sections.push_back({"timeline", "Scenario timelines: turns, faults and recovery", body});

@@ -21,7 +21,7 @@ using nlohmann::json;
 
 namespace {
 
-// One compare run (about twelve seconds of CPU) shared by every test of this file. Under CTest,
+// One compare run (about 35 s of CPU) shared by every test of this file. Under CTest,
 // where each test is a process of its own, the fixture test compare_report writes it once and
 // names it in SHOAL_COMPARE_REPORT (CMakeLists.txt), its exit status being that test's verdict;
 // run directly, the suite makes its own in a temporary folder.
@@ -124,7 +124,7 @@ TEST_F(CompareReport, ExitsCleanlyAndWritesEveryPromisedFile) {
     std::vector<std::string> promised = shoal::figure_files();
     for (const char* t :
          {"table3_events", "table4_topology_b_noise", "observers", "leader_observer",
-          "formation_settling", "tradeoff", "compensation", "ablation", "literal"}) {
+          "formation_settling", "tradeoff", "compensation", "ablation", "literal", "timeline"}) {
         promised.push_back(std::string("tables/") + t + ".md");
     }
     promised.push_back("report.md");
@@ -223,6 +223,33 @@ TEST_F(CompareReport, ReportGivesAVerdictPerClaim) {
     }
     // The literal scheme's failure is stated, not hidden.
     EXPECT_NE(report.find("**does not reproduce** | diverged at t ="), std::string::npos);
+}
+
+// The scenario missions' timeline section: the link restored at 300 s in link-loss has a
+// recovery, the ten followers vehicle-lost loses are cut off to the end, and lawnmower-8's
+// formation changes at its turns are listed with their peaks (docs/missions.md, "Timeline").
+TEST_F(CompareReport, TimelineSectionGivesEachFaultsRecoveryAndEachTurnsPeak) {
+    const std::string report = read(*out_ / "report.md");
+    for (const char* id : {"faults/link-loss", "faults/vehicle-lost", "survey/lawnmower-8"})
+        EXPECT_NE(report.find(std::string("### `") + id + "`"), std::string::npos) << id;
+    const json& restored = run("faults/link-loss").at("actions").at(1);
+    EXPECT_EQ(restored.at("action"), "link_up");
+    ASSERT_TRUE(restored.at("recovery").is_number()) << restored.dump();
+    // AUV2 kept hearing the leader through AUV1 and AUV4: the formation was never far off, so
+    // it is back within 0.2 m well before the run's end.
+    EXPECT_LT(restored.at("recovery").get<double>(), 200.0);
+    const json& lost = run("faults/vehicle-lost").at("actions").at(0);
+    ASSERT_EQ(lost.at("cut_off").size(), 10u);
+    EXPECT_NEAR(lost.at("cut_off").at(0).at("seconds").get<double>(), 600.0, 1e-6);
+    EXPECT_NE(report.find("and 6 more (600.0 s each)"), std::string::npos);
+    const json& turns = run("survey/lawnmower-8").at("actions");
+    ASSERT_EQ(turns.size(), 10u) << "a line for each of the five turns and the wedge after it";
+    for (const auto& a : turns) {
+        EXPECT_EQ(a.at("action"), "formation");
+        // A blended change keeps every follower within metres of its moving slot; a step of
+        // 45 m would not.
+        EXPECT_LT(a.at("peak_error").get<double>(), 5.0) << a.dump();
+    }
 }
 
 namespace {

@@ -57,7 +57,9 @@ TEST(CompareTimeline, ListsEachActionWithItsPeakCutOffAndRecovery) {
     plain.id = "paper";
 
     const std::string body = section_body({faults, lost, plain});
-    EXPECT_NE(body.find("### `faults/link-loss` (finished, steady formation error 0.012 m)"),
+    EXPECT_NE(body.find("### `faults/link-loss` (finished; steady formation error, worst follower, "
+                        "cut-off ones "
+                        "included: 0.012 m)"),
               std::string::npos)
         << body;
     EXPECT_NE(body.find("| timeline[0] | 150.0 s | link_down | 0.250 m | AUV2 (150.0 s) | - |"),
@@ -68,8 +70,7 @@ TEST(CompareTimeline, ListsEachActionWithItsPeakCutOffAndRecovery) {
         << body;
     EXPECT_NE(body.find("AUV5, AUV15, AUV25, AUV35 and 6 more (600.0 s each)"), std::string::npos)
         << body;
-    EXPECT_NE(body.find("| vehicle_rejoin | - | - | not by the end |"), std::string::npos)
-        << body;
+    EXPECT_NE(body.find("| vehicle_rejoin | - | - | not by the end |"), std::string::npos) << body;
     EXPECT_EQ(body.find("`paper`"), std::string::npos) << body;
 }
 

@@ -48,6 +48,8 @@ TEST(TimelineMarks, MarksFewPixelsApartMergeIntoOneThatCountsThem) {
     ASSERT_EQ(marks.size(), 3u);
     EXPECT_EQ(marks[0].entries, (std::vector<std::size_t>{2, 1, 3})) << "in time order";
     EXPECT_FLOAT_EQ(marks[0].x, 1.0f) << "at the mean of 0, 1 and 2 px";
+    EXPECT_FLOAT_EQ(marks[0].x_min, 0.0f);
+    EXPECT_FLOAT_EQ(marks[0].x_max, 2.0f);
     EXPECT_EQ(marks[0].kind, 0) << "one kind: its colour";
     EXPECT_EQ(marks[0].fill, MarkFill::filled) << "all applied";
     EXPECT_EQ(marks[1].entries, (std::vector<std::size_t>{0, 4}));
@@ -58,30 +60,43 @@ TEST(TimelineMarks, MarksFewPixelsApartMergeIntoOneThatCountsThem) {
 }
 
 TEST(TimelineMarks, AThousandActionsStayAFewLegibleMarks) {
-    // One action a second over 1000 s on a 1000 px strip: never two marks closer than the gap,
-    // none wider than it, every action in exactly one, and the applied half told from the rest.
+    // Ten bursts of 100 actions (0.01 s apart) every 100 s on a 1000 px strip: ten marks of a
+    // hundred each, more than the gap apart, every action in exactly one, the applied half (the
+    // first 500) filled and the rest hollow.
     const StripScale s{0.0, 1000.0, 0.0f, 1000.0f};
     std::vector<MarkItem> items;
-    for (std::size_t k = 0; k < 1000; ++k) items.push_back({double(k), int(k % 3), k < 500, k});
+    for (std::size_t k = 0; k < 1000; ++k)
+        items.push_back({100.0 * double(k / 100) + 0.01 * double(k % 100), int(k % 3), k < 500, k});
     const auto marks = cluster_marks(items, s, 6.0f);
-    std::size_t total = 0;
+    ASSERT_EQ(marks.size(), 10u);
     for (std::size_t k = 0; k < marks.size(); ++k) {
-        total += marks[k].entries.size();
-        const float first = s.x(double(marks[k].entries.front()));
-        const float last = s.x(double(marks[k].entries.back()));
-        EXPECT_LE(last - first, 6.0f) << "mark " << k;
-        if (k > 0) EXPECT_GT(marks[k].x - marks[k - 1].x, 6.0f) << "mark " << k;
+        EXPECT_EQ(marks[k].entries.size(), 100u) << "mark " << k;
+        EXPECT_EQ(marks[k].kind, -1) << "three kinds in each burst";
+        EXPECT_EQ(marks[k].fill, k < 5 ? MarkFill::filled : MarkFill::hollow) << "mark " << k;
+        if (k > 0) EXPECT_GT(marks[k].x_min - marks[k - 1].x_max, 6.0f) << "mark " << k;
     }
-    EXPECT_EQ(total, 1000u);
-    EXPECT_LE(marks.size(), 1000u / 6 + 1);
-    int mixed = 0;
-    for (const auto& m : marks) mixed += m.fill == MarkFill::mixed;
-    EXPECT_EQ(mixed, 1) << "only the mark across t = 500 s holds applied and planned ones";
+}
+
+TEST(TimelineMarks, ALongSeriesIsOneBarOverItsSpan) {
+    // 200 actions 1.5 s apart from 500 s, 2.5 px apart on this strip: one mark from the first
+    // to the last, not two hundred overlapping dots with their counts.
+    const StripScale s{0.0, 800.0, 0.0f, 1333.0f};
+    std::vector<MarkItem> items;
+    for (std::size_t k = 0; k < 200; ++k) items.push_back({500.0 + 1.5 * double(k), 8, false, k});
+    items.push_back({100.0, 6, true, 200});
+    const auto marks = cluster_marks(items, s, 6.0f);
+    ASSERT_EQ(marks.size(), 2u);
+    EXPECT_EQ(marks[1].entries.size(), 200u);
+    EXPECT_NEAR(marks[1].x_min, s.x(500.0), 1e-3);
+    EXPECT_NEAR(marks[1].x_max, s.x(500.0 + 1.5 * 199), 1e-3);
+    EXPECT_EQ(mark_at(marks, s.x(650.0), 5.0f), 1) << "anywhere over the bar is the bar";
 }
 
 TEST(TimelineMarks, TheMarkUnderTheMouseIsTheNearestWithinReach) {
     std::vector<StripMark> marks(3);
-    marks[0].x = 10, marks[1].x = 30, marks[2].x = 37;
+    marks[0].x = marks[0].x_min = marks[0].x_max = 10;
+    marks[1].x = marks[1].x_min = marks[1].x_max = 30;
+    marks[2].x = marks[2].x_min = marks[2].x_max = 37;
     EXPECT_EQ(mark_at(marks, 12, 5), 0);
     EXPECT_EQ(mark_at(marks, 35, 5), 2);
     EXPECT_EQ(mark_at(marks, 20, 5), -1);

@@ -22,7 +22,7 @@ std::vector<StripMark> cluster_marks(std::vector<MarkItem> items, const StripSca
     std::stable_sort(items.begin(), items.end(),
                      [](const MarkItem& a, const MarkItem& b) { return a.t < b.t; });
     std::vector<StripMark> marks;
-    float first_x = 0.0f, sum_x = 0.0f;
+    float last_x = 0.0f, sum_x = 0.0f;
     std::size_t applied = 0;
     const auto close = [&] {
         StripMark& m = marks.back();
@@ -33,12 +33,14 @@ std::vector<StripMark> cluster_marks(std::vector<MarkItem> items, const StripSca
     };
     for (const MarkItem& item : items) {
         const float x = scale.x(item.t);
-        if (marks.empty() || x - first_x > min_gap) {
+        if (marks.empty() || x - last_x > min_gap) {
             if (!marks.empty()) close();
-            marks.push_back({x, {}, item.kind, MarkFill::hollow});
-            first_x = x, sum_x = 0.0f, applied = 0;
+            marks.push_back({x, x, x, {}, item.kind, MarkFill::hollow});
+            sum_x = 0.0f, applied = 0;
         }
+        last_x = x;
         StripMark& m = marks.back();
+        m.x_max = x;
         if (m.kind != item.kind) m.kind = -1;
         m.entries.push_back(item.entry);
         sum_x += x;
@@ -52,7 +54,7 @@ int mark_at(const std::vector<StripMark>& marks, float x, float reach) {
     int best = -1;
     float best_d = reach;
     for (std::size_t k = 0; k < marks.size(); ++k) {
-        const float d = std::abs(marks[k].x - x);
+        const float d = std::max({marks[k].x_min - x, x - marks[k].x_max, 0.0f});
         if (d <= best_d) best = int(k), best_d = d;
     }
     return best;

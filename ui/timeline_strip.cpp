@@ -191,16 +191,25 @@ void TimelineStrip::draw_track(const Snapshot& s, const ConsoleState& state) {
     for (std::size_t k = 0; k < marks_.size(); ++k) {
         const StripMark& m = marks_[k];
         const ImU32 colour = m.kind >= 0 ? kind_colour(m.kind) : IM_COL32(235, 235, 235, 255);
-        const ImVec2 c{m.x, mid};
-        if (m.fill != MarkFill::hollow) dl->AddCircleFilled(c, kMarkRadius, colour, 12);
-        dl->AddCircle(c, kMarkRadius, colour, 12, 1.6f);
-        if (m.fill == MarkFill::mixed) dl->AddCircle(c, kMarkRadius + 2.0f, colour, 12, 1.0f);
+        // A dot, or a bar over a long run of actions.
+        const ImVec2 lo{m.x_min - kMarkRadius, mid - kMarkRadius};
+        const ImVec2 hi{m.x_max + kMarkRadius, mid + kMarkRadius};
+        if (m.fill != MarkFill::hollow) dl->AddRectFilled(lo, hi, colour, kMarkRadius);
+        dl->AddRect(lo, hi, colour, kMarkRadius, 0, 1.6f);
+        if (m.fill == MarkFill::mixed) {
+            dl->AddRect({lo.x - 2, lo.y - 2}, {hi.x + 2, hi.y + 2}, colour, kMarkRadius + 2, 0,
+                        1.0f);
+        }
+        // The count beside it where it fits before the next mark (else the tooltip says it).
         if (m.entries.size() > 1) {
             const std::string count = std::to_string(m.entries.size());
-            dl->AddText({m.x + kMarkRadius + 1, origin.y - 1}, colour, count.c_str());
+            const float room = k + 1 < marks_.size() ? marks_[k + 1].x_min - hi.x - kMarkRadius
+                                                     : track.max.x - hi.x;
+            if (ImGui::CalcTextSize(count.c_str()).x + 2 <= room)
+                dl->AddText({hi.x + 1, origin.y - 1}, colour, count.c_str());
         }
         locate("strip.mark[" + std::to_string(k) + "]",
-               Rect{{m.x - kMarkRadius, track.min.y}, {m.x + kMarkRadius, track.max.y}});
+               Rect{{lo.x, track.min.y}, {hi.x, track.max.y}});
     }
     // The run's time.
     const float now = scale.x(s.t);

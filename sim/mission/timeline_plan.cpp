@@ -6,8 +6,9 @@ namespace shoal {
 
 std::optional<std::string> planned_too_late(const TimelineAction& a, double now) {
     if (a.at >= now) return std::nullopt;
-    return "at = " + std::to_string(a.at) + " s is before the run's time, t = " +
-           std::to_string(now) + " s: plan an action from now on";
+    return "at = " + std::to_string(a.at) +
+           " s is before the run's time, t = " + std::to_string(now) +
+           " s: plan an action from now on";
 }
 
 void plan_action(std::vector<TimelineAction>& timeline, TimelineAction a) {
