@@ -267,6 +267,17 @@ TEST_F(TimelineStripInput, TheAddButtonPlansAnActionOfTheKindPickedAtTheRunsTime
     EXPECT_EQ(timeline[2].action, ActionKind::link_up);
 }
 
+TEST_F(TimelineStripInput, ANewActionFollowsTheRunsTimeUntilItsTimeIsTyped) {
+    click(centre("strip.add"));
+    ASSERT_TRUE(runner_->run_command(command::Step{false, 150}).ok());  // the run goes on 1.5 s
+    frames(2);
+    click(centre("strip.editor.apply"));
+    const auto* edit = only_edit();
+    ASSERT_NE(edit, nullptr) << "planned at the run's time now, not refused as past";
+    EXPECT_DOUBLE_EQ(edit->mission.timeline[1].at, runner_->snapshot()->t);
+    EXPECT_NEAR(edit->mission.timeline[1].at, 201.5, 1e-9);
+}
+
 // The mission bar alone with its strip, 200 s into link-loss.
 TEST(ConsoleSnapshot, MissionBarWithTheTimelineStripOnLinkLoss) {
     auto runner = runner_at(link_loss(), 200.0);

@@ -265,6 +265,7 @@ void TimelineStrip::open_entry(const ConsoleState& state, std::size_t entry) {
 void TimelineStrip::open_new(const Snapshot& s, const ConsoleState& state) {
     editor_ = Editor{};
     editor_.at = s.t;
+    editor_.at_now = true;
     editor_.text = template_for(static_cast<ActionKind>(kind_), state.mission).dump(2);
     editor_.title = "a new action";
     open_editor_ = true;
@@ -297,7 +298,9 @@ void TimelineStrip::draw_editor(const Snapshot& s, const ConsoleState& state, Co
     ImGui::TextUnformatted(editor_.title.c_str());
     ImGui::BeginDisabled(editor_.read_only);
     ImGui::SetNextItemWidth(140.0f);
+    if (editor_.at_now) editor_.at = s.t;
     ImGui::InputDouble("at (s)", &editor_.at, 0.0, 0.0, "%.2f");
+    if (ImGui::IsItemEdited()) editor_.at_now = false;
     locate("strip.editor.at");
     ImGui::EndDisabled();
     const ImGuiInputTextFlags flags = editor_.read_only ? ImGuiInputTextFlags_ReadOnly : 0;
@@ -334,7 +337,7 @@ void TimelineStrip::apply(const Snapshot& s, const ConsoleState& state, Commands
             editor_.error = "the action is a JSON object: {\"action\": KIND, ...}";
             return;
         }
-        j["at"] = editor_.at;
+        j["at"] = editor_.at_now ? s.t : editor_.at;
         const TimelineAction action = read_timeline_action(j, "");
         if (const auto why = planned_too_late(action, s.t)) {
             editor_.error = "at: " + *why;

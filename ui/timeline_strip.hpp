@@ -33,6 +33,9 @@ class TimelineStrip {
         bool read_only = false;
         std::string title;
         double at = 0.0;
+        // A new action keeps to the run's time until its time is typed, so that planning one
+        // "at now" in a running mission is not refused for the second spent filling it in.
+        bool at_now = false;
         std::string text;  // the action's JSON, without "at"
         std::string error;
     };
