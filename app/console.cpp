@@ -17,6 +17,7 @@
 #include "app/size.hpp"
 #include "app/snapshot_compare.hpp"
 #include "record/playback.hpp"
+#include "record/recording_overlay.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
@@ -68,6 +69,7 @@ struct ConsoleCommandLine::Options {
     std::string size = "1600x900";
     std::string panel;
     std::string compare, diff;
+    std::string compare_with;  // a run for the plots to compare with
     double tolerance = kDefaultTolerance;
     int tile = kDefaultTile;
     bool bench = false;
@@ -127,6 +129,9 @@ ConsoleCommandLine::ConsoleCommandLine(CLI::App& app) : options_(std::make_uniqu
     o.snapshot->add_option("--diff", o.diff,
                            "--compare: write the diff image here (default: GOLDEN-diff.png in the "
                            "working directory, when it differs)");
+    o.snapshot->add_option("--compare-with", o.compare_with,
+                           "a recording (.mcap) or a `shoal run --out` folder for the plots to "
+                           "compare with, drawn dashed (docs/console.md, \"Compare runs\")");
     o.snapshot->add_flag("--bench", o.bench,
                          "time off-screen frames with the mission running (real time) instead");
     o.snapshot->add_option("--frames", o.frames, "frames timed by --bench (default 200)")
@@ -187,6 +192,15 @@ int ConsoleCommandLine::Options::snapshot_command() const {
         recording ? "" : std::filesystem::path(mission.path).filename().string();
     console_options.only = find_panel(panel);
     console_options.timeline = playback.get();
+    CompareSlot compare_slot(read_recording_overlay, std::nullopt);
+    if (!compare_with.empty()) {
+        try {
+            compare_slot.load_path(compare_with, runner.snapshot()->names);
+        } catch (const OverlayRefused& e) {
+            throw std::runtime_error(std::string("--compare-with: ") + e.what());
+        }
+        console_options.compare = &compare_slot;
+    }
     Console console(runner, commands, console_options);
 
     if (!bench) {

@@ -3,10 +3,12 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
 #include "app/web_console.hpp"
+#include "record/recording_overlay.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/platform/window.hpp"
@@ -22,6 +24,13 @@ bool has_display() {
         if (value != nullptr && *value != '\0') return true;
     }
     return false;
+}
+
+// The folder a served console keeps to (RemoteConsole's rule): missions_dir, else the mission's.
+std::string compare_folder(const PresentOptions& o) {
+    if (!o.missions_dir.empty()) return o.missions_dir;
+    if (o.mission_path.empty()) return ".";
+    return std::filesystem::absolute(o.mission_path).parent_path().string();
 }
 
 }  // namespace
@@ -44,7 +53,17 @@ std::string present(RunSource& run, const PresentOptions& o, const sigset_t& sig
                                ? "this server was started with --console none"
                                : "the console is in a desktop window on the server; start " +
                                      o.command + " with --headless to use it from a browser");
+    // The run the plots compare with: names in the missions folder from the console and the API.
+    CompareSlot compare(read_recording_overlay, MissionsFolder(compare_folder(o)));
+    if (!o.compare_with.empty()) {
+        try {
+            compare.load_path(o.compare_with, run.snapshot()->names);
+        } catch (const OverlayRefused& e) {
+            throw std::runtime_error(std::string("--compare-with: ") + e.what());
+        }
+    }
     RemoteConsoleOptions remote;
+    remote.compare = &compare;
     remote.missions_dir = o.missions_dir;
     remote.mission_path = o.mission_path;
     remote.width = o.size.width;
@@ -61,6 +80,7 @@ std::string present(RunSource& run, const PresentOptions& o, const sigset_t& sig
     server_options.allow_hosts = o.allow_hosts;
     server_options.console = &web_console;
     server_options.read_only = o.read_only;
+    server_options.compare = &compare;
     HttpServer server(run, server_options);
 
     if (o.started)
@@ -85,6 +105,7 @@ std::string present(RunSource& run, const PresentOptions& o, const sigset_t& sig
         ConsoleOptions console_options;
         console_options.mission_path = o.mission_path;
         console_options.timeline = o.timeline;
+        console_options.compare = &compare;
         Console console(run, commands, console_options);
         WindowOptions window_options;
         window_options.title = o.window_title;

@@ -34,7 +34,11 @@ struct PresentOptions {
     std::string missions_dir;
     std::string window_title;
     Timeline* timeline = nullptr;  // a recording played back: its timeline bar
-    std::string read_only;         // ServerOptions::read_only
+    // --compare-with PATH: a recording or `shoal run --out` folder the plots compare with from
+    // the start (sim/live/compare_slot.hpp); the console and PUT /compare then take names in
+    // missions_dir.
+    std::string compare_with;
+    std::string read_only;  // ServerOptions::read_only
     // Told where the console went (in a window, to browsers, nowhere) before the URL is printed.
     std::function<void(const char* where)> started;
 };

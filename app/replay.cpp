@@ -210,6 +210,7 @@ ReplayCommandLine::ReplayCommandLine(CLI::App& app) : options_(std::make_unique<
                          "address to listen on; other than loopback needs a token");
     o.replay->add_option("--token", o.present.token, "bearer token every API route needs")
         ->envname("SHOAL_TOKEN");
+    o.replay->add_option("--compare-with", o.present.compare_with, kCompareWithHelp);
     o.replay
         ->add_option("--size", o.size,
                      "the console's size WIDTHxHEIGHT until a browser or window sets it")

@@ -178,6 +178,7 @@ int cmd_serve(const ServeOptions& options) {
             ? std::filesystem::absolute(options.mission.path).parent_path().string()
             : options.missions_dir;
     present_options.window_title = "shoal console: " + mission.name;
+    present_options.compare_with = options.compare_with;
     present_options.started = [&](const char* where) {
         std::fprintf(stderr,
                      "shoal serve: mission '%s' (%zu followers), %s, rtf %g%s; console %s\n",

@@ -18,6 +18,9 @@ std::map<std::string, ConsoleMode> console_mode_names();
 inline constexpr const char* kConsoleModeHelp =
     "where the console is drawn: auto (a window if there is a display, else headless), headless "
     "(off-screen, served to browsers at the printed URL), window, none";
+inline constexpr const char* kCompareWithHelp =
+    "a recording (.mcap) or a `shoal run --out` folder for the plots to compare with, drawn "
+    "dashed (docs/console.md, \"Compare runs\")";
 
 struct ServeOptions {
     MissionArgument mission;  // the mission file and its --set changes
@@ -41,7 +44,8 @@ struct ServeOptions {
     std::string size = "1600x900";  // the console's first size (the browser's window then sets it)
     std::string record;             // --record FILE: the session to MCAP (record/recorder.hpp)
     bool record_messages = false;
-    int foxglove_port = -1;  // --foxglove [PORT]: the run over foxglove.websocket.v1; -1: off
+    int foxglove_port = -1;    // --foxglove [PORT]: the run over foxglove.websocket.v1; -1: off
+    std::string compare_with;  // --compare-with PATH (PresentOptions::compare_with)
 };
 
 // Where `shoal serve MISSION` keeps its state by default: $SHOAL_STATE_DIR, else

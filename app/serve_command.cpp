@@ -49,6 +49,7 @@ ServeCommandLine::ServeCommandLine(CLI::App& app) : options_(std::make_unique<Op
                      "the one folder a served console opens and saves mission files in, by name "
                      "(default: the mission's folder)")
         ->check(CLI::ExistingDirectory);
+    o.command->add_option("--compare-with", o.serve.compare_with, kCompareWithHelp);
     o.command->add_option(
         "--autosave", o.serve.autosave,
         "file the live mission is saved to at every accepted edit (default: in the "

@@ -169,9 +169,12 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
          }},
     };
     // EventsStreamStatesAndParse; the console's routes against a console: test_web_console.cpp.
-    std::vector<std::string> covered{"GET /api/v1/events",         "GET /console",
-                                     "GET /api/v1/console",        "GET /api/v1/console/frame",
-                                     "POST /api/v1/console/input", "GET /api/v1/console/widgets"};
+    std::vector<std::string> covered{"GET /api/v1/events", "GET /console", "GET /api/v1/console",
+                                     "GET /api/v1/console/frame", "POST /api/v1/console/input",
+                                     "GET /api/v1/console/widgets",
+                                     // ApiCompare (test_compare_runs.cpp), and the CSV below.
+                                     "GET /api/v1/compare", "PUT /api/v1/compare",
+                                     "DELETE /api/v1/compare", "GET /api/v1/plots/{name}"};
     for (const auto& [name, call] : calls) {
         SCOPED_TRACE(name);
         covered.push_back(name);
@@ -195,6 +198,10 @@ TEST_F(HttpTest, EveryRouteAnswersOverHttp) {
     ASSERT_TRUE(csv);
     EXPECT_EQ(csv->get_header_value("Content-Type"), "text/csv");
     EXPECT_EQ(csv->body.substr(0, 22), "t,AUV1,AUV2,AUV3,AUV4,");
+    const auto plot = client_.Get("/api/v1/plots/events");
+    ASSERT_TRUE(plot);
+    EXPECT_EQ(plot->get_header_value("Content-Type"), "text/csv");
+    EXPECT_EQ(plot->body.substr(0, 28), "t,AUV1_events,AUV2_events,AU");
     const auto head = client_.Head("/api/v1/state");
     ASSERT_TRUE(head);
     EXPECT_EQ(head->status, 200);

@@ -175,8 +175,9 @@ TEST_F(Replay, EveryEditRouteAnswers409ReplayIsReadOnly) {
     Api api(playback, options);
     int edits = 0;
     for (const RouteInfo& route : Api::routes()) {
+        // The controls, input, and the run compared with (no mission change) are not edits.
         if (route.method == "GET" || route.pattern == "/api/v1/control" ||
-            route.pattern == "/api/v1/console/input") {
+            route.pattern == "/api/v1/console/input" || route.pattern == "/api/v1/compare") {
             continue;
         }
         std::string path = route.pattern;

@@ -4,6 +4,7 @@
 #include <exception>
 #include <iterator>
 
+#include "sim/io/durable_file.hpp"
 #include "sim/mission/mission_json.hpp"
 
 namespace shoal {
@@ -37,6 +38,22 @@ void RunnerCommands::save_mission(const Mission& mission, const std::string& fil
             folder_->write(file, mission_file_text(mission));
         } else {
             save_mission_file(mission, file);
+        }
+        done_.push_back(
+            {what, CommandResult{RefusalKind::none, "", "saved " + file, runner_.revision()}});
+    } catch (const std::exception& e) {
+        done_.push_back(
+            {what, CommandResult{RefusalKind::failed, "", e.what(), runner_.revision()}});
+    }
+}
+
+void RunnerCommands::save_table(const std::string& file, const std::string& text) {
+    const std::string what = "save " + file;
+    try {
+        if (folder_) {
+            folder_->write_table(file, text);
+        } else {
+            write_file_durably(file, text);
         }
         done_.push_back(
             {what, CommandResult{RefusalKind::none, "", "saved " + file, runner_.revision()}});

@@ -33,6 +33,13 @@ class Commands {
     // A command the console refused itself before sending it (an edit validate_mission refused):
     // the console shows it as it shows the runner's refusals.
     virtual void refused(const std::string& /*what*/, const std::string& /*reason*/) {}
+    // The run the plots compare with (sim/live/compare_slot.hpp): loaded by name, or none.
+    virtual void compare_with(const std::string& /*run*/) {}
+    virtual void clear_compare() {}
+    // A plot's CSV (sim/report/plot_table.hpp) saved as `file`, as save_mission saves.
+    virtual void export_plot(const std::string& /*plot*/, const std::string& /*file*/) {}
+    // Writes a table durably, where this sink may (a served console: its missions folder).
+    virtual void save_table(const std::string& /*file*/, const std::string& /*text*/) {}
 };
 
 // The app's sink. Without a folder, Open and Save take any path (the desktop window: the local
@@ -44,6 +51,7 @@ class RunnerCommands final : public Commands {
     void submit(Command command) override;
     Mission load_mission(const std::string& file) override;
     void save_mission(const Mission& mission, const std::string& file) override;
+    void save_table(const std::string& file, const std::string& text) override;
     std::vector<Outcome> take_outcomes() override;
 
   private:

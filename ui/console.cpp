@@ -8,6 +8,7 @@
 
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/metrics.hpp"
+#include "sim/report/plot_table.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/theme.hpp"
@@ -65,6 +66,37 @@ class Console::Sink final : public Commands {
 
     void refused(const std::string& what, const std::string& reason) override {
         c_.state_.messages.push_back({what + " refused: " + reason, false});
+    }
+
+    void compare_with(const std::string& run) override {
+        CompareSlot* slot = c_.options_.compare;
+        if (slot == nullptr) return refused("compare", "this console compares with no run");
+        try {
+            const auto o = slot->load(run, c_.runner_.snapshot()->names);
+            c_.state_.messages.push_back(
+                {"compare: " + o->name + ", " + std::to_string(o->t.size()) + " samples", true});
+            for (const auto& note : o->notes) c_.state_.messages.push_back({"compare: " + note});
+        } catch (const OverlayRefused& e) {
+            refused("compare", e.what());
+        }
+        c_.state_.compare = slot->current();
+    }
+
+    void clear_compare() override {
+        if (c_.options_.compare == nullptr) return;
+        c_.options_.compare->clear();
+        c_.state_.compare = nullptr;
+        c_.state_.messages.push_back({"compare: none"});
+    }
+
+    void export_plot(const std::string& plot, const std::string& file) override {
+        const PlotDefinition* p = find_plot(plot);
+        if (p == nullptr) return refused("save " + file, "no plot '" + plot + "'");
+        c_.commands_.save_table(file, plot_csv(c_.runner_, *p));
+    }
+
+    void save_table(const std::string& file, const std::string& text) override {
+        c_.commands_.save_table(file, text);
     }
 
   private:
@@ -131,6 +163,7 @@ void Console::refresh() {
     if (state_.bounds_from_run && snapshot_->metrics) state_.bounds = snapshot_->metrics->bounds;
     state_.selection.fit(static_cast<int>(snapshot_->names.size()));
     state_.history.update(runner_, *snapshot_, history_reset_, state_.selection.followers());
+    if (options_.compare != nullptr) state_.compare = options_.compare->current();
     if (history_reset_) state_.events.clear();
     history_reset_ = false;
 

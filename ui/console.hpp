@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "control/bounds.hpp"
+#include "sim/live/compare_slot.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/live/timeline.hpp"
 #include "sim/mission/mission.hpp"
@@ -42,6 +43,7 @@ struct ConsoleState {
     // A recording played back: its timeline drives time, so the run's buttons and keys are gone.
     bool replay = false;
     HistoryCache history;
+    std::shared_ptr<const RunOverlay> compare;  // the run the plots compare with, or none
     std::vector<TriggerEvent> events;      // the last kRecentEvents seconds, for the link flashes
     std::vector<ConsoleMessage> messages;  // outcomes of commands, newest last
     std::string panel_error;               // the newest exception a panel threw while drawing
@@ -69,6 +71,9 @@ struct ConsoleOptions {
     // A recording played back: its timeline bar along the bottom (ui/timeline_bar.hpp). Not
     // owned; outlives the console.
     Timeline* timeline = nullptr;
+    // The run the plots compare with: loaded and cleared from the plots panel. Not owned;
+    // outlives the console. None: the panel offers no comparison.
+    CompareSlot* compare = nullptr;
 };
 
 class Console {

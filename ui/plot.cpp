@@ -17,6 +17,8 @@ namespace {
 constexpr float kAxisWidth = 48.0f;  // y tick labels
 constexpr double kZoomStep = 1.25;   // per wheel notch
 constexpr double kMinSpan = 0.5, kMaxSpan = 1e6;
+// A compared run's lines: longer dashes than an estimate's (6 on, 4 off), a little thicker.
+constexpr float kOverlayDash = 9.0f, kOverlayPeriod = 14.0f, kOverlayThickness = 1.5f;
 
 ImU32 grid_colour() {
     return IM_COL32(255, 255, 255, 22);
@@ -49,14 +51,30 @@ std::string format_tick(double v, int decimals) {
 }
 
 // Header row: title on the left, then the legend (one entry per distinct label), then a note.
+void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour, float on = 6.0f,
+                     float period = 10.0f, float thickness = 1.0f);
+
 float draw_header(ImDrawList* dl, ImVec2 at, float width, std::string_view title,
                   std::span<const PlotLine> lines, std::span<const PlotBand> bands,
-                  std::string_view note) {
+                  std::string_view note, std::string_view overlay_label) {
     const float h = ImGui::GetTextLineHeight();
     const float right = at.x + width;
     float x = at.x;
     dl->AddText(at, text_colour(), title.data(), title.data() + title.size());
     x += ImGui::CalcTextSize(title.data(), title.data() + title.size()).x + 12.0f;
+    // The compared run first: a legend full of followers must not crowd it out.
+    if (!overlay_label.empty()) {
+        const float w =
+            ImGui::CalcTextSize(overlay_label.data(), overlay_label.data() + overlay_label.size())
+                .x;
+        if (x + 30.0f + w <= right) {
+            dashed_polyline(dl, {ImVec2(x, at.y + h * 0.55f), ImVec2(x + 26.0f, at.y + h * 0.55f)},
+                            text_colour(), kOverlayDash, kOverlayPeriod, kOverlayThickness);
+            dl->AddText(ImVec2(x + 29.0f, at.y), text_colour(), overlay_label.data(),
+                        overlay_label.data() + overlay_label.size());
+            x += 29.0f + w + 8.0f;
+        }
+    }
     for (const PlotBand& band : bands) {
         const float w =
             ImGui::CalcTextSize(band.label.data(), band.label.data() + band.label.size()).x;
@@ -199,8 +217,8 @@ void decimate(const PlotLine& line, double t0, double t1, const ImRect& body, do
     }
 }
 
-void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour) {
-    constexpr float kOn = 6.0f, kPeriod = 10.0f;
+void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour, float kOn,
+                     float kPeriod, float thickness) {
     float phase = 0.0f;
     for (std::size_t k = 1; k < p.size(); ++k) {
         const ImVec2 a = p[k - 1], b = p[k];
@@ -213,7 +231,8 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& p, ImU32 colour)
             if (in_period < kOn) {
                 const float u0 = s / len, u1 = e / len;
                 dl->AddLine(ImVec2(a.x + (b.x - a.x) * u0, a.y + (b.y - a.y) * u0),
-                            ImVec2(a.x + (b.x - a.x) * u1, a.y + (b.y - a.y) * u1), colour, 1.0f);
+                            ImVec2(a.x + (b.x - a.x) * u1, a.y + (b.y - a.y) * u1), colour,
+                            thickness);
             }
             s = e;
         }
@@ -304,19 +323,21 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
     const bool hovered = area.hovered;
 
     draw_header(dl, ImVec2(outer.Min.x + 2.0f, outer.Min.y), outer.GetWidth() - 4.0f, options.title,
-                lines, options.bands, options.note);
+                lines, options.bands, options.note, options.overlay_label);
     const double t0 = window.begin(), t1 = window.end;
 
     // y range over what is visible
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const PlotLine& line : lines) {
+    const auto fit = [&](const PlotLine& line) {
         const std::size_t n = std::min(line.t.size(), line.y.size());
         for (std::size_t i = lower_index(line.t.first(n), t0); i < n && line.t[i] <= t1; ++i) {
             if (!std::isfinite(line.y[i])) continue;
             lo = std::min(lo, line.y[i]);
             hi = std::max(hi, line.y[i]);
         }
-    }
+    };
+    for (const PlotLine& line : lines) fit(line);
+    for (const PlotLine& line : options.overlay) fit(line);
     for (const PlotBand& band : options.bands) {
         const std::size_t n = std::min({band.t.size(), band.lo.size(), band.hi.size()});
         for (std::size_t i = lower_index(band.t.first(n), t0); i < n && band.t[i] <= t1; ++i) {
@@ -358,6 +379,10 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
             dl->AddPolyline(points.data(), static_cast<int>(points.size()), band.colour,
                             ImDrawFlags_None, 1.5f);
     }
+    for (const PlotLine& line : options.overlay) {
+        decimate(line, t0, t1, body, y0, y1, options.invert_y, points);
+        dashed_polyline(dl, points, line.colour, kOverlayDash, kOverlayPeriod, kOverlayThickness);
+    }
     for (const PlotLine& line : lines) {
         decimate(line, t0, t1, body, y0, y1, options.invert_y, points);
         if (options.markers) {
@@ -381,7 +406,7 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
     dl->PopClipRect();
 
     // Hover read-out: the value of every line at the sample nearest the mouse.
-    if (hovered && (!lines.empty() || !options.bands.empty())) {
+    if (hovered && (!lines.empty() || !options.bands.empty() || !options.overlay.empty())) {
         const double mouse_t =
             t0 + (ImGui::GetIO().MousePos.x - body.Min.x) / body.GetWidth() * (t1 - t0);
         dl->AddLine(ImVec2(ImGui::GetIO().MousePos.x, body.Min.y),
@@ -406,6 +431,16 @@ void plot(const char* id, ImVec2 size, TimeWindow& window, std::span<const PlotL
             ImGui::TextColored(as_vec4(line.colour), "%.*s%s %.4g",
                                static_cast<int>(line.label.size()), line.label.data(),
                                line.dashed ? " (est.)" : "", line.y[i]);
+        }
+        for (const PlotLine& line : options.overlay) {
+            const std::size_t n = std::min(line.t.size(), line.y.size());
+            if (n == 0) continue;
+            std::size_t i = std::min(lower_index(line.t.first(n), mouse_t), n - 1);
+            if (i > 0 && std::abs(line.t[i - 1] - mouse_t) < std::abs(line.t[i] - mouse_t)) --i;
+            ImGui::TextColored(as_vec4(line.colour), "%.*s %.*s %.4g",
+                               static_cast<int>(options.overlay_label.size()),
+                               options.overlay_label.data(), static_cast<int>(line.label.size()),
+                               line.label.data(), line.y[i]);
         }
         ImGui::EndTooltip();
     }

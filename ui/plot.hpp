@@ -49,6 +49,10 @@ struct PlotOptions {
     bool markers = false;             // points only (inter-event intervals)
     double cursor_t = NAN;            // a vertical marker, e.g. the current time in a preview
     std::span<const PlotBand> bands;  // drawn under the lines
+    // A run compared with (docs/console.md, "Compare runs"): its lines drawn long-dashed under
+    // the live ones, one legend entry `overlay_label`; each line's label names its vehicle.
+    std::span<const PlotLine> overlay;
+    std::string_view overlay_label;
 };
 
 // A plot of `size` (x <= 0: the available width) at the cursor.

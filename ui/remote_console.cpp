@@ -172,6 +172,7 @@ void RemoteConsole::render_loop() {
     ConsoleOptions console_options;
     console_options.mission_path = folder->name_of(options_.mission_path);
     console_options.timeline = options_.timeline;
+    console_options.compare = options_.compare;
     std::unique_ptr<Console> made;
     try {
         made = std::make_unique<Console>(runner_, commands, console_options);

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/live/compare_slot.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/live/timeline.hpp"
 #include "ui/layout.hpp"
@@ -42,7 +43,8 @@ struct RemoteConsoleOptions {
     // working folder without one). mission_path's name is shown first when it is in the folder.
     std::string missions_dir;
     std::string mission_path;
-    Timeline* timeline = nullptr;  // a recording played back (ConsoleOptions::timeline)
+    Timeline* timeline = nullptr;    // a recording played back (ConsoleOptions::timeline)
+    CompareSlot* compare = nullptr;  // ConsoleOptions::compare
     int width = 1600, height = 900;
     double max_fps = 30;
     // A viewer who has not asked for a frame for this long has gone: nothing is drawn for it.

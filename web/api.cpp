@@ -71,6 +71,10 @@ const std::array kRoutes = {
     Route{"GET", "/api/v1/history", Body::none, kToken, get_history},
     Route{"POST", "/api/v1/control", Body::json, kToken, post_control},
     Route{"GET", "/api/v1/events", Body::none, kToken, get_events},
+    Route{"GET", "/api/v1/compare", Body::none, kToken, get_compare},
+    Route{"PUT", "/api/v1/compare", Body::json, kToken, put_compare},
+    Route{"DELETE", "/api/v1/compare", Body::none, kToken, delete_compare},
+    Route{"GET", "/api/v1/plots/{name}", Body::none, kToken, get_plot},
 };
 
 // Segment by segment, stopping at the first that differs: every request is matched against
@@ -313,7 +317,8 @@ ApiResponse Api::dispatch(const ApiRequest& request) {
         throw ApiError(409, "read_only", options_.read_only);
     }
     check_content_type(route->body, request);
-    const ApiContext ctx{runner_, options_.console, fleet_, options_.holds, options_.stopping};
+    const ApiContext ctx{runner_,        options_.console,  fleet_,
+                         options_.holds, options_.stopping, options_.compare};
     return route->handler(ctx, request, params);
 }
 

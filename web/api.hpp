@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/live/compare_slot.hpp"
 #include "sim/live/runner.hpp"
 #include "web/console_service.hpp"
 #include "web/event_stream.hpp"
@@ -40,6 +41,8 @@ struct ApiOptions {
     WorkerHolds* holds = nullptr;
     // Set when the server stops: a GET /state long poll ends at its next slice. Null: never.
     const std::atomic<bool>* stopping = nullptr;
+    // The run the console's plots compare with (GET/PUT/DELETE /compare); null: 503 there.
+    CompareSlot* compare = nullptr;
 };
 
 // Who may call a route when the server has a token.

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "sim/live/compare_slot.hpp"
 #include "sim/live/runner.hpp"
 #include "web/console_service.hpp"
 #include "web/http_message.hpp"
@@ -26,6 +27,7 @@ struct ApiContext {
     FleetJsonCache& fleet;
     WorkerHolds* holds;
     const std::atomic<bool>* stopping = nullptr;
+    CompareSlot* compare = nullptr;  // the run the plots compare with; null: none can be
 };
 
 using Params = std::map<std::string, std::string>;  // the route pattern's {name} segments
@@ -84,5 +86,13 @@ ApiResponse get_console(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse get_console_frame(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse post_console_input(const ApiContext&, const ApiRequest&, const Params&);
 ApiResponse get_console_widgets(const ApiContext&, const ApiRequest&, const Params&);
+
+// ---- web/api_compare.cpp: the run compared with, and the plots' CSV ----------------------
+ApiResponse get_compare(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse put_compare(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse delete_compare(const ApiContext&, const ApiRequest&, const Params&);
+ApiResponse get_plot(const ApiContext&, const ApiRequest&, const Params&);
+// Their OpenAPI paths and the Compare schema, into the document.
+void add_compare_openapi(nlohmann::json& doc);
 
 }  // namespace shoal

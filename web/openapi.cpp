@@ -7,6 +7,7 @@
 #include "sim/mission/mission_docs.hpp"
 #include "sim/report/metrics.hpp"
 #include "web/api.hpp"
+#include "web/handlers.hpp"
 #include "web/limits.hpp"
 
 namespace shoal {
@@ -451,6 +452,7 @@ constexpr const char* kDocument = R"json(
 // each route's access, what every edit takes and answers, and the history's series.
 nlohmann::json make_document() {
     nlohmann::json doc = nlohmann::json::parse(kDocument);
+    add_compare_openapi(doc);
     doc["components"]["schemas"]["Mission"] = mission_schema();  // from the field declarations
     // The metrics' per-quantity objects, keyed by sim/report/metrics.hpp's quantity names.
     nlohmann::json& schemas = doc["components"]["schemas"];

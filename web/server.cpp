@@ -200,6 +200,7 @@ struct HttpServer::Impl {
     static ApiOptions api_options(const ServerOptions& o, WorkerHolds& holds,
                                   const std::atomic<bool>& stopping) {
         ApiOptions a{o.token, o.console, o.allow_hosts, o.read_only, &holds, &stopping};
+        a.compare = o.compare;
         // The address it listens on is a name clients use, unless it is a wildcard (a page
         // could reach 0.0.0.0 as a name for this machine).
         if (o.host != "0.0.0.0" && o.host != "::") a.allowed_hosts.push_back(o.host);

@@ -23,6 +23,7 @@ struct ServerOptions {
         16;  // worker threads; each open event stream and each waiting frame request holds one
     ConsoleService* console = nullptr;  // the web console (web/console_service.hpp), if any
     std::string read_only;              // ApiOptions::read_only
+    CompareSlot* compare = nullptr;     // ApiOptions::compare
 };
 
 class HttpServer {

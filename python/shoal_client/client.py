@@ -276,6 +276,26 @@ class Client:
         from .history import History
         return History(self.get_history(series=series, since=since, vehicles=vehicles))
 
+    def get_plot(self, name, vehicles=None):
+        """A console plot's data as CSV text (position, angle, velocity, disturbance, leader,
+        control, events): t, then the plot's columns, values as get_history gives them."""
+        return self._request("GET", "/api/v1/plots/" + urllib.parse.quote(name, safe=""),
+                             query={"vehicles": _selection(vehicles)}, raw=True).decode()
+
+    def get_compare(self):
+        """The run the console's plots compare with: {loaded, name, source, vehicles, samples,
+        t_begin, t_end, series, notes}."""
+        return self._request("GET", "/api/v1/compare")
+
+    def put_compare(self, run):
+        """Compares with `run`, a name in the server's missions folder: NAME.mcap (a recording)
+        or NAME (a `shoal run --out` folder). A refusal keeps the run compared with before."""
+        return self._request("PUT", "/api/v1/compare", body={"run": run})
+
+    def delete_compare(self):
+        """Compares with no run."""
+        return self._request("DELETE", "/api/v1/compare")
+
     def post_control(self, action, **fields):
         return self._request("POST", "/api/v1/control", body={"action": action, **fields})
 

@@ -37,7 +37,20 @@ class MissionsFolder {
     // Empty when `name` may be used, else why not ("a mission name may not contain '/'").
     static std::string name_problem(std::string_view name);
 
+    // A run to compare with (docs/console.md, "Compare runs"): "NAME.mcap", a recording, or
+    // "NAME", a `shoal run --out` folder, both directly in the folder and under the same rules
+    // as a mission's name. Its path, which may hold nothing; throws FileRefused naming the
+    // reason (a bad name, a symbolic link).
+    std::string run_path(std::string_view name) const;
+    // Writes a plot's CSV ("NAME.csv") durably in the folder, under the same rules.
+    void write_table(std::string_view name, std::string_view text) const;
+
   private:
+    // `kind` says what a name is for ("mission", "run"); `ending` what it must end in, if any.
+    static std::string name_problem(std::string_view name, std::string_view kind,
+                                    std::string_view ending);
+    std::string checked_path(std::string_view name, std::string_view kind,
+                             std::string_view ending) const;
     std::string path_of(std::string_view name) const;
     std::string folder_;
 };

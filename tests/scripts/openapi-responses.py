@@ -139,6 +139,14 @@ with shoal_client.Server(f"{ROOT}/missions/paper.json", shoal=shoal) as client:
     refusal("post_control", "invalid_body", client.post_control, "fly")
     call("get_history", client.get_history, series=["formation_error", "leader"])
     refusal("get_history", "unknown_series", client.get_history, series=["nothing"])
+    exercised.add("get_plot")
+    if not client.get_plot("position").startswith("t,"):
+        failures.append("get_plot: not a CSV with a t column")
+    refusal("get_plot", "unknown_plot", client.get_plot, "nothing")
+    call("get_compare", client.get_compare)
+    refusal("put_compare", "not_found", client.put_compare, "no-such-run.mcap")
+    refusal("put_compare", "forbidden_path", client.put_compare, "../paper.json")
+    call("delete_compare", client.delete_compare)
     call("post_control", client.start)
     # The long poll: the run reaches t = 20 s, then a metrics report with settling times.
     call("get_state", client.get_state, vehicles="none", until=20, timeout=30)

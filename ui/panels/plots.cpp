@@ -3,15 +3,22 @@
 // errors, d vs its estimate d^, the leader vs the followers' estimates, the control inputs, and
 // the event raster with the inter-event intervals. A fleet of kFewFollowers or fewer is drawn
 // one line per follower; a larger one as its fleet band (min, median, max across followers)
-// plus the selected followers (at most kMaxSelected), and the legends name only those.
+// plus the selected followers (at most kMaxSelected), and the legends name only those. A run
+// compared with (docs/console.md, "Compare runs") adds its lines, long-dashed, for the followers
+// drawn, matched by name, on its own time axis; the toolbar loads and clears it and saves a plot
+// as CSV (sim/report/plot_table.hpp).
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "sim/report/plot_table.hpp"
+#include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/plot.hpp"
 #include "ui/selection_bar.hpp"
@@ -24,6 +31,7 @@ namespace {
 constexpr const char* kAxes[] = {"\u2016xyz\u2016\u221E", "x", "y", "z"};
 constexpr const char* kAngles[] = {"\u03B8", "\u03C8"};
 constexpr float kRasterRow = 14.0f;
+constexpr std::size_t kOverlayPlots = 6;  // the plots a compared run is drawn in
 
 PlotOptions titled(std::string_view title, std::string_view note = {}) {
     PlotOptions o;
@@ -34,15 +42,22 @@ PlotOptions titled(std::string_view title, std::string_view note = {}) {
 
 class PlotsPanel final : public Panel {
   public:
-    void draw(const Snapshot& s, const ConsoleState& state, Commands&) override {
+    void draw(const Snapshot& s, const ConsoleState& state, Commands& out) override {
         const HistoryCache& h = state.history;
         const int n = h.followers();
         const bool few = n <= kFewFollowers;
         n_ = n;
         selection_ = &state.selection;
+        compare_ = state.compare.get();
         toolbar(s, state, n);
+        compare_bar(state, out);
         window_.track(h.size() > 0 ? h.t().back() : s.t);
         scratch_.clear();
+        overlay_.clear();
+        // Reserved so that no push_back moves what earlier plots' spans point into.
+        overlay_.reserve(kOverlayPlots * static_cast<std::size_t>(kFewFollowers + kMaxSelected));
+        overlay_notes_.clear();
+        overlay_notes_.reserve(kOverlayPlots);
 
         // The followers drawn one by one: all of a few (or the one picked), else the selection.
         shown_.clear();
@@ -83,6 +98,7 @@ class PlotsPanel final : public Panel {
         const std::string disturbance_title = "disturbance d, " + a + " (m/s\u00B2)";
         PlotOptions disturbance = titled(disturbance_title, "solid d, dashed d^");
         with_band(disturbance, h, "d", axis, few);
+        with_overlay(disturbance, s, "d", axis);
         plot("disturbance", size, window_, lines, disturbance);
         lines.clear();
         if (axis < 0) {
@@ -95,6 +111,7 @@ class PlotsPanel final : public Panel {
             const std::string leader_title = "leader p0 vs estimates p^, " + a + " (m)";
             PlotOptions leader = titled(leader_title, "dashed: estimates");
             with_band(leader, h, "p_hat", axis, few);
+            with_overlay(leader, s, "leader", axis);
             plot("leader", size, window_, lines, leader);
         }
         series_plot("control", size, s, h, "U", axis,
@@ -167,7 +184,98 @@ class PlotsPanel final : public Panel {
         for (const int i : shown_)
             lines.push_back({name(s, i), colour(i), h.t(), component(h, series, i, k)});
         with_band(options, h, series, k, h.followers() <= kFewFollowers);
+        with_overlay(options, s, series, k);
         plot(id, size, window_, lines, options);
+    }
+
+    // Load / clear the compared run (a name in the missions folder when served) and save a plot.
+    void compare_bar(const ConsoleState& state, Commands& out) {
+        ImGui::SetNextItemWidth(170.0f);
+        const bool enter =
+            ImGui::InputTextWithHint("##compare", "run: NAME.mcap or folder", &compare_name_,
+                                     ImGuiInputTextFlags_EnterReturnsTrue);
+        locate("plots.compare.name");
+        ImGui::SameLine();
+        ImGui::BeginDisabled(compare_name_.empty());
+        if (ImGui::Button("Compare") || (enter && !compare_name_.empty()))
+            out.compare_with(compare_name_);
+        locate("plots.compare.load");
+        ImGui::EndDisabled();
+        if (ImGui::IsItemHovered()) {
+            if (state.compare == nullptr) {
+                ImGui::SetTooltip("draw this run's series dashed beside the live ones");
+            } else {
+                ImGui::SetTooltip("comparing with %s (%zu samples); load another instead",
+                                  state.compare->name.c_str(), state.compare->t.size());
+            }
+        }
+        ImGui::SameLine();
+        ImGui::BeginDisabled(state.compare == nullptr);
+        if (ImGui::Button("Clear")) out.clear_compare();
+        locate("plots.compare.clear");
+        ImGui::EndDisabled();
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(100.0f);
+        const auto plots = plot_definitions();
+        if (ImGui::BeginCombo("##export", plots[static_cast<std::size_t>(export_)].name)) {
+            for (int k = 0; k < static_cast<int>(plots.size()); ++k) {
+                if (ImGui::Selectable(plots[static_cast<std::size_t>(k)].name, export_ == k))
+                    export_ = k;
+            }
+            ImGui::EndCombo();
+        }
+        locate("plots.export.plot");
+        ImGui::SameLine();
+        const std::string plot = plots[static_cast<std::size_t>(export_)].name;
+        const std::string file = file_stem(state.mission.name) + "-" + plot + ".csv";
+        if (ImGui::Button("CSV")) out.export_plot(plot, file);
+        locate("plots.export.csv");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("save what this plot shows, every follower, as %s", file.c_str());
+    }
+
+    // A name a missions folder takes: letters, digits, '-' and '_' of the mission's name.
+    static std::string file_stem(const std::string& name) {
+        std::string out;
+        for (const char c : name)
+            out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+        return out.empty() || out.front() == '.' ? "plot" : out;
+    }
+
+    // The compared run's lines of component k (k < 0: the largest |x|, |y|, |z|) of a series.
+    void with_overlay(PlotOptions& options, const Snapshot& s, const char* series, int k) {
+        if (compare_ == nullptr) return;
+        const RunOverlay& o = *compare_;
+        if (!o.holds(series)) {
+            overlay_notes_.push_back(o.name + " (no " + series + ")");
+            options.overlay_label = overlay_notes_.back();
+            return;
+        }
+        const std::size_t first = overlay_.size();
+        const bool leader = std::string_view(series) == "leader";
+        const auto component = [&](std::string_view name, int c) {
+            return leader ? o.leader(series, c) : o.follower(series, name, c);
+        };
+        const auto add = [&](std::string_view name, ImU32 colour) {
+            std::span<const double> y;
+            if (k >= 0) {
+                y = component(name, k);
+            } else {
+                const auto x = component(name, 0), yy = component(name, 1), z = component(name, 2);
+                std::vector<double>& out = scratch_.emplace_back(x.size());
+                for (std::size_t r = 0; r < x.size() && r < yy.size() && r < z.size(); ++r)
+                    out[r] = std::max({std::abs(x[r]), std::abs(yy[r]), std::abs(z[r])});
+                y = out;
+            }
+            if (!y.empty()) overlay_.push_back({name, colour, o.t, y});
+        };
+        if (leader) {
+            add("leader", leader_colour());
+        } else {
+            for (const int i : shown_) add(name(s, i), colour(i));
+        }
+        options.overlay = std::span(overlay_).subspan(first);
+        options.overlay_label = o.name;
     }
 
     void with_band(PlotOptions& options, const HistoryCache& h, const char* series, int k,
@@ -199,6 +307,13 @@ class PlotsPanel final : public Panel {
 
     int n_ = 0;  // this frame's fleet and selection, for colour()
     const Selection* selection_ = nullptr;
+    const RunOverlay* compare_ = nullptr;
+    std::string compare_name_;
+    int export_ = 0;
+    // This frame's compared lines (reserved once a frame, so the spans into it stay valid) and
+    // legend labels.
+    std::vector<PlotLine> overlay_;
+    std::vector<std::string> overlay_notes_;
     TimeWindow window_;
     int follower_ = -1, axis_ = 0, angle_ = 1;
     std::vector<int> shown_;
