@@ -43,8 +43,7 @@ RunOverlay read_recording_overlay(const std::string& path, std::string name) {
     } catch (const std::exception& e) {
         throw OverlayRefused(path + ": " + e.what());
     }
-    if (rec->recovery())
-        builder.note("the recording was cut short: " + rec->recovery()->reason);
+    if (rec->recovery()) builder.note("the recording was cut short: " + rec->recovery()->reason);
     return builder.finish();
 }
 

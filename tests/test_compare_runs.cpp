@@ -3,6 +3,7 @@
 // refused with its reason and changes nothing; a plot's CSV holds what GET /history holds; the
 // plots panel draws the compared run, dashed.
 #include <gtest/gtest.h>
+#include <imgui.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include "sim/report/plot_table.hpp"
 #include "sim/report/run_overlay.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/platform/offscreen.hpp"
 #include "web/api.hpp"
@@ -153,8 +155,8 @@ TEST(RecordCompare, AnOutFoldersOverlayHoldsItsTableAndWhatFollowsFromIt) {
         ASSERT_TRUE(same(o.follower("d_hat", "AUV1", 4)[r - 1], number(row[d_hat])));
         ASSERT_TRUE(same(o.leader("leader", 2)[r - 1], number(row[p0])));
         ASSERT_TRUE(same(o.follower("events", "AUV4", 0)[r - 1], number(row[event])));
-        ASSERT_TRUE(same(o.follower("velocity_error", "AUV2", 0)[r - 1],
-                         number(row[v]) - number(row[v0])));
+        ASSERT_TRUE(
+            same(o.follower("velocity_error", "AUV2", 0)[r - 1], number(row[v]) - number(row[v0])));
     }
     // No offsets in the table: no formation error, and the note says so.
     EXPECT_FALSE(o.holds("formation_error"));
@@ -209,7 +211,8 @@ TEST_F(RecordCompareRefusals, EveryRefusalSaysWhyAndKeepsTheRunComparedWith) {
     std::filesystem::create_directories(dir_.path() / "empty");
     expect_refused("empty", "not_found", "no timeseries.csv");
     std::filesystem::create_directories(dir_.path() / "tidy");
-    std::ofstream(dir_ / "tidy/timeseries.csv") << "t,vehicle,quantity,component,value\n0,AUV1,eta,x,1\n";
+    std::ofstream(dir_ / "tidy/timeseries.csv")
+        << "t,vehicle,quantity,component,value\n0,AUV1,eta,x,1\n";
     expect_refused("tidy", "wrong_format", "tidy layout");
     std::filesystem::create_directories(dir_.path() / "torn");
     std::ofstream(dir_ / "torn/timeseries.csv") << "t,p0_x,AUV1_eta_x\n0,1,2\n0.5,1\n";
@@ -259,10 +262,10 @@ TEST(RunnerPlotCsv, APlotsCsvHoldsTheHistorysValues) {
     // The leader plot's leader columns, and a selection of followers.
     const std::vector<int> second{1};
     const auto leader = read_csv(plot_csv(runner, *find_plot("leader"), &second));
-    EXPECT_EQ(leader.front(), (std::vector<std::string>{
-                                  "t", "leader_x", "leader_y", "leader_z", "AUV2_p_hat_x",
-                                  "AUV2_p_hat_y", "AUV2_p_hat_z", "AUV2_p_hat_error_x",
-                                  "AUV2_p_hat_error_y", "AUV2_p_hat_error_z"}));
+    EXPECT_EQ(leader.front(),
+              (std::vector<std::string>{"t", "leader_x", "leader_y", "leader_z", "AUV2_p_hat_x",
+                                        "AUV2_p_hat_y", "AUV2_p_hat_z", "AUV2_p_hat_error_x",
+                                        "AUV2_p_hat_error_y", "AUV2_p_hat_error_z"}));
     EXPECT_EQ(read_csv(plot_csv(runner, *find_plot("events"))).front().back(), "AUV5_events");
 }
 
@@ -307,8 +310,7 @@ TEST(ApiCompare, PlotsAreServedAsCsvAndTheComparedRunIsLoadedAndCleared) {
     EXPECT_GE(loaded.at("samples"), kSamples);
     EXPECT_EQ(loaded.at("vehicles").size(), 5u);
     // Refusals: each with its status and reason, the run compared with kept.
-    for (const auto& [body, status, type] :
-         std::vector<std::tuple<std::string, int, std::string>>{
+    for (const auto& [body, status, type] : std::vector<std::tuple<std::string, int, std::string>>{
              {R"({"run": "gone.mcap"})", 404, "not_found"},
              {R"({"run": "../other.mcap"})", 403, "forbidden_path"},
              {R"({"run": 7})", 422, "invalid_body"},
@@ -387,6 +389,83 @@ TEST(ConsoleCompare, TheComparedRunIsDrawnDashedInThePlots) {
     EXPECT_GT(last - first, 400) << "the line spans the plot";
     EXPECT_GE(dashes, 20) << "row " << best_row;
     EXPECT_LT(static_cast<double>(best) / (last - first + 1), 0.85) << "gaps between dashes";
+}
+
+// The plots panel's second row, driven through its widgets: a name typed and Compare loads that
+// run from the missions folder (a refused one says why in the mission bar and loads nothing),
+// Clear drops it, and CSV saves the chosen plot into the folder.
+TEST(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
+    TempDir dir;
+    recorded_run(dir / "other.mcap");
+    RunnerOptions ro;
+    ro.start_paused = true;
+    Runner runner(paper(), ro);
+    ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok());
+    CompareSlot slot(read_recording_overlay, MissionsFolder(dir.path().string()));
+    RunnerCommands commands(runner, MissionsFolder(dir.path().string()));
+    ConsoleOptions options;
+    options.compare = &slot;
+    Console console(runner, commands, options);
+    OffscreenRenderer renderer(1600, 900);
+    ImGui::SetCurrentContext(renderer.context());
+    ImGuiIO& io = ImGui::GetIO();
+    const auto frames = [&](int n) {
+        for (int k = 0; k < n; ++k) renderer.frame(console);
+    };
+    const auto click = [&](const std::string& widget) {
+        const auto r = console.widgets().find(widget);
+        ASSERT_TRUE(r.has_value()) << widget << " was not drawn";
+        io.MousePos = ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f);
+        frames(1);
+        io.MouseDown[0] = true;
+        frames(1);
+        io.MouseDown[0] = false;
+        frames(1);
+    };
+    const auto type = [&](const std::string& text) {
+        for (const char c : text) io.AddInputCharacter(static_cast<unsigned>(c));
+        frames(1);
+    };
+    const auto last_message = [&] {
+        const auto& m = console.state().messages;
+        return m.empty() ? ConsoleMessage{} : m.back();
+    };
+    frames(2);
+
+    click("plots.compare.name");
+    type("gone.mcap");
+    click("plots.compare.load");
+    EXPECT_EQ(slot.current(), nullptr);
+    EXPECT_FALSE(last_message().ok);
+    EXPECT_NE(last_message().text.find("compare refused: run gone.mcap: there is no such file"),
+              std::string::npos)
+        << last_message().text;
+
+    click("plots.compare.name");
+    for (int k = 0; k < 12; ++k) {  // the cursor is after the text: erase it
+        io.KeysDown[io.KeyMap[ImGuiKey_Backspace]] = true;
+        frames(1);
+        io.KeysDown[io.KeyMap[ImGuiKey_Backspace]] = false;
+        frames(1);
+    }
+    type("other.mcap");
+    click("plots.compare.load");
+    ASSERT_NE(slot.current(), nullptr);
+    EXPECT_EQ(slot.current()->name, "other");
+    EXPECT_EQ(console.state().compare, slot.current());
+
+    click("plots.compare.clear");
+    EXPECT_EQ(slot.current(), nullptr);
+
+    click("plots.export.csv");  // the menu shows position first
+    frames(2);                  // the save's outcome is taken at the next frame
+    std::ifstream in(dir / "paper-position.csv");
+    ASSERT_TRUE(in) << last_message().text;
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str(), plot_csv(runner, *find_plot("position")));
+    EXPECT_NE(last_message().text.find("saved paper-position.csv"), std::string::npos)
+        << last_message().text;
 }
 
 }  // namespace

@@ -26,8 +26,10 @@ json finite_or_null(double x) {
 
 json compare_json(const RunOverlay* o) {
     if (o == nullptr)
-        return {{"loaded", false}, {"name", nullptr},   {"source", nullptr}, {"vehicles", json::array()},
-                {"samples", 0},    {"t_begin", nullptr}, {"t_end", nullptr}, {"series", json::array()},
+        return {{"loaded", false},       {"name", nullptr},
+                {"source", nullptr},     {"vehicles", json::array()},
+                {"samples", 0},          {"t_begin", nullptr},
+                {"t_end", nullptr},      {"series", json::array()},
                 {"notes", json::array()}};
     json series = json::array();
     for (const auto& [name, columns] : o->series) series.push_back(name);

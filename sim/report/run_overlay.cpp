@@ -126,8 +126,9 @@ bool OverlayBuilder::add(const HistoryRow& row) {
     if (ended_) return false;
     if (!overlay_.t.empty() && !(row.t > overlay_.t.back())) {
         ended_ = true;
-        note("the run went back to t = " + std::to_string(row.t) + " s after t = " +
-             std::to_string(overlay_.t.back()) + " s (a reset or a new mission): shown up to there");
+        note("the run went back to t = " + std::to_string(row.t) +
+             " s after t = " + std::to_string(overlay_.t.back()) +
+             " s (a reset or a new mission): shown up to there");
         return false;
     }
     if (row.values.size() != columns_.size())
@@ -155,9 +156,9 @@ RunOverlay read_results_overlay(const std::string& folder, std::string name) {
     if (::lstat(path.c_str(), &st) != 0) {
         const bool h5 = std::filesystem::exists(std::filesystem::path(folder) / "timeseries.h5");
         throw OverlayRefused(folder + ": no timeseries.csv in it" +
-                             (h5 ? std::string(" (its timeseries.h5 is not read: run with "
-                                               "--format csv, or record the run with --record)")
-                                 : std::string(" (a `shoal run --out` folder holds one)")),
+                                 (h5 ? std::string(" (its timeseries.h5 is not read: run with "
+                                                   "--format csv, or record the run with --record)")
+                                     : std::string(" (a `shoal run --out` folder holds one)")),
                              "not_found");
     }
     std::string text;
@@ -202,8 +203,8 @@ RunOverlay read_results_overlay(const std::string& folder, std::string name) {
         const std::vector<std::string_view> cells = split_line(line);
         const auto where = [&] { return path + ":" + std::to_string(line_number) + ": "; };
         if (cells.size() != header.size())
-            throw OverlayRefused(where() + std::to_string(cells.size()) + " cells, the header has " +
-                                 std::to_string(header.size()));
+            throw OverlayRefused(where() + std::to_string(cells.size()) +
+                                 " cells, the header has " + std::to_string(header.size()));
         const std::optional<double> t = parse_value(cells[0]);
         if (!t || !std::isfinite(*t)) throw OverlayRefused(where() + "t is not a number");
         if (!o.t.empty() && !(*t > o.t.back())) {
