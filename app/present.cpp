@@ -49,11 +49,8 @@ sigset_t block_stop_signals() {
 std::string present(RunSource& run, const PresentOptions& o, const sigset_t& signals) {
     const bool window =
         o.console == ConsoleMode::window || (o.console == ConsoleMode::automatic && has_display());
-    WebConsole web_console(o.console == ConsoleMode::none
-                               ? "this server was started with --console none"
-                               : "the console is in a desktop window on the server; start " +
-                                     o.command + " with --headless to use it from a browser");
     // The run the plots compare with: names in the missions folder from the console and the API.
+    // Made first, so that it outlives the consoles and the server that read it.
     CompareSlot compare(read_recording_overlay, MissionsFolder(compare_folder(o)));
     if (!o.compare_with.empty()) {
         try {
@@ -62,6 +59,10 @@ std::string present(RunSource& run, const PresentOptions& o, const sigset_t& sig
             throw std::runtime_error(std::string("--compare-with: ") + e.what());
         }
     }
+    WebConsole web_console(o.console == ConsoleMode::none
+                               ? "this server was started with --console none"
+                               : "the console is in a desktop window on the server; start " +
+                                     o.command + " with --headless to use it from a browser");
     RemoteConsoleOptions remote;
     remote.compare = &compare;
     remote.missions_dir = o.missions_dir;
