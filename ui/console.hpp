@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "control/bounds.hpp"
+#include "sim/live/compare_slot.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/live/timeline.hpp"
 #include "sim/mission/mission.hpp"
@@ -45,6 +46,7 @@ struct ConsoleState {
     // The scenario timeline's planned actions and the edits received (RunSource::timeline()),
     // read again whenever the runner's revision changes (every action applied makes one).
     std::vector<TimelineEntry> timeline;
+    std::shared_ptr<const RunOverlay> compare;  // the run the plots compare with, or none
     std::vector<TriggerEvent> events;      // the last kRecentEvents seconds, for the link flashes
     std::vector<ConsoleMessage> messages;  // outcomes of commands, newest last
     std::string panel_error;               // the newest exception a panel threw while drawing
@@ -72,6 +74,9 @@ struct ConsoleOptions {
     // A recording played back: its timeline bar along the bottom (ui/timeline_bar.hpp). Not
     // owned; outlives the console.
     Timeline* timeline = nullptr;
+    // The run the plots compare with: loaded and cleared from the plots panel. Not owned;
+    // outlives the console. None: the panel offers no comparison.
+    CompareSlot* compare = nullptr;
 };
 
 class Console {
