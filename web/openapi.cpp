@@ -7,6 +7,7 @@
 #include "sim/mission/mission_docs.hpp"
 #include "sim/report/metrics.hpp"
 #include "web/api.hpp"
+#include "web/handlers.hpp"
 #include "web/limits.hpp"
 
 namespace shoal {
@@ -460,6 +461,7 @@ constexpr const char* kDocument = R"json(
 // each route's access, what every edit takes and answers, and the history's series.
 nlohmann::json make_document() {
     nlohmann::json doc = nlohmann::json::parse(kDocument);
+    add_compare_openapi(doc);
     doc["components"]["schemas"]["Mission"] = mission_schema();  // from the field declarations
     const nlohmann::json count = {{"type", "integer"}, {"minimum", 0}};
     doc["components"]["schemas"]["LinkStats"] = {
