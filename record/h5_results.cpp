@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
 
+#include "record/h5_chunk_codec.hpp"
 #include "sim/engine/model.hpp"
 #include "sim/mission/mission_json.hpp"
 
@@ -19,7 +21,8 @@ constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 constexpr int kMaxChunkSamples = 1024;
 // Blocks handed to the writer and not yet written: what the simulation may run ahead by.
 constexpr std::size_t kBlocksInFlight = 2;
-// zlib level 1 after the byte shuffle: most of the size saved at a fraction of level 6's time.
+// The pipeline every reader decodes: the byte shuffle, then zlib (the level is a writer's
+// choice; record/h5_chunk_codec.hpp writes the chunks, level 1 or stored per byte plane).
 constexpr unsigned kDeflateLevel = 1;
 
 void check(herr_t status, const std::string& what) {
@@ -112,7 +115,11 @@ void H5Results::begin(const Model& m) {
     // The 1.8 format keeps attributes beyond 64 KiB (a large fleet's mission) in dense storage.
     const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-    f.file = H5Fcreate(f.temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    // No creation times in the objects: the same run writes the same bytes.
+    const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+    H5Pset_obj_track_times(fcpl, false);
+    f.file = H5Fcreate(f.temporary.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+    H5Pclose(fcpl);
     H5Pclose(fapl);
     check_id(f.file, "creating " + f.temporary);
     string_attribute(f.file, "mission", mission_to_json(m.mission).dump());
@@ -124,9 +131,12 @@ void H5Results::begin(const Model& m) {
         const hid_t type = string_type();
         const hsize_t dims[1] = {followers};
         const hid_t space = H5Screate_simple(1, dims, nullptr);
-        const hid_t set = check_id(
-            H5Dcreate2(f.file, "vehicles", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-            "dataset vehicles");
+        const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+        H5Pset_obj_track_times(dcpl, false);
+        const hid_t set =
+            check_id(H5Dcreate2(f.file, "vehicles", type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                     "dataset vehicles");
+        H5Pclose(dcpl);
         std::vector<const char*> names;
         for (const int i : selection_.followers) {
             names.push_back(m.mission.vehicles.followers[static_cast<std::size_t>(i)].name.c_str());
@@ -144,6 +154,7 @@ void H5Results::begin(const Model& m) {
         for (const hsize_t d : row) dims.push_back(d), max.push_back(d), chunk.push_back(d);
         const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), max.data());
         const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+        H5Pset_obj_track_times(dcpl, false);
         H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
         if (compress) {
             H5Pset_shuffle(dcpl);
@@ -177,7 +188,7 @@ void H5Results::begin(const Model& m) {
 }
 
 void H5Results::add(const SampleRecord& r) {
-    if (!filling_) {
+    if (!filling_) {  // new blocks until the writer hands written ones back
         filling_ = std::make_unique<Block>();
         filling_->values.resize(selection_.series.size());
         for (std::size_t k = 0; k < selection_.series.size(); ++k) {
@@ -208,10 +219,16 @@ void H5Results::hand_over() {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait(lock, [&] { return queue_.size() < kBlocksInFlight; });
     queue_.push_back(std::move(filling_));
+    if (!spare_.empty()) {
+        filling_ = std::move(spare_.back());
+        spare_.pop_back();
+    }
     changed_.notify_all();
 }
 
 void H5Results::write_loop() {
+    ChunkEncoder encoder;
+    std::vector<float> chunk;  // a last, partial block padded to the chunk's size
     for (;;) {
         std::unique_ptr<Block> block;
         {
@@ -222,38 +239,62 @@ void H5Results::write_loop() {
             queue_.pop_front();
         }
         changed_.notify_all();
-        if (!error_.empty()) continue;  // after a failure the rest is dropped, not written
-        try {
-            File& f = *file_;
-            const hsize_t n = block->t.size();
-            const auto append = [&](hid_t set, hid_t memory_type, const void* data,
-                                    std::vector<hsize_t> row) {
-                std::vector<hsize_t> size{f.written + n}, start{f.written}, count{n};
-                for (const hsize_t d : row)
-                    size.push_back(d), start.push_back(0), count.push_back(d);
-                check(H5Dset_extent(set, size.data()), "extending a dataset");
-                const hid_t space = H5Dget_space(set);
-                H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(),
-                                    nullptr);
-                const hid_t memory = H5Screate_simple(int(count.size()), count.data(), nullptr);
-                const herr_t status = H5Dwrite(set, memory_type, memory, space, H5P_DEFAULT, data);
-                H5Sclose(memory);
-                H5Sclose(space);
-                check(status, "writing " + path_);
-            };
-            append(f.t, H5T_NATIVE_DOUBLE, block->t.data(), {});
-            for (std::size_t k = 0; k < f.sets.size(); ++k) {
-                const SampleSeries& s = *selection_.series[k];
-                std::vector<hsize_t> row{hsize_t(s.width)};
-                if (!leader(s)) row.insert(row.begin(), hsize_t(selection_.followers.size()));
-                append(f.sets[k], H5T_NATIVE_FLOAT, block->values[k].data(), row);
+        if (error_.empty()) {  // after a failure the rest is dropped, not written
+            try {
+                write_block(*block, encoder, chunk);
+            } catch (const std::exception& e) {
+                const std::lock_guard<std::mutex> lock(mutex_);
+                error_ = e.what();
             }
-            f.written += n;
-        } catch (const std::exception& e) {
-            const std::lock_guard<std::mutex> lock(mutex_);
-            error_ = e.what();
         }
+        block->t.clear();
+        for (std::vector<float>& v : block->values) v.clear();
+        const std::lock_guard<std::mutex> lock(mutex_);
+        spare_.push_back(std::move(block));
     }
+}
+
+// A block starts at a chunk's first sample: each series' block is one chunk, written as is.
+void H5Results::write_block(const Block& block, ChunkEncoder& encoder, std::vector<float>& chunk) {
+    File& f = *file_;
+    const hsize_t n = block.t.size();
+    const auto extend = [&](hid_t set, const std::vector<hsize_t>& row) {
+        std::vector<hsize_t> size{f.written + n};
+        size.insert(size.end(), row.begin(), row.end());
+        check(H5Dset_extent(set, size.data()), "extending a dataset");
+    };
+    {  // t: uncompressed, through the library
+        extend(f.t, {});
+        hsize_t start[1] = {f.written}, count[1] = {n};
+        const hid_t space = H5Dget_space(f.t);
+        H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+        const hid_t memory = H5Screate_simple(1, count, nullptr);
+        const herr_t status =
+            H5Dwrite(f.t, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, block.t.data());
+        H5Sclose(memory);
+        H5Sclose(space);
+        check(status, "writing " + path_);
+    }
+    for (std::size_t k = 0; k < f.sets.size(); ++k) {
+        const SampleSeries& s = *selection_.series[k];
+        std::vector<hsize_t> row{hsize_t(s.width)};
+        if (!leader(s)) row.insert(row.begin(), hsize_t(selection_.followers.size()));
+        extend(f.sets[k], row);
+        std::span<const float> values = block.values[k];
+        const std::size_t whole = std::size_t(chunk_samples_) * f.row[k];
+        if (values.size() < whole) {  // HDF5 stores an edge chunk whole; the rest reads as 0
+            chunk.assign(values.begin(), values.end());
+            chunk.resize(whole, 0.0f);
+            values = chunk;
+        }
+        const ChunkEncoder::Encoded e = encoder.encode(values);
+        std::vector<hsize_t> offset(row.size() + 1, 0);
+        offset[0] = f.written;
+        check(H5Dwrite_chunk(f.sets[k], H5P_DEFAULT, e.filter_mask, offset.data(), e.bytes.size(),
+                             e.bytes.data()),
+              "writing " + path_);
+    }
+    f.written += n;
 }
 
 void H5Results::finish() {

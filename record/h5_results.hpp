@@ -6,8 +6,10 @@
 // file's `mission` attribute. Values are float32 (7 significant digits; t is float64): at 1000
 // followers over 800 s the float64 file would be twice the size for digits no plot shows.
 // Written by a thread of its own, so the simulation does not wait for the compression: the
-// samples are copied into blocks of whole chunks, handed over (at most two in flight), and the
-// file is written beside its name and renamed into place when it is whole.
+// samples are copied into blocks of whole chunks, handed over (at most two in flight; the
+// writer hands the written ones back for reuse), each block written as one chunk per series
+// (record/h5_chunk_codec.hpp), and the file is written beside its name and renamed into place
+// when it is whole. No timestamps: the same run writes the same bytes.
 #pragma once
 
 #include <condition_variable>
@@ -21,6 +23,8 @@
 #include "sim/report/timeseries.hpp"
 
 namespace shoal {
+
+class ChunkEncoder;
 
 class H5Results final : public SampleWriter {
   public:
@@ -43,6 +47,7 @@ class H5Results final : public SampleWriter {
         std::vector<std::vector<float>> values;  // per series: samples x followers x width
     };
     void write_loop();
+    void write_block(const Block& block, ChunkEncoder& encoder, std::vector<float>& chunk);
     void hand_over();
 
     std::string path_;
@@ -54,6 +59,7 @@ class H5Results final : public SampleWriter {
     std::mutex mutex_;
     std::condition_variable changed_;
     std::deque<std::unique_ptr<Block>> queue_;
+    std::vector<std::unique_ptr<Block>> spare_;  // written, for add() to fill again
     bool closing_ = false;
     std::string error_;
     std::thread writer_;
