@@ -28,7 +28,7 @@ class ChunkEncoder {
 
     struct Encoded {
         std::span<const unsigned char> bytes;  // valid until the next encode
-        std::uint32_t filter_mask;  // H5Dwrite_chunk's: bit 1 when deflate did not pay
+        std::uint32_t filter_mask;             // H5Dwrite_chunk's: bit 1 when deflate did not pay
     };
     // The chunk's values (the whole chunk, padded), for a pipeline of shuffle then deflate.
     Encoded encode(std::span<const float> values);
