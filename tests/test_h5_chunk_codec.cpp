@@ -29,7 +29,8 @@ std::vector<std::uint32_t> decode(const ChunkEncoder::Encoded& e, std::size_t n)
     }
     std::vector<std::uint32_t> bits(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = 0; j < 4; ++j) bits[i] |= std::uint32_t(shuffled[j * n + i]) << (8 * j);
+        for (std::size_t j = 0; j < 4; ++j)
+            bits[i] |= std::uint32_t(shuffled[j * n + i]) << (8 * j);
     }
     return bits;
 }
