@@ -2,10 +2,12 @@
 """`shoal run --out DIR --format h5` read back with h5py (python3-h5py) against the CSV of the
 same run: every dataset with a timeseries.csv block equals its columns (float32: 7 digits),
 with the shapes [sample, follower, component], units, the mission attribute and the followers'
-names; `--series`/`--vehicles` choose what is written (in the API's selection syntax), and
+names, for one edge chunk (paper.json, 20 s) and for whole chunks (fleet-100, 300 s, from
+missions/scale/ beside the mission given); `--series`/`--vehicles` choose what is written (in the API's selection syntax), and
 `--tidy` writes the same values in long form. Usage: h5-results.py path/to/shoal mission.json"""
 import csv
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -37,40 +39,68 @@ with open(f"{wide}/timeseries.csv") as f:
 header, table = rows[0], np.array([[float(x) for x in row] for row in rows[1:]])
 column = {name: k for k, name in enumerate(header)}
 
+def compare_with_csv(h5path, table, column, mission_file, t_end):
+    """Every dataset of the HDF5 file equals its timeseries.csv columns; returns (series, names)."""
+    with h5py.File(h5path, "r") as f:
+        names = [n.decode() if isinstance(n, bytes) else n for n in f["vehicles"][()]]
+        m = json.loads(f.attrs["mission"])
+        expect(m["name"] == json.load(open(mission_file))["name"], "the mission attribute")
+        expect(m["time"]["end"] == t_end, f"the mission as run (--t-end {t_end}): {m['time']}")
+        np.testing.assert_allclose(f["t"][()], table[:, 0], rtol=0, atol=1e-9)
+        compared = 0
+        for key, data in f.items():
+            if key in ("t", "vehicles"):
+                continue
+            block = data.attrs.get("csv")
+            expect(block is not None, f"{key}: every default series has its csv block")
+            values = data[()]
+            expect(data.dtype == np.float32, f"{key}: float32, not {data.dtype}")
+            expect(data.compression == "gzip" and data.shuffle, f"{key}: compressed and shuffled")
+            expect(data.chunks is not None, f"{key}: chunked")
+            expect(len(data.attrs["units"].split()) == values.shape[-1],
+                   f"{key}: a unit per component")
+            if data.attrs["axes"] == "sample component":
+                expect(values.shape == (len(table), 5), f"{key}: shape {values.shape}")
+                cols = [column[f"{block}_{c}"] for c in data.attrs["components"].split()]
+                got, want = values, table[:, cols]
+            else:
+                comps = data.attrs["components"].split()
+                expect(values.shape == (len(table), len(names), len(comps)),
+                       f"{key}: {values.shape}")
+                cols = [[column[f"{n}_{block}" if comps == ["value"] else f"{n}_{block}_{c}"]
+                         for c in comps] for n in names]
+                got, want = values, table[:, np.array(cols)]
+            ok = np.allclose(got, want, rtol=2e-7, atol=1e-30, equal_nan=True)
+            expect(ok, f"{key}: differs from the CSV by up to {np.nanmax(np.abs(got - want))}")
+            compared += 1
+        return compared, names, m
+
+
 h5dir = run("h5", "--format", "h5")
-with h5py.File(f"{h5dir}/timeseries.h5", "r") as f:
-    names = [n.decode() if isinstance(n, bytes) else n for n in f["vehicles"][()]]
-    m = json.loads(f.attrs["mission"])
-    expect(m["name"] == json.load(open(mission))["name"], "the mission attribute")
-    expect(m["time"]["end"] == 20, f"the mission as run (--t-end 20): {m['time']}")
-    np.testing.assert_allclose(f["t"][()], table[:, 0], rtol=0, atol=1e-9)
-    compared = 0
-    for key, data in f.items():
-        if key in ("t", "vehicles"):
-            continue
-        block = data.attrs.get("csv")
-        expect(block is not None, f"{key}: every default series has its csv block")
-        values = data[()]
-        expect(data.dtype == np.float32, f"{key}: float32, not {data.dtype}")
-        expect(data.compression == "gzip" and data.shuffle, f"{key}: compressed and shuffled")
-        expect(data.chunks is not None, f"{key}: chunked")
-        expect(len(data.attrs["units"].split()) == values.shape[-1], f"{key}: a unit per component")
-        if data.attrs["axes"] == "sample component":
-            expect(values.shape == (len(table), 5), f"{key}: shape {values.shape}")
-            cols = [column[f"{block}_{c}"] for c in data.attrs["components"].split()]
-            got, want = values, table[:, cols]
-        else:
-            comps = data.attrs["components"].split()
-            expect(values.shape == (len(table), len(names), len(comps)), f"{key}: {values.shape}")
-            cols = [[column[f"{n}_{block}" if comps == ["value"] else f"{n}_{block}_{c}"]
-                     for c in comps] for n in names]
-            got, want = values, table[:, np.array(cols)]
-        ok = np.allclose(got, want, rtol=2e-7, atol=1e-30, equal_nan=True)
-        expect(ok, f"{key}: differs from the CSV by up to {np.nanmax(np.abs(got - want))}")
-        compared += 1
-    expect(compared == 14, f"{compared} series compared, 14 wanted")
-    print(f"h5-results: {compared} series equal to timeseries.csv's columns "
-          f"({len(table)} samples x {len(names)} followers)")
+compared, names, m = compare_with_csv(f"{h5dir}/timeseries.h5", table, column, mission, 20)
+expect(compared == 14, f"{compared} series compared, 14 wanted")
+print(f"h5-results: {compared} series equal to timeseries.csv's columns "
+      f"({len(table)} samples x {len(names)} followers)")
+
+# Whole chunks and an edge chunk: fleet-100 (missions/scale/, beside the mission given) for
+# 300 s is 600 samples, chunks of 524 (about 1 MiB of 100 followers x 5 components).
+fleet = os.path.join(os.path.dirname(mission), "scale", "fleet-100.json")
+for out, extra in (("fleet-csv", []), ("fleet-h5", ["--format", "h5"])):
+    r = subprocess.run([shoal, "run", fleet, "--t-end", "300", "--out", f"{work}/{out}", *extra],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"h5-results: shoal run {fleet} {' '.join(extra)} exited {r.returncode}: {r.stderr}")
+with open(f"{work}/fleet-csv/timeseries.csv") as f:
+    fleet_column = {name: k for k, name in enumerate(f.readline().strip().split(","))}
+fleet_table = np.loadtxt(f"{work}/fleet-csv/timeseries.csv", delimiter=",", skiprows=1)
+with h5py.File(f"{work}/fleet-h5/timeseries.h5", "r") as f:
+    chunks = f["eta"].chunks[0]
+expect(len(fleet_table) > chunks and len(fleet_table) % chunks != 0,
+       f"fleet-100: {len(fleet_table)} samples in chunks of {chunks}: whole and edge chunks")
+fleet_compared, fleet_names, _ = compare_with_csv(f"{work}/fleet-h5/timeseries.h5", fleet_table,
+                                                  fleet_column, fleet, 300)
+print(f"h5-results: fleet-100, {fleet_compared} series equal to timeseries.csv's columns "
+      f"({len(fleet_table)} samples in chunks of {chunks} x {len(fleet_names)} followers)")
 
 chosen = run("chosen", "--format", "h5", "--series", "formation_error,leader",
              "--vehicles", "2-3,AUV5")
