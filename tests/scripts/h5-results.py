@@ -4,7 +4,8 @@ same run: every dataset with a timeseries.csv block equals its columns (float32:
 with the shapes [sample, follower, component], units, the mission attribute and the followers'
 names, for one edge chunk (paper.json, 20 s) and for whole chunks (fleet-100, 300 s, from
 missions/scale/ beside the mission given); `--series`/`--vehicles` choose what is written (in
-the API's selection syntax), and `--tidy` writes the same values in long form. Usage: h5-results.py path/to/shoal mission.json"""
+the API's selection syntax), and `--tidy` writes the same values in long form.
+Usage: h5-results.py path/to/shoal mission.json"""
 import csv
 import json
 import os
