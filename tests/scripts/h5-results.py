@@ -77,9 +77,23 @@ def compare_with_csv(h5path, table, column, mission_file, t_end):
         return compared, names, m
 
 
+def csv_blocks(header, first):
+    """The series blocks of a wide timeseries.csv header: the leader's and the first follower's."""
+    blocks = set()
+    for name in header[1:]:
+        if not name.startswith("AUV"):
+            blocks.add(name.rsplit("_", 1)[0])
+        elif name.startswith(f"{first}_"):
+            rest = name[len(first) + 1:]
+            base, _, axis = rest.rpartition("_")
+            blocks.add(base if axis in ("x", "y", "z", "theta", "psi") else rest)
+    return blocks
+
+
 h5dir = run("h5", "--format", "h5")
 compared, names, m = compare_with_csv(f"{h5dir}/timeseries.h5", table, column, mission, 20)
-expect(compared == 14, f"{compared} series compared, 14 wanted")
+wanted = len(csv_blocks(header, names[0]))
+expect(compared == wanted, f"{compared} series compared, {wanted} (the CSV's blocks) wanted")
 print(f"h5-results: {compared} series equal to timeseries.csv's columns "
       f"({len(table)} samples x {len(names)} followers)")
 
