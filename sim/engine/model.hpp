@@ -15,7 +15,9 @@
 #include "control/graph.hpp"
 #include "control/leader_observer.hpp"
 #include "control/sparse_coupling.hpp"
+#include "sim/engine/acoustic.hpp"
 #include "sim/engine/channel.hpp"
+#include "sim/engine/current.hpp"
 #include "sim/engine/disturbance.hpp"
 #include "sim/engine/leader.hpp"
 #include "sim/engine/vehicle.hpp"
@@ -54,7 +56,8 @@ struct StepSwitches {
     LeaderPath leader;            // p_0(t) and its derivatives
     bool predict = false;         // channel.compensation = predict (messages 1, 2)
     bool predict_events = false;  // ... and message 3 (channel.compensate_event_messages)
-    bool average = false;         // sampling.average (integrate-and-dump)
+    double max_age = std::numeric_limits<double>::infinity();  // channel.max_age
+    bool average = false;  // sampling.average (integrate-and-dump)
     DisturbanceObserver observer = DisturbanceObserver::fxtdo;
     double input_filter_gain = 0.0;  // 1 - exp(-h / fxtdo.input_filter_tau); 0: no filter
     double linear_do_bandwidth = 0.0;
@@ -94,6 +97,7 @@ struct Model {
     std::vector<PlantParameters> truth;  // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;
     DisturbanceProfile disturbance;
+    CurrentField current;  // environment.current; inactive: still water
 
     std::vector<DelayModel> delays;         // 0: the channel's; then per-link overrides
     std::vector<char> delay_uses_range;     // acoustic: depends on the range, not only on t_send
@@ -101,6 +105,7 @@ struct Model {
     LinkSet state_links;                    // message 2: j -> i where a_ij > 0
     LinkSet event_links;                    // message 3: neighbours, all pairs, or broadcasts
     std::vector<int> neighbour_event_link;  // state_links[l]'s pair as an event_links index
+    AcousticModel acoustic;                 // channel.acoustic: the modem over these links
 
     ObserverLinks observer_links;    // state_links then leader_links, with CSR rows
     NeighbourLinks neighbour_links;  // state_links with weights a_ij

@@ -67,9 +67,10 @@ void read_vehicles(const json& j, const std::string& path, const LeaderSpec& lea
     }
 }
 void read_channel(const json& j, const std::string& path, ChannelSpec& c) {
-    const Fields f = section_object(j, path, c, {"delay", "links"});
+    const Fields f = section_object(j, path, c, {"delay", "links", "acoustic"});
     read_section(f, c);
     if (const json* d = f.find("delay")) read_plain(*d, f.path("delay"), c.delay);
+    if (const json* a = f.find("acoustic")) read_plain(*a, f.path("acoustic"), c.acoustic);
     if (const json* list = f.find("links")) {
         const std::string list_path = f.path("links");
         read_array(*list, list_path);
@@ -128,10 +129,11 @@ json parse_mission_text(std::string_view text, const std::string& source) {
 
 }  // namespace
 
-Mission mission_from_json(const nlohmann::json& j) {
+Mission mission_from_json(const nlohmann::json& j, const std::string& folder) {
     Mission m;
-    std::vector<std::string_view> keys = {"name",     "description", "seed",    "scheme",
-                                          "vehicles", "topology",    "channel", "disturbance"};
+    std::vector<std::string_view> keys = {"name",    "description", "seed",
+                                          "scheme",  "vehicles",    "topology",
+                                          "channel", "disturbance", "environment"};
     visit_plain_sections(m, [&](const char* key, const auto&) { keys.push_back(key); });
     keys.push_back("timeline");
     if (j.is_object() && j.contains("extends")) {
@@ -174,6 +176,9 @@ Mission mission_from_json(const nlohmann::json& j) {
     }
     if (const json* v = f.find("channel")) read_channel(*v, "channel", m.channel);
     if (const json* v = f.find("disturbance")) read_disturbance(*v, "disturbance", m.disturbance);
+    if (const json* v = f.find("environment")) {
+        read_environment(*v, "environment", folder, m.environment);
+    }
     if (const json* v = f.find("timeline")) m.timeline = read_timeline(*v, "timeline");
     validate_mission(m);
     return m;
@@ -208,7 +213,10 @@ Mission load_mission_file(const std::string& path, const std::vector<MissionOver
                                file_source_reader());
     apply_overrides(doc, overrides);
     read_path_samples_file(doc, path);
-    return mission_from_json(doc);
+    // A gridded current's file is read from beside the mission.
+    std::string folder = std::filesystem::path(path).parent_path().string();
+    if (folder.empty()) folder = ".";
+    return mission_from_json(doc, folder);
 }
 
 }  // namespace shoal
