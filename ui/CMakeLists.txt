@@ -23,7 +23,7 @@ target_link_libraries(shoal_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 # The web console's frames are JPEG (Debian: libturbojpeg0-dev).
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 
-file(GLOB SHOAL_UI_SOURCES CONFIGURE_DEPENDS *.cpp panels/*.cpp platform/*.cpp)
+file(GLOB SHOAL_UI_SOURCES CONFIGURE_DEPENDS *.cpp panels/*.cpp platform/*.cpp view3d/*.cpp)
 add_library(shoal_ui STATIC ${SHOAL_UI_SOURCES})
 target_link_libraries(shoal_ui PUBLIC shoal_sim shoal_imgui_backends PkgConfig::TURBOJPEG ${CMAKE_DL_LIBS})
 target_compile_options(shoal_ui PRIVATE ${SHOAL_WARNINGS})

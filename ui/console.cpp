@@ -92,6 +92,7 @@ Console::Console(RunSource& runner, Commands& commands, ConsoleOptions options)
     panels_[static_cast<int>(PanelId::gains)] = make_gains_panel();
     panels_[static_cast<int>(PanelId::plots)] = make_plots_panel();
     panels_[static_cast<int>(PanelId::metrics)] = make_metrics_panel();
+    panels_[static_cast<int>(PanelId::view3d)] = make_view3d_panel();
 }
 
 Console::~Console() = default;

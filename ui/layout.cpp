@@ -17,11 +17,12 @@ constexpr std::array<PanelInfo, kPanelCount> kPanels = {{
     {PanelId::gains, "gains", "Gains"},
     {PanelId::plots, "plots", "Plots"},
     {PanelId::metrics, "metrics", "Metrics"},
+    {PanelId::view3d, "view3d", "3-D view"},
 }};
 
 constexpr std::array<WindowInfo, kWindowCount> kWindows = {{
     {WindowId::mission, "Mission", {PanelId::mission}, 1},
-    {WindowId::formation, "Formation", {PanelId::formation}, 1},
+    {WindowId::formation, "Formation", {PanelId::formation, PanelId::view3d}, 2},
     {WindowId::metrics, "Metrics", {PanelId::metrics}, 1},
     {WindowId::plots, "Plots", {PanelId::plots}, 1},
     {WindowId::formation_editors, "Edit: formation", {PanelId::topology, PanelId::offsets}, 2},
@@ -31,8 +32,9 @@ constexpr std::array<WindowInfo, kWindowCount> kWindows = {{
      3},
 }};
 
-// Fractions of the 1600 x 900 design: a mission bar across the top; the formation view over the
-// metrics on the left; the plots in the middle; the editors on the right.
+// Fractions of the 1600 x 900 design: a mission bar across the top; the formation view (its top
+// view and depth profile, or the 3-D view) over the metrics on the left; the plots in the middle;
+// the editors on the right.
 constexpr float kMissionHeight = 66.0f;
 constexpr float kLeftWidth = 0.35f, kMiddleWidth = 0.3375f;
 constexpr float kFormationHeight = 0.64f;  // of the height below the mission bar

@@ -20,9 +20,10 @@ enum class PanelId {
     disturbances,
     gains,
     plots,
-    metrics
+    metrics,
+    view3d
 };
-inline constexpr int kPanelCount = 9;
+inline constexpr int kPanelCount = 10;
 
 struct PanelInfo {
     PanelId id;

@@ -16,5 +16,6 @@ std::unique_ptr<Panel> make_disturbances_panel();  // ui/panels/disturbances.cpp
 std::unique_ptr<Panel> make_gains_panel();         // ui/panels/gains.cpp
 std::unique_ptr<Panel> make_plots_panel();         // ui/panels/plots.cpp
 std::unique_ptr<Panel> make_metrics_panel();       // ui/panels/metrics.cpp
+std::unique_ptr<Panel> make_view3d_panel();        // ui/panels/view3d.cpp
 
 }  // namespace shoal

@@ -28,23 +28,32 @@ float distance_to_segment(ImVec2 q, ImVec2 a, ImVec2 b, float& along) {
 
 }  // namespace
 
-void PlannedPath::rebuild(const Mission& m) {
-    line_.clear();
-    waypoints_.clear();
-    dragged_ = -1;
+std::vector<Eigen::Vector3d> planned_path_points(const Mission& m, std::size_t count) {
+    std::vector<Eigen::Vector3d> points;
     try {
         const LeaderPath path(m.leader, m.time.end);
         // The spiral's one turn, a route's whole course (one period of a closed one), an
         // expression over the run.
         const double span =
             path.kind() == PathKind::spiral ? std::min(path.span(), m.time.end) : path.span();
-        for (std::size_t k = 0; k <= kPoints; ++k) {
-            const LeaderState l = path.at(span * double(k) / double(kPoints));
-            line_.push_back({l.p(0), l.p(1)});
+        points.reserve(count + 1);
+        for (std::size_t k = 0; k <= count; ++k) {
+            const LeaderState l = path.at(span * double(k) / double(count));
+            points.emplace_back(l.p(0), l.p(1), l.p(2));
         }
     } catch (const std::exception&) {
         // A mission the runner holds was validated; nothing to draw otherwise.
+        points.clear();
     }
+    return points;
+}
+
+void PlannedPath::rebuild(const Mission& m) {
+    line_.clear();
+    waypoints_.clear();
+    dragged_ = -1;
+    for (const Eigen::Vector3d& p : planned_path_points(m, kPoints))
+        line_.push_back({p.x(), p.y()});
     if (m.leader.path.kind == PathKind::waypoints) {
         for (const Waypoint& w : m.leader.path.waypoints) waypoints_.push_back({w.x, w.y});
     }

@@ -7,6 +7,7 @@
 
 #include <imgui.h>
 
+#include <Eigen/Dense>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -16,6 +17,11 @@
 #include "ui/edit.hpp"
 
 namespace shoal {
+
+// The leader's planned path p_0 (x, y, z) at count + 1 times over what the views draw of it: the
+// spiral's one turn, a route's whole course (one period of a closed one), an expression over the
+// run. Empty when the path cannot be flown. The top view's line and the 3-D view's.
+std::vector<Eigen::Vector3d> planned_path_points(const Mission& m, std::size_t count);
 
 class PlannedPath {
   public:
