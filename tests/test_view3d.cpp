@@ -9,8 +9,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <vector>
 
+#include "fuzz/targets.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "tests/support/golden.hpp"
@@ -441,4 +443,64 @@ TEST_F(ConsoleView3d, InputFarOutOfRangeNeitherCrashesNorBreaksTheView) {
     const Rect r = *console_->widgets().find("view3d.view");
     const ImVec2 v = centre("view3d.vehicle[0]");
     EXPECT_TRUE(v.x >= r.min.x && v.x <= r.max.x && v.y >= r.min.y && v.y <= r.max.y);
+}
+
+// The console fuzz target (fuzz/console_target.cpp) reaches the 3-D view: a batch that opens its
+// tab at the target's 800 x 450 and turns, pans, zooms, picks and keys in it is handled (every
+// event applied in time, no assertion, no exception). The places are found as the target lays
+// the console out; fuzz/make_seeds.py writes the same batch into the corpus.
+TEST(FuzzRegressions, TheConsoleTargetDrivesThe3dView) {
+    auto runner = runner_at(paper(), 0.0);
+    NoCommands sink;
+    Console console(*runner, sink, ConsoleOptions{});
+    OffscreenRenderer renderer(800, 450);
+    ImGui::SetCurrentContext(renderer.context());
+    renderer.frame(console);
+    renderer.frame(console);
+    const auto tab = console.widgets().find("tab.view3d");
+    ASSERT_TRUE(tab.has_value());
+    const float tx = (tab->min.x + tab->max.x) * 0.5f, ty = (tab->min.y + tab->max.y) * 0.5f;
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(tx, ty);
+    renderer.frame(console);
+    io.MouseDown[0] = true;
+    renderer.frame(console);
+    io.MouseDown[0] = false;
+    renderer.frame(console);
+    renderer.frame(console);
+    const auto view = console.widgets().find("view3d.view");
+    ASSERT_TRUE(view.has_value()) << "the tab opens the 3-D view";
+    const float vx = (view->min.x + view->max.x) * 0.5f, vy = (view->min.y + view->max.y) * 0.5f;
+
+    using nlohmann::json;
+    json events = json::array();
+    auto click = [&](float x, float y, int button, bool shift) {
+        events.push_back({{"type", "mouse_move"}, {"x", x}, {"y", y}});
+        events.push_back(
+            {{"type", "mouse_down"}, {"button", button}, {"x", x}, {"y", y}, {"shift", shift}});
+    };
+    auto release = [&](float x, float y, int button) {
+        events.push_back({{"type", "mouse_up"}, {"button", button}, {"x", x}, {"y", y}});
+    };
+    click(tx, ty, 0, false);
+    release(tx, ty, 0);
+    for (const int button : {0, 1, 2}) {
+        click(vx, vy, button, false);
+        for (int k = 1; k <= 4; ++k)
+            events.push_back({{"type", "mouse_move"}, {"x", vx + 15 * k}, {"y", vy - 9 * k}});
+        release(vx + 60, vy - 36, button);
+    }
+    click(vx, vy, 0, true);  // Shift: pan
+    events.push_back({{"type", "mouse_move"}, {"x", -500.5}, {"y", 4000.25}});
+    release(-500.5, 4000.25, 0);
+    events.push_back({{"type", "mouse_move"}, {"x", vx}, {"y", vy}});
+    events.push_back({{"type", "wheel"}, {"dx", 0}, {"dy", -3}});
+    events.push_back({{"type", "wheel"}, {"dx", 0}, {"dy", 7}});
+    for (const char* key : {"ArrowLeft", "ArrowUp", "PageUp", "PageDown", "Home"}) {
+        events.push_back({{"type", "key_down"}, {"key", key}});
+        events.push_back({{"type", "key_up"}, {"key", key}});
+    }
+    click(vx, vy, 0, false);
+    release(vx, vy, 0);
+    EXPECT_EQ(fuzz::console_input(json{{"events", events}}.dump()), "");
 }

@@ -153,6 +153,31 @@ TEST_F(WebConsole, OffsetTypedIntoThePageReachesTheMission) {
     EXPECT_EQ(mission, expected) << "only that offset changes";
 }
 
+// The 3-D view is the Formation window's second tab in the served console too: opened from the
+// page, it turns under the arrow keys sent from the page (the pointer over it).
+TEST_F(WebConsole, The3dViewOpensAndTurnsInThePage) {
+    open(kPaused);
+    ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
+    click_widget("tab.view3d");
+    const Point view = widget_centre("view3d.view");
+    browser_->move_mouse(view.x, view.y);
+    auto vehicle = [&] {
+        widget_centre("view3d.vehicle[0]");  // waits until a frame has drawn it
+        return get("/api/v1/console/widgets")["widgets"]["view3d.vehicle[0]"];
+    };
+    const json before = vehicle();
+    ASSERT_TRUE(before.is_object());
+    for (int k = 0; k < 3; ++k) browser_->press_key("ArrowLeft");
+    const auto deadline = Clock::now() + 10s;
+    json after = vehicle();
+    while (after == before && Clock::now() < deadline) {
+        std::this_thread::sleep_for(50ms);
+        after = vehicle();
+    }
+    EXPECT_NE(after, before) << "three arrow presses turn the view by 30 degrees";
+    EXPECT_EQ(get("/api/v1/state")["paused"], true) << "the view's keys are not the run's";
+}
+
 // A served console's Open takes a name in its missions folder, never a path of the server's; the
 // page itself downloads the live mission and uploads one as a PUT /api/v1/mission.
 TEST_F(WebConsole, FilesGoThroughTheMissionsFolderAndThePageAlone) {
