@@ -504,3 +504,42 @@ TEST(FuzzRegressions, TheConsoleTargetDrivesThe3dView) {
     release(vx, vy, 0);
     EXPECT_EQ(fuzz::console_input(json{{"events", events}}.dump()), "");
 }
+
+// view3d::Mesh keeps a draw list within ImGui's 16-bit indices: where the renderer cannot honour
+// VtxOffset it stops at its budget (and says so), where it can, ImGui starts a new command past
+// 65 536 vertices and every triangle is kept. Drawn for real through the off-screen renderer.
+TEST(ConsoleView3dMesh, StaysWithinSixteenBitIndicesEitherWay) {
+    OffscreenRenderer renderer(320, 240);
+    ImGui::SetCurrentContext(renderer.context());
+    for (const bool split : {false, true}) {
+        SCOPED_TRACE(split ? "the renderer splits" : "the renderer cannot split");
+        unsigned vertices = 0;
+        int commands = 0;
+        bool full = false, offset = false;
+        renderer.frame([&] {
+            ImGui::SetNextWindowPos(ImVec2(0, 0));
+            ImGui::SetNextWindowSize(ImVec2(320, 240));
+            ImGui::Begin("mesh");
+            ImDrawList* dl = ImGui::GetWindowDrawList();
+            if (!split) dl->Flags &= ~ImDrawListFlags_AllowVtxOffset;
+            ASSERT_EQ((dl->Flags & ImDrawListFlags_AllowVtxOffset) != 0, split)
+                << "both platforms' contexts are OpenGL 3.3: the backend honours VtxOffset";
+            view3d::Mesh mesh(dl);
+            for (int k = 0; k < 30000; ++k)  // 90 000 vertices
+                mesh.triangle(ImVec2(10, 10), ImVec2(20, 10), ImVec2(15, 20), IM_COL32_WHITE);
+            full = mesh.full();
+            vertices = static_cast<unsigned>(dl->VtxBuffer.Size);
+            for (const ImDrawCmd& c : dl->CmdBuffer) offset = offset || c.VtxOffset > 0;
+            commands = dl->CmdBuffer.Size;
+            ImGui::End();
+        });
+        if (split) {
+            EXPECT_FALSE(full);
+            EXPECT_GE(vertices, 90000u);
+            EXPECT_TRUE(offset) << "a command past 65 536 vertices, " << commands << " in all";
+        } else {
+            EXPECT_TRUE(full) << "the budget was reached and said so";
+            EXPECT_LE(vertices, 65535u);
+        }
+    }
+}
