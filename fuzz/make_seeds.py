@@ -7,7 +7,8 @@
                every JSON body of the PATCH/PUT examples in docs/api.md
   api/         every curl command of docs/api.md and examples/curl/live-edit.sh as a request
                (fuzz/request_text.hpp), with the fuzz server's token; and all of them as one session
-  console/     the click of docs/api.md, and a click-then-type at points over the whole console
+  console/     the click of docs/api.md, a click-then-type at points over the whole console, and
+               the 3-D view's tab opened, turned, panned, zoomed and clicked
   expression/  every expression string in missions/ and docs/missions.md
 
 Usage: make_seeds.py ROOT OUT
@@ -151,6 +152,23 @@ def main():
             write("console", f"click-{x}-{y}", json.dumps({"events": events}))
     write("console", "resize", json.dumps({"events": [{"type": "resize", "width": 640, "height": 360},
                                                       {"type": "leave"}]}))
+    # The 3-D view: its tab (Formation window, at the target's 800 x 450), then turning, panning
+    # (right, middle, Shift + left), the wheel, the camera keys and a click in the view.
+    tab, view = (115, 98), (140, 219)
+    events = [{"type": "mouse_move", "x": tab[0], "y": tab[1]},
+              {"type": "mouse_down", "button": 0, "x": tab[0], "y": tab[1]},
+              {"type": "mouse_up", "button": 0, "x": tab[0], "y": tab[1]}]
+    for button, shift in ((0, False), (1, False), (2, False), (0, True)):
+        events += [{"type": "mouse_move", "x": view[0], "y": view[1]},
+                   {"type": "mouse_down", "button": button, "x": view[0], "y": view[1], "shift": shift}]
+        events += [{"type": "mouse_move", "x": view[0] + 15 * k, "y": view[1] - 9 * k} for k in range(1, 5)]
+        events += [{"type": "mouse_up", "button": button, "x": view[0] + 60, "y": view[1] - 36}]
+    events += [{"type": "mouse_move", "x": view[0], "y": view[1]}, {"type": "wheel", "dx": 0, "dy": -3}]
+    for key in ("ArrowLeft", "ArrowUp", "PageUp", "PageDown", "Home"):
+        events += [{"type": "key_down", "key": key}, {"type": "key_up", "key": key}]
+    events += [{"type": "mouse_down", "button": 0, "x": view[0], "y": view[1]},
+               {"type": "mouse_up", "button": 0, "x": view[0], "y": view[1]}]
+    write("console", "view3d", json.dumps({"events": events}))
 
 
 if __name__ == "__main__":
