@@ -17,6 +17,7 @@
 #include "sim/engine/channel.hpp"
 #include "ui/edit.hpp"
 #include "ui/graph_edges.hpp"
+#include "ui/link_delays.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/panels/planned_path.hpp"
@@ -39,28 +40,6 @@ constexpr float kVehiclePixels = 14.0f;
 ImU32 with_alpha(ImU32 c, int alpha) {
     return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
 }
-
-// The delay of each live link, as the channel evaluates it (sim/engine/channel.hpp), for the
-// flashes.
-class LinkDelays {
-  public:
-    void rebuild(const Mission& m) {
-        global_.emplace(m.channel.delay);
-        overrides_.clear();
-        for (const LinkSpec& l : m.channel.links) {
-            if (l.delay) overrides_.emplace(std::pair(l.to - 1, l.from - 1), DelayModel(*l.delay));
-        }
-    }
-    // from = -1: the leader.
-    double operator()(int to, int from, double t_send, double range) const {
-        const auto it = overrides_.find({to, from});
-        return it != overrides_.end() ? it->second(t_send, range) : (*global_)(t_send, range);
-    }
-
-  private:
-    std::optional<DelayModel> global_;
-    std::map<std::pair<int, int>, DelayModel> overrides_;
-};
 
 class FormationPanel final : public Panel {
   public:

@@ -1,11 +1,12 @@
 // 3-D view (docs/console.md, "3-D view"): the fleet in the mission's NED frame (x north, y east,
 // z down, so deeper is lower on the screen), seen through an orbit camera (ui/view3d/camera.hpp):
 // the leader and the followers as hulls with fins posed by their pitch and yaw, their trails,
-// the links of the live topology, the slots p0 + o_i, the leader's planned path, and a depth
-// grid under the fleet with drop lines from the vehicles to it. A click picks a follower (Ctrl
-// adds it) into the selection every panel shares. A large fleet is drawn within a budget: hulls
-// sorted back to front where they are big enough on the screen, arrows where smaller, dots where
-// tiny, nothing outside the view; links, slots, trails and labels only for the selection.
+// the links of the live topology (lit while an event message crosses one), the slots p0 + o_i, the
+// leader's planned path, and a depth grid under the fleet with drop lines from the vehicles to it.
+// A click picks a follower (Ctrl adds it) into the selection every panel shares. A large fleet is
+// drawn within a budget: hulls sorted back to front where they are big enough on the screen, arrows
+// where smaller, dots where tiny, nothing outside the view; links, slots, trails and labels only
+// for the selection.
 #include <imgui.h>
 #include <imgui_internal.h>
 
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "ui/graph_edges.hpp"
+#include "ui/link_delays.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
 #include "ui/panels/planned_path.hpp"
@@ -62,6 +64,7 @@ class View3dPanel final : public Panel {
     void draw(const Snapshot& s, const ConsoleState& state, Commands&) override {
         if (serial_ != state.mission_serial) {
             edges_ = graph_edges(state.mission);
+            delays_.rebuild(state.mission);
             path_ = planned_path_points(state.mission, kPathPoints);
             serial_ = state.mission_serial;
         }
@@ -92,7 +95,7 @@ class View3dPanel final : public Panel {
         drop_lines(dl, project, scene, state);
         if (show_path_) polyline(dl, project, path_, path_colour(140), 1.5f);
         if (show_trails_) trails(dl, project, scene, state);
-        if (show_links_) links(dl, project, scene, state);
+        if (show_links_) links(dl, project, scene, s, state);
         if (show_slots_) slots(dl, project, scene, state);
         view3d::Mesh mesh(dl);
         vehicles(mesh, project, scene, s, state, viewport);
@@ -291,16 +294,22 @@ class View3dPanel final : public Panel {
     }
 
     // The links drawn: all of them in a small fleet, those into or out of a selected follower in
-    // a large one; an arrowhead where the receiver is.
+    // a large one; an arrowhead where the receiver is. While an event message (message 3)
+    // crosses a drawn link, timed with that link's delay at its send time, a dot travels along
+    // it, as in the top view.
     void links(ImDrawList* dl, const view3d::Projector& project, const Scene& scene,
-               const ConsoleState& state) const {
+               const Snapshot& s, const ConsoleState& state) const {
         const int n = scene.n;
         auto position = [&](int v) { return v < 0 ? scene.leader.at : scene.positions[v]; };
+        auto drawn = [&](const GraphEdge& e) {
+            return e.to >= 0 && e.to < n && e.from < n &&
+                   (whole(n) || state.selection.contains(e.to) ||
+                    (e.from >= 0 && state.selection.contains(e.from)));
+        };
+        std::vector<std::vector<int>> heard_by(static_cast<std::size_t>(n));
         for (const GraphEdge& e : edges_) {
-            if (e.to < 0 || e.to >= n || e.from >= n) continue;
-            if (!whole(n) && !state.selection.contains(e.to) &&
-                !(e.from >= 0 && state.selection.contains(e.from)))
-                continue;
+            if (!drawn(e)) continue;
+            if (e.from >= 0) heard_by[static_cast<std::size_t>(e.from)].push_back(e.to);
             const auto seg = project.segment(position(e.from), position(e.to));
             if (!seg) continue;
             const ImVec2 a = im(seg->first), b = im(seg->second);
@@ -312,6 +321,20 @@ class View3dPanel final : public Panel {
             dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 6 - u.y * 3, tip.y - u.y * 6 + u.x * 3),
                                   ImVec2(tip.x - u.x * 6 + u.y * 3, tip.y - u.y * 6 - u.x * 3),
                                   with_alpha(link_colour(), 170));
+        }
+        for (const TriggerEvent& e : state.events) {
+            const int j = e.follower;
+            if (j < 0 || j >= n) continue;
+            for (const int i : heard_by[static_cast<std::size_t>(j)]) {
+                const Vec3 a = position(j), b = position(i);
+                const double u = (s.t - e.t) / delays_(i, j, e.t, (b - a).norm());
+                if (!(u >= 0.0 && u <= 1.0)) continue;
+                if (const auto seg = project.segment(a, b))
+                    dl->AddLine(im(seg->first), im(seg->second), with_alpha(flash_colour(), 120),
+                                1.5f);
+                if (const Projected q = project(a + (b - a) * u); q.visible)
+                    dl->AddCircleFilled(im(q.at), 3.0f, flash_colour(), 10);
+            }
         }
     }
 
@@ -424,6 +447,7 @@ class View3dPanel final : public Panel {
     }
 
     std::vector<GraphEdge> edges_;
+    LinkDelays delays_;
     std::vector<Vec3> path_;
     std::uint64_t serial_ = 0;
     view3d::OrbitCamera camera_;
