@@ -32,9 +32,8 @@ constexpr std::array<WindowInfo, kWindowCount> kWindows = {{
      3},
 }};
 
-// Fractions of the 1600 x 900 design: a mission bar across the top; the formation view (its top
-// view and depth profile, or the 3-D view) over the metrics on the left; the plots in the middle;
-// the editors on the right.
+// Fractions of the 1600 x 900 design: a mission bar across the top; the formation view over the
+// metrics on the left; the plots in the middle; the editors on the right.
 constexpr float kMissionHeight = 66.0f;
 constexpr float kLeftWidth = 0.35f, kMiddleWidth = 0.3375f;
 constexpr float kFormationHeight = 0.64f;  // of the height below the mission bar
