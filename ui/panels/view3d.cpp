@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/engine/current.hpp"
 #include "ui/graph_edges.hpp"
 #include "ui/link_delays.hpp"
 #include "ui/locate.hpp"
@@ -65,6 +66,11 @@ class View3dPanel final : public Panel {
         if (serial_ != state.mission_serial) {
             edges_ = graph_edges(state.mission);
             delays_.rebuild(state.mission);
+            try {
+                water_ = CurrentField(state.mission.environment.current);
+            } catch (const std::exception&) {
+                water_ = CurrentField();  // a mission is validated before it gets here
+            }
             path_ = planned_path_points(state.mission, kPathPoints);
             serial_ = state.mission_serial;
         }
@@ -97,6 +103,8 @@ class View3dPanel final : public Panel {
         if (show_trails_) trails(dl, project, scene, state);
         if (show_links_) links(dl, project, scene, s, state);
         if (show_slots_) slots(dl, project, scene, state);
+        if (water_.active()) water(dl, project, scene, s, state);
+        modem_ranges(dl, project, scene, state);
         view3d::Mesh mesh(dl);
         vehicles(mesh, project, scene, s, state, viewport);
         axes(dl, end);
@@ -351,6 +359,83 @@ class View3dPanel final : public Panel {
         }
     }
 
+    // An arrow from p along the water's velocity v, `metres_per_speed` m drawn per m/s.
+    static void current_arrow(ImDrawList* dl, const view3d::Projector& project, const Vec3& p,
+                              const Vec3& v, double metres_per_speed, ImU32 colour) {
+        const auto seg = project.segment(p, p + v * metres_per_speed);
+        if (!seg) return;
+        const ImVec2 a = im(seg->first), b = im(seg->second);
+        const float len = std::hypot(b.x - a.x, b.y - a.y);
+        if (len < 2.0f) return;
+        const ImVec2 u((b.x - a.x) / len, (b.y - a.y) / len);
+        dl->AddLine(a, b, colour, 1.0f);
+        dl->AddTriangleFilled(b, ImVec2(b.x - u.x * 5 - u.y * 2.5f, b.y - u.y * 5 + u.x * 2.5f),
+                              ImVec2(b.x - u.x * 5 + u.y * 2.5f, b.y - u.y * 5 - u.x * 2.5f),
+                              colour);
+    }
+
+    // The ocean current (environment.current) now: arrows on an 8 x 8 grid over the depth
+    // grid's square at the fleet's mean depth, scaled so the fastest spans most of a cell, and
+    // at each vehicle drawn one by one.
+    void water(ImDrawList* dl, const view3d::Projector& project, const Scene& scene,
+               const Snapshot& s, const ConsoleState& state) const {
+        constexpr int kCells = 8;
+        const view3d::DepthGrid g = view3d::depth_grid(scene.lo, scene.hi);
+        double depth = 0.0;
+        for (const Vec3& p : scene.positions) depth += p.z() / std::max(scene.n, 1);
+        std::vector<std::pair<Vec3, Vec3>> samples;
+        double fastest = 0.0;
+        for (int r = 0; r < kCells; ++r) {
+            for (int c = 0; c < kCells; ++c) {
+                const Vec3 p(g.x0 + (r + 0.5) * (g.x1 - g.x0) / kCells,
+                             g.y0 + (c + 0.5) * (g.y1 - g.y0) / kCells, depth);
+                const Vec3 v = water_(s.t, p);
+                if (!v.allFinite()) continue;
+                fastest = std::max(fastest, v.norm());
+                samples.emplace_back(p, v);
+            }
+        }
+        if (!(fastest > 1e-9)) return;
+        const double scale = 0.8 * std::min(g.x1 - g.x0, g.y1 - g.y0) / kCells / fastest;
+        for (const auto& [p, v] : samples)
+            current_arrow(dl, project, p, v, scale, IM_COL32(110, 170, 230, 90));
+        for (int i = 0; i < scene.n; ++i) {
+            if (!detailed(state, scene.n, i)) continue;
+            const Vec3 v = water_(s.t, scene.positions[i]);
+            if (v.allFinite())
+                current_arrow(dl, project, scene.positions[i], v, scale,
+                              IM_COL32(120, 210, 255, 220));
+        }
+    }
+
+    // Under the acoustic modem (channel.acoustic) with a range: that range around each selected
+    // follower, as a sphere's three great circles (horizontal, north-down, east-down).
+    void modem_ranges(ImDrawList* dl, const view3d::Projector& project, const Scene& scene,
+                      const ConsoleState& state) const {
+        const AcousticSpec& a = state.mission.channel.acoustic;
+        if (!a.enabled || !a.max_range || !(*a.max_range > 0.0)) return;
+        constexpr int kSegments = 48;
+        const double r = *a.max_range;
+        for (const int i : state.selection.followers()) {
+            if (i >= scene.n) continue;
+            const Vec3& c = scene.positions[i];
+            for (int plane = 0; plane < 3; ++plane) {
+                auto at = [&](int k) {
+                    const double u = 2.0 * M_PI * k / kSegments;
+                    const double p = r * std::cos(u), q = r * std::sin(u);
+                    return plane == 0   ? Vec3(c.x() + p, c.y() + q, c.z())
+                           : plane == 1 ? Vec3(c.x() + p, c.y(), c.z() + q)
+                                        : Vec3(c.x(), c.y() + p, c.z() + q);
+                };
+                const ImU32 colour = IM_COL32(120, 200, 255, plane == 0 ? 120 : 60);
+                for (int k = 0; k < kSegments; ++k) {
+                    if (const auto seg = project.segment(at(k), at(k + 1)))
+                        dl->AddLine(im(seg->first), im(seg->second), colour, 1.0f);
+                }
+            }
+        }
+    }
+
     // Back to front; each at the detail its size on the screen allows.
     void vehicles(view3d::Mesh& mesh, const view3d::Projector& project, const Scene& scene,
                   const Snapshot& s, const ConsoleState& state,
@@ -448,6 +533,7 @@ class View3dPanel final : public Panel {
 
     std::vector<GraphEdge> edges_;
     LinkDelays delays_;
+    CurrentField water_;
     std::vector<Vec3> path_;
     std::uint64_t serial_ = 0;
     view3d::OrbitCamera camera_;
