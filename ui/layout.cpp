@@ -17,11 +17,12 @@ constexpr std::array<PanelInfo, kPanelCount> kPanels = {{
     {PanelId::gains, "gains", "Gains"},
     {PanelId::plots, "plots", "Plots"},
     {PanelId::metrics, "metrics", "Metrics"},
+    {PanelId::view3d, "view3d", "3-D view"},
 }};
 
 constexpr std::array<WindowInfo, kWindowCount> kWindows = {{
     {WindowId::mission, "Mission", {PanelId::mission}, 1},
-    {WindowId::formation, "Formation", {PanelId::formation}, 1},
+    {WindowId::formation, "Formation", {PanelId::formation, PanelId::view3d}, 2},
     {WindowId::metrics, "Metrics", {PanelId::metrics}, 1},
     {WindowId::plots, "Plots", {PanelId::plots}, 1},
     {WindowId::formation_editors, "Edit: formation", {PanelId::topology, PanelId::offsets}, 2},
