@@ -24,6 +24,7 @@
 #include "ui/link_delays.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
+#include "ui/panels/chart_glyphs.hpp"
 #include "ui/panels/planned_path.hpp"
 #include "ui/plot.hpp"
 #include "ui/theme.hpp"
@@ -154,7 +155,7 @@ class FormationPanel final : public Panel {
         }
         draw_slots(dl, scene, s, state, view, glyphs);
         draw_vehicles(dl, scene, s, state, view, glyphs);
-        legend(dl, at, !whole(n));
+        chart_legend(dl, at, !whole(n));
         dl->PopClipRect();
         tooltips(scene, s, state, hovered);
         if (refusal_) error_text(refusal_->message);
@@ -336,14 +337,14 @@ class FormationPanel final : public Panel {
     void draw_vehicles(ImDrawList* dl, const TopScene& scene, const Snapshot& s,
                        const ConsoleState& state, const ImRect& view, bool glyphs) const {
         const int n = scene.n;
-        vehicle(dl, screen(scene.leader), s.leader.p(4), 9.0f, leader_colour(), "L");
+        vehicle_glyph(dl, screen(scene.leader), s.leader.p(4), 9.0f, leader_colour(), "L");
         for (int i = 0; i < n; ++i) {
             if (state.selection.contains(i) && !whole(n)) continue;
             const ImVec2 q = screen(scene.followers[i]);
             if (!view.Contains(q)) continue;
             if (glyphs) {
-                vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i),
-                        whole(n) ? std::to_string(i + 1).c_str() : "");
+                vehicle_glyph(dl, q, s.eta(4, i), 7.5f, colour(state, n, i),
+                              whole(n) ? std::to_string(i + 1).c_str() : "");
             } else {
                 dl->AddRectFilled(ImVec2(q.x - 1.5f, q.y - 1.5f), ImVec2(q.x + 1.5f, q.y + 1.5f),
                                   fleet_colour());
@@ -354,7 +355,7 @@ class FormationPanel final : public Panel {
             if (i >= n) continue;
             const ImVec2 q = screen(scene.followers[i]);
             if (!whole(n))
-                vehicle(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), s.names[i].c_str());
+                vehicle_glyph(dl, q, s.eta(4, i), 7.5f, colour(state, n, i), s.names[i].c_str());
             dl->AddCircle(q, 11.0f, IM_COL32(255, 255, 255, 200), 20, 1.5f);
             locate("formation.vehicle[" + std::to_string(i) + "]", Rect{q, q});
         }
@@ -508,18 +509,6 @@ class FormationPanel final : public Panel {
                const std::vector<Xy>& followers) const {
         constexpr float kCurrentPixels = 60.0f;
         const int n = static_cast<int>(followers.size());
-        auto arrow = [&](ImVec2 from, const Vec3& v, ImU32 colour) {
-            // North is up, east is right.
-            const ImVec2 tip(from.x + static_cast<float>(v.y()) * kCurrentPixels,
-                             from.y - static_cast<float>(v.x()) * kCurrentPixels);
-            const float len = std::hypot(tip.x - from.x, tip.y - from.y);
-            if (len < 1.0f) return;
-            const ImVec2 u((tip.x - from.x) / len, (tip.y - from.y) / len);
-            dl->AddLine(from, tip, colour, 1.2f);
-            dl->AddTriangleFilled(
-                tip, ImVec2(tip.x - u.x * 5 - u.y * 2.5f, tip.y - u.y * 5 + u.x * 2.5f),
-                ImVec2(tip.x - u.x * 5 + u.y * 2.5f, tip.y - u.y * 5 - u.x * 2.5f), colour);
-        };
         double depth = 0.0;
         for (int i = 0; i < n; ++i) depth += s.eta(2, i) / n;
         constexpr int kCells = 8;
@@ -528,51 +517,14 @@ class FormationPanel final : public Panel {
                 const ImVec2 q(at.x + (c + 0.5f) * (end.x - at.x) / kCells,
                                at.y + (r + 0.5f) * (end.y - at.y) / kCells);
                 const Xy w = world(q);
-                arrow(q, water_(s.t, Vec3(w.x, w.y, depth)), IM_COL32(110, 170, 230, 70));
+                current_arrow(dl, q, water_(s.t, Vec3(w.x, w.y, depth)), kCurrentPixels,
+                              IM_COL32(110, 170, 230, 70));
             }
         }
         for (int i = 0; i < n; ++i) {
             if (!detailed(state, n, i)) continue;
-            arrow(screen(followers[i]), water_(s.t, s.eta.col(i).head<3>()),
-                  IM_COL32(120, 210, 255, 220));
-        }
-    }
-
-    static void vehicle(ImDrawList* dl, ImVec2 at, double psi, float size, ImU32 colour,
-                        const char* label) {
-        // Heading psi from north, clockwise: on screen north is up and east is right.
-        const float sx = static_cast<float>(std::sin(psi)), sy = static_cast<float>(-std::cos(psi));
-        const ImVec2 nose(at.x + sx * size, at.y + sy * size);
-        const ImVec2 left(at.x - sx * size * 0.6f + sy * size * 0.55f,
-                          at.y - sy * size * 0.6f - sx * size * 0.55f);
-        const ImVec2 right(at.x - sx * size * 0.6f - sy * size * 0.55f,
-                           at.y - sy * size * 0.6f + sx * size * 0.55f);
-        dl->AddTriangleFilled(nose, left, right, colour);
-        dl->AddTriangle(nose, left, right, IM_COL32(0, 0, 0, 160), 1.0f);
-        dl->AddText(ImVec2(at.x + size * 0.8f, at.y - size * 1.3f), colour, label);
-    }
-
-    static void legend(ImDrawList* dl, ImVec2 at, bool fleet) {
-        const float x = at.x + 6, y = at.y + 4, lh = ImGui::GetTextLineHeight();
-        const float rows = fleet ? 5.0f : 4.0f;
-        dl->AddRectFilled(ImVec2(x - 3, y - 2), ImVec2(x + 170, y + lh * rows + 2),
-                          IM_COL32(0, 0, 0, 120), 3.0f);
-        vehicle(dl, ImVec2(x + 6, y + lh * 0.5f), 0.0, 6.0f, leader_colour(), "");
-        dl->AddText(ImVec2(x + 16, y), leader_colour(), "leader, followers");
-        dl->AddCircle(ImVec2(x + 6, y + lh * 1.5f), 5.0f, slot_colour(), 16, 1.5f);
-        dl->AddText(ImVec2(x + 16, y + lh), leader_colour(), "slot p0 + o_i");
-        dl->AddLine(ImVec2(x + 2, y + lh * 2.5f), ImVec2(x + 10, y + lh * 2.5f), leader_colour(),
-                    1.5f);
-        dl->AddLine(ImVec2(x + 6, y + lh * 2.1f), ImVec2(x + 6, y + lh * 2.9f), leader_colour(),
-                    1.5f);
-        dl->AddText(ImVec2(x + 16, y + lh * 2), leader_colour(), "estimate of the leader");
-        dl->AddLine(ImVec2(x, y + lh * 3.5f), ImVec2(x + 12, y + lh * 3.5f), flash_colour(), 2.0f);
-        dl->AddText(ImVec2(x + 16, y + lh * 3), leader_colour(), "event message in flight");
-        if (fleet) {
-            dl->AddCircle(ImVec2(x + 6, y + lh * 4.5f), 5.0f, IM_COL32(255, 255, 255, 200), 16,
-                          1.5f);
-            dl->AddText(ImVec2(x + 16, y + lh * 4), leader_colour(),
-                        "selected: links, slot, trail");
+            current_arrow(dl, screen(followers[i]), water_(s.t, s.eta.col(i).head<3>()),
+                          kCurrentPixels, IM_COL32(120, 210, 255, 220));
         }
     }
 
