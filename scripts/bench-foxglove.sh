@@ -15,14 +15,8 @@ seconds="${3:-10}"
 rounds="${4:-3}"
 shift $(( $# < 4 ? $# : 4 ))
 here="$root/tests/foxglove"
-work="$(mktemp -d)"
-server=""
-cleanup() {
-  [ -n "$server" ] && kill "$server" 2>/dev/null || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-(cd "$here" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+source "$root/tests/support/node_session.sh"
+install_node_client "$here"
 
 "$build/shoal" serve "$mission" --port 0 --console none --rtf 0 --autosave off --foxglove 0 "$@" \
   >"$work/serve.out" 2>"$work/serve.err" &

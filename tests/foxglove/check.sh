@@ -7,15 +7,9 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 shoal="$1"
 mission="$2"
-work="$(mktemp -d)"
-server=""
-cleanup() {
-  [ -n "$server" ] && kill "$server" 2>/dev/null || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
+source "$here/../support/node_session.sh"
 
-(cd "$here" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+install_node_client "$here"
 
 "$shoal" serve "$mission" --port 0 --console none --rtf 5 --autosave off --foxglove 0 \
   >"$work/serve.out" 2>"$work/serve.err" &
