@@ -8,7 +8,7 @@
 namespace shoal {
 
 void vehicle_glyph(ImDrawList* dl, ImVec2 at, double psi, float size, ImU32 colour,
-                    const char* label) {
+                   const char* label) {
     // Heading psi from north, clockwise: on screen north is up and east is right.
     const float sx = static_cast<float>(std::sin(psi)), sy = static_cast<float>(-std::cos(psi));
     const ImVec2 nose(at.x + sx * size, at.y + sy * size);
@@ -30,18 +30,14 @@ void chart_legend(ImDrawList* dl, ImVec2 at, bool fleet) {
     dl->AddText(ImVec2(x + 16, y), leader_colour(), "leader, followers");
     dl->AddCircle(ImVec2(x + 6, y + lh * 1.5f), 5.0f, slot_colour(), 16, 1.5f);
     dl->AddText(ImVec2(x + 16, y + lh), leader_colour(), "slot p0 + o_i");
-    dl->AddLine(ImVec2(x + 2, y + lh * 2.5f), ImVec2(x + 10, y + lh * 2.5f), leader_colour(),
-                1.5f);
-    dl->AddLine(ImVec2(x + 6, y + lh * 2.1f), ImVec2(x + 6, y + lh * 2.9f), leader_colour(),
-                1.5f);
+    dl->AddLine(ImVec2(x + 2, y + lh * 2.5f), ImVec2(x + 10, y + lh * 2.5f), leader_colour(), 1.5f);
+    dl->AddLine(ImVec2(x + 6, y + lh * 2.1f), ImVec2(x + 6, y + lh * 2.9f), leader_colour(), 1.5f);
     dl->AddText(ImVec2(x + 16, y + lh * 2), leader_colour(), "estimate of the leader");
     dl->AddLine(ImVec2(x, y + lh * 3.5f), ImVec2(x + 12, y + lh * 3.5f), flash_colour(), 2.0f);
     dl->AddText(ImVec2(x + 16, y + lh * 3), leader_colour(), "event message in flight");
     if (fleet) {
-        dl->AddCircle(ImVec2(x + 6, y + lh * 4.5f), 5.0f, IM_COL32(255, 255, 255, 200), 16,
-                      1.5f);
-        dl->AddText(ImVec2(x + 16, y + lh * 4), leader_colour(),
-                    "selected: links, slot, trail");
+        dl->AddCircle(ImVec2(x + 6, y + lh * 4.5f), 5.0f, IM_COL32(255, 255, 255, 200), 16, 1.5f);
+        dl->AddText(ImVec2(x + 16, y + lh * 4), leader_colour(), "selected: links, slot, trail");
     }
 }
 
