@@ -49,7 +49,7 @@ struct SurfaceScratch {
             m->resize(5, std::max(n, Eigen::Index(kScratchDoubles / 5)));
     }
 };
-[[maybe_unused]] const bool kWarmed =
+[[maybe_unused]] const bool kConsensusScratchWarmed =
     register_scratch_warmer([] { scratch_buffers<SurfaceScratch>().reserve(1); });
 using Flat = Eigen::Map<Eigen::ArrayXd>;
 using ConstFlat = Eigen::Map<const Eigen::ArrayXd>;

@@ -14,7 +14,7 @@ FxtdoState make_fxtdo_state(const Eigen::Ref<const Eigen::ArrayXd>& f0) {
 
 namespace {
 // Grown to the largest block seen, never shrunk: steady stepping allocates nothing.
-struct Scratch {
+struct FxtdoScratch {
     Eigen::ArrayXd f_err, a, sigma;
     void reserve(Eigen::Index n) {
         if (f_err.size() >= n) return;
@@ -22,8 +22,8 @@ struct Scratch {
             x->resize(std::max(n, Eigen::Index(kScratchDoubles)));
     }
 };
-[[maybe_unused]] const bool kWarmed =
-    register_scratch_warmer([] { scratch_buffers<Scratch>().reserve(1); });
+[[maybe_unused]] const bool kFxtdoScratchWarmed =
+    register_scratch_warmer([] { scratch_buffers<FxtdoScratch>().reserve(1); });
 }  // namespace
 
 void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen::ArrayXd>& f_next,
@@ -34,7 +34,7 @@ void fxtdo_step(const FxtdoGains& gains, double h, const Eigen::Ref<const Eigen:
 void fxtdo_step(const FxtdoGains& gains, double h,
                 const Eigen::Ref<const Eigen::ArrayXd>& f_next_all, FxtdoState& state,
                 Eigen::Index begin, Eigen::Index count) {
-    Scratch& w = scratch_buffers<Scratch>();
+    FxtdoScratch& w = scratch_buffers<FxtdoScratch>();
     w.reserve(count);
     auto f_err = w.f_err.head(count), a = w.a.head(count), sigma = w.sigma.head(count);
     auto f_hat = state.f_hat.segment(begin, count), f_prev = state.f_prev.segment(begin, count);

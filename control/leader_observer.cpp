@@ -9,22 +9,22 @@ namespace shoal {
 
 namespace {
 // Grown to the largest block seen, never shrunk; a block uses the first columns.
-struct Scratch {
+struct LeaderObserverScratch {
     Mat5X diff, powers, corr_p, corr_v;
 };
 
 void reserve(Mat5X& m, Eigen::Index cols) {
     if (m.cols() < cols) m.resize(5, std::max(cols, Eigen::Index(kScratchDoubles / 5)));
 }
-[[maybe_unused]] const bool kWarmed = register_scratch_warmer([] {
-    Scratch& w = scratch_buffers<Scratch>();
+[[maybe_unused]] const bool kLeaderObserverScratchWarmed = register_scratch_warmer([] {
+    LeaderObserverScratch& w = scratch_buffers<LeaderObserverScratch>();
     for (Mat5X* m : {&w.diff, &w.powers, &w.corr_p, &w.corr_v}) reserve(*m, 1);
 });
 
 // out.col(l - begin) = [sig^a + sig^b](own.col(receiver[l]) - received.col(l)), l in the block
 void calc_powers(const LeaderObserverGains& g, const ObserverLinks& links, const Mat5X& own,
-                 const Mat5X& received, Scratch& w, Eigen::Index begin, Eigen::Index count,
-                 Mat5X& out) {
+                 const Mat5X& received, LeaderObserverScratch& w, Eigen::Index begin,
+                 Eigen::Index count, Mat5X& out) {
     reserve(w.diff, count);
     for (Eigen::Index l = 0; l < count; ++l)
         w.diff.col(l) = own.col(links.receiver[begin + l]) - received.col(begin + l);
@@ -63,7 +63,7 @@ void calc_observer_powers(const LeaderObserverGains& gains, const ObserverLinks&
                           const Mat5X& received_p, const Mat5X& received_v, const Mat5X& p_hat,
                           const Mat5X& v_hat, Mat5X& powers_p, Mat5X& powers_v, Eigen::Index begin,
                           Eigen::Index count) {
-    Scratch& w = scratch_buffers<Scratch>();
+    LeaderObserverScratch& w = scratch_buffers<LeaderObserverScratch>();
     calc_powers(gains, links, p_hat, received_p, w, begin, count, powers_p);
     calc_powers(gains, links, v_hat, received_v, w, begin, count, powers_v);
 }
@@ -71,7 +71,7 @@ void calc_observer_powers(const LeaderObserverGains& gains, const ObserverLinks&
 void leader_observer_update(const ObserverLinks& links, double h, const Vec5& U0,
                             const Mat5X& powers_p, const Mat5X& powers_v, Mat5X& p_hat,
                             Mat5X& v_hat, Eigen::Index begin, Eigen::Index count) {
-    Scratch& w = scratch_buffers<Scratch>();
+    LeaderObserverScratch& w = scratch_buffers<LeaderObserverScratch>();
     sum_corrections(links, links.gain_p, powers_p, begin, count, w.corr_p);
     sum_corrections(links, links.gain_v, powers_v, begin, count, w.corr_v);
     auto p = p_hat.middleCols(begin, count);

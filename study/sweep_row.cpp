@@ -10,7 +10,7 @@ namespace shoal {
 
 namespace {
 
-std::string number(double x) {
+std::string cell_text(double x) {
     if (std::isnan(x)) return "";
     if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
     char buf[32];
@@ -18,7 +18,7 @@ std::string number(double x) {
     return std::string(buf, r.ptr);
 }
 std::string time_text(double t) {
-    return std::isinf(t) && t > 0 ? "never" : number(t);
+    return std::isinf(t) && t > 0 ? "never" : cell_text(t);
 }
 
 const RunMetrics& metrics(const PointOutcome& o) {
@@ -68,7 +68,7 @@ std::vector<Column> make_columns() {
              return std::string(text);
          }});
     c.push_back({{"diverged_t", "time of the divergence, s"}, [](const PointOutcome& o) {
-                     return diverged(o) ? number(o.result.divergence.time) : "";
+                     return diverged(o) ? cell_text(o.result.divergence.time) : "";
                  }});
     c.push_back({{"diverged_vehicle", "the follower that diverged"}, [](const PointOutcome& o) {
                      const int v = o.result.divergence.vehicle;
@@ -80,19 +80,19 @@ std::vector<Column> make_columns() {
         {{"diverged_quantity", "the quantity that left its range (theta, U, p_hat, ...)"},
          [](const PointOutcome& o) { return diverged(o) ? o.result.divergence.quantity : ""; }});
     c.push_back({{"t_end", "simulated time reached, s"},
-                 [](const PointOutcome& o) { return number(metrics(o).t_end); }});
+                 [](const PointOutcome& o) { return cell_text(metrics(o).t_end); }});
     const char* stat[3] = {"mean", "min", "max"};
     for (int k = 0; k < 3; ++k) {
         c.push_back({{std::string("events_") + stat[k], "events per follower over the followers"},
                      [k](const PointOutcome& o) {
-                         return number(spread(o, [](auto& f) { return double(f.events); })[k]);
+                         return cell_text(spread(o, [](auto& f) { return double(f.events); })[k]);
                      }});
     }
     for (int k = 0; k < 3; ++k) {
         c.push_back({{std::string("saving_") + stat[k],
                       "saving rate 1 - events / samples over the followers"},
                      [k](const PointOutcome& o) {
-                         return number(spread(o, [](auto& f) { return f.saving_rate; })[k]);
+                         return cell_text(spread(o, [](auto& f) { return f.saving_rate; })[k]);
                      }});
     }
     for (int q = 0; q < kQuantities; ++q) {
@@ -104,14 +104,14 @@ std::vector<Column> make_columns() {
     for (int q = 0; q < kQuantities; ++q) {
         c.push_back({{std::string("steady_") + kQuantityNames[q],
                       "steady-state error of the worst follower (mean over the steady window)"},
-                     [q](const PointOutcome& o) { return number(metrics(o).steady[q]); }});
+                     [q](const PointOutcome& o) { return cell_text(metrics(o).steady[q]); }});
     }
     // Where the engine found two vehicles with finite positions (sim/engine/separation.hpp), else
     // empty.
     c.push_back({{"min_separation", "smallest distance between any two vehicles over the run, m"},
                  [](const PointOutcome& o) {
                      const Separation& s = metrics(o).min_separation;
-                     return s.found() ? number(s.distance) : "";
+                     return s.found() ? cell_text(s.distance) : "";
                  }});
     c.push_back({{"min_separation_pair", "the two vehicles at that distance (a b)"},
                  [](const PointOutcome& o) {
@@ -121,11 +121,11 @@ std::vector<Column> make_columns() {
                  }});
     c.push_back({{"min_separation_t", "when, s"}, [](const PointOutcome& o) {
                      const Separation& s = metrics(o).min_separation;
-                     return s.found() ? number(s.time) : "";
+                     return s.found() ? cell_text(s.time) : "";
                  }});
     c.push_back({{"rmse_e1_z_mean", "RMSE of e1's z component, mean over the followers"},
                  [](const PointOutcome& o) {
-                     return number(spread(o, [](auto& f) { return f.rmse_e1_z; })[0]);
+                     return cell_text(spread(o, [](auto& f) { return f.rmse_e1_z; })[0]);
                  }});
     return c;
 }

@@ -47,7 +47,7 @@ void only_keys(const json& j, const std::string& where, const std::set<std::stri
     }
 }
 
-double number(const json& j, const std::string& where) {
+double spec_number(const json& j, const std::string& where) {
     if (!j.is_number()) refuse(where, "must be a number");
     const double x = j.get<double>();
     if (!std::isfinite(x)) refuse(where, "must be finite");
@@ -68,8 +68,8 @@ void read_interval(SweepAxis& a, const json& j, const std::string& where, bool l
     for (const char* k : {"from", "to", "count"}) {
         if (!j.contains(k)) refuse(where + "." + k, "missing");
     }
-    a.from = number(j.at("from"), where + ".from");
-    a.to = number(j.at("to"), where + ".to");
+    a.from = spec_number(j.at("from"), where + ".from");
+    a.to = spec_number(j.at("to"), where + ".to");
     const long count = integer(j.at("count"), where + ".count", 0, kMaxPoints);
     if (count == 0) refuse(where + ".count", "an empty axis (count 0): give at least one value");
     if (log && (a.from <= 0 || a.to <= 0)) refuse(where, "logspace needs from > 0 and to > 0");
@@ -122,10 +122,10 @@ SweepAxis read_axis(const json& j, const std::string& where, const json& base) {
         }
         a.scatter = true;
         a.scatter_position = j.at("scatter").contains("position")
-                                 ? number(j.at("scatter").at("position"), sw + ".position")
+                                 ? spec_number(j.at("scatter").at("position"), sw + ".position")
                                  : 0.0;
         a.scatter_angle = j.at("scatter").contains("angle")
-                              ? number(j.at("scatter").at("angle"), sw + ".angle")
+                              ? spec_number(j.at("scatter").at("angle"), sw + ".angle")
                               : 0.0;
         if (a.scatter_position < 0 || a.scatter_angle < 0)
             refuse(sw, "position and angle must be >= 0");
@@ -296,7 +296,7 @@ SweepSpec sweep_spec_from_json(const json& j, const std::string& file) {
         refuse("base", base_path.string() + ": " + e.what());
     }
     if (j.contains("t_end")) {
-        s.t_end = number(j.at("t_end"), "t_end");
+        s.t_end = spec_number(j.at("t_end"), "t_end");
         if (*s.t_end <= 0) refuse("t_end", "must be > 0");
     }
     if (j.contains("sampler")) s.sampler = read_sampler(j.at("sampler"));

@@ -17,16 +17,13 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/number_text.hpp"
 #include "sim/report/metrics.hpp"
+#include "tests/support/missions.hpp"
 #include "web/api.hpp"
 
 namespace shoal {
 namespace {
 
 using nlohmann::json;
-
-Mission paper() {
-    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json");
-}
 
 ApiRequest request(std::string method, std::string path, std::string body = "",
                    std::string content_type = "application/json") {
@@ -60,7 +57,7 @@ void expect_error(const ApiResponse& r, int status, const std::string& type,
 
 class ApiTest : public ::testing::Test {
   protected:
-    ApiTest() : runner_(paper(), RunnerOptions{}), api_(runner_) {}
+    ApiTest() : runner_(paper_mission(), RunnerOptions{}), api_(runner_) {}
 
     ApiResponse call(const std::string& method, const std::string& path,
                      const std::string& body = "",
@@ -218,7 +215,7 @@ TEST_F(ApiTest, InvalidMissionIs422WithItsPath) {
 // With a token every /api/v1 route needs it, reads included (a network peer
 // must not see the mission); the page and the API's description stay public.
 TEST(ApiToken, EveryApiRouteNeedsTheBearerTokenButThePageAndOpenApi) {
-    Runner runner(paper(), RunnerOptions{});
+    Runner runner(paper_mission(), RunnerOptions{});
     ApiOptions options;
     options.token = "s3cret";
     Api api(runner, options);
@@ -262,7 +259,7 @@ TEST(ApiToken, EveryApiRouteNeedsTheBearerTokenButThePageAndOpenApi) {
 
 // DNS rebinding shows as a foreign Host; a cross-site page as a foreign Origin.
 TEST(ApiHosts, OnlyLoopbackListenedAndAllowedHostsAreAnswered) {
-    Runner runner(paper(), RunnerOptions{});
+    Runner runner(paper_mission(), RunnerOptions{});
     ApiOptions options;
     options.allowed_hosts = {"shoal.lab", "10.1.2.3"};
     Api api(runner, options);
@@ -286,7 +283,7 @@ TEST(ApiHosts, OnlyLoopbackListenedAndAllowedHostsAreAnswered) {
 }
 
 TEST(ApiHosts, MutatingRequestsFromAnotherOriginAreRefused) {
-    Runner runner(paper(), RunnerOptions{});
+    Runner runner(paper_mission(), RunnerOptions{});
     ApiOptions options;
     options.allowed_hosts = {"console.lab"};
     Api api(runner, options);
@@ -489,7 +486,7 @@ TEST_F(ApiTest, HistoryAsJsonAndCsv) {
 // GET /state?wait=...: a long poll that answers when the run has ended (any end), when its
 // time reaches until=, or after timeout=, saying which in X-Wait.
 TEST(ApiStateWait, AnswersAtTheEndAtATimeOrAfterTheTimeout) {
-    Mission m = paper();
+    Mission m = paper_mission();
     m.time.end = 3.0;
     Runner runner(m, RunnerOptions{});
     Api api(runner);
@@ -528,7 +525,7 @@ TEST(ApiStateWait, AnswersAtTheEndAtATimeOrAfterTheTimeout) {
 // A wait takes a slot from the budget of waiting requests; with none left it is refused at
 // once (503 with Retry-After) unless its answer is ready.
 TEST(ApiStateWait, RefusedAtOnceWhenEverySlotIsTaken) {
-    Runner runner(paper(), RunnerOptions{});
+    Runner runner(paper_mission(), RunnerOptions{});
     WorkerHolds holds(1);
     ApiOptions options;
     options.holds = &holds;
@@ -660,7 +657,7 @@ TEST_F(ApiTest, EventStreamSendsStateAtTheRateAndEveryTrigger) {
 // A fleet of n built from the paper mission (until the shipped missions/scale/ fleets land):
 // every follower hears the leader, slots on a 10 m grid. The one place that writes a topology.
 Mission fleet(int n) {
-    Mission m = paper();
+    Mission m = paper_mission();
     const FollowerSpec model = m.vehicles.followers.front();
     m.vehicles.followers.clear();
     for (int i = 0; i < n; ++i) {

@@ -21,12 +21,13 @@ using shoal::Result;
 using shoal::run_shoal;
 using shoal::TempDir;
 
-const std::string kPaper = SHOAL_SOURCE_DIR "/missions/paper.json";
+const std::string kPaperPath = SHOAL_SOURCE_DIR "/missions/paper.json";
 
 TEST(CommandLineFiles, RunOutRefusesAFifoInsteadOfWaitingOnIt) {
     TempDir d("shoal-cli-files");
     ASSERT_EQ(::mkfifo((d.path() / "timeseries.csv").c_str(), 0600), 0);
-    const Result r = run_shoal(d, "run " + kPaper + " --t-end 1 --out " + d.path().string(), 30);
+    const Result r =
+        run_shoal(d, "run " + kPaperPath + " --t-end 1 --out " + d.path().string(), 30);
     EXPECT_EQ(r.exit_code, 1) << r.err << " (124: it waited on the FIFO)";
     EXPECT_NE(r.err.find("timeseries.csv: it is a FIFO; shoal writes only regular files"),
               std::string::npos)
@@ -36,7 +37,7 @@ TEST(CommandLineFiles, RunOutRefusesAFifoInsteadOfWaitingOnIt) {
 TEST(CommandLineFiles, ServeRefusesAnAutosaveThatIsADevice) {
     TempDir d("shoal-cli-files");
     const Result r =
-        run_shoal(d, "serve " + kPaper + " --autosave /dev/null --console none --port 0", 20);
+        run_shoal(d, "serve " + kPaperPath + " --autosave /dev/null --console none --port 0", 20);
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_NE(r.err.find("cannot write /dev/null: it is a character device"), std::string::npos)
         << r.err;
@@ -48,11 +49,11 @@ TEST(CommandLineFiles, ServeRefusesAnAutosaveThatIsADevice) {
 TEST(CommandLineFiles, ResumeNamesAnInvalidAutosaveAndTheWayOut) {
     TempDir d("shoal-cli-files");
     const fs::path autosave = d.path() / "autosave.json";
-    nlohmann::json mission = nlohmann::json::parse(std::ifstream(kPaper));
+    nlohmann::json mission = nlohmann::json::parse(std::ifstream(kPaperPath));
     mission["time"]["step"] = -1;  // valid JSON, an invalid mission
     std::ofstream(autosave) << mission.dump();
     const Result r = run_shoal(d,
-                               "serve " + kPaper + " --autosave " + autosave.string() +
+                               "serve " + kPaperPath + " --autosave " + autosave.string() +
                                    " --resume --console none --port 0",
                                20);
     EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -68,7 +69,7 @@ TEST(CommandLineFiles, ServeRemovesTheTemporariesOfAKilledServe) {
     std::ofstream(leftover) << "half a mission";
     // --console none: the server runs until timeout stops it.
     const Result r = run_shoal(d,
-                               "serve " + kPaper + " --autosave " + autosave.string() +
+                               "serve " + kPaperPath + " --autosave " + autosave.string() +
                                    " --console none --port 0 --paused",
                                3);
     EXPECT_NE(r.err.find("removed 1 temporary file(s)"), std::string::npos) << r.err;

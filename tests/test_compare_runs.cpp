@@ -25,6 +25,7 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/plot_table.hpp"
 #include "sim/report/run_overlay.hpp"
+#include "tests/support/missions.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -37,10 +38,6 @@ namespace {
 using nlohmann::json;
 
 constexpr long kSamples = 60;  // 30 s of the paper mission
-
-Mission paper() {
-    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
-}
 
 // A paper run of kSamples samples recorded to `path`, its runner still holding the history the
 // recording must reproduce (the recorder, which the runner observes, outlives it).
@@ -58,7 +55,7 @@ Recorded recorded_run(const std::string& path) {
     RunnerOptions o;
     o.observer = out.recorder.get();
     o.start_paused = true;
-    out.runner = std::make_unique<Runner>(paper(), o);
+    out.runner = std::make_unique<Runner>(paper_mission(), o);
     EXPECT_TRUE(out.runner->run_command(command::Step{true, kSamples}).ok());
     EXPECT_TRUE(out.recorder->finish().error.empty());
     return out;
@@ -123,7 +120,7 @@ TEST(RecordCompare, ARecordingsOverlayHoldsTheHistoryTheRunKept) {
 TEST(RecordCompare, AnOutFoldersOverlayHoldsItsTableAndWhatFollowsFromIt) {
     TempDir dir;
     std::filesystem::create_directories(dir.path() / "out");
-    Mission m = paper();
+    Mission m = paper_mission();
     m.time.end = 30.0;
     {
         std::ofstream csv(dir / "out/timeseries.csv");
@@ -236,7 +233,7 @@ TEST_F(RecordCompareRefusals, EveryRefusalSaysWhyAndKeepsTheRunComparedWith) {
 TEST(RunnerPlotCsv, APlotsCsvHoldsTheHistorysValues) {
     RunnerOptions o;
     o.start_paused = true;
-    Runner runner(paper(), o);
+    Runner runner(paper_mission(), o);
     ASSERT_TRUE(runner.run_command(command::Step{true, 20}).ok());
     const auto table = read_csv(plot_csv(runner, *find_plot("disturbance")));
     const auto rows = runner.history({"d", "d_hat"}, -std::numeric_limits<double>::infinity());
@@ -269,7 +266,7 @@ TEST(RunnerPlotCsv, APlotsCsvHoldsTheHistorysValues) {
     EXPECT_EQ(read_csv(plot_csv(runner, *find_plot("events"))).front().back(), "AUV5_events");
 }
 
-ApiRequest request(std::string method, std::string path, std::string body = "") {
+ApiRequest compare_request(std::string method, std::string path, std::string body = "") {
     ApiRequest r;
     r.method = std::move(method);
     r.path = std::move(path);
@@ -283,26 +280,26 @@ TEST(ApiCompare, PlotsAreServedAsCsvAndTheComparedRunIsLoadedAndCleared) {
     recorded_run(dir / "other.mcap");
     RunnerOptions ro;
     ro.start_paused = true;
-    Runner runner(paper(), ro);
+    Runner runner(paper_mission(), ro);
     ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok());
     CompareSlot slot(read_recording_overlay, MissionsFolder(dir.path().string()));
     ApiOptions options;
     options.compare = &slot;
     Api api(runner, options);
 
-    ApiResponse r = api.handle(request("GET", "/api/v1/plots/position"));
+    ApiResponse r = api.handle(compare_request("GET", "/api/v1/plots/position"));
     ASSERT_EQ(r.status, 200) << r.body;
     EXPECT_EQ(r.content_type, "text/csv");
     EXPECT_EQ(r.body, plot_csv(runner, *find_plot("position")));
     EXPECT_EQ(read_csv(r.body).size(), 11u);  // the header and ten samples
-    r = api.handle(request("GET", "/api/v1/plots/nothing"));
+    r = api.handle(compare_request("GET", "/api/v1/plots/nothing"));
     EXPECT_EQ(r.status, 404);
     EXPECT_NE(r.body.find("unknown_plot"), std::string::npos) << r.body;
 
-    r = api.handle(request("GET", "/api/v1/compare"));
+    r = api.handle(compare_request("GET", "/api/v1/compare"));
     ASSERT_EQ(r.status, 200);
     EXPECT_EQ(json::parse(r.body).at("loaded"), false);
-    r = api.handle(request("PUT", "/api/v1/compare", R"({"run": "other.mcap"})"));
+    r = api.handle(compare_request("PUT", "/api/v1/compare", R"({"run": "other.mcap"})"));
     ASSERT_EQ(r.status, 200) << r.body;
     const json loaded = json::parse(r.body);
     EXPECT_EQ(loaded.at("name"), "other");
@@ -315,19 +312,20 @@ TEST(ApiCompare, PlotsAreServedAsCsvAndTheComparedRunIsLoadedAndCleared) {
              {R"({"run": "../other.mcap"})", 403, "forbidden_path"},
              {R"({"run": 7})", 422, "invalid_body"},
              {R"({"run": "other.mcap", "extra": 1})", 422, "invalid_body"}}) {
-        r = api.handle(request("PUT", "/api/v1/compare", body));
+        r = api.handle(compare_request("PUT", "/api/v1/compare", body));
         EXPECT_EQ(r.status, status) << body << ": " << r.body;
         EXPECT_EQ(json::parse(r.body).at("error").at("type"), type) << body;
-        EXPECT_EQ(json::parse(api.handle(request("GET", "/api/v1/compare")).body).at("name"),
-                  "other");
+        EXPECT_EQ(
+            json::parse(api.handle(compare_request("GET", "/api/v1/compare")).body).at("name"),
+            "other");
     }
-    r = api.handle(request("DELETE", "/api/v1/compare"));
+    r = api.handle(compare_request("DELETE", "/api/v1/compare"));
     ASSERT_EQ(r.status, 200);
     EXPECT_EQ(json::parse(r.body).at("loaded"), false);
     EXPECT_EQ(slot.current(), nullptr);
     // A server without a slot says so.
     Api bare(runner);
-    EXPECT_EQ(bare.handle(request("GET", "/api/v1/compare")).status, 503);
+    EXPECT_EQ(bare.handle(compare_request("GET", "/api/v1/compare")).status, 503);
 }
 
 // Strongly different pixels (some channel by more than 80 of 255).
@@ -352,7 +350,7 @@ TEST(ConsoleCompare, TheComparedRunIsDrawnDashedInThePlots) {
     }
     RunnerOptions ro;
     ro.start_paused = true;
-    Runner runner(paper(), ro);
+    Runner runner(paper_mission(), ro);
     ASSERT_TRUE(runner.run_command(command::Step{true, 60}).ok());
     CompareSlot slot(read_recording_overlay, std::nullopt);
     class Sink final : public Commands {
@@ -399,7 +397,7 @@ TEST(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
     recorded_run(dir / "other.mcap");
     RunnerOptions ro;
     ro.start_paused = true;
-    Runner runner(paper(), ro);
+    Runner runner(paper_mission(), ro);
     ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok());
     CompareSlot slot(read_recording_overlay, MissionsFolder(dir.path().string()));
     RunnerCommands commands(runner, MissionsFolder(dir.path().string()));

@@ -23,7 +23,9 @@
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
+#include "tests/support/console_fixture.hpp"
 #include "tests/support/golden.hpp"
+#include "tests/support/missions.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/layout.hpp"
@@ -34,38 +36,6 @@
 using namespace shoal;
 
 namespace {
-
-constexpr int kWidth = 1600, kHeight = 900;
-
-Mission paper() {
-    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
-}
-
-// The sink tests use: remembers every command, answers nothing.
-class RecordingCommands final : public Commands {
-  public:
-    void submit(Command c) override { commands.push_back(std::move(c)); }
-    Mission load_mission(const std::string& file) override { return load_mission_file(file); }
-    void save_mission(const Mission& m, const std::string& path) override {
-        saved.emplace_back(m, path);
-    }
-    std::vector<Outcome> take_outcomes() override { return {}; }
-
-    std::vector<Command> commands;
-    std::vector<std::pair<Mission, std::string>> saved;
-};
-
-// A paused runner stepped to `seconds`, as `shoal snapshot` does.
-std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
-    RunnerOptions o;
-    o.start_paused = true;
-    auto r = std::make_unique<Runner>(m, o);
-    const long steps = std::lround(seconds / m.time.step);
-    if (steps > 0) {
-        EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok());
-    }
-    return r;
-}
 
 struct Stats {
     double mean[3] = {}, variance = 0;  // variance: of the luminance
@@ -129,20 +99,20 @@ void expect_layout(const Image& image) {
     }
 }
 
-Image render(Console& console, int width = kWidth, int height = kHeight) {
+Image render(Console& console, int width = kConsoleWidth, int height = kConsoleHeight) {
     return render_offscreen(console, width, height);
 }
 
 }  // namespace
 
 TEST(ConsoleSnapshot, PaperAtStart) {
-    const Mission m = paper();
+    const Mission m = paper_mission();
     auto runner = runner_at(m, 0.0);
     RecordingCommands sink;
     Console console(*runner, sink, {"paper.json", std::nullopt});
     const Image image = render(console);
-    ASSERT_EQ(image.width, kWidth);
-    EXPECT_GT(stats(image, Rect{{0, 0}, {kWidth, kHeight}}).variance, 100.0)
+    ASSERT_EQ(image.width, kConsoleWidth);
+    EXPECT_GT(stats(image, Rect{{0, 0}, {kConsoleWidth, kConsoleHeight}}).variance, 100.0)
         << "the image is uniform";
     expect_layout(image);
     expect_matches_golden(image, "console-paper-t0");
@@ -150,14 +120,14 @@ TEST(ConsoleSnapshot, PaperAtStart) {
 }
 
 TEST(ConsoleSnapshot, PaperAtThirtySeconds) {
-    const Mission m = paper();
+    const Mission m = paper_mission();
     auto runner = runner_at(m, 30.0);
     RecordingCommands sink;
     Console console(*runner, sink, {"missions/paper.json", std::nullopt});
     const Image image = render(console);
     expect_layout(image);
     // The plots have lines: every follower's colour shows in the plots panel, and in the view.
-    const ImVec2 display(kWidth, kHeight);
+    const ImVec2 display(kConsoleWidth, kConsoleHeight);
     for (int i = 0; i < 5; ++i) {
         EXPECT_GT(
             count_colour(image, window_rect(WindowId::plots, display), follower_colour(i), 40), 300)
@@ -184,7 +154,7 @@ TEST(ConsoleSnapshot, Fleet1000AtTenSeconds) {
 }
 
 TEST(ConsoleSnapshot, EveryPanelAlone) {
-    const Mission m = paper();
+    const Mission m = paper_mission();
     auto runner = runner_at(m, 30.0);
     RecordingCommands sink;
     for (const PanelInfo& p : panels()) {
@@ -201,9 +171,9 @@ TEST(ConsoleSnapshot, EveryPanelAlone) {
 class ConsoleInput : public ::testing::Test {
   protected:
     void SetUp() override {
-        runner_ = runner_at(paper(), 0.0);
+        runner_ = runner_at(paper_mission(), 0.0);
         console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
-        renderer_ = std::make_unique<OffscreenRenderer>(kWidth, kHeight);
+        renderer_ = std::make_unique<OffscreenRenderer>(kConsoleWidth, kConsoleHeight);
         ImGui::SetCurrentContext(renderer_->context());
         frames(2);  // windows and tables laid out
     }
@@ -244,7 +214,7 @@ class ConsoleInput : public ::testing::Test {
 };
 
 TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
-    const Mission original = paper();
+    const Mission original = paper_mission();
     ASSERT_EQ(link_weight(original.topology, 0, 2), 1.0)
         << "the test expects AUV1 to hear AUV3 in paper.json";
 
@@ -284,7 +254,7 @@ TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {
 }
 
 TEST_F(ConsoleInput, DraggingASlotMovesThatOffset) {
-    const Mission original = paper();
+    const Mission original = paper_mission();
     const ImVec2 slot = centre("formation.slot[2]");  // AUV3, o = (-25, 0)
     ImGuiIO& io = ImGui::GetIO();
     io.MousePos = slot;
@@ -392,7 +362,7 @@ TEST_F(ConsoleInput, ARefusedEditKeepsItsTextAndSaysWhyBesideIt) {
 }
 
 TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
-    const Mission m = paper();
+    const Mission m = paper_mission();
     auto runner = runner_at(m, 5.0);
     HistoryCache cache;
     cache.update(*runner, *runner->snapshot(), false, {});
@@ -419,7 +389,7 @@ TEST(ConsoleHistory, ColumnsAreTheRunnersSeries) {
 // The formation view's trails are the sampled true poses: an offset edit moves the slot, never
 // the trail, whose newest point stays by its vehicle.
 TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
-    auto runner = runner_at(paper(), 30.0);
+    auto runner = runner_at(paper_mission(), 30.0);
     RecordingCommands sink;
     Console console(*runner, sink, {"", PanelId::formation});
     auto at = [&](const std::string& name) {
@@ -455,7 +425,7 @@ TEST(ConsoleFormation, TrailsStayWithTheirVehiclesAcrossAnOffsetEdit) {
 }
 
 TEST(ConsoleCommands, RunnerCommandsForwardAndReport) {
-    auto runner = runner_at(paper(), 0.0);
+    auto runner = runner_at(paper_mission(), 0.0);
     RunnerCommands commands(*runner);
     commands.submit(command::Speed{5000.0});  // out of range: refused by the runner
     commands.submit(command::Step{true, 2});
@@ -487,10 +457,10 @@ TEST(ConsoleLive, TypedEditsReachTheRunningRunner) {
     RunnerOptions o;
     o.start_paused = false;
     o.rtf = 20.0;
-    Runner runner(paper(), o);
+    Runner runner(paper_mission(), o);
     RunnerCommands commands(runner);
     Console console(runner, commands, ConsoleOptions{});
-    OffscreenRenderer renderer(kWidth, kHeight);
+    OffscreenRenderer renderer(kConsoleWidth, kConsoleHeight);
     ImGui::SetCurrentContext(renderer.context());
     ImGuiIO& io = ImGui::GetIO();
     auto frames = [&](int n) {

@@ -14,6 +14,7 @@
 
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/console_fixture.hpp"
 #include "tests/support/fleet.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -24,15 +25,6 @@
 using namespace shoal;
 
 namespace {
-
-class NoCommands final : public Commands {
-  public:
-    void submit(Command c) override { commands.push_back(std::move(c)); }
-    Mission load_mission(const std::string& file) override { return load_mission_file(file); }
-    void save_mission(const Mission&, const std::string&) override {}
-    std::vector<Outcome> take_outcomes() override { return {}; }
-    std::vector<Command> commands;
-};
 
 double luminance_variance(const Image& image) {
     double sum = 0, sum_sq = 0;
@@ -64,7 +56,7 @@ void draw_everything(const Mission& m, double seconds) {
     const int n = static_cast<int>(m.vehicles.followers.size());
     SCOPED_TRACE("N = " + std::to_string(n));
     auto runner = runner_for(m, seconds);
-    NoCommands sink;
+    RecordingCommands sink;
     OffscreenRenderer renderer(1600, 900);
     ImGui::SetCurrentContext(renderer.context());
     for (const PanelInfo& p : panels()) {

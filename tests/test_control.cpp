@@ -19,11 +19,10 @@
 #include "control/reachability.hpp"
 #include "control/sig.hpp"
 #include "sim/engine/leader.hpp"
+#include "tests/support/floats.hpp"
 
 namespace shoal {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---------------------------------------------------------------------------------------------
 // Helpers

@@ -20,12 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void write(const std::string& path, const std::string& text) {
+void write_text(const std::string& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
 }
 
 template <class F>
-std::string refusal(F&& f) {
+std::string refusal_of(F&& f) {
     try {
         f();
     } catch (const std::exception& e) {
@@ -37,26 +37,26 @@ std::string refusal(F&& f) {
 TEST(FileRules, ReadsOnlyRegularFilesWithinTheirLimit) {
     TempDir d("shoal-files");
     fs::create_directories(d.path() / "missions");
-    write(d / "a.txt", "hello");
+    write_text(d / "a.txt", "hello");
     EXPECT_EQ(read_regular_file(d / "a.txt", 5, "note"), "hello");
-    EXPECT_NE(refusal([&] {
+    EXPECT_NE(refusal_of([&] {
                   read_regular_file(d / "a.txt", 4, "note");
               }).find("is 5 bytes, more than the 4 a note may have"),
               std::string::npos);
     // /dev/zero reads without end: refused before a byte is read.
-    EXPECT_NE(refusal([] {
+    EXPECT_NE(refusal_of([] {
                   read_regular_file("/dev/zero", 1 << 20, "mission");
               }).find("mission /dev/zero: cannot open: it is a character device"),
               std::string::npos);
-    EXPECT_NE(refusal([&] {
+    EXPECT_NE(refusal_of([&] {
                   read_regular_file(d.path().string(), 1 << 20, "mission");
               }).find("it is a folder"),
               std::string::npos);
     // A FIFO with no writer would block an ordinary open for good.
     ASSERT_EQ(::mkfifo((d / "fifo").c_str(), 0600), 0);
-    EXPECT_NE(refusal([&] { read_regular_file(d / "fifo", 1 << 20, "mission"); }).find("a FIFO"),
+    EXPECT_NE(refusal_of([&] { read_regular_file(d / "fifo", 1 << 20, "mission"); }).find("a FIFO"),
               std::string::npos);
-    EXPECT_NE(refusal([&] { read_regular_file(d / "none", 1, "mission"); }).find("cannot open"),
+    EXPECT_NE(refusal_of([&] { read_regular_file(d / "none", 1, "mission"); }).find("cannot open"),
               std::string::npos);
 }
 
@@ -64,18 +64,18 @@ TEST(FileRules, MissionFilesAreRefusedWhenNotRegularOrTooLarge) {
     TempDir d("shoal-files");
     fs::create_directories(d.path() / "missions");
     const std::string big = d / "big.json";
-    write(big, std::string(kMaxMissionFileBytes + 1, ' '));
-    const std::string why = refusal([&] { load_mission_file(big); });
+    write_text(big, std::string(kMaxMissionFileBytes + 1, ' '));
+    const std::string why = refusal_of([&] { load_mission_file(big); });
     EXPECT_NE(why.find(big), std::string::npos) << why;
     EXPECT_NE(why.find("more than the 1048576 a mission may have"), std::string::npos) << why;
-    EXPECT_NE(refusal([] { load_mission_file("/dev/zero"); }).find("character device"),
+    EXPECT_NE(refusal_of([] { load_mission_file("/dev/zero"); }).find("character device"),
               std::string::npos);
 }
 
 TEST(FileRules, WritesNeverReplaceWhatIsNotARegularFile) {
     TempDir d("shoal-files");
     fs::create_directories(d.path() / "missions");
-    EXPECT_NE(refusal([] {
+    EXPECT_NE(refusal_of([] {
                   write_file_durably("/dev/null", "x");
               }).find("cannot write /dev/null: it is a character device"),
               std::string::npos);
@@ -83,14 +83,14 @@ TEST(FileRules, WritesNeverReplaceWhatIsNotARegularFile) {
     ASSERT_EQ(::stat("/dev/null", &st), 0);
     EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device node is still a device";
 
-    write(d / "target", "kept");
+    write_text(d / "target", "kept");
     fs::create_symlink(d / "target", d / "link");
-    EXPECT_NE(refusal([&] { write_file_durably(d / "link", "new"); }).find("a symbolic link"),
+    EXPECT_NE(refusal_of([&] { write_file_durably(d / "link", "new"); }).find("a symbolic link"),
               std::string::npos);
     EXPECT_TRUE(fs::is_symlink(d / "link"));
-    EXPECT_NE(refusal([&] { write_file_durably(d / "missions", "new"); }).find("a folder"),
+    EXPECT_NE(refusal_of([&] { write_file_durably(d / "missions", "new"); }).find("a folder"),
               std::string::npos);
-    EXPECT_NE(refusal([&] {
+    EXPECT_NE(refusal_of([&] {
                   save_mission_file(load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json"),
                                     "/dev/null");
               }).find("character device"),
@@ -110,10 +110,10 @@ TEST(FileRules, LeftoverTemporariesOfDeadWritersAreRemoved) {
     fs::create_directories(d.path() / "missions");
     const std::string target = d / "autosave.json";
     // A PID that cannot be running (above the kernel's pid_max of 2^22).
-    write(target + ".tmp.99999999.0", "half");
-    write(target + ".tmp." + std::to_string(::getpid()) + ".7", "a write in progress");
-    write(target + ".tmp.notapid", "not ours");
-    write(d / "other.json.tmp.99999999.0", "another file's");
+    write_text(target + ".tmp.99999999.0", "half");
+    write_text(target + ".tmp." + std::to_string(::getpid()) + ".7", "a write in progress");
+    write_text(target + ".tmp.notapid", "not ours");
+    write_text(d / "other.json.tmp.99999999.0", "another file's");
     EXPECT_EQ(remove_leftover_temporaries(target), 1);
     EXPECT_FALSE(fs::exists(target + ".tmp.99999999.0"));
     EXPECT_TRUE(fs::exists(target + ".tmp." + std::to_string(::getpid()) + ".7"));
@@ -144,20 +144,22 @@ TEST(MissionsFolder, ReadsAndWritesOnlyInsideAndNeverThroughALink) {
     EXPECT_EQ(folder.name_of(d / "missions/saved.json"), "saved.json");
     EXPECT_EQ(folder.name_of(paper), "") << "a file elsewhere has no name in the folder";
 
-    write(d / "outside.json", text);
+    write_text(d / "outside.json", text);
     fs::create_symlink(d / "outside.json", d / "missions/link.json");
     fs::create_symlink("/dev/zero", d / "missions/zero.json");
-    EXPECT_NE(refusal([&] { folder.read("link.json"); }).find("symbolic link"), std::string::npos);
-    EXPECT_NE(refusal([&] { folder.read("zero.json"); }).find("symbolic link"), std::string::npos);
-    EXPECT_NE(refusal([&] { folder.write("link.json", "{}"); }).find("symbolic link"),
+    EXPECT_NE(refusal_of([&] { folder.read("link.json"); }).find("symbolic link"),
+              std::string::npos);
+    EXPECT_NE(refusal_of([&] { folder.read("zero.json"); }).find("symbolic link"),
+              std::string::npos);
+    EXPECT_NE(refusal_of([&] { folder.write("link.json", "{}"); }).find("symbolic link"),
               std::string::npos);
     std::ifstream outside(d / "outside.json");
     EXPECT_EQ(std::string(std::istreambuf_iterator<char>(outside), {}), text)
         << "the file behind the link is untouched";
-    EXPECT_NE(refusal([&] { folder.write("../escaped.json", "{}"); }).find("'/'"),
+    EXPECT_NE(refusal_of([&] { folder.write("../escaped.json", "{}"); }).find("'/'"),
               std::string::npos);
     EXPECT_FALSE(fs::exists(d / "escaped.json"));
-    EXPECT_NE(refusal([] { MissionsFolder("/no/such/folder"); }).find("not an existing folder"),
+    EXPECT_NE(refusal_of([] { MissionsFolder("/no/such/folder"); }).find("not an existing folder"),
               std::string::npos);
 }
 
@@ -170,9 +172,10 @@ TEST(MissionsFolder, AServedConsoleSinkOpensAndSavesOnlyByName) {
     Runner runner(load_mission_file(paper), o);
     RunnerCommands commands(runner, MissionsFolder(d / "missions"));
 
-    EXPECT_NE(refusal([&] { commands.load_mission(paper); }).find("'/'"), std::string::npos)
+    EXPECT_NE(refusal_of([&] { commands.load_mission(paper); }).find("'/'"), std::string::npos)
         << "an absolute path is refused";
-    EXPECT_NE(refusal([&] { commands.load_mission("/dev/zero"); }).find("'/'"), std::string::npos);
+    EXPECT_NE(refusal_of([&] { commands.load_mission("/dev/zero"); }).find("'/'"),
+              std::string::npos);
     commands.save_mission(runner.mission(), "/tmp/shoal-escaped.json");
     commands.save_mission(runner.mission(), "kept.json");
     const std::vector<Outcome> outcomes = commands.take_outcomes();

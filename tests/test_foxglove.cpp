@@ -15,18 +15,15 @@
 #include "foxglove/protocol.hpp"
 #include "record/channels.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/missions.hpp"
 
 namespace shoal {
 namespace {
 
 using nlohmann::json;
 
-Mission paper() {
-    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
-}
-
 TEST(FoxgloveParameters, AreTheGainsAndTheTriggerThresholds) {
-    const Mission m = paper();
+    const Mission m = paper_mission();
     const auto all = live_parameters(m);
     const auto value = [&](const std::string& name) {
         for (const LiveParameter& p : all)
@@ -51,7 +48,7 @@ TEST(FoxgloveParameters, AreTheGainsAndTheTriggerThresholds) {
 }
 
 TEST(FoxgloveParameters, SetOnlyWhatIsNamedOrRefuseWithTheName) {
-    const Mission m = paper();
+    const Mission m = paper_mission();
     const Mission edited =
         with_parameters(m, {{"controller.kappa1", 0.25}, {"trigger.kappa5", 0.3}});
     Mission expected = m;

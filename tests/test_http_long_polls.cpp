@@ -30,7 +30,7 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kWorkers = 16;  // ServerOptions::threads by default
-constexpr int kHolds = kWorkers - limits::kWorkersKeptFromStreams;
+constexpr int kHeldStreams = kWorkers - limits::kWorkersKeptFromStreams;
 
 double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
@@ -174,11 +174,11 @@ class LongPolls : public ::testing::Test {
 // Every hold taken by streams: the long polls do not wait (there is no newer frame, so 503
 // with Retry-After), and a poll that has a newer frame to take still gets it at once.
 TEST_F(LongPolls, FourteenStreamsAndTwoLongPollsLeaveAWorkerForState) {
-    open_streams(kHolds);
+    open_streams(kHeldStreams);
     send_long_polls(2);
     ASSERT_TRUE(console_.wait_asked(2));
     const double s = timed_state();
-    std::printf("GET /state with %d event streams and 2 frame long polls: %.1f ms\n", kHolds,
+    std::printf("GET /state with %d event streams and 2 frame long polls: %.1f ms\n", kHeldStreams,
                 s * 1e3);
 
     httplib::Client c = client();
@@ -204,7 +204,7 @@ TEST_F(LongPolls, TwentyLongPollsLeaveAWorkerForState) {
     ASSERT_TRUE(console_.wait_asked(kWorkers));
     const double s = timed_state();
     std::printf("GET /state with 20 frame long polls: %.1f ms\n", s * 1e3);
-    EXPECT_LE(console_.most_waiting(), kHolds);
+    EXPECT_LE(console_.most_waiting(), kHeldStreams);
 
     // Every poll has had its hold or its refusal before any wait ends.
     EXPECT_TRUE(console_.wait_asked(20));
@@ -214,7 +214,7 @@ TEST_F(LongPolls, TwentyLongPollsLeaveAWorkerForState) {
     });
     const auto answered =
         std::count_if(polls_.begin(), polls_.end(), [](const Poll& p) { return p.status == 204; });
-    EXPECT_EQ(refused, 20 - kHolds);
+    EXPECT_EQ(refused, 20 - kHeldStreams);
     EXPECT_EQ(refused + answered, 20);
 }
 

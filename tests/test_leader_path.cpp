@@ -14,6 +14,7 @@
 #include "sim/engine/world.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/metrics.hpp"
+#include "tests/support/missions.hpp"
 #include "tests/support/refusal.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -345,10 +346,6 @@ Following follow(const Mission& mission) {
     return f;
 }
 
-Mission shipped(const std::string& name) {
-    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/" + name);
-}
-
 // The survey missions the benchmark compares with their spiral bases differ from them in the
 // leader alone (and their names).
 TEST(PathMission, TheSurveyMissionsDifferFromTheirBasesInTheLeaderOnly) {
@@ -356,8 +353,8 @@ TEST(PathMission, TheSurveyMissionsDifferFromTheirBasesInTheLeaderOnly) {
          {std::pair{"survey/paper-lawnmower.json", "paper.json"},
           std::pair{"survey/fleet-1000-survey.json", "scale/fleet-1000.json"}}) {
         SCOPED_TRACE(survey);
-        Mission a = shipped(survey);
-        const Mission b = shipped(base);
+        Mission a = shipped_mission(survey);
+        const Mission b = shipped_mission(base);
         EXPECT_EQ(a.leader.path.kind, PathKind::lawnmower);
         a.leader = b.leader;
         a.name = b.name;
@@ -366,7 +363,7 @@ TEST(PathMission, TheSurveyMissionsDifferFromTheirBasesInTheLeaderOnly) {
         if (a.vehicles.fleet) a.vehicles.followers = b.vehicles.followers;
         EXPECT_EQ(mission_to_json(a), mission_to_json(b));
     }
-    const Mission eight = shipped("survey/lawnmower-8.json");
+    const Mission eight = shipped_mission("survey/lawnmower-8.json");
     EXPECT_EQ(eight.vehicles.followers.size(), 8u);
     EXPECT_EQ(eight.leader.path.lanes, 6);
     EXPECT_EQ(eight.leader.path.speed, 2.0);
@@ -375,8 +372,8 @@ TEST(PathMission, TheSurveyMissionsDifferFromTheirBasesInTheLeaderOnly) {
 TEST(PathMission, AFormationFollowsALawnmowerAsCloselyAsTheSpiral) {
     // The practical switches of missions/paper.json, written out in both (docs/scenario.md
     // section 9); the leader on a lawnmower at the spiral's speed.
-    const Mission spiral = shipped("paper.json");
-    const Mission lawn = shipped("survey/paper-lawnmower.json");
+    const Mission spiral = shipped_mission("paper.json");
+    const Mission lawn = shipped_mission("survey/paper-lawnmower.json");
     const Following a = follow(spiral), b = follow(lawn);
     std::printf(
         "steady formation error: spiral %.4g m, lawnmower %.4g m; worst "

@@ -17,20 +17,20 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-void write(const fs::path& file, const json& j) {
+void write_json(const fs::path& file, const json& j) {
     fs::create_directories(file.parent_path());
     std::ofstream(file) << j.dump(2);
 }
 
-const fs::path kPaper = fs::path(SHOAL_SOURCE_DIR) / "missions" / "paper.json";
+const fs::path kPaperFile = fs::path(SHOAL_SOURCE_DIR) / "missions" / "paper.json";
 
 TEST(MissionExtends, AChildIsItsParentPatched) {
     TempDir dir;
-    write(dir.path() / "child.json",
-          {{"extends", fs::relative(kPaper, dir.path()).string()},
-           {"name", "child"},
-           {"channel", {{"delay", {{"model", "constant"}, {"value", 1.0}}}}}});
-    const Mission parent = load_mission_file(kPaper.string());
+    write_json(dir.path() / "child.json",
+               {{"extends", fs::relative(kPaperFile, dir.path()).string()},
+                {"name", "child"},
+                {"channel", {{"delay", {{"model", "constant"}, {"value", 1.0}}}}}});
+    const Mission parent = load_mission_file(kPaperFile.string());
     const Mission child = load_mission_file((dir.path() / "child.json").string());
     Mission expected = parent;
     expected.name = "child";
@@ -45,11 +45,11 @@ TEST(MissionExtends, AChildIsItsParentPatched) {
 
 TEST(MissionExtends, ChainsApplyFromTheFarthestAncestor) {
     TempDir dir;
-    write(dir.path() / "a.json", {{"extends", fs::absolute(kPaper).string()},
-                                  {"name", "a"},
-                                  {"trigger", {{"kappa4", 0.3}, {"kappa5", 0.4}}}});
-    write(dir.path() / "sub" / "b.json",
-          {{"extends", "../a.json"}, {"name", "b"}, {"trigger", {{"kappa5", 0.5}}}});
+    write_json(dir.path() / "a.json", {{"extends", fs::absolute(kPaperFile).string()},
+                                       {"name", "a"},
+                                       {"trigger", {{"kappa4", 0.3}, {"kappa5", 0.4}}}});
+    write_json(dir.path() / "sub" / "b.json",
+               {{"extends", "../a.json"}, {"name", "b"}, {"trigger", {{"kappa5", 0.5}}}});
     const Mission b = load_mission_file((dir.path() / "sub" / "b.json").string());
     EXPECT_EQ(b.name, "b");
     EXPECT_EQ(b.trigger.kappa4, 0.3);            // from a
@@ -59,48 +59,48 @@ TEST(MissionExtends, ChainsApplyFromTheFarthestAncestor) {
 
 TEST(MissionExtends, ACycleIsRefusedNamingTheFiles) {
     TempDir dir;
-    write(dir.path() / "x.json", {{"extends", "y.json"}});
-    write(dir.path() / "y.json", {{"extends", "./sub/../x.json"}});
+    write_json(dir.path() / "x.json", {{"extends", "y.json"}});
+    write_json(dir.path() / "y.json", {{"extends", "./sub/../x.json"}});
     fs::create_directories(dir.path() / "sub");
     const std::string x = fs::canonical(dir.path() / "x.json").string();
     const std::string y = fs::canonical(dir.path() / "y.json").string();
     expect_refused([&] { load_mission_file(x); }, "extends",
                    "a cycle: " + x + " -> " + y + " -> " + x);
-    write(dir.path() / "self.json", {{"extends", "self.json"}});
+    write_json(dir.path() / "self.json", {{"extends", "self.json"}});
     expect_refused([&] { load_mission_file((dir.path() / "self.json").string()); }, "extends",
                    "a cycle");
 }
 
 TEST(MissionExtends, ABadLinkIsRefusedWithItsReason) {
     TempDir dir;
-    write(dir.path() / "missing.json", {{"extends", "nowhere.json"}});
+    write_json(dir.path() / "missing.json", {{"extends", "nowhere.json"}});
     expect_refused([&] { load_mission_file((dir.path() / "missing.json").string()); }, "extends",
                    "nowhere.json");
-    write(dir.path() / "number.json", {{"extends", 3}});
+    write_json(dir.path() / "number.json", {{"extends", 3}});
     expect_refused([&] { load_mission_file((dir.path() / "number.json").string()); }, "extends",
                    "must name the mission file");
     std::ofstream(dir.path() / "broken.json") << "{not json";
-    write(dir.path() / "child.json", {{"extends", "broken.json"}});
+    write_json(dir.path() / "child.json", {{"extends", "broken.json"}});
     expect_refused([&] { load_mission_file((dir.path() / "child.json").string()); }, "extends",
                    "not valid JSON");
     // A chain longer than kMaxExtendsDepth.
     for (std::size_t k = 0; k <= kMaxExtendsDepth + 1; ++k) {
-        write(dir.path() / ("c" + std::to_string(k) + ".json"),
-              {{"extends", "c" + std::to_string(k + 1) + ".json"}});
+        write_json(dir.path() / ("c" + std::to_string(k) + ".json"),
+                   {{"extends", "c" + std::to_string(k + 1) + ".json"}});
     }
     expect_refused([&] { load_mission_file((dir.path() / "c0.json").string()); }, "extends",
                    "a chain of more than");
 }
 
 TEST(MissionExtends, AMissionSentWholeMayNotExtend) {
-    json j = mission_to_json(load_mission_file(kPaper.string()));
+    json j = mission_to_json(load_mission_file(kPaperFile.string()));
     j["extends"] = "/etc/passwd";
     expect_json_refused(j, "extends", "send the whole mission");
 }
 
 TEST(MissionSet, OverridesApplyInOrderAndAreValidated) {
     const Mission m = load_mission_file(
-        kPaper.string(),
+        kPaperFile.string(),
         {parse_mission_override("channel.delay.model=constant"),
          parse_mission_override("channel.delay.value=1.5"),
          parse_mission_override("vehicles.followers[1].eta[2]=4"),
@@ -112,7 +112,7 @@ TEST(MissionSet, OverridesApplyInOrderAndAreValidated) {
     EXPECT_EQ(m.trigger.kappa5, 0.3);
     EXPECT_FALSE(m.controller.power_cap.has_value());
     expect_refused(
-        [&] { load_mission_file(kPaper.string(), {parse_mission_override("fxtdo.k3=-1")}); },
+        [&] { load_mission_file(kPaperFile.string(), {parse_mission_override("fxtdo.k3=-1")}); },
         "fxtdo.k3", "");
 }
 
@@ -122,12 +122,12 @@ TEST(MissionSet, MalformedOverridesAreRefused) {
     expect_refused([] { parse_mission_override("a[x]=3"); }, "--set", "whole number");
     expect_refused(
         [] {
-            load_mission_file(kPaper.string(),
+            load_mission_file(kPaperFile.string(),
                               {parse_mission_override("vehicles.followers[9].eta=[]")});
         },
         "--set vehicles.followers[9].eta", "past the end");
     expect_refused(
-        [] { load_mission_file(kPaper.string(), {parse_mission_override("fxtdo.k3.x=1")}); },
+        [] { load_mission_file(kPaperFile.string(), {parse_mission_override("fxtdo.k3.x=1")}); },
         "--set fxtdo.k3.x", "not an object or an array");
 }
 

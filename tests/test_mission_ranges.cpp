@@ -22,19 +22,19 @@ namespace {
 
 using nlohmann::json;
 
-json paper() {
+json paper_json() {
     return mission_to_json(make_paper_literal_mission());
 }
 
 json with(const std::string& pointer, const json& value) {
-    json j = paper();
+    json j = paper_json();
     j[json::json_pointer(pointer)] = value;
     return j;
 }
 
 // Absurd but finite numbers are refused too.
 TEST(MissionRanges, AbsurdButFiniteNumbersAreRefused) {
-    json delay = paper();
+    json delay = paper_json();
     delay["channel"]["delay"] = {{"model", "constant"}, {"value", 1e12}};
     expect_json_refused(delay, "channel.delay.value", "at most 1000 s, got 1e+12");
     expect_json_refused(with("/vehicles/followers/2/offset/0", 1e308),
@@ -46,11 +46,11 @@ TEST(MissionRanges, AbsurdButFiniteNumbersAreRefused) {
     expect_json_refused(with("/channel/measurement_noise_variance", 1e9),
                         "channel.measurement_noise_variance", "at most 10000");
     expect_json_refused(with("/sampling/period", 1e6), "sampling.period", "at most 100 s");
-    json link = paper();
+    json link = paper_json();
     link["channel"]["links"] = {
         {{"to", 1}, {"from", 0}, {"delay", {{"model", "constant"}, {"value", 5e3}}}}};
     expect_json_refused(link, "channel.links[0].delay.value", "at most 1000 s");
-    json weight = paper();
+    json weight = paper_json();
     weight["topology"]["adjacency"][0][1] = 1e9;
     expect_json_refused(weight, "topology.edges[1]", "at most 1000000");
 }
@@ -59,7 +59,7 @@ TEST(MissionRanges, AbsurdButFiniteNumbersAreRefused) {
 TEST(MissionRanges, RunLengthIsBounded) {
     expect_json_refused(with("/time/end", 1e308), "time.end", "at most 1000000 s");
     expect_json_refused(with("/time/end", 8e7), "time.end", "at most 1000000 s");
-    json steps = paper();
+    json steps = paper_json();
     steps["time"]["step"] = 1e-4;
     steps["sampling"]["period"] = 0.01;
     steps["time"]["end"] = 1e5;  // 1e9 steps
@@ -84,7 +84,7 @@ TEST(MissionRanges, ExpressionsAreCheckedAtABoundedNumberOfTimes) {
     json late = with("/time/end", kMaxRunSeconds);
     late["channel"]["delay"]["expression"] = "t < 900000 ? 2 : -1";
     expect_json_refused(late, "channel.delay.expression", "at t = ");
-    json huge = paper();
+    json huge = paper_json();
     huge["disturbance"]["dofs"]["u"][0]["expression"] = "1e12";
     expect_json_refused(huge, "disturbance.dofs.u[0].expression", "evaluates to 1e+12 at t = 0 s");
 }

@@ -9,6 +9,7 @@
 #include "sim/mission/json_path.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/scheme.hpp"
+#include "tests/support/missions.hpp"
 #include "tests/support/refusal.hpp"
 
 namespace shoal {
@@ -39,20 +40,18 @@ json switches_of(const Mission& m) {
     return out;
 }
 
-Mission shipped(const char* name) {
-    return load_mission_file((fs::path(SHOAL_SOURCE_DIR) / "missions" / name).string());
-}
-
 TEST(MissionScheme, AMissionNamingNoSwitchGetsThePracticalOnes) {
-    EXPECT_EQ(switches_of(mission_from_json(from_scratch())), switches_of(shipped("paper.json")));
+    EXPECT_EQ(switches_of(mission_from_json(from_scratch())),
+              switches_of(shipped_mission("paper.json")));
 }
 
 TEST(MissionScheme, LiteralGivesTheArticlesValues) {
     json j = from_scratch();
     j["scheme"] = "literal";
-    EXPECT_EQ(switches_of(mission_from_json(j)), switches_of(shipped("paper-literal.json")));
+    EXPECT_EQ(switches_of(mission_from_json(j)),
+              switches_of(shipped_mission("paper-literal.json")));
     EXPECT_EQ(switches_of(make_paper_literal_mission()),
-              switches_of(shipped("paper-literal.json")));
+              switches_of(shipped_mission("paper-literal.json")));
     // The two schemes differ in every one of the nine.
     const json practical = switches_of(mission_from_json(from_scratch()));
     const json literal = switches_of(mission_from_json(j));

@@ -18,13 +18,10 @@
 #include "sim/engine/world.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/metrics.hpp"
+#include "tests/support/missions.hpp"
 
 namespace shoal {
 namespace {
-
-Mission load(const std::string& name) {
-    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/" + name + ".json");
-}
 
 struct Pinned {
     RunMetrics metrics;
@@ -130,7 +127,7 @@ void expect_hashes(const Pinned& p, std::uint64_t state, std::uint64_t trajector
 }
 
 TEST(PaperPins, PracticalMission) {
-    const Pinned p = run_pinned(load("paper"));
+    const Pinned p = run_pinned(shipped_mission("paper.json"));
     ASSERT_EQ(p.metrics.status, RunStatus::finished) << p.metrics.divergence;
     expect_events(p.metrics, {369, 390, 386, 396, 403});
     expect_settling(p.metrics, {11.5, 0, 0, 22, 15.5});
@@ -140,7 +137,7 @@ TEST(PaperPins, PracticalMission) {
 }
 
 TEST(PaperPins, TopologyBWithNoise) {
-    const Pinned p = run_pinned(load("paper-topology-b-noise"));
+    const Pinned p = run_pinned(shipped_mission("paper-topology-b-noise.json"));
     ASSERT_EQ(p.metrics.status, RunStatus::finished) << p.metrics.divergence;
     // With noise the 0.02 tolerances on d and on the angles are never held: "never" is pinned.
     const double never = std::numeric_limits<double>::infinity();
@@ -153,7 +150,7 @@ TEST(PaperPins, TopologyBWithNoise) {
 
 // docs/scenario.md section 9: the literal scheme leaves the rails at t = 0.02 s.
 TEST(PaperPins, LiteralMissionDiverges) {
-    const Pinned p = run_pinned(load("paper-literal"));
+    const Pinned p = run_pinned(shipped_mission("paper-literal.json"));
     ASSERT_EQ(p.metrics.status, RunStatus::diverged);
     EXPECT_EQ(
         p.metrics.divergence,

@@ -21,11 +21,10 @@
 #include "sim/engine/model.hpp"
 #include "sim/engine/vehicle.hpp"
 #include "sim/mission/mission.hpp"
+#include "tests/support/floats.hpp"
 
 namespace shoal {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // J(eta) of docs/scenario.md section 1, written out as a matrix.
 Mat5 jacobian(const Vec5& eta) {

@@ -25,17 +25,12 @@
 #include "sim/live/run.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/bytes_file.hpp"
 
 namespace shoal {
 namespace {
 
-std::string temp_path(const std::string& name) {
-    return (std::filesystem::temp_directory_path() /
-            ("shoal-test-" + std::to_string(::getpid()) + "-" + name))
-        .string();
-}
-
-Mission paper(double t_end) {
+Mission paper_until(double t_end) {
     Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
     m.time.end = t_end;
     return m;
@@ -76,21 +71,12 @@ int run_shoal(const std::string& args, std::string& output) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
-
 TEST(Record, ARunRecordsEverySampleAndVerifies) {
     const std::string path = temp_path("run.mcap");
     Recorder recorder(recording_to(path));
     RunOptions options;
     options.observer = &recorder;
-    const RunResult result = run_mission(paper(30), options);
+    const RunResult result = run_mission(paper_until(30), options);
     const RecorderStats stats = recorder.finish();
     EXPECT_TRUE(stats.error.empty()) << stats.error;
     EXPECT_EQ(stats.dropped, 0);
@@ -102,7 +88,7 @@ TEST(Record, ARunRecordsEverySampleAndVerifies) {
               60u);  // t = 0, 0.5, ..., 29.5 with T = 0.5 (the run ends before t = 30's)
     EXPECT_EQ(static_cast<long>(rec.size()), stats.samples);
     ASSERT_EQ(rec.missions().size(), 1u);
-    EXPECT_EQ(mission_to_json(rec.missions()[0].mission), mission_to_json(paper(30)));
+    EXPECT_EQ(mission_to_json(rec.missions()[0].mission), mission_to_json(paper_until(30)));
 
     // The recorded sample is the world's, value for value.
     const recording::Sample first = rec.sample(0), last = rec.sample(rec.size() - 1);
@@ -131,7 +117,7 @@ TEST(Record, ALiveSessionWithAnOffsetAndADelayEditMidRunVerifiesBitForBit) {
     options.rtf = 0.0;  // as fast as possible: the edits land wherever the thread is
     options.start_paused = true;
     {
-        Runner runner(paper(90), options);
+        Runner runner(paper_until(90), options);
         ASSERT_TRUE(runner.run_command(command::Step{true, 40}).ok());  // to t = 20 s
         Mission offset = runner.mission();
         offset.vehicles.followers[0].offset[1] = 35.0;
@@ -192,7 +178,7 @@ TEST(Record, VerifyNamesTheFirstSampleThatDiffers) {
         Recorder recorder(recording_to(path));
         RunOptions options;
         options.observer = &recorder;
-        run_mission(paper(10), options);
+        run_mission(paper_until(10), options);
     }
     const std::string tampered = temp_path("tampered.mcap");
     int samples = 0;
@@ -222,7 +208,7 @@ TEST(Record, VerifyComparesEveryRecordedValueNotOnlyTheStateHash) {
         Recorder recorder(recording_to(path));
         RunOptions options;
         options.observer = &recorder;
-        run_mission(paper(10), options);
+        run_mission(paper_until(10), options);
     }
     const std::string tampered = temp_path("values-tampered.mcap");
     int samples = 0;
@@ -247,7 +233,7 @@ TEST(Record, VerifyComparesEveryRecordedValueNotOnlyTheStateHash) {
     EXPECT_EQ(m.sample, 7u);
     EXPECT_EQ(m.t, 3.5);
     EXPECT_EQ(m.quantity, "followers[2].eta[1]");
-    EXPECT_EQ(m.vehicle, paper(10).vehicles.followers[2].name);
+    EXPECT_EQ(m.vehicle, paper_until(10).vehicles.followers[2].name);
     EXPECT_EQ(m.component, "y");
     EXPECT_EQ(std::stod(m.recorded), std::nextafter(was, 1e300));
     EXPECT_EQ(std::stod(m.replayed), was);
@@ -288,7 +274,7 @@ TEST(Record, TheSummaryReadsEveryChunkAndNamesTheFirstDamagedOne) {
         Recorder recorder(o);
         RunOptions options;
         options.observer = &recorder;
-        run_mission(paper(30), options);
+        run_mission(paper_until(30), options);
     }
     std::string out;
     ASSERT_EQ(run_shoal("replay " + path, out), 0) << out;
@@ -330,11 +316,11 @@ TEST(Record, ResetsAndReplacedMissionsStartNewSegmentsThatVerify) {
     options.observer = &recorder;
     options.rtf = 0.0;
     {
-        Runner runner(paper(20), options);
+        Runner runner(paper_until(20), options);
         ASSERT_TRUE(runner.run_command(command::Step{true, 10}).ok());
         ASSERT_TRUE(runner.run_command(command::Reset{}).ok());
         ASSERT_TRUE(runner.run_command(command::Step{true, 15}).ok());
-        Mission other = paper(20);
+        Mission other = paper_until(20);
         other.vehicles.followers[2].offset[0] = -30.0;
         ASSERT_TRUE(runner.run_command(command::ReplaceMission{other, std::nullopt}).ok());
         ASSERT_TRUE(runner.run_command(command::Step{true, 12}).ok());
@@ -363,7 +349,7 @@ TEST(Record, ADroppingRecorderCountsWhatItDroppedAndWhatItKeptVerifies) {
     Recorder recorder(o);
     RunOptions options;
     options.observer = &recorder;
-    run_mission(paper(20), options);
+    run_mission(paper_until(20), options);
     const RecorderStats stats = recorder.finish();
     EXPECT_EQ(stats.samples + stats.dropped, 40);
     const Recording rec(path);

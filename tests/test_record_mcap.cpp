@@ -17,25 +17,10 @@
 #include "record/mcap_reader.hpp"
 #include "record/mcap_writer.hpp"
 #include "sim/io/file_rules.hpp"
+#include "tests/support/bytes_file.hpp"
 
 namespace shoal::mcap {
 namespace {
-
-std::string temp_path(const std::string& name) {
-    return (std::filesystem::temp_directory_path() /
-            ("shoal-test-" + std::to_string(::getpid()) + "-" + name))
-        .string();
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << bytes;
-}
 
 // Two channels, `count` messages each, small chunks so that there are many.
 void write_file(const std::string& path, int count, bool close = true) {

@@ -13,15 +13,12 @@
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
+#include "tests/support/missions.hpp"
 
 using namespace shoal;
 using namespace std::chrono_literals;
 
 namespace {
-
-Mission paper() {
-    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
-}
 
 RunnerOptions paused_options() {
     RunnerOptions o;
@@ -56,7 +53,7 @@ TEST(Pacer, StepsDueFollowTheRealTimeFactor) {
 }
 
 TEST(Runner, StartsPausedAndSingleSteps) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     auto s = r.snapshot();
     EXPECT_TRUE(s->paused);
     EXPECT_EQ(s->step, 0);
@@ -75,7 +72,7 @@ TEST(Runner, StartsPausedAndSingleSteps) {
 }
 
 TEST(Runner, StartPauseResetAndSpeed) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     ASSERT_TRUE(r.run_command(command::Speed{0.0}).ok());  // as fast as possible
     ASSERT_TRUE(r.run_command(command::Start{}).ok());
     auto s = wait_until(r, [](const Snapshot& x) { return x.t > 20.0; });
@@ -100,7 +97,7 @@ TEST(Runner, StartPauseResetAndSpeed) {
 }
 
 TEST(Runner, PacedRunKeepsNearItsRealTimeFactor) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     ASSERT_TRUE(r.run_command(command::Speed{20.0}).ok());
     ASSERT_TRUE(r.run_command(command::Start{}).ok());
     std::this_thread::sleep_for(300ms);
@@ -112,7 +109,7 @@ TEST(Runner, PacedRunKeepsNearItsRealTimeFactor) {
 }
 
 TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     ASSERT_TRUE(r.run_command(command::Step{true, 4}).ok());
     const auto before = r.snapshot();
     const std::uint64_t rev = before->revision;
@@ -155,7 +152,7 @@ TEST(Runner, EditIsVisibleInTheNextSnapshotAndInvalidEditChangesNothing) {
 }
 
 TEST(Runner, MergePatchIsValidatedWithItsPath) {
-    const Mission base = paper();
+    const Mission base = paper_mission();
     const Mission m = apply_merge_patch(base, {{"controller", {{"kappa1", 0.2}}}});
     EXPECT_EQ(m.controller.kappa1, 0.2);
     EXPECT_EQ(m.controller.kappa2, base.controller.kappa2);
@@ -169,7 +166,7 @@ TEST(Runner, MergePatchIsValidatedWithItsPath) {
 
 // A live topology edit that keeps every follower reachable keeps the formation converging.
 TEST(Runner, LiveTopologyEditKeepsTheFormationConverging) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     ASSERT_TRUE(r.run_command(command::Step{true, 120}).ok());  // 60 s: converged
     Mission m = r.mission();
     // Drop the ring link 4-5 both ways and let the leader talk to 3 as well.
@@ -204,7 +201,7 @@ TEST(Runner, DivergenceStopsTheRunnerAndKeepsItUp) {
 TEST(Runner, HistoryAndEventsAreBoundedAndOrdered) {
     RunnerOptions o = paused_options();
     o.history_length = 30;
-    Runner r(paper(), o);
+    Runner r(paper_mission(), o);
     ASSERT_TRUE(r.run_command(command::Step{true, 100}).ok());  // 100 samples
     const auto rows = r.history({"formation_error", "events"}, -1.0);
     ASSERT_EQ(rows.size(), 30u);
@@ -225,10 +222,10 @@ TEST(Runner, HistoryAndEventsAreBoundedAndOrdered) {
 }
 
 TEST(Runner, ReplaceMissionWithARevisionIsRefusedOnceTheMissionMoved) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     ASSERT_TRUE(r.run_command(command::Step{false, 5}).ok());
     const std::uint64_t rev = r.revision();
-    Mission other = paper();
+    Mission other = paper_mission();
     other.name = "replaced";
 
     const CommandResult stale = r.run_command(command::ReplaceMission{other, rev + 1});
@@ -244,9 +241,10 @@ TEST(Runner, ReplaceMissionWithARevisionIsRefusedOnceTheMissionMoved) {
     EXPECT_EQ(ok.revision, rev + 1);
     EXPECT_EQ(r.snapshot()->mission_name, "replaced");
     EXPECT_EQ(r.snapshot()->step, 0);
-    EXPECT_EQ(r.run_command(command::ReplaceMission{paper(), rev}).refusal, RefusalKind::stale)
+    EXPECT_EQ(r.run_command(command::ReplaceMission{paper_mission(), rev}).refusal,
+              RefusalKind::stale)
         << "the revision it named is gone";
-    EXPECT_TRUE(r.run_command(command::ReplaceMission{paper()}).ok())
+    EXPECT_TRUE(r.run_command(command::ReplaceMission{paper_mission()}).ok())
         << "without a revision: whatever it is";
 }
 
@@ -255,7 +253,7 @@ TEST(Runner, RealTimeFactorOutOfRangeIsRefusedAtConstruction) {
         RunnerOptions o = paused_options();
         o.rtf = rtf;
         try {
-            Runner r(paper(), o);
+            Runner r(paper_mission(), o);
             ADD_FAILURE() << "rtf " << rtf << " was taken";
         } catch (const std::invalid_argument& e) {
             const std::string message = e.what();
@@ -266,10 +264,10 @@ TEST(Runner, RealTimeFactorOutOfRangeIsRefusedAtConstruction) {
     for (const double rtf : {0.0, kMinRealTimeFactor, 1.0, kMaxRealTimeFactor}) {
         RunnerOptions o = paused_options();
         o.rtf = rtf;
-        EXPECT_EQ(Runner(paper(), o).snapshot()->rtf, rtf);
+        EXPECT_EQ(Runner(paper_mission(), o).snapshot()->rtf, rtf);
     }
     // The Speed command takes exactly the same range.
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     EXPECT_TRUE(r.run_command(command::Speed{kMaxRealTimeFactor}).ok());
     EXPECT_EQ(r.run_command(command::Speed{std::nextafter(kMaxRealTimeFactor, 2e3)}).refusal,
               RefusalKind::invalid);
@@ -278,7 +276,7 @@ TEST(Runner, RealTimeFactorOutOfRangeIsRefusedAtConstruction) {
 }
 
 TEST(Runner, NewestEventSeqIsTheLastEventsAndSurvivesAReset) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     EXPECT_EQ(r.newest_event_seq(), 0u) << "no event before the first step";
     ASSERT_TRUE(r.run_command(command::Step{true, 20}).ok());
     const auto events = r.events_since(0);
@@ -298,7 +296,7 @@ TEST(Runner, NewestEventSeqIsTheLastEventsAndSurvivesAReset) {
 }
 
 TEST(Runner, EtaSeriesIsTheTruePoseAndDoesNotMoveWithAnOffsetEdit) {
-    Runner r(paper(), paused_options());
+    Runner r(paper_mission(), paused_options());
     ASSERT_TRUE(r.run_command(command::Step{true, 4})
                     .ok());  // t = 2.0: the sample at 2.0 is the next step's
     const auto at_two = r.snapshot();

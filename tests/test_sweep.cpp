@@ -36,7 +36,7 @@ json spec_with(json axes, json extra = json::object()) {
     return j;
 }
 
-std::string refusal(const json& j) {
+std::string sweep_refusal(const json& j) {
     try {
         const SweepSpec s = sweep_spec_from_json(j, kSpecFile);
         for (const auto& p : expand_points(s)) point_mission(s, p);
@@ -131,64 +131,68 @@ TEST(SweepSpec, ScatterAxisStartsEveryFollowerNearItsSlotDrawnFromItsSeed) {
         EXPECT_NE(f.eta[0], c.vehicles.followers[i].eta[0]);
     }
     EXPECT_NE(
-        refusal(spec_with({{{"path", "seed"}, {"scatter", {{"position", 1.0}}}, {"values", {1}}}}))
+        sweep_refusal(
+            spec_with({{{"path", "seed"}, {"scatter", {{"position", 1.0}}}, {"values", {1}}}}))
             .find("takes no path"),
         std::string::npos);
 }
 
 TEST(SweepSpec, RefusesAnUnknownPathNamingTheAxisAndThePath) {
-    const std::string e = refusal(spec_with({{{"path", "trigger.kapa4"}, {"values", {0.1}}}}));
+    const std::string e =
+        sweep_refusal(spec_with({{{"path", "trigger.kapa4"}, {"values", {0.1}}}}));
     EXPECT_NE(e.find("axes[0].path"), std::string::npos) << e;
     EXPECT_NE(e.find("'trigger.kapa4' is not a field"), std::string::npos) << e;
 }
 
 TEST(SweepSpec, RefusesAnOutOfRangeValueNamingAxisPointAndPath) {
     const std::string e =
-        refusal(spec_with({{{"path", "trigger.kappa4"}, {"values", {0.1}}},
-                           {{"path", "trigger.kappa5"}, {"values", {0.2, -1.0}}}}));
+        sweep_refusal(spec_with({{{"path", "trigger.kappa4"}, {"values", {0.1}}},
+                                 {{"path", "trigger.kappa5"}, {"values", {0.2, -1.0}}}}));
     EXPECT_NE(e.find("point 1 (kappa4 = 0.1, kappa5 = -1.0)"), std::string::npos) << e;
     EXPECT_NE(e.find("axis kappa5, trigger.kappa5: "), std::string::npos) << e;
 }
 
 TEST(SweepSpec, RefusesEmptyAxes) {
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"values", json::array()}}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"path", "seed"}, {"values", json::array()}}}))
                   .find("axes[0].values: an empty axis"),
               std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 5}, {"to", 4}}}}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 5}, {"to", 4}}}}}))
                   .find("an empty axis"),
               std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"path", "trigger.kappa5"},
-                                  {"linspace", {{"from", 0.1}, {"to", 0.2}, {"count", 0}}}}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"path", "trigger.kappa5"},
+                                        {"linspace", {{"from", 0.1}, {"to", 0.2}, {"count", 0}}}}}))
                   .find("axes[0].linspace.count: an empty axis"),
               std::string::npos);
-    EXPECT_NE(refusal(spec_with(json::array())).find("axes: missing or empty"), std::string::npos);
+    EXPECT_NE(sweep_refusal(spec_with(json::array())).find("axes: missing or empty"),
+              std::string::npos);
 }
 
 TEST(SweepSpec, RefusesMalformedSpecs) {
     EXPECT_NE(
-        refusal(
+        sweep_refusal(
             spec_with({{{"path", "seed"}, {"values", {1}}, {"range", {{"from", 1}, {"to", 2}}}}}))
             .find("exactly one of"),
         std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"values", {1}}}}, {{"samplr", "grid"}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"path", "seed"}, {"values", {1}}}}, {{"samplr", "grid"}}))
                   .find("spec.samplr: unknown key"),
               std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"values", {1}}}},
-                                {{"sampler", {{"kind", "sobol"}, {"count", 4}}}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"path", "seed"}, {"values", {1}}}},
+                                      {{"sampler", {{"kind", "sobol"}, {"count", 4}}}}))
                   .find("sampler.kind: 'sobol'"),
               std::string::npos);
-    EXPECT_NE(
-        refusal(spec_with({{{"name", "c"}, {"values", {1}}}})).find("no \"set\" template uses it"),
-        std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"values", {1}}}},
-                                {{"set", {{"channel.delay.expression", "{d}"}}}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"name", "c"}, {"values", {1}}}}))
+                  .find("no \"set\" template uses it"),
+              std::string::npos);
+    EXPECT_NE(sweep_refusal(spec_with({{{"path", "seed"}, {"values", {1}}}},
+                                      {{"set", {{"channel.delay.expression", "{d}"}}}}))
                   .find("{d} names no axis"),
               std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"name", "status"}, {"path", "seed"}, {"values", {1}}}}))
+    EXPECT_NE(sweep_refusal(spec_with({{{"name", "status"}, {"path", "seed"}, {"values", {1}}}}))
                   .find("runs.csv column"),
               std::string::npos);
-    EXPECT_NE(refusal(json{{"axes", {{{"path", "seed"}, {"values", {1}}}}}}).find("base: missing"),
-              std::string::npos);
+    EXPECT_NE(
+        sweep_refusal(json{{"axes", {{{"path", "seed"}, {"values", {1}}}}}}).find("base: missing"),
+        std::string::npos);
 }
 
 TEST(SweepSpec, InvalidPointsBecomeRowsWhenTheSpecSaysRecord) {
@@ -272,14 +276,16 @@ TEST(SweepJournal, ATornLastLineIsIgnoredAndTheRunRedone) {
 // What a spec may ask is bounded before anything is expanded or started: 10^7 seeds would hold
 // about 10 GB of points, --jobs 5000 as many threads.
 TEST(SweepLimits, PointsAndJobsAreBoundedBeforeAnythingRuns) {
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 1}, {"to", 10000000}}}}}))
-                  .find("more than 100000 values"),
-              std::string::npos);
-    EXPECT_NE(refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 1}, {"to", 1000}}}},
+    EXPECT_NE(
+        sweep_refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 1}, {"to", 10000000}}}}}))
+            .find("more than 100000 values"),
+        std::string::npos);
+    EXPECT_NE(
+        sweep_refusal(spec_with({{{"path", "seed"}, {"range", {{"from", 1}, {"to", 1000}}}},
                                  {{"path", "trigger.kappa4"},
                                   {"linspace", {{"from", 0.1}, {"to", 0.2}, {"count", 1000}}}}}))
-                  .find("more than 100000 points"),
-              std::string::npos);
+            .find("more than 100000 points"),
+        std::string::npos);
     const SweepSpec s = sweep_spec_from_json(
         spec_with({{{"path", "trigger.kappa4"}, {"values", {0.1}}}}), kSpecFile);
     SweepOptions o;

@@ -12,6 +12,7 @@
 
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/console_fixture.hpp"
 #include "tests/support/golden.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
@@ -105,27 +106,8 @@ TEST(TimelineMarks, TheMarkUnderTheMouseIsTheNearestWithinReach) {
 
 // ---- the strip drawn ---------------------------------------------------------------------------
 
-constexpr int kWidth = 1600, kHeight = 900;
-
-class RecordingCommands final : public Commands {
-  public:
-    void submit(Command c) override { commands.push_back(std::move(c)); }
-    Mission load_mission(const std::string& file) override { return load_mission_file(file); }
-    void save_mission(const Mission&, const std::string&) override {}
-    std::vector<Outcome> take_outcomes() override { return {}; }
-    std::vector<Command> commands;
-};
-
 Mission link_loss() {
     return load_mission_file(SHOAL_SOURCE_DIR "/missions/faults/link-loss.json");
-}
-
-std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
-    RunnerOptions o;
-    o.start_paused = true;
-    auto r = std::make_unique<Runner>(m, o);
-    EXPECT_TRUE(r->run_command(command::Step{false, std::lround(seconds / m.time.step)}).ok());
-    return r;
 }
 
 class TimelineStripInput : public ::testing::Test {
@@ -133,7 +115,7 @@ class TimelineStripInput : public ::testing::Test {
     void SetUp() override {
         runner_ = runner_at(link_loss(), 200.0);
         console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
-        renderer_ = std::make_unique<OffscreenRenderer>(kWidth, kHeight);
+        renderer_ = std::make_unique<OffscreenRenderer>(kConsoleWidth, kConsoleHeight);
         ImGui::SetCurrentContext(renderer_->context());
         frames(2);
     }

@@ -15,7 +15,10 @@
 #include "fuzz/targets.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/console_fixture.hpp"
+#include "tests/support/floats.hpp"
 #include "tests/support/golden.hpp"
+#include "tests/support/missions.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/platform/offscreen.hpp"
@@ -26,9 +29,6 @@ using namespace shoal;
 using namespace shoal::view3d;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const Viewport kViewport{100, 50, 800, 600};
 
@@ -260,37 +260,9 @@ TEST(View3dHull, TheForwardAxisFollowsPitchAndYaw) {
 
 // ---- the panel in the console -------------------------------------------------------------------
 
-namespace {
-
-class NoCommands final : public Commands {
-  public:
-    void submit(Command c) override { commands.push_back(std::move(c)); }
-    Mission load_mission(const std::string& file) override { return load_mission_file(file); }
-    void save_mission(const Mission&, const std::string&) override {}
-    std::vector<Outcome> take_outcomes() override { return {}; }
-    std::vector<Command> commands;
-};
-
-std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
-    RunnerOptions o;
-    o.start_paused = true;
-    auto r = std::make_unique<Runner>(m, o);
-    const long steps = std::lround(seconds / m.time.step);
-    if (steps > 0) {
-        EXPECT_TRUE(r->run_command(command::Step{false, steps}).ok());
-    }
-    return r;
-}
-
-Mission paper() {
-    return load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
-}
-
-}  // namespace
-
 TEST(ConsoleSnapshot, View3dPaperAtThirtySeconds) {
-    auto runner = runner_at(paper(), 30.0);
-    NoCommands sink;
+    auto runner = runner_at(paper_mission(), 30.0);
+    RecordingCommands sink;
     Console console(*runner, sink, {"paper.json", PanelId::view3d});
     expect_matches_golden(render_offscreen(console, 1600, 900), "view3d-paper-t30");
     EXPECT_EQ(console.state().panel_errors, 0u) << console.state().panel_error;
@@ -299,7 +271,7 @@ TEST(ConsoleSnapshot, View3dPaperAtThirtySeconds) {
 TEST(ConsoleSnapshot, View3dFleet1000AtTenSeconds) {
     const Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/scale/fleet-1000.json");
     auto runner = runner_at(m, 10.0);
-    NoCommands sink;
+    RecordingCommands sink;
     Console console(*runner, sink, {"fleet-1000.json", PanelId::view3d});
     expect_matches_golden(render_offscreen(console, 1600, 900), "view3d-fleet-1000-t10");
     EXPECT_EQ(console.state().panel_errors, 0u) << console.state().panel_error;
@@ -309,7 +281,7 @@ TEST(ConsoleSnapshot, View3dFleet1000AtTenSeconds) {
 class ConsoleView3d : public ::testing::Test {
   protected:
     void SetUp() override {
-        runner_ = runner_at(paper(), 30.0);
+        runner_ = runner_at(paper_mission(), 30.0);
         console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
         renderer_ = std::make_unique<OffscreenRenderer>(1600, 900);
         ImGui::SetCurrentContext(renderer_->context());
@@ -366,7 +338,7 @@ class ConsoleView3d : public ::testing::Test {
         return std::hypot(p.x - q.x, p.y - q.y);
     }
 
-    NoCommands sink_;
+    RecordingCommands sink_;
     std::unique_ptr<Runner> runner_;
     std::unique_ptr<Console> console_;
     std::unique_ptr<OffscreenRenderer> renderer_;
@@ -450,8 +422,8 @@ TEST_F(ConsoleView3d, InputFarOutOfRangeNeitherCrashesNorBreaksTheView) {
 // event applied in time, no assertion, no exception). The places are found as the target lays
 // the console out; fuzz/make_seeds.py writes the same batch into the corpus.
 TEST(FuzzRegressions, TheConsoleTargetDrivesThe3dView) {
-    auto runner = runner_at(paper(), 0.0);
-    NoCommands sink;
+    auto runner = runner_at(paper_mission(), 0.0);
+    RecordingCommands sink;
     Console console(*runner, sink, ConsoleOptions{});
     OffscreenRenderer renderer(800, 450);
     ImGui::SetCurrentContext(renderer.context());

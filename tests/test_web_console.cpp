@@ -15,6 +15,7 @@
 
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "tests/support/missions.hpp"
 #include "ui/remote_console.hpp"
 #include "web/api.hpp"
 #include "web/server.hpp"
@@ -28,10 +29,6 @@ namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-Mission paper() {
-    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/paper.json");
-}
 
 struct Decoded {
     int width = 0, height = 0;
@@ -58,7 +55,7 @@ Decoded decode_jpeg(const std::string& jpeg) {
 
 class RemoteConsoleTest : public ::testing::Test {
   protected:
-    RemoteConsoleTest() : runner_(paper(), paused()) {}
+    RemoteConsoleTest() : runner_(paper_mission(), paused()) {}
 
     static RunnerOptions paused() {
         RunnerOptions o;
@@ -266,7 +263,7 @@ TEST(RemoteConsoleFreshness, AFrameAfterZeroShowsTheRunNow) {
     RunnerOptions running;
     running.start_paused = false;
     running.rtf = 4.0;
-    Runner runner(paper(), running);
+    Runner runner(paper_mission(), running);
     RemoteConsoleOptions o;
     o.width = 640;
     o.height = 360;
@@ -283,7 +280,7 @@ TEST(RemoteConsoleFreshness, AFrameAfterZeroShowsTheRunNow) {
 }
 
 TEST(RemoteConsoleOptionsCheck, RefusesASizeOutOfRange) {
-    Runner runner(paper(), RunnerOptions{});
+    Runner runner(paper_mission(), RunnerOptions{});
     RemoteConsoleOptions o;
     o.width = 100;
     EXPECT_THROW(RemoteConsole(runner, o), std::invalid_argument);
@@ -319,7 +316,7 @@ class FakeConsole final : public ConsoleService {
 class ConsoleRoutes : public ::testing::Test {
   protected:
     explicit ConsoleRoutes(std::string token = "", bool with_console = true)
-        : runner_(paper(), RunnerOptions{}),
+        : runner_(paper_mission(), RunnerOptions{}),
           server_(runner_, options(token, with_console)),
           client_("127.0.0.1", server_.bound_port()) {
         client_.set_read_timeout(5, 0);

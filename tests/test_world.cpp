@@ -17,22 +17,16 @@
 #include "sim/live/run.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/metrics.hpp"
+#include "tests/support/missions.hpp"
 
 namespace shoal {
 namespace {
 
-Mission load(const std::string& name) {
-    return load_mission_file(std::string(SHOAL_SOURCE_DIR) + "/missions/" + name + ".json");
-}
-
-Mission paper() {
-    return load("paper");
-}
 Mission topology_b_noise() {
-    return load("paper-topology-b-noise");
+    return shipped_mission("paper-topology-b-noise.json");
 }
 Mission literal() {
-    return load("paper-literal");
+    return shipped_mission("paper-literal.json");
 }
 
 // Steps a mission to its end (or `t_end`) by hand, returning the final state's hash.
@@ -56,8 +50,8 @@ bool all_finite(const Mat5X& x) {
 TEST(WorldDeterminism, SameMissionAndSeedGiveSameHash) {
     RunOptions o;
     o.t_end = 60.0;
-    const RunResult a = run_mission(paper(), o);
-    const RunResult b = run_mission(paper(), o);
+    const RunResult a = run_mission(paper_mission(), o);
+    const RunResult b = run_mission(paper_mission(), o);
     EXPECT_EQ(a.metrics.status, RunStatus::finished);
     EXPECT_EQ(a.hash, b.hash);
     ASSERT_EQ(a.metrics.followers.size(), b.metrics.followers.size());
@@ -80,7 +74,7 @@ TEST(WorldDeterminism, NoisyMissionUsingTheRngIsReproducible) {
 TEST(WorldDeterminism, DifferentSeedGivesDifferentHash) {
     RunOptions o;
     o.t_end = 60.0;
-    Mission m = paper();
+    Mission m = paper_mission();
     const RunResult a = run_mission(m, o);
     m.seed += 1;  // different parameter draws (paper.json has no noise)
     const RunResult b = run_mission(m, o);
@@ -96,8 +90,8 @@ TEST(WorldDeterminism, DifferentSeedGivesDifferentHash) {
 TEST(WorldDeterminism, ManualSteppingMatchesRunMission) {
     RunOptions o;
     o.t_end = 60.0;
-    const RunResult r = run_mission(paper(), o);
-    EXPECT_EQ(hash_after(paper(), 60.0), r.hash);
+    const RunResult r = run_mission(paper_mission(), o);
+    EXPECT_EQ(hash_after(paper_mission(), 60.0), r.hash);
 }
 
 // state_hash takes the generator by its next draws (not its text): a world whose generator is
@@ -147,7 +141,7 @@ TEST(WorldDeterminism, CopiedStateIsACheckpoint) {
 // on in paper.json) decide the next sample's event and message 3, so two states that differ there
 // are different states and must not hash alike.
 TEST(WorldDeterminism, HashCoversIntegrateAndDumpSums) {
-    Mission mi = paper();
+    Mission mi = paper_mission();
     ASSERT_TRUE(mi.sampling.average);
     mi.time.end = 60.0;
     const auto model = make_model(mi);
@@ -179,7 +173,7 @@ struct PaperRun {
 const PaperRun& paper_run() {
     static const PaperRun run = [] {
         PaperRun r;
-        const Mission mi = paper();
+        const Mission mi = paper_mission();
         const auto model = make_model(mi);
         WorldState s = make_world(*model);
         MetricsAccumulator acc(*model);
@@ -255,7 +249,7 @@ TEST(PaperMission, EventTriggerSavesWellAboveTheArticle) {
 // the interval mean the trigger compares is the mean of the applied U over (t_m - T, t_m]. Every
 // sample's event flag, every held U_event and every interval statistic must follow from it.
 TEST(PaperMission, EventsAreExactlyTheTriggerOnIntervalMeans) {
-    Mission mi = paper();
+    Mission mi = paper_mission();
     ASSERT_EQ(mi.trigger.holds, Holds::broadcast);
     ASSERT_TRUE(mi.sampling.average);
     mi.time.end = 200.0;
@@ -379,7 +373,7 @@ TEST(LiteralMission, RunMissionReturnsTheDivergence) {
 TEST(PaperMission, SettlingTimesInJsonAreNumbersWithSettledTrue) {
     RunOptions o;
     o.t_end = 60.0;
-    const RunResult r = run_mission(paper(), o);
+    const RunResult r = run_mission(paper_mission(), o);
     ASSERT_EQ(r.metrics.status, RunStatus::finished) << r.metrics.divergence;
     const nlohmann::json j = metrics_to_json(r.metrics);
     EXPECT_EQ(j["settled"]["formation_position"], true) << "it settles at about 22 s";
@@ -417,7 +411,7 @@ TEST(TopologyBNoise, HoldsWithCentimetreErrorsAndSavesAboutHalf) {
 // Time-triggered: every sample is an event.
 
 TEST(TimeTriggered, EverySampleIsAnEvent) {
-    Mission m = paper();
+    Mission m = paper_mission();
     m.trigger.mode = TriggerMode::time;
     RunOptions o;
     o.t_end = 100.0;
@@ -452,7 +446,7 @@ TEST(TimeTriggered, EverySampleIsAnEvent) {
 TEST(Compensation, NoneLeavesMetresOfFxtsoBiasPredictDoesNot) {
     RunOptions o;
     o.t_end = 200.0;  // steady window: the last 100 s, [100, 200)
-    Mission m = paper();
+    Mission m = paper_mission();
     ASSERT_EQ(m.channel.compensation, Compensation::predict);
     const RunResult predict = run_mission(m, o);
     m.channel.compensation = Compensation::none;
@@ -482,7 +476,7 @@ void expect_finite_state(const WorldState& s, const char* what) {
 }
 
 TEST(BeforeFirstMessage, OneStepLeavesFiniteState) {
-    for (const Mission& mi : {paper(), literal(), topology_b_noise()}) {
+    for (const Mission& mi : {paper_mission(), literal(), topology_b_noise()}) {
         const auto model = make_model(mi);
         WorldState s = make_world(*model);
         step(*model, s);
@@ -514,7 +508,7 @@ TEST(BeforeFirstMessage, OneStepLeavesFiniteState) {
 
 TEST(BeforeFirstMessage, LongDelayKeepsStateFinite) {
     // A 30 s constant delay: for the first 30 s only the t = 0 messages are known.
-    Mission mi = paper();
+    Mission mi = paper_mission();
     mi.channel.delay.model = DelaySpec::Model::constant;
     mi.channel.delay.value = 30.0;
     mi.time.end = 20.0;
@@ -576,7 +570,7 @@ TEST(WorldThreads, OneTwoThreeThreadsGiveOneHash) {
     EXPECT_EQ(one.state, two.state);
     EXPECT_EQ(one.state, three.state);
     // The paper mission fits one block: threads change nothing there either.
-    Mission mi = paper();
+    Mission mi = paper_mission();
     mi.time.end = 30.0;
     EXPECT_EQ(run_hashed(mi, 1).state, run_hashed(mi, 2).state);
 }
@@ -648,7 +642,7 @@ TEST(MinimumSeparation, GridAgreesWithEveryPair) {
 TEST(MinimumSeparation, RunReportsTheClosestPairOverEverySample) {
     RunOptions o;
     o.t_end = 60.0;
-    const Mission mi = paper();
+    const Mission mi = paper_mission();
     const RunResult r = run_mission(mi, o);
     // Every sample by every pair, here.
     const auto model = make_model([&] {
@@ -700,7 +694,7 @@ TEST(FleetReport, SummariesInsteadOfRowsBeyondTwentyFollowers) {
     // The article's five keep their rows.
     RunOptions quick;
     quick.t_end = 2.0;
-    const std::string five = format_report(run_mission(paper(), quick).metrics);
+    const std::string five = format_report(run_mission(paper_mission(), quick).metrics);
     EXPECT_EQ(five.find("Fleet of"), std::string::npos);
     EXPECT_NE(five.find("AUV5 "), std::string::npos);
 }
@@ -710,7 +704,7 @@ TEST(FleetReport, SummariesInsteadOfRowsBeyondTwentyFollowers) {
 TEST(RunReport, WindowsAreTheRunsOwnAndNoArticleTableIsNamed) {
     RunOptions o;
     o.t_end = 30.0;
-    Mission m = paper();
+    Mission m = paper_mission();
     m.metrics.steady_window = 12.5;
     const std::string text = format_report(run_mission(m, o).metrics);
     EXPECT_NE(text.find("Settling (window [0, 30] s;"), std::string::npos) << text;

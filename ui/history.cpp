@@ -13,8 +13,8 @@ namespace {
 
 constexpr std::size_t kMaxRows = 20000;  // a cache this long drops its oldest rows in chunks
 constexpr std::size_t kTrimRows = 2000;
-constexpr int kComponents = 5;
-constexpr int kBandComponents = kComponents + 1;  // the xyz infinity norm, then x y z theta psi
+constexpr int kPoseComponents = 5;
+constexpr int kBandComponents = kPoseComponents + 1;  // the xyz infinity norm, then x y z theta psi
 
 }  // namespace
 
@@ -40,9 +40,9 @@ void HistoryCache::clear(const Snapshot& snapshot, std::vector<int> held) {
         slot_[static_cast<std::size_t>(held_[k])] = static_cast<int>(k);
     t_.clear();
     columns_.assign(series().size(), {});
-    for (auto& c : columns_) c.assign(held_.size() * kComponents, {});
+    for (auto& c : columns_) c.assign(held_.size() * kPoseComponents, {});
     bands_.assign(series().size() * kBandComponents * 3, {});
-    leader_.assign(kComponents, {});
+    leader_.assign(kPoseComponents, {});
     events_.assign(names_.size(), {});
     triggered_.clear();
 }
@@ -69,7 +69,7 @@ void HistoryCache::update(const RunSource& runner, const Snapshot& snapshot, boo
     const double since = t_.empty() ? -std::numeric_limits<double>::infinity() : t_.back();
     const std::vector<HistoryRow> rows = runner.history(wanted, since);
     const std::size_t width =
-        series().size() * kComponents * names_.size() + names_.size() + kComponents;
+        series().size() * kPoseComponents * names_.size() + names_.size() + kPoseComponents;
     for (const HistoryRow& row : rows) {
         // The runner changed its layout under us (a new mission between two reads): start over.
         if (row.values.size() != width) {
@@ -86,17 +86,17 @@ void HistoryCache::append(const HistoryRow& row) {
     t_.push_back(row.t);
     for (std::size_t s = 0; s < series().size(); ++s) {
         const double* x =
-            row.values.data() + s * kComponents * n;  // follower i's component k at 5 i + k
+            row.values.data() + s * kPoseComponents * n;  // follower i's component k at 5 i + k
         for (std::size_t h = 0; h < held_.size(); ++h) {
-            for (int k = 0; k < kComponents; ++k) {
-                columns_[s][h * kComponents + k].push_back(
-                    x[static_cast<std::size_t>(held_[h]) * kComponents + k]);
+            for (int k = 0; k < kPoseComponents; ++k) {
+                columns_[s][h * kPoseComponents + k].push_back(
+                    x[static_cast<std::size_t>(held_[h]) * kPoseComponents + k]);
             }
         }
-        for (int k = -1; k < kComponents; ++k) {
+        for (int k = -1; k < kPoseComponents; ++k) {
             scratch_.resize(n);
             for (std::size_t i = 0; i < n; ++i) {
-                const double* p = x + i * kComponents;
+                const double* p = x + i * kPoseComponents;
                 scratch_[i] =
                     k >= 0 ? p[k] : std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
             }
@@ -107,13 +107,13 @@ void HistoryCache::append(const HistoryRow& row) {
             b[2].push_back(f.max);
         }
     }
-    const double* events = row.values.data() + series().size() * kComponents * n;
+    const double* events = row.values.data() + series().size() * kPoseComponents * n;
     std::size_t fired = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (events[i] > 0.5) events_[i].push_back(row.t), ++fired;
     }
     triggered_.push_back(n > 0 ? static_cast<double>(fired) / static_cast<double>(n) : 0.0);
-    for (int k = 0; k < kComponents; ++k)
+    for (int k = 0; k < kPoseComponents; ++k)
         leader_[k].push_back(events[n + static_cast<std::size_t>(k)]);
 }
 
@@ -137,15 +137,15 @@ bool HistoryCache::holds(int i) const {
 }
 
 std::span<const double> HistoryCache::follower(std::string_view series, int i, int k) const {
-    if (!holds(i) || k < 0 || k >= kComponents)
+    if (!holds(i) || k < 0 || k >= kPoseComponents)
         throw std::out_of_range("follower or component not held");
     const auto slot = static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)]);
     return columns_[static_cast<std::size_t>(series_index(series))]
-                   [slot * kComponents + static_cast<std::size_t>(k)];
+                   [slot * kPoseComponents + static_cast<std::size_t>(k)];
 }
 
 FleetBand HistoryCache::band(std::string_view series, int k) const {
-    if (k < -1 || k >= kComponents) throw std::out_of_range("no such component");
+    if (k < -1 || k >= kPoseComponents) throw std::out_of_range("no such component");
     const auto* b = &bands_.at((static_cast<std::size_t>(series_index(series)) * kBandComponents +
                                 static_cast<std::size_t>(k + 1)) *
                                3);

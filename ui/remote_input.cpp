@@ -56,7 +56,8 @@ const json& field(const json& event, const std::string& at, const char* name) {
     return *it;
 }
 
-float number(const json& event, const std::string& at, const char* name, double lo, double hi) {
+float number_field(const json& event, const std::string& at, const char* name, double lo,
+                   double hi) {
     const json& v = field(event, at, name);
     if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo ||
         v.get<double>() > hi) {
@@ -96,13 +97,13 @@ RemoteInput parse_event(const json& e, const std::string& at) {
     if (t == "mouse_move") {
         only_keys(e, at, {"type", "x", "y"});
         in.kind = RemoteInput::Kind::mouse_move;
-        in.x = number(e, at, "x", -kFar, kFar);
-        in.y = number(e, at, "y", -kFar, kFar);
+        in.x = number_field(e, at, "x", -kFar, kFar);
+        in.y = number_field(e, at, "y", -kFar, kFar);
     } else if (t == "mouse_down" || t == "mouse_up") {
         only_keys(e, at, {"type", "x", "y", "button", "ctrl", "shift", "alt", "super"});
         in.kind = t == "mouse_down" ? RemoteInput::Kind::mouse_down : RemoteInput::Kind::mouse_up;
-        in.x = number(e, at, "x", -kFar, kFar);
-        in.y = number(e, at, "y", -kFar, kFar);
+        in.x = number_field(e, at, "x", -kFar, kFar);
+        in.y = number_field(e, at, "y", -kFar, kFar);
         const json& b = field(e, at, "button");
         if (!b.is_number_integer() || b.get<int>() < 0 || b.get<int>() > 4) {
             throw RemoteInputError(at + ".button",
@@ -112,8 +113,8 @@ RemoteInput parse_event(const json& e, const std::string& at) {
     } else if (t == "wheel") {
         only_keys(e, at, {"type", "dx", "dy"});
         in.kind = RemoteInput::Kind::wheel;
-        in.dx = number(e, at, "dx", -100, 100);
-        in.dy = number(e, at, "dy", -100, 100);
+        in.dx = number_field(e, at, "dx", -100, 100);
+        in.dy = number_field(e, at, "dy", -100, 100);
     } else if (t == "key_down" || t == "key_up") {
         only_keys(e, at, {"type", "key", "ctrl", "shift", "alt", "super"});
         in.kind = t == "key_down" ? RemoteInput::Kind::key_down : RemoteInput::Kind::key_up;

@@ -85,6 +85,9 @@ ImU32 fleet_colour() {
 ImU32 leader_colour() {
     return IM_COL32(240, 240, 240, 255);
 }
+ImU32 planned_path_colour(int alpha) {
+    return IM_COL32(110, 190, 255, alpha);
+}
 ImU32 slot_colour() {
     return IM_COL32(200, 200, 200, 150);
 }
@@ -105,6 +108,10 @@ ImU32 muted_colour() {
 }
 ImVec4 as_vec4(ImU32 colour) {
     return ImGui::ColorConvertU32ToFloat4(colour);
+}
+
+ImU32 with_alpha(ImU32 colour, int alpha) {
+    return (colour & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
 }
 
 }  // namespace shoal

@@ -21,11 +21,19 @@ ImU32 follower_colour(int follower, int followers, int place_in_selection);
 ImU32 fleet_colour();  // the fleet band, and a large fleet's unselected vehicles
 ImU32 leader_colour();
 ImU32 slot_colour();  // target slots p0 + o_i
+// The leader's planned path, ahead of it and behind (its flown trail is leader_colour()).
+ImU32 planned_path_colour(int alpha);
 ImU32 link_colour();
 ImU32 flash_colour();  // a link while an event message crosses it
 ImU32 error_colour();
 ImU32 ok_colour();
 ImU32 muted_colour();  // secondary text, grid lines
 ImVec4 as_vec4(ImU32 colour);
+ImU32 with_alpha(ImU32 colour, int alpha);  // the colour with its alpha replaced (0-255)
+
+// A fleet this small is drawn whole in the top and the 3-D views (every slot, trail, label and
+// link); a larger one shows vehicles as triangles only where they are at least this many pixels
+// apart, points elsewhere.
+inline constexpr int kFleetDrawnWhole = 64;
 
 }  // namespace shoal

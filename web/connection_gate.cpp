@@ -264,7 +264,7 @@ void ConnectionGate::accept_inbox() {
 void ConnectionGate::drop(int fd, const std::string& response) {
     if (!response.empty()) {
         [[maybe_unused]] const auto n =
-            send(fd, response.data(), response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+            ::send(fd, response.data(), response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     }
     epoll_ctl(epoll_, EPOLL_CTL_DEL, fd, nullptr);
     if (const auto it = pending_.find(fd); it != pending_.end()) {
@@ -280,7 +280,7 @@ void ConnectionGate::linger(int fd, const std::string& response) {
     const auto it = pending_.find(fd);
     if (it == pending_.end()) return drop(fd, response);
     [[maybe_unused]] const auto n =
-        send(fd, response.data(), response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        ::send(fd, response.data(), response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     shutdown(fd, SHUT_WR);
     Pending& p = it->second;
     buffered_bytes_ -= p.buffered.size();
@@ -323,7 +323,7 @@ void ConnectionGate::check(int fd, Pending& p) {
             p.continued = true;
             static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
             [[maybe_unused]] const auto n =
-                send(fd, kContinue, sizeof kContinue - 1, MSG_NOSIGNAL | MSG_DONTWAIT);
+                ::send(fd, kContinue, sizeof kContinue - 1, MSG_NOSIGNAL | MSG_DONTWAIT);
         }
         return;
     }

@@ -82,7 +82,7 @@ class GatedStream final : public httplib::Stream {
     ssize_t write(const char* ptr, size_t size) override {
         std::size_t done = 0;
         while (done < size) {
-            const ssize_t n = send(fd_, ptr + done, size - done, MSG_NOSIGNAL);
+            const ssize_t n = ::send(fd_, ptr + done, size - done, MSG_NOSIGNAL);
             if (n > 0) {
                 done += static_cast<std::size_t>(n);
             } else if (n < 0 && errno == EINTR) {

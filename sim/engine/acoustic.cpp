@@ -7,6 +7,7 @@
 
 #include "sim/engine/messages.hpp"
 #include "sim/engine/model.hpp"
+#include "sim/engine/splitmix.hpp"
 
 namespace shoal {
 
@@ -31,19 +32,11 @@ double ambient_noise_db(double f, double s, double w) {
     return 10 * std::log10(sum);
 }
 
-// splitmix64 (Steele, Lea, Flood 2014): one counter-based stream per pair.
-std::uint64_t mix(std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
-
 double uniform_draw(const AcousticModel& a, int pair, long window) {
     std::uint64_t x =
-        mix(a.seed ^ (std::uint64_t(std::uint32_t(a.pair_from[std::size_t(pair)])) << 32) ^
-            std::uint64_t(std::uint32_t(a.pair_to[std::size_t(pair)])));
-    x = mix(x ^ std::uint64_t(window));
+        splitmix64(a.seed ^ (std::uint64_t(std::uint32_t(a.pair_from[std::size_t(pair)])) << 32) ^
+                   std::uint64_t(std::uint32_t(a.pair_to[std::size_t(pair)])));
+    x = splitmix64(x ^ std::uint64_t(window));
     return double(x >> 11) * 0x1.0p-53;
 }
 
@@ -105,7 +98,7 @@ AcousticModel make_acoustic(const Mission& mission, int n, double T, const LinkS
     a.absorption = thorp_db_per_km(spec.frequency) / 1000.0;
     a.noise_db = ambient_noise_db(spec.frequency, spec.shipping, spec.wind) +
                  10 * std::log10(spec.bandwidth);
-    a.seed = mix(mission.seed ^ 0xAC0057ACull);
+    a.seed = splitmix64(mission.seed ^ 0xAC0057ACull);
     const LinkSet* sets[3] = {&leader_links, &state_links, &event_links};
     std::map<std::pair<int, int>, int> index;  // (to, from) -> pair
     for (const LinkSet* s : sets) {

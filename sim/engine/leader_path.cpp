@@ -9,6 +9,7 @@
 
 #include "sim/engine/expression.hpp"
 #include "sim/engine/leader.hpp"
+#include "sim/mission/limits.hpp"
 
 namespace shoal {
 
@@ -20,8 +21,6 @@ namespace {
 constexpr double kStep = 0.25;
 constexpr double kMaxPieces = 200000;
 constexpr double kMaxSpan = 1e7;  // s: ten times the longest run
-// The followers' pitch limit (mission_validate): J(eta) is singular at pi/2.
-constexpr double kMaxPitch = 1.4;
 
 std::string seconds(double t) {
     char text[40];
@@ -220,7 +219,7 @@ LeaderPath::LeaderPath(const LeaderSpec& spec, double duration) : spec_(spec) {
             if (!known) first_known = m;
             known = true;
         }
-        if (std::abs(theta) >= kMaxPitch) {
+        if (std::abs(theta) >= kMaxInitialPitch) {
             const double t = double(m - 3) * step;
             throw PathError(s.kind == PathKind::expression ? "z"
                             : s.kind == PathKind::samples  ? "samples"

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "sim/engine/model.hpp"
+#include "sim/engine/splitmix.hpp"
 #include "sim/mission/limits.hpp"
 
 namespace shoal {
@@ -19,21 +20,13 @@ long power_of_two_at_least(long x) {
     return c;
 }
 
-// splitmix64 (Steele, Lea, Flood 2014): a counter-based stream, one draw per (link, message).
-std::uint64_t mix(std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
-
 bool lost(const Model& m, const LinkSet& links, int kind, std::size_t l, long seq) {
     const double loss = links.loss[l];
     if (loss <= 0.0) return false;
-    std::uint64_t x = mix(m.sw.loss_seed ^ (std::uint64_t(kind) << 56));
-    x = mix(x ^ std::uint64_t(std::uint32_t(links.from[l] + 1)) ^
-            (std::uint64_t(std::uint32_t(links.to[l])) << 32));
-    x = mix(x ^ std::uint64_t(seq));
+    std::uint64_t x = splitmix64(m.sw.loss_seed ^ (std::uint64_t(kind) << 56));
+    x = splitmix64(x ^ std::uint64_t(std::uint32_t(links.from[l] + 1)) ^
+                   (std::uint64_t(std::uint32_t(links.to[l])) << 32));
+    x = splitmix64(x ^ std::uint64_t(seq));
     return double(x >> 11) * 0x1.0p-53 < loss;
 }
 

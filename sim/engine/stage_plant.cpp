@@ -13,10 +13,10 @@ namespace shoal {
 
 namespace {
 // Sane bounds past which a run is declared diverged rather than left to overflow.
-constexpr double kMaxPitch = 85.0 * M_PI / 180.0;  // J(eta) is singular at +-90 degrees
-constexpr double kMaxPosition = 1e6;               // m
-constexpr double kMaxBodyRate = 1e4;               // m/s, rad/s
-constexpr double kMaxCommand = 1e8;                // m/s^2
+constexpr double kMaxPlantPitch = 85.0 * M_PI / 180.0;  // J(eta) is singular at +-90 degrees
+constexpr double kMaxPosition = 1e6;                    // m
+constexpr double kMaxBodyRate = 1e4;                    // m/s, rad/s
+constexpr double kMaxCommand = 1e8;                     // m/s^2
 
 // The bounds past which a follower has diverged, written once for the fast check and for the
 // report. The per-DOF ones: 5 n values each, follower by follower; "finite" is |x| <= max.
@@ -44,7 +44,7 @@ struct Fault {
 
 // Follower i's pitch and position, once its eta is known to be finite.
 Fault pose_fault(const WorldState& s, int i) {
-    if (std::abs(s.eta(3, i)) > kMaxPitch) return {"theta", s.eta(3, i)};
+    if (std::abs(s.eta(3, i)) > kMaxPlantPitch) return {"theta", s.eta(3, i)};
     if (s.eta.col(i).head<3>().cwiseAbs().maxCoeff() > kMaxPosition)
         return {"position", s.eta.col(i).head<3>().norm()};
     return {};

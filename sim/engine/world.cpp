@@ -14,7 +14,8 @@
 namespace shoal {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A value not known yet: no mix of g started, no true disturbance before the first step.
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
 // Every declared member of the state (visit_state) at its shape's zero: a member make_world
 // gives no other start begins here.
@@ -55,7 +56,7 @@ StepWork make_work(const Model& m, const Mat5X& eta) {
     w.current_fault_value.assign(w.out_of_bounds.size(), 0.0);
     if (m.LR_sparse) {
         for (Mat5X* x : {&w.g_seen, &w.g_mixed, &w.mix_work}) x->setZero(5, n);
-        w.g_mixed_from.setConstant(5, n, kNaN);
+        w.g_mixed_from.setConstant(5, n, kUnknown);
     }
     w.p0_meas.setZero();
     w.v0_meas.setZero();
@@ -86,7 +87,7 @@ WorldState make_world(const Model& m) {
         s.v_hat = l.v.replicate(1, n);
     }
     s.v_prev = v0;
-    s.d_true = Mat5X::Constant(5, n, kNaN);
+    s.d_true = Mat5X::Constant(5, n, kUnknown);
     s.messages = make_messages(m);
     post_initial_messages(s.messages);
     s.min_interval.assign(n, std::numeric_limits<double>::infinity());

@@ -24,7 +24,8 @@ std::string kind_of(mode_t mode) {
     return "not a regular file";
 }
 
-[[noreturn]] void refuse(std::string_view what, const std::string& path, const std::string& why) {
+[[noreturn]] void refuse_file(std::string_view what, const std::string& path,
+                              const std::string& why) {
     throw FileRefused(std::string(what) + " " + path + ": " + why);
 }
 
@@ -42,21 +43,22 @@ std::string too_big(std::size_t size, std::size_t limit, std::string_view what) 
 int open_regular(const std::string& path, std::size_t limit, std::string_view what,
                  std::size_t& size) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-    if (fd < 0) refuse(what, path, "cannot open: " + system_reason());
+    if (fd < 0) refuse_file(what, path, "cannot open: " + system_reason());
     struct stat st {};
     if (::fstat(fd, &st) != 0) {
         const std::string why = system_reason();
         ::close(fd);
-        refuse(what, path, "cannot read: " + why);
+        refuse_file(what, path, "cannot read: " + why);
     }
     if (!S_ISREG(st.st_mode)) {
         ::close(fd);
-        refuse(what, path, "cannot open: it is " + kind_of(st.st_mode) + ", not a regular file");
+        refuse_file(what, path,
+                    "cannot open: it is " + kind_of(st.st_mode) + ", not a regular file");
     }
     size = static_cast<std::size_t>(st.st_size);
     if (size > limit) {
         ::close(fd);
-        refuse(what, path, too_big(size, limit, what));
+        refuse_file(what, path, too_big(size, limit, what));
     }
     return fd;
 }
@@ -79,13 +81,13 @@ std::string read_regular_file(const std::string& path, std::size_t limit, std::s
         if (n < 0) {
             const std::string why = system_reason();
             ::close(fd);
-            refuse(what, path, "cannot read: " + why);
+            refuse_file(what, path, "cannot read: " + why);
         }
         if (n == 0) break;
         done += static_cast<std::size_t>(n);
     }
     ::close(fd);
-    if (done > limit) refuse(what, path, too_big(done, limit, what));
+    if (done > limit) refuse_file(what, path, too_big(done, limit, what));
     text.resize(done);
     return text;
 }
@@ -100,11 +102,11 @@ void check_write_target(const std::string& path) {
     struct stat st {};
     if (::lstat(path.c_str(), &st) != 0) {
         if (errno == ENOENT) return;
-        refuse("cannot write", path, system_reason());
+        refuse_file("cannot write", path, system_reason());
     }
     if (!S_ISREG(st.st_mode))
-        refuse("cannot write", path,
-               "it is " + kind_of(st.st_mode) + "; shoal writes only regular files");
+        refuse_file("cannot write", path,
+                    "it is " + kind_of(st.st_mode) + "; shoal writes only regular files");
 }
 
 int remove_leftover_temporaries(const std::string& path) {

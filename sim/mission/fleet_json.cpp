@@ -22,7 +22,8 @@ void read_optional_vec5(const Fields& s, std::string_view key, std::optional<Vec
 }
 
 // Each override names its follower (1-based) and the fields that differ from the recipe.
-void apply_overrides(const json& list, const std::string& path, std::vector<FollowerSpec>& out) {
+void apply_follower_overrides(const json& list, const std::string& path,
+                              std::vector<FollowerSpec>& out) {
     read_array(list, path);
     std::set<int> seen;
     for (std::size_t k = 0; k < list.size(); ++k) {
@@ -82,7 +83,7 @@ void read_fleet(const json& j, const std::string& path, const LeaderSpec& leader
     if (const json* v = f.find("scatter")) read_plain(*v, f.path("scatter"), fleet.scatter);
     v.followers = generate_fleet(fleet, count, leader);
     if (const json* list = f.find("overrides"))
-        apply_overrides(*list, f.path("overrides"), v.followers);
+        apply_follower_overrides(*list, f.path("overrides"), v.followers);
     v.fleet = fleet;
 }
 

@@ -24,8 +24,8 @@ constexpr std::size_t kMaxPathFileBytes = std::size_t{4} << 20;
 constexpr Range kCoordinate = within(-1e6, 1e6);
 constexpr Range kLegSpeed = positive_up_to(100.0);
 
-std::vector<double> read_numbers(const json& v, const std::string& path, std::size_t least,
-                                 std::size_t most, const char* form) {
+std::vector<double> read_number_list(const json& v, const std::string& path, std::size_t least,
+                                     std::size_t most, const char* form) {
     if (!v.is_array() || v.size() < least || v.size() > most) {
         refuse(path, std::string("expected ") + form + ", got " + describe(v));
     }
@@ -52,15 +52,15 @@ void read_leader_path(const json& j, const std::string& path, LeaderPathSpec& s)
         read_list(*list, at);
         s.waypoints.clear();
         for (std::size_t k = 0; k < list->size(); ++k) {
-            const auto x =
-                read_numbers((*list)[k], index_path(at, k), 3, 4, "[x, y, z] or [x, y, z, speed]");
+            const auto x = read_number_list((*list)[k], index_path(at, k), 3, 4,
+                                            "[x, y, z] or [x, y, z, speed]");
             Waypoint w{x[0], x[1], x[2], std::nullopt};
             if (x.size() == 4) w.speed = x[3];
             s.waypoints.push_back(w);
         }
     }
     if (const json* origin = f.find("origin")) {
-        const auto x = read_numbers(*origin, f.path("origin"), 2, 2, "[x, y]");
+        const auto x = read_number_list(*origin, f.path("origin"), 2, 2, "[x, y]");
         s.origin = {x[0], x[1]};
     }
     if (const json* list = f.find("samples")) {
@@ -68,7 +68,7 @@ void read_leader_path(const json& j, const std::string& path, LeaderPathSpec& s)
         read_list(*list, at);
         s.samples.clear();
         for (std::size_t k = 0; k < list->size(); ++k) {
-            const auto x = read_numbers((*list)[k], index_path(at, k), 4, 4, "[t, x, y, z]");
+            const auto x = read_number_list((*list)[k], index_path(at, k), 4, 4, "[t, x, y, z]");
             s.samples.push_back({x[0], x[1], x[2], x[3]});
         }
     }

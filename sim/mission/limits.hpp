@@ -15,6 +15,9 @@ namespace shoal {
 // kMaxSteps integration steps.
 inline constexpr double kMaxRunSeconds = 1e6;
 inline constexpr double kMaxSteps = 1e8;
+// The followers' and the leader's pitch where a mission or a path starts them: J(eta) is singular
+// at pi/2 (docs/scenario.md, section 1).
+inline constexpr double kMaxInitialPitch = 1.4;
 // A closed or half-open interval of allowed values.
 struct Range {
     double min = -std::numeric_limits<double>::infinity();

@@ -11,6 +11,7 @@
 #include "control/reachability.hpp"
 #include "sim/engine/expression.hpp"
 #include "sim/mission/json_fields.hpp"
+#include "sim/mission/limits.hpp"
 #include "sim/mission/mission_field_visitors.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/mission_sections.hpp"
@@ -20,8 +21,6 @@
 namespace shoal {
 
 namespace {
-// The followers' and the leader's initial pitch: J(eta) is singular at pi/2.
-constexpr double kMaxInitialPitch = 1.4;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }  // namespace
 

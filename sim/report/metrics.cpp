@@ -14,7 +14,8 @@ const std::array<const char*, kQuantities> kQuantityNames = {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A figure the run does not define (fewer than two events, no samples in the window).
+constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 MetricsAccumulator::MetricsAccumulator(const Model& m)
@@ -118,11 +119,12 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
         fm.events = s.events[i];
         fm.samples = s.samples;
         fm.saving_rate = s.samples > 0 ? 1.0 - double(fm.events) / double(s.samples) : 0.0;
-        fm.min_interval = fm.events >= 2 ? s.min_interval[i] : kNaN;
-        fm.mean_interval = fm.events >= 2 ? s.sum_interval[i] / double(fm.events - 1) : kNaN;
-        fm.rmse_e1_z = p.count > 0 ? std::sqrt(p.e1_z_sq / p.count) : kNaN;
+        fm.min_interval = fm.events >= 2 ? s.min_interval[i] : kUndefined;
+        fm.mean_interval = fm.events >= 2 ? s.sum_interval[i] / double(fm.events - 1) : kUndefined;
+        fm.rmse_e1_z = p.count > 0 ? std::sqrt(p.e1_z_sq / p.count) : kUndefined;
         for (int a = 0; a < 3; ++a)
-            fm.rmse_formation[a] = p.count > 0 ? std::sqrt(p.formation_sq[a] / p.count) : kNaN;
+            fm.rmse_formation[a] =
+                p.count > 0 ? std::sqrt(p.formation_sq[a] / p.count) : kUndefined;
         for (int k = 0; k < kQuantities; ++k) {
             // Settled at the sample after the last violation, unless that was the window's last
             // sample.
@@ -135,15 +137,15 @@ RunMetrics MetricsAccumulator::finish(const WorldState& s) const {
             }
             fm.steady[k] = reached_steady && p.steady_count[k] > 0
                                ? p.steady_sum[k] / p.steady_count[k]
-                               : kNaN;
+                               : kUndefined;
             r.settling[k] = std::max(r.settling[k], fm.settling[k]);
             r.steady[k] = std::isnan(fm.steady[k]) || std::isnan(r.steady[k])
-                              ? kNaN
+                              ? kUndefined
                               : std::max(r.steady[k], fm.steady[k]);
         }
         const bool water = m_->current.active() && p.count > 0;
-        fm.current_mean = water ? p.current_sum / double(p.count) : kNaN;
-        fm.current_max = water ? p.current_max : kNaN;
+        fm.current_mean = water ? p.current_sum / double(p.count) : kUndefined;
+        fm.current_max = water ? p.current_max : kUndefined;
         r.followers.push_back(fm);
     }
     r.current = m_->current.active();

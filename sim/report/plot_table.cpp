@@ -25,7 +25,7 @@ const std::array<PlotDefinition, 7> kPlots = {{
     {"events", "1 at a sample where the follower's trigger fired", {{"events", 0, 1}}},
 }};
 
-void append_number(std::string& out, double x) {
+void append_cell(std::string& out, double x) {
     if (std::isnan(x)) {
         out += "nan";
         return;
@@ -87,10 +87,10 @@ std::string plot_csv(const RunSource& run, const PlotDefinition& plot,
     out += '\n';
     for (const HistoryRow& row :
          run.history(series, -std::numeric_limits<double>::infinity(), followers)) {
-        append_number(out, row.t);
+        append_cell(out, row.t);
         for (const std::size_t c : picked) {
             out += ',';
-            append_number(out, c < row.values.size() ? row.values[c] : NAN);
+            append_cell(out, c < row.values.size() ? row.values[c] : NAN);
         }
         out += '\n';
     }

@@ -14,7 +14,7 @@
 namespace shoal::browser {
 namespace {
 
-const ServeOptions kPaused{true, "", "headless"}, kRunning{false, "", "headless"};
+const ServeOptions kInputPaused{true, "", "headless"}, kInputRunning{false, "", "headless"};
 
 class ConsoleInput : public ConsolePageTest {
   protected:
@@ -63,7 +63,7 @@ class ConsoleInput : public ConsolePageTest {
 // The repro, as it was: the page fetches frames; a move to (414.5, 32), half a second,
 // then a press and a release there, each its own request. X-Input-Seq stopped at the move.
 TEST_F(ConsoleInput, APressAtAFractionalPlaceIsAcknowledged) {
-    open(kPaused);
+    open(kInputPaused);
     ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
     const std::uint64_t moved = post_input({{{"type", "mouse_move"}, {"x", 414.5}, {"y", 32}}});
     EXPECT_TRUE(acknowledged(moved));
@@ -95,7 +95,7 @@ struct PageScale {
 class ConsoleInputAtScale : public ConsoleInput, public ::testing::WithParamInterface<PageScale> {};
 
 TEST_P(ConsoleInputAtScale, ClicksOnStartAndPauseLand) {
-    open(kPaused, ChromiumOptions{1600, 924, GetParam().device_scale});
+    open(kInputPaused, ChromiumOptions{1600, 924, GetParam().device_scale});
     ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
     EXPECT_EQ(browser_->evaluate("window.devicePixelRatio").get<double>(), GetParam().device_scale);
     if (*GetParam().canvas_css) {
@@ -124,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(Pages, ConsoleInputAtScale,
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(ConsoleInput, TheSpaceBarAndEnterWorkAsKeyDown) {
-    server_ = std::make_unique<ShoalServer>(kPaused);  // a script, no page
+    server_ = std::make_unique<ShoalServer>(kInputPaused);  // a script, no page
     post_input({{{"type", "key_down"}, {"key", " "}}, {{"type", "key_up"}, {"key", " "}}});
     EXPECT_TRUE(paused_is(false)) << "space starts";
     post_input({{{"type", "key_down"}, {"key", " "}}, {{"type", "key_up"}, {"key", " "}}});
@@ -156,7 +156,7 @@ TEST_F(ConsoleInput, TheSpaceBarAndEnterWorkAsKeyDown) {
 }
 
 TEST_F(ConsoleInput, ModifiersAreLetGoWhenThePageLosesTheFocus) {
-    open(kPaused);
+    open(kInputPaused);
     ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
     browser_->call("Input.dispatchKeyEvent", {{"type", "rawKeyDown"},
                                               {"key", "Control"},
@@ -176,7 +176,7 @@ TEST_F(ConsoleInput, ModifiersAreLetGoWhenThePageLosesTheFocus) {
 }
 
 TEST_F(ConsoleInput, AHeldModifierIsLetGoAfterTheTimeout) {
-    open(kPaused);  // the page keeps frames coming
+    open(kInputPaused);  // the page keeps frames coming
     ASSERT_TRUE(wait_for_frames(1)) << "status: " << status();
     post_input({{{"type", "key_down"}, {"key", "Control"}, {"ctrl", true}}});
     std::this_thread::sleep_for(1s);
@@ -189,7 +189,7 @@ TEST_F(ConsoleInput, AHeldModifierIsLetGoAfterTheTimeout) {
 }
 
 TEST_F(ConsoleInput, WidgetsExistBeforeAnyViewerAsked) {
-    server_ = std::make_unique<ShoalServer>(kPaused);
+    server_ = std::make_unique<ShoalServer>(kInputPaused);
     const json widgets = get("/api/v1/console/widgets");
     ASSERT_TRUE(widgets.is_object());
     EXPECT_GT(widgets["frame_seq"].get<long>(), 0) << "drawn on demand";
@@ -197,7 +197,7 @@ TEST_F(ConsoleInput, WidgetsExistBeforeAnyViewerAsked) {
 }
 
 TEST_F(ConsoleInput, AFrameAfterZeroShowsTheRunNow) {
-    server_ = std::make_unique<ShoalServer>(kRunning);
+    server_ = std::make_unique<ShoalServer>(kInputRunning);
     const auto frame_time = [&] {
         const auto r = server_->client()->Get("/api/v1/console/frame?after=0&viewer=script");
         EXPECT_TRUE(r && r->status == 200);

@@ -23,7 +23,7 @@ namespace shoal {
 namespace {
 
 constexpr const char* kModels[] = {"constant", "expression of t", "acoustic"};
-constexpr int kPreviewPoints = 400;
+constexpr int kDelayPreviewPoints = 400;
 constexpr double kPreviewRange = 25.0;  // m: the acoustic preview assumes neighbours this far apart
 
 class DelaysPanel final : public Panel {
@@ -207,8 +207,8 @@ class DelaysPanel final : public Panel {
             }
             const DelayModel model(m.channel.delay);
             const double end = m.time.end;
-            for (int k = 0; k <= kPreviewPoints; ++k) {
-                const double t = end * k / kPreviewPoints;
+            for (int k = 0; k <= kDelayPreviewPoints; ++k) {
+                const double t = end * k / kDelayPreviewPoints;
                 preview_t_.push_back(t);
                 preview_delay_.push_back(model(t, kPreviewRange));
             }

@@ -23,7 +23,7 @@ namespace {
 
 constexpr const char* kDofs[5] = {"u", "v", "w", "q", "r"};
 constexpr const char* kDofNames[5] = {"u surge", "v sway", "w heave", "q pitch", "r yaw"};
-constexpr int kPreviewPoints = 800;
+constexpr int kDisturbancePreviewPoints = 800;
 
 class DisturbancesPanel final : public Panel {
   public:
@@ -153,8 +153,8 @@ class DisturbancesPanel final : public Panel {
         for (auto& p : preview_) p.clear();
         try {
             const DisturbanceProfile profile(m.disturbance);
-            for (int k = 0; k <= kPreviewPoints; ++k) {
-                const double t = m.time.end * k / kPreviewPoints;
+            for (int k = 0; k <= kDisturbancePreviewPoints; ++k) {
+                const double t = m.time.end * k / kDisturbancePreviewPoints;
                 const Vec5 d = profile(t);
                 preview_t_.push_back(t);
                 for (int j = 0; j < 5; ++j) preview_[j].push_back(d(j));

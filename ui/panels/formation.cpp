@@ -37,14 +37,7 @@ constexpr float kDepthHeight = 120.0f;
 constexpr float kSlotRadius = 6.0f;
 constexpr double kMinExtent = 10.0;  // m: the smallest square the auto-fit shows
 constexpr float kPickRadius = 8.0f;  // px: a click this close to a vehicle picks it
-// A fleet this small is drawn whole (every slot, trail, label and link); a larger one shows
-// vehicles as triangles only where they are at least this many pixels apart, points elsewhere.
-constexpr int kDrawnWhole = 64;
 constexpr float kVehiclePixels = 14.0f;
-
-ImU32 with_alpha(ImU32 c, int alpha) {
-    return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
-}
 
 class FormationPanel final : public Panel {
   public:
@@ -98,7 +91,7 @@ class FormationPanel final : public Panel {
 
     // Drawn one by one (slot, trail, label, estimate, links): every follower of a small fleet,
     // the selection of a large one.
-    bool whole(int n) const { return n <= kDrawnWhole; }
+    bool whole(int n) const { return n <= kFleetDrawnWhole; }
     bool detailed(const ConsoleState& state, int n, int i) const {
         return whole(n) || state.selection.contains(i);
     }

@@ -16,6 +16,7 @@
 #include "sim/mission/mission_theorems.hpp"
 #include "ui/edit.hpp"
 #include "ui/panels.hpp"
+#include "ui/panels/bound_text.hpp"
 #include "ui/theme.hpp"
 
 namespace shoal {
@@ -55,13 +56,6 @@ const std::vector<Condition>& conditions() {
          C::trigger_below_robust_gain},
     };
     return list;
-}
-
-std::string seconds(double v) {
-    if (!std::isfinite(v)) return "\u221E";
-    char text[32];
-    std::snprintf(text, sizeof text, "%.1f s", v);
-    return text;
 }
 
 class GainsPanel final : public Panel {
@@ -165,8 +159,8 @@ class GainsPanel final : public Panel {
             }
         }
         const Bounds& b = state.bounds;
-        ImGui::Text("T_d = %s   T_e = %s   T_s = %s", seconds(b.T_d).c_str(),
-                    seconds(b.T_e).c_str(), seconds(b.T_s).c_str());
+        ImGui::Text("T_d = %s   T_e = %s   T_s = %s", bound_seconds(b.T_d).c_str(),
+                    bound_seconds(b.T_e).c_str(), bound_seconds(b.T_s).c_str());
     }
 
     bool section(const char* title, bool open = true) {

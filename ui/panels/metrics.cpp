@@ -31,7 +31,7 @@ constexpr const char* kColumnNames[kColumns] = {
 constexpr int kWorstColumn = 6;        // the default order: the largest formation RMSE first
 constexpr int kTooltipFollowers = 10;  // a tooltip lists every follower of a fleet this small
 
-std::string number(double v, const char* format) {
+std::string figure_text(double v, const char* format) {
     if (std::isnan(v)) return "-";
     if (std::isinf(v)) return "never";
     char text[32];
@@ -83,11 +83,11 @@ class MetricsPanel final : public Panel {
                 ImGui::TextColored(
                     as_vec4(std::isfinite(settled) ? (within ? ok_colour() : error_colour())
                                                    : muted_colour()),
-                    "%s", number(settled, "%.1f s").c_str());
+                    "%s", figure_text(settled, "%.1f s").c_str());
                 ImGui::TableNextColumn();
-                ImGui::Text("%s %s", theorem[q], number(bound[q], "%.1f s").c_str());
+                ImGui::Text("%s %s", theorem[q], figure_text(bound[q], "%.1f s").c_str());
                 ImGui::TableNextColumn();
-                ImGui::TextUnformatted(number(r.steady[q], "%.4f").c_str());
+                ImGui::TextUnformatted(figure_text(r.steady[q], "%.4f").c_str());
             }
             ImGui::EndTable();
         }
@@ -158,16 +158,16 @@ class MetricsPanel final : public Panel {
                 ImGui::TableNextColumn();
                 ImGui::Text("%.1f %%", 100.0 * f.saving_rate);
                 ImGui::TableNextColumn();
-                ImGui::TextUnformatted(number(f.min_interval, "%.1f s").c_str());
+                ImGui::TextUnformatted(figure_text(f.min_interval, "%.1f s").c_str());
                 ImGui::TableNextColumn();
-                ImGui::TextUnformatted(number(f.mean_interval, "%.2f s").c_str());
+                ImGui::TextUnformatted(figure_text(f.mean_interval, "%.2f s").c_str());
                 ImGui::TableNextColumn();
-                ImGui::TextUnformatted(number(f.rmse_e1_z, "%.4f").c_str());
+                ImGui::TextUnformatted(figure_text(f.rmse_e1_z, "%.4f").c_str());
                 ImGui::TableNextColumn();
-                ImGui::TextUnformatted(number(rmse_xyz(f), "%.3f").c_str());
+                ImGui::TextUnformatted(figure_text(rmse_xyz(f), "%.3f").c_str());
                 for (const double rmse : f.rmse_formation) {
                     ImGui::TableNextColumn();
-                    ImGui::TextUnformatted(number(rmse, "%.3f").c_str());
+                    ImGui::TextUnformatted(figure_text(rmse, "%.3f").c_str());
                 }
             }
         }
@@ -213,8 +213,8 @@ class MetricsPanel final : public Panel {
             for (const FollowerMetrics& f : r.followers) settled.push_back(f.settling[q]);
             const FleetSummary s = summarize(settled);
             ImGui::Text("%d followers settled: median %s, p95 %s, last %s", n,
-                        number(s.median, "%.1f s").c_str(), number(s.p95, "%.1f s").c_str(),
-                        number(s.max, "%.1f s").c_str());
+                        figure_text(s.median, "%.1f s").c_str(),
+                        figure_text(s.p95, "%.1f s").c_str(), figure_text(s.max, "%.1f s").c_str());
             ImGui::TextColored(as_vec4(muted_colour()),
                                "the %d last to settle:", kTooltipFollowers);
             std::partial_sort(
@@ -227,8 +227,8 @@ class MetricsPanel final : public Panel {
         for (const int i : order) {
             ImGui::TextColored(as_vec4(follower_colour(i)), "%s settled %s, steady %s",
                                r.followers[i].name.c_str(),
-                               number(r.followers[i].settling[q], "%.1f s").c_str(),
-                               number(r.followers[i].steady[q], "%.4f").c_str());
+                               figure_text(r.followers[i].settling[q], "%.1f s").c_str(),
+                               figure_text(r.followers[i].steady[q], "%.4f").c_str());
         }
         ImGui::EndTooltip();
     }

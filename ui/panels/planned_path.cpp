@@ -6,6 +6,7 @@
 
 #include "sim/engine/leader.hpp"
 #include "ui/locate.hpp"
+#include "ui/theme.hpp"
 
 namespace shoal {
 
@@ -14,11 +15,6 @@ namespace {
 constexpr float kHandle = 5.0f;        // px: half the side of a waypoint's square
 constexpr float kLegPick = 6.0f;       // px: a double-click this close to a leg adds a waypoint
 constexpr std::size_t kPoints = 2000;  // the line's samples: one polyline at any fleet size
-
-// Apart from the leader's (white) trail: the plan ahead of it and behind.
-ImU32 path_colour(int alpha) {
-    return IM_COL32(110, 190, 255, alpha);
-}
 
 float distance_to_segment(ImVec2 q, ImVec2 a, ImVec2 b, float& along) {
     const float dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
@@ -64,7 +60,7 @@ void PlannedPath::draw(ImDrawList* dl, const ToScreen& screen) const {
         std::vector<ImVec2> points;
         points.reserve(line_.size());
         for (const Xy& p : line_) points.push_back(screen(p));
-        dl->AddPolyline(points.data(), static_cast<int>(points.size()), path_colour(130),
+        dl->AddPolyline(points.data(), static_cast<int>(points.size()), planned_path_colour(130),
                         ImDrawFlags_None, 1.5f);
     }
     char label[16];
@@ -73,11 +69,12 @@ void PlannedPath::draw(ImDrawList* dl, const ToScreen& screen) const {
         const ImVec2 q = screen(w);
         const bool held = int(k) == dragged_;
         dl->AddRectFilled(ImVec2(q.x - kHandle, q.y - kHandle),
-                          ImVec2(q.x + kHandle, q.y + kHandle), path_colour(held ? 255 : 150));
+                          ImVec2(q.x + kHandle, q.y + kHandle),
+                          planned_path_colour(held ? 255 : 150));
         dl->AddRect(ImVec2(q.x - kHandle, q.y - kHandle), ImVec2(q.x + kHandle, q.y + kHandle),
                     IM_COL32(0, 0, 0, 200));
         std::snprintf(label, sizeof label, "%zu", k);
-        dl->AddText(ImVec2(q.x + kHandle + 2, q.y - kHandle - 2), path_colour(220), label);
+        dl->AddText(ImVec2(q.x + kHandle + 2, q.y - kHandle - 2), planned_path_colour(220), label);
         locate("formation.waypoint[" + std::to_string(k) + "]",
                Rect{{q.x - kHandle, q.y - kHandle}, {q.x + kHandle, q.y + kHandle}});
     }

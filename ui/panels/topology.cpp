@@ -18,6 +18,7 @@
 #include "ui/graph_edges.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
+#include "ui/panels/bound_text.hpp"
 #include "ui/panels/topology_views.hpp"
 #include "ui/theme.hpp"
 
@@ -38,13 +39,6 @@ struct RefusedLink {
     std::string reason;
     std::optional<Bounds> bounds;  // small fleets only (dense eigenvalues)
 };
-
-std::string seconds(double v) {
-    if (!std::isfinite(v)) return "\u221E";
-    char text[32];
-    std::snprintf(text, sizeof text, "%.1f s", v);
-    return text;
-}
 
 class TopologyPanel final : public Panel {
   public:
@@ -94,7 +88,7 @@ class TopologyPanel final : public Panel {
             if (refused_->bounds) {
                 ImGui::TextColored(
                     as_vec4(error_colour()), "that graph would give lambda_min = %.4g, T_s = %s",
-                    refused_->bounds->lambda_min, seconds(refused_->bounds->T_s).c_str());
+                    refused_->bounds->lambda_min, bound_seconds(refused_->bounds->T_s).c_str());
             }
         }
         ImGui::Separator();
@@ -104,7 +98,8 @@ class TopologyPanel final : public Panel {
             b.lambda2, b.lambda_min, b.leader_weight_min,
             state.bounds_from_run ? "    (the run's)" : "");
         ImGui::Text("T_d = %s (Thm 1)    T_e = %s (Thm 2)    T_s = %s (Thm 3)",
-                    seconds(b.T_d).c_str(), seconds(b.T_e).c_str(), seconds(b.T_s).c_str());
+                    bound_seconds(b.T_d).c_str(), bound_seconds(b.T_e).c_str(),
+                    bound_seconds(b.T_s).c_str());
     }
 
   private:

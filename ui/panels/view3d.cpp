@@ -27,6 +27,7 @@
 #include "ui/view3d/camera.hpp"
 #include "ui/view3d/depth_grid.hpp"
 #include "ui/view3d/hull.hpp"
+#include "ui/view3d/screen_point.hpp"
 
 namespace shoal {
 
@@ -36,8 +37,6 @@ using view3d::Pose;
 using view3d::Projected;
 using view3d::Vec3;
 
-// A fleet this small is drawn whole (every slot, trail, label and link), as in the top view.
-constexpr int kDrawnWhole = 64;
 constexpr double kHullLength = 2.0;        // m: a small survey AUV
 constexpr double kMinHullPixels = 34.0;    // a vehicle drawn one by one is never smaller
 constexpr double kHullPixels = 9.0;        // smaller than this on screen: an arrow
@@ -47,18 +46,6 @@ constexpr std::size_t kTrailPoints = 300;  // each trail decimated to at most th
 constexpr std::size_t kPathPoints = 1000;
 constexpr double kTurnStep = 0.1745;  // rad: an arrow key turns the view by 10 degrees
 constexpr double kDragTurn = 0.008;   // rad per px dragged
-
-ImU32 with_alpha(ImU32 c, int alpha) {
-    return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
-}
-
-ImVec2 im(const view3d::ScreenPoint& p) {
-    return ImVec2(static_cast<float>(p.x), static_cast<float>(p.y));
-}
-
-ImU32 path_colour(int alpha) {
-    return IM_COL32(110, 190, 255, alpha);  // the top view's planned path
-}
 
 class View3dPanel final : public Panel {
   public:
@@ -99,7 +86,7 @@ class View3dPanel final : public Panel {
         dl->AddRectFilled(at, end, IM_COL32(6, 16, 30, 255));
         view3d::draw_depth_grid(dl, project, view3d::depth_grid(scene.lo, scene.hi));
         drop_lines(dl, project, scene, state);
-        if (show_path_) polyline(dl, project, path_, path_colour(140), 1.5f);
+        if (show_path_) polyline(dl, project, path_, planned_path_colour(140), 1.5f);
         if (show_trails_) trails(dl, project, scene, state);
         if (show_links_) links(dl, project, scene, s, state);
         if (show_slots_) slots(dl, project, scene, state);
@@ -122,12 +109,12 @@ class View3dPanel final : public Panel {
         Vec3 lo, hi;                         // the box the camera fits and the grid spans
     };
 
-    bool whole(int n) const { return n <= kDrawnWhole; }
+    bool whole(int n) const { return n <= kFleetDrawnWhole; }
     bool detailed(const ConsoleState& state, int n, int i) const {
         return whole(n) || state.selection.contains(i);
     }
     static ImU32 colour(const ConsoleState& state, int n, int i) {
-        if (n > kDrawnWhole && !state.selection.contains(i)) return fleet_colour();
+        if (n > kFleetDrawnWhole && !state.selection.contains(i)) return fleet_colour();
         return follower_colour(i, n, state.selection.place(i));
     }
 
@@ -245,7 +232,7 @@ class View3dPanel final : public Panel {
                 flush();
                 continue;
             }
-            run.push_back(im(q.at));
+            run.push_back(view3d::to_imvec(q.at));
         }
         flush();
     }
@@ -291,9 +278,10 @@ class View3dPanel final : public Panel {
         auto drop = [&](const Vec3& p, ImU32 c) {
             const Vec3 foot(p.x(), p.y(), floor);
             if (const auto seg = project.segment(p, foot))
-                dl->AddLine(im(seg->first), im(seg->second), with_alpha(c, 60), 1.0f);
+                dl->AddLine(view3d::to_imvec(seg->first), view3d::to_imvec(seg->second),
+                            with_alpha(c, 60), 1.0f);
             if (const Projected q = project(foot); q.visible)
-                dl->AddCircleFilled(im(q.at), 2.0f, with_alpha(c, 90), 8);
+                dl->AddCircleFilled(view3d::to_imvec(q.at), 2.0f, with_alpha(c, 90), 8);
         };
         drop(scene.leader.at, leader_colour());
         for (int i = 0; i < scene.n; ++i) {
@@ -320,7 +308,7 @@ class View3dPanel final : public Panel {
             if (e.from >= 0) heard_by[static_cast<std::size_t>(e.from)].push_back(e.to);
             const auto seg = project.segment(position(e.from), position(e.to));
             if (!seg) continue;
-            const ImVec2 a = im(seg->first), b = im(seg->second);
+            const ImVec2 a = view3d::to_imvec(seg->first), b = view3d::to_imvec(seg->second);
             const float len = std::hypot(b.x - a.x, b.y - a.y);
             if (len < 12.0f) continue;
             const ImVec2 u((b.x - a.x) / len, (b.y - a.y) / len);
@@ -338,10 +326,10 @@ class View3dPanel final : public Panel {
                 const double u = (s.t - e.t) / delays_(i, j, e.t, (b - a).norm());
                 if (!(u >= 0.0 && u <= 1.0)) continue;
                 if (const auto seg = project.segment(a, b))
-                    dl->AddLine(im(seg->first), im(seg->second), with_alpha(flash_colour(), 120),
-                                1.5f);
+                    dl->AddLine(view3d::to_imvec(seg->first), view3d::to_imvec(seg->second),
+                                with_alpha(flash_colour(), 120), 1.5f);
                 if (const Projected q = project(a + (b - a) * u); q.visible)
-                    dl->AddCircleFilled(im(q.at), 3.0f, flash_colour(), 10);
+                    dl->AddCircleFilled(view3d::to_imvec(q.at), 3.0f, flash_colour(), 10);
             }
         }
     }
@@ -354,8 +342,9 @@ class View3dPanel final : public Panel {
             if (!q.visible) continue;
             const ImU32 c = colour(state, scene.n, i);
             if (const auto seg = project.segment(scene.positions[i], scene.slots[i]))
-                dl->AddLine(im(seg->first), im(seg->second), with_alpha(c, 60), 1.0f);
-            dl->AddCircle(im(q.at), 5.0f, with_alpha(c, 170), 12, 1.5f);
+                dl->AddLine(view3d::to_imvec(seg->first), view3d::to_imvec(seg->second),
+                            with_alpha(c, 60), 1.0f);
+            dl->AddCircle(view3d::to_imvec(q.at), 5.0f, with_alpha(c, 170), 12, 1.5f);
         }
     }
 
@@ -364,7 +353,7 @@ class View3dPanel final : public Panel {
                               const Vec3& v, double metres_per_speed, ImU32 colour) {
         const auto seg = project.segment(p, p + v * metres_per_speed);
         if (!seg) return;
-        const ImVec2 a = im(seg->first), b = im(seg->second);
+        const ImVec2 a = view3d::to_imvec(seg->first), b = view3d::to_imvec(seg->second);
         const float len = std::hypot(b.x - a.x, b.y - a.y);
         if (len < 2.0f) return;
         const ImVec2 u((b.x - a.x) / len, (b.y - a.y) / len);
@@ -430,7 +419,8 @@ class View3dPanel final : public Panel {
                 const ImU32 colour = IM_COL32(120, 200, 255, plane == 0 ? 120 : 60);
                 for (int k = 0; k < kSegments; ++k) {
                     if (const auto seg = project.segment(at(k), at(k + 1)))
-                        dl->AddLine(im(seg->first), im(seg->second), colour, 1.0f);
+                        dl->AddLine(view3d::to_imvec(seg->first), view3d::to_imvec(seg->second),
+                                    colour, 1.0f);
                 }
             }
         }
@@ -455,7 +445,7 @@ class View3dPanel final : public Panel {
                 q.at.x > viewport.x + viewport.width + margin || q.at.y < viewport.y - margin ||
                 q.at.y > viewport.y + viewport.height + margin)
                 return;
-            drawn.push_back({q.depth, index, im(q.at)});
+            drawn.push_back({q.depth, index, view3d::to_imvec(q.at)});
         };
         for (int i = 0; i < n; ++i) consider(scene.positions[i], i);
         consider(scene.leader.at, n);

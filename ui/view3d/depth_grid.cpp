@@ -6,6 +6,7 @@
 
 #include "ui/plot.hpp"
 #include "ui/theme.hpp"
+#include "ui/view3d/screen_point.hpp"
 
 namespace shoal::view3d {
 
@@ -14,20 +15,16 @@ namespace {
 constexpr int kLines = 8;  // about this many grid lines a side (nice_step)
 constexpr int kMaxLines = 40;
 
-ImVec2 im(const ScreenPoint& p) {
-    return ImVec2(static_cast<float>(p.x), static_cast<float>(p.y));
-}
-
 void line(ImDrawList* dl, const Projector& project, const Vec3& a, const Vec3& b, ImU32 colour,
           float thickness = 1.0f) {
     if (const auto seg = project.segment(a, b))
-        dl->AddLine(im(seg->first), im(seg->second), colour, thickness);
+        dl->AddLine(to_imvec(seg->first), to_imvec(seg->second), colour, thickness);
 }
 
 void label(ImDrawList* dl, const Projector& project, const Vec3& p, ImU32 colour,
            const char* text) {
     const Projected q = project(p);
-    if (q.visible) dl->AddText(ImVec2(im(q.at).x + 3, im(q.at).y - 7), colour, text);
+    if (q.visible) dl->AddText(ImVec2(to_imvec(q.at).x + 3, to_imvec(q.at).y - 7), colour, text);
 }
 
 }  // namespace

@@ -1,0 +1,24 @@
+// The shipped missions (missions/ of the source tree) as the tests load them, by their path under
+// missions/.
+#pragma once
+
+#include <string>
+
+#include "sim/mission/mission_json.hpp"
+
+namespace shoal {
+
+inline std::string shipped_mission_path(const std::string& relative) {
+    return std::string(SHOAL_SOURCE_DIR) + "/missions/" + relative;
+}
+
+inline Mission shipped_mission(const std::string& relative) {
+    return load_mission_file(shipped_mission_path(relative));
+}
+
+// The article's scenario as shipped (docs/scenario.md, section 9).
+inline Mission paper_mission() {
+    return shipped_mission("paper.json");
+}
+
+}  // namespace shoal
