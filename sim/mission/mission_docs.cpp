@@ -42,10 +42,8 @@ class TableRows {
     TableRows(std::string path, std::string& out) : path_(std::move(path)), out_(out) {}
     template <class T>
     void field(const FieldInfo& i, const T& x) {
-        json j;
-        SectionWriter<json> w(j);
-        w.field(i, x);
-        row(i, json_text(j[std::string(i.name)]), ranged<T>() ? describe_range(i.range, "") : "");
+        row(i, written(i, [&](auto& w) { w.field(i, x); }),
+            ranged<T>() ? describe_range(i.range, "") : "");
     }
     template <class E, std::size_t N>
     void choice(const FieldInfo& i, const E& x, const std::array<Named<E>, N>& names) {
@@ -53,8 +51,23 @@ class TableRows {
         for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + std::string(n.name);
         row(i, "`" + name_of(names, x) + "`", "one of " + allowed);
     }
+    void forever(const FieldInfo& i, const double& x) {
+        row(i, written(i, [&](auto& w) { w.forever(i, x); }), "a number or null (forever)");
+    }
+    template <class S>
+    void section(const FieldInfo& i, const std::optional<S>& x) {
+        row(i, written(i, [&](auto& w) { w.section(i, x); }), "an object or null");
+    }
 
   private:
+    // The default as the writer writes it.
+    template <class Write>
+    static std::string written(const FieldInfo& i, Write write) {
+        json j;
+        SectionWriter<json> w(j);
+        write(w);
+        return json_text(j[std::string(i.name)]);
+    }
     template <class T>
     static constexpr bool ranged() {
         return std::is_same_v<T, double> || std::is_same_v<T, int> ||
@@ -82,6 +95,9 @@ json nullable(json schema) {
     return schema;
 }
 
+template <class S>
+json object_schema(const S& s, json extra = json::object());
+
 // The schema of one field.
 class SchemaProperties {
   public:
@@ -98,6 +114,13 @@ class SchemaProperties {
         json e = json::array();
         for (const auto& n : names) e.push_back(std::string(n.name));
         p_[std::string(i.name)] = {{"enum", e}, {"description", std::string(i.doc)}};
+    }
+    void forever(const FieldInfo& i, const double& x) { field(i, std::optional(x)); }
+    template <class S>
+    void section(const FieldInfo& i, const std::optional<S>&) {
+        json s = nullable(object_schema(S{}));
+        s["description"] = std::string(i.doc);
+        p_[std::string(i.name)] = std::move(s);
     }
 
     static json number(const Range& r) {
@@ -137,7 +160,7 @@ class SchemaProperties {
 };
 
 template <class S>
-json object_schema(const S& s, json extra = json::object()) {
+json object_schema(const S& s, json extra) {
     json properties = json::object();
     SchemaProperties p(properties);
     visit_fields(s, p);
@@ -165,7 +188,9 @@ std::string mission_field_table() {
     rows(out, "channel", m.channel);
     rows(out, "channel.delay", m.channel.delay);
     rows(out, "channel.acoustic", m.channel.acoustic);
+    rows(out, "channel.links[]", LinkSpec{});
     rows(out, "disturbance", m.disturbance);
+    rows(out, "disturbance.dofs.{u,v,w,q,r}[]", DisturbanceSegment{});
     rows(out, "environment.current", m.environment.current);
     rows(out, "environment.current.profile[]", CurrentLayer{});
     visit_plain_sections(m, [&](const char* key, const auto& s) {
@@ -245,22 +270,11 @@ json mission_schema() {
                              {"edges", array_of(edge)}}},
                            {"additionalProperties", false}};
     const json delay = object_schema(m.channel.delay);
-    const json link = {{"type", "object"},
-                       {"properties",
-                        {{"to", {{"type", "integer"}}},
-                         {"from", {{"type", "integer"}}},
-                         {"delay", nullable(delay)},
-                         {"loss", {{"type", "number"}, {"nullable", true}}}}},
-                       {"additionalProperties", false}};
     const json channel =
         object_schema(m.channel, {{"delay", delay},
-                                  {"links", array_of(link)},
+                                  {"links", array_of(object_schema(LinkSpec{}))},
                                   {"acoustic", object_schema(m.channel.acoustic)}});
-    const json segment = {{"type", "object"},
-                          {"properties",
-                           {{"until", {{"type", "number"}, {"nullable", true}}},
-                            {"expression", {{"type", "string"}}}}},
-                          {"additionalProperties", false}};
+    const json segment = object_schema(DisturbanceSegment{});
     json dofs = {{"type", "object"}, {"additionalProperties", false}};
     for (const auto dof : kDofNames) dofs["properties"][std::string(dof)] = array_of(segment);
     const json disturbance = object_schema(m.disturbance, {{"dofs", dofs}});

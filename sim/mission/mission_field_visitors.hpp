@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -26,6 +27,14 @@ struct KeyCollector {
     void choice(const FieldInfo& info, T&, const std::array<Named<E>, N>&) {
         keys.push_back(info.name);
     }
+    template <class T>
+    void forever(const FieldInfo& info, T&) {
+        keys.push_back(info.name);
+    }
+    template <class T>
+    void section(const FieldInfo& info, T&) {
+        keys.push_back(info.name);
+    }
 };
 
 template <class S>
@@ -34,6 +43,9 @@ std::vector<std::string_view> section_keys(const S& s) {
     visit_fields(s, c);
     return c.keys;
 }
+
+template <class S>
+void read_plain(const nlohmann::json& j, const std::string& path, S& s);
 
 // Reads the keys present; an absent key leaves the member as it was (the defaults).
 class SectionReader {
@@ -61,6 +73,25 @@ class SectionReader {
     template <class E, std::size_t N>
     void choice(const FieldInfo& i, E& x, const std::array<Named<E>, N>& names) {
         f_.choice(i.name, x, names);
+    }
+    void forever(const FieldInfo& i, double& x) {
+        if (const nlohmann::json* v = f_.find(i.name)) {
+            x = v->is_null() ? std::numeric_limits<double>::infinity()
+                             : read_number(*v, f_.path(i.name));
+        }
+    }
+    // An object is read over the section's defaults, not over the member's old value.
+    template <class S>
+    void section(const FieldInfo& i, std::optional<S>& x) {
+        if (const nlohmann::json* v = f_.find(i.name)) {
+            if (v->is_null()) {
+                x.reset();
+            } else {
+                S s;
+                read_plain(*v, f_.path(i.name), s);
+                x = std::move(s);
+            }
+        }
     }
 
   private:
@@ -103,6 +134,18 @@ class SectionWriter {
     template <class E, std::size_t N>
     void choice(const FieldInfo& i, const E& x, const std::array<Named<E>, N>& names) {
         j_[std::string(i.name)] = name_of(names, x);
+    }
+    void forever(const FieldInfo& i, const double& x) {
+        j_[std::string(i.name)] = std::isinf(x) && x > 0 ? Json(nullptr) : Json(x);
+    }
+    template <class S>
+    void section(const FieldInfo& i, const std::optional<S>& x) {
+        Json& j = j_[std::string(i.name)];
+        j = nullptr;
+        if (x) {
+            SectionWriter w(j);
+            visit_fields(*x, w);
+        }
     }
 
   private:

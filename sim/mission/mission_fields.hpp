@@ -8,6 +8,10 @@
 //                                             and their std::optional (null in JSON)
 //   visitor.choice(info, member, names)       an enumeration and its table
 //                                             (sim/mission/mission_names.hpp)
+//   visitor.forever(info, member)             a time where +infinity is written null (JSON has
+//                                             no infinity): a disturbance segment's end
+//   visitor.section(info, member)             a std::optional of another declared section (null
+//                                             in JSON): a link's own delay
 // with `spec` const for the writer and the checks, mutable for the reader.
 #pragma once
 
@@ -166,6 +170,19 @@ requires Same<S, DelaySpec>::value void visit_fields(S& s, V& v) {
     v.field({"processing", "s", kDelayRange, "acoustic: added to range / c"}, s.processing);
 }
 
+// A per-link override (channel.links[]). The checks that depend on the fleet and the topology (a
+// follower number, an existing link, no duplicate) are sim/mission/mission_validate.cpp's.
+template <class S, class V>
+requires Same<S, LinkSpec>::value void visit_fields(S& s, V& v) {
+    v.field({"to", "", within(1, kMaxFollowers), "the receiving follower, 1..n (required)"}, s.to);
+    v.field({"from", "", within(0, kMaxFollowers), "the sender: 0 the leader, else a follower"},
+            s.from);
+    v.section({"delay", "", {}, "this link's delay, as channel.delay; null: the channel's"},
+              s.delay);
+    v.field({"loss", "", within(0.0, 1.0), "this link's loss probability; null: channel.loss"},
+            s.loss);
+}
+
 template <class S, class V>
 requires Same<S, AcousticSpec>::value void visit_fields(S& s, V& v) {
     v.field({"enabled", "", {}, "the modem model below; off: range / c + processing only"},
@@ -219,6 +236,14 @@ requires Same<S, DisturbanceSpec>::value void visit_fields(S& s, V& v) {
     v.choice({"frame", "", {}, "what the expressions are"}, s.frame, kFrames);
     v.field({"noise_std", "as the frame", non_negative_up_to(1e4), "Gaussian added per step"},
             s.noise_std);
+}
+
+// One piece of a DOF's disturbance (disturbance.dofs.u, v, w, q, r): it holds over (the previous
+// segment's until, until]; mission_validate.cpp checks the order and the expression's values.
+template <class S, class V>
+requires Same<S, DisturbanceSegment>::value void visit_fields(S& s, V& v) {
+    v.forever({"until", "s", {}, "the segment's end, increasing; null: forever"}, s.until);
+    v.field({"expression", "as the frame", {}, "muparser of t"}, s.expression);
 }
 
 template <class S, class V>

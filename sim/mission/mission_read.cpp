@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,15 +76,7 @@ void read_channel(const json& j, const std::string& path, ChannelSpec& c) {
         c.links.clear();
         for (std::size_t i = 0; i < list->size(); ++i) {
             LinkSpec link;
-            const Fields lf((*list)[i], index_path(list_path, i), {"to", "from", "delay", "loss"});
-            if (const json* v = lf.find("to")) link.to = read_int(*v, lf.path("to"));
-            if (const json* v = lf.find("from")) link.from = read_int(*v, lf.path("from"));
-            if (const json* d = lf.find("delay"); d != nullptr && !d->is_null()) {
-                DelaySpec delay;
-                read_plain(*d, lf.path("delay"), delay);
-                link.delay = delay;
-            }
-            lf.optional_number("loss", link.loss);
+            read_plain((*list)[i], index_path(list_path, i), link);
             c.links.push_back(std::move(link));
         }
     }
@@ -105,13 +96,7 @@ void read_disturbance(const json& j, const std::string& path, DisturbanceSpec& d
             segments.clear();
             for (std::size_t s = 0; s < list->size(); ++s) {
                 DisturbanceSegment segment;
-                const Fields sf((*list)[s], index_path(list_path, s), {"until", "expression"});
-                if (const json* until = sf.find("until")) {
-                    // null is "forever": JSON has no infinity.
-                    segment.until = until->is_null() ? std::numeric_limits<double>::infinity()
-                                                     : read_number(*until, sf.path("until"));
-                }
-                sf.string("expression", segment.expression);
+                read_plain((*list)[s], index_path(list_path, s), segment);
                 segments.push_back(std::move(segment));
             }
         }

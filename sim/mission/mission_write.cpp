@@ -1,7 +1,6 @@
 // Missions written back: every field, in the order of Mission's members; each compact part
 // (a generated fleet, a sparse topology) in the form it was written.
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -60,11 +59,7 @@ Json mission_json(const Mission& m) {
     channel["links"] = Json::array();
     for (const auto& link : m.channel.links) {
         Json l;
-        l["to"] = link.to;
-        l["from"] = link.from;
-        l["delay"] = nullptr;
-        if (link.delay) write_section(l["delay"], *link.delay);
-        l["loss"] = link.loss ? Json(*link.loss) : Json(nullptr);
+        write_section(l, link);
         channel["links"].push_back(std::move(l));
     }
 
@@ -74,9 +69,7 @@ Json mission_json(const Mission& m) {
         Json segments = Json::array();
         for (const auto& s : m.disturbance.dofs[k]) {
             Json segment;
-            // null is "forever": JSON has no infinity.
-            segment["until"] = std::isinf(s.until) && s.until > 0 ? Json(nullptr) : Json(s.until);
-            segment["expression"] = s.expression;
+            write_section(segment, s);
             segments.push_back(std::move(segment));
         }
         disturbance["dofs"][std::string(kDofNames[k])] = std::move(segments);
