@@ -227,7 +227,7 @@ if(SHOAL_BUILD_TESTS)
   enable_testing()
   file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   # tests/support/: what both test executables share (the golden-image comparison).
-  add_library(shoal_test_support STATIC tests/support/golden.cpp tests/support/fleet.cpp)
+  add_library(shoal_test_support STATIC tests/support/golden.cpp)
   target_link_libraries(shoal_test_support PUBLIC shoal_ui GTest::gtest)
   target_compile_options(shoal_test_support PRIVATE ${SHOAL_TEST_OPTIONS})
   shoal_precompile(shoal_test_support TEST)

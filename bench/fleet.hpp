@@ -1,5 +1,6 @@
-// Test fleets built in C++ for the benchmarks and the engine's tests (docs/scenario.md section 10):
-// the practical mission (missions/paper.json) with n followers on a square grid of slots 10 m
+// The one fleet of any size built in C++, for the benchmarks and the tests (the engine's, the
+// modem's, the console's and the server's at scale; docs/scenario.md section 10): the practical
+// mission (missions/paper.json) with n followers AUV1..AUVn on a square grid of slots `spacing`
 // apart, a ring both ways in slot order, the leader heard by every `leader_every`-th follower,
 // each starting within a metre of its slot.
 #pragma once

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "bench/fleet.hpp"
 #include "sim/engine/acoustic.hpp"
 #include "sim/engine/messages.hpp"
 #include "sim/engine/model.hpp"
@@ -16,14 +17,13 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
 #include "sim/report/metrics.hpp"
-#include "tests/support/fleet.hpp"
 
 namespace shoal {
 namespace {
 
 // Three followers that all hear each other, and the leader heard by the first.
 Mission three_followers() {
-    Mission m = make_test_fleet(3);
+    Mission m = make_ring_fleet(3, 10, 8.0);
     m.topology = TopologySpec{};
     set_link_weight(m.topology, 0, kLeaderSender, 1.0);
     for (int i = 0; i < 3; ++i)
@@ -166,7 +166,9 @@ TEST(AcousticModem, TdmaMessagesWaitForTheirSlotAndArriveAfterTheirLastBit) {
 }
 
 Mission modem_fleet(int n) {
-    Mission m = make_test_fleet(n);
+    // Slots 8 m apart: ring neighbours in a row are well within range_50 (25 m); the ring's step
+    // from a row's end to the next row's start is past max_range (30 m).
+    Mission m = make_ring_fleet(n, 10, 8.0);
     m.time.end = 6.0;
     m.channel.delay.model = DelaySpec::Model::acoustic;
     m.channel.delay.processing = 0.05;

@@ -12,9 +12,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "bench/fleet.hpp"
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
-#include "tests/support/fleet.hpp"
 #include "ui/commands.hpp"
 #include "ui/console.hpp"
 #include "ui/layout.hpp"
@@ -85,19 +85,19 @@ void draw_everything(const Mission& m, double seconds) {
 }  // namespace
 
 TEST(ConsoleScale, EveryPanelDrawsForOneFollower) {
-    draw_everything(make_test_fleet(1), 1.0);
+    draw_everything(make_ring_fleet(1, 10, 8.0), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor63Followers) {
-    draw_everything(make_test_fleet(63), 1.0);
+    draw_everything(make_ring_fleet(63, 10, 8.0), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor64Followers) {
-    draw_everything(make_test_fleet(64), 1.0);
+    draw_everything(make_ring_fleet(64, 10, 8.0), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor65Followers) {
-    draw_everything(make_test_fleet(65), 1.0);
+    draw_everything(make_ring_fleet(65, 10, 8.0), 1.0);
 }
 TEST(ConsoleScale, EveryPanelDrawsFor1000Followers) {
-    draw_everything(make_test_fleet(1000), 1.0);
+    draw_everything(make_ring_fleet(1000, 10, 8.0), 1.0);
 }
 
 // The shipped fleet of 10 000 (sparse topology: a dense one would not fit in memory), one

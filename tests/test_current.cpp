@@ -10,11 +10,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bench/fleet.hpp"
 #include "sim/engine/current.hpp"
 #include "sim/engine/vehicle.hpp"
 #include "sim/engine/world.hpp"
 #include "sim/mission/mission_json.hpp"
-#include "tests/support/fleet.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace shoal {
@@ -238,7 +238,7 @@ TEST(CurrentMission, GridIsReadFromItsCsvBesideTheMission) {
 // The world samples the current at each follower: the same bits for any thread count (the
 // expression's parsers are per thread), and the samples log it.
 TEST(CurrentWorld, ThreadsGiveOneHashAndSamplesLogTheCurrent) {
-    Mission fleet = make_test_fleet(150);
+    Mission fleet = make_ring_fleet(150, 10, 8.0);
     fleet.time.end = 4.0;
     fleet.environment.current.kind = CurrentKind::expression;
     fleet.environment.current.north = "0.2 + 0.001*y";
@@ -258,7 +258,7 @@ TEST(CurrentWorld, ThreadsGiveOneHashAndSamplesLogTheCurrent) {
 }
 
 TEST(CurrentWorld, AnExpressionPastItsLimitEndsTheRunNamingIt) {
-    Mission m = make_test_fleet(3);
+    Mission m = make_ring_fleet(3, 10, 8.0);
     m.environment.current.kind = CurrentKind::expression;
     m.environment.current.north = "t > 1 ? 50 : 0";
     const auto model = make_model(m);

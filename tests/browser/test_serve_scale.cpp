@@ -10,9 +10,9 @@
 #include <string>
 #include <thread>
 
+#include "bench/fleet.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "tests/browser/shoal_server.hpp"
-#include "tests/support/fleet.hpp"
 
 // After Eigen (through the headers above): httplib.h's <resolv.h> defines `_res`.
 #include <httplib.h>
@@ -26,7 +26,7 @@ void expect_alive_with_frames(ShoalServer& server, int followers) {
     SCOPED_TRACE(std::to_string(followers) + " followers");
     auto client = server.client();
     client->set_read_timeout(60, 0);  // a first frame of a big fleet on a loaded machine
-    const std::string body = mission_to_json(make_test_fleet(followers)).dump();
+    const std::string body = mission_to_json(make_ring_fleet(followers, 10, 8.0)).dump();
     const auto put = client->Put("/api/v1/mission", body, "application/json");
     ASSERT_TRUE(put) << "no answer to PUT /mission\n" << server.log();
     ASSERT_EQ(put->status, 200) << put->body;
