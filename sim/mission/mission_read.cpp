@@ -86,7 +86,7 @@ void read_disturbance(const json& j, const std::string& path, DisturbanceSpec& d
     const Fields f = section_object(j, path, d, {"dofs"});
     read_section(f, d);
     if (const json* dofs = f.find("dofs")) {
-        const Fields df(*dofs, f.path("dofs"), {"u", "v", "w", "q", "r"});
+        const Fields df(*dofs, f.path("dofs"), kDofNames);
         for (std::size_t k = 0; k < kDofNames.size(); ++k) {
             const json* list = df.find(kDofNames[k]);
             if (list == nullptr) continue;
