@@ -13,6 +13,7 @@
 
 #include "sim/mission/mission_json.hpp"
 #include "sim/mission/topology.hpp"
+#include "tests/support/missions.hpp"
 #include "tests/support/refusal.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -21,10 +22,6 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-json literal_json() {
-    return mission_to_json(make_paper_literal_mission());
-}
 
 // ---- the article's mission ----------------------------------------------------------------
 
@@ -74,7 +71,7 @@ TEST(PaperLiteralMission, HoldsTable2AndTopologyA) {
 // ---- round trips --------------------------------------------------------------------------
 
 TEST(MissionJson, RoundTripOfPaperLiteral) {
-    const json once = literal_json();
+    const json once = literal_mission_json();
     EXPECT_EQ(mission_to_json(mission_from_json(once)), once);
     EXPECT_TRUE(once["disturbance"]["dofs"]["u"][1]["until"].is_null());
     EXPECT_TRUE(once["vehicles"]["parameters"].is_null());
@@ -139,11 +136,11 @@ TEST(MissionJson, ShippedPaperLiteralIsTheArticle) {
     ASSERT_TRUE(fs::exists(file));
     Mission shipped = load_mission_file(file.string());
     shipped.description.clear();  // prose only; every number and switch must match
-    EXPECT_EQ(mission_to_json(shipped), literal_json());
+    EXPECT_EQ(mission_to_json(shipped), literal_mission_json());
 }
 
 TEST(MissionJson, AbsentKeysKeepTheDefaults) {
-    const json full = literal_json();
+    const json full = literal_mission_json();
     const json sparse = {{"vehicles", {{"followers", full["vehicles"]["followers"]}}},
                          {"topology", full["topology"]},
                          {"controller", {{"kappa1", 0.25}}}};
@@ -159,7 +156,7 @@ TEST(MissionJson, AbsentKeysKeepTheDefaults) {
 }
 
 TEST(MissionJson, DelayObjectNeedsOnlyItsModelsFields) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["delay"] = {{"model", "constant"}, {"value", 1.5}};
     const Mission m = mission_from_json(j);
     EXPECT_EQ(m.channel.delay.model, DelaySpec::Model::constant);
@@ -170,57 +167,57 @@ TEST(MissionJson, DelayObjectNeedsOnlyItsModelsFields) {
 // ---- refusals while reading ---------------------------------------------------------------
 
 TEST(MissionJsonRefuses, UnknownTopLevelKey) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["colour"] = "blue";
     expect_json_refused(j, "colour", "unknown key; expected one of name,");
 }
 
 TEST(MissionJsonRefuses, UnknownNestedKey) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["controller"]["kapa1"] = 0.1;
     expect_json_refused(j, "controller.kapa1", "unknown key");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["channel"]["links"] = json::array({{{"to", 1}, {"from", 0}, {"lag", 1}}});
     expect_json_refused(k, "channel.links[0].lag", "expected one of to, from, delay, loss");
 }
 
 TEST(MissionJsonRefuses, WrongType) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["controller"]["kappa1"] = "0.1";
     expect_json_refused(j, "controller.kappa1", "expected a number, got a string");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["trigger"]["mode"] = 1;
     expect_json_refused(k, "trigger.mode", "expected one of \"event\", \"time\", got a number");
-    json l = literal_json();
+    json l = literal_mission_json();
     l["time"] = json::array();
     expect_json_refused(l, "time", "expected an object, got an array");
     expect_json_refused(json::array(), "(file)", "expected an object");
 }
 
 TEST(MissionJsonRefuses, WrongArrayLength) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["vehicles"]["followers"][2]["eta"] = {1, 2, 3, 4};
     expect_json_refused(j, "vehicles.followers[2].eta", "got 4 elements");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["vehicles"]["followers"][2]["eta"][3] = nullptr;
     expect_json_refused(k, "vehicles.followers[2].eta[3]", "expected a number, got null");
 }
 
 TEST(MissionJsonRefuses, UnknownChoice) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["compensation"] = "guess";
     expect_json_refused(j, "channel.compensation", "\"none\", \"predict\"");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["disturbance"]["frame"] = "body";
     expect_json_refused(k, "disturbance.frame", "got \"body\"");
 }
 
 TEST(MissionJsonRefuses, NonFiniteNumber) {
     // JSON text cannot hold NaN or infinity, but a document built in code can.
-    json j = literal_json();
+    json j = literal_mission_json();
     j["controller"]["kappa1"] = std::numeric_limits<double>::infinity();
     expect_json_refused(j, "controller.kappa1", "finite");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["topology"]["adjacency"][1][4] = std::numeric_limits<double>::quiet_NaN();
     expect_json_refused(k, "topology.adjacency[1][4]", "finite");
 }
@@ -234,7 +231,7 @@ TEST(MissionJsonRefuses, OverflowingNumberInAFile) {
 }
 
 TEST(MissionJsonRefuses, SeedMustBeANonNegativeInteger) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["seed"] = -1;
     expect_json_refused(j, "seed", "non-negative integer, got -1");
     j["seed"] = 1.5;
@@ -244,7 +241,7 @@ TEST(MissionJsonRefuses, SeedMustBeANonNegativeInteger) {
 }
 
 TEST(MissionJsonRefuses, LinkEndsMustBeIntegers) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["links"] = json::array({{{"to", 1.5}, {"from", 0}}});
     expect_json_refused(j, "channel.links[0].to", "expected an integer, got 1.5");
     j["channel"]["links"] = json::array({{{"to", 1}, {"from", "leader"}}});
@@ -268,7 +265,7 @@ TEST(MissionFile, SyntaxError) {
 TEST(MissionFile, ErrorPathsAreRelativeToTheDocument) {
     TempDir dir("shoal-mission");
     const std::string file = (dir.path() / "bad.json").string();
-    json j = literal_json();
+    json j = literal_mission_json();
     j["time"]["step"] = -0.01;
     std::ofstream(file) << j.dump();
     expect_refused([&] { load_mission_file(file); }, "time.step", "positive");
@@ -277,7 +274,7 @@ TEST(MissionFile, ErrorPathsAreRelativeToTheDocument) {
 // ---- validation ---------------------------------------------------------------------------
 
 TEST(MissionJsonRefuses, NonPositiveStep) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["time"]["step"] = 0;
     expect_json_refused(j, "time.step", "must be positive and at most 1 s");
     expect_json_refused(j, "time.step", "got 0");
@@ -286,16 +283,16 @@ TEST(MissionJsonRefuses, NonPositiveStep) {
 }
 
 TEST(MissionJsonRefuses, NonPositiveEndAndPeriod) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["time"]["end"] = 0;
     expect_json_refused(j, "time.end", "positive");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["sampling"]["period"] = -0.5;
     expect_json_refused(k, "sampling.period", "positive");
 }
 
 TEST(MissionJsonRefuses, PeriodNotAWholeNumberOfSteps) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["time"]["step"] = 0.03;
     expect_json_refused(j, "sampling.period", "whole multiple of time.step");
     j["time"]["step"] = 1.0;  // T / h = 0.5
@@ -305,14 +302,14 @@ TEST(MissionJsonRefuses, PeriodNotAWholeNumberOfSteps) {
 }
 
 TEST(MissionJsonRefuses, NoFollowers) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["vehicles"]["followers"] = json::array();
     j["topology"] = {{"adjacency", json::array()}, {"leader", json::array()}};
     expect_json_refused(j, "vehicles.followers", "at least one follower is needed");
 }
 
 TEST(MissionJsonRefuses, TooManyFollowers) {
-    json j = literal_json();
+    json j = literal_mission_json();
     json followers = json::array();
     for (int i = 0; i < kMaxFollowers + 1; ++i) {
         followers.push_back({{"name", "AUV" + std::to_string(i + 1)}});
@@ -322,25 +319,25 @@ TEST(MissionJsonRefuses, TooManyFollowers) {
 }
 
 TEST(MissionJsonRefuses, TopologyShape) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["topology"]["adjacency"].erase(4);
     expect_json_refused(j, "topology.adjacency", "expected 5 rows");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["topology"]["adjacency"][1].erase(0);
     expect_json_refused(k, "topology.adjacency[1]", "expected 5 entries");
-    json l = literal_json();
+    json l = literal_mission_json();
     l["topology"]["leader"] = {1, 1, 0};
     expect_json_refused(l, "topology.leader", "got 3");
 }
 
 TEST(MissionJsonRefuses, NegativeWeightAndSelfLoop) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["topology"]["adjacency"][1][4] = -1;
     expect_json_refused(j, "topology.adjacency[1][4]", "non-negative, got -1");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["topology"]["adjacency"][2][2] = 1;
     expect_json_refused(k, "topology.adjacency[2][2]", "a_ii must be 0");
-    json l = literal_json();
+    json l = literal_mission_json();
     l["topology"]["leader"][3] = -0.5;
     expect_json_refused(l, "topology.leader[3]", "non-negative");
 }
@@ -368,13 +365,13 @@ TEST(MissionJsonRefuses, UnreachableFollowersAreNamed) {
 }
 
 TEST(MissionJsonRefuses, NegativeConstantDelay) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["delay"] = {{"model", "constant"}, {"value", -1}};
     expect_json_refused(j, "channel.delay.value", "non-negative and at most 1000 s, got -1");
 }
 
 TEST(MissionJsonRefuses, AcousticDelayFields) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["delay"] = {{"model", "acoustic"}, {"processing", -0.1}};
     expect_json_refused(j, "channel.delay.processing", "non-negative");
     j["channel"]["delay"] = {{"model", "acoustic"}, {"sound_speed", 0}};
@@ -382,7 +379,7 @@ TEST(MissionJsonRefuses, AcousticDelayFields) {
 }
 
 TEST(MissionJsonRefuses, UnparsableDelayExpression) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["delay"]["expression"] = "2 +* t";
     expect_json_refused(j, "channel.delay.expression", "Unexpected operator");
     j["channel"]["delay"]["expression"] = "2 + x";
@@ -390,13 +387,13 @@ TEST(MissionJsonRefuses, UnparsableDelayExpression) {
 }
 
 TEST(MissionJsonRefuses, UnparsableDisturbanceExpression) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["disturbance"]["dofs"]["u"][1]["expression"] = "20 - cos(";
     expect_json_refused(j, "disturbance.dofs.u[1].expression", "cannot parse \"20 - cos(\"");
 }
 
 TEST(MissionJsonRefuses, DelayExpressionNegativeAtSomeSample) {
-    json j = literal_json();
+    json j = literal_mission_json();
     // 1 - t: 1, 0.5, 0 (still allowed), then -0.5 at the fourth sample.
     j["channel"]["delay"]["expression"] = "1 - t";
     expect_json_refused(j, "channel.delay.expression", "-0.5 at t = 1.5 s");
@@ -408,16 +405,16 @@ TEST(MissionJsonRefuses, DelayExpressionNegativeAtSomeSample) {
 }
 
 TEST(MissionJsonRefuses, LossOutsideUnitInterval) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["loss"] = 1.5;
     expect_json_refused(j, "channel.loss", "non-negative and at most 1, got 1.5");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["channel"]["links"] = json::array({{{"to", 1}, {"from", 0}, {"loss", -0.1}}});
     expect_json_refused(k, "channel.links[0].loss", "[0, 1]");
 }
 
 TEST(MissionJsonRefuses, LinkEndsOutOfRange) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["links"] = json::array({{{"to", 6}, {"from", 1}}});
     expect_json_refused(j, "channel.links[0].to", "1..5, got 6");
     j["channel"]["links"] = json::array({{{"to", 0}, {"from", 1}}});
@@ -427,7 +424,7 @@ TEST(MissionJsonRefuses, LinkEndsOutOfRange) {
 }
 
 TEST(MissionJsonRefuses, LinkWithoutAnEdge) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["links"] = json::array({{{"to", 3}, {"from", 0}}});  // a_30 = 0
     expect_json_refused(j, "channel.links[0]", "does not receive from the leader");
     j["channel"]["links"] = json::array({{{"to", 1}, {"from", 4}}});  // a_14 = 0
@@ -435,30 +432,30 @@ TEST(MissionJsonRefuses, LinkWithoutAnEdge) {
 }
 
 TEST(MissionJsonRefuses, DuplicateLinkOverride) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["links"] =
         json::array({{{"to", 2}, {"from", 4}}, {{"to", 1}, {"from", 0}}, {{"to", 2}, {"from", 4}}});
     expect_json_refused(j, "channel.links[2]", "channel.links[0]");
 }
 
 TEST(MissionJsonRefuses, LinkDelayIsValidatedWithItsPath) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["links"] =
         json::array({{{"to", 2}, {"from", 4}, {"delay", {{"model", "constant"}, {"value", -2}}}}});
     expect_json_refused(j, "channel.links[0].delay.value", "negative");
 }
 
 TEST(MissionJsonRefuses, NegativeNoise) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["channel"]["measurement_noise_variance"] = -0.002;
     expect_json_refused(j, "channel.measurement_noise_variance", "non-negative");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["disturbance"]["noise_std"] = -1;
     expect_json_refused(k, "disturbance.noise_std", "non-negative");
 }
 
 TEST(MissionJsonRefuses, SegmentsNotIncreasing) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["disturbance"]["dofs"]["q"] =
         json::array({{{"until", 400}, {"expression", "1"}}, {{"until", 300}, {"expression", "2"}}});
     expect_json_refused(j, "disturbance.dofs.q[1].until", "strictly increasing");
@@ -480,7 +477,7 @@ TEST(MissionJsonRefuses, NonPositiveGains) {
     };
     for (const auto& [section, key] : gains) {
         SCOPED_TRACE(section + "." + key);
-        json j = literal_json();
+        json j = literal_mission_json();
         j[section][key] = 0;
         expect_json_refused(j, section + "." + key, "must be positive and at most");
         expect_json_refused(j, section + "." + key, "got 0");
@@ -488,10 +485,10 @@ TEST(MissionJsonRefuses, NonPositiveGains) {
 }
 
 TEST(MissionJsonRefuses, ObserverExponents) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["observers"]["alpha"] = 1.0;
     expect_json_refused(j, "observers.alpha", "(0, 1)");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["observers"]["beta"] = 1.0;
     expect_json_refused(k, "observers.beta", "in (1, 10]");
 }
@@ -510,11 +507,11 @@ TEST(MissionJsonRefuses, PracticalSwitchRanges) {
     };
     for (const auto& [section, key, value, keyword] : cases) {
         SCOPED_TRACE(section + "." + key);
-        json j = literal_json();
+        json j = literal_mission_json();
         j[section][key] = value;
         expect_json_refused(j, section + "." + key, keyword);
     }
-    json ok = literal_json();
+    json ok = literal_mission_json();
     ok["controller"]["power_cap"] = 0.1;
     ok["controller"]["accel_limit"] = nullptr;
     ok["consensus"]["neighbour_weight"] = 1.0;
@@ -522,26 +519,26 @@ TEST(MissionJsonRefuses, PracticalSwitchRanges) {
 }
 
 TEST(MissionJsonRefuses, VehicleParameters) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["vehicles"]["variation"] = 0.6;
     expect_json_refused(j, "vehicles.variation", "non-negative and at most 0.5");
-    json k = literal_json();
+    json k = literal_mission_json();
     k["vehicles"]["parameters"] = {{"mass", {215, 265, 0, 80, 80}}};
     expect_json_refused(k, "vehicles.parameters.mass[2]", "positive");
     k["vehicles"]["parameters"] = {{"damping", {70, 100, 100, 50, -50}}};
     expect_json_refused(k, "vehicles.parameters.damping[4]", "positive");
     k["vehicles"]["parameters"] = {{"restoring", -1}};
     expect_json_refused(k, "vehicles.parameters.restoring", "non-negative");
-    json l = literal_json();
+    json l = literal_mission_json();
     l["vehicles"]["thrust_limit"] = {100, 100, 0, 20, 20};
     expect_json_refused(l, "vehicles.thrust_limit[2]", "positive");
-    json p = literal_json();
+    json p = literal_mission_json();
     p["vehicles"]["preset"] = "remus600";
     expect_json_refused(p, "vehicles.preset", "\"formation-literature\", \"remus100\"");
 }
 
 TEST(MissionJsonRefuses, FollowerNames) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["vehicles"]["followers"][3]["name"] = "";
     expect_json_refused(j, "vehicles.followers[3].name", "non-empty");
     j["vehicles"]["followers"][3]["name"] = "AUV2";
@@ -549,7 +546,7 @@ TEST(MissionJsonRefuses, FollowerNames) {
 }
 
 TEST(MissionJsonRefuses, InitialPitchNearSingularity) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["vehicles"]["followers"][2]["eta"][3] = -1.45;
     expect_json_refused(j, "vehicles.followers[2].eta[3]", "|theta| < 1.4");
 }
@@ -559,14 +556,14 @@ TEST(MissionJsonRefuses, MetricsTolerances) {
                             "leader_position_tolerance", "leader_velocity_tolerance",
                             "formation_position_tolerance", "formation_angle_tolerance"}) {
         SCOPED_TRACE(key);
-        json j = literal_json();
+        json j = literal_mission_json();
         j["metrics"][key] = 0;
         expect_json_refused(j, std::string("metrics.") + key, "positive");
     }
 }
 
 TEST(MissionJsonRefuses, LeaderWithoutAPitch) {
-    json j = literal_json();
+    json j = literal_mission_json();
     j["leader"]["omega"] = 0;
     expect_json_refused(j, "leader.omega", "R w != 0");
 }

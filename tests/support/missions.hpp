@@ -2,6 +2,7 @@
 // missions/.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "sim/mission/mission_json.hpp"
@@ -19,6 +20,11 @@ inline Mission shipped_mission(const std::string& relative) {
 // The article's scenario as shipped (docs/scenario.md, section 9).
 inline Mission paper_mission() {
     return shipped_mission("paper.json");
+}
+
+// The article read literally (docs/scenario.md, section 9), as its JSON.
+inline nlohmann::json literal_mission_json() {
+    return mission_to_json(make_paper_literal_mission());
 }
 
 }  // namespace shoal
