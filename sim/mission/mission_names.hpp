@@ -1,5 +1,5 @@
 // The names of the mission's enumerations in JSON, one table per enumeration: the reader, the
-// writer and the documentation all read these (internal to sim/).
+// writer, the documentation and the console's choices all read these.
 #pragma once
 
 #include <array>
@@ -13,8 +13,14 @@ namespace shoal {
 template <class E>
 struct Named {
     E value;
-    std::string_view name;
+    std::string_view name;        // in JSON and the API
+    std::string_view label = {};  // in the console, where it differs from the name
 };
+
+template <class E>
+constexpr std::string_view shown_name(const Named<E>& n) {
+    return n.label.empty() ? n.name : n.label;
+}
 
 inline constexpr std::array<Named<DelaySpec::Model>, 3> kDelayModels{{
     {DelaySpec::Model::constant, "constant"},
@@ -50,10 +56,10 @@ inline constexpr std::array<Named<CollisionRule>, 3> kCollisionRules{{
 }};
 inline constexpr std::array<Named<InitialEstimate>, 2> kInitialEstimates{{
     {InitialEstimate::zero, "zero"},
-    {InitialEstimate::leader_plan, "leader-plan"},
+    {InitialEstimate::leader_plan, "leader-plan", "leader plan"},
 }};
 inline constexpr std::array<Named<Coupling>, 2> kCouplings{{
-    {Coupling::paper, "paper"},
+    {Coupling::paper, "paper", "paper (L+R)^-1"},
     {Coupling::local, "local"},
 }};
 inline constexpr std::array<Named<Holds>, 2> kHolds{{
@@ -62,17 +68,17 @@ inline constexpr std::array<Named<Holds>, 2> kHolds{{
 }};
 inline constexpr std::array<Named<TriggerMode>, 2> kTriggerModes{{
     {TriggerMode::event, "event"},
-    {TriggerMode::time, "time"},
+    {TriggerMode::time, "time", "time (every sample)"},
 }};
 inline constexpr std::array<Named<DisturbanceObserver>, 3> kDisturbanceObservers{{
-    {DisturbanceObserver::fxtdo, "fxtdo"},
-    {DisturbanceObserver::linear_do, "do"},
-    {DisturbanceObserver::eso, "eso"},
+    {DisturbanceObserver::fxtdo, "fxtdo", "FxTDO"},
+    {DisturbanceObserver::linear_do, "do", "linear DO"},
+    {DisturbanceObserver::eso, "eso", "ESO"},
 }};
 inline constexpr std::array<Named<ControlLaw>, 3> kControlLaws{{
-    {ControlLaw::et_fxsmc, "et-fxsmc"},
-    {ControlLaw::fsmc, "fsmc"},
-    {ControlLaw::fxetc, "fxetc"},
+    {ControlLaw::et_fxsmc, "et-fxsmc", "ET-FxSMC"},
+    {ControlLaw::fsmc, "fsmc", "FSMC"},
+    {ControlLaw::fxetc, "fxetc", "FxETC"},
 }};
 inline constexpr std::array<Named<PathKind>, 5> kPathKinds{{
     {PathKind::spiral, "spiral"},

@@ -4,7 +4,9 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,6 +15,7 @@
 
 #include "sim/mission/field_lookup.hpp"
 #include "sim/mission/mission_json.hpp"
+#include "sim/mission/mission_names.hpp"
 #include "sim/mission/mission_theorems.hpp"
 #include "ui/edit.hpp"
 #include "ui/panels.hpp"
@@ -75,7 +78,7 @@ class GainsPanel final : public Panel {
             number("input filter \u03C4 (s)", "fxtdo.input_filter_tau", 0.005f);
             choice(
                 "observer", [](auto& m) -> auto& { return m.observers.disturbance; },
-                "FxTDO\0linear DO\0ESO\0");
+                kDisturbanceObservers);
             number("DO bandwidth", "do.bandwidth", 0.1f);
             number("ESO bandwidth", "eso.bandwidth", 0.1f);
             end_section();
@@ -87,7 +90,7 @@ class GainsPanel final : public Panel {
             number("k\u2087", "fxtso.k7", 0.01f);
             choice(
                 "initial estimate", [](auto& m) -> auto& { return m.observers.initial_estimate; },
-                "zero\0leader plan\0");
+                kInitialEstimates);
             end_section();
         }
         if (section("Sliding surface and law, Theorems 3-4 (eqs. 27-30)")) {
@@ -108,11 +111,9 @@ class GainsPanel final : public Panel {
             number("\u03BA\u2083", "controller.kappa3", 0.01f);
             number("\u03C7", "controller.chi", 0.01f);
             choice(
-                "law", [](auto& m) -> auto& { return m.controller.law; },
-                "ET-FxSMC\0FSMC\0FxETC\0");
+                "law", [](auto& m) -> auto& { return m.controller.law; }, kControlLaws);
             choice(
-                "coupling", [](auto& m) -> auto& { return m.controller.coupling; },
-                "paper (L+R)^-1\0local\0");
+                "coupling", [](auto& m) -> auto& { return m.controller.coupling; }, kCouplings);
             optional("power cap X", "controller.power_cap", 0.01f, 0.1);
             optional("U limit (m/s\u00B2)", "controller.accel_limit", 0.1f, 10.0);
             number("linear zone \u03B5", "controller.linear_zone", 0.001f);
@@ -123,10 +124,9 @@ class GainsPanel final : public Panel {
             number("\u03BA\u2084", "trigger.kappa4", 0.01f);
             number("\u03BA\u2085", "trigger.kappa5", 0.01f);
             choice(
-                "mode", [](auto& m) -> auto& { return m.trigger.mode; },
-                "event\0time (every sample)\0");
+                "mode", [](auto& m) -> auto& { return m.trigger.mode; }, kTriggerModes);
             choice(
-                "holds", [](auto& m) -> auto& { return m.trigger.holds; }, "control\0broadcast\0");
+                "holds", [](auto& m) -> auto& { return m.trigger.holds; }, kHolds);
             number("FxETC threshold", "trigger.static_threshold", 0.01f);
             flag(
                 "interval averaging", [](auto& m) -> auto& { return m.sampling.average; });
@@ -231,14 +231,20 @@ class GainsPanel final : public Panel {
         }
     }
 
-    template <class Get>
-    void choice(const char* name, Get get, const char* items) {
+    // A combo of the enumeration's values in its table's order, labelled as the table says.
+    template <class Get, class E, std::size_t N>
+    void choice(const char* name, Get get, const std::array<Named<E>, N>& table) {
         label(name);
-        int k = static_cast<int>(get(*m_));
+        std::string items;
+        int k = 0;
+        for (std::size_t i = 0; i < N; ++i) {
+            items.append(shown_name(table[i])).push_back('\0');
+            if (table[i].value == get(*m_)) k = static_cast<int>(i);
+        }
         const std::string id = std::string("##") + name;
-        if (ImGui::Combo(id.c_str(), &k, items)) {
+        if (ImGui::Combo(id.c_str(), &k, items.c_str())) {
             Mission edited = *m_;
-            get(edited) = static_cast<std::decay_t<decltype(get(edited))>>(k);
+            get(edited) = table[static_cast<std::size_t>(k)].value;
             refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
     }
