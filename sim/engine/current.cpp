@@ -63,11 +63,13 @@ CurrentField::CurrentField(const CurrentSpec& spec)
 
 Vec3 CurrentField::operator()(double t, const Vec3& p) const {
     Vec3 v = base(t, p);
-    if (spec_.tidal_amplitude > 0.0) {
-        v += spec_.tidal_amplitude *
-             std::sin(2.0 * M_PI * t / spec_.tidal_period + spec_.tidal_phase) * tidal_axis_;
-    }
+    if (tidal()) v += tide_factor(t) * tidal_axis_;
     return v;
+}
+
+double CurrentField::tide_factor(double t) const {
+    return spec_.tidal_amplitude *
+           std::sin(2.0 * M_PI * t / spec_.tidal_period + spec_.tidal_phase);
 }
 
 Vec3 CurrentField::base(double t, const Vec3& p) const {

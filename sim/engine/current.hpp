@@ -24,8 +24,15 @@ class CurrentField {
     // v_c at time t and place p (m, NED); safe from several threads at once.
     Vec3 operator()(double t, const Vec3& p) const;
 
-  private:
+    // v_c in two parts, for a caller that samples many places at one time: the tide is a function
+    // of t alone, so it is evaluated once for them all. base(t, p) + tide_factor(t) * tide_axis()
+    // is operator()(t, p) bit for bit, if tidal(); without a tide, v_c is base(t, p).
+    bool tidal() const { return spec_.tidal_amplitude > 0.0; }
+    double tide_factor(double t) const;
+    const Vec3& tide_axis() const { return tidal_axis_; }
     Vec3 base(double t, const Vec3& p) const;
+
+  private:
     Vec3 gridded(double t, const Vec3& p) const;
     Vec3 expressed(double t, const Vec3& p) const;
 

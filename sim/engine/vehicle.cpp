@@ -441,9 +441,13 @@ bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, do
     const StepInputs<PlantLane> in{
         x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
     bool ok = true;
+    // The tide depends on time only: once per stage for all the lanes.
+    const bool tidal = current.tidal();
     auto sample = [&](double ts, const PlantLane* pose, PlantLane* vc) {
+        const double tide = tidal ? current.tide_factor(ts) : 0.0;
         for (int l = 0; l < kPlantLanes; ++l) {
-            const Vec3 v = current(ts, Vec3(pose[0][l], pose[1][l], pose[2][l]));
+            Vec3 v = current.base(ts, Vec3(pose[0][l], pose[1][l], pose[2][l]));
+            if (tidal) v += tide * current.tide_axis();
             for (int k = 0; k < 3; ++k) {
                 vc[k][l] = v[k];
                 if (!(std::abs(v[k]) <= kMaxCurrentSpeed) && ok) {
