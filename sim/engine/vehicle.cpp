@@ -310,32 +310,33 @@ void rk4_in_current(const StepInputs<T>& in, double h, double t, const Turn<T>& 
         earth_to_body(a, vc, body);
         for (int k = 0; k < 5; ++k) out[k] = velocity[k] + sign * body[k];
     };
-    auto stage = [&](double ts, const Turn<T>& a, const T* pose, const T* rel, const T* dist, T* de,
-                     T* dn) {
-        sample(ts, pose, vc);
+    // A stage's derivative at the current last sampled, vc.
+    auto stage = [&](const Turn<T>& a, const T* rel, const T* dist, T* de, T* dn) {
         derivative(in, a, rel, dist, de, dn);
         for (int k = 0; k < 3; ++k) de[k] = de[k] + vc[k];
     };
+    // The first stage's current is the one that makes nu_r.
     sample(t, eta, vc);
     relative(a1, nu, nr, -1.0);
-    stage(t, a1, eta, nr, in.dist[0], k1e, k1n);
+    stage(a1, nr, in.dist[0], k1e, k1n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + 0.5 * h * k1e[k];
         n[k] = nr[k] + 0.5 * h * k1n[k];
     }
-    stage(t + 0.5 * h, turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), e, n, in.dist[1], k2e,
-          k2n);
+    sample(t + 0.5 * h, e, vc);
+    stage(turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), n, in.dist[1], k2e, k2n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + 0.5 * h * k2e[k];
         n[k] = nr[k] + 0.5 * h * k2n[k];
     }
-    stage(t + 0.5 * h, turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), e, n, in.dist[1], k3e,
-          k3n);
+    sample(t + 0.5 * h, e, vc);
+    stage(turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), n, in.dist[1], k3e, k3n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + h * k3e[k];
         n[k] = nr[k] + h * k3n[k];
     }
-    stage(t + h, turned<T>(a1, h * k3e[3], h * k3e[4]), e, n, in.dist[2], k4e, k4n);
+    sample(t + h, e, vc);
+    stage(turned<T>(a1, h * k3e[3], h * k3e[4]), n, in.dist[2], k4e, k4n);
     T d_theta = filled<T>(0.0), d_psi = filled<T>(0.0);
     for (int k = 0; k < 5; ++k) {
         const T de = h / 6.0 * (k1e[k] + 2.0 * k2e[k] + 2.0 * k3e[k] + k4e[k]);
