@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "sim/engine/current.hpp"
 #include "sim/engine/vehicle.hpp"
@@ -162,6 +163,47 @@ TEST(CurrentField, KindsGiveTheirVelocities) {
     const CurrentField gridded(grid);
     EXPECT_LT((gridded(25, Vec3(5, 5, 5)) - Vec3(0.5, 0.5, 0)).norm(), 1e-15);
     EXPECT_LT((gridded(500, Vec3(0, 0, 99)) - Vec3(1, 2, 0)).norm(), 1e-15) << "held";
+}
+
+// The plant samples eight places at one time at once; each must get the bits that the field at
+// that one place gives (the tide added the same way, the profile's layers read the same way).
+TEST(CurrentField, ManyPlacesAtOnceGiveEachPlacesOwnBits) {
+    CurrentSpec profile;
+    profile.kind = CurrentKind::profile;
+    profile.profile = {{0.0, {0.07, 0.07, 0}}, {20.0, {0.0, 0.2, 0.01}}, {30.0, {-0.07, -0.07, 0}}};
+    CurrentSpec gradient = uniform(0.1, 0, 0);
+    gradient.kind = CurrentKind::gradient;
+    gradient.dv_dz = {-0.01, 0, 0.003};
+    std::vector<CurrentSpec> specs = {uniform(0.3, -0.1, 0.02), profile, gradient};
+    for (std::size_t k = 0, kinds = specs.size(); k < kinds; ++k) {
+        CurrentSpec tide = specs[k];
+        tide.tidal_amplitude = 0.3;
+        tide.tidal_period = 44714.16;
+        tide.tidal_phase = 1.2;
+        tide.tidal_direction = 0.7;
+        specs.push_back(tide);
+    }
+    constexpr int kPlaces = 8;
+    double x[kPlaces], y[kPlaces], z[kPlaces], vn[kPlaces], ve[kPlaces], vd[kPlaces];
+    for (int l = 0; l < kPlaces; ++l) {
+        x[l] = 10.0 * l - 31.7;
+        y[l] = 3.3 * l;
+        z[l] = 4.7 * l - 2.0;  // above the first layer, between each pair, below the last
+    }
+    const double* const place[3] = {x, y, z};
+    double* const v[3] = {vn, ve, vd};
+    for (const CurrentSpec& spec : specs) {
+        const CurrentField water(spec);
+        for (double t : {0.0, 0.005, 123.456, 3.0e4}) {
+            water(t, kPlaces, place, v);
+            for (int l = 0; l < kPlaces; ++l) {
+                const Vec3 one = water(t, Vec3(x[l], y[l], z[l]));
+                EXPECT_EQ(Vec3(vn[l], ve[l], vd[l]), one)
+                    << "kind " << int(spec.kind) << ", tide " << spec.tidal_amplitude << ", t " << t
+                    << ", place " << l;
+            }
+        }
+    }
 }
 
 TEST(CurrentMission, ReadsWritesAndRefuses) {

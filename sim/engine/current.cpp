@@ -34,6 +34,17 @@ const Parsers& parsers_of(std::uint64_t id, const CurrentSpec& spec) {
 
 std::atomic<std::uint64_t> next_id{1};
 
+// b + f a as the compiler contracts it where the CPU has FMA (-march=native: one rounding) and
+// in two roundings where it has not (the portable build). Written out, so that the plant's lane
+// loop, which hoists f a out of its lanes, gives the bits of one place at a time.
+double plus_product(double b, double f, double a) {
+#ifdef __FMA__
+    return std::fma(f, a, b);
+#else
+    return b + f * a;
+#endif
+}
+
 // The cell of `axis` that x falls in, and x's place in it (0..1), held at the ends.
 void locate(const std::vector<double>& axis, double x, std::size_t& i, double& w) {
     if (axis.size() < 2 || !(x > axis.front())) {
@@ -55,6 +66,8 @@ void locate(const std::vector<double>& axis, double x, std::size_t& i, double& w
 CurrentField::CurrentField(const CurrentSpec& spec)
     : active_(spec.kind != CurrentKind::none || spec.tidal_amplitude > 0.0), spec_(spec) {
     tidal_axis_ = Vec3(std::cos(spec.tidal_direction), std::sin(spec.tidal_direction), 0.0);
+    for (const CurrentLayer& layer : spec.profile)
+        layers_.push_back({layer.depth, vec(layer.velocity)});
     if (spec.kind == CurrentKind::expression) {
         id_ = next_id.fetch_add(1);
         parsers_of(id_, spec_);  // compiles here, so that an error surfaces where it is given
@@ -63,8 +76,35 @@ CurrentField::CurrentField(const CurrentSpec& spec)
 
 Vec3 CurrentField::operator()(double t, const Vec3& p) const {
     Vec3 v = base(t, p);
-    if (tidal()) v += tide_factor(t) * tidal_axis_;
+    if (!tidal()) return v;
+    const double tide = tide_factor(t);
+    for (int k = 0; k < 3; ++k) v[k] = plus_product(v[k], tide, tidal_axis_[k]);
     return v;
+}
+
+void CurrentField::operator()(double t, int count, const double* const place[3],
+                              double* const v[3]) const {
+    switch (spec_.kind) {
+        case CurrentKind::uniform:
+            for (int k = 0; k < 3; ++k) std::fill(v[k], v[k] + count, spec_.velocity[k]);
+            break;
+        case CurrentKind::profile:
+            for (int l = 0; l < count; ++l) {
+                const Vec3 b = layered(place[2][l]);
+                for (int k = 0; k < 3; ++k) v[k][l] = b[k];
+            }
+            break;
+        default:
+            for (int l = 0; l < count; ++l) {
+                const Vec3 b = base(t, Vec3(place[0][l], place[1][l], place[2][l]));
+                for (int k = 0; k < 3; ++k) v[k][l] = b[k];
+            }
+    }
+    if (!tidal()) return;
+    const double tide = tide_factor(t);
+    for (int k = 0; k < 3; ++k) {
+        for (int l = 0; l < count; ++l) v[k][l] = plus_product(v[k][l], tide, tidal_axis_[k]);
+    }
 }
 
 double CurrentField::tide_factor(double t) const {
@@ -78,17 +118,8 @@ Vec3 CurrentField::base(double t, const Vec3& p) const {
             return Vec3::Zero();
         case CurrentKind::uniform:
             return vec(spec_.velocity);
-        case CurrentKind::profile: {
-            const auto& layers = spec_.profile;
-            if (layers.empty()) return Vec3::Zero();
-            const double z = p.z();
-            if (!(z > layers.front().depth)) return vec(layers.front().velocity);
-            if (z >= layers.back().depth) return vec(layers.back().velocity);
-            std::size_t i = 1;
-            while (layers[i].depth < z) ++i;
-            const double w = (z - layers[i - 1].depth) / (layers[i].depth - layers[i - 1].depth);
-            return (1.0 - w) * vec(layers[i - 1].velocity) + w * vec(layers[i].velocity);
-        }
+        case CurrentKind::profile:
+            return layered(p.z());
         case CurrentKind::gradient: {
             const Vec3 d = p - vec(spec_.origin);
             return vec(spec_.velocity) + d.x() * vec(spec_.dv_dx) + d.y() * vec(spec_.dv_dy) +
@@ -100,6 +131,17 @@ Vec3 CurrentField::base(double t, const Vec3& p) const {
             return gridded(t, p);
     }
     return Vec3::Zero();
+}
+
+// Linear in depth between the layers, held beyond the first and the last.
+Vec3 CurrentField::layered(double z) const {
+    if (layers_.empty()) return Vec3::Zero();
+    if (!(z > layers_.front().depth)) return layers_.front().velocity;
+    if (z >= layers_.back().depth) return layers_.back().velocity;
+    std::size_t i = 1;
+    while (layers_[i].depth < z) ++i;
+    const double w = (z - layers_[i - 1].depth) / (layers_[i].depth - layers_[i - 1].depth);
+    return (1.0 - w) * layers_[i - 1].velocity + w * layers_[i].velocity;
 }
 
 Vec3 CurrentField::expressed(double t, const Vec3& p) const {

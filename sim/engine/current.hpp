@@ -23,23 +23,30 @@ class CurrentField {
     bool active() const { return active_; }
     // v_c at time t and place p (m, NED); safe from several threads at once.
     Vec3 operator()(double t, const Vec3& p) const;
-
-    // v_c in two parts, for a caller that samples many places at one time: the tide is a function
-    // of t alone, so it is evaluated once for them all. base(t, p) + tide_factor(t) * tide_axis()
-    // is operator()(t, p) bit for bit, if tidal(); without a tide, v_c is base(t, p).
-    bool tidal() const { return spec_.tidal_amplitude > 0.0; }
-    double tide_factor(double t) const;
-    const Vec3& tide_axis() const { return tidal_axis_; }
-    Vec3 base(double t, const Vec3& p) const;
+    // v_c at `count` places at one time t, place[0..2][l] -> v[0..2][l]: operator()(t, p) at each
+    // bit for bit, for the plant's lanes. The tide (a function of t alone) is evaluated once for
+    // them all, and the uniform and profile kinds are read without a call per place.
+    void operator()(double t, int count, const double* const place[3], double* const v[3]) const;
 
   private:
+    // A profile's layer, its velocity as a vector once rather than from its array at each sample.
+    struct Layer {
+        double depth;
+        Vec3 velocity;
+    };
+
+    bool tidal() const { return spec_.tidal_amplitude > 0.0; }
+    double tide_factor(double t) const;  // v_c = base + tide_factor * tidal_axis_
+    Vec3 base(double t, const Vec3& p) const;
+    Vec3 layered(double z) const;
     Vec3 gridded(double t, const Vec3& p) const;
     Vec3 expressed(double t, const Vec3& p) const;
 
     bool active_ = false;
     CurrentSpec spec_;
     Vec3 tidal_axis_ = Vec3::Zero();
-    std::uint64_t id_ = 0;  // expression: which compiled parsers each thread keeps
+    std::vector<Layer> layers_;  // profile: spec_.profile
+    std::uint64_t id_ = 0;       // expression: which compiled parsers each thread keeps
 };
 
 }  // namespace shoal

@@ -442,18 +442,15 @@ bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, do
     const StepInputs<PlantLane> in{
         x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
     bool ok = true;
-    // The tide depends on time only: once per stage for all the lanes.
-    const bool tidal = current.tidal();
     auto sample = [&](double ts, const PlantLane* pose, PlantLane* vc) {
-        const double tide = tidal ? current.tide_factor(ts) : 0.0;
+        const double* const place[3] = {pose[0].data(), pose[1].data(), pose[2].data()};
+        double* const velocity[3] = {vc[0].data(), vc[1].data(), vc[2].data()};
+        current(ts, kPlantLanes, place, velocity);
         for (int l = 0; l < kPlantLanes; ++l) {
-            Vec3 v = current.base(ts, Vec3(pose[0][l], pose[1][l], pose[2][l]));
-            if (tidal) v += tide * current.tide_axis();
             for (int k = 0; k < 3; ++k) {
-                vc[k][l] = v[k];
-                if (!(std::abs(v[k]) <= kMaxCurrentSpeed) && ok) {
+                if (!(std::abs(vc[k][l]) <= kMaxCurrentSpeed) && ok) {
                     ok = false;
-                    bad = v[k];
+                    bad = vc[k][l];
                 }
             }
         }
