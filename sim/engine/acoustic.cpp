@@ -168,6 +168,9 @@ void decide_transmissions(const AcousticModel& a, SendRecords& r, std::vector<Li
     std::vector<std::pair<double, double>> heard;  // arrival start, range, at one receiver
     std::vector<int> heard_from;
     const double c = a.sound_speed, dur = a.duration;
+    // A squared distance above this is beyond max_range by far more than round-off (1e-9
+    // relative against sqrt's half ulp): most of the nine cells' senders, dropped without a sqrt.
+    const double far = a.max_range * a.max_range * (1.0 + 1e-9);
     for (int i = 0; i < n; ++i) {
         const int begin = a.first[std::size_t(i)], end = a.first[std::size_t(i + 1)];
         if (begin == end) continue;
@@ -183,7 +186,9 @@ void decide_transmissions(const AcousticModel& a, SendRecords& r, std::vector<Li
                     for (; it != cells.end() && it->first == key; ++it) {
                         const int u = it->second;
                         if (u == i) continue;
-                        const double range = (P.col(u) - P.col(i)).norm();
+                        const double squared = (P.col(u) - P.col(i)).squaredNorm();
+                        if (squared > far) continue;
+                        const double range = std::sqrt(squared);  // the bits of norm()
                         if (range > a.max_range) continue;
                         heard.emplace_back(offset[std::size_t(u)] + range / c, range);
                         heard_from.push_back(u);
