@@ -180,16 +180,22 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
         Reception& rc = box.links[l];
         const int sender = links.sender[l];
         if (step >= rc.due) {
+            // One walk, newest first: the newest-sent message that has arrived is the one in
+            // use, and the earliest arrival among those newer than it (all walked before it) is
+            // what next_due would find, without walking them again.
+            long due = kNever;
             for (long q = box.outbox.next[sender] - 1; q > rc.current; --q) {
                 const Message<N>& msg = box.outbox.at(sender, q);
                 if (lost_message(m, links, r, kind, l, q, msg)) continue;
-                if (arrival(m, links, r, l, msg) <= step) {
+                const long at = arrival(m, links, r, l, msg);
+                if (at <= step) {
                     rc.current = q;
                     rc.usable = true;
                     break;
                 }
+                due = std::min(due, at);
             }
-            rc.due = next_due(m, links, r, kind, box, l);
+            rc.due = due;
         }
         // channel.max_age: a link whose newest message has grown too old pulls nowhere, as
         // before its first arrival, rather than extrapolating that message ever further.
