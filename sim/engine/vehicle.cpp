@@ -310,32 +310,33 @@ void rk4_in_current(const StepInputs<T>& in, double h, double t, const Turn<T>& 
         earth_to_body(a, vc, body);
         for (int k = 0; k < 5; ++k) out[k] = velocity[k] + sign * body[k];
     };
-    auto stage = [&](double ts, const Turn<T>& a, const T* pose, const T* rel, const T* dist, T* de,
-                     T* dn) {
-        sample(ts, pose, vc);
+    // A stage's derivative at the current last sampled, vc.
+    auto stage = [&](const Turn<T>& a, const T* rel, const T* dist, T* de, T* dn) {
         derivative(in, a, rel, dist, de, dn);
         for (int k = 0; k < 3; ++k) de[k] = de[k] + vc[k];
     };
+    // The first stage's current is the one that makes nu_r.
     sample(t, eta, vc);
     relative(a1, nu, nr, -1.0);
-    stage(t, a1, eta, nr, in.dist[0], k1e, k1n);
+    stage(a1, nr, in.dist[0], k1e, k1n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + 0.5 * h * k1e[k];
         n[k] = nr[k] + 0.5 * h * k1n[k];
     }
-    stage(t + 0.5 * h, turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), e, n, in.dist[1], k2e,
-          k2n);
+    sample(t + 0.5 * h, e, vc);
+    stage(turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), n, in.dist[1], k2e, k2n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + 0.5 * h * k2e[k];
         n[k] = nr[k] + 0.5 * h * k2n[k];
     }
-    stage(t + 0.5 * h, turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), e, n, in.dist[1], k3e,
-          k3n);
+    sample(t + 0.5 * h, e, vc);
+    stage(turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), n, in.dist[1], k3e, k3n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + h * k3e[k];
         n[k] = nr[k] + h * k3n[k];
     }
-    stage(t + h, turned<T>(a1, h * k3e[3], h * k3e[4]), e, n, in.dist[2], k4e, k4n);
+    sample(t + h, e, vc);
+    stage(turned<T>(a1, h * k3e[3], h * k3e[4]), n, in.dist[2], k4e, k4n);
     T d_theta = filled<T>(0.0), d_psi = filled<T>(0.0);
     for (int k = 0; k < 5; ++k) {
         const T de = h / 6.0 * (k1e[k] + 2.0 * k2e[k] + 2.0 * k3e[k] + k4e[k]);
@@ -442,13 +443,14 @@ bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, do
         x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
     bool ok = true;
     auto sample = [&](double ts, const PlantLane* pose, PlantLane* vc) {
+        const double* const place[3] = {pose[0].data(), pose[1].data(), pose[2].data()};
+        double* const velocity[3] = {vc[0].data(), vc[1].data(), vc[2].data()};
+        current(ts, kPlantLanes, place, velocity);
         for (int l = 0; l < kPlantLanes; ++l) {
-            const Vec3 v = current(ts, Vec3(pose[0][l], pose[1][l], pose[2][l]));
             for (int k = 0; k < 3; ++k) {
-                vc[k][l] = v[k];
-                if (!(std::abs(v[k]) <= kMaxCurrentSpeed) && ok) {
+                if (!(std::abs(vc[k][l]) <= kMaxCurrentSpeed) && ok) {
                     ok = false;
-                    bad = v[k];
+                    bad = vc[k][l];
                 }
             }
         }
