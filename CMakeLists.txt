@@ -233,6 +233,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 
 if(SHOAL_BUILD_TESTS)
+  # The test files compile one by one: each is large and includes little the others do not, so
+  # batching them saves little and leaves a core idle while one batch compiles alone.
+  set(CMAKE_UNITY_BUILD OFF)
   enable_testing()
   file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   # tests/support/: what both test executables share (the golden-image comparison).

@@ -9,6 +9,21 @@
 # signed overflow, shifts, out-of-range float-to-integer casts, misaligned or null accesses, bad
 # enum and bool loads stop the run at the first report, as a memory error does.
 set -euo pipefail
+# The suite in as many processes at once as there are cores (GoogleTest's shards: each process
+# runs every Nth test), since one process of these tests keeps one core busy; every shard's
+# output is printed, and any shard's failure fails the run.
+run_sharded() {
+  local binary="$1" shards logs rc=0 i
+  shards=$(nproc)
+  logs=$(mktemp -d)
+  for ((i = 0; i < shards; i++)); do
+    GTEST_TOTAL_SHARDS=$shards GTEST_SHARD_INDEX=$i "$binary" >"$logs/$i.log" 2>&1 &
+  done
+  for ((i = 0; i < shards; i++)); do wait -n || rc=1; done
+  for ((i = 0; i < shards; i++)); do echo "--- shard $i of $shards"; cat "$logs/$i.log"; done
+  rm -rf "$logs"
+  return "$rc"
+}
 kind="${1:?usage: scripts/sanitize.sh thread|address}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 case "$kind" in
@@ -17,7 +32,8 @@ case "$kind" in
     bash "$root/scripts/fuzz-tree.sh" shoal_sanitizer_tests
     export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-    exec "$root/build-fuzz/shoal_sanitizer_tests" ;;
+    run_sharded "$root/build-fuzz/shoal_sanitizer_tests"
+    exit ;;
   *) echo "scripts/sanitize.sh: unknown sanitizer '$kind'; thread or address" >&2; exit 2 ;;
 esac
 bash "$root/scripts/deps.sh"
@@ -33,4 +49,4 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" >/dev/null
 cmake --build "$build" -j "$(nproc)" --target shoal_sanitizer_tests
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
-"$build/shoal_sanitizer_tests"
+run_sharded "$build/shoal_sanitizer_tests"
