@@ -27,7 +27,9 @@ ws="$(sed -n 's/^foxglove on //p' "$work/serve.out")"
 [ -n "$url" ] && [ -n "$ws" ] || { cat "$work/serve.err"; exit 1; }
 sleep 3  # past the first samples
 
-mean_rtf() {  # the mean of one measured_rtf reading a second for $1 s
+# The mean of one measured_rtf reading a second for $1 s. A run that stops (finished, diverged)
+# during a round has no rate to measure: the bench says so and fails rather than average it in.
+mean_rtf() {
   python3 - "$url" "$1" <<'PY'
 import json, sys, time, urllib.request
 url, seconds = sys.argv[1], int(sys.argv[2])
@@ -35,7 +37,11 @@ values = []
 for _ in range(seconds):
     time.sleep(1)
     with urllib.request.urlopen(url + "/api/v1/state?vehicles=none") as r:
-        values.append(json.load(r)["measured_rtf"])
+        state = json.load(r)
+    if state["status"] != "running":
+        sys.exit(f"scripts/bench-foxglove.sh: the run {state['status']} at t = {state['t']:.1f} s "
+                 "during a round; give it a longer run (e.g. --set time.end=5000)")
+    values.append(state["measured_rtf"])
 print(f"{sum(values) / len(values):.3f}")
 PY
 }
