@@ -168,36 +168,9 @@ TEST(ConsoleSnapshot, EveryPanelAlone) {
 
 // Drives the real widgets: a click on a topology checkbox, then a double-click on an offset
 // field, typing a value and Enter. The runner must get exactly those two edits.
-class ConsoleInput : public ::testing::Test {
+class ConsoleInput : public ConsoleDriver {
   protected:
-    void SetUp() override {
-        runner_ = runner_at(paper_mission(), 0.0);
-        console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
-        renderer_ = std::make_unique<OffscreenRenderer>(kConsoleWidth, kConsoleHeight);
-        ImGui::SetCurrentContext(renderer_->context());
-        frames(2);  // windows and tables laid out
-    }
-
-    void frames(int n) {
-        for (int k = 0; k < n; ++k) renderer_->frame(*console_);
-    }
-
-    ImVec2 centre(const std::string& widget) {
-        const auto r = console_->widgets().find(widget);
-        EXPECT_TRUE(r.has_value()) << widget << " was not drawn";
-        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f)
-                 : ImVec2(-1, -1);
-    }
-
-    void click(ImVec2 at) {
-        ImGuiIO& io = ImGui::GetIO();
-        io.MousePos = at;
-        frames(1);
-        io.MouseDown[0] = true;
-        frames(1);
-        io.MouseDown[0] = false;
-        frames(1);
-    }
+    void SetUp() override { start(paper_mission(), 0.0); }
 
     void press(int key) {
         ImGuiIO& io = ImGui::GetIO();
@@ -206,11 +179,6 @@ class ConsoleInput : public ::testing::Test {
         io.KeysDown[io.KeyMap[key]] = false;
         frames(1);
     }
-
-    RecordingCommands sink_;
-    std::unique_ptr<Runner> runner_;
-    std::unique_ptr<Console> console_;
-    std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
 TEST_F(ConsoleInput, LinkToggleAndOffsetEditBecomeExactlyTwoEdits) {

@@ -110,35 +110,16 @@ Mission link_loss() {
     return load_mission_file(SHOAL_SOURCE_DIR "/missions/faults/link-loss.json");
 }
 
-class TimelineStripInput : public ::testing::Test {
+class TimelineStripInput : public ConsoleDriver {
   protected:
-    void SetUp() override {
-        runner_ = runner_at(link_loss(), 200.0);
-        console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
-        renderer_ = std::make_unique<OffscreenRenderer>(kConsoleWidth, kConsoleHeight);
-        ImGui::SetCurrentContext(renderer_->context());
-        frames(2);
-    }
-    void frames(int n) {
-        for (int k = 0; k < n; ++k) renderer_->frame(*console_);
-    }
+    void SetUp() override { start(link_loss(), 200.0); }
     std::optional<Rect> find(const std::string& name) const {
         return console_->widgets().find(name);
     }
-    ImVec2 centre(const std::string& widget) {
-        const auto r = find(widget);
-        EXPECT_TRUE(r.has_value()) << widget << " was not drawn";
-        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f)
-                 : ImVec2(-1, -1);
-    }
+    // A click, and one frame more: what the click did shows in the frame after it.
     void click(ImVec2 at) {
-        ImGuiIO& io = ImGui::GetIO();
-        io.MousePos = at;
+        ConsoleDriver::click(at);
         frames(1);
-        io.MouseDown[0] = true;
-        frames(1);
-        io.MouseDown[0] = false;
-        frames(2);  // what the click did shows in the frame after it
     }
     // Clicks the field, selects all it holds and types `text` over it.
     void type_over(const std::string& field, const std::string& text) {
@@ -157,11 +138,6 @@ class TimelineStripInput : public ::testing::Test {
         return sink_.commands.size() == 1 ? std::get_if<command::EditMission>(&sink_.commands[0])
                                           : nullptr;
     }
-
-    RecordingCommands sink_;
-    std::unique_ptr<Runner> runner_;
-    std::unique_ptr<Console> console_;
-    std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
 TEST_F(TimelineStripInput, TheMarksSitAtTheirTimesAroundTheRunsTime) {

@@ -278,44 +278,12 @@ TEST(ConsoleSnapshot, View3dFleet1000AtTenSeconds) {
 }
 
 // The whole console at 30 s, the 3-D tab opened, driven through ImGui's input as the window is.
-class ConsoleView3d : public ::testing::Test {
+class ConsoleView3d : public ConsoleDriver {
   protected:
     void SetUp() override {
-        runner_ = runner_at(paper_mission(), 30.0);
-        console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
-        renderer_ = std::make_unique<OffscreenRenderer>(1600, 900);
-        ImGui::SetCurrentContext(renderer_->context());
-        frames(2);
+        start(paper_mission(), 30.0);
         click(centre("tab.view3d"));
         frames(2);
-    }
-
-    void frames(int n) {
-        for (int k = 0; k < n; ++k) renderer_->frame(*console_);
-    }
-
-    std::optional<ImVec2> where(const std::string& widget) const {
-        const auto r = console_->widgets().find(widget);
-        if (!r) return std::nullopt;
-        return ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f);
-    }
-
-    ImVec2 centre(const std::string& widget) const {
-        const auto at = where(widget);
-        EXPECT_TRUE(at.has_value()) << widget << " was not drawn";
-        return at.value_or(ImVec2(-1, -1));
-    }
-
-    void click(ImVec2 at, bool ctrl = false) {
-        ImGuiIO& io = ImGui::GetIO();
-        io.KeyCtrl = ctrl;
-        io.MousePos = at;
-        frames(1);
-        io.MouseDown[0] = true;
-        frames(1);
-        io.MouseDown[0] = false;
-        frames(1);
-        io.KeyCtrl = false;
     }
 
     void drag(ImVec2 from, ImVec2 by, int button, int steps = 8) {
@@ -337,11 +305,6 @@ class ConsoleView3d : public ::testing::Test {
         const ImVec2 q = centre("view3d.vehicle[" + std::to_string(b) + "]");
         return std::hypot(p.x - q.x, p.y - q.y);
     }
-
-    RecordingCommands sink_;
-    std::unique_ptr<Runner> runner_;
-    std::unique_ptr<Console> console_;
-    std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
 TEST_F(ConsoleView3d, AClickOnAVehicleSelectsItEverywhere) {

@@ -1,11 +1,14 @@
 // What the console's tests drive it with: a paused runner stepped to a time, as `shoal snapshot`
-// does, and a command sink that remembers every command and answers nothing.
+// does; a command sink that remembers every command and answers nothing; and a fixture that
+// drives the whole console off-screen through ImGui's input, as the window does.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +16,8 @@
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "ui/commands.hpp"
+#include "ui/console.hpp"
+#include "ui/platform/offscreen.hpp"
 
 namespace shoal {
 
@@ -42,5 +47,52 @@ inline std::unique_ptr<Runner> runner_at(const Mission& m, double seconds) {
     }
     return r;
 }
+
+class ConsoleDriver : public ::testing::Test {
+  protected:
+    // The console of `m` at `seconds`, kConsoleWidth x kConsoleHeight, laid out.
+    void start(const Mission& m, double seconds) {
+        runner_ = runner_at(m, seconds);
+        console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
+        renderer_ = std::make_unique<OffscreenRenderer>(kConsoleWidth, kConsoleHeight);
+        ImGui::SetCurrentContext(renderer_->context());
+        frames(2);  // windows and tables laid out
+    }
+
+    void frames(int n) {
+        for (int k = 0; k < n; ++k) renderer_->frame(*console_);
+    }
+
+    // The centre of a widget the last frame drew (Console::widgets), if it drew it.
+    std::optional<ImVec2> where(const std::string& widget) const {
+        const auto r = console_->widgets().find(widget);
+        if (!r) return std::nullopt;
+        return ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f);
+    }
+
+    ImVec2 centre(const std::string& widget) const {
+        const auto at = where(widget);
+        EXPECT_TRUE(at.has_value()) << widget << " was not drawn";
+        return at.value_or(ImVec2(-1, -1));
+    }
+
+    // A left click at `at` (with Ctrl held if `ctrl`): move, press and release, a frame each.
+    void click(ImVec2 at, bool ctrl = false) {
+        ImGuiIO& io = ImGui::GetIO();
+        io.KeyCtrl = ctrl;
+        io.MousePos = at;
+        frames(1);
+        io.MouseDown[0] = true;
+        frames(1);
+        io.MouseDown[0] = false;
+        frames(1);
+        io.KeyCtrl = false;
+    }
+
+    RecordingCommands sink_;
+    std::unique_ptr<Runner> runner_;
+    std::unique_ptr<Console> console_;
+    std::unique_ptr<OffscreenRenderer> renderer_;
+};
 
 }  // namespace shoal
