@@ -46,13 +46,26 @@ void current_arrow(ImDrawList* dl, ImVec2 from, const Eigen::Vector3d& v, float 
     // North is up, east is right.
     const ImVec2 tip(from.x + static_cast<float>(v.y()) * pixels_per_mps,
                      from.y - static_cast<float>(v.x()) * pixels_per_mps);
+    screen_arrow(dl, from, tip, colour, 1.2f, 1.0f);
+}
+
+void screen_arrow(ImDrawList* dl, ImVec2 from, ImVec2 tip, ImU32 colour, float thickness,
+                  float min_length) {
     const float len = std::hypot(tip.x - from.x, tip.y - from.y);
-    if (len < 1.0f) return;
+    if (len < min_length) return;
     const ImVec2 u((tip.x - from.x) / len, (tip.y - from.y) / len);
-    dl->AddLine(from, tip, colour, 1.2f);
+    dl->AddLine(from, tip, colour, thickness);
     dl->AddTriangleFilled(tip, ImVec2(tip.x - u.x * 5 - u.y * 2.5f, tip.y - u.y * 5 + u.x * 2.5f),
                           ImVec2(tip.x - u.x * 5 + u.y * 2.5f, tip.y - u.y * 5 - u.x * 2.5f),
                           colour);
+}
+
+void trail_and_fit(double& trail_seconds, bool& fitted) {
+    ImGui::SetNextItemWidth(90.0f);
+    float trail = static_cast<float>(trail_seconds);
+    if (ImGui::DragFloat("trail", &trail, 1.0f, 0.0f, 2000.0f, "%.0f s")) trail_seconds = trail;
+    ImGui::SameLine();
+    if (ImGui::Button("Fit")) fitted = true;
 }
 
 }  // namespace shoal

@@ -71,11 +71,7 @@ class FormationPanel final : public Panel {
         ImGui::SameLine();
         ImGui::Checkbox("estimates", &show_estimates_);
         ImGui::SameLine();
-        ImGui::SetNextItemWidth(90.0f);
-        float trail = static_cast<float>(trail_);
-        if (ImGui::DragFloat("trail", &trail, 1.0f, 0.0f, 2000.0f, "%.0f s")) trail_ = trail;
-        ImGui::SameLine();
-        if (ImGui::Button("Fit")) fitted_ = true;
+        trail_and_fit(trail_, fitted_);
         ImGui::SameLine();
         ImGui::TextColored(as_vec4(muted_colour()),
                            "wheel: zoom, drag: pan or move a slot \u25CB or waypoint \u25A1");

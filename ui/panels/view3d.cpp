@@ -21,6 +21,7 @@
 #include "ui/link_delays.hpp"
 #include "ui/locate.hpp"
 #include "ui/panels.hpp"
+#include "ui/panels/chart_glyphs.hpp"
 #include "ui/panels/planned_path.hpp"
 #include "ui/plot.hpp"
 #include "ui/theme.hpp"
@@ -127,11 +128,7 @@ class View3dPanel final : public Panel {
         ImGui::SameLine();
         ImGui::Checkbox("path", &show_path_);
         ImGui::SameLine();
-        ImGui::SetNextItemWidth(90.0f);
-        float trail = static_cast<float>(trail_);
-        if (ImGui::DragFloat("trail", &trail, 1.0f, 0.0f, 2000.0f, "%.0f s")) trail_ = trail;
-        ImGui::SameLine();
-        if (ImGui::Button("Fit")) fitted_ = true;
+        trail_and_fit(trail_, fitted_);
         locate("view3d.fit");
     }
 
@@ -353,14 +350,8 @@ class View3dPanel final : public Panel {
                               const Vec3& v, double metres_per_speed, ImU32 colour) {
         const auto seg = project.segment(p, p + v * metres_per_speed);
         if (!seg) return;
-        const ImVec2 a = view3d::to_imvec(seg->first), b = view3d::to_imvec(seg->second);
-        const float len = std::hypot(b.x - a.x, b.y - a.y);
-        if (len < 2.0f) return;
-        const ImVec2 u((b.x - a.x) / len, (b.y - a.y) / len);
-        dl->AddLine(a, b, colour, 1.0f);
-        dl->AddTriangleFilled(b, ImVec2(b.x - u.x * 5 - u.y * 2.5f, b.y - u.y * 5 + u.x * 2.5f),
-                              ImVec2(b.x - u.x * 5 + u.y * 2.5f, b.y - u.y * 5 - u.x * 2.5f),
-                              colour);
+        screen_arrow(dl, view3d::to_imvec(seg->first), view3d::to_imvec(seg->second), colour, 1.0f,
+                     2.0f);
     }
 
     // The ocean current (environment.current) now: arrows on an 8 x 8 grid over the depth
