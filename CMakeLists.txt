@@ -11,9 +11,6 @@ endif()
 
 option(SHOAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
-# The run evaluates tens of millions of fractional powers as vectorised exp/log over Eigen
-# arrays; building for the machine's own vector width (AVX2/AVX-512) roughly halves that cost.
-# Turn off for binaries that must run elsewhere, or under valgrind (no AVX-512 there).
 # Unity builds: each target's sources compile in batches of SHOAL_UNITY_BATCH files, so that the
 # headers and the template instantiations they share (Eigen, nlohmann-json, GoogleTest, httplib)
 # are compiled once per batch instead of once per file. Every file-local name is therefore unique
@@ -23,6 +20,9 @@ option(SHOAL_UNITY "Compile each target's sources in batches (unity build)" ON)
 set(SHOAL_UNITY_BATCH 12 CACHE STRING "Source files per unity batch")
 set(CMAKE_UNITY_BUILD ${SHOAL_UNITY})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE ${SHOAL_UNITY_BATCH})
+# The run evaluates tens of millions of fractional powers as vectorised exp/log over Eigen
+# arrays; building for the machine's own vector width (AVX2/AVX-512) roughly halves that cost.
+# Turn off for binaries that must run elsewhere, or under valgrind (no AVX-512 there).
 option(SHOAL_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 
 # fuzz/ (scripts/fuzz.sh): libFuzzer targets under ASan and UBSan. Everything is compiled with
