@@ -6,13 +6,16 @@
 
 #include <imgui.h>
 
+#include <array>
 #include <cfloat>
+#include <cstddef>
 #include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "sim/mission/mission.hpp"
+#include "sim/mission/mission_names.hpp"
 #include "ui/commands.hpp"
 
 namespace shoal {
@@ -24,6 +27,21 @@ struct Refusal {
 
 // Sends `edited` as an EditMission when validate_mission accepts it; otherwise returns the reason.
 std::optional<Refusal> send_edit(Commands& commands, const Mission& edited);
+
+// A combo of an enumeration's values in its names table's order, each labelled as the table says
+// (Named::label, else the JSON name): true, with `value` set, when the user picks one.
+template <class E, std::size_t N>
+bool enum_combo(const char* id, E& value, const std::array<Named<E>, N>& table) {
+    std::string items;
+    int k = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+        items.append(shown_name(table[i])).push_back('\0');
+        if (table[i].value == value) k = static_cast<int>(i);
+    }
+    if (!ImGui::Combo(id, &k, items.c_str())) return false;
+    value = table[static_cast<std::size_t>(k)].value;
+    return true;
+}
 
 // Red, wrapped text: a refusal or a parse error, right where the edit was made.
 void error_text(const std::string& text);

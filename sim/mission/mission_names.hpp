@@ -24,17 +24,19 @@ constexpr std::string_view shown_name(const Named<E>& n) {
 
 inline constexpr std::array<Named<DelaySpec::Model>, 3> kDelayModels{{
     {DelaySpec::Model::constant, "constant"},
-    {DelaySpec::Model::expression, "expression"},
+    {DelaySpec::Model::expression, "expression", "expression of t"},
     {DelaySpec::Model::acoustic, "acoustic"},
 }};
 inline constexpr std::array<Named<Compensation>, 2> kCompensations{{
-    {Compensation::none, "none"},
-    {Compensation::predict, "predict"},
+    {Compensation::none, "none", "none (as received)"},
+    {Compensation::predict, "predict", "predict (leader model)"},
 }};
 inline constexpr std::array<Named<DisturbanceFrame>, 3> kFrames{{
-    {DisturbanceFrame::body_acceleration, "body-acceleration"},
-    {DisturbanceFrame::body_force, "body-force"},
-    {DisturbanceFrame::earth_acceleration, "earth-acceleration"},
+    {DisturbanceFrame::body_acceleration, "body-acceleration",
+     "body acceleration (m/s\u00B2, rad/s\u00B2)"},
+    {DisturbanceFrame::body_force, "body-force", "body force (N, N m)"},
+    {DisturbanceFrame::earth_acceleration, "earth-acceleration",
+     "earth acceleration (added to p'')"},
 }};
 inline constexpr std::array<Named<CurrentKind>, 6> kCurrentKinds{{
     {CurrentKind::none, "none"},

@@ -22,7 +22,6 @@ namespace shoal {
 
 namespace {
 
-constexpr const char* kModels[] = {"constant", "expression of t", "acoustic"};
 constexpr int kDelayPreviewPoints = 400;
 constexpr double kPreviewRange = 25.0;  // m: the acoustic preview assumes neighbours this far apart
 
@@ -66,12 +65,10 @@ class DelaysPanel final : public Panel {
             edited.channel.measurement_noise_variance = *v;
             refusal_ = drafts_.sent(send_edit(out, edited));
         }
-        int compensation = m.channel.compensation == Compensation::predict ? 1 : 0;
-        if (ImGui::Combo("compensation", &compensation,
-                         "none (as received)\0predict (leader model)\0")) {
+        Compensation compensation = m.channel.compensation;
+        if (enum_combo("compensation", compensation, kCompensations)) {
             Mission edited = m;
-            edited.channel.compensation =
-                compensation == 1 ? Compensation::predict : Compensation::none;
+            edited.channel.compensation = compensation;
             refusal_ = drafts_.sent(send_edit(out, edited));
         }
         bool events = m.channel.compensate_event_messages;
@@ -153,11 +150,11 @@ class DelaysPanel final : public Panel {
     std::optional<DelaySpec> delay_editor(const std::string& id, const DelaySpec& d, bool compact) {
         ImGui::PushID(id.c_str());
         std::optional<DelaySpec> edited;
-        int model = static_cast<int>(d.model);
+        DelaySpec::Model model = d.model;
         if (compact) ImGui::SetNextItemWidth(110.0f);
-        if (ImGui::Combo(compact ? "##model" : "model", &model, kModels, IM_ARRAYSIZE(kModels))) {
+        if (enum_combo(compact ? "##model" : "model", model, kDelayModels)) {
             edited = d;
-            edited->model = static_cast<DelaySpec::Model>(model);
+            edited->model = model;
         }
         if (compact) ImGui::SameLine();
         if (compact) ImGui::SetNextItemWidth(-1.0f);

@@ -35,12 +35,10 @@ class DisturbancesPanel final : public Panel {
         }
         const DisturbanceSpec& d = m.disturbance;
         ImGui::PushItemWidth(170.0f);
-        int frame = static_cast<int>(d.frame);
-        if (ImGui::Combo("frame", &frame,
-                         "body acceleration (m/s\u00B2, rad/s\u00B2)\0body force (N, N m)\0earth "
-                         "acceleration (added to p'')\0")) {
+        DisturbanceFrame frame = d.frame;
+        if (enum_combo("frame", frame, kFrames)) {
             Mission edited = m;
-            edited.disturbance.frame = static_cast<DisturbanceFrame>(frame);
+            edited.disturbance.frame = frame;
             refusal_ = drafts_.sent(send_edit(out, edited));
         }
         ImGui::SameLine();

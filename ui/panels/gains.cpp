@@ -231,20 +231,15 @@ class GainsPanel final : public Panel {
         }
     }
 
-    // A combo of the enumeration's values in its table's order, labelled as the table says.
+    // The enumeration `get` names, as a combo (enum_combo).
     template <class Get, class E, std::size_t N>
     void choice(const char* name, Get get, const std::array<Named<E>, N>& table) {
         label(name);
-        std::string items;
-        int k = 0;
-        for (std::size_t i = 0; i < N; ++i) {
-            items.append(shown_name(table[i])).push_back('\0');
-            if (table[i].value == get(*m_)) k = static_cast<int>(i);
-        }
+        auto value = get(*m_);
         const std::string id = std::string("##") + name;
-        if (ImGui::Combo(id.c_str(), &k, items.c_str())) {
+        if (enum_combo(id.c_str(), value, table)) {
             Mission edited = *m_;
-            get(edited) = table[static_cast<std::size_t>(k)].value;
+            get(edited) = value;
             refusal_ = drafts_.sent(send_edit(*out_, edited));
         }
     }
