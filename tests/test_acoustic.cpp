@@ -5,6 +5,8 @@
 // from the arrival intervals [offset + r / c, offset + r / c + bits / rate].
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -221,6 +223,56 @@ TEST(AcousticWorld, StatisticsAddUpAndDoNotDependOnTheThreads) {
     EXPECT_EQ(hashes[0], hashes[2]);
     EXPECT_EQ(totals[0], totals[1]);
     EXPECT_EQ(totals[0], totals[2]);
+}
+
+// A TDMA frame longer than the sampling period: some transmissions go out in the next period,
+// so a message's fate is not known when it is sent and its link expects it. Delivery remembers
+// where each link's known-lost messages end: the world steps exactly as when every due step walks
+// back to the message in use, and a link that hears nothing walks only its last few messages,
+// however long it has heard nothing (else back to t = 0, at each due step).
+TEST(AcousticWorld, DeliveryDoesNotWalkKnownLostMessagesAgain) {
+    Mission m = modem_fleet(40);
+    m.time.end = 40.0;
+    m.channel.acoustic.tdma_slots = 5;  // a 0.65 s frame, past T = 0.5 s
+    validate_mission(m);
+    const auto model = make_model(m);
+    WorldState memo = make_world(*model), walk = memo;
+    auto links_of = [](WorldState& s) {
+        return std::array{&s.messages.leader.links, &s.messages.state.links,
+                          &s.messages.event.links};
+    };
+    while (memo.status == RunStatus::running) {
+        for (auto* links : links_of(walk))
+            for (Reception& rc : *links) rc.lost_until = 0;
+        step(*model, memo);
+        step(*model, walk);
+        ASSERT_EQ(state_hash(memo), state_hash(walk)) << "t = " << memo.t;
+    }
+    ASSERT_EQ(memo.status, RunStatus::finished) << memo.divergence.describe(*model);
+    const Messages& box = memo.messages;
+    long deaf = 0, most_unknown = 0;
+    auto check = [&](const LinkSet& links, int kind, const auto& mailbox) {
+        for (std::size_t l = 0; l < links.size(); ++l) {
+            const Reception& rc = mailbox.links[l];
+            const int sender = links.sender[l];
+            for (long q = rc.current + 1; q < rc.lost_until; ++q) {
+                const long sample = mailbox.outbox.at(sender, q).sample;
+                ASSERT_TRUE(acoustic_lost(model->acoustic, links, kind, box.records, l, sample))
+                    << "kind " << kind << " link " << l << " message " << q;
+            }
+            if (rc.current == 0) ++deaf;
+            const long sent = mailbox.outbox.next[std::size_t(sender)];
+            most_unknown = std::max(most_unknown, sent - std::max(rc.current + 1, rc.lost_until));
+        }
+    };
+    check(model->leader_links, 1, box.leader);
+    check(model->state_links, 2, box.state);
+    check(model->event_links, 3, box.event);
+    std::printf("links that heard nothing since t = 0: %ld; most messages walked: %ld\n", deaf,
+                most_unknown);
+    EXPECT_GT(deaf, 0) << "the rows' ends are out of range";
+    // Those sent since the link's last due step, a few periods' worth; not the 80 since t = 0.
+    EXPECT_LE(most_unknown, 8);
 }
 
 TEST(AcousticMission, DefaultIsTodaysChannelAndBadSettingsAreRefused) {

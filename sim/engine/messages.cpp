@@ -138,6 +138,7 @@ void carry(const LinkSet& old_links, const LinkSet& new_links, Mailbox<N>& box) 
         const auto it = index.find({new_links.from[l], new_links.to[l]});
         if (it != index.end()) {
             links[l] = box.links[it->second];
+            links[l].lost_until = 0;  // the edit may change losses and forgets fates
         } else {
             links[l] = Reception{box.outbox.next[new_links.sender[l]] - 1, kNever, false};
         }
@@ -175,9 +176,12 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
         if (step >= rc.due) {
             // One walk, newest first: the newest-sent message that has arrived is the one in
             // use, and the earliest arrival among those newer than it (all walked before it) is
-            // what next_due would find, without walking them again.
+            // what next_due would find, without walking them again. The walk stops above the
+            // messages known lost, and leaves the oldest it found not lost as the new bound.
             long due = kNever;
-            for (long q = box.outbox.next[sender] - 1; q > rc.current; --q) {
+            const long next = box.outbox.next[sender];
+            long live = next;
+            for (long q = next - 1; q > rc.current && q >= rc.lost_until; --q) {
                 const Message<N>& msg = box.outbox.at(sender, q);
                 if (lost_message(m, links, r, kind, l, q, msg)) continue;
                 const long at = arrival(m, links, r, l, msg);
@@ -187,8 +191,10 @@ void deliver(const Model& m, const LinkSet& links, const SendRecords& r, int kin
                     break;
                 }
                 due = std::min(due, at);
+                live = q;
             }
             rc.due = due;
+            rc.lost_until = live;
         }
         // channel.max_age: a link whose newest message has grown too old pulls nowhere, as
         // before its first arrival, rather than extrapolating that message ever further.

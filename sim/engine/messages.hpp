@@ -56,11 +56,15 @@ struct Outbox {
 };
 
 // What one link's receiver holds: the message in use (`usable` once one has arrived) and when
-// the next pending one is due.
+// the next pending one is due. `lost_until` is a memo, not hashed: the messages after `current`
+// and before it are known lost (their coins, and their transmissions' fates once decided, never
+// change), so that delivery does not walk them again: on a link that loses everything, the walk
+// would otherwise reach back to t = 0 at every due step.
 struct Reception {
     long current = -1;
     long due = kNever;
     bool usable = false;
+    long lost_until = 0;
 };
 
 // Per sample that sent messages: when, each range-free delay class's arrival step, and every
