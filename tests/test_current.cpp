@@ -195,7 +195,7 @@ TEST(CurrentField, ManyPlacesAtOnceGiveEachPlacesOwnBits) {
     for (const CurrentSpec& spec : specs) {
         const CurrentField water(spec);
         for (double t : {0.0, 0.005, 123.456, 3.0e4}) {
-            water(t, kPlaces, place, v);
+            water(water.at(t), kPlaces, place, v);
             for (int l = 0; l < kPlaces; ++l) {
                 const Vec3 one = water(t, Vec3(x[l], y[l], z[l]));
                 EXPECT_EQ(Vec3(vn[l], ve[l], vd[l]), one)

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "sim/engine/channel.hpp"
+#include "sim/engine/current.hpp"
 #include "sim/engine/disturbance.hpp"
 #include "sim/engine/expression.hpp"
 #include "sim/engine/leader.hpp"
@@ -286,7 +287,33 @@ TEST(Plant, LanesGiveEachFollowerItsOwnStep) {
         x.s_psi[l] = a.s_psi;
     }
     feedback_linearise(nominal, limit, x);
+    PlantLanes in_water = x;
     rk4_step(h, x);
+    // The same lanes in a sheared, tidal current: each lane as the one-follower step in it.
+    CurrentSpec spec;
+    spec.kind = CurrentKind::profile;
+    spec.profile = {{10.0, {0.2, -0.1, 0.0}}, {25.0, {0.0, 0.1, 0.01}}, {40.0, {-0.1, 0.0, -0.0}}};
+    spec.tidal_amplitude = 0.3;
+    spec.tidal_period = 600.0;
+    spec.tidal_direction = 0.7;
+    const CurrentField water(spec);
+    const double t0 = 12.34;
+    const CurrentField::Instant now[3] = {water.at(t0), water.at(t0 + 0.5 * h), water.at(t0 + h)};
+    double bad = 0;
+    ASSERT_TRUE(rk4_step(h, water, now, in_water, bad));
+    int interpolated = 0;
+    for (int l = 0; l < kPlantLanes; ++l) {
+        const Vec5 tau = feedback_linearise(nominal, eta[l], nu[l], U[l], limit);
+        Vec5 e = eta[l], n = nu[l];
+        ASSERT_TRUE(rk4_step(truth[l], h, t0, water, tau, dist[l], e, n, bad));
+        interpolated += eta[l](2) > 10.0 && eta[l](2) < 40.0;
+        for (int k = 0; k < 5; ++k) {
+            EXPECT_NEAR(in_water.eta[k][l], e[k], tolerance * std::abs(e[k])) << "lane " << l;
+            EXPECT_NEAR(in_water.nu[k][l], n[k], tolerance * std::abs(n[k])) << "lane " << l;
+        }
+    }
+    EXPECT_GT(interpolated, 0) << "some lanes between the layers";
+    EXPECT_LT(interpolated, kPlantLanes) << "and some held beyond them";
     int saturated = 0;
     for (int l = 0; l < kPlantLanes; ++l) {
         const Vec5 tau = feedback_linearise(nominal, eta[l], nu[l], U[l], limit);

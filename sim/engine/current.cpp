@@ -45,6 +45,12 @@ double plus_product(double b, double f, double a) {
 #endif
 }
 
+// A profile's mix w b + (1 - w) a in the roundings the compiler gave it as an Eigen expression:
+// one for (1 - w) a, one for the fused rest where the CPU has FMA.
+double mix_of(double w, double a, double b) {
+    return plus_product((1.0 - w) * a, w, b);
+}
+
 // The cell of `axis` that x falls in, and x's place in it (0..1), held at the ends.
 void locate(const std::vector<double>& axis, double x, std::size_t& i, double& w) {
     if (axis.size() < 2 || !(x > axis.front())) {
@@ -82,13 +88,28 @@ Vec3 CurrentField::operator()(double t, const Vec3& p) const {
     return v;
 }
 
-void CurrentField::operator()(double t, int count, const double* const place[3],
+void CurrentField::operator()(const Instant& now, int count, const double* const place[3],
                               double* const v[3]) const {
     switch (spec_.kind) {
         case CurrentKind::uniform:
             for (int k = 0; k < 3; ++k) std::fill(v[k], v[k] + count, spec_.velocity[k]);
             break;
         case CurrentKind::profile:
+            if (layers_.size() == 2) {
+                // One interval (the usual profile): layered's arithmetic lane by lane, in loops
+                // the compiler vectorises (the division of all lanes at once, the held values
+                // chosen by blends), not a call per lane.
+                const Layer &lo = layers_[0], &hi = layers_[1];
+                for (int k = 0; k < 3; ++k) {
+                    const double a = lo.velocity[k], b = hi.velocity[k];
+                    for (int l = 0; l < count; ++l) {
+                        const double z = place[2][l];
+                        const double mix = mix_of((z - lo.depth) / (hi.depth - lo.depth), a, b);
+                        v[k][l] = !(z > lo.depth) ? a : z >= hi.depth ? b : mix;
+                    }
+                }
+                break;
+            }
             for (int l = 0; l < count; ++l) {
                 const Vec3 b = layered(place[2][l]);
                 for (int k = 0; k < 3; ++k) v[k][l] = b[k];
@@ -96,14 +117,13 @@ void CurrentField::operator()(double t, int count, const double* const place[3],
             break;
         default:
             for (int l = 0; l < count; ++l) {
-                const Vec3 b = base(t, Vec3(place[0][l], place[1][l], place[2][l]));
+                const Vec3 b = base(now.t, Vec3(place[0][l], place[1][l], place[2][l]));
                 for (int k = 0; k < 3; ++k) v[k][l] = b[k];
             }
     }
     if (!tidal()) return;
-    const double tide = tide_factor(t);
     for (int k = 0; k < 3; ++k) {
-        for (int l = 0; l < count; ++l) v[k][l] = plus_product(v[k][l], tide, tidal_axis_[k]);
+        for (int l = 0; l < count; ++l) v[k][l] = plus_product(v[k][l], now.tide, tidal_axis_[k]);
     }
 }
 
@@ -133,15 +153,23 @@ Vec3 CurrentField::base(double t, const Vec3& p) const {
     return Vec3::Zero();
 }
 
-// Linear in depth between the layers, held beyond the first and the last.
+// Linear in depth between the layers, held beyond the first and the last. No branch on the
+// depth: the plant's lanes side by side are above, within and below the layers at once, and the
+// branches' mispredictions cost more than the mix computed for every place. The layer above z by
+// counting (the first one at or below it, less one), the mix (mix_of), then the held value taken
+// instead where z is beyond the layers.
 Vec3 CurrentField::layered(double z) const {
-    if (layers_.empty()) return Vec3::Zero();
-    if (!(z > layers_.front().depth)) return layers_.front().velocity;
-    if (z >= layers_.back().depth) return layers_.back().velocity;
-    std::size_t i = 1;
-    while (layers_[i].depth < z) ++i;
-    const double w = (z - layers_[i - 1].depth) / (layers_[i].depth - layers_[i - 1].depth);
-    return (1.0 - w) * layers_[i - 1].velocity + w * layers_[i].velocity;
+    if (layers_.size() < 2) return layers_.empty() ? Vec3::Zero() : layers_.front().velocity;
+    std::size_t i = 0;
+    for (std::size_t j = 1; j + 1 < layers_.size(); ++j) i += layers_[j].depth < z;
+    const Layer &lo = layers_[i], &hi = layers_[i + 1];
+    const double w = (z - lo.depth) / (hi.depth - lo.depth);
+    Vec3 mix;
+    for (int k = 0; k < 3; ++k) mix[k] = mix_of(w, lo.velocity[k], hi.velocity[k]);
+    // Chosen by an index, not by a conditional the compiler turns back into branches.
+    const bool above = !(z > layers_.front().depth), below = z >= layers_.back().depth;
+    const Vec3* const choice[3] = {&mix, &layers_.front().velocity, &layers_.back().velocity};
+    return *choice[int(above) + 2 * int(below && !above)];
 }
 
 Vec3 CurrentField::expressed(double t, const Vec3& p) const {

@@ -23,10 +23,18 @@ class CurrentField {
     bool active() const { return active_; }
     // v_c at time t and place p (m, NED); safe from several threads at once.
     Vec3 operator()(double t, const Vec3& p) const;
-    // v_c at `count` places at one time t, place[0..2][l] -> v[0..2][l]: operator()(t, p) at each
-    // bit for bit, for the plant's lanes. The tide (a function of t alone) is evaluated once for
-    // them all, and the uniform and profile kinds are read without a call per place.
-    void operator()(double t, int count, const double* const place[3], double* const v[3]) const;
+    // The field at one time: t and what depends on t alone (the tide's factor), taken once for
+    // all the places sampled then rather than once per call.
+    struct Instant {
+        double t = 0.0;
+        double tide = 0.0;
+    };
+    Instant at(double t) const { return {t, tidal() ? tide_factor(t) : 0.0}; }
+    // v_c at `count` places at one time, place[0..2][l] -> v[0..2][l]: operator()(now.t, p) at
+    // each bit for bit, for the plant's lanes. The uniform and profile kinds are read without a
+    // call per place.
+    void operator()(const Instant& now, int count, const double* const place[3],
+                    double* const v[3]) const;
 
   private:
     // A profile's layer, its velocity as a vector once rather than from its array at each sample.

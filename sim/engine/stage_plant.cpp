@@ -124,6 +124,8 @@ void stage_plant(StepContext& c) {
     }
     const DisturbanceFrame frame = m.sw.disturbance_frame;
     const CurrentField& current = m.current;
+    const CurrentField::Instant now[3] = {current.at(t), current.at(t + 0.5 * h),
+                                          current.at(t + h)};
     for_blocks(m.threads, m.n, kFollowerBlock, [&](long b, long len) {
         // The block in groups of kPlantLanes followers; the lanes past the block's end repeat
         // its last follower and are not written back.
@@ -183,7 +185,7 @@ void stage_plant(StepContext& c) {
             }
             if (!current.active()) {
                 rk4_step(h, x);
-            } else if (double bad = 0; !rk4_step(h, t, current, x, bad)) {
+            } else if (double bad = 0; !rk4_step(h, current, now, x, bad)) {
                 w.current_fault[std::size_t(b / kFollowerBlock)] = 1;
                 w.current_fault_value[std::size_t(b / kFollowerBlock)] = bad;
             }

@@ -298,9 +298,10 @@ void rk4(const StepInputs<T>& in, double h, const Turn<T>& a1, T* eta, T* nu) {
 }
 
 // RK4 in a current: (eta, nu_r) integrated, the current sampled at each stage's time and place by
-// `sample(t, eta, v_c)`; the derivative is the still-water one of nu_r, plus v_c in eta'.
+// `sample(when, eta, v_c)`, `when` 0, 1, 2 for the step's start t, t + h/2 and t + h; the
+// derivative is the still-water one of nu_r, plus v_c in eta'.
 template <class T, class Sample>
-void rk4_in_current(const StepInputs<T>& in, double h, double t, const Turn<T>& a1, T* eta, T* nu,
+void rk4_in_current(const StepInputs<T>& in, double h, const Turn<T>& a1, T* eta, T* nu,
                     Sample&& sample) {
     T vc[5], e[5], nr[5], n[5];
     T k1e[5], k1n[5], k2e[5], k2n[5], k3e[5], k3n[5], k4e[5], k4n[5];
@@ -316,26 +317,26 @@ void rk4_in_current(const StepInputs<T>& in, double h, double t, const Turn<T>& 
         for (int k = 0; k < 3; ++k) de[k] = de[k] + vc[k];
     };
     // The first stage's current is the one that makes nu_r.
-    sample(t, eta, vc);
+    sample(0, eta, vc);
     relative(a1, nu, nr, -1.0);
     stage(a1, nr, in.dist[0], k1e, k1n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + 0.5 * h * k1e[k];
         n[k] = nr[k] + 0.5 * h * k1n[k];
     }
-    sample(t + 0.5 * h, e, vc);
+    sample(1, e, vc);
     stage(turned<T>(a1, 0.5 * h * k1e[3], 0.5 * h * k1e[4]), n, in.dist[1], k2e, k2n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + 0.5 * h * k2e[k];
         n[k] = nr[k] + 0.5 * h * k2n[k];
     }
-    sample(t + 0.5 * h, e, vc);
+    sample(1, e, vc);
     stage(turned<T>(a1, 0.5 * h * k2e[3], 0.5 * h * k2e[4]), n, in.dist[1], k3e, k3n);
     for (int k = 0; k < 5; ++k) {
         e[k] = eta[k] + h * k3e[k];
         n[k] = nr[k] + h * k3n[k];
     }
-    sample(t + h, e, vc);
+    sample(2, e, vc);
     stage(turned<T>(a1, h * k3e[3], h * k3e[4]), n, in.dist[2], k4e, k4n);
     T d_theta = filled<T>(0.0), d_psi = filled<T>(0.0);
     for (int k = 0; k < 5; ++k) {
@@ -345,7 +346,7 @@ void rk4_in_current(const StepInputs<T>& in, double h, double t, const Turn<T>& 
         if (k == 3) d_theta = de;
         if (k == 4) d_psi = de;
     }
-    sample(t + h, eta, vc);
+    sample(2, eta, vc);
     relative(turned<T>(a1, d_theta, d_psi), nr, nu, 1.0);
 }
 
@@ -424,8 +425,9 @@ bool rk4_step(const PlantParameters& p, double h, double t, const CurrentField& 
                                 tau.data(),
                                 {tau_dist[0].data(), tau_dist[1].data(), tau_dist[2].data()}};
     bool ok = true;
-    auto sample = [&](double ts, const double* pose, double* vc) {
-        const Vec3 v = current(ts, Vec3(pose[0], pose[1], pose[2]));
+    const double times[3] = {t, t + 0.5 * h, t + h};
+    auto sample = [&](int when, const double* pose, double* vc) {
+        const Vec3 v = current(times[when], Vec3(pose[0], pose[1], pose[2]));
         for (int k = 0; k < 3; ++k) {
             vc[k] = v[k];
             if (!(std::abs(v[k]) <= kMaxCurrentSpeed) && ok) {
@@ -434,18 +436,24 @@ bool rk4_step(const PlantParameters& p, double h, double t, const CurrentField& 
             }
         }
     };
-    rk4_in_current(in, h, t, turn_of(Attitude(eta)), eta.data(), nu.data(), sample);
+    rk4_in_current(in, h, turn_of(Attitude(eta)), eta.data(), nu.data(), sample);
     return ok;
 }
 
-bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, double& bad) {
+bool rk4_step(double h, const CurrentField& current, const CurrentField::Instant now[3],
+              PlantLanes& x, double& bad) {
     const StepInputs<PlantLane> in{
         x.mass, x.damping, x.restoring, x.tau, {x.tau_dist[0], x.tau_dist[1], x.tau_dist[2]}};
     bool ok = true;
-    auto sample = [&](double ts, const PlantLane* pose, PlantLane* vc) {
+    auto sample = [&](int when, const PlantLane* pose, PlantLane* vc) {
         const double* const place[3] = {pose[0].data(), pose[1].data(), pose[2].data()};
         double* const velocity[3] = {vc[0].data(), vc[1].data(), vc[2].data()};
-        current(ts, kPlantLanes, place, velocity);
+        current(now[when], kPlantLanes, place, velocity);
+        // All lanes within the bound at once (the case of every sane current), else the first.
+        if ((vc[0].abs() <= kMaxCurrentSpeed && vc[1].abs() <= kMaxCurrentSpeed &&
+             vc[2].abs() <= kMaxCurrentSpeed)
+                .all())
+            return;
         for (int l = 0; l < kPlantLanes; ++l) {
             for (int k = 0; k < 3; ++k) {
                 if (!(std::abs(vc[k][l]) <= kMaxCurrentSpeed) && ok) {
@@ -455,7 +463,7 @@ bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, do
             }
         }
     };
-    rk4_in_current(in, h, t, Turn<PlantLane>{x.c_theta, x.s_theta, x.c_psi, x.s_psi}, x.eta, x.nu,
+    rk4_in_current(in, h, Turn<PlantLane>{x.c_theta, x.s_theta, x.c_psi, x.s_psi}, x.eta, x.nu,
                    sample);
     return ok;
 }

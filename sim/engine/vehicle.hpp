@@ -94,7 +94,10 @@ void rk4_step(double h, PlantLanes& x);
 // current was not finite or faster than kMaxCurrentSpeed (its value in `bad`).
 bool rk4_step(const PlantParameters& p, double h, double t, const CurrentField& current,
               const Vec5& tau, const Vec5 tau_dist[3], Vec5& eta, Vec5& nu, double& bad);
-bool rk4_step(double h, double t, const CurrentField& current, PlantLanes& x, double& bad);
+// The lanes' form takes the field at the step's start, middle and end (CurrentField::at of t,
+// t + h/2, t + h), taken once for all the followers.
+bool rk4_step(double h, const CurrentField& current, const CurrentField::Instant now[3],
+              PlantLanes& x, double& bad);
 
 // Kinetic energy 1/2 nu' M nu, and the restoring potential W_GML (1 - cos theta).
 double kinetic_energy(const PlantParameters& p, const Vec5& nu);
