@@ -5,7 +5,9 @@
 // (and the Munk moment of C(nu_r) nu_r) asks for.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -171,10 +173,13 @@ TEST(CurrentField, ManyPlacesAtOnceGiveEachPlacesOwnBits) {
     CurrentSpec profile;
     profile.kind = CurrentKind::profile;
     profile.profile = {{0.0, {0.07, 0.07, 0}}, {20.0, {0.0, 0.2, 0.01}}, {30.0, {-0.07, -0.07, 0}}};
+    // Two layers take the lanes' own loop (one interval for all places), more take layered.
+    CurrentSpec two_layers = profile;
+    two_layers.profile = {{5.0, {0.07, -0.0, 0}}, {25.0, {-0.07, 0.02, -0.01}}};
     CurrentSpec gradient = uniform(0.1, 0, 0);
     gradient.kind = CurrentKind::gradient;
     gradient.dv_dz = {-0.01, 0, 0.003};
-    std::vector<CurrentSpec> specs = {uniform(0.3, -0.1, 0.02), profile, gradient};
+    std::vector<CurrentSpec> specs = {uniform(0.3, -0.1, 0.02), profile, two_layers, gradient};
     for (std::size_t k = 0, kinds = specs.size(); k < kinds; ++k) {
         CurrentSpec tide = specs[k];
         tide.tidal_amplitude = 0.3;
@@ -198,9 +203,14 @@ TEST(CurrentField, ManyPlacesAtOnceGiveEachPlacesOwnBits) {
             water(water.at(t), kPlaces, place, v);
             for (int l = 0; l < kPlaces; ++l) {
                 const Vec3 one = water(t, Vec3(x[l], y[l], z[l]));
-                EXPECT_EQ(Vec3(vn[l], ve[l], vd[l]), one)
-                    << "kind " << int(spec.kind) << ", tide " << spec.tidal_amplitude << ", t " << t
-                    << ", place " << l;
+                const Vec3 lane(vn[l], ve[l], vd[l]);
+                for (int k = 0; k < 3; ++k) {  // bits, the sign of a zero included
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(lane[k]),
+                              std::bit_cast<std::uint64_t>(one[k]))
+                        << "kind " << int(spec.kind) << ", layers " << spec.profile.size()
+                        << ", tide " << spec.tidal_amplitude << ", t " << t << ", place " << l
+                        << ", axis " << k;
+                }
             }
         }
     }
