@@ -233,9 +233,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 
 if(SHOAL_BUILD_TESTS)
-  # The test files compile one by one: each is large and includes little the others do not, so
-  # batching them saves little and leaves a core idle while one batch compiles alone.
-  set(CMAKE_UNITY_BUILD OFF)
+  # The test files compile in batches too (SHOAL_UNITY): each file alone spent most of its
+  # compile on what every test file shares (loading the precompiled header, GoogleTest's and
+  # nlohmann-json's instantiations), so batching them cut the suite's compile CPU to a third.
   enable_testing()
   file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   # tests/support/: what both test executables share (the golden-image comparison).
@@ -283,8 +283,11 @@ if(SHOAL_BUILD_TESTS)
   # under ThreadSanitizer and AddressSanitizer. Not part of the default build, nor of CTest (the
   # same tests run in shoal_tests).
   add_executable(shoal_sanitizer_tests EXCLUDE_FROM_ALL
-                 tests/test_runner.cpp tests/test_api.cpp tests/test_http.cpp tests/test_mission_json.cpp
-                 tests/test_pins.cpp)
+                 tests/test_api.cpp tests/test_runner.cpp tests/test_pins.cpp tests/test_http.cpp
+                 tests/test_mission_json.cpp)
+  # In two batches of about equal compile time (the files in this order), since the ASan phase
+  # builds these alone: one batch would keep one core busy while the other waits.
+  set_target_properties(shoal_sanitizer_tests PROPERTIES UNITY_BUILD_BATCH_SIZE 3)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   shoal_precompile(shoal_sanitizer_tests TEST)

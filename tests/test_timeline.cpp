@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "sim/engine/model.hpp"
 #include "sim/engine/world.hpp"
 #include "sim/live/run.hpp"
 #include "sim/live/runner.hpp"
@@ -142,6 +143,37 @@ TEST(Timeline, TheBlendIsSmoothAndEndsOnTheNewOffsets) {
     EXPECT_NEAR((x(100.0 + e) - x(100.0)) / e, 0.0, 1e-6);
     EXPECT_NEAR((x(110.0) - x(110.0 - e)) / e, 0.0, 1e-6);
     EXPECT_GT((x(105.0 + e) - x(105.0)) / e, 1.0);  // 15/8 of the mean rate in the middle
+}
+
+// A blend builds a model at every step (sim/live/run.cpp): what it does not change, the leader's
+// sampled path and the compiled disturbance, is taken over from the model before, not built again.
+TEST(Timeline, ABlendsModelsShareTheLeadersPathAndTheDisturbance) {
+    const Mission survey = load_mission_file(SHOAL_SOURCE_DIR "/missions/survey/lawnmower-8.json");
+    const auto first = make_model(survey);
+    Mission moved = survey;
+    moved.vehicles.followers[0].offset[1] += 0.5;  // one step of a blend
+    const auto next = remake_model(*first, moved, 1);
+    EXPECT_EQ(next->sw.leader.get(), first->sw.leader.get());
+    EXPECT_EQ(next->disturbance.get(), first->disturbance.get());
+    EXPECT_EQ(next->mission.vehicles.followers[0].offset[1],
+              survey.vehicles.followers[0].offset[1] + 0.5);
+
+    // A changed leader, run length or disturbance is built anew, and flies as a fresh model does.
+    Mission faster = survey;
+    faster.leader.path.speed *= 1.5;
+    const auto flown = remake_model(*first, faster, 1);
+    EXPECT_NE(flown->sw.leader.get(), first->sw.leader.get());
+    const LeaderState a = flown->sw.leader->at(300.0), b = make_model(faster)->sw.leader->at(300.0);
+    EXPECT_EQ(a.p, b.p);
+    EXPECT_EQ(a.U, b.U);
+    Mission longer = survey;
+    longer.time.end += 100.0;
+    EXPECT_NE(remake_model(*first, longer, 1)->sw.leader.get(), first->sw.leader.get());
+    Mission gusty = survey;
+    gusty.disturbance.dofs[0].front().expression = "0.2 * sin(0.1 * t)";
+    const auto disturbed = remake_model(*first, gusty, 1);
+    EXPECT_NE(disturbed->disturbance.get(), first->disturbance.get());
+    EXPECT_DOUBLE_EQ((*disturbed->disturbance)(10.0)[0], 0.2 * std::sin(1.0));
 }
 
 TEST(Timeline, ALostFollowerDriftsAndTheReportSaysHowLongItWasCutOff) {

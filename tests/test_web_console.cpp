@@ -112,10 +112,11 @@ TEST_F(RemoteConsoleTest, DrawsOnlyWhileSomeoneWaitsForAFrame) {
     runner_.run_command(command::Start{});  // a running console changes every frame
     RemoteConsole console(runner_, small());
     ASSERT_NE(console.wait_frame(0, 10s, "test"), nullptr);
-    std::this_thread::sleep_for(100ms);  // the frame being drawn as the wait ended
     const std::uint64_t drawn = console.status().frames_drawn;
-    std::this_thread::sleep_for(400ms);
-    EXPECT_EQ(console.status().frames_drawn, drawn)
+    std::this_thread::sleep_for(500ms);
+    // At most the frame that was being drawn as the wait ended (it may take long on a busy
+    // machine); a console drawing for nobody would have drawn about thirty.
+    EXPECT_LE(console.status().frames_drawn, drawn + 1)
         << "a viewer busy decoding its frame gets no frames made for nobody";
     ASSERT_NE(console.wait_frame(console.newest_frame()->seq, 5s, "test"), nullptr)
         << "asking again draws again";

@@ -82,10 +82,6 @@ class LeaderPath {
     double yaw_per_period_ = 0;  // psi gained per period (a whole number of turns)
 };
 
-inline LeaderState leader_state(const LeaderPath& path, double t) {
-    return path.at(t);
-}
-
 // One evaluation of a mission's leader (a fleet's start, a test): the spiral directly, any other
 // path sampled for it. Throws PathError. The engine evaluates the Model's LeaderPath instead.
 inline LeaderState leader_state(const LeaderSpec& s, double t) {

@@ -65,9 +65,10 @@ void index_links(LinkSet& set, int n, int senders) {
         set.out_links[at[set.sender[l]]++] = static_cast<int>(l);
 }
 
-StepSwitches compile_switches(const Mission& mi) {
+StepSwitches compile_switches(const Mission& mi, std::shared_ptr<const LeaderPath> leader) {
     StepSwitches sw;
-    sw.leader = LeaderPath(mi.leader, mi.time.end);
+    sw.leader =
+        leader ? std::move(leader) : std::make_shared<const LeaderPath>(mi.leader, mi.time.end);
     sw.predict = mi.channel.compensation == Compensation::predict;
     sw.predict_events = sw.predict && mi.channel.compensate_event_messages;
     if (mi.channel.max_age) sw.max_age = *mi.channel.max_age;
@@ -252,13 +253,15 @@ void compile_gains(Model& m, const Mission& mi) {
     m.trigger = {mi.trigger.kappa4, mi.trigger.kappa5};
 }
 
-}  // namespace
-
-std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coupling_limit) {
+// `previous`: the model this one takes over from in a run (remake_model), or null.
+std::unique_ptr<Model> build_model(const Mission& mi, int threads, int dense_coupling_limit,
+                                   const Model* previous) {
     auto m = std::make_unique<Model>();
     m->mission = mi;
     m->threads = std::max(1, threads);
-    m->disturbance = DisturbanceProfile(mi.disturbance);
+    m->disturbance = previous && previous->mission.disturbance == mi.disturbance
+                         ? previous->disturbance
+                         : std::make_shared<const DisturbanceProfile>(mi.disturbance);
     m->current = CurrentField(mi.environment.current);
     const int n = static_cast<int>(mi.vehicles.followers.size());
     m->n = n;
@@ -266,7 +269,9 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
     m->T = mi.sampling.period;
     m->steps_per_sample = std::lround(mi.sampling.period / mi.time.step);
     m->total_steps = std::lround(mi.time.end / mi.time.step);
-    m->sw = compile_switches(mi);
+    const bool same_leader = previous && previous->mission.leader == mi.leader &&
+                             previous->mission.time.end == mi.time.end;
+    m->sw = compile_switches(mi, same_leader ? previous->sw.leader : nullptr);
 
     m->graph = make_graph(mi);
     m->self_weight = in_degree(m->graph) + m->graph.leader;
@@ -277,6 +282,16 @@ std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coup
     compile_observer_links(*m, mi);
     compile_gains(*m, mi);
     return m;
+}
+
+}  // namespace
+
+std::unique_ptr<Model> make_model(const Mission& mi, int threads, int dense_coupling_limit) {
+    return build_model(mi, threads, dense_coupling_limit, nullptr);
+}
+
+std::unique_ptr<Model> remake_model(const Model& previous, const Mission& mi, int threads) {
+    return build_model(mi, threads, kMaxDenseFollowers, &previous);
 }
 
 }  // namespace shoal

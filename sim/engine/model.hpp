@@ -53,7 +53,9 @@ struct LinkSet {
 
 // The compiled switches of docs/scenario.md sections 2, 5 and 9 (one field per mission switch).
 struct StepSwitches {
-    LeaderPath leader;            // p_0(t) and its derivatives
+    // p_0(t) and its derivatives. Shared, and never changed once built: the models that follow
+    // one another in a run share it while the leader is the same (remake_model).
+    std::shared_ptr<const LeaderPath> leader = std::make_shared<const LeaderPath>();
     bool predict = false;         // channel.compensation = predict (messages 1, 2)
     bool predict_events = false;  // ... and message 3 (channel.compensate_event_messages)
     double max_age = std::numeric_limits<double>::infinity();  // channel.max_age
@@ -96,7 +98,9 @@ struct Model {
     PlantParameters nominal;
     std::vector<PlantParameters> truth;  // per follower, nominal x (1 + delta)
     std::optional<Vec5> thrust_limit;
-    DisturbanceProfile disturbance;
+    // Shared and never changed, as the leader's path is (remake_model).
+    std::shared_ptr<const DisturbanceProfile> disturbance =
+        std::make_shared<const DisturbanceProfile>();
     CurrentField current;  // environment.current; inactive: still water
 
     std::vector<DelayModel> delays;         // 0: the channel's; then per-link overrides
@@ -130,5 +134,11 @@ inline constexpr int kMaxThreads = 256;
 // two forms on one mission).
 std::unique_ptr<Model> make_model(const Mission& mission, int threads = 1,
                                   int dense_coupling_limit = kMaxDenseFollowers);
+// make_model for a mission that takes over from `previous`'s in the same run (a live edit, a
+// timeline action, each step of a formation blend). The leader's path is `previous`'s own when
+// the leader and the run's length are unchanged, and so is the disturbance when it is: sampling
+// a route into its spline and compiling the disturbance's expressions are most of a model's
+// build, and a blend builds a model every step.
+std::unique_ptr<Model> remake_model(const Model& previous, const Mission& mission, int threads);
 
 }  // namespace shoal

@@ -102,8 +102,9 @@ void stage_plant(StepContext& c) {
     StepWork& w = s.work;
     const double t = c.t, h = m.h;
     // The end of this step is the start of the next: evaluate the expressions once per time.
-    if (s.disturbance_at != t) s.disturbance_start = m.disturbance(t);
-    const Vec5 dist[3] = {s.disturbance_start, m.disturbance(t + 0.5 * h), m.disturbance(t + h)};
+    const DisturbanceProfile& disturbance = *m.disturbance;
+    if (s.disturbance_at != t) s.disturbance_start = disturbance(t);
+    const Vec5 dist[3] = {s.disturbance_start, disturbance(t + 0.5 * h), disturbance(t + h)};
     s.disturbance_start = dist[2];
     s.disturbance_at = (s.step + 1) * h;
     for (const Vec5& d : dist) {

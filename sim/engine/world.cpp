@@ -82,7 +82,7 @@ WorldState make_world(const Model& m) {
     s.linear_do = make_linear_do_state(mi.linear_do.bandwidth, f0);
     s.eso = make_eso_state(f0);
     if (mi.observers.initial_estimate == InitialEstimate::leader_plan) {
-        const LeaderState l = leader_state(m.sw.leader, 0.0);
+        const LeaderState l = m.sw.leader->at(0.0);
         s.p_hat = l.p.replicate(1, n);
         s.v_hat = l.v.replicate(1, n);
     }
@@ -120,8 +120,7 @@ std::string Divergence::describe(const Model& m) const {
 
 void step(const Model& m, WorldState& s) {
     if (s.status != RunStatus::running) return;
-    StepContext c{
-        m, s, s.step, s.t, s.step % m.steps_per_sample == 0, leader_state(m.sw.leader, s.t)};
+    StepContext c{m, s, s.step, s.t, s.step % m.steps_per_sample == 0, m.sw.leader->at(s.t)};
     stage_deliver(c);
     stage_measure(c);
     stage_disturbance_observer(c);

@@ -449,7 +449,7 @@ void Runner::publish() {
     s->rtf = pacer_.rtf();
     s->measured_rtf = measured_rtf_;
     for (const auto& f : model_->mission.vehicles.followers) s->names.push_back(f.name);
-    s->leader = leader_state(model_->sw.leader, world_.t);
+    s->leader = model_->sw.leader->at(world_.t);
     s->eta = world_.eta;
     s->v = earth_velocities(world_.eta, world_.nu);
     s->p_hat = world_.p_hat;

@@ -8,7 +8,7 @@ namespace shoal {
 
 std::unique_ptr<Model> rebind_to_mission(const Model& old, const Mission& m, int threads,
                                          WorldState& world) {
-    auto model = make_model(m, threads);
+    auto model = remake_model(old, m, threads);
     rebind_world(old, *model, world);
     // A switched or retuned linear observer continues from the current estimate.
     const Mission& before = old.mission;
