@@ -11,13 +11,17 @@ endif()
 
 option(SHOAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
-# Unity builds: each target's sources compile in batches of SHOAL_UNITY_BATCH files, so that the
-# headers and the template instantiations they share (Eigen, nlohmann-json, GoogleTest, httplib)
-# are compiled once per batch instead of once per file. Every file-local name is therefore unique
-# within its target. A batch rebuilds whole when one of its files changes: turn it off
-# (-DSHOAL_UNITY=OFF) for a day of editing one file. docs/performance.md, "CI time".
+# Unity builds: each target's sources compile in batches of SHOAL_UNITY_BATCH files (the test
+# files in batches of SHOAL_TEST_UNITY_BATCH), so that the headers and the template
+# instantiations they share (Eigen, nlohmann-json, GoogleTest, httplib) are compiled once per
+# batch instead of once per file. Every file-local name is therefore unique within its batch. A
+# batch rebuilds whole when one of its files changes: turn it off (-DSHOAL_UNITY=OFF) for a day of
+# editing one file. docs/performance.md, "CI time".
 option(SHOAL_UNITY "Compile each target's sources in batches (unity build)" ON)
-set(SHOAL_UNITY_BATCH 12 CACHE STRING "Source files per unity batch")
+set(SHOAL_UNITY_BATCH 30 CACHE STRING "Source files per unity batch of a library or program")
+# Smaller, so that the test files (which compile after the command line, below) make enough
+# batches to keep every core busy.
+set(SHOAL_TEST_UNITY_BATCH 12 CACHE STRING "Test files per unity batch")
 set(CMAKE_UNITY_BUILD ${SHOAL_UNITY})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE ${SHOAL_UNITY_BATCH})
 # The run evaluates tens of millions of fractional powers as vectorised exp/log over Eigen
@@ -233,9 +237,10 @@ find_package(Threads REQUIRED)
 target_link_libraries(shoal_sim PUBLIC Threads::Threads)
 
 if(SHOAL_BUILD_TESTS)
-  # The test files compile one by one: each is large and includes little the others do not, so
-  # batching them saves little and leaves a core idle while one batch compiles alone.
-  set(CMAKE_UNITY_BUILD OFF)
+  # The test files compile in batches too (SHOAL_UNITY): each file alone spent most of its
+  # compile on what every test file shares (GoogleTest's, nlohmann-json's and Eigen's
+  # instantiations), so batching them cut the suite's compile CPU to about a third.
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${SHOAL_TEST_UNITY_BATCH})
   enable_testing()
   file(GLOB SHOAL_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   # tests/support/: what both test executables share (the golden-image comparison).
@@ -283,8 +288,11 @@ if(SHOAL_BUILD_TESTS)
   # under ThreadSanitizer and AddressSanitizer. Not part of the default build, nor of CTest (the
   # same tests run in shoal_tests).
   add_executable(shoal_sanitizer_tests EXCLUDE_FROM_ALL
-                 tests/test_runner.cpp tests/test_api.cpp tests/test_http.cpp tests/test_mission_json.cpp
-                 tests/test_pins.cpp)
+                 tests/test_api.cpp tests/test_runner.cpp tests/test_pins.cpp tests/test_http.cpp
+                 tests/test_mission_json.cpp)
+  # In two batches of about equal compile time (the files in this order), since the ASan phase
+  # builds these alone: one batch would keep one core busy while the other waits.
+  set_target_properties(shoal_sanitizer_tests PROPERTIES UNITY_BUILD_BATCH_SIZE 3)
   target_link_libraries(shoal_sanitizer_tests PRIVATE shoal_web GTest::gtest GTest::gtest_main)
   target_compile_options(shoal_sanitizer_tests PRIVATE ${SHOAL_TEST_OPTIONS})
   shoal_precompile(shoal_sanitizer_tests TEST)
