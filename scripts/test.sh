@@ -34,6 +34,9 @@ phase format bash "$root/scripts/check-format.sh"
 phase build bash "$root/scripts/build.sh" -DSHOAL_BUILD_TESTS=ON -DSHOAL_BUILD_BENCH=OFF
 (cd "$root/build" && phase ctest ctest --output-on-failure -j "$(nproc)" --timeout 600)
 phase tsan bash "$root/scripts/sanitize.sh" thread
+# The clang tree of the fuzzers and of the ASan + UBSan tests, built in one go so that the tests'
+# files compile beside the libraries' (the two scripts below then find it built).
+phase fuzz-tree bash "$root/scripts/fuzz-tree.sh" shoal_fuzzers shoal_sanitizer_tests
 # Every fuzz target of fuzz/ for 30 s from its seeds (docs/reliability.md); a finding fails CI.
 phase fuzz bash "$root/scripts/fuzz.sh" -t 30
 phase asan-ubsan bash "$root/scripts/sanitize.sh" address
