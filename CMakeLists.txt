@@ -56,11 +56,11 @@ pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
 set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
 # Test code (the GoogleTest suites, their support library and the fuzz targets they replay) is
-# checks and set-up, not hot loops: at -O1 it compiles in about half the time of -O3
-# (tests/test_api.cpp: 30 s to 14 s; the tests were half of a clean build's compile time), and
-# the code under test keeps the libraries' Release flags. Release only: the sanitizer and fuzz
-# builds choose their own levels.
-set(SHOAL_TEST_OPTIONS ${SHOAL_WARNINGS} $<$<CONFIG:Release>:-O1>)
+# checks and set-up, not hot loops, so it is not optimised: its batches compile in 17-27 % less
+# CPU at -O0 than at -O1 (and -O1 took half of -O3's), while the whole CTest suite's test time
+# moved by 3 s of 200; the code under test keeps the libraries' Release flags. Release only: the
+# sanitizer and fuzz builds choose their own levels.
+set(SHOAL_TEST_OPTIONS ${SHOAL_WARNINGS} $<$<CONFIG:Release>:-O0>)
 # Eigen (with -march=native) and nlohmann/json take about 4 s each to parse, and nearly every
 # source includes them through its headers: a build parses them once, into one precompiled
 # header (shoal_pch, made below) that every library and the command line reuse, and once more
