@@ -14,14 +14,14 @@ option(SHOAL_BUILD_BENCH "Build the Google Benchmark suite" ON)
 # Unity builds: each target's sources compile in batches of SHOAL_UNITY_BATCH files (the test
 # files in batches of SHOAL_TEST_UNITY_BATCH), so that the headers and the template
 # instantiations they share (Eigen, nlohmann-json, GoogleTest, httplib) are compiled once per
-# batch instead of once per file. Every file-local name is therefore unique within its batch. A
+# batch instead of once per file. Every file-local name is therefore unique within its target. A
 # batch rebuilds whole when one of its files changes: turn it off (-DSHOAL_UNITY=OFF) for a day of
 # editing one file. docs/performance.md, "CI time".
 option(SHOAL_UNITY "Compile each target's sources in batches (unity build)" ON)
 set(SHOAL_UNITY_BATCH 30 CACHE STRING "Source files per unity batch of a library or program")
-# Smaller, so that the test files (which compile after the command line, below) make enough
-# batches to keep every core busy.
-set(SHOAL_TEST_UNITY_BATCH 12 CACHE STRING "Test files per unity batch")
+# Smaller, so that the test files (which compile after the command line, below) make two
+# batches, one per core.
+set(SHOAL_TEST_UNITY_BATCH 22 CACHE STRING "Test files per unity batch")
 set(CMAKE_UNITY_BUILD ${SHOAL_UNITY})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE ${SHOAL_UNITY_BATCH})
 # The run evaluates tens of millions of fractional powers as vectorised exp/log over Eigen

@@ -17,22 +17,15 @@
 #include "sim/engine/world.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/metrics.hpp"
+#include "tests/support/missions.hpp"
 
 namespace shoal {
 namespace {
 
-Mission paper_mission(double t_end) {
-    std::string path = SHOAL_SOURCE_DIR;
-    path += "/missions/paper.json";
-    Mission mi = load_mission_file(path);
-    mi.time.end = t_end;
-    return mi;
-}
-
 // At every sample t_m: d is (v(t_m) - v(t_m - h)) / h minus the command applied over
 // [t_m - h, t_m), the logged U is that command, and d^ has already processed that same step.
 TEST(MetricAlignment, SampleLogsTheLastStepsDisturbanceAndTheEstimateThatHasSeenIt) {
-    const Mission mi = paper_mission(30.0);
+    const Mission mi = paper_until(30.0);
     ASSERT_TRUE(mi.sampling.average);  // the practical mission: the case that was in question
     ASSERT_GT(mi.fxtdo.input_filter_tau, 0.0);
     const auto model = make_model(mi);
@@ -67,7 +60,7 @@ TEST(MetricAlignment, SampleLogsTheLastStepsDisturbanceAndTheEstimateThatHasSeen
 // The FxTDO settling time is the sample after the last *point sample* of |d^ - d|inf above the
 // tolerance (no interval means, also under sampling.average), per follower.
 TEST(MetricAlignment, FxtdoSettlingIsFromPointSamplesOfTheLoggedErrors) {
-    const Mission mi = paper_mission(40.0);
+    const Mission mi = paper_until(40.0);
     const auto model = make_model(mi);
     WorldState s = make_world(*model);
     MetricsAccumulator acc(*model);

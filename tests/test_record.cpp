@@ -26,15 +26,10 @@
 #include "sim/live/runner.hpp"
 #include "sim/mission/mission_json.hpp"
 #include "tests/support/bytes_file.hpp"
+#include "tests/support/missions.hpp"
 
 namespace shoal {
 namespace {
-
-Mission paper_until(double t_end) {
-    Mission m = load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
-    m.time.end = t_end;
-    return m;
-}
 
 RecorderOptions recording_to(const std::string& path, bool messages = false) {
     RecorderOptions o;

@@ -22,6 +22,13 @@ inline Mission paper_mission() {
     return shipped_mission("paper.json");
 }
 
+// The same, ending at t_end (s).
+inline Mission paper_until(double t_end) {
+    Mission m = paper_mission();
+    m.time.end = t_end;
+    return m;
+}
+
 // The article read literally (docs/scenario.md, section 9), as its JSON.
 inline nlohmann::json literal_mission_json() {
     return mission_to_json(make_paper_literal_mission());
