@@ -56,36 +56,39 @@ TEST(RemoteInputParse, RefusesWithThePath) {
     expect_batch_refused({{"events", 3}}, "events", "array");
     expect_batch_refused({{"events", json::array()}, {"extra", 1}}, "extra", "unknown field");
     expect_batch_refused({{"events", {{{"type", "jump"}}}}}, "events[0].type",
-                   "unknown event type 'jump'");
+                         "unknown event type 'jump'");
     expect_batch_refused({{"events", {{{"x", 1}}}}}, "events[0].type", "missing type");
-    expect_batch_refused({{"events", {{{"type", "mouse_move"}, {"x", 1}}}}}, "events[0].y", "missing y");
+    expect_batch_refused({{"events", {{{"type", "mouse_move"}, {"x", 1}}}}}, "events[0].y",
+                         "missing y");
     expect_batch_refused(
         {{"events",
           {{{"type", "leave"}}, {{"type", "mouse_down"}, {"x", 1}, {"y", 1}, {"button", 7}}}}},
         "events[1].button", "button must be");
     expect_batch_refused({{"events", {{{"type", "resize"}, {"width", 100}, {"height", 600}}}}},
-                   "events[0].width", "[320, 3840]");
-    expect_batch_refused({{"events", {{{"type", "wheel"}, {"dx", 0}, {"dy", "up"}}}}}, "events[0].dy",
-                   "number");
+                         "events[0].width", "[320, 3840]");
+    expect_batch_refused({{"events", {{{"type", "wheel"}, {"dx", 0}, {"dy", "up"}}}}},
+                         "events[0].dy", "number");
     expect_batch_refused({{"events", {{{"type", "key_down"}, {"key", "a"}, {"ctrl", 1}}}}},
-                   "events[0].ctrl", "true or false");
+                         "events[0].ctrl", "true or false");
     expect_batch_refused({{"events", {{{"type", "text"}, {"text", std::string(300, 'a')}}}}},
-                   "events[0].text", "256");
-    expect_batch_refused({{"events", {{{"type", "leave"}, {"x", 1}}}}}, "events[0].x", "unknown field");
+                         "events[0].text", "256");
+    expect_batch_refused({{"events", {{{"type", "leave"}, {"x", 1}}}}}, "events[0].x",
+                         "unknown field");
 }
 
 TEST(RemoteInputParse, RefusesNonFiniteNumbers) {
     // JSON text cannot spell them; a batch built in C++ (the fuzz target's, a test's) can.
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
-    expect_batch_refused({{"events", {{{"type", "mouse_move"}, {"x", nan}, {"y", 1}}}}}, "events[0].x",
-                   "number in");
-    expect_batch_refused({{"events", {{{"type", "mouse_down"}, {"x", 1}, {"y", -inf}, {"button", 0}}}}},
-                   "events[0].y", "number in");
-    expect_batch_refused({{"events", {{{"type", "wheel"}, {"dx", inf}, {"dy", 0}}}}}, "events[0].dx",
-                   "number in");
+    expect_batch_refused({{"events", {{{"type", "mouse_move"}, {"x", nan}, {"y", 1}}}}},
+                         "events[0].x", "number in");
+    expect_batch_refused(
+        {{"events", {{{"type", "mouse_down"}, {"x", 1}, {"y", -inf}, {"button", 0}}}}},
+        "events[0].y", "number in");
+    expect_batch_refused({{"events", {{{"type", "wheel"}, {"dx", inf}, {"dy", 0}}}}},
+                         "events[0].dx", "number in");
     expect_batch_refused(json::parse(R"({"events": [{"type": "mouse_move", "x": 1e300, "y": 0}]})"),
-                   "events[0].x", "number in");
+                         "events[0].x", "number in");
 }
 
 TEST(RemoteInputParse, AcceptsFractionsAndPlacesOutsideTheCanvas) {
