@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -48,9 +49,11 @@ class PlotsPanel final : public Panel {
         const bool few = n <= kFewFollowers;
         n_ = n;
         selection_ = &state.selection;
-        compare_ = state.compare.get();
         toolbar(s, state, n);
         compare_bar(state, out);
+        // Taken after the bar, whose buttons load or clear the compared run at once (dropping the
+        // one drawn so far), and held until the next frame: the plots below point into it.
+        compare_ = state.compare;
         window_.track(h.size() > 0 ? h.t().back() : s.t);
         scratch_.clear();
         overlay_.clear();
@@ -307,7 +310,7 @@ class PlotsPanel final : public Panel {
 
     int n_ = 0;  // this frame's fleet and selection, for colour()
     const Selection* selection_ = nullptr;
-    const RunOverlay* compare_ = nullptr;
+    std::shared_ptr<const RunOverlay> compare_;
     std::string compare_name_;
     int export_ = 0;
     // This frame's compared lines (reserved once a frame, so the spans into it stay valid) and
