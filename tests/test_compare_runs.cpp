@@ -25,6 +25,7 @@
 #include "sim/mission/mission_json.hpp"
 #include "sim/report/plot_table.hpp"
 #include "sim/report/run_overlay.hpp"
+#include "tests/support/console_fixture.hpp"
 #include "tests/support/missions.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "ui/commands.hpp"
@@ -337,9 +338,11 @@ bool differs(const Image& a, const Image& b, int x, int y) {
     return false;
 }
 
+class ConsoleCompare : public ConsoleDriver {};
+
 // A compared run whose velocity error is 100 m/s in x from t = 0 to 30 s: far above the live
 // errors, so its line lies alone along the top of the velocity plot.
-TEST(ConsoleCompare, TheComparedRunIsDrawnDashedInThePlots) {
+TEST_F(ConsoleCompare, TheComparedRunIsDrawnDashedInThePlots) {
     TempDir dir;
     std::filesystem::create_directories(dir.path() / "fast");
     {
@@ -392,7 +395,7 @@ TEST(ConsoleCompare, TheComparedRunIsDrawnDashedInThePlots) {
 // The plots panel's second row, driven through its widgets: a name typed and Compare loads that
 // run from the missions folder (a refused one says why in the mission bar and loads nothing),
 // Clear drops it, and CSV saves the chosen plot into the folder.
-TEST(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
+TEST_F(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
     TempDir dir;
     recorded_run(dir / "other.mcap");
     RunnerOptions ro;
@@ -404,21 +407,12 @@ TEST(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
     ConsoleOptions options;
     options.compare = &slot;
     Console console(runner, commands, options);
-    OffscreenRenderer renderer(1600, 900);
-    ImGui::SetCurrentContext(renderer.context());
+    drive(console);
     ImGuiIO& io = ImGui::GetIO();
-    const auto frames = [&](int n) {
-        for (int k = 0; k < n; ++k) renderer.frame(console);
-    };
-    const auto click = [&](const std::string& widget) {
-        const auto r = console.widgets().find(widget);
-        ASSERT_TRUE(r.has_value()) << widget << " was not drawn";
-        io.MousePos = ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f);
-        frames(1);
-        io.MouseDown[0] = true;
-        frames(1);
-        io.MouseDown[0] = false;
-        frames(1);
+    const auto press = [&](const std::string& widget) {
+        const auto at = where(widget);
+        ASSERT_TRUE(at.has_value()) << widget << " was not drawn";
+        click(*at);
     };
     const auto type = [&](const std::string& text) {
         for (const char c : text) io.AddInputCharacter(static_cast<unsigned>(c));
@@ -428,18 +422,17 @@ TEST(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
         const auto& m = console.state().messages;
         return m.empty() ? ConsoleMessage{} : m.back();
     };
-    frames(2);
 
-    click("plots.compare.name");
+    press("plots.compare.name");
     type("gone.mcap");
-    click("plots.compare.load");
+    press("plots.compare.load");
     EXPECT_EQ(slot.current(), nullptr);
     EXPECT_FALSE(last_message().ok);
     EXPECT_NE(last_message().text.find("compare refused: run gone.mcap: there is no such file"),
               std::string::npos)
         << last_message().text;
 
-    click("plots.compare.name");
+    press("plots.compare.name");
     for (int k = 0; k < 12; ++k) {  // the cursor is after the text: erase it
         io.KeysDown[io.KeyMap[ImGuiKey_Backspace]] = true;
         frames(1);
@@ -447,15 +440,15 @@ TEST(ConsoleCompare, ThePanelLoadsARunByNameAndSavesAPlotAsCsv) {
         frames(1);
     }
     type("other.mcap");
-    click("plots.compare.load");
+    press("plots.compare.load");
     ASSERT_NE(slot.current(), nullptr);
     EXPECT_EQ(slot.current()->name, "other");
     EXPECT_EQ(console.state().compare, slot.current());
 
-    click("plots.compare.clear");
+    press("plots.compare.clear");
     EXPECT_EQ(slot.current(), nullptr);
 
-    click("plots.export.csv");  // the menu shows position first
+    press("plots.export.csv");  // the menu shows position first
     frames(2);                  // the save's outcome is taken at the next frame
     std::ifstream in(dir / "paper-position.csv");
     ASSERT_TRUE(in) << last_message().text;

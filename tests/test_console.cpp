@@ -421,33 +421,17 @@ TEST(ConsoleCommands, RunnerCommandsForwardAndReport) {
 
 // The whole path a person takes: typing into the console of a running mission reaches the
 // runner, and the console then shows the runner's mission at its new revision.
-TEST(ConsoleLive, TypedEditsReachTheRunningRunner) {
+class ConsoleLive : public ConsoleDriver {};
+
+TEST_F(ConsoleLive, TypedEditsReachTheRunningRunner) {
     RunnerOptions o;
     o.start_paused = false;
     o.rtf = 20.0;
     Runner runner(paper_mission(), o);
     RunnerCommands commands(runner);
     Console console(runner, commands, ConsoleOptions{});
-    OffscreenRenderer renderer(kConsoleWidth, kConsoleHeight);
-    ImGui::SetCurrentContext(renderer.context());
+    drive(console);
     ImGuiIO& io = ImGui::GetIO();
-    auto frames = [&](int n) {
-        for (int k = 0; k < n; ++k) renderer.frame(console);
-    };
-    auto centre = [&](const std::string& widget) {
-        const auto r = console.widgets().find(widget);
-        EXPECT_TRUE(r.has_value()) << widget << " was not drawn";
-        return r ? ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f)
-                 : ImVec2(-1, -1);
-    };
-    auto click = [&](ImVec2 at) {
-        io.MousePos = at;
-        frames(1);
-        io.MouseDown[0] = true;
-        frames(1);
-        io.MouseDown[0] = false;
-        frames(1);
-    };
     auto key = [&](int k, bool ctrl = false) {
         io.KeyCtrl = ctrl;
         io.KeysDown[io.KeyMap[k]] = true;
@@ -470,7 +454,6 @@ TEST(ConsoleLive, TypedEditsReachTheRunningRunner) {
         }
         return done();
     };
-    frames(2);
 
     type("delays.global.expression", "1.5 + 0.5*sin(0.2*t)");
     EXPECT_TRUE(wait_for(

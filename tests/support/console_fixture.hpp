@@ -54,18 +54,25 @@ class ConsoleDriver : public ::testing::Test {
     void start(const Mission& m, double seconds) {
         runner_ = runner_at(m, seconds);
         console_ = std::make_unique<Console>(*runner_, sink_, ConsoleOptions{});
+        drive(*console_);
+    }
+
+    // Drives a console the test made itself (its own runner, commands or options) instead,
+    // kConsoleWidth x kConsoleHeight, laid out. It must outlive the test's frames.
+    void drive(Console& console) {
+        driven_ = &console;
         renderer_ = std::make_unique<OffscreenRenderer>(kConsoleWidth, kConsoleHeight);
         ImGui::SetCurrentContext(renderer_->context());
         frames(2);  // windows and tables laid out
     }
 
     void frames(int n) {
-        for (int k = 0; k < n; ++k) renderer_->frame(*console_);
+        for (int k = 0; k < n; ++k) renderer_->frame(*driven_);
     }
 
     // The centre of a widget the last frame drew (Console::widgets), if it drew it.
     std::optional<ImVec2> where(const std::string& widget) const {
-        const auto r = console_->widgets().find(widget);
+        const auto r = driven_->widgets().find(widget);
         if (!r) return std::nullopt;
         return ImVec2((r->min.x + r->max.x) * 0.5f, (r->min.y + r->max.y) * 0.5f);
     }
@@ -92,6 +99,7 @@ class ConsoleDriver : public ::testing::Test {
     RecordingCommands sink_;
     std::unique_ptr<Runner> runner_;
     std::unique_ptr<Console> console_;
+    Console* driven_ = nullptr;  // console_, or the test's own (drive)
     std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
