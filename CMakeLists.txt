@@ -56,11 +56,12 @@ pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
 set(SHOAL_WARNINGS -Wall -Wextra -Wpedantic)
 # Test code (the GoogleTest suites, their support library and the fuzz targets they replay) is
-# checks and set-up, not hot loops, so it is not optimised: its batches compile in 17-27 % less
-# CPU at -O0 than at -O1 (and -O1 took half of -O3's), while the whole CTest suite's test time
-# moved by 3 s of 200; the code under test keeps the libraries' Release flags. Release only: the
-# sanitizer and fuzz builds choose their own levels.
-set(SHOAL_TEST_OPTIONS ${SHOAL_WARNINGS} $<$<CONFIG:Release>:-O0>)
+# checks and set-up, not hot loops, so it is not optimised, in any build: its batches compile in
+# 17-27 % less CPU at -O0 than at -O1 (and -O1 took half of -O3's), and under ASan + UBSan in
+# less than half of -O2's, while the whole CTest suite's test time moved by 3 s of 200. The code
+# under test keeps its build's flags (Release, or a sanitizer tree's), and so do the fuzz targets
+# where they are fuzzed (fuzz/CMakeLists.txt).
+set(SHOAL_TEST_OPTIONS ${SHOAL_WARNINGS} -O0)
 # Eigen (with -march=native) and nlohmann/json take about 4 s each to parse, and nearly every
 # source includes them through its headers: a build parses them once, into one precompiled
 # header (shoal_pch, made below) that every library and the command line reuse, and once more

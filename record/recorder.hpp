@@ -120,7 +120,6 @@ class Recorder final : public RunObserver {
     bool layout_due_ = true;
     bool ended_ = false;
     std::vector<double> seen_send_;  // per link: t_send of the receiver's newest message
-    long messages_step_ = -1;
 
     // Writer thread only.
     recording::Layout layout_;

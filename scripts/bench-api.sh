@@ -16,7 +16,8 @@ connections="${CONNECTIONS:-16}"
 mission="${MISSION:-$root/missions/paper.json}"
 query="${QUERY:-}"
 bash "$root/scripts/deps.sh" wrk
-[ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+[ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER=clang++-14 >/dev/null
 cmake --build "$build" --target shoal >/dev/null
 
 work="$(mktemp -d)"

@@ -8,7 +8,8 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
 bash "$root/scripts/deps.sh"
-[ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -G Ninja -DSHOAL_BUILD_TESTS=ON
+[ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -G Ninja -DSHOAL_BUILD_TESTS=ON \
+  -DCMAKE_CXX_COMPILER=clang++-14
 cmake --build "$build" --target shoal shoal_browser_tests
 (cd "$build" && ./shoal_browser_tests --gtest_also_run_disabled_tests \
   --gtest_filter='WebConsole.DISABLED_MeasureFrameRateAndInputLatency')

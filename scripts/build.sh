@@ -7,5 +7,10 @@ bash "$root/scripts/deps.sh"
 # precompiled headers of CMakeLists.txt it hashes a 180 MB header for every file, and a cold build
 # took longer with it than without.
 launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
-cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" >/dev/null
+# clang 14, the compiler of the fuzz tree too: it builds this tree in about 35 % less CPU than
+# GCC 12 (the test code at -O0 in less than half), and its binary runs the scale missions as fast
+# or faster, with the same reports (docs/performance.md, "CI time"). SHOAL_CXX picks another.
+compiler=(-DCMAKE_CXX_COMPILER="${SHOAL_CXX:-clang++-14}")
+cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${compiler[@]}" "${launcher[@]}" \
+  "$@" >/dev/null
 cmake --build "$root/build" -j "$(nproc)"

@@ -21,12 +21,12 @@ namespace {
 using nlohmann::json;
 
 // Every member, by a structured binding: a member added to the struct does not compile here until
-// it is listed, and the tests then ask for one perturbation per member.
-auto members(LinkSpec& l) {
+// it is listed, and the tests then ask for one perturbation per member. Only their types are used.
+[[maybe_unused]] auto members(LinkSpec& l) {
     auto& [to, from, delay, loss] = l;
     return std::tie(to, from, delay, loss);
 }
-auto members(DisturbanceSegment& s) {
+[[maybe_unused]] auto members(DisturbanceSegment& s) {
     auto& [until, expression] = s;
     return std::tie(until, expression);
 }

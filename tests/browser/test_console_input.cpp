@@ -14,7 +14,7 @@
 namespace shoal::browser {
 namespace {
 
-const ServeOptions kInputPaused{true, "", "headless"}, kInputRunning{false, "", "headless"};
+const ServeOptions kInputPaused{.paused = true}, kInputRunning{.paused = false};
 
 class ConsoleInput : public ConsolePageTest {
   protected:

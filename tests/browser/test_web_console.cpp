@@ -41,8 +41,8 @@ using namespace std::chrono_literals;
 constexpr int kViewportWidth = 1600, kViewportHeight = 924, kStatusBarHeight = 24;
 constexpr int kCanvasHeight = kViewportHeight - kStatusBarHeight;
 
-const ServeOptions kPaused{true, "", "headless"}, kRunning{false, "", "headless"},
-    kPausedWithToken{true, "secret", "headless"}, kWithoutConsole{true, "", "none"};
+const ServeOptions kPaused{.paused = true}, kRunning{.paused = false},
+    kPausedWithToken{.paused = true, .token = "secret"}, kWithoutConsole{.console = "none"};
 
 // Variance of the luminance over [x0, x1) x [y0, y1).
 double luminance_variance(const Image& image, int x0, int y0, int x1, int y1) {
