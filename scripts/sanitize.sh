@@ -3,7 +3,7 @@
 # concurrency test, mission loading: the shoal_sanitizer_tests target) with a sanitizer, and runs
 # them. Only that target is built: the console, the command line and the benchmarks are not.
 #   scripts/sanitize.sh thread|address
-# `thread`: ThreadSanitizer (clang-14, build-thread/). `address`: AddressSanitizer and
+# `thread`: ThreadSanitizer (clang-14, build-thread/, made by scripts/thread-tree.sh). `address`: AddressSanitizer and
 # UndefinedBehaviorSanitizer in one build, the fuzzers' (clang-14, build-fuzz/, made by
 # scripts/fuzz-tree.sh), so that the libraries compile once for the fuzzers and these tests:
 # signed overflow, shifts, out-of-range float-to-integer casts, misaligned or null accesses, bad
@@ -36,18 +36,6 @@ case "$kind" in
     exit ;;
   *) echo "scripts/sanitize.sh: unknown sanitizer '$kind'; thread or address" >&2; exit 2 ;;
 esac
-bash "$root/scripts/deps.sh"
-build="$root/build-thread"
-# No ccache, as in scripts/build.sh.
-launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
-# -O1 as the sanitizers' manuals advise; -g1 (line tables) is all a report's stack needs and
-# halves the compile time of -g. Debug keeps assertions (Eigen's bounds checks among them) on.
-# -fno-sanitize-recover: a report fails the run instead of being printed and passed.
-flags="-fsanitize=thread -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1"
-# clang 14, as the other trees: it compiled the libraries here in about 20 % less time than GCC.
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="$flags" "${launcher[@]}" -DSHOAL_NATIVE=OFF -DSHOAL_BUILD_BENCH=OFF \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" >/dev/null
-cmake --build "$build" -j "$(nproc)" --target shoal_sanitizer_tests
+bash "$root/scripts/thread-tree.sh" shoal_sanitizer_tests
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
-run_sharded "$build/shoal_sanitizer_tests"
+run_sharded "$root/build-thread/shoal_sanitizer_tests"
