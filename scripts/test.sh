@@ -18,11 +18,12 @@ case "${1:-}" in
   --quick) quick=1 ;;
   *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
 esac
-phase() {  # the phases' times, for docs/performance.md ("CI time")
-  local name="$1" start=$SECONDS
+phase() {  # the phases' times, for docs/performance.md ("CI time"); returns the command's status
+  local name="$1" start=$SECONDS rc=0
   shift
-  "$@"
+  "$@" || rc=$?
   echo "shoal test phase: $name $((SECONDS - start)) s" >&2
+  return "$rc"
 }
 total_start=$SECONDS
 if [ "$quick" -eq 1 ]; then
