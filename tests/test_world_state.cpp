@@ -48,7 +48,7 @@ struct Perturb {
 
 // Every declared member's zero shape, for the members make_world does not start otherwise.
 struct Shapes {
-    int n = 0;
+    int n;
     bool ok = true;
     std::string wrong;
     template <class T>
@@ -82,8 +82,7 @@ TEST(WorldState, EveryDeclaredMemberIsHashedAndNothingElse) {
         << "every member is declared once";
     for (int k = 0; k < int(list.names.size()); ++k) {
         WorldState changed = s;
-        Perturb p;
-        p.target = k;
+        Perturb p{.target = k};
         visit_state(changed, p);
         EXPECT_NE(state_hash(changed), original) << list.names[k] << " is declared but not hashed";
     }
@@ -99,8 +98,7 @@ TEST(WorldState, MakeWorldShapesEveryDeclaredMember) {
     Mission mi = load_mission_file(SHOAL_SOURCE_DIR "/missions/paper.json");
     const auto model = make_model(mi);
     const WorldState s = make_world(*model);
-    Shapes shapes;
-    shapes.n = model->n;
+    Shapes shapes{.n = model->n};
     visit_state(s, shapes);
     EXPECT_TRUE(shapes.ok) << shapes.wrong << " does not have its shape after make_world";
 }
